@@ -1,0 +1,234 @@
+# SPDX-License-Identifier: MIT
+#
+# suspd: one non-recursive GNU Makefile for the daemon, its tools, the simulator and every test.
+#
+# Sources are discovered by directory, so a new module needs no edit here:
+#   daemon/dbc/*.c          -> lib libsuspd_dbc.a    (pure ring: DBC engine)
+#   daemon/core/*.c         -> lib libsuspd_core.a   (pure ring: control core, advisory, checks)
+#   daemon/shell/*.c        -> lib libsuspd_shell.a  (I/O shell)
+#   daemon/tools/*.c        -> lib libsuspd_tools.a  (front ends of the tools)
+#   vcan-scripts/sim/*.c    -> lib libsuspd_sim.a    (scooter simulator)
+#   any *_main.c            -> a program named after it, '_' -> '-' (suspd_dbc_main.c -> suspd-dbc)
+#   tests/unit/check_*.c    -> one Check program per module
+#   tests/bench/bench_*.c   -> benchmarks run by 'make bench'
+#   tests/fuzz/fuzz_*.c     -> libFuzzer targets (clang) run by 'make fuzz'
+# Only the *_main.c files stay out of the test programs.
+
+.SUFFIXES:
+.DELETE_ON_ERROR:
+SHELL := /bin/bash
+
+PREFIX ?= /usr/local
+BINDIR ?= $(PREFIX)/bin
+SBINDIR ?= $(PREFIX)/sbin
+DATADIR ?= $(PREFIX)/share
+MANDIR ?= $(DATADIR)/man
+SYSCONFDIR ?= $(if $(filter /usr,$(PREFIX)),/etc,$(PREFIX)/etc)
+DESTDIR ?=
+
+# Cross targets (Raspberry Pi): ARCH=arm64 or ARCH=armhf.
+ARCH ?=
+ifeq ($(ARCH),arm64)
+TRIPLET := aarch64-linux-gnu
+QEMU := qemu-aarch64-static
+else ifeq ($(ARCH),armhf)
+TRIPLET := arm-linux-gnueabihf
+QEMU := qemu-arm-static
+else ifneq ($(ARCH),)
+$(error ARCH must be arm64 or armhf, not '$(ARCH)')
+endif
+ifneq ($(TRIPLET),)
+CC := $(TRIPLET)-gcc
+PKG_CONFIG := $(TRIPLET)-pkg-config
+else
+PKG_CONFIG ?= pkg-config
+endif
+
+SANITIZE ?=
+WERROR ?= 1
+BUILD_ROOT := build
+B := $(BUILD_ROOT)/$(if $(ARCH),$(ARCH),host)$(if $(SANITIZE),-san-$(subst $(comma),-,$(SANITIZE)))
+comma := ,
+
+CC_IS_CLANG := $(shell $(CC) --version 2>/dev/null | grep -q clang && echo 1)
+
+WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 -Wvla \
+	-Wimplicit-fallthrough -Wswitch-enum -Wpointer-arith -Wcast-align -Wundef \
+	-Wno-missing-field-initializers
+ifneq ($(CC_IS_CLANG),1)
+WARN += -Wlogical-op -Wduplicated-cond -Wduplicated-branches -Wformat-overflow=2
+endif
+ifeq ($(WERROR),1)
+WARN += -Werror
+endif
+
+HARDEN_CFLAGS := -D_FORTIFY_SOURCE=2 -fstack-protector-strong -fPIE
+HARDEN_LDFLAGS := -pie -Wl,-z,relro,-z,now
+OPT := -O2 -g
+ifneq ($(SANITIZE),)
+OPT := -O1 -g -fno-omit-frame-pointer
+SAN_FLAGS := -fsanitize=$(SANITIZE) -fno-sanitize-recover=all
+endif
+
+PKGS := libsocketcan libsystemd libconfig
+PKG_CFLAGS = $(shell $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS = $(shell $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null)
+CHECK_CFLAGS = $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
+CHECK_LIBS = $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
+
+INCLUDES := -Idaemon -Ivcan-scripts
+BASE_CFLAGS := -std=c17 -D_DEFAULT_SOURCE -D_GNU_SOURCE $(OPT) $(WARN) $(HARDEN_CFLAGS) \
+	$(SAN_FLAGS) $(INCLUDES) -MMD -MP
+# The user's CFLAGS and LDFLAGS come last so they can override ours.
+ALL_CFLAGS = $(BASE_CFLAGS) $(PKG_CFLAGS) $(CHECK_CFLAGS) $(CFLAGS)
+PURE_CFLAGS = $(BASE_CFLAGS) $(CFLAGS)
+ALL_LDFLAGS = $(HARDEN_LDFLAGS) $(SAN_FLAGS) $(LDFLAGS)
+
+main_srcs = $(filter %_main.c,$(1))
+lib_srcs = $(filter-out %_main.c,$(1))
+objs = $(patsubst %.c,$(B)/obj/%.o,$(1))
+
+DBC_SRCS := $(call lib_srcs,$(wildcard daemon/dbc/*.c))
+CORE_SRCS := $(call lib_srcs,$(wildcard daemon/core/*.c))
+SHELL_SRCS := $(call lib_srcs,$(wildcard daemon/shell/*.c))
+TOOLS_SRCS := $(call lib_srcs,$(wildcard daemon/tools/*.c))
+SIM_SRCS := $(call lib_srcs,$(wildcard vcan-scripts/sim/*.c))
+MAIN_SRCS := $(call main_srcs,$(wildcard daemon/*/*.c vcan-scripts/sim/*.c))
+UNIT_SRCS := $(wildcard tests/unit/check_*.c)
+BENCH_SRCS := $(wildcard tests/bench/bench_*.c)
+FUZZ_SRCS := $(wildcard tests/fuzz/fuzz_*.c)
+
+LIB_DBC := $(B)/lib/libsuspd_dbc.a
+LIB_CORE := $(B)/lib/libsuspd_core.a
+LIB_SHELL := $(B)/lib/libsuspd_shell.a
+LIB_TOOLS := $(B)/lib/libsuspd_tools.a
+LIB_SIM := $(B)/lib/libsuspd_sim.a
+# Link order: users before what they use.
+LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_CORE) $(LIB_DBC)
+PURE_LIBS := $(LIB_DBC) $(LIB_CORE)
+
+bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
+PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
+UNIT_PROGS := $(patsubst tests/unit/%.c,$(B)/tests/%,$(UNIT_SRCS))
+BENCH_PROGS := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
+
+.PHONY: all
+all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS)
+
+# Pure rings: compiled without the I/O libraries' include paths, so a stray include fails.
+$(B)/obj/daemon/dbc/%.o: daemon/dbc/%.c
+	@mkdir -p $(@D)
+	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+
+$(B)/obj/daemon/core/%.o: daemon/core/%.c
+	@mkdir -p $(@D)
+	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+
+$(B)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+define make_lib
+$(1): $(call objs,$(2))
+	@mkdir -p $$(@D)
+	rm -f $$@
+	$$(AR) rcs $$@ $$^
+endef
+$(eval $(call make_lib,$(LIB_DBC),$(DBC_SRCS)))
+$(eval $(call make_lib,$(LIB_CORE),$(CORE_SRCS)))
+$(eval $(call make_lib,$(LIB_SHELL),$(SHELL_SRCS)))
+$(eval $(call make_lib,$(LIB_TOOLS),$(TOOLS_SRCS)))
+$(eval $(call make_lib,$(LIB_SIM),$(SIM_SRCS)))
+
+# An archive may have no module yet; give ar one empty object so the link still works.
+$(B)/obj/empty.o:
+	@mkdir -p $(@D)
+	echo 'typedef int suspd_empty_unit;' | $(CC) $(PURE_CFLAGS) -x c -c -o $@ -
+$(LIBS_ALL): $(B)/obj/empty.o
+
+define make_prog
+$(B)/bin/$(call bin_name,$(1)): $(call objs,$(1)) $(LIBS_ALL)
+	@mkdir -p $$(@D)
+	$$(CC) $$(ALL_LDFLAGS) -o $$@ $$< $(LIBS_ALL) $$(PKG_LIBS) -lm
+endef
+$(foreach m,$(MAIN_SRCS),$(eval $(call make_prog,$(m))))
+
+$(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
+
+$(B)/bench/%: $(B)/obj/tests/bench/%.o $(LIBS_ALL)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
+
+-include $(shell find $(B)/obj -name '*.d' 2>/dev/null)
+
+# ---------------------------------------------------------------------------------------------
+# Set-up: install the Debian packages that are missing (as root), or print the command.
+.PHONY: deps
+deps:
+	@ARCH='$(ARCH)' vcan-scripts/install-deps
+
+# ---------------------------------------------------------------------------------------------
+# Tests. Every suite prints one line 'SUITE: N passed, N failed[, N skipped]'; 'check' adds them
+# up and ends with the closing line 'N passed, N failed'.
+.PHONY: check check-unit check-integration check-corpus check-systemd check-valgrind \
+	check-purity format-check check-cross bench fuzz demo
+
+check: deps
+	@B='$(B)' MAKE='$(MAKE)' MAKEFLAGS='$(MAKEFLAGS)' tests/run-all
+
+check-unit: $(UNIT_PROGS)
+	@tests/run-unit $(UNIT_PROGS)
+
+check-integration: $(PROGS)
+	@B='$(B)' vcan-scripts/run-integration
+
+check-valgrind: $(PROGS)
+	@B='$(B)' SUSPD_WRAP=valgrind vcan-scripts/run-integration
+
+check-corpus: $(PROGS)
+	@B='$(B)' tests/corpus/run
+
+check-systemd:
+	@tests/systemd/check-units
+
+check-purity: $(PURE_LIBS)
+	@tests/check-purity $(PURE_LIBS)
+
+format-check:
+	@files=$$(git ls-files '*.c' '*.h' 2>/dev/null || find daemon tests vcan-scripts -name '*.[ch]'); \
+	clang-format --dry-run --Werror $$files && echo "format-check: $$(echo $$files | wc -w) files clean"
+
+check-cross:
+	@tests/check-cross
+
+bench: $(BENCH_PROGS) $(PROGS)
+	@B='$(B)' tests/bench/run $(BENCH_PROGS)
+
+FUZZ_SECONDS ?= 60
+fuzz:
+	@B='$(B)' FUZZ_SECONDS='$(FUZZ_SECONDS)' tests/fuzz/run $(FUZZ_SRCS)
+
+DEMO_SECONDS ?= 20
+demo: deps
+	@$(MAKE) --no-print-directory all
+	@B='$(B)' DEMO_SECONDS='$(DEMO_SECONDS)' vcan-scripts/demo
+
+# ---------------------------------------------------------------------------------------------
+SYSTEMDUNITDIR ?= $(shell $(PKG_CONFIG) --variable=systemdsystemunitdir systemd 2>/dev/null || echo /lib/systemd/system)
+INSTALL ?= install
+
+.PHONY: install uninstall clean
+install: $(PROGS)
+	@B='$(B)' DESTDIR='$(DESTDIR)' PREFIX='$(PREFIX)' BINDIR='$(BINDIR)' SBINDIR='$(SBINDIR)' \
+		DATADIR='$(DATADIR)' MANDIR='$(MANDIR)' SYSCONFDIR='$(SYSCONFDIR)' \
+		SYSTEMDUNITDIR='$(SYSTEMDUNITDIR)' INSTALL='$(INSTALL)' systemd/install.sh install
+
+uninstall:
+	@DESTDIR='$(DESTDIR)' PREFIX='$(PREFIX)' BINDIR='$(BINDIR)' SBINDIR='$(SBINDIR)' \
+		DATADIR='$(DATADIR)' MANDIR='$(MANDIR)' SYSCONFDIR='$(SYSCONFDIR)' \
+		SYSTEMDUNITDIR='$(SYSTEMDUNITDIR)' systemd/install.sh uninstall
+
+clean:
+	rm -rf $(BUILD_ROOT)
