@@ -1,0 +1,406 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * ctl: the control core's public API. From validated parameters, the input samples that
+ * arrived since the previous step (each with its receive time) and the current time, the core
+ * decides the damper settings, the active mode, the reason and fault bits and when it must run
+ * next. It is a pure module: no I/O, no clock, no logging and no allocation at all (the caller
+ * owns every byte of state). It never looks a signal name up: the shell maps DBC signals to the
+ * roles below once, at load time. docs/control.md describes the algorithms and every parameter.
+ *
+ * Conventions: time is uint64_t microseconds of CLOCK_MONOTONIC (read only by the caller).
+ * Travel is positive in compression (0 = fully extended). Velocities of the wheel relative to
+ * the body are positive in compression. Body velocity and acceleration are positive upward.
+ * Damper settings are in the actuator's units (clicks or valve current in %) with larger meaning
+ * firmer; set ctl_damper_params.invert when the damper counts the other way round.
+ * Axle index 0 is the first configured axle (normally the front), 1 the second.
+ */
+#ifndef SUSPD_CTL_H
+#define SUSPD_CTL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#define CTL_MAX_AXLES	     2
+#define CTL_MAX_MODES	     8
+#define CTL_MAX_SPEED_POINTS 16
+#define CTL_MODE_NAME_LEN    16
+/* Samples per role per step the inputs can carry (stroke at 500 Hz with a 10 ms tick: 5). */
+#define CTL_IN_MAX_STROKE 64
+#define CTL_IN_MAX_OTHER  16
+
+/* Mode numbers, as carried on the bus: 0..n_modes-1 index the mode table. */
+#define CTL_MODE_AUTO 15  /* automatic mode: base mode params.auto_base_mode plus overlays */
+#define CTL_MODE_NONE 255 /* no request / unknown */
+
+/* Where an axle sits (anti-dive firms the front compression and the rear rebound). */
+enum ctl_axle_pos {
+	CTL_AXLE_FRONT = 0,
+	CTL_AXLE_REAR = 1,
+};
+
+/* What the stroke signal measures. */
+enum ctl_stroke_kind {
+	CTL_STROKE_WHEEL = 0, /* wheel travel in mm (a fork, or a sensor at the wheel) */
+	CTL_STROKE_SHOCK = 1, /* shock stroke in mm; wheel travel = stroke * leverage_ratio */
+};
+
+/* What the brake signal carries. */
+enum ctl_brake_kind {
+	CTL_BRAKE_ABSENT = 0,
+	CTL_BRAKE_SWITCH = 1,	/* value 0 = released, nonzero = applied */
+	CTL_BRAKE_PRESSURE = 2, /* value in bar */
+};
+
+/* Optional semi-active law per axle (needs the body acceleration of that axle). */
+enum ctl_law {
+	CTL_LAW_NONE = 0,
+	CTL_LAW_SKYHOOK = 1,	/* force -c_sky * body velocity where the damper can give it */
+	CTL_LAW_GROUNDHOOK = 2, /* force -c_ground * wheel velocity where the damper can give it */
+	CTL_LAW_ADD = 3,	/* acceleration-driven: c_max when a_body * v_rel < 0, else c_min */
+};
+
+/* Fail-safe state (docs/control.md has the state machine). */
+enum ctl_fs_state {
+	CTL_FS_INIT = 0,       /* no stroke sample yet: safe setting, not a fault */
+	CTL_FS_OK = 1,	       /* everything fresh and plausible */
+	CTL_FS_DEGRADED = 2,   /* an optional signal or the speed is lost; control continues */
+	CTL_FS_SAFE = 3,       /* stroke lost/implausible or bus off: the safe setting */
+	CTL_FS_RECOVERING = 4, /* still the safe setting, waiting for N good samples + hold time */
+};
+
+/* Per-signal health, as reported in ctl_output.sig_state[]. */
+enum ctl_sig_state {
+	CTL_SIG_ABSENT = 0,	/* not configured */
+	CTL_SIG_WAITING = 1,	/* configured, no sample yet */
+	CTL_SIG_OK = 2,		/* fresh and plausible */
+	CTL_SIG_PENDING = 3,	/* a fault is seen and being confirmed (value still used) */
+	CTL_SIG_FAULT = 4,	/* confirmed fault: the value is not used */
+	CTL_SIG_RECOVERING = 5, /* good again, waiting for N good samples and the hold time */
+};
+
+/* Signal roles, the index of ctl_output.sig_state[]. */
+enum ctl_sig {
+	CTL_SIG_STROKE0 = 0,
+	CTL_SIG_STROKE1,
+	CTL_SIG_SPEED,
+	CTL_SIG_BRAKE,
+	CTL_SIG_ACCEL0,
+	CTL_SIG_ACCEL1,
+	CTL_SIG_TEMP0,
+	CTL_SIG_TEMP1,
+	CTL_SIG_DAMPER0,
+	CTL_SIG_DAMPER1,
+	CTL_SIG_MODE_REQ,
+	CTL_SIG_COUNT,
+};
+
+/* Bus state reported by the shell at each step (a level, not an edge). */
+enum ctl_bus_state {
+	CTL_BUS_OK = 0,
+	CTL_BUS_ERROR_WARNING = 1, /* reported as a fault bit only */
+	CTL_BUS_ERROR_PASSIVE = 2, /* reported as a fault bit only */
+	CTL_BUS_OFF = 3,	   /* fail-safe at once */
+	CTL_BUS_DOWN = 4,	   /* interface down or gone (ENETDOWN/ENODEV): fail-safe at once */
+};
+
+/*
+ * Reason bits: which overlays shape this output (carried in the command frame). Several may be
+ * set; the priority is fail-safe > bottom-out > anti-dive > top-out > law/roughness > speed map
+ * > base mode, temperature compensation applies on top of everything but the fail-safe.
+ */
+#define CTL_REASON_FAILSAFE   (1u << 0)	 /* safe setting commanded */
+#define CTL_REASON_BOTTOM_OUT (1u << 1)	 /* bottom-out guard: firmest compression (any axle) */
+#define CTL_REASON_ANTI_DIVE  (1u << 2)	 /* braking: front compression and rear rebound up */
+#define CTL_REASON_TOP_OUT    (1u << 3)	 /* top-out / wheel-hop guard: rebound up (any axle) */
+#define CTL_REASON_ROUGH      (1u << 4)	 /* road-roughness overlay active */
+#define CTL_REASON_SPEED_MAP  (1u << 5)	 /* speed map applied */
+#define CTL_REASON_LAW	      (1u << 6)	 /* semi-active law in control (any axle) */
+#define CTL_REASON_TEMP_COMP  (1u << 7)	 /* oil-temperature compensation applied */
+#define CTL_REASON_AUTO	      (1u << 8)	 /* automatic mode selected */
+#define CTL_REASON_CLIPPED    (1u << 9)	 /* a setting was clipped to the damper's range */
+#define CTL_REASON_NO_SPEED   (1u << 10) /* speed lost: speed-independent map */
+#define CTL_REASON_MODE_HELD  (1u << 11) /* a requested mode waits for the minimum dwell */
+
+/* Fault bits (carried in the status frame). A bit is set while the condition lasts. */
+#define CTL_FAULT_STROKE0	(1u << 0)  /* axle 0 stroke: confirmed fault or recovering */
+#define CTL_FAULT_STROKE1	(1u << 1)  /* axle 1 stroke: confirmed fault or recovering */
+#define CTL_FAULT_SPEED		(1u << 2)  /* vehicle speed */
+#define CTL_FAULT_BRAKE		(1u << 3)  /* brake input */
+#define CTL_FAULT_ACCEL		(1u << 4)  /* a body acceleration input */
+#define CTL_FAULT_TEMP		(1u << 5)  /* an oil temperature input */
+#define CTL_FAULT_DAMPER_STATUS (1u << 6)  /* damper status frame lost or implausible */
+#define CTL_FAULT_DAMPER0	(1u << 7)  /* damper on axle 0 reports a fault */
+#define CTL_FAULT_DAMPER1	(1u << 8)  /* damper on axle 1 reports a fault */
+#define CTL_FAULT_MODE_REQ	(1u << 9)  /* mode request lost, implausible or unknown mode */
+#define CTL_FAULT_BUS_OFF	(1u << 10) /* CAN controller bus-off */
+#define CTL_FAULT_BUS_PASSIVE	(1u << 11) /* error warning or error passive */
+#define CTL_FAULT_BUS_DOWN	(1u << 12) /* interface down or gone */
+#define CTL_FAULT_TIMEOUT	(1u << 13) /* some signal timed out */
+#define CTL_FAULT_RANGE		(1u << 14) /* some signal out of range or too fast a change */
+#define CTL_FAULT_STUCK		(1u << 15) /* some signal stuck while moving */
+#define CTL_FAULT_E2E		(1u << 16) /* some signal failed its E2E check */
+#define CTL_FAULT_PENDING	(1u << 17) /* some fault is being confirmed */
+
+/* ctl_sample.flags */
+#define CTL_SAMPLE_INVALID (1u << 0) /* the frame marks the value invalid / not available */
+#define CTL_SAMPLE_FAULT   (1u << 1) /* damper status: the damper reports a fault */
+
+/* One received value. */
+struct ctl_sample {
+	uint64_t rx_us;	    /* receive time (kernel timestamp when available) */
+	double value;	    /* in the role's unit (see struct ctl_inputs) */
+	uint8_t e2e_status; /* enum e2e_status from core/e2e.h; 0 (E2E_STATUS_NONE) = no E2E */
+	uint8_t flags;	    /* CTL_SAMPLE_* */
+};
+
+/*
+ * The samples that arrived since the previous step, per role, in any order (the core sorts by
+ * rx_us, drops duplicates and samples older than the last one it accepted, and counts missing
+ * ones). The caller sets the counts; entries beyond a count are not read. A role absent in the
+ * params is ignored. The structure is caller-owned and only read by ctl_step().
+ */
+struct ctl_inputs {
+	struct ctl_sample stroke[CTL_MAX_AXLES][CTL_IN_MAX_STROKE]; /* mm (see stroke_kind) */
+	uint8_t n_stroke[CTL_MAX_AXLES];
+	struct ctl_sample speed[CTL_IN_MAX_OTHER]; /* km/h */
+	uint8_t n_speed;
+	struct ctl_sample brake[CTL_IN_MAX_OTHER]; /* switch 0/1 or pressure in bar */
+	uint8_t n_brake;
+	struct ctl_sample accel[CTL_MAX_AXLES][CTL_IN_MAX_OTHER]; /* body vertical, m/s^2 */
+	uint8_t n_accel[CTL_MAX_AXLES];
+	struct ctl_sample temp[CTL_MAX_AXLES][CTL_IN_MAX_OTHER]; /* oil temperature, deg C */
+	uint8_t n_temp[CTL_MAX_AXLES];
+	/* Damper status: value = actual setting in actuator units, CTL_SAMPLE_FAULT = fault. */
+	struct ctl_sample damper[CTL_MAX_AXLES][CTL_IN_MAX_OTHER];
+	uint8_t n_damper[CTL_MAX_AXLES];
+	struct ctl_sample mode_req[CTL_IN_MAX_OTHER]; /* value = mode number or CTL_MODE_AUTO */
+	uint8_t n_mode_req;
+	uint8_t bus_state; /* enum ctl_bus_state, the current level */
+};
+
+/* Plausibility of one signal. Units are the role's unit (mm, km/h, bar, m/s^2, deg C). */
+struct ctl_signal_params {
+	bool present;		/* role configured (stroke and speed must be) */
+	uint32_t cycle_us;	/* nominal period (DBC GenMsgCycleTime when the binding has it) */
+	uint32_t timeout_us;	/* 0 = 3 * cycle_us; timed out when now - last_rx >= timeout */
+	double min, max;	/* plausible range */
+	double tolerance;	/* accepted beyond min/max (sensor and calibration error) */
+	double max_rate_per_s;	/* largest plausible |change| per second; 0 = no check */
+	uint32_t stuck_us;	/* stuck-at: no change for this long while moving; 0 = off */
+	double stuck_tolerance; /* a change below this counts as no change */
+};
+
+/* One damper setting (per axle) in actuator units. */
+struct ctl_setting {
+	double comp_ls; /* low-speed compression */
+	double comp_hs; /* high-speed compression (= comp_ls on a single-valve damper) */
+	double rebound;
+};
+
+struct ctl_mode {
+	char name[CTL_MODE_NAME_LEN]; /* NUL-terminated, for reports only */
+	struct ctl_setting axle[CTL_MAX_AXLES];
+};
+
+/* One point of the speed map: offsets added to the base mode at this speed. */
+struct ctl_speed_point {
+	double speed_kph;
+	struct ctl_setting offset[CTL_MAX_AXLES];
+};
+
+struct ctl_damper_params {
+	double act_min;	     /* softest setting, actuator units */
+	double act_max;	     /* firmest setting */
+	double act_step;     /* quantum (1 for clicks), 0 = continuous */
+	bool has_hs;	     /* separate high-speed compression adjuster */
+	bool invert;	     /* the damper's units grow softer: command act_min+act_max-x */
+	double c_min_ns_m;   /* wheel-referred damping coefficient at act_min, N*s/m */
+	double c_max_ns_m;   /* at act_max (linear in between; used by laws and temp comp) */
+	double viscous_frac; /* fraction of the damping that is viscous (temp-dependent), 0..1 */
+};
+
+struct ctl_axle_params {
+	uint8_t pos;	       /* enum ctl_axle_pos */
+	uint8_t stroke_kind;   /* enum ctl_stroke_kind */
+	double leverage_ratio; /* wheel travel / shock stroke (also used for shaft velocity) */
+	double travel_mm;      /* full wheel travel */
+	struct ctl_damper_params damper;
+	uint8_t law;		 /* enum ctl_law */
+	double c_sky_ns_m;	 /* skyhook gain, N*s/m */
+	double c_ground_ns_m;	 /* groundhook gain, N*s/m */
+	struct ctl_setting safe; /* fail-safe setting (default medium-firm) */
+};
+
+struct ctl_params {
+	uint8_t n_axles; /* 1 or 2 */
+	struct ctl_axle_params axle[CTL_MAX_AXLES];
+
+	/* Signals (index enum ctl_sig). Stroke values are mm of the stroke_kind. */
+	struct ctl_signal_params sig[CTL_SIG_COUNT];
+	uint8_t brake_kind; /* enum ctl_brake_kind (sig[CTL_SIG_BRAKE].present must agree) */
+
+	/* Conditioning */
+	double deriv_cutoff_hz; /* stroke velocity low-pass (2nd-order Butterworth) */
+	double accel_cutoff_hz; /* vehicle acceleration low-pass on d(speed)/dt */
+	double body_hp_hz;	/* body velocity: drift removal corner (bias and leak) */
+	uint32_t reset_gap_us;	/* a gap this long re-initialises a filter; 0 = timeout */
+
+	/* Modes */
+	uint8_t n_modes; /* 1..CTL_MAX_MODES */
+	struct ctl_mode modes[CTL_MAX_MODES];
+	uint8_t default_mode;	  /* at start and when no request: index or CTL_MODE_AUTO */
+	uint8_t auto_base_mode;	  /* base of the automatic mode */
+	uint32_t mode_dwell_us;	  /* minimum time between base-mode switches */
+	uint32_t overlays_manual; /* CTL_REASON_* overlays enabled in manual modes */
+	uint32_t overlays_auto;	  /* CTL_REASON_* overlays enabled in the automatic mode */
+
+	/* Fail-safe */
+	uint32_t ftt_us;	  /* fault-tolerant time: fault to safe command */
+	uint32_t reaction_us;	  /* share of ftt_us left for step, send and actuator */
+	uint32_t recover_n;	  /* consecutive good samples before a signal recovers */
+	uint32_t recover_hold_us; /* and the time since it turned good */
+	uint32_t cmd_period_us;	  /* command frame period */
+	double moving_kph;	  /* "moving" for stuck-at detection and distance */
+
+	/* Bottom-out guard: firmest compression on that axle for a hold time */
+	double bo_travel_pct;	   /* enter at this travel */
+	double bo_fast_travel_pct; /* or beyond this travel when compressing fast: */
+	double bo_fast_vel_mm_s;   /* wheel velocity (compression) at least this */
+	double bo_exit_pct;	   /* leave below this travel once the hold is over */
+	uint32_t bo_hold_us;	   /* hold after the last trigger */
+
+	/* Anti-dive: scaled by load transfer dF = m*a*h/wheelbase */
+	double ad_mass_kg; /* rider + vehicle */
+	double ad_cg_height_m;
+	double ad_wheelbase_m;
+	double ad_decel_on_m_s2;     /* braking from deceleration: enter */
+	double ad_decel_off_m_s2;    /* and leave */
+	double ad_pressure_on_bar;   /* braking from pressure: enter */
+	double ad_pressure_off_bar;  /* and leave */
+	double ad_switch_decel_m_s2; /* deceleration assumed while the brake is applied */
+	double ad_bar_decel_m_s2;    /* deceleration assumed per bar of brake pressure */
+	double ad_min_kph;	     /* no anti-dive below this speed (when speed is valid) */
+	double ad_full_n;	     /* load transfer giving the full offsets */
+	double ad_front_comp_add;    /* full offset on the front compression (ls and hs) */
+	double ad_rear_reb_add;	     /* full offset on the rear rebound */
+	uint32_t ad_min_on_us;	     /* minimum dwell once entered */
+	uint32_t ad_min_off_us;	     /* minimum dwell once left */
+
+	/* Top-out / wheel-hop guard */
+	double to_vel_on_mm_s;	/* extension velocity to enter */
+	double to_vel_off_mm_s; /* and to leave (after the hold) */
+	uint32_t to_hold_us;
+	double to_reb_add; /* offset on the rebound */
+
+	/* Road roughness (ISO 8608) */
+	double rough_hp_hz;		 /* lower band edge of the velocity used */
+	double rough_tau_s;		 /* averaging time constant */
+	double rough_min_kph;		 /* no update below this speed */
+	uint8_t rough_class_on;		 /* 0 = A .. 7 = H: enter at this class or rougher */
+	uint8_t rough_class_off;	 /* leave at this class or smoother */
+	uint32_t rough_dwell_us;	 /* minimum dwell on either side */
+	struct ctl_setting rough_offset; /* added (both axles) while active */
+
+	/* Speed map */
+	uint8_t n_speed_points; /* 0 = no map; else ascending speed_kph */
+	struct ctl_speed_point speed_map[CTL_MAX_SPEED_POINTS];
+	double sm_on_kph;  /* the map is applied from this speed */
+	double sm_off_kph; /* and dropped below this one */
+
+	/* Oil temperature compensation */
+	double temp_ref_c;	/* temperature at which the mode table is tuned */
+	double temp_visc_per_c; /* viscosity factor per deg C (0.985: -1.5 %/deg C) */
+	double temp_deadband_c; /* no compensation within +-this of temp_ref_c */
+
+	/* Output quantisation hysteresis, in steps (0.5 + this before the value moves) */
+	double quant_hyst;
+};
+
+/* Conditioned values for the advisory and the status frames. */
+struct ctl_axle_out {
+	struct ctl_setting cmd; /* commanded setting, actuator units (after inversion) */
+	struct ctl_setting eff; /* the same before inversion (larger = firmer) */
+	bool valid;		/* stroke usable (not faulted, at least one sample) */
+	double travel_mm;	/* wheel travel */
+	double travel_pct;	/* of travel_mm */
+	double wheel_vel_mm_s;	/* filtered, compression positive */
+	double shaft_vel_mm_s;	/* wheel_vel / leverage ratio */
+	double body_vel_m_s;	/* from integrated acceleration, 0 when absent */
+	double oil_temp_c;	/* last valid, NaN-free: temp_ref_c when absent */
+	bool bottom_out, top_out, law;
+};
+
+struct ctl_output {
+	struct ctl_axle_out axle[CTL_MAX_AXLES];
+	uint8_t n_axles;
+	uint8_t mode;			  /* active base mode index */
+	uint8_t mode_sel;		  /* selected mode number: index or CTL_MODE_AUTO */
+	uint8_t fs_state;		  /* enum ctl_fs_state */
+	uint8_t road_class;		  /* 0 = A .. 7 = H; 255 = no estimate yet */
+	uint32_t reason;		  /* CTL_REASON_* */
+	uint32_t fault;			  /* CTL_FAULT_* */
+	uint8_t sig_state[CTL_SIG_COUNT]; /* enum ctl_sig_state */
+	bool send_now; /* mode, overlay set or fail-safe state changed: send at once */
+	bool cmd_due;  /* send_now or the command period has elapsed */
+	bool speed_valid;
+	double speed_kph;
+	double accel_m_s2;	/* vehicle longitudinal, positive forward */
+	double load_transfer_n; /* braking load transfer used by anti-dive */
+	double road_gd_m3;	/* ISO 8608 G_d(n0) estimate, m^3 (0 until estimated) */
+	uint32_t mode_switches; /* changes of (base mode, overlay set) since init */
+	double mode_switches_per_km;
+	double distance_m;
+	/* Sample bookkeeping since init, all roles together. */
+	uint32_t n_dup, n_old, n_missing, n_rejected;
+	uint64_t next_deadline_us; /* = ctl_next_deadline_us() after this step */
+};
+
+/*
+ * Caller-owned core state. Opaque: the layout lives in ctl.c; never read or write it. It may be
+ * copied with memcpy (e.g. to snapshot a simulation).
+ */
+#define CTL_STATE_SIZE 8192
+struct ctl_state {
+	union {
+		max_align_t align;
+		unsigned char bytes[CTL_STATE_SIZE];
+	} opaque;
+};
+
+/* Fill p with the e-scooter defaults (docs/control.md lists them). Never fails. */
+void ctl_params_default(struct ctl_params *p);
+
+/*
+ * Cross-field validation. Returns 0, or -EINVAL and a NUL-terminated message in msg (up to
+ * msg_len bytes, may be truncated) naming the field and the value found. msg may be NULL when
+ * msg_len is 0. Pure.
+ */
+int ctl_params_check(const struct ctl_params *p, char *msg, size_t msg_len);
+
+/*
+ * Initialise st from p (copied; p may go away). Returns 0 or -EINVAL when ctl_params_check()
+ * fails. After ctl_init() the core starts in CTL_FS_INIT with the safe setting.
+ */
+int ctl_init(struct ctl_state *st, const struct ctl_params *p);
+
+/*
+ * Run one step at now_us (monotonic, never earlier than the previous step's now_us) with the
+ * samples in (NULL = none arrived). Samples with rx_us > now_us are dropped. Fills *out
+ * completely. Returns 0, or -EINVAL when st was not initialised or now_us went backwards (out
+ * is then left untouched).
+ */
+int ctl_step(struct ctl_state *st, const struct ctl_inputs *in, uint64_t now_us,
+	     struct ctl_output *out);
+
+/* The latest time at which ctl_step() must run next (timeouts, holds, dwells, command period). */
+uint64_t ctl_next_deadline_us(const struct ctl_state *st);
+
+/* Clear every count of a ctl_inputs (cheaper than clearing the whole structure). */
+void ctl_inputs_clear(struct ctl_inputs *in);
+
+/* Name of a fail-safe state, mode bit or signal for reports; never NULL. */
+const char *ctl_fs_state_name(unsigned int fs_state);
+const char *ctl_sig_name(unsigned int sig);
+
+#endif /* SUSPD_CTL_H */
