@@ -1,0 +1,52 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * cansock: raw SocketCAN sockets for the daemon and the tools. Owns the set-up order (socket,
+ * options, bind), the receive path (exact size check, kernel drop counter, receive timestamp)
+ * and a send that never blocks. It does not decide what a frame means.
+ */
+#ifndef SUSPD_CANSOCK_H
+#define SUSPD_CANSOCK_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <linux/can.h>
+
+struct cansock_opts {
+	bool fd_frames;			  /* CAN_RAW_FD_FRAMES: receive and send CAN FD */
+	const struct can_filter *filters; /* NULL: receive everything */
+	size_t n_filters;		  /* 0 with filters != NULL: receive no data frames */
+	bool error_frames; /* CAN_RAW_ERR_FILTER for bus-off, controller, bus errors */
+	int rcvbuf_bytes;  /* SO_RCVBUF request; 0 keeps the kernel default */
+};
+
+/* Checks that `ifname` is a valid interface name (non-empty, shorter than IFNAMSIZ, no '/' or
+ * white space). Returns true when it is. */
+bool cansock_ifname_valid(const char *ifname);
+
+/* Opens a non-blocking raw CAN socket bound to `ifname`. Returns 0 and the descriptor in
+ * *ret_fd, or -errno: -ENODEV when the interface does not exist, -EAFNOSUPPORT when the kernel
+ * has no CAN, -EINVAL for a bad name. Nothing is left open on failure. */
+int cansock_open(const char *ifname, const struct cansock_opts *opts, int *ret_fd);
+
+struct cansock_rx {
+	struct canfd_frame frame;
+	size_t mtu;	/* CAN_MTU or CANFD_MTU: which kind of frame arrived */
+	uint64_t ts_us; /* kernel receive time, CLOCK_REALTIME µs (0 when unavailable) */
+	uint32_t drops; /* kernel's cumulative SO_RXQ_OVFL counter for this socket */
+	bool have_drops;
+};
+
+/* Reads one frame. Returns 0 on a frame of exactly CAN_MTU or CANFD_MTU bytes, -EAGAIN when
+ * nothing is queued, -EMSGSIZE for a read of any other size (counted by the caller, ignored),
+ * or another -errno (-ENETDOWN, -ENODEV when the interface went away). */
+int cansock_recv(int fd, struct cansock_rx *rx);
+
+/* Sends one frame (CANFD_MTU bytes when `fd_frame`, else CAN_MTU) without blocking. Returns 0,
+ * -EAGAIN/-ENOBUFS when the queue is full (the frame is dropped), or another -errno. */
+int cansock_send(int fd, const struct canfd_frame *frame, bool fd_frame);
+
+/* Index of `ifname`, or -errno (-ENODEV when it does not exist). */
+int cansock_ifindex(const char *ifname);
+
+#endif

@@ -1,0 +1,21 @@
+/* SPDX-License-Identifier: MIT */
+/* clock: CLOCK_MONOTONIC in µs for the shell; nothing else in the tree reads a clock. */
+#include "shell/clock.h"
+
+uint64_t clock_now_us(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+struct timespec clock_ts_from_us(uint64_t t_us)
+{
+	struct timespec ts = {
+		.tv_sec = (time_t)(t_us / 1000000u),
+		.tv_nsec = (long)(t_us % 1000000u) * 1000,
+	};
+
+	return ts;
+}
