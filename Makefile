@@ -204,6 +204,11 @@ format-check:
 check-cross:
 	@tests/check-cross
 
+# Debian packages for the host and the cross targets (see debian/).
+.PHONY: deb
+deb:
+	@MAKE='$(MAKE)' debian/make-deb $(if $(ARCH),$(ARCH),host arm64 armhf)
+
 bench: $(BENCH_PROGS) $(PROGS)
 	@B='$(B)' tests/bench/run $(BENCH_PROGS)
 
