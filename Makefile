@@ -35,6 +35,11 @@ QEMU := qemu-aarch64-static
 else ifeq ($(ARCH),armhf)
 TRIPLET := arm-linux-gnueabihf
 QEMU := qemu-arm-static
+else ifeq ($(ARCH),all)
+# 'all' means both targets, and only 'make deps' understands it.
+ifneq ($(MAKECMDGOALS),deps)
+$(error ARCH=all is only for 'make deps'; use ARCH=arm64 or ARCH=armhf)
+endif
 else ifneq ($(ARCH),)
 $(error ARCH must be arm64 or armhf, not '$(ARCH)')
 endif
