@@ -53,8 +53,8 @@ endif
 SANITIZE ?=
 WERROR ?= 1
 BUILD_ROOT := build
-B := $(BUILD_ROOT)/$(if $(ARCH),$(ARCH),host)$(if $(SANITIZE),-san-$(subst $(comma),-,$(SANITIZE)))
 comma := ,
+B := $(BUILD_ROOT)/$(if $(ARCH),$(ARCH),host)$(if $(SANITIZE),-san-$(subst $(comma),-,$(SANITIZE)))
 
 CC_IS_CLANG := $(shell $(CC) --version 2>/dev/null | grep -q clang && echo 1)
 
