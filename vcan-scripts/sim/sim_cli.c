@@ -1,0 +1,199 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * scooter-sim front end: argument parsing, loading, running and printing. The only module of
+ * the simulator that writes to stdout/stderr on its own.
+ */
+#include "sim/sim_cli.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim/sim_offline.h"
+#include "sim/sim_road.h"
+#include "sim/sim_scenario.h"
+#include "sim/sim_vehicle.h"
+
+struct cli_args {
+	const char *scenario, *vehicle, *trace;
+	double fixed, speed_kph;
+	int cls;
+	long long seed;
+	bool use_ctl;
+};
+
+static void usage(FILE *f)
+{
+	fprintf(f, "usage: scooter-sim offline --scenario FILE [--fixed U | --ctl]\n"
+		   "                          [--vehicle escooter|naked|FILE] [--speed KPH]\n"
+		   "                          [--class A-H] [--seed N] [--trace FILE]\n"
+		   "  --fixed U   passive run, every adjuster at fraction U of its range (0..1,\n"
+		   "              default 0.5)\n"
+		   "  --ctl       the control core with ctl_params_default() sets the dampers\n");
+}
+
+static int parse_args(int argc, char **argv, struct cli_args *a)
+{
+	static const struct option opts[] = {
+		{ "scenario", required_argument, NULL, 's' },
+		{ "fixed", required_argument, NULL, 'f' },
+		{ "ctl", no_argument, NULL, 'c' },
+		{ "vehicle", required_argument, NULL, 'v' },
+		{ "speed", required_argument, NULL, 'k' },
+		{ "class", required_argument, NULL, 'C' },
+		{ "seed", required_argument, NULL, 'S' },
+		{ "trace", required_argument, NULL, 't' },
+		{ "help", no_argument, NULL, 'h' },
+		{ NULL, 0, NULL, 0 },
+	};
+	char *end;
+	int c;
+
+	memset(a, 0, sizeof(*a));
+	a->fixed = 0.5;
+	a->cls = -1;
+	a->seed = -1;
+	optind = 1;
+	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+		switch (c) {
+		case 's':
+			a->scenario = optarg;
+			break;
+		case 'f':
+			a->fixed = strtod(optarg, &end);
+			if (*end || !(a->fixed >= 0.0 && a->fixed <= 1.0)) {
+				fprintf(stderr, "scooter-sim: --fixed '%s' must be 0..1\n", optarg);
+				return -EINVAL;
+			}
+			break;
+		case 'c':
+			a->use_ctl = true;
+			break;
+		case 'v':
+			a->vehicle = optarg;
+			break;
+		case 'k':
+			a->speed_kph = strtod(optarg, &end);
+			if (*end || !(a->speed_kph >= 1.0 && a->speed_kph <= 200.0)) {
+				fprintf(stderr, "scooter-sim: --speed '%s' must be 1..200 km/h\n",
+					optarg);
+				return -EINVAL;
+			}
+			break;
+		case 'C':
+			a->cls = strlen(optarg) == 1 ? sim_road_class_parse(optarg[0]) : -1;
+			if (a->cls < 0) {
+				fprintf(stderr, "scooter-sim: --class '%s' must be A-H\n", optarg);
+				return -EINVAL;
+			}
+			break;
+		case 'S':
+			a->seed = strtoll(optarg, &end, 10);
+			if (*end || a->seed < 0) {
+				fprintf(stderr, "scooter-sim: --seed '%s' must be a number >= 0\n",
+					optarg);
+				return -EINVAL;
+			}
+			break;
+		case 't':
+			a->trace = optarg;
+			break;
+		case 'h':
+			usage(stdout);
+			exit(0);
+		default:
+			return -EINVAL;
+		}
+	}
+	if (!a->scenario) {
+		fprintf(stderr, "scooter-sim: --scenario is required\n");
+		return -EINVAL;
+	}
+	return 0;
+}
+
+static int run_offline(const struct cli_args *a)
+{
+	struct sim_vehicle_params vp;
+	struct sim_offline_opts o;
+	struct sim_scenario sc;
+	struct sim_metrics m;
+	struct sim_err err = { 0 };
+	FILE *trace = NULL;
+	int rc;
+
+	rc = sim_scenario_load(a->scenario, &sc, &err);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: %s:%d: %s\n", a->scenario, err.line, err.msg);
+		return 1;
+	}
+	if (a->seed >= 0) {
+		sc.seed = (uint64_t)a->seed;
+		for (size_t i = 0; i < sc.road.n; i++)
+			sc.road.seg[i].seed = sc.seed + i;
+	}
+	if (a->cls >= 0)
+		sim_scenario_set_class(&sc, a->cls);
+	if (a->speed_kph > 0.0 && sim_scenario_set_speed(&sc, a->speed_kph) < 0) {
+		fprintf(stderr, "scooter-sim: --speed %g does not fit the braking events\n",
+			a->speed_kph);
+		return 1;
+	}
+	rc = sim_vehicle_params_load(a->vehicle ? a->vehicle : sc.vehicle, &vp, &err);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: vehicle '%s':%d: %s\n",
+			a->vehicle ? a->vehicle : sc.vehicle, err.line, err.msg);
+		return 1;
+	}
+	rc = sim_scenario_build(&sc);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: building the road: %s\n", strerror(-rc));
+		return 1;
+	}
+	sim_offline_opts_fixed(&o, a->fixed);
+	if (a->trace) {
+		trace = fopen(a->trace, "w");
+		if (!trace) {
+			fprintf(stderr, "scooter-sim: '%s': %s\n", a->trace, strerror(errno));
+			rc = -errno;
+			goto out_road;
+		}
+		o.trace = trace;
+		o.trace_every = 10;
+	}
+	if (a->use_ctl) {
+		fprintf(stderr, "scooter-sim: --ctl: the control core is not linked yet\n");
+		rc = -ENOSYS;
+		goto out_trace;
+	}
+	rc = sim_offline_run(&sc, &vp, &o, &m);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: run failed: %s\n", strerror(-rc));
+		goto out_trace;
+	}
+	printf("scenario %s\nvehicle %s\ncontrol fixed %.3f\n", a->scenario, vp.name, a->fixed);
+	sim_metrics_print(stdout, &m);
+out_trace:
+	if (trace)
+		fclose(trace);
+out_road:
+	sim_scenario_free(&sc);
+	return rc < 0 ? 1 : 0;
+}
+
+int sim_cli_main(int argc, char **argv)
+{
+	struct cli_args a;
+
+	if (argc < 2 || strcmp(argv[1], "offline") != 0) {
+		usage(stderr);
+		return 2;
+	}
+	if (parse_args(argc - 1, argv + 1, &a) < 0) {
+		usage(stderr);
+		return 2;
+	}
+	return run_offline(&a);
+}
