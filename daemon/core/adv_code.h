@@ -69,6 +69,7 @@ struct adv_finding {
 	double aux[ADV_FINDING_AUX];
 	enum adv_knob knob;
 	int8_t clicks;
+	uint8_t adj_unit; /* sag codes: enum spring_adj_unit of aux[1]; 0 otherwise */
 };
 
 /* The static description of a code; a generic "unknown" entry for unknown values. */

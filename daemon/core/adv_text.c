@@ -114,7 +114,7 @@ void adv_text_num_g(struct adv_text *t, double v)
 		return;
 	}
 	e = (int)floor(log10(fabs(v)));
-	if (e >= -4 && e < 9) {
+	if (e >= -4 && e < 6) {
 		int dec = 5 - e;
 
 		if (dec < 0)
@@ -132,7 +132,8 @@ void adv_text_num_g(struct adv_text *t, double v)
 	}
 	put_fixed(t, m, 5, true);
 	adv_text_chr(t, 'e');
-	adv_text_int(t, e);
+	adv_text_chr(t, e < 0 ? '-' : '+');
+	put_u64(t, (uint64_t)(e < 0 ? -e : e), 2);
 }
 
 void adv_text_num(struct adv_text *t, double v, int decimals)

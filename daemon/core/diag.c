@@ -419,6 +419,7 @@ static void emit(struct sink *s, enum adv_code code, unsigned axle, double value
 		f->aux[2] = aux2;
 		f->knob = info->knob;
 		f->clicks = info->clicks;
+		f->adj_unit = 0;
 	}
 	s->n++;
 }
