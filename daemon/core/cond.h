@@ -1,0 +1,86 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * cond: signal conditioning filters of the control core: a 2nd-order Butterworth low-pass
+ * biquad, the filtered derivative (backward difference over the real sample interval, then the
+ * low-pass), a one-pole high-pass and the body-velocity integrator with drift removal. Every
+ * filter is a caller-owned struct; no I/O, no clock, no allocation. docs/control.md gives the
+ * delay and noise-rejection figures.
+ */
+#ifndef SUSPD_COND_H
+#define SUSPD_COND_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* Biquad in transposed direct form II (a0 = 1). */
+struct cond_biquad {
+	double b0, b1, b2, a1, a2;
+	double z1, z2;
+};
+
+/*
+ * 2nd-order Butterworth low-pass, bilinear transform with pre-warping, for cutoff_hz at
+ * rate_hz (0 < cutoff_hz < rate_hz / 2). DC gain 1; state cleared.
+ */
+void cond_biquad_lowpass(struct cond_biquad *bq, double cutoff_hz, double rate_hz);
+/* Set the state to the steady state of a constant input u (output u). */
+void cond_biquad_settle(struct cond_biquad *bq, double u);
+double cond_biquad_run(struct cond_biquad *bq, double x);
+/* |H| at f_hz for a filter running at rate_hz. */
+double cond_biquad_mag(const struct cond_biquad *bq, double f_hz, double rate_hz);
+/* Phase of H in radians at f_hz (in (-pi, pi]). */
+double cond_biquad_phase(const struct cond_biquad *bq, double f_hz, double rate_hz);
+
+/* Filtered derivative: d/dt by backward difference over the actual interval, then low-pass. */
+struct cond_deriv {
+	struct cond_biquad lp;
+	uint64_t last_us;
+	uint64_t reset_gap_us;
+	double last_x;
+	double rate; /* filtered derivative, units of x per second */
+	bool have;
+	uint32_t n_resets; /* gaps >= reset_gap_us that restarted the filter */
+};
+
+/* Nominal sample rate rate_hz; a gap of reset_gap_us or more restarts the filter (rate 0). */
+void cond_deriv_init(struct cond_deriv *d, double cutoff_hz, double rate_hz, uint64_t reset_gap_us);
+/* Feed x sampled at t_us (t_us > the previous one); returns the filtered derivative. */
+double cond_deriv_push(struct cond_deriv *d, double x, uint64_t t_us);
+/*
+ * Magnitude of the whole derivative filter relative to the ideal derivative (2*pi*f) at f_hz,
+ * for samples at rate_hz: |backward difference| / (2*pi*f) * |low-pass|.
+ */
+double cond_deriv_rel_mag(const struct cond_deriv *d, double f_hz, double rate_hz);
+
+/* One-pole high-pass y[n] = a*(y[n-1] + x[n] - x[n-1]), a = 1/(1 + 2*pi*fc/rate). */
+struct cond_hp1 {
+	double a;
+	double x1, y1;
+	bool have;
+};
+
+void cond_hp1_init(struct cond_hp1 *h, double corner_hz, double rate_hz);
+double cond_hp1_run(struct cond_hp1 *h, double x);
+double cond_hp1_mag(const struct cond_hp1 *h, double f_hz, double rate_hz);
+
+/*
+ * Body velocity from vertical acceleration: the bias (gravity, offset, drift) is tracked by a
+ * first-order low-pass at corner_hz and removed, the rest is integrated by a leaky integrator
+ * with the same corner: H(s) = s / ((s + w)^2), so a constant bias gives no velocity.
+ */
+struct cond_bodyvel {
+	double w; /* corner, rad/s */
+	double bias;
+	double vel;	 /* m/s, positive up */
+	double accel_hp; /* acceleration with the bias removed, m/s^2 */
+	uint64_t last_us;
+	uint64_t reset_gap_us;
+	bool have;
+};
+
+void cond_bodyvel_init(struct cond_bodyvel *b, double corner_hz, uint64_t reset_gap_us);
+/* Feed a_m_s2 sampled at t_us; returns the body velocity in m/s. */
+double cond_bodyvel_push(struct cond_bodyvel *b, double a_m_s2, uint64_t t_us);
+
+#endif /* SUSPD_COND_H */

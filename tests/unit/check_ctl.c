@@ -1,0 +1,1539 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Unit tests of the control core (core/ctl): parameters, modes, every overlay entering and
+ * leaving at its thresholds, priorities, hysteresis and dwell, every fail-safe path at its exact
+ * boundary times, sample ordering, and the road-class estimate on a synthetic ISO 8608 road.
+ * Time is driven by numbers: no sleeps, no clocks.
+ */
+#include "core/ctl.h"
+
+#include <check.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/ctl_internal.h"
+#include "core/e2e.h"
+
+#define T0	  1000000ull /* first step; times are never 0 */
+#define STROKE_US 2000u
+
+/* A simulated scooter: every sensor at its configured rate, the core stepped every 2 ms. */
+struct rig {
+	struct ctl_params p;
+	struct ctl_state st;
+	struct ctl_inputs in;
+	struct ctl_output out;
+	uint64_t t;
+	double travel_mm[2]; /* wheel travel */
+	double speed_kph;    /* target: the sensor slews to it at 40 km/h/s */
+	double speed_cur;    /* what the sensor reports */
+	double decel_m_s2;   /* speed ramps down at this rate while > 0 */
+	double brake;
+	double accel[2];
+	double temp_c[2];
+	bool damper_fault[2];
+	bool feed_stroke[2], feed_speed, feed_other;
+	uint8_t stroke_e2e[2];
+	uint8_t bus;
+	bool no_dither; /* no 0.1 mm road vibration while moving (stuck-at tests) */
+	double (*road)(struct rig *r, int axle); /* travel override */
+};
+
+static struct rig *rig_new(void)
+{
+	struct rig *r = calloc(1, sizeof(*r));
+
+	ck_assert_ptr_nonnull(r);
+	ctl_params_default(&r->p);
+	r->travel_mm[0] = r->travel_mm[1] = 20.0;
+	r->temp_c[0] = r->temp_c[1] = r->p.temp_ref_c;
+	r->feed_stroke[0] = r->feed_stroke[1] = r->feed_speed = r->feed_other = true;
+	r->t = T0;
+	/* steps in the tests are steps: the rate checks have their own tests */
+	for (int s = 0; s < CTL_SIG_COUNT; s++)
+		if (s != CTL_SIG_SPEED)
+			r->p.sig[s].max_rate_per_s = 0.0;
+	return r;
+}
+
+static void rig_init(struct rig *r)
+{
+	char msg[160];
+
+	ck_assert_msg(ctl_params_check(&r->p, msg, sizeof(msg)) == 0, "params: %s", msg);
+	ck_assert_int_eq(ctl_init(&r->st, &r->p), 0);
+}
+
+static void add(struct ctl_sample *s, uint8_t *n, uint64_t t, double v, uint8_t flags)
+{
+	s[*n] = (struct ctl_sample){ .rx_us = t, .value = v, .flags = flags };
+	(*n)++;
+}
+
+static double stroke_value(const struct rig *r, int i, double travel)
+{
+	return r->p.axle[i].stroke_kind == CTL_STROKE_SHOCK ? travel / r->p.axle[i].leverage_ratio
+							    : travel;
+}
+
+/* Build the inputs due at r->t, step once. */
+static void rig_step(struct rig *r)
+{
+	uint64_t t = r->t;
+
+	ctl_inputs_clear(&r->in);
+	r->in.bus_state = r->bus;
+	for (int i = 0; i < r->p.n_axles; i++) {
+		if (r->feed_stroke[i]) {
+			double tr = r->road ? r->road(r, i) : r->travel_mm[i];
+
+			if (!r->road && !r->no_dither && r->speed_cur >= 5.0)
+				tr += 0.1 * sin(2.0 * M_PI * 7.0 * (double)t * 1e-6 + i);
+
+			add(r->in.stroke[i], &r->in.n_stroke[i], t, stroke_value(r, i, tr), 0);
+			r->in.stroke[i][0].e2e_status = r->stroke_e2e[i];
+		}
+		if (!r->feed_other)
+			continue;
+		if (r->p.sig[CTL_SIG_ACCEL0 + i].present)
+			add(r->in.accel[i], &r->in.n_accel[i], t, r->accel[i], 0);
+		if (t % 100000 == 0)
+			add(r->in.temp[i], &r->in.n_temp[i], t, r->temp_c[i], 0);
+		if (t % 20000 == 0)
+			add(r->in.damper[i], &r->in.n_damper[i], t, 5.0,
+			    r->damper_fault[i] ? CTL_SAMPLE_FAULT : 0);
+	}
+	if (t % 20000 == 0) {
+		if (r->feed_speed) {
+			if (r->decel_m_s2 > 0.0) {
+				r->speed_cur -= r->decel_m_s2 * 3.6 * 0.02;
+				if (r->speed_cur < 0.0)
+					r->speed_cur = 0.0;
+				r->speed_kph = r->speed_cur;
+			} else if (fabs(r->speed_kph - r->speed_cur) <= 0.8) {
+				r->speed_cur = r->speed_kph;
+			} else {
+				r->speed_cur += r->speed_kph > r->speed_cur ? 0.8 : -0.8;
+			}
+			add(r->in.speed, &r->in.n_speed, t, r->speed_cur, 0);
+		}
+		if (r->feed_other)
+			add(r->in.brake, &r->in.n_brake, t, r->brake, 0);
+	}
+	ck_assert_int_eq(ctl_step(&r->st, &r->in, t, &r->out), 0);
+}
+
+/* Step every 2 ms until (and including) t_end. */
+static void rig_run_to(struct rig *r, uint64_t t_end)
+{
+	while (r->t + STROKE_US <= t_end) {
+		r->t += STROKE_US;
+		rig_step(r);
+	}
+}
+
+static void rig_run(struct rig *r, uint64_t dur_us)
+{
+	rig_run_to(r, r->t + dur_us);
+}
+
+/* Slew the speed sensor to kph (40 km/h/s) and stay there for 100 ms. */
+static void set_speed(struct rig *r, double kph)
+{
+	r->speed_kph = kph;
+	for (int k = 0; k < 100000 && r->speed_cur != kph; k++)
+		rig_run(r, STROKE_US);
+	rig_run(r, 100000);
+}
+
+/* Step without new samples at time t. */
+static void step_empty(struct rig *r, uint64_t t)
+{
+	ctl_inputs_clear(&r->in);
+	r->in.bus_state = r->bus;
+	ck_assert_int_eq(ctl_step(&r->st, &r->in, t, &r->out), 0);
+}
+
+static struct rig *rig_ready(void)
+{
+	struct rig *r = rig_new();
+
+	rig_init(r);
+	rig_step(r);
+	rig_run(r, 100000);
+	return r;
+}
+
+/* Comfort as a manual mode (no speed map), started; mutate may adjust the params first. */
+static struct rig *rig_manual(void (*mutate)(struct ctl_params *p))
+{
+	struct rig *r = rig_new();
+
+	r->p.default_mode = 0;
+	if (mutate)
+		mutate(&r->p);
+	rig_init(r);
+	rig_step(r);
+	return r;
+}
+
+static void continuous_front(struct ctl_params *p)
+{
+	p->axle[0].damper.act_step = 0.0; /* continuous, to see exact values */
+}
+
+static void no_brake(struct ctl_params *p)
+{
+	p->sig[CTL_SIG_BRAKE].present = false;
+	p->brake_kind = CTL_BRAKE_ABSENT;
+}
+
+/* Manual comfort at 40 km/h, braking at decel with the brake switch on for 1.5 s. */
+static struct rig *rig_braking(double decel)
+{
+	struct rig *r = rig_manual(NULL);
+
+	set_speed(r, 40.0);
+	rig_run(r, 200000);
+	ck_assert(!(r->out.reason & CTL_REASON_ANTI_DIVE));
+	r->decel_m_s2 = decel;
+	r->brake = 1.0;
+	rig_run(r, 1500000);
+	return r;
+}
+
+/* Automatic mode with a semi-active law on the front and its body acceleration. */
+static struct rig *rig_law(uint8_t law, bool continuous)
+{
+	struct rig *r = rig_new();
+
+	r->p.sig[CTL_SIG_ACCEL0].present = true;
+	r->p.axle[0].law = law;
+	if (continuous)
+		r->p.axle[0].damper.act_step = 0.0;
+	rig_init(r);
+	rig_step(r);
+	rig_run(r, 200000);
+	return r;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+
+START_TEST(test_params_default_valid)
+{
+	struct ctl_params p;
+	char msg[128] = "x";
+
+	ctl_params_default(&p);
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), 0);
+	ck_assert_str_eq(msg, "");
+	ck_assert_uint_eq(p.ftt_us, 50000);
+	ck_assert_uint_eq(ctl_timeout_us(&p.sig[CTL_SIG_STROKE0]), 3 * 2000);
+	ck_assert_uint_eq(p.n_modes, 3);
+	ck_assert_str_eq(p.modes[0].name, "comfort");
+}
+END_TEST
+
+static void bad_axles(struct ctl_params *p)
+{
+	p->n_axles = 3;
+}
+static void bad_mode(struct ctl_params *p)
+{
+	p->modes[1].axle[0].comp_ls = 21.0;
+}
+static void bad_default_mode(struct ctl_params *p)
+{
+	p->default_mode = 3;
+}
+static void bad_ftt(struct ctl_params *p)
+{
+	p->sig[CTL_SIG_STROKE0].timeout_us = 45000;
+}
+static void bad_speed_map(struct ctl_params *p)
+{
+	p->speed_map[2].speed_kph = 10.0;
+}
+static void bad_brake(struct ctl_params *p)
+{
+	p->brake_kind = CTL_BRAKE_ABSENT;
+}
+static void bad_law(struct ctl_params *p)
+{
+	p->axle[1].law = CTL_LAW_SKYHOOK;
+}
+static void bad_visc(struct ctl_params *p)
+{
+	p->temp_visc_per_c = 1.2;
+}
+static void bad_rough(struct ctl_params *p)
+{
+	p->rough_class_off = 3;
+}
+static void bad_both_front(struct ctl_params *p)
+{
+	p->axle[1].pos = CTL_AXLE_FRONT;
+}
+static void bad_speed_absent(struct ctl_params *p)
+{
+	p->sig[CTL_SIG_SPEED].present = false;
+}
+static void bad_cutoff(struct ctl_params *p)
+{
+	p->deriv_cutoff_hz = 300.0;
+}
+
+static const struct {
+	void (*mutate)(struct ctl_params *p);
+	const char *expect;
+} bad_vec[] = {
+	{ bad_axles, "n_axles = 3" },
+	{ bad_mode, "modes.axle[1] = 21" },
+	{ bad_default_mode, "default_mode = 3" },
+	{ bad_ftt, "stroke0 = 45000: timeout_us + reaction_us exceeds ftt_us" },
+	{ bad_speed_map, "speed_map.speed_kph[2] = 10: must be ascending" },
+	{ bad_brake, "brake_kind = 0" },
+	{ bad_law, "axle.law[1] = 1: needs the body acceleration" },
+	{ bad_visc, "temp_visc_per_c = 1.2" },
+	{ bad_rough, "rough_class_off = 3" },
+	{ bad_both_front, "axle.pos[1] = 0" },
+	{ bad_speed_absent, "speed = 0: must be present" },
+	{ bad_cutoff, "deriv_cutoff_hz = 300" },
+};
+
+START_TEST(test_params_invalid)
+{
+	struct ctl_params p;
+	struct ctl_state st;
+	char msg[160];
+
+	ctl_params_default(&p);
+	bad_vec[_i].mutate(&p);
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_msg(strstr(msg, bad_vec[_i].expect), "message '%s' lacks '%s'", msg,
+		      bad_vec[_i].expect);
+	ck_assert_int_eq(ctl_init(&st, &p), -EINVAL);
+	/* a tiny buffer is truncated, never overrun */
+	char tiny[6];
+	ck_assert_int_eq(ctl_params_check(&p, tiny, sizeof(tiny)), -EINVAL);
+	ck_assert_uint_eq(strlen(tiny), 5);
+}
+END_TEST
+
+START_TEST(test_step_api)
+{
+	struct rig *r = rig_new();
+	struct ctl_state zero;
+
+	memset(&zero, 0, sizeof(zero));
+	ck_assert_int_eq(ctl_step(&zero, NULL, T0, &r->out), -EINVAL);
+	ck_assert_uint_eq(ctl_next_deadline_us(&zero), UINT64_MAX);
+	rig_init(r);
+	ck_assert_uint_eq(ctl_next_deadline_us(&r->st), 0);
+	ck_assert_int_eq(ctl_step(&r->st, NULL, T0, &r->out), 0);
+	/* before any stroke: the safe setting, INIT */
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_INIT);
+	ck_assert(r->out.reason & CTL_REASON_FAILSAFE);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 12.0);
+	ck_assert(r->out.cmd_due);
+	/* time going backwards is refused */
+	ck_assert_int_eq(ctl_step(&r->st, NULL, T0 - 1, &r->out), -EINVAL);
+	ck_assert_str_eq(ctl_fs_state_name(CTL_FS_RECOVERING), "recovering");
+	ck_assert_str_eq(ctl_sig_name(CTL_SIG_MODE_REQ), "mode_req");
+	ck_assert_str_eq(ctl_sig_name(99), "unknown");
+	free(r);
+}
+END_TEST
+
+START_TEST(test_start_to_ok_and_base_mode)
+{
+	struct rig *r = rig_new();
+
+	r->p.default_mode = 0; /* manual comfort */
+	rig_init(r);
+	r->t = T0;
+	rig_step(r); /* strokes + speed at T0? T0 % 20000 == 0 */
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert(r->out.send_now); /* INIT -> OK */
+	ck_assert_uint_eq(r->out.mode, 0);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 5.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_hs, 4.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 6.0);
+	ck_assert_double_eq_tol(r->out.axle[0].travel_pct, 20.0 / 70.0 * 100.0, 1e-9);
+	/* rear input is shock stroke x leverage 2 */
+	ck_assert_double_eq_tol(r->out.axle[1].travel_mm, 20.0, 1e-9);
+	rig_run(r, 100000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_uint_eq(r->out.fault, 0);
+	ck_assert(!(r->out.reason & CTL_REASON_FAILSAFE));
+	free(r);
+}
+END_TEST
+
+static void request_mode(struct rig *r, uint8_t m)
+{
+	r->t += STROKE_US;
+	ctl_inputs_clear(&r->in);
+	add(r->in.mode_req, &r->in.n_mode_req, r->t, m, 0);
+	add(r->in.stroke[0], &r->in.n_stroke[0], r->t, r->travel_mm[0], 0);
+	add(r->in.stroke[1], &r->in.n_stroke[1], r->t, r->travel_mm[1] / 2.0, 0);
+	ck_assert_int_eq(ctl_step(&r->st, &r->in, r->t, &r->out), 0);
+}
+
+START_TEST(test_modes_and_dwell)
+{
+	struct rig *r = rig_ready();
+
+	ck_assert_uint_eq(r->out.mode_sel, CTL_MODE_AUTO);
+	ck_assert(r->out.reason & CTL_REASON_AUTO);
+	uint32_t sw = r->out.mode_switches;
+
+	request_mode(r, 1);
+	uint64_t t_sw = r->t;
+	ck_assert_uint_eq(r->out.mode, 1);
+	ck_assert_uint_eq(r->out.mode_sel, 1);
+	ck_assert(r->out.send_now);
+	ck_assert_uint_eq(r->out.mode_switches, sw + 1);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 10.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 11.0);
+	/* a new request inside the dwell is held */
+	request_mode(r, 2);
+	ck_assert_uint_eq(r->out.mode, 1);
+	ck_assert(r->out.reason & CTL_REASON_MODE_HELD);
+	ck_assert_uint_le(ctl_next_deadline_us(&r->st), t_sw + r->p.mode_dwell_us);
+	rig_run_to(r, t_sw + r->p.mode_dwell_us - STROKE_US);
+	ck_assert_uint_eq(r->out.mode, 1);
+	ck_assert(r->out.reason & CTL_REASON_MODE_HELD);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->t, t_sw + r->p.mode_dwell_us);
+	ck_assert_uint_eq(r->out.mode, 2);
+	ck_assert(r->out.send_now);
+	ck_assert(!(r->out.reason & CTL_REASON_MODE_HELD));
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 15.0);
+	/* an unknown mode is refused with a fault bit */
+	request_mode(r, 7);
+	ck_assert_uint_eq(r->out.mode, 2);
+	ck_assert(r->out.fault & CTL_FAULT_MODE_REQ);
+	rig_run(r, r->p.mode_dwell_us);
+	request_mode(r, CTL_MODE_AUTO);
+	ck_assert(!(r->out.fault & CTL_FAULT_MODE_REQ));
+	ck_assert_uint_eq(r->out.mode_sel, CTL_MODE_AUTO);
+	ck_assert_uint_eq(r->out.mode, r->p.auto_base_mode);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_speed_map_enter_leave_interp)
+{
+	struct rig *r = rig_new();
+
+	r->p.overlays_auto &= ~CTL_REASON_ANTI_DIVE; /* the rig slows down at 11 m/s^2 */
+	rig_init(r);
+	rig_step(r);
+
+	/* 4.9 km/h: below sm_on 5 */
+	set_speed(r, 4.9);
+	rig_run(r, 100000);
+	ck_assert(!(r->out.reason & CTL_REASON_SPEED_MAP));
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 5.0);
+	set_speed(r, 5.0);
+	rig_run(r, 40000);
+	ck_assert(r->out.reason & CTL_REASON_SPEED_MAP);
+	/* 22.5 km/h: halfway 15 (+1) .. 30 (+3) = +2 on comp_ls; +1.5 on hs and rebound */
+	set_speed(r, 22.5);
+	rig_run(r, 40000);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 7.0);
+	set_speed(r, 30.0); /* the 30 km/h point: +3, +2, +2 */
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 8.0);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_hs, 6.0);
+	ck_assert_double_eq(r->out.axle[1].eff.rebound, 8.0);
+	/* beyond the table: the last point */
+	set_speed(r, 55.0);
+	rig_run(r, 40000);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 10.0);
+	/* hysteresis: 4 km/h keeps it, 2.9 drops it */
+	set_speed(r, 4.0);
+	rig_run(r, 40000);
+	ck_assert(r->out.reason & CTL_REASON_SPEED_MAP);
+	set_speed(r, 2.9);
+	rig_run(r, 40000);
+	ck_assert(!(r->out.reason & CTL_REASON_SPEED_MAP));
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 5.0);
+	/* not in a manual mode */
+	r->p.default_mode = 0;
+	free(r);
+}
+END_TEST
+
+START_TEST(test_quantisation_hysteresis)
+{
+	struct rig *r = rig_new();
+
+	r->p.overlays_auto &= ~CTL_REASON_ANTI_DIVE;
+	rig_init(r);
+	rig_step(r);
+
+	/* comp_ls = 5 + offset; offset 0..1 over 0..15 km/h. 7.5 km/h -> 5.5 */
+	set_speed(r, 6.0); /* 5.4 -> 5 */
+	rig_run(r, 40000);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 5.0);
+	set_speed(r, 10.5); /* 5.7: within 0.5 + 0.25 of 5: held */
+	rig_run(r, 40000);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 5.0);
+	set_speed(r, 11.4); /* 5.76 > 5.75: moves to round(5.76) = 6 */
+	rig_run(r, 40000);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 6.0);
+	set_speed(r, 6.5); /* 5.43: within 0.75 of 6: held at 6 */
+	rig_run(r, 40000);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 6.0);
+	set_speed(r, 3.0 + 0.5); /* keeps the map on; 5.23 < 5.25: moves to 5 */
+	rig_run(r, 40000);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 5.0);
+	free(r);
+}
+END_TEST
+
+/* ---- bottom-out ---- */
+
+START_TEST(test_bottom_out_enter_leave)
+{
+	struct rig *r = rig_ready();
+	double t90 = 0.9 * 70.0;
+
+	/* 89.9 % at standstill, slow: nothing */
+	while (r->travel_mm[0] < t90 - 0.07) {
+		r->travel_mm[0] = fmin(r->travel_mm[0] + 0.4, t90 - 0.07);
+		rig_run(r, STROKE_US);
+	}
+	rig_run(r, 200000);
+	ck_assert(!(r->out.reason & CTL_REASON_BOTTOM_OUT));
+	r->travel_mm[0] = t90;
+	rig_run(r, STROKE_US);
+	uint64_t t_trig = r->t;
+	ck_assert(r->out.reason & CTL_REASON_BOTTOM_OUT);
+	ck_assert(r->out.axle[0].bottom_out);
+	ck_assert(!r->out.axle[1].bottom_out);
+	ck_assert(r->out.send_now);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 20.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_hs, 20.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.rebound, 6.0); /* rebound untouched */
+	ck_assert_double_eq(r->out.axle[1].cmd.comp_ls, 5.0);
+	/* back to 50 %: held until exactly the hold time after the last trigger */
+	r->travel_mm[0] = 35.0;
+	rig_run_to(r, t_trig + r->p.bo_hold_us - STROKE_US);
+	ck_assert(r->out.reason & CTL_REASON_BOTTOM_OUT);
+	ck_assert_uint_le(ctl_next_deadline_us(&r->st), t_trig + r->p.bo_hold_us);
+	r->t = t_trig + r->p.bo_hold_us - 1;
+	rig_step(r);
+	ck_assert(r->out.reason & CTL_REASON_BOTTOM_OUT);
+	r->t = t_trig + r->p.bo_hold_us;
+	rig_step(r);
+	ck_assert(!(r->out.reason & CTL_REASON_BOTTOM_OUT));
+	ck_assert(r->out.send_now);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 5.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_bottom_out_stays_above_exit)
+{
+	struct rig *r = rig_ready();
+
+	r->travel_mm[0] = 63.0;
+	rig_run(r, STROKE_US);
+	ck_assert(r->out.reason & CTL_REASON_BOTTOM_OUT);
+	/* 85 %: below the entry, above the 80 % exit: stays after the hold */
+	r->travel_mm[0] = 0.85 * 70.0;
+	rig_run(r, 400000);
+	ck_assert(r->out.reason & CTL_REASON_BOTTOM_OUT);
+	r->travel_mm[0] = 0.80 * 70.0 - 0.01;
+	rig_run(r, STROKE_US * 2);
+	ck_assert(!(r->out.reason & CTL_REASON_BOTTOM_OUT));
+	free(r);
+}
+END_TEST
+
+/* A ramp of the front travel at rate_mm_s from `from` for dur_us. */
+static void ramp(struct rig *r, int axle, double from, double rate_mm_s, uint64_t dur_us)
+{
+	r->travel_mm[axle] = from;
+	for (uint64_t t = 0; t < dur_us; t += STROKE_US) {
+		r->travel_mm[axle] += rate_mm_s * STROKE_US * 1e-6;
+		rig_run(r, STROKE_US);
+	}
+}
+
+START_TEST(test_bottom_out_fast_compression)
+{
+	struct rig *r = rig_ready();
+
+	/* 1100 mm/s from 40 % up to 74 %: fast but not deep enough */
+	r->travel_mm[0] = 28.0;
+	rig_run(r, 10000);
+	ramp(r, 0, 28.0, 1100.0, 20000); /* to 50 mm = 71 % */
+	ck_assert_double_gt(r->out.axle[0].wheel_vel_mm_s, 1000.0);
+	ck_assert(!(r->out.reason & CTL_REASON_BOTTOM_OUT));
+	/* on past 75 % (52.5 mm) while still fast */
+	while (r->travel_mm[0] < 52.5 - 1e-9) {
+		r->travel_mm[0] += 1100.0 * STROKE_US * 1e-6;
+		rig_run(r, STROKE_US);
+		if (r->travel_mm[0] < 52.5 - 1e-9)
+			ck_assert(!(r->out.reason & CTL_REASON_BOTTOM_OUT));
+	}
+	ck_assert(r->out.reason & CTL_REASON_BOTTOM_OUT);
+	free(r);
+
+	/* the same depth slowly: no guard */
+	r = rig_ready();
+	ramp(r, 0, 28.0, 300.0, 100000); /* to 58 mm = 83 % */
+	ck_assert(!(r->out.reason & CTL_REASON_BOTTOM_OUT));
+	free(r);
+}
+END_TEST
+
+/* ---- top-out ---- */
+
+START_TEST(test_top_out_enter_leave)
+{
+	struct rig *r = rig_ready();
+
+	r->travel_mm[0] = 54.0;
+	rig_run(r, 400000); /* the jump's bottom-out is over: 54 mm = 77 % < 80 */
+	ck_assert(!(r->out.reason & (CTL_REASON_TOP_OUT | CTL_REASON_BOTTOM_OUT)));
+	/* extension at 1100 mm/s: below the 1200 threshold */
+	ramp(r, 0, 54.0, -1100.0, 30000);
+	ck_assert_double_lt(r->out.axle[0].wheel_vel_mm_s, -1000.0);
+	ck_assert(!(r->out.reason & CTL_REASON_TOP_OUT));
+	rig_run(r, 300000);
+	/* 1300 mm/s: enters once the filtered velocity passes 1200 */
+	ramp(r, 0, 54.0, -1300.0, 30000);
+	ck_assert(r->out.reason & CTL_REASON_TOP_OUT);
+	ck_assert(r->out.axle[0].top_out);
+	ck_assert_double_eq(r->out.axle[0].cmd.rebound, 6.0 + 4.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 5.0);
+	/* stop: velocity decays below 600, then the hold from the last trigger ends it */
+	rig_run(r, r->p.to_hold_us - 2 * STROKE_US);
+	ck_assert(r->out.reason & CTL_REASON_TOP_OUT);
+	rig_run(r, 20000);
+	ck_assert(!(r->out.reason & CTL_REASON_TOP_OUT));
+	free(r);
+}
+END_TEST
+
+/* ---- anti-dive ---- */
+
+START_TEST(test_anti_dive_load_transfer)
+{
+	/* brake at 4.9 m/s^2 with the brake switch: physics.md's worked case */
+	struct rig *r = rig_braking(4.9);
+
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	ck_assert_double_eq_tol(-r->out.accel_m_s2, 4.9, 1e-4);
+	ck_assert_double_eq_tol(r->out.load_transfer_n, 367.5, 0.01);
+	/* k = 367.5 / 735 = 0.5: front comp +3, rear rebound +2 */
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 5.0 + 3.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_hs, 4.0 + 3.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.rebound, 6.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 6.0 + 2.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.comp_ls, 5.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_anti_dive_decel_thresholds_and_dwell)
+{
+	struct rig *r = rig_manual(no_brake);
+
+	set_speed(r, 45.0);
+	rig_run(r, 200000);
+	/* 1.9 m/s^2: below the 2.0 entry */
+	r->decel_m_s2 = 1.9;
+	rig_run(r, 1500000);
+	ck_assert_double_eq_tol(-r->out.accel_m_s2, 1.9, 1e-4);
+	ck_assert(!(r->out.reason & CTL_REASON_ANTI_DIVE));
+	/* 2.1: enters; the load transfer follows the measured deceleration */
+	r->decel_m_s2 = 2.1;
+	uint64_t t_on = 0;
+	for (int k = 0; k < 1000 && !t_on; k++) {
+		rig_run(r, STROKE_US);
+		if (r->out.reason & CTL_REASON_ANTI_DIVE)
+			t_on = r->t;
+	}
+	ck_assert_uint_ne(t_on, 0);
+	ck_assert(r->out.send_now);
+	ck_assert_double_ge(-r->out.accel_m_s2, 2.0);
+	rig_run(r, 1000000);
+	ck_assert_double_eq_tol(r->out.load_transfer_n, 100 * 2.1 * 0.9 / 1.2, 0.01);
+	/* 1.3: above the 1.2 exit, stays */
+	r->decel_m_s2 = 1.3;
+	rig_run(r, 1500000);
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	/* coast: leaves once below 1.2 */
+	r->decel_m_s2 = 0.0;
+	uint64_t t_off = 0;
+	for (int k = 0; k < 1000 && !t_off; k++) {
+		rig_run(r, STROKE_US);
+		if (!(r->out.reason & CTL_REASON_ANTI_DIVE))
+			t_off = r->t;
+	}
+	ck_assert_uint_ne(t_off, 0);
+	ck_assert_double_le(-r->out.accel_m_s2, 1.2);
+	/* min-off dwell: braking hard at once does not re-enter before 50 ms */
+	r->decel_m_s2 = 8.0;
+	rig_run(r, 200000);
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_anti_dive_min_on_dwell)
+{
+	struct rig *r = rig_manual(NULL);
+
+	set_speed(r, 30.0);
+	rig_run(r, 200000);
+	/* a 40 ms tap of the brake switch (no deceleration yet) */
+	r->brake = 1.0;
+	uint64_t t_on = 0;
+	for (int k = 0; k < 20 && !t_on; k++) {
+		rig_run(r, STROKE_US);
+		if (r->out.reason & CTL_REASON_ANTI_DIVE)
+			t_on = r->t;
+	}
+	ck_assert_uint_ne(t_on, 0);
+	rig_run(r, 40000);
+	r->brake = 0.0;
+	/* released, but held on until 100 ms after entering */
+	rig_run_to(r, t_on + r->p.ad_min_on_us - STROKE_US);
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	rig_run_to(r, t_on + r->p.ad_min_on_us);
+	ck_assert(!(r->out.reason & CTL_REASON_ANTI_DIVE));
+	/* below ad_min_kph no anti-dive */
+	set_speed(r, 4.0);
+	rig_run(r, 200000);
+	r->brake = 1.0;
+	rig_run(r, 200000);
+	ck_assert(!(r->out.reason & CTL_REASON_ANTI_DIVE));
+	free(r);
+}
+END_TEST
+
+START_TEST(test_priority_brake_during_bottom_out)
+{
+	struct rig *r = rig_braking(4.9);
+
+	r->travel_mm[0] = 65.0; /* 93 %: bottom-out while braking */
+	rig_run(r, STROKE_US);
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	ck_assert(r->out.reason & CTL_REASON_BOTTOM_OUT);
+	/* bottom-out wins on the front compression; anti-dive keeps the rear rebound */
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 20.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_hs, 20.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 8.0);
+	/* and the fail-safe wins over both */
+	r->bus = CTL_BUS_OFF;
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert_uint_eq(r->out.reason & (CTL_REASON_ANTI_DIVE | CTL_REASON_BOTTOM_OUT), 0);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 12.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 12.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_top_out_with_anti_dive_adds)
+{
+	struct rig *r = rig_braking(4.9);
+
+	/* rear wheel extends fast while braking: rebound gets both offsets */
+	ramp(r, 1, 40.0, -1500.0, 20000);
+	ck_assert(r->out.reason & CTL_REASON_TOP_OUT);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 6.0 + 4.0 + 2.0);
+	free(r);
+}
+END_TEST
+
+/* ---- temperature ---- */
+
+START_TEST(test_temp_compensation)
+{
+	struct rig *r = rig_manual(continuous_front);
+
+	rig_run(r, 200000);
+	ck_assert(!(r->out.reason & CTL_REASON_TEMP_COMP));
+	/* 70 degC, ref 30: viscosity 0.985^40 */
+	r->temp_c[0] = 70.0;
+	rig_run(r, 200000);
+	ck_assert(r->out.reason & CTL_REASON_TEMP_COMP);
+	double f = pow(0.985, 40.0);
+	double c = 300.0 + 5.0 / 20.0 * 2200.0;
+	double s = (c / f - 300.0) / 2200.0 * 20.0;
+	ck_assert_double_eq_tol(f, 0.5463, 1e-4);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, s, 1e-9);
+	ck_assert_double_gt(r->out.axle[0].cmd.comp_ls, 11.0);
+	/* the rear is still at 30 degC */
+	ck_assert_double_eq(r->out.axle[1].cmd.comp_ls, 5.0);
+	/* cold oil: softer */
+	r->temp_c[0] = 10.0;
+	rig_run(r, 3000000); /* rate limit 10 degC/s: step in 0.1 s samples is 60/0.1 */
+	ck_assert_double_lt(r->out.axle[0].cmd.comp_ls, 5.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_temp_deadband_hysteresis)
+{
+	struct rig *r = rig_manual(NULL);
+
+	rig_run(r, 200000);
+	r->temp_c[0] = 32.9;
+	rig_run(r, 300000);
+	ck_assert(!(r->out.reason & CTL_REASON_TEMP_COMP));
+	r->temp_c[0] = 33.0;
+	rig_run(r, 300000);
+	ck_assert(r->out.reason & CTL_REASON_TEMP_COMP);
+	r->temp_c[0] = 31.6;
+	rig_run(r, 300000);
+	ck_assert(r->out.reason & CTL_REASON_TEMP_COMP);
+	r->temp_c[0] = 31.4;
+	rig_run(r, 300000);
+	ck_assert(!(r->out.reason & CTL_REASON_TEMP_COMP));
+	free(r);
+}
+END_TEST
+
+/* ---- semi-active laws ---- */
+
+START_TEST(test_law_skyhook)
+{
+	struct rig *r = rig_law(CTL_LAW_SKYHOOK, true);
+
+	ck_assert(r->out.reason & CTL_REASON_LAW);
+	ck_assert(r->out.axle[0].law);
+	ck_assert(!r->out.axle[1].law);
+	/* body still, wheel still: c_min on the (compression) channel */
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	/* body moving up (accel pulse), wheel compressing: same sign -> c_min */
+	r->accel[0] = 5.0;
+	rig_run(r, 50000);
+	r->accel[0] = 0.0;
+	rig_run(r, 2000);
+	double vb = r->out.axle[0].body_vel_m_s;
+	ck_assert_double_gt(vb, 0.2);
+	/* now extend the wheel (v_rel < 0) while the body moves up: skyhook wants damping */
+	ramp(r, 0, 30.0, -200.0, 30000);
+	double v_rel = r->out.axle[0].wheel_vel_mm_s * 1e-3;
+	vb = r->out.axle[0].body_vel_m_s;
+	ck_assert_double_lt(v_rel, -0.1);
+	double cd = -1500.0 * vb / v_rel;
+	double s = (cd - 300.0) / 2200.0 * 20.0;
+	if (s > 20.0)
+		s = 20.0;
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, s, 1e-6);
+	ck_assert_double_gt(r->out.axle[0].cmd.rebound, 6.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_law_add_and_clip)
+{
+	struct rig *r = rig_law(CTL_LAW_ADD, false);
+
+	/* body accelerating down (after bias removal) while compressing: c_max */
+	rig_run(r, 1000000);
+	r->accel[0] = -3.0;
+	ramp(r, 0, 20.0, 300.0, 20000);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 20.0);
+	/* accelerating up while compressing: c_min */
+	r->accel[0] = 3.0;
+	ramp(r, 0, r->travel_mm[0], 300.0, 20000);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 0.0);
+	/* the law is off in a manual mode */
+	request_mode(r, 1);
+	ck_assert(!(r->out.reason & CTL_REASON_LAW));
+	free(r);
+}
+END_TEST
+
+START_TEST(test_law_groundhook)
+{
+	struct rig *r = rig_law(CTL_LAW_GROUNDHOOK, true);
+
+	/* body still, wheel compressing at 0.3 m/s: v_wheel = v_rel, c = c_ground = 800 */
+	ramp(r, 0, 20.0, 300.0, 40000);
+	double s = (800.0 - 300.0) / 2200.0 * 20.0;
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, s, 0.05);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_hs, s, 0.05);
+	free(r);
+}
+END_TEST
+
+/* ---- fail-safe ---- */
+
+START_TEST(test_fs_stroke_timeout_boundary)
+{
+	struct rig *r = rig_ready();
+	uint64_t last = r->t, to = 3 * STROKE_US;
+
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_uint_le(ctl_next_deadline_us(&r->st), last + to);
+	r->feed_stroke[0] = false;
+	rig_run_to(r, last + to - STROKE_US);
+	r->t = last + to - 1;
+	rig_step(r);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_OK);
+	r->t = last + to;
+	rig_step(r);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.send_now && r->out.cmd_due);
+	ck_assert(r->out.reason & CTL_REASON_FAILSAFE);
+	ck_assert(r->out.fault & CTL_FAULT_STROKE0);
+	ck_assert(r->out.fault & CTL_FAULT_TIMEOUT);
+	ck_assert(!(r->out.fault & CTL_FAULT_STROKE1));
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 12.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 12.0);
+	ck_assert(!r->out.axle[0].valid);
+	/* detection plus reaction inside the fault-tolerant time */
+	ck_assert_uint_le(to + r->p.reaction_us, r->p.ftt_us);
+	free(r);
+}
+END_TEST
+
+/* Implausible stroke values: SAFE exactly ftt - reaction after the first bad sample. */
+START_TEST(test_fs_implausible_boundary)
+{
+	struct rig *r = rig_ready();
+	uint64_t confirm = r->p.ftt_us - r->p.reaction_us;
+
+	ck_assert_uint_eq(confirm, 40000);
+	r->travel_mm[0] = 80.0; /* > 70 + 5 tolerance */
+	rig_run(r, STROKE_US);
+	uint64_t t_bad = r->t;
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_PENDING);
+	ck_assert(r->out.fault & CTL_FAULT_PENDING);
+	ck_assert(r->out.fault & CTL_FAULT_RANGE);
+	/* the last good value is used meanwhile */
+	ck_assert_double_eq_tol(r->out.axle[0].travel_mm, 20.0, 1e-9);
+	rig_run_to(r, t_bad + confirm - STROKE_US);
+	step_empty(r, t_bad + confirm - 1);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_uint_eq(ctl_next_deadline_us(&r->st), t_bad + confirm);
+	step_empty(r, t_bad + confirm);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.fault & CTL_FAULT_STROKE0);
+	ck_assert(r->out.fault & CTL_FAULT_RANGE);
+	ck_assert_uint_le(confirm + r->p.reaction_us, r->p.ftt_us);
+	free(r);
+}
+END_TEST
+
+/* Driving only by the deadlines reaches SAFE at exactly the confirmation time. */
+START_TEST(test_fs_deadline_driven)
+{
+	struct rig *r = rig_ready();
+	uint64_t t_bad = r->t + STROKE_US;
+
+	ctl_inputs_clear(&r->in);
+	add(r->in.stroke[0], &r->in.n_stroke[0], t_bad, 200.0, 0);
+	add(r->in.stroke[1], &r->in.n_stroke[1], t_bad, 10.0, 0);
+	ck_assert_int_eq(ctl_step(&r->st, &r->in, t_bad, &r->out), 0);
+	/* the stroke stops altogether: the timeout (6 ms after the last sample) comes first */
+	uint64_t t = t_bad;
+	int n = 0;
+	while (r->out.fs_state != CTL_FS_SAFE && n++ < 100) {
+		t = ctl_next_deadline_us(&r->st);
+		step_empty(r, t);
+	}
+	ck_assert_uint_eq(t, t_bad + 3 * STROKE_US);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_glitch_recovers_without_safe)
+{
+	struct rig *r = rig_new();
+
+	r->p.sig[CTL_SIG_STROKE0].max_rate_per_s = 10000.0;
+	rig_init(r);
+	rig_step(r);
+	rig_run(r, 100000);
+
+	/* one sample jumping 30 mm in 2 ms (15 m/s > 10 m/s limit) */
+	r->travel_mm[0] = 50.0;
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_PENDING);
+	ck_assert(r->out.fault & CTL_FAULT_RANGE);
+	r->travel_mm[0] = 20.0;
+	rig_run(r, STROKE_US * (r->p.recover_n - 1));
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_PENDING);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_OK);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_uint_eq(r->out.fault, 0);
+	ck_assert_uint_eq(r->out.n_rejected, 1);
+	rig_run(r, 100000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_e2e_errors)
+{
+	struct rig *r = rig_ready();
+
+	r->stroke_e2e[0] = E2E_STATUS_CRC_ERROR;
+	rig_run(r, STROKE_US);
+	uint64_t t_bad = r->t;
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_PENDING);
+	ck_assert(r->out.fault & CTL_FAULT_E2E);
+	r->stroke_e2e[0] = E2E_STATUS_WRONG_SEQUENCE;
+	rig_run_to(r, t_bad + 40000 - STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.fault & CTL_FAULT_E2E);
+	free(r);
+
+	/* LOST: used, counted as missing */
+	r = rig_ready();
+	r->stroke_e2e[0] = E2E_STATUS_LOST;
+	uint32_t miss = r->out.n_missing;
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_OK);
+	ck_assert_uint_eq(r->out.n_missing, miss + 1);
+	/* REPEATED: dropped as a duplicate, so the timeout runs */
+	r->stroke_e2e[0] = E2E_STATUS_REPEATED;
+	uint64_t last = r->t;
+	rig_run(r, 3 * STROKE_US - STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->t, last + 3 * STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert_uint_ge(r->out.n_dup, 3);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_stuck_while_moving)
+{
+	struct rig *r = rig_ready();
+
+	/* standing: a constant stroke is fine */
+	rig_run(r, 1500000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	/* moving: stuck after exactly stuck_us of no change */
+	r->no_dither = true;
+	r->speed_kph = 20.0;
+	while (r->out.speed_kph < r->p.moving_kph)
+		rig_run(r, STROKE_US);
+	/* the stuck window opens at the first stroke sample taken while moving: this step's */
+	uint64_t t_move = r->t;
+	rig_run_to(r, t_move + r->p.sig[CTL_SIG_STROKE0].stuck_us - STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.fault & CTL_FAULT_STUCK);
+	ck_assert(r->out.fault & CTL_FAULT_STROKE0);
+	ck_assert(r->out.fault & CTL_FAULT_STROKE1); /* same constant input at the rear */
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_recovery_n_and_hold)
+{
+	struct rig *r = rig_ready();
+
+	r->feed_stroke[0] = false;
+	rig_run(r, 20000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	r->feed_stroke[0] = true;
+	rig_run(r, STROKE_US);
+	uint64_t t_good = r->t;
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_RECOVERING);
+	ck_assert(r->out.reason & CTL_REASON_FAILSAFE);
+	ck_assert(r->out.fault & CTL_FAULT_STROKE0);
+	/* N good samples are there long before the hold: the hold decides */
+	rig_run_to(r, t_good + r->p.recover_hold_us - STROKE_US);
+	step_empty(r, t_good + r->p.recover_hold_us - 1);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	ck_assert_uint_eq(ctl_next_deadline_us(&r->st), t_good + r->p.recover_hold_us);
+	step_empty(r, t_good + r->p.recover_hold_us);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert(r->out.send_now);
+	ck_assert_uint_eq(r->out.fault, 0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_recovery_needs_n_samples)
+{
+	struct rig *r = rig_new();
+
+	r->p.recover_hold_us = 1000;
+	rig_init(r);
+	rig_step(r);
+	rig_run(r, 100000);
+	r->feed_stroke[0] = false;
+	rig_run(r, 20000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	r->feed_stroke[0] = true;
+	/* the hold (1 ms) is short: N = 10 good samples decide */
+	rig_run(r, STROKE_US * (r->p.recover_n - 1));
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_bad_sample_during_recovery)
+{
+	struct rig *r = rig_ready();
+
+	r->feed_stroke[0] = false;
+	rig_run(r, 20000);
+	r->feed_stroke[0] = true;
+	rig_run(r, 500000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	r->travel_mm[0] = 90.0;
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	r->travel_mm[0] = 20.0;
+	rig_run(r, STROKE_US);
+	uint64_t t_good = r->t;
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	rig_run_to(r, t_good + r->p.recover_hold_us - STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_speed_loss_speed_independent)
+{
+	struct rig *r = rig_ready();
+
+	set_speed(r, 30.0);
+	rig_run(r, 100000);
+	ck_assert(r->out.reason & CTL_REASON_SPEED_MAP);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 8.0);
+	r->feed_speed = false;
+	uint64_t last = r->t - r->t % 20000;
+	rig_run_to(r, last + 60000 - STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	rig_run_to(r, last + 60000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	ck_assert(r->out.fault & CTL_FAULT_SPEED);
+	ck_assert(r->out.fault & CTL_FAULT_TIMEOUT);
+	ck_assert(r->out.reason & CTL_REASON_NO_SPEED);
+	ck_assert(!(r->out.reason & (CTL_REASON_SPEED_MAP | CTL_REASON_FAILSAFE)));
+	ck_assert(!r->out.speed_valid);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 5.0); /* base mode: speed-independent */
+	/* back: recovers after N good samples and the hold */
+	r->feed_speed = true;
+	rig_run(r, 200000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	rig_run(r, r->p.recover_hold_us);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert(r->out.reason & CTL_REASON_SPEED_MAP);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_damper_fault_keeps_commanding)
+{
+	struct rig *r = rig_ready();
+
+	r->damper_fault[1] = true;
+	rig_run(r, 40000);
+	ck_assert(r->out.fault & CTL_FAULT_DAMPER1);
+	ck_assert(!(r->out.fault & CTL_FAULT_DAMPER0));
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	ck_assert(!(r->out.reason & CTL_REASON_FAILSAFE));
+	ck_assert_double_eq(r->out.axle[1].cmd.comp_ls, 5.0);
+	r->damper_fault[1] = false;
+	rig_run(r, 40000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	/* the damper status frame lost */
+	r->feed_other = false;
+	rig_run(r, 400000);
+	ck_assert(r->out.fault & CTL_FAULT_DAMPER_STATUS);
+	ck_assert(r->out.fault & CTL_FAULT_TEMP);
+	ck_assert(r->out.fault & CTL_FAULT_BRAKE);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_bus_states)
+{
+	struct rig *r = rig_ready();
+
+	r->bus = CTL_BUS_ERROR_PASSIVE;
+	rig_run(r, STROKE_US);
+	ck_assert(r->out.fault & CTL_FAULT_BUS_PASSIVE);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	r->bus = CTL_BUS_OFF;
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.fault & CTL_FAULT_BUS_OFF);
+	ck_assert(r->out.send_now);
+	r->bus = CTL_BUS_OK;
+	rig_run(r, STROKE_US);
+	uint64_t t_up = r->t;
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	ck_assert_uint_eq(r->out.fault & (CTL_FAULT_BUS_OFF | CTL_FAULT_BUS_PASSIVE), 0);
+	rig_run_to(r, t_up + r->p.recover_hold_us - STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_RECOVERING);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	r->bus = CTL_BUS_DOWN;
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.fault & CTL_FAULT_BUS_DOWN);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_startup_no_stroke)
+{
+	struct rig *r = rig_new();
+
+	rig_init(r);
+	r->feed_stroke[0] = r->feed_stroke[1] = false;
+	rig_step(r);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_INIT);
+	step_empty(r, T0 + 6000 - 1);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_INIT);
+	ck_assert_uint_eq(r->out.fault & CTL_FAULT_STROKE0, 0);
+	step_empty(r, T0 + 6000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.fault & CTL_FAULT_STROKE0);
+	free(r);
+}
+END_TEST
+
+/* ---- samples: order, duplicates, missing ---- */
+
+START_TEST(test_samples_order_dup_missing)
+{
+	struct rig *a = rig_ready(), *b = rig_ready();
+	uint64_t t = a->t;
+	double v[5] = { 20.0, 20.5, 21.5, 23.0, 25.0 };
+
+	/* a: in order; b: the same batch shuffled */
+	ctl_inputs_clear(&a->in);
+	ctl_inputs_clear(&b->in);
+	for (int k = 0; k < 5; k++)
+		add(a->in.stroke[0], &a->in.n_stroke[0], t + (k + 1) * STROKE_US, v[k], 0);
+	static const int order[5] = { 3, 0, 4, 2, 1 };
+	for (int k = 0; k < 5; k++)
+		add(b->in.stroke[0], &b->in.n_stroke[0], t + (order[k] + 1) * STROKE_US,
+		    v[order[k]], 0);
+	add(a->in.stroke[1], &a->in.n_stroke[1], t + 5 * STROKE_US, 10.0, 0);
+	add(b->in.stroke[1], &b->in.n_stroke[1], t + 5 * STROKE_US, 10.0, 0);
+	ck_assert_int_eq(ctl_step(&a->st, &a->in, t + 5 * STROKE_US, &a->out), 0);
+	ck_assert_int_eq(ctl_step(&b->st, &b->in, t + 5 * STROKE_US, &b->out), 0);
+	ck_assert_double_eq(a->out.axle[0].travel_mm, 25.0);
+	ck_assert_double_eq(a->out.axle[0].wheel_vel_mm_s, b->out.axle[0].wheel_vel_mm_s);
+	ck_assert_double_gt(a->out.axle[0].wheel_vel_mm_s, 100.0);
+	ck_assert_uint_eq(b->out.n_old, 0);
+
+	/* an old sample (before the last taken) and a duplicate: dropped and counted */
+	t += 5 * STROKE_US;
+	ctl_inputs_clear(&a->in);
+	add(a->in.stroke[0], &a->in.n_stroke[0], t - STROKE_US, 99.0, 0);
+	add(a->in.stroke[0], &a->in.n_stroke[0], t, 99.0, 0);
+	add(a->in.stroke[0], &a->in.n_stroke[0], t + STROKE_US, 25.0, 0);
+	add(a->in.stroke[0], &a->in.n_stroke[0], t + STROKE_US, 25.0, 0);
+	/* a sample from the future is dropped */
+	add(a->in.stroke[0], &a->in.n_stroke[0], t + 10 * STROKE_US, 30.0, 0);
+	add(a->in.stroke[1], &a->in.n_stroke[1], t + STROKE_US, 10.0, 0);
+	uint32_t old = a->out.n_old, dup = a->out.n_dup;
+	ck_assert_int_eq(ctl_step(&a->st, &a->in, t + STROKE_US, &a->out), 0);
+	ck_assert_uint_eq(a->out.n_old, old + 2);
+	ck_assert_uint_eq(a->out.n_dup, dup + 2);
+	ck_assert_double_eq(a->out.axle[0].travel_mm, 25.0);
+	ck_assert_uint_eq(a->out.fs_state, CTL_FS_OK);
+
+	/* missing: a 4-cycle gap means 3 lost samples */
+	t += STROKE_US;
+	uint32_t miss = a->out.n_missing;
+	ctl_inputs_clear(&a->in);
+	add(a->in.stroke[0], &a->in.n_stroke[0], t + 4 * STROKE_US - 100, 25.0, 0);
+	for (int k = 1; k <= 4; k++)
+		add(a->in.stroke[1], &a->in.n_stroke[1], t + k * STROKE_US, 10.0, 0);
+	ck_assert_int_eq(ctl_step(&a->st, &a->in, t + 4 * STROKE_US, &a->out), 0);
+	ck_assert_uint_eq(a->out.n_missing, miss + 3);
+	ck_assert_uint_eq(a->out.fs_state, CTL_FS_OK);
+	free(a);
+	free(b);
+}
+END_TEST
+
+START_TEST(test_batch_many_samples)
+{
+	struct rig *r = rig_ready();
+	uint64_t t = r->t;
+
+	/* 40 stroke samples in one step (a late shell): all taken, velocity right */
+	ctl_inputs_clear(&r->in);
+	for (int k = 1; k <= 40; k++) {
+		add(r->in.stroke[0], &r->in.n_stroke[0], t + k * 250, 20.0 + k * 0.1, 0);
+		add(r->in.stroke[1], &r->in.n_stroke[1], t + k * 250, 10.0, 0);
+	}
+	ck_assert_int_eq(ctl_step(&r->st, &r->in, t + 40 * 250, &r->out), 0);
+	ck_assert_double_eq_tol(r->out.axle[0].travel_mm, 24.0, 1e-9);
+	/* 0.1 mm per 250 us = 400 mm/s; the filter (designed for 500 Hz) settles near it */
+	ck_assert_double_eq_tol(r->out.axle[0].wheel_vel_mm_s, 400.0, 40.0);
+	free(r);
+}
+END_TEST
+
+/* ---- road roughness ---- */
+
+/* A deterministic ISO 8608 profile: sum of sinusoids, amplitudes from the PSD. */
+#define ROAD_N 300
+struct road {
+	double n[ROAD_N], amp[ROAD_N], phase[ROAD_N];
+	double v_m_s;
+};
+static struct road road_g;
+
+static uint32_t lcg(uint32_t *s)
+{
+	*s = *s * 1664525u + 1013904223u;
+	return *s;
+}
+
+static void road_make(struct road *rd, double gd_n0, double v_m_s, uint32_t seed)
+{
+	double lo = 0.3, hi = 30.0; /* cycles/m; below lo the high-pass removes it anyway */
+	double r = pow(hi / lo, 1.0 / ROAD_N);
+
+	for (int i = 0; i < ROAD_N; i++) {
+		double n1 = lo * pow(r, i), n2 = n1 * r, n = sqrt(n1 * n2);
+		double g = gd_n0 * pow(n / 0.1, -2.0);
+
+		rd->n[i] = n;
+		rd->amp[i] = sqrt(2.0 * g * (n2 - n1));
+		rd->phase[i] = 2.0 * M_PI * (lcg(&seed) / 4294967296.0);
+	}
+	rd->v_m_s = v_m_s;
+}
+
+static double road_travel(struct rig *r, int axle)
+{
+	double x = road_g.v_m_s * (double)(r->t - T0) * 1e-6 - axle * 1.0;
+	double z = 0.0;
+
+	for (int i = 0; i < ROAD_N; i++)
+		z += road_g.amp[i] * sin(2.0 * M_PI * road_g.n[i] * x + road_g.phase[i]);
+	return 35.0 + z * 1000.0;
+}
+
+/* Automatic mode at 20 km/h on a road of G_d(n0) = gd; mutate adjusts the params. */
+static struct rig *rig_road(double gd, uint32_t seed, void (*mutate)(struct ctl_params *p))
+{
+	struct rig *r = rig_new();
+
+	r->p.bo_travel_pct = 100.0; /* rough roads reach the ends; not the point here */
+	r->p.sig[CTL_SIG_STROKE0].tolerance = 200.0;
+	r->p.sig[CTL_SIG_STROKE1].tolerance = 100.0;
+	if (mutate)
+		mutate(&r->p);
+	rig_init(r);
+	road_make(&road_g, gd, 20.0 / 3.6, seed);
+	set_speed(r, 20.0);
+	r->road = road_travel;
+	rig_step(r);
+	return r;
+}
+
+START_TEST(test_road_class_estimate)
+{
+	static const double gd[] = { 16e-6, 64e-6, 256e-6, 1024e-6, 4096e-6 };
+	int cls = _i;
+	struct rig *r = rig_road(gd[cls], 12345u + (uint32_t)cls, NULL);
+
+	rig_run(r, 8000000);
+	ck_assert_uint_eq(r->out.road_class, cls);
+	ck_assert_msg(r->out.road_gd_m3 > gd[cls] / 1.6 && r->out.road_gd_m3 < gd[cls] * 1.6,
+		      "class %d: estimate %g for %g", cls, r->out.road_gd_m3, gd[cls]);
+	bool rough = r->out.reason & CTL_REASON_ROUGH;
+	ck_assert_int_eq(rough, cls >= r->p.rough_class_on);
+	free(r);
+}
+END_TEST
+
+static void rough_only(struct ctl_params *p)
+{
+	p->axle[0].damper.act_step = 0.0;
+	p->overlays_auto &= ~(CTL_REASON_SPEED_MAP | CTL_REASON_TOP_OUT);
+}
+
+START_TEST(test_road_rough_overlay_enter_leave)
+{
+	struct rig *r = rig_road(1024e-6, 99u, rough_only);
+
+	rig_run(r, 6000000);
+	ck_assert_uint_eq(r->out.road_class, 3);
+	ck_assert(r->out.reason & CTL_REASON_ROUGH);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 5.0 - 2.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_hs, 4.0 - 3.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, 6.0 + 1.0, 1e-9);
+	/* onto a class B road: the estimate falls to B, the overlay leaves */
+	road_make(&road_g, 64e-6, 20.0 / 3.6, 7u);
+	rig_run(r, 12000000);
+	ck_assert_uint_le(r->out.road_class, 2);
+	ck_assert(!(r->out.reason & CTL_REASON_ROUGH));
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 5.0, 1e-9);
+	/* counted switches: in, out */
+	ck_assert_uint_ge(r->out.mode_switches, 2);
+	ck_assert_double_gt(r->out.distance_m, 90.0);
+	ck_assert_double_eq_tol(r->out.mode_switches_per_km,
+				r->out.distance_m >= 100.0
+					? r->out.mode_switches / (r->out.distance_m / 1000.0)
+					: 0.0,
+				1e-9);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_distance_and_switch_rate)
+{
+	struct rig *r = rig_ready();
+
+	set_speed(r, 36.0); /* 10 m/s */
+	rig_run(r, 40000);
+	double d0 = r->out.distance_m;
+	rig_run(r, 10000000);
+	ck_assert_double_eq_tol(r->out.distance_m - d0, 100.0, 0.01);
+	ck_assert_double_eq(r->out.mode_switches_per_km,
+			    r->out.mode_switches / (r->out.distance_m / 1000.0));
+	free(r);
+}
+END_TEST
+
+START_TEST(test_cmd_period_and_deadline)
+{
+	struct rig *r = rig_ready();
+	int due = 0;
+
+	for (int k = 0; k < 50; k++) {
+		rig_run(r, STROKE_US);
+		due += r->out.cmd_due;
+		ck_assert_uint_le(r->out.next_deadline_us, r->t + r->p.cmd_period_us);
+		ck_assert_uint_gt(r->out.next_deadline_us, r->t);
+		ck_assert_uint_eq(r->out.next_deadline_us, ctl_next_deadline_us(&r->st));
+	}
+	ck_assert_int_eq(due, 10); /* 100 ms at a 10 ms period */
+	free(r);
+}
+END_TEST
+
+START_TEST(test_invert_and_single_axle)
+{
+	struct rig *r = rig_new();
+
+	r->p.n_axles = 1;
+	r->p.default_mode = 1;
+	r->p.axle[0].damper.invert = true;
+	r->p.axle[0].damper.has_hs = false;
+	rig_init(r);
+	rig_step(r);
+	rig_run(r, 100000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_uint_eq(r->out.n_axles, 1);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE1], CTL_SIG_ABSENT);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 10.0);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_hs, 10.0); /* no HS adjuster */
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 10.0);
+	ck_assert_double_eq(r->out.axle[0].cmd.rebound, 20.0 - 11.0);
+	free(r);
+}
+END_TEST
+
+static Suite *ctl_suite(void)
+{
+	Suite *s = suite_create("ctl");
+	TCase *tc;
+
+	tc = tcase_create("params");
+	tcase_add_test(tc, test_params_default_valid);
+	tcase_add_loop_test(tc, test_params_invalid, 0, sizeof(bad_vec) / sizeof(bad_vec[0]));
+	tcase_add_test(tc, test_step_api);
+	suite_add_tcase(s, tc);
+
+	tc = tcase_create("modes");
+	tcase_add_test(tc, test_start_to_ok_and_base_mode);
+	tcase_add_test(tc, test_modes_and_dwell);
+	tcase_add_test(tc, test_speed_map_enter_leave_interp);
+	tcase_add_test(tc, test_quantisation_hysteresis);
+	tcase_add_test(tc, test_invert_and_single_axle);
+	tcase_add_test(tc, test_cmd_period_and_deadline);
+	suite_add_tcase(s, tc);
+
+	tc = tcase_create("overlays");
+	tcase_add_test(tc, test_bottom_out_enter_leave);
+	tcase_add_test(tc, test_bottom_out_stays_above_exit);
+	tcase_add_test(tc, test_bottom_out_fast_compression);
+	tcase_add_test(tc, test_top_out_enter_leave);
+	tcase_add_test(tc, test_anti_dive_load_transfer);
+	tcase_add_test(tc, test_anti_dive_decel_thresholds_and_dwell);
+	tcase_add_test(tc, test_anti_dive_min_on_dwell);
+	tcase_add_test(tc, test_priority_brake_during_bottom_out);
+	tcase_add_test(tc, test_top_out_with_anti_dive_adds);
+	tcase_add_test(tc, test_temp_compensation);
+	tcase_add_test(tc, test_temp_deadband_hysteresis);
+	tcase_add_test(tc, test_law_skyhook);
+	tcase_add_test(tc, test_law_add_and_clip);
+	tcase_add_test(tc, test_law_groundhook);
+	suite_add_tcase(s, tc);
+
+	tc = tcase_create("failsafe");
+	tcase_add_test(tc, test_fs_stroke_timeout_boundary);
+	tcase_add_test(tc, test_fs_implausible_boundary);
+	tcase_add_test(tc, test_fs_deadline_driven);
+	tcase_add_test(tc, test_fs_glitch_recovers_without_safe);
+	tcase_add_test(tc, test_fs_e2e_errors);
+	tcase_add_test(tc, test_fs_stuck_while_moving);
+	tcase_add_test(tc, test_fs_recovery_n_and_hold);
+	tcase_add_test(tc, test_fs_recovery_needs_n_samples);
+	tcase_add_test(tc, test_fs_bad_sample_during_recovery);
+	tcase_add_test(tc, test_fs_speed_loss_speed_independent);
+	tcase_add_test(tc, test_fs_damper_fault_keeps_commanding);
+	tcase_add_test(tc, test_fs_bus_states);
+	tcase_add_test(tc, test_fs_startup_no_stroke);
+	suite_add_tcase(s, tc);
+
+	tc = tcase_create("samples");
+	tcase_add_test(tc, test_samples_order_dup_missing);
+	tcase_add_test(tc, test_batch_many_samples);
+	suite_add_tcase(s, tc);
+
+	tc = tcase_create("road");
+	tcase_set_timeout(tc, 60);
+	tcase_add_loop_test(tc, test_road_class_estimate, 0, 5);
+	tcase_add_test(tc, test_road_rough_overlay_enter_leave);
+	tcase_add_test(tc, test_distance_and_switch_rate);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(ctl_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
