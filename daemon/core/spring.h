@@ -180,7 +180,7 @@ double spring_leverage_ratio(const struct spring_model *m, double wheel_travel_m
  * Inverse of spring_force_n: the wheel travel in m, within [0, wheel_travel_m], at which the
  * wheel force equals wheel_force_n (static equilibrium under that load). Returns 0 when the
  * force does not exceed the top-out force, wheel_travel_m when it exceeds the force at full
- * travel (bottomed). Bisection to 1 um; assumes the force rises with travel.
+ * travel (bottomed). Bisection to 0.1 um; assumes the force rises with travel.
  */
 double spring_travel_at_force_m(const struct spring_model *m, double wheel_force_n);
 
