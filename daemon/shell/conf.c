@@ -1,49 +1,366 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * conf: the schema table and its walker over a libconfig tree. libconfig's typed lookups
+ * conf: the schema tables and their walker over a libconfig tree. libconfig's typed lookups
  * cannot tell a missing key from a wrongly typed one, so each setting's type is checked here.
+ * Lists of groups (modes, speed map points, E2E entries) are walked element by element with
+ * their own tables. Defaults are whatever the target holds before the walk: the core's from
+ * ctl_params_default(), the shell's from conf_defaults().
  */
 #include "shell/conf.h"
 
 #include <errno.h>
 #include <libconfig.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "core/e2e.h"
 #include "shell/cansock.h"
 
 enum conf_type {
-	CONF_T_INT,
 	CONF_T_STR,
+	CONF_T_U8,
+	CONF_T_U32,
+	CONF_T_INT,
+	CONF_T_MS,  /* a number of ms in the file, uint32_t µs in the struct */
+	CONF_T_DBL, /* int or float */
+	CONF_T_BOOL,
+	CONF_T_ENUM,	 /* a string from names[], stored as uint8_t index */
+	CONF_T_OVERLAYS, /* array of overlay names -> uint32_t CTL_REASON_* bits */
+	CONF_T_BIND,	 /* a string into struct conf_binding (with its line) */
+	CONF_T_LIST,	 /* a list of groups, walked by the caller */
 };
 
 struct conf_key {
-	const char *path;
+	const char *path; /* relative to the group walked */
 	enum conf_type type;
-	double min, max;
-	double def_num;
-	const char *def_str;
 	bool required;
-	size_t offset;
-	size_t size; /* string buffer size */
+	double min, max;
+	const char *const *names;
+	size_t off, size;
 };
 
-#define CONF_U32(p, lo, hi, def, field)                                                            \
+#define K_(T, p, t, lo, hi, req, nm, f)                                                            \
 	{                                                                                          \
-		.path = p, .type = CONF_T_INT, .min = lo, .max = hi, .def_num = def,               \
-		.offset = offsetof(struct conf, field)                                             \
+		.path = p, .type = t, .min = lo, .max = hi, .required = req, .names = nm,          \
+		.off = offsetof(T, f), .size = sizeof(((T *)0)->f)                                 \
 	}
-#define CONF_STR(p, def, req, field)                                                               \
+#define KSTR(T, p, f)		  K_(T, p, CONF_T_STR, 0, 0, false, NULL, f)
+#define KSTR_REQ(T, p, f)	  K_(T, p, CONF_T_STR, 0, 0, true, NULL, f)
+#define KU8(T, p, lo, hi, f)	  K_(T, p, CONF_T_U8, lo, hi, false, NULL, f)
+#define KU32(T, p, lo, hi, f)	  K_(T, p, CONF_T_U32, lo, hi, false, NULL, f)
+#define KU32_REQ(T, p, lo, hi, f) K_(T, p, CONF_T_U32, lo, hi, true, NULL, f)
+#define KINT(T, p, lo, hi, f)	  K_(T, p, CONF_T_INT, lo, hi, false, NULL, f)
+#define KMS(T, p, lo, hi, f)	  K_(T, p, CONF_T_MS, lo, hi, false, NULL, f)
+#define KDBL(T, p, lo, hi, f)	  K_(T, p, CONF_T_DBL, lo, hi, false, NULL, f)
+#define KDBL_REQ(T, p, lo, hi, f) K_(T, p, CONF_T_DBL, lo, hi, true, NULL, f)
+#define KBOOL(T, p, f)		  K_(T, p, CONF_T_BOOL, 0, 1, false, NULL, f)
+#define KENUM(T, p, nm, f)	  K_(T, p, CONF_T_ENUM, 0, 0, false, nm, f)
+#define KOVL(T, p, f)		  K_(T, p, CONF_T_OVERLAYS, 0, 0, false, NULL, f)
+#define KBIND(T, p, f)		  K_(T, p, CONF_T_BIND, 0, 0, false, NULL, f)
+#define KBIND_REQ(T, p, f)	  K_(T, p, CONF_T_BIND, 0, 0, true, NULL, f)
+#define KLIST(p)                                                                                   \
 	{                                                                                          \
-		.path = p, .type = CONF_T_STR, .def_str = def, .required = req,                    \
-		.offset = offsetof(struct conf, field), .size = sizeof(((struct conf *)0)->field)  \
+		.path = p, .type = CONF_T_LIST                                                     \
 	}
 
+static const char *const brake_kinds[] = { "absent", "switch", "pressure", NULL };
+static const char *const stroke_kinds[] = { "wheel", "shock", NULL };
+static const char *const laws[] = { "none", "skyhook", "groundhook", "add", NULL };
+static const char *const road_classes[] = { "A", "B", "C", "D", "E", "F", "G", "H", NULL };
+static const char *const id_modes[] = { "both", "alternating", "low", NULL };
+
+static const struct {
+	const char *name;
+	uint32_t bit;
+} overlay_names[] = {
+	{ "bottom_out", CTL_REASON_BOTTOM_OUT }, { "anti_dive", CTL_REASON_ANTI_DIVE },
+	{ "top_out", CTL_REASON_TOP_OUT },	 { "roughness", CTL_REASON_ROUGH },
+	{ "speed_map", CTL_REASON_SPEED_MAP },	 { "law", CTL_REASON_LAW },
+	{ "temp_comp", CTL_REASON_TEMP_COMP },
+};
+
+static const char *const in_paths[CTL_SIG_COUNT] = {
+	[CTL_SIG_STROKE0] = "inputs.stroke_front",  [CTL_SIG_STROKE1] = "inputs.stroke_rear",
+	[CTL_SIG_SPEED] = "inputs.speed",	    [CTL_SIG_BRAKE] = "inputs.brake",
+	[CTL_SIG_ACCEL0] = "inputs.accel_front",    [CTL_SIG_ACCEL1] = "inputs.accel_rear",
+	[CTL_SIG_TEMP0] = "inputs.temp_front",	    [CTL_SIG_TEMP1] = "inputs.temp_rear",
+	[CTL_SIG_DAMPER0] = "inputs.damper_front",  [CTL_SIG_DAMPER1] = "inputs.damper_rear",
+	[CTL_SIG_MODE_REQ] = "inputs.mode_request",
+};
+
+static const char *const out_paths[CONF_OUT_COUNT] = {
+	[CONF_OUT_CMD_MODE] = "outputs.command.mode",
+	[CONF_OUT_CMD_COMP_LS_F] = "outputs.command.comp_ls_front",
+	[CONF_OUT_CMD_COMP_HS_F] = "outputs.command.comp_hs_front",
+	[CONF_OUT_CMD_REB_F] = "outputs.command.rebound_front",
+	[CONF_OUT_CMD_COMP_LS_R] = "outputs.command.comp_ls_rear",
+	[CONF_OUT_CMD_COMP_HS_R] = "outputs.command.comp_hs_rear",
+	[CONF_OUT_CMD_REB_R] = "outputs.command.rebound_rear",
+	[CONF_OUT_ST_MODE] = "outputs.status.mode",
+	[CONF_OUT_ST_MODE_SEL] = "outputs.status.mode_select",
+	[CONF_OUT_ST_FS_STATE] = "outputs.status.fs_state",
+	[CONF_OUT_ST_ROAD_CLASS] = "outputs.status.road_class",
+	[CONF_OUT_ST_REASON] = "outputs.status.reason",
+	[CONF_OUT_ST_FAULT] = "outputs.status.fault",
+	[CONF_OUT_ST_ALIVE] = "outputs.status.alive",
+	[CONF_OUT_CNT_RX_FRAMES] = "outputs.counters.rx_frames",
+	[CONF_OUT_CNT_RX_DROPS] = "outputs.counters.rx_drops",
+	[CONF_OUT_CNT_TX_DROPS] = "outputs.counters.tx_drops",
+	[CONF_OUT_CNT_MODE_SWITCHES] = "outputs.counters.mode_switches",
+	[CONF_OUT_CNT_RX_IGNORED] = "outputs.counters.rx_ignored",
+	[CONF_OUT_ADV_PAGE] = "outputs.advice.page",
+	[CONF_OUT_ADV_ROAD_CLASS] = "outputs.advice.road_class",
+	[CONF_OUT_SVC_CODE] = "outputs.service_response.code",
+	[CONF_OUT_SVC_SEQ] = "outputs.service_response.seq",
+};
+
+enum conf_frame conf_out_frame(enum conf_out o)
+{
+	if (o <= CONF_OUT_CMD_REB_R)
+		return CONF_FRAME_COMMAND;
+	if (o <= CONF_OUT_ST_ALIVE)
+		return CONF_FRAME_STATUS;
+	if (o <= CONF_OUT_CNT_RX_IGNORED)
+		return CONF_FRAME_COUNTERS;
+	if (o <= CONF_OUT_ADV_ROAD_CLASS)
+		return CONF_FRAME_ADVICE;
+	return CONF_FRAME_SERVICE;
+}
+
+const char *conf_out_path(enum conf_out o)
+{
+	return (unsigned)o < CONF_OUT_COUNT ? out_paths[o] : "outputs.?";
+}
+
+static const char *const group_paths[CONF_GROUP_COUNT] = {
+	[CONF_GROUP_INPUTS] = "inputs",
+	[CONF_GROUP_OUTPUTS] = "outputs",
+	[CONF_GROUP_VEHICLE] = "vehicle",
+	[CONF_GROUP_MODES] = "modes",
+	[CONF_GROUP_MODE] = "mode",
+	[CONF_GROUP_FAILSAFE] = "failsafe",
+	[CONF_GROUP_CONDITIONING] = "conditioning",
+	[CONF_GROUP_BOTTOM_OUT] = "bottom_out",
+	[CONF_GROUP_ANTI_DIVE] = "anti_dive",
+	[CONF_GROUP_TOP_OUT] = "top_out",
+	[CONF_GROUP_ROUGHNESS] = "roughness",
+	[CONF_GROUP_SPEED_MAP] = "speed_map",
+	[CONF_GROUP_TEMPERATURE] = "temperature",
+};
+
+const char *conf_group_path(unsigned int g)
+{
+	return g < CONF_GROUP_COUNT ? group_paths[g] : "?";
+}
+
+uint32_t conf_line_of(const struct conf *c, const char *path)
+{
+	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++)
+		if (strcmp(path, in_paths[i]) == 0 && c->in[i].group_line)
+			return c->in[i].group_line;
+	for (unsigned int g = 0; g < CONF_GROUP_COUNT; g++)
+		if (strcmp(path, group_paths[g]) == 0 && c->group_line[g])
+			return c->group_line[g];
+	return 1;
+}
+
+const char *conf_in_path(unsigned int sig)
+{
+	return sig < CTL_SIG_COUNT ? in_paths[sig] : "inputs.?";
+}
+
+/* One input role: the binding, an optional flag and its plausibility parameters. */
+#define IN_KEYS(grp, auxname, i)                                                                   \
+	KBIND(struct conf, grp ".signal", in[i].signal),                                           \
+		KBIND(struct conf, grp "." auxname, in[i].aux),                                    \
+		KMS(struct conf, grp ".cycle_ms", 0.1, 10000, ctl.sig[i].cycle_us),                \
+		KMS(struct conf, grp ".timeout_ms", 0, 60000, ctl.sig[i].timeout_us),              \
+		KDBL(struct conf, grp ".min", -1e6, 1e6, ctl.sig[i].min),                          \
+		KDBL(struct conf, grp ".max", -1e6, 1e6, ctl.sig[i].max),                          \
+		KDBL(struct conf, grp ".tolerance", 0, 1e6, ctl.sig[i].tolerance),                 \
+		KDBL(struct conf, grp ".max_rate_per_s", 0, 1e9, ctl.sig[i].max_rate_per_s),       \
+		KMS(struct conf, grp ".stuck_ms", 0, 3600000, ctl.sig[i].stuck_us),                \
+		KDBL(struct conf, grp ".stuck_tolerance", 0, 1e6, ctl.sig[i].stuck_tolerance)
+
+#define SETTING_KEYS(T, grp, f)                                                                    \
+	KDBL(T, grp ".comp_ls", -1000, 1000, f.comp_ls),                                           \
+		KDBL(T, grp ".comp_hs", -1000, 1000, f.comp_hs),                                   \
+		KDBL(T, grp ".rebound", -1000, 1000, f.rebound)
+
+#define AXLE_KEYS(grp, i)                                                                          \
+	KENUM(struct conf, grp ".stroke_kind", stroke_kinds, ctl.axle[i].stroke_kind),             \
+		KDBL(struct conf, grp ".leverage_ratio", 0.2, 10, ctl.axle[i].leverage_ratio),     \
+		KDBL(struct conf, grp ".travel_mm", 5, 500, ctl.axle[i].travel_mm),                \
+		KENUM(struct conf, grp ".law", laws, ctl.axle[i].law),                             \
+		KDBL(struct conf, grp ".c_sky_ns_m", 0, 1e6, ctl.axle[i].c_sky_ns_m),              \
+		KDBL(struct conf, grp ".c_ground_ns_m", 0, 1e6, ctl.axle[i].c_ground_ns_m),        \
+		KDBL(struct conf, grp ".damper.act_min", -1000, 1000, ctl.axle[i].damper.act_min), \
+		KDBL(struct conf, grp ".damper.act_max", -1000, 1000, ctl.axle[i].damper.act_max), \
+		KDBL(struct conf, grp ".damper.act_step", 0, 1000, ctl.axle[i].damper.act_step),   \
+		KBOOL(struct conf, grp ".damper.has_hs", ctl.axle[i].damper.has_hs),               \
+		KBOOL(struct conf, grp ".damper.invert", ctl.axle[i].damper.invert),               \
+		KDBL(struct conf, grp ".damper.c_min_ns_m", 0, 1e6,                                \
+		     ctl.axle[i].damper.c_min_ns_m),                                               \
+		KDBL(struct conf, grp ".damper.c_max_ns_m", 0, 1e6,                                \
+		     ctl.axle[i].damper.c_max_ns_m),                                               \
+		KDBL(struct conf, grp ".damper.viscous_frac", 0, 1,                                \
+		     ctl.axle[i].damper.viscous_frac),                                             \
+		SETTING_KEYS(struct conf, grp ".safe", ctl.axle[i].safe)
+
+#define OUT_KEY(i) KBIND(struct conf, NULL, out[i])
+
 static const struct conf_key conf_schema[] = {
-	CONF_STR("interface", "vcan0", false, interface),
-	CONF_U32("heartbeat.id", 0, 0x7FF, 0x3F0, heartbeat_id),
-	CONF_U32("heartbeat.period_ms", 10, 10000, 100, heartbeat_period_ms),
+	KSTR(struct conf, "interface", interface),
+	KSTR_REQ(struct conf, "dbc", dbc_path),
+	KSTR(struct conf, "node", node),
+	KSTR(struct conf, "state_dir", state_dir),
+	KU32(struct conf, "state_save_period_s", 0, 86400, state_save_period_s),
+	KBOOL(struct conf, "can.restart_on_bus_off", can_restart_on_bus_off),
+	KMS(struct conf, "can.restart_delay_ms", 0, 60000, can_restart_delay_us),
+	KMS(struct conf, "can.reopen_ms", 10, 60000, can_reopen_us),
+	KINT(struct conf, "can.rcvbuf_bytes", 0, 64 * 1024 * 1024, can_rcvbuf_bytes),
+	KU32(struct conf, "can.rx_budget", 1, 4096, rx_budget),
+
+	IN_KEYS("inputs.stroke_front", "invalid", CTL_SIG_STROKE0),
+	IN_KEYS("inputs.stroke_rear", "invalid", CTL_SIG_STROKE1),
+	IN_KEYS("inputs.speed", "invalid", CTL_SIG_SPEED),
+	IN_KEYS("inputs.brake", "invalid", CTL_SIG_BRAKE),
+	KENUM(struct conf, "inputs.brake.kind", brake_kinds, ctl.brake_kind),
+	IN_KEYS("inputs.accel_front", "invalid", CTL_SIG_ACCEL0),
+	IN_KEYS("inputs.accel_rear", "invalid", CTL_SIG_ACCEL1),
+	IN_KEYS("inputs.temp_front", "invalid", CTL_SIG_TEMP0),
+	IN_KEYS("inputs.temp_rear", "invalid", CTL_SIG_TEMP1),
+	IN_KEYS("inputs.damper_front", "fault", CTL_SIG_DAMPER0),
+	IN_KEYS("inputs.damper_rear", "fault", CTL_SIG_DAMPER1),
+	IN_KEYS("inputs.mode_request", "invalid", CTL_SIG_MODE_REQ),
+	KBIND(struct conf, "inputs.service_request.command", svc_req_cmd),
+	KBIND(struct conf, "inputs.service_request.seq", svc_req_seq),
+
+	/* outputs.*: the paths come from out_paths[] (filled in by conf_key_path()). */
+	OUT_KEY(CONF_OUT_CMD_MODE),
+	OUT_KEY(CONF_OUT_CMD_COMP_LS_F),
+	OUT_KEY(CONF_OUT_CMD_COMP_HS_F),
+	OUT_KEY(CONF_OUT_CMD_REB_F),
+	OUT_KEY(CONF_OUT_CMD_COMP_LS_R),
+	OUT_KEY(CONF_OUT_CMD_COMP_HS_R),
+	OUT_KEY(CONF_OUT_CMD_REB_R),
+	OUT_KEY(CONF_OUT_ST_MODE),
+	OUT_KEY(CONF_OUT_ST_MODE_SEL),
+	OUT_KEY(CONF_OUT_ST_FS_STATE),
+	OUT_KEY(CONF_OUT_ST_ROAD_CLASS),
+	OUT_KEY(CONF_OUT_ST_REASON),
+	OUT_KEY(CONF_OUT_ST_FAULT),
+	OUT_KEY(CONF_OUT_ST_ALIVE),
+	OUT_KEY(CONF_OUT_CNT_RX_FRAMES),
+	OUT_KEY(CONF_OUT_CNT_RX_DROPS),
+	OUT_KEY(CONF_OUT_CNT_TX_DROPS),
+	OUT_KEY(CONF_OUT_CNT_MODE_SWITCHES),
+	OUT_KEY(CONF_OUT_CNT_RX_IGNORED),
+	OUT_KEY(CONF_OUT_ADV_PAGE),
+	OUT_KEY(CONF_OUT_ADV_ROAD_CLASS),
+	OUT_KEY(CONF_OUT_SVC_CODE),
+	OUT_KEY(CONF_OUT_SVC_SEQ),
+
+	KLIST("e2e"),
+
+	KU8(struct conf, "vehicle.axles", 1, 2, ctl.n_axles),
+	KDBL(struct conf, "vehicle.mass_kg", 1, 2000, ctl.ad_mass_kg),
+	KDBL(struct conf, "vehicle.cg_height_m", 0.05, 5, ctl.ad_cg_height_m),
+	KDBL(struct conf, "vehicle.wheelbase_m", 0.2, 10, ctl.ad_wheelbase_m),
+	AXLE_KEYS("vehicle.front", 0),
+	AXLE_KEYS("vehicle.rear", 1),
+
+	KLIST("modes"),
+	KSTR(struct conf, "mode.default", default_mode),
+	KSTR(struct conf, "mode.auto_base", auto_base_mode),
+	KMS(struct conf, "mode.dwell_ms", 0, 60000, ctl.mode_dwell_us),
+	KOVL(struct conf, "mode.overlays_manual", ctl.overlays_manual),
+	KOVL(struct conf, "mode.overlays_auto", ctl.overlays_auto),
+
+	KMS(struct conf, "failsafe.ftt_ms", 1, 10000, ctl.ftt_us),
+	KMS(struct conf, "failsafe.reaction_ms", 0, 10000, ctl.reaction_us),
+	KU32(struct conf, "failsafe.recover_n", 1, 100000, ctl.recover_n),
+	KMS(struct conf, "failsafe.recover_hold_ms", 0, 600000, ctl.recover_hold_us),
+	KMS(struct conf, "failsafe.command_period_ms", 1, 1000, ctl.cmd_period_us),
+	KDBL(struct conf, "failsafe.moving_kph", 0.5, 100, ctl.moving_kph),
+
+	KDBL(struct conf, "conditioning.deriv_cutoff_hz", 0.1, 10000, ctl.deriv_cutoff_hz),
+	KDBL(struct conf, "conditioning.accel_cutoff_hz", 0.01, 1000, ctl.accel_cutoff_hz),
+	KDBL(struct conf, "conditioning.body_hp_hz", 0.001, 100, ctl.body_hp_hz),
+	KMS(struct conf, "conditioning.reset_gap_ms", 0, 60000, ctl.reset_gap_us),
+	KDBL(struct conf, "conditioning.quant_hyst", 0, 1, ctl.quant_hyst),
+
+	KDBL(struct conf, "bottom_out.travel_pct", 0, 100, ctl.bo_travel_pct),
+	KDBL(struct conf, "bottom_out.fast_travel_pct", 0, 100, ctl.bo_fast_travel_pct),
+	KDBL(struct conf, "bottom_out.fast_vel_mm_s", 0, 1e6, ctl.bo_fast_vel_mm_s),
+	KDBL(struct conf, "bottom_out.exit_pct", 0, 100, ctl.bo_exit_pct),
+	KMS(struct conf, "bottom_out.hold_ms", 0, 60000, ctl.bo_hold_us),
+
+	KDBL(struct conf, "anti_dive.decel_on_m_s2", 0, 50, ctl.ad_decel_on_m_s2),
+	KDBL(struct conf, "anti_dive.decel_off_m_s2", 0, 50, ctl.ad_decel_off_m_s2),
+	KDBL(struct conf, "anti_dive.pressure_on_bar", 0, 1000, ctl.ad_pressure_on_bar),
+	KDBL(struct conf, "anti_dive.pressure_off_bar", 0, 1000, ctl.ad_pressure_off_bar),
+	KDBL(struct conf, "anti_dive.switch_decel_m_s2", 0, 20, ctl.ad_switch_decel_m_s2),
+	KDBL(struct conf, "anti_dive.bar_decel_m_s2", 0, 20, ctl.ad_bar_decel_m_s2),
+	KDBL(struct conf, "anti_dive.min_kph", 0, 100, ctl.ad_min_kph),
+	KDBL(struct conf, "anti_dive.full_n", 0, 1e6, ctl.ad_full_n),
+	KDBL(struct conf, "anti_dive.front_comp_add", -1000, 1000, ctl.ad_front_comp_add),
+	KDBL(struct conf, "anti_dive.rear_reb_add", -1000, 1000, ctl.ad_rear_reb_add),
+	KMS(struct conf, "anti_dive.min_on_ms", 0, 60000, ctl.ad_min_on_us),
+	KMS(struct conf, "anti_dive.min_off_ms", 0, 60000, ctl.ad_min_off_us),
+
+	KDBL(struct conf, "top_out.vel_on_mm_s", 0, 1e6, ctl.to_vel_on_mm_s),
+	KDBL(struct conf, "top_out.vel_off_mm_s", 0, 1e6, ctl.to_vel_off_mm_s),
+	KMS(struct conf, "top_out.hold_ms", 0, 60000, ctl.to_hold_us),
+	KDBL(struct conf, "top_out.reb_add", -1000, 1000, ctl.to_reb_add),
+
+	KDBL(struct conf, "roughness.hp_hz", 0.01, 1000, ctl.rough_hp_hz),
+	KDBL(struct conf, "roughness.tau_s", 0.01, 3600, ctl.rough_tau_s),
+	KDBL(struct conf, "roughness.min_kph", 0, 400, ctl.rough_min_kph),
+	KENUM(struct conf, "roughness.class_on", road_classes, ctl.rough_class_on),
+	KENUM(struct conf, "roughness.class_off", road_classes, ctl.rough_class_off),
+	KMS(struct conf, "roughness.dwell_ms", 0, 600000, ctl.rough_dwell_us),
+	SETTING_KEYS(struct conf, "roughness.offset", ctl.rough_offset),
+
+	KDBL(struct conf, "speed_map.on_kph", 0, 400, ctl.sm_on_kph),
+	KDBL(struct conf, "speed_map.off_kph", 0, 400, ctl.sm_off_kph),
+	KLIST("speed_map.points"),
+
+	KDBL(struct conf, "temperature.ref_c", -50, 200, ctl.temp_ref_c),
+	KDBL(struct conf, "temperature.visc_per_c", 0.5, 1, ctl.temp_visc_per_c),
+	KDBL(struct conf, "temperature.deadband_c", 0, 100, ctl.temp_deadband_c),
+};
+
+static const struct conf_key mode_schema[] = {
+	KSTR_REQ(struct ctl_mode, "name", name),
+	SETTING_KEYS(struct ctl_mode, "front", axle[0]),
+	SETTING_KEYS(struct ctl_mode, "rear", axle[1]),
+};
+
+static const struct conf_key point_schema[] = {
+	KDBL_REQ(struct ctl_speed_point, "speed_kph", 0, 400, speed_kph),
+	SETTING_KEYS(struct ctl_speed_point, "front", offset[0]),
+	SETTING_KEYS(struct ctl_speed_point, "rear", offset[1]),
+};
+
+static const struct conf_key e2e_schema[] = {
+	KBIND_REQ(struct conf_e2e, "message", message),
+	KBIND_REQ(struct conf_e2e, "crc", crc),
+	KBIND_REQ(struct conf_e2e, "counter", counter),
+	KU32_REQ(struct conf_e2e, "data_id", 0, 0xFFFF, data_id),
+	KENUM(struct conf_e2e, "id_mode", id_modes, id_mode),
+	KU8(struct conf_e2e, "max_delta_counter", 1, E2E_P1_COUNTER_MAX, max_delta_counter),
+};
+
+#define N_OF(a) (sizeof(a) / sizeof((a)[0]))
+
+/* The walk's context: file name for messages, prefix for list elements ("modes[1]."). */
+struct conf_ctx {
+	const char *file;
+	struct conf_errors *errs;
 };
 
 void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
@@ -67,124 +384,520 @@ void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
 	errs->text[errs->len] = '\0';
 }
 
-static void conf_setting_path(const config_setting_t *s, char *buf, size_t len)
+static const char *conf_key_path(const struct conf_key *k, size_t schema_index)
 {
-	const char *parts[32];
-	size_t n = 0, off = 0;
-
-	for (; s && config_setting_name(s) && n < 32; s = config_setting_parent(s))
-		parts[n++] = config_setting_name(s);
-	buf[0] = '\0';
-	while (n > 0 && off < len) {
-		int w = snprintf(buf + off, len - off, "%s%s", off ? "." : "", parts[--n]);
-
-		if (w < 0)
-			break;
-		off += (size_t)w;
-	}
+	if (k->path)
+		return k->path;
+	/* Output keys: their index in the schema follows out_paths[]; find it by offset. */
+	for (size_t i = 0; i < CONF_OUT_COUNT; i++)
+		if (k->off == offsetof(struct conf, out[i]))
+			return out_paths[i];
+	(void)schema_index;
+	return "?";
 }
 
-static bool conf_known(const char *path)
+/* A number for messages: integers without a fraction, others with up to 6 digits. */
+static void conf_fmt_num(char *buf, size_t len, double v)
 {
-	size_t n = strlen(path);
+	if (fabs(v) < 1e15 && v == floor(v))
+		snprintf(buf, len, "%.0f", v);
+	else
+		snprintf(buf, len, "%g", v);
+}
 
-	for (size_t i = 0; i < sizeof(conf_schema) / sizeof(conf_schema[0]); i++) {
-		const char *k = conf_schema[i].path;
+static bool conf_known(const struct conf_key *schema, size_t n, const char *path)
+{
+	size_t len = strlen(path);
+
+	for (size_t i = 0; i < n; i++) {
+		const char *k = conf_key_path(&schema[i], i);
 
 		if (strcmp(k, path) == 0)
 			return true;
-		/* A group is known when some key lies inside it. */
-		if (strncmp(k, path, n) == 0 && k[n] == '.')
+		if (strncmp(k, path, len) == 0 && k[len] == '.')
 			return true;
 	}
 	return false;
 }
 
-static void conf_check_unknown(const char *file, const config_setting_t *group,
-			       struct conf_errors *errs)
+static const struct conf_key *conf_find(const struct conf_key *schema, size_t n, const char *path)
 {
-	int n = config_setting_length(group);
+	for (size_t i = 0; i < n; i++)
+		if (strcmp(conf_key_path(&schema[i], i), path) == 0)
+			return &schema[i];
+	return NULL;
+}
 
-	for (int i = 0; i < n; i++) {
+/* Rejects settings of `group` that no key of the schema names. rel is group's path relative to
+ * the walked root ("" for the root), shown is the prefix for messages ("modes[1]."). */
+static void conf_check_unknown(const struct conf_ctx *c, const config_setting_t *group,
+			       const char *rel, const char *shown, const struct conf_key *schema,
+			       size_t n)
+{
+	int len = config_setting_length(group);
+
+	for (int i = 0; i < len; i++) {
 		config_setting_t *s = config_setting_get_elem(group, (unsigned int)i);
+		const struct conf_key *k;
 		char path[256];
 
-		conf_setting_path(s, path, sizeof(path));
-		if (!conf_known(path)) {
-			conf_errors_add(errs, "%s:%u: unknown setting '%s'", file,
-					config_setting_source_line(s), path);
+		snprintf(path, sizeof(path), "%s%s%s", rel, *rel ? "." : "",
+			 config_setting_name(s) ? config_setting_name(s) : "?");
+		if (!conf_known(schema, n, path)) {
+			conf_errors_add(c->errs, "%s:%u: unknown setting '%s%s'", c->file,
+					config_setting_source_line(s), shown, path);
 			continue;
 		}
-		if (config_setting_type(s) == CONFIG_TYPE_GROUP)
-			conf_check_unknown(file, s, errs);
+		k = conf_find(schema, n, path);
+		if (config_setting_type(s) == CONFIG_TYPE_GROUP && !k)
+			conf_check_unknown(c, s, path, shown, schema, n);
+		else if (config_setting_type(s) == CONFIG_TYPE_GROUP && k->type != CONF_T_LIST)
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must not be a group", c->file,
+					config_setting_source_line(s), shown, path);
 	}
 }
 
-static int conf_apply(const char *file, const config_t *cfg, const struct conf_key *k,
-		      struct conf *out, struct conf_errors *errs)
+static bool conf_is_number(const config_setting_t *s)
 {
-	config_setting_t *s = config_lookup(cfg, k->path);
-	char *field = (char *)out + k->offset;
-	unsigned int line = s ? config_setting_source_line(s) : 0;
+	int t = config_setting_type(s);
 
-	if (!s) {
-		if (k->required) {
-			conf_errors_add(errs, "%s:%u: missing required setting '%s'", file, 0u,
-					k->path);
-			return -EINVAL;
-		}
-		if (k->type == CONF_T_STR)
-			snprintf(field, k->size, "%s", k->def_str);
-		else
-			*(uint32_t *)(void *)field = (uint32_t)k->def_num;
-		return 0;
-	}
-	switch (k->type) {
-	case CONF_T_STR: {
-		const char *v = config_setting_get_string(s);
+	return t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64 || t == CONFIG_TYPE_FLOAT;
+}
 
-		if (config_setting_type(s) != CONFIG_TYPE_STRING || !v) {
-			conf_errors_add(errs, "%s:%u: '%s' must be a string", file, line, k->path);
-			return -EINVAL;
-		}
-		if (strlen(v) >= k->size) {
-			conf_errors_add(errs, "%s:%u: '%s' is longer than %zu characters: \"%s\"",
-					file, line, k->path, k->size - 1, v);
-			return -EINVAL;
-		}
-		snprintf(field, k->size, "%s", v);
-		return 0;
-	}
-	case CONF_T_INT: {
-		long long v;
+static bool conf_is_int(const config_setting_t *s)
+{
+	int t = config_setting_type(s);
 
-		if (config_setting_type(s) != CONFIG_TYPE_INT &&
-		    config_setting_type(s) != CONFIG_TYPE_INT64) {
-			conf_errors_add(errs, "%s:%u: '%s' must be an integer", file, line,
-					k->path);
-			return -EINVAL;
-		}
-		v = config_setting_get_int64(s);
-		if ((double)v < k->min || (double)v > k->max) {
-			conf_errors_add(errs, "%s:%u: '%s' must be in %.0f..%.0f, found %lld", file,
-					line, k->path, k->min, k->max, v);
-			return -EINVAL;
-		}
-		*(uint32_t *)(void *)field = (uint32_t)v;
+	return t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64;
+}
+
+static double conf_number(const config_setting_t *s)
+{
+	if (config_setting_type(s) == CONFIG_TYPE_FLOAT)
+		return config_setting_get_float(s);
+	return (double)config_setting_get_int64(s);
+}
+
+static int conf_range(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
+		      const char *path, const struct conf_key *k, double v, const char *unit)
+{
+	char lo[32], hi[32], found[32];
+
+	if (v >= k->min && v <= k->max && isfinite(v))
 		return 0;
-	}
-	}
+	conf_fmt_num(lo, sizeof(lo), k->min);
+	conf_fmt_num(hi, sizeof(hi), k->max);
+	conf_fmt_num(found, sizeof(found), v);
+	conf_errors_add(c->errs, "%s:%u: '%s%s' must be in %s..%s%s, found %s", c->file,
+			config_setting_source_line(s), shown, path, lo, hi, unit, found);
 	return -EINVAL;
+}
+
+static int conf_overlays(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
+			 const char *path, uint32_t *ret)
+{
+	uint32_t bits = 0;
+	int n;
+
+	if (config_setting_type(s) != CONFIG_TYPE_ARRAY &&
+	    config_setting_type(s) != CONFIG_TYPE_LIST)
+		goto out_type;
+	n = config_setting_length(s);
+	for (int i = 0; i < n; i++) {
+		const config_setting_t *e = config_setting_get_elem(s, (unsigned int)i);
+		const char *v = config_setting_get_string(e);
+		bool found = false;
+
+		if (!v)
+			goto out_type;
+		for (size_t j = 0; j < N_OF(overlay_names); j++) {
+			if (strcmp(v, overlay_names[j].name) == 0) {
+				bits |= overlay_names[j].bit;
+				found = true;
+			}
+		}
+		if (!found) {
+			conf_errors_add(
+				c->errs,
+				"%s:%u: '%s%s' has an unknown overlay \"%s\" (known: "
+				"bottom_out, anti_dive, top_out, roughness, speed_map, law, "
+				"temp_comp)",
+				c->file, config_setting_source_line(s), shown, path, v);
+			return -EINVAL;
+		}
+	}
+	*ret = bits;
+	return 0;
+out_type:
+	conf_errors_add(c->errs, "%s:%u: '%s%s' must be an array of overlay names", c->file,
+			config_setting_source_line(s), shown, path);
+	return -EINVAL;
+}
+
+static int conf_enum(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
+		     const char *path, const struct conf_key *k, uint8_t *ret)
+{
+	const char *v = config_setting_get_string(s);
+	char known[160] = "";
+	size_t off = 0;
+
+	if (v) {
+		for (uint8_t i = 0; k->names[i]; i++) {
+			if (strcmp(v, k->names[i]) == 0) {
+				*ret = i;
+				return 0;
+			}
+		}
+	}
+	for (size_t i = 0; k->names[i] && off < sizeof(known); i++) {
+		int w = snprintf(known + off, sizeof(known) - off, "%s\"%s\"", i ? ", " : "",
+				 k->names[i]);
+
+		if (w < 0)
+			break;
+		off += (size_t)w;
+	}
+	if (!v)
+		conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string, one of %s", c->file,
+				config_setting_source_line(s), shown, path, known);
+	else
+		conf_errors_add(c->errs, "%s:%u: '%s%s' must be one of %s, found \"%s\"", c->file,
+				config_setting_source_line(s), shown, path, known, v);
+	return -EINVAL;
+}
+
+static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const char *shown,
+		      const struct conf_key *k, size_t idx, void *base)
+{
+	const char *path = conf_key_path(k, idx);
+	config_setting_t *s = config_setting_lookup(root, path);
+	char *field = (char *)base + k->off;
+	unsigned int line = s ? config_setting_source_line(s) : 0;
+	const char *str;
+	double v;
+
+	if (k->type == CONF_T_LIST)
+		return 0;
+	if (!s) {
+		if (!k->required)
+			return 0;
+		line = config_setting_source_line(root);
+		conf_errors_add(c->errs, "%s:%u: missing required setting '%s%s'", c->file,
+				line ? line : 1u, shown, path);
+		return -EINVAL;
+	}
+	if (config_setting_type(s) == CONFIG_TYPE_GROUP)
+		return 0; /* reported by conf_check_unknown() */
+	switch (k->type) {
+	case CONF_T_STR:
+	case CONF_T_BIND:
+		str = config_setting_get_string(s);
+		if (config_setting_type(s) != CONFIG_TYPE_STRING || !str) {
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string", c->file, line,
+					shown, path);
+			return -EINVAL;
+		}
+		if (k->type == CONF_T_BIND) {
+			struct conf_binding *b = (struct conf_binding *)(void *)field;
+
+			if (strlen(str) >= sizeof(b->name)) {
+				conf_errors_add(c->errs,
+						"%s:%u: '%s%s' is longer than %zu characters",
+						c->file, line, shown, path, sizeof(b->name) - 1);
+				return -EINVAL;
+			}
+			snprintf(b->name, sizeof(b->name), "%s", str);
+			b->line = line;
+			return 0;
+		}
+		if (strlen(str) >= k->size) {
+			conf_errors_add(c->errs,
+					"%s:%u: '%s%s' is longer than %zu characters: \"%s\"",
+					c->file, line, shown, path, k->size - 1, str);
+			return -EINVAL;
+		}
+		snprintf(field, k->size, "%s", str);
+		return 0;
+	case CONF_T_U8:
+	case CONF_T_U32:
+	case CONF_T_INT:
+		if (!conf_is_int(s)) {
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be an integer", c->file, line,
+					shown, path);
+			return -EINVAL;
+		}
+		v = (double)config_setting_get_int64(s);
+		if (conf_range(c, s, shown, path, k, v, ""))
+			return -EINVAL;
+		if (k->type == CONF_T_U8)
+			*(uint8_t *)(void *)field = (uint8_t)v;
+		else if (k->type == CONF_T_U32)
+			*(uint32_t *)(void *)field = (uint32_t)v;
+		else
+			*(int *)(void *)field = (int)v;
+		return 0;
+	case CONF_T_MS:
+	case CONF_T_DBL:
+		if (!conf_is_number(s)) {
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a number", c->file, line,
+					shown, path);
+			return -EINVAL;
+		}
+		v = conf_number(s);
+		if (conf_range(c, s, shown, path, k, v, k->type == CONF_T_MS ? " ms" : ""))
+			return -EINVAL;
+		if (k->type == CONF_T_MS)
+			*(uint32_t *)(void *)field = (uint32_t)lround(v * 1000.0);
+		else
+			*(double *)(void *)field = v;
+		return 0;
+	case CONF_T_BOOL:
+		if (config_setting_type(s) != CONFIG_TYPE_BOOL) {
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be true or false", c->file,
+					line, shown, path);
+			return -EINVAL;
+		}
+		*(bool *)(void *)field = config_setting_get_bool(s) != 0;
+		return 0;
+	case CONF_T_ENUM:
+		return conf_enum(c, s, shown, path, k, (uint8_t *)(void *)field);
+	case CONF_T_OVERLAYS:
+		return conf_overlays(c, s, shown, path, (uint32_t *)(void *)field);
+	case CONF_T_LIST:
+		break;
+	}
+	return 0;
+}
+
+static void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
+		      const struct conf_key *schema, size_t n, void *base)
+{
+	conf_check_unknown(c, group, "", shown, schema, n);
+	for (size_t i = 0; i < n; i++)
+		(void)conf_apply(c, group, shown, &schema[i], i, base);
+}
+
+/* A list of groups at `path`: returns it (NULL when absent) and its length in *ret_n, after
+ * checking the type and the element count. */
+static config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root,
+				   const char *path, unsigned int max, unsigned int *ret_n)
+{
+	config_setting_t *s = config_setting_lookup(root, path);
+	int n;
+
+	*ret_n = 0;
+	if (!s)
+		return NULL;
+	if (config_setting_type(s) != CONFIG_TYPE_LIST) {
+		conf_errors_add(c->errs, "%s:%u: '%s' must be a list of groups: ( { ... }, ... )",
+				c->file, config_setting_source_line(s), path);
+		return NULL;
+	}
+	n = config_setting_length(s);
+	if (n < 1 || (unsigned int)n > max) {
+		conf_errors_add(c->errs, "%s:%u: '%s' must have 1..%u entries, found %d", c->file,
+				config_setting_source_line(s), path, max, n);
+		return NULL;
+	}
+	for (int i = 0; i < n; i++) {
+		config_setting_t *e = config_setting_get_elem(s, (unsigned int)i);
+
+		if (config_setting_type(e) != CONFIG_TYPE_GROUP) {
+			conf_errors_add(c->errs, "%s:%u: '%s[%d]' must be a group { ... }", c->file,
+					config_setting_source_line(e), path, i);
+			return NULL;
+		}
+	}
+	*ret_n = (unsigned int)n;
+	return s;
+}
+
+static void conf_load_modes(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
+{
+	unsigned int n;
+	config_setting_t *list = conf_list(c, root, "modes", CTL_MAX_MODES, &n);
+
+	if (!list)
+		return;
+	out->ctl.n_modes = (uint8_t)n;
+	for (unsigned int i = 0; i < n; i++) {
+		struct ctl_mode *m = &out->ctl.modes[i];
+		char shown[32];
+
+		memset(m, 0, sizeof(*m));
+		for (int a = 0; a < CTL_MAX_AXLES; a++) {
+			m->axle[a].comp_ls = NAN;
+			m->axle[a].comp_hs = NAN;
+			m->axle[a].rebound = NAN;
+		}
+		snprintf(shown, sizeof(shown), "modes[%u].", i);
+		conf_walk(c, config_setting_get_elem(list, i), shown, mode_schema,
+			  N_OF(mode_schema), m);
+		for (int a = 0; a < CTL_MAX_AXLES; a++) {
+			struct ctl_setting *st = &m->axle[a];
+			/* The rear defaults to the front; a single-valve damper's hs to its ls. */
+			if (a > 0 && isnan(st->comp_ls) && isnan(st->rebound))
+				*st = m->axle[0];
+			if (isnan(st->comp_hs))
+				st->comp_hs = st->comp_ls;
+			if (isnan(st->comp_ls) || isnan(st->rebound))
+				conf_errors_add(c->errs,
+						"%s:%u: 'modes[%u].%s' needs comp_ls and rebound",
+						c->file,
+						config_setting_source_line(
+							config_setting_get_elem(list, i)),
+						i, a ? "rear" : "front");
+		}
+	}
+}
+
+static void conf_load_points(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
+{
+	unsigned int n;
+	config_setting_t *list = conf_list(c, root, "speed_map.points", CTL_MAX_SPEED_POINTS, &n);
+
+	if (!list)
+		return;
+	out->ctl.n_speed_points = (uint8_t)n;
+	for (unsigned int i = 0; i < n; i++) {
+		struct ctl_speed_point *p = &out->ctl.speed_map[i];
+		char shown[40];
+
+		memset(p, 0, sizeof(*p));
+		snprintf(shown, sizeof(shown), "speed_map.points[%u].", i);
+		conf_walk(c, config_setting_get_elem(list, i), shown, point_schema,
+			  N_OF(point_schema), p);
+	}
+}
+
+static void conf_load_e2e(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
+{
+	unsigned int n;
+	config_setting_t *list = conf_list(c, root, "e2e", CONF_MAX_E2E, &n);
+
+	if (!list)
+		return;
+	out->n_e2e = n;
+	for (unsigned int i = 0; i < n; i++) {
+		struct conf_e2e *e = &out->e2e[i];
+		char shown[24];
+
+		memset(e, 0, sizeof(*e));
+		e->id_mode = E2E_P1_ID_BOTH;
+		e->max_delta_counter = 2;
+		snprintf(shown, sizeof(shown), "e2e[%u].", i);
+		conf_walk(c, config_setting_get_elem(list, i), shown, e2e_schema, N_OF(e2e_schema),
+			  e);
+	}
+}
+
+/* Mode references by name: "auto" or an entry of the mode table. */
+static void conf_resolve_mode(const struct conf_ctx *c, config_setting_t *root, const char *path,
+			      const char *name, const struct ctl_params *p, bool auto_ok,
+			      uint8_t *ret)
+{
+	config_setting_t *s = config_setting_lookup(root, path);
+
+	if (auto_ok && strcmp(name, "auto") == 0) {
+		*ret = CTL_MODE_AUTO;
+		return;
+	}
+	for (uint8_t i = 0; i < p->n_modes; i++) {
+		if (strcmp(name, p->modes[i].name) == 0) {
+			*ret = i;
+			return;
+		}
+	}
+	conf_errors_add(c->errs, "%s:%u: '%s' names no entry of 'modes'%s: \"%s\"", c->file,
+			s ? config_setting_source_line(s) : 0u, path,
+			auto_ok ? " nor \"auto\"" : "", name);
+}
+
+/* Shell defaults; the core's come from ctl_params_default(). */
+static void conf_defaults(struct conf *c)
+{
+	memset(c, 0, sizeof(*c));
+	snprintf(c->interface, sizeof(c->interface), "vcan0");
+	snprintf(c->node, sizeof(c->node), "SUSPD");
+	snprintf(c->state_dir, sizeof(c->state_dir), "/var/lib/suspd");
+	c->state_save_period_s = 60;
+	c->can_restart_delay_us = 100000;
+	c->can_reopen_us = 500000;
+	c->rx_budget = 64;
+	ctl_params_default(&c->ctl);
+	for (int i = 0; i < CTL_SIG_COUNT; i++)
+		c->ctl.sig[i].present = false;
+	snprintf(c->default_mode, sizeof(c->default_mode), "auto");
+	snprintf(c->auto_base_mode, sizeof(c->auto_base_mode), "%s", c->ctl.modes[0].name);
+}
+
+/* dbc = "..." is relative to the configuration file's directory unless absolute. */
+static void conf_resolve_dbc(const struct conf_ctx *c, struct conf *out, const char *file)
+{
+	char raw[CONF_PATH_MAX];
+	const char *slash = strrchr(file, '/');
+	int w;
+
+	if (!out->dbc_path[0] || out->dbc_path[0] == '/' || !slash)
+		return;
+	snprintf(raw, sizeof(raw), "%s", out->dbc_path);
+	w = snprintf(out->dbc_path, sizeof(out->dbc_path), "%.*s/%s", (int)(slash - file), file,
+		     raw);
+	if (w < 0 || (size_t)w >= sizeof(out->dbc_path))
+		conf_errors_add(c->errs, "%s:%u: 'dbc' path too long", c->file, out->dbc_line);
+}
+
+static void conf_finish(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
+{
+	config_setting_t *s;
+	const char *env;
+
+	s = config_setting_lookup(root, "dbc");
+	out->dbc_line = s ? config_setting_source_line(s) : 0;
+	conf_resolve_dbc(c, out, c->file);
+	for (int i = 0; i < CTL_SIG_COUNT; i++) {
+		char path[64];
+
+		out->ctl.sig[i].present = out->in[i].signal.name[0] != '\0';
+		snprintf(path, sizeof(path), "%s.cycle_ms", in_paths[i]);
+		out->in[i].cycle_set = config_setting_lookup(root, path) != NULL;
+		s = config_setting_lookup(root, in_paths[i]);
+		out->in[i].group_line = s ? config_setting_source_line(s) : 0;
+	}
+	for (unsigned int g = 0; g < CONF_GROUP_COUNT; g++) {
+		s = config_setting_lookup(root, group_paths[g]);
+		out->group_line[g] = s ? config_setting_source_line(s) : 0;
+	}
+	if (!out->ctl.sig[CTL_SIG_BRAKE].present)
+		out->ctl.brake_kind = CTL_BRAKE_ABSENT;
+	conf_resolve_mode(c, root, "mode.default", out->default_mode, &out->ctl, true,
+			  &out->ctl.default_mode);
+	conf_resolve_mode(c, root, "mode.auto_base", out->auto_base_mode, &out->ctl, false,
+			  &out->ctl.auto_base_mode);
+	if (!cansock_ifname_valid(out->interface)) {
+		s = config_setting_lookup(root, "interface");
+		conf_errors_add(c->errs, "%s:%u: 'interface' is not a valid interface name: \"%s\"",
+				c->file, s ? config_setting_source_line(s) : 0u, out->interface);
+	}
+	/* systemd's StateDirectory= sets a colon-separated list; the first entry is ours. */
+	env = getenv("STATE_DIRECTORY");
+	if (env && *env) {
+		size_t n = strcspn(env, ":");
+
+		if (n < sizeof(out->state_dir))
+			snprintf(out->state_dir, sizeof(out->state_dir), "%.*s", (int)n, env);
+	}
 }
 
 int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
 {
-	struct conf out;
+	static struct conf out; /* large: kept off the stack; loading is single-threaded */
+	struct conf_ctx c = { .file = file, .errs = errs };
 	config_t cfg;
 	FILE *f;
 	int r = 0;
 
-	memset(&out, 0, sizeof(out));
+	conf_defaults(&out);
 	if (strlen(file) >= sizeof(out.file)) {
 		conf_errors_add(errs, "%s: path too long", file);
 		return -ENAMETOOLONG;
@@ -203,15 +916,12 @@ int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
 		goto out_cfg;
 	}
 	snprintf(out.file, sizeof(out.file), "%s", file);
-	conf_check_unknown(file, config_root_setting(&cfg), errs);
-	for (size_t i = 0; i < sizeof(conf_schema) / sizeof(conf_schema[0]); i++)
-		(void)conf_apply(file, &cfg, &conf_schema[i], &out, errs);
-	if (errs->count == 0 && !cansock_ifname_valid(out.interface)) {
-		config_setting_t *s = config_lookup(&cfg, "interface");
-
-		conf_errors_add(errs, "%s:%u: 'interface' is not a valid interface name: \"%s\"",
-				file, s ? config_setting_source_line(s) : 0u, out.interface);
-	}
+	conf_walk(&c, config_root_setting(&cfg), "", conf_schema, N_OF(conf_schema), &out);
+	conf_load_modes(&c, config_root_setting(&cfg), &out);
+	conf_load_points(&c, config_root_setting(&cfg), &out);
+	conf_load_e2e(&c, config_root_setting(&cfg), &out);
+	if (errs->count == 0)
+		conf_finish(&c, config_root_setting(&cfg), &out);
 	if (errs->count)
 		r = -EINVAL;
 	else

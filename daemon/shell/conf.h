@@ -1,9 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * conf: loads the daemon's libconfig file into a plain struct by walking a schema table. Owns
- * type checks (int and float both accepted for numbers), ranges with the value found, defaults,
- * required keys and the rejection of unknown keys. Every error is reported as "file:line:
- * message". Semantic cross-checks live in the pure rings; this file only reads.
+ * conf: loads the daemon's libconfig file into a plain struct by walking schema tables. Owns
+ * type checks (int and float both accepted for numbers), ranges with the value found, defaults
+ * (the core's from ctl_params_default(), the shell's own), required keys and the rejection of
+ * unknown keys. Every error is reported as "file:line: message". It reads names of DBC signals
+ * but does not open the DBC: bind.c resolves and checks them, and the core's cross-field checks
+ * (ctl_params_check) run there too, once the DBC cycle times are known. docs/configuration.md
+ * documents every key.
  */
 #ifndef SUSPD_CONF_H
 #define SUSPD_CONF_H
@@ -12,15 +15,132 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define CONF_PATH_MAX	4096
-#define CONF_IFNAME_MAX 16
+#include "core/ctl.h"
+
+#define CONF_PATH_MAX	  4096
+#define CONF_IFNAME_MAX	  16
+#define CONF_NAME_MAX	  96 /* "MESSAGE.SIGNAL" */
+#define CONF_MAX_E2E	  12
+#define CONF_MODE_REF_MAX 32
+#define CONF_GROUP_COUNT  13
+
+/* A "MESSAGE.SIGNAL" (or, in an e2e entry, a message or signal) name and where it was set. */
+struct conf_binding {
+	char name[CONF_NAME_MAX]; /* "" = not bound */
+	uint32_t line;		  /* line of the setting, 0 when it came from a default */
+};
+
+/* Input bindings: one per core role (index enum ctl_sig), plus the service request. */
+struct conf_input {
+	struct conf_binding signal; /* the value */
+	struct conf_binding aux;    /* "invalid" flag, or for the damper roles the "fault" flag */
+	bool cycle_set;		    /* cycle_ms given: do not take GenMsgCycleTime */
+	uint32_t group_line;	    /* line of the role's group (0 = absent) */
+};
+
+/* Output signals, grouped by the frame that carries them. */
+enum conf_out {
+	CONF_OUT_CMD_MODE = 0,
+	CONF_OUT_CMD_COMP_LS_F,
+	CONF_OUT_CMD_COMP_HS_F,
+	CONF_OUT_CMD_REB_F,
+	CONF_OUT_CMD_COMP_LS_R,
+	CONF_OUT_CMD_COMP_HS_R,
+	CONF_OUT_CMD_REB_R,
+	CONF_OUT_ST_MODE,
+	CONF_OUT_ST_MODE_SEL,
+	CONF_OUT_ST_FS_STATE,
+	CONF_OUT_ST_ROAD_CLASS,
+	CONF_OUT_ST_REASON,
+	CONF_OUT_ST_FAULT,
+	CONF_OUT_ST_ALIVE,
+	CONF_OUT_CNT_RX_FRAMES,
+	CONF_OUT_CNT_RX_DROPS,
+	CONF_OUT_CNT_TX_DROPS,
+	CONF_OUT_CNT_MODE_SWITCHES,
+	CONF_OUT_CNT_RX_IGNORED,
+	CONF_OUT_ADV_PAGE,
+	CONF_OUT_ADV_ROAD_CLASS,
+	CONF_OUT_SVC_CODE,
+	CONF_OUT_SVC_SEQ,
+	CONF_OUT_COUNT,
+};
+
+/* The output frames; each group's signals must belong to one message. */
+enum conf_frame {
+	CONF_FRAME_COMMAND = 0,
+	CONF_FRAME_STATUS,
+	CONF_FRAME_COUNTERS,
+	CONF_FRAME_ADVICE,
+	CONF_FRAME_SERVICE,
+	CONF_FRAME_COUNT,
+};
+
+/* Which frame an output signal belongs to. */
+enum conf_frame conf_out_frame(enum conf_out o);
+/* Configuration path of an output ("outputs.status.fault"), for messages. */
+const char *conf_out_path(enum conf_out o);
+/* Configuration path of an input role's group ("inputs.stroke_front"). */
+const char *conf_in_path(unsigned int sig);
+
+/* E2E protection of one message (received or sent). */
+struct conf_e2e {
+	struct conf_binding message; /* message name */
+	struct conf_binding crc;     /* signal name inside it: the CRC byte */
+	struct conf_binding counter; /* signal name inside it: the counter nibble */
+	uint32_t data_id;
+	uint8_t id_mode; /* enum e2e_p1_id_mode */
+	uint8_t max_delta_counter;
+};
 
 struct conf {
-	char file[CONF_PATH_MAX]; /* the file that was read */
+	char file[CONF_PATH_MAX];     /* the file that was read */
+	char dbc_path[CONF_PATH_MAX]; /* resolved: relative paths are from the file's directory */
+	uint32_t dbc_line;
+	char state_dir[CONF_PATH_MAX]; /* $STATE_DIRECTORY overrides it when set */
+	uint32_t state_save_period_s;  /* 0 = only on exit */
 	char interface[CONF_IFNAME_MAX];
-	uint32_t heartbeat_id;	      /* CAN id of the status/heartbeat frame (11-bit) */
-	uint32_t heartbeat_period_ms; /* period of the status/heartbeat frame */
+	char node[CONF_NAME_MAX];      /* our node name in the DBC ("SUSPD") */
+	bool can_restart_on_bus_off;   /* can_do_restart() through libsocketcan */
+	uint32_t can_restart_delay_us; /* wait after bus-off before the restart */
+	uint32_t can_reopen_us;	       /* retry period for a lost interface */
+	int can_rcvbuf_bytes;	       /* SO_RCVBUF, 0 = kernel default */
+	uint32_t rx_budget;	       /* frames drained per wake */
+
+	struct conf_input in[CTL_SIG_COUNT];
+	struct conf_binding svc_req_cmd, svc_req_seq;
+	struct conf_binding out[CONF_OUT_COUNT];
+	struct conf_e2e e2e[CONF_MAX_E2E];
+	unsigned int n_e2e;
+
+	char default_mode[CONF_MODE_REF_MAX];	/* mode name or "auto" */
+	char auto_base_mode[CONF_MODE_REF_MAX]; /* mode name */
+
+	struct ctl_params ctl;		       /* ctl_params_default() overridden by the file */
+	uint32_t group_line[CONF_GROUP_COUNT]; /* line of each group of conf_group_path() */
 };
+
+/* The top-level groups, for the line of a message that concerns a whole group. */
+enum conf_group {
+	CONF_GROUP_INPUTS = 0,
+	CONF_GROUP_OUTPUTS,
+	CONF_GROUP_VEHICLE,
+	CONF_GROUP_MODES,
+	CONF_GROUP_MODE,
+	CONF_GROUP_FAILSAFE,
+	CONF_GROUP_CONDITIONING,
+	CONF_GROUP_BOTTOM_OUT,
+	CONF_GROUP_ANTI_DIVE,
+	CONF_GROUP_TOP_OUT,
+	CONF_GROUP_ROUGHNESS,
+	CONF_GROUP_SPEED_MAP,
+	CONF_GROUP_TEMPERATURE,
+};
+const char *conf_group_path(unsigned int g);
+
+/* Line of the setting at `path` as recorded at load ("inputs.speed", a group of enum
+ * conf_group or an input role), 1 when unknown. */
+uint32_t conf_line_of(const struct conf *c, const char *path);
 
 /* Collects error lines for the caller to print; never logs by itself. */
 struct conf_errors {
@@ -31,7 +151,7 @@ struct conf_errors {
 
 /* Reads `file` into *ret. Returns 0, or -EINVAL with every problem appended to `errs` (one
  * "file:line: message" line each), or -errno when the file cannot be read. *ret is written
- * only on success. */
+ * only on success. $STATE_DIRECTORY (first entry when several) replaces state_dir. */
 int conf_load(const char *file, struct conf *ret, struct conf_errors *errs);
 
 /* printf-style append of one error line. */

@@ -21,6 +21,7 @@
 #include <sys/timerfd.h>
 #include <unistd.h>
 
+#include "shell/bind.h"
 #include "shell/cansock.h"
 #include "shell/clock.h"
 #include "shell/conf.h"
@@ -51,8 +52,12 @@ struct suspd_counters {
 	uint64_t tick_overruns;
 };
 
+#define SUSPD_HEARTBEAT_ID	  0x3F0u
+#define SUSPD_HEARTBEAT_PERIOD_MS 100u
+
 struct suspd {
 	struct conf conf;
+	struct bind bind;
 	int epfd;
 	struct suspd_src can, tick, reopen, sig;
 	bool can_up;
@@ -210,7 +215,7 @@ static void suspd_send_heartbeat(struct suspd *d)
 	if (!d->can_up)
 		return;
 	memset(&f, 0, sizeof(f));
-	f.can_id = d->conf.heartbeat_id;
+	f.can_id = SUSPD_HEARTBEAT_ID;
 	f.len = 8;
 	for (int i = 0; i < 4; i++)
 		f.data[i] = (uint8_t)(n >> (8 * i));
@@ -425,6 +430,8 @@ int suspd_main(int argc, char **argv)
 	log_init("suspd", verbose);
 
 	r = conf_load(conf_file, &d.conf, &errs);
+	if (r == 0)
+		r = bind_load(&d.conf, &d.bind, &errs);
 	if (r < 0) {
 		fputs(errs.text, stderr);
 		if (check_only)
@@ -441,6 +448,7 @@ int suspd_main(int argc, char **argv)
 	}
 	if (check_only) {
 		printf("configuration OK\n");
+		bind_free(&d.bind);
 		return 0;
 	}
 
@@ -460,7 +468,7 @@ int suspd_main(int argc, char **argv)
 		log_err("cannot open CAN interface '%s': %s", d.conf.interface, strerror(-r));
 		goto out_fail;
 	}
-	d.period_us = (uint64_t)d.conf.heartbeat_period_ms * 1000u;
+	d.period_us = (uint64_t)SUSPD_HEARTBEAT_PERIOD_MS * 1000u;
 	d.next_tick_us = clock_now_us() + d.period_us;
 	r = suspd_arm_abs(d.tick.fd, d.next_tick_us, d.period_us);
 	if (r < 0) {
@@ -470,7 +478,7 @@ int suspd_main(int argc, char **argv)
 	d.watchdog_us = notify_init();
 	d.last_watchdog_us = clock_now_us();
 	log_info("running on '%s', status frame 0x%03X every %u ms", d.conf.interface,
-		 d.conf.heartbeat_id, d.conf.heartbeat_period_ms);
+		 SUSPD_HEARTBEAT_ID, SUSPD_HEARTBEAT_PERIOD_MS);
 	(void)notify_ready();
 	suspd_set_status(&d, "running on %s; rx 0 frames", d.conf.interface);
 
@@ -480,9 +488,11 @@ int suspd_main(int argc, char **argv)
 		 (unsigned long long)d.cnt.rx_frames, (unsigned long long)d.cnt.tx_frames,
 		 (unsigned long long)d.cnt.tx_dropped, (unsigned long long)d.cnt.rx_kernel_drops);
 	suspd_close_fds(&d);
+	bind_free(&d.bind);
 	return r < 0 ? 1 : 0;
 
 out_fail:
 	suspd_close_fds(&d);
+	bind_free(&d.bind);
 	return 1;
 }

@@ -129,8 +129,13 @@ candump_start()
 	sleep 0.2
 }
 
-# conf_for_test: writes $T/suspd.conf from the shipped configuration for $IFACE.
+# conf_for_test: writes $T/suspd.conf from the shipped configuration for $IFACE, with the DBC
+# line rewritten to an absolute path (as the install script does) and the state in $T/state.
 conf_for_test()
 {
-	sed -e "s/^interface = .*/interface = \"$IFACE\";/" "$TOP/config/suspd.conf" >"$T/suspd.conf"
+	mkdir -p "$T/state"
+	sed -e "s/^interface = .*/interface = \"$IFACE\";/" \
+		-e "s|^dbc = .*|dbc = \"$TOP/dbc/suspension.dbc\";|" \
+		-e "s|^state_dir = .*|state_dir = \"$T/state\";|" \
+		"$TOP/config/suspd.conf" >"$T/suspd.conf"
 }

@@ -1,7 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Unit tests of the configuration loader: the shipped file loads, defaults apply, and each
- * invalid fixture is rejected with "file:line: message" naming the setting and the value.
+ * Unit tests of the configuration loader and the DBC binding checks: the shipped file loads and
+ * binds, defaults apply, relative DBC paths resolve from the file's directory, $STATE_DIRECTORY
+ * wins, and each invalid fixture of tests/data/conf/ is rejected with "file:line: message"
+ * naming the setting and the value (one fixture per error class; each names its expected error
+ * in its first line).
  */
 #include <check.h>
 #include <errno.h>
@@ -9,83 +12,232 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "shell/bind.h"
 #include "shell/cansock.h"
 #include "shell/conf.h"
 
-static const char *conf_dir(void)
+static struct conf conf_buf;
+static struct bind bind_buf;
+
+static const char *data_dir(void)
 {
 	const char *d = getenv("SUSPD_TEST_DATA");
 
 	return d ? d : "tests/data";
 }
 
-static int load(const char *name, struct conf *c, struct conf_errors *e)
+static void fixture(const char *name, char *path, size_t len)
 {
-	char path[512];
+	snprintf(path, len, "%s/conf/%s", data_dir(), name);
+}
 
-	snprintf(path, sizeof(path), "%s/conf/%s", conf_dir(), name);
+/* conf_load then bind_load, as "suspd -n" does. */
+static int load_all(const char *path, struct conf *c, struct bind *b, struct conf_errors *e)
+{
+	int r;
+
 	memset(e, 0, sizeof(*e));
-	return conf_load(path, c, e);
+	r = conf_load(path, c, e);
+	if (r < 0)
+		return r;
+	return bind_load(c, b, e);
 }
 
 START_TEST(test_shipped_config_loads)
 {
-	struct conf c;
-	struct conf_errors e = { .len = 0 };
+	struct conf_errors e;
 
-	ck_assert_int_eq(conf_load("config/suspd.conf", &c, &e), 0);
-	ck_assert_str_eq(c.interface, "vcan0");
-	ck_assert_uint_eq(c.heartbeat_id, 0x3F0);
-	ck_assert_uint_eq(c.heartbeat_period_ms, 100);
-	ck_assert_uint_eq(e.count, 0);
+	unsetenv("STATE_DIRECTORY");
+	ck_assert_int_eq(load_all("config/suspd.conf", &conf_buf, &bind_buf, &e), 0);
+	ck_assert_msg(e.count == 0, "%s", e.text);
+	ck_assert_str_eq(conf_buf.interface, "vcan0");
+	ck_assert_str_eq(conf_buf.dbc_path, "config/../dbc/suspension.dbc");
+	ck_assert_str_eq(conf_buf.state_dir, "/var/lib/suspd");
+	ck_assert_uint_eq(conf_buf.n_e2e, 4);
+	ck_assert_uint_eq(conf_buf.ctl.n_modes, 3);
+	ck_assert_str_eq(conf_buf.ctl.modes[1].name, "sport");
+	ck_assert_uint_eq(conf_buf.ctl.default_mode, CTL_MODE_AUTO);
+	ck_assert_uint_eq(conf_buf.ctl.cmd_period_us, 10000);
+	ck_assert_uint_eq(conf_buf.ctl.overlays_manual,
+			  CTL_REASON_BOTTOM_OUT | CTL_REASON_ANTI_DIVE | CTL_REASON_TOP_OUT |
+				  CTL_REASON_TEMP_COMP);
+	/* Cycle times come from GenMsgCycleTime when the file does not set cycle_ms. */
+	ck_assert_uint_eq(conf_buf.ctl.sig[CTL_SIG_STROKE0].cycle_us, 2000);
+	ck_assert_uint_eq(conf_buf.ctl.sig[CTL_SIG_SPEED].cycle_us, 20000);
+	ck_assert_uint_eq(conf_buf.ctl.sig[CTL_SIG_TEMP0].cycle_us, 1000000);
+	ck_assert(conf_buf.ctl.sig[CTL_SIG_ACCEL1].present);
+	ck_assert_uint_eq(conf_buf.ctl.brake_kind, CTL_BRAKE_SWITCH);
+	/* Every input message that has E2E in the file is checked; the command is protected. */
+	ck_assert_ptr_nonnull(bind_rx_find(&bind_buf, 0x100, false));
+	ck_assert(bind_rx_find(&bind_buf, 0x100, false)->has_e2e);
+	ck_assert(bind_rx_find(&bind_buf, 0x100, false)->has_stroke);
+	ck_assert(!bind_rx_find(&bind_buf, 0x121, false)->has_e2e);
+	ck_assert_ptr_null(bind_rx_find(&bind_buf, 0x200, false));
+	ck_assert(bind_buf.tx[CONF_FRAME_COMMAND].has_e2e);
+	ck_assert_uint_eq(bind_buf.tx[CONF_FRAME_COMMAND].cycle_us, 10000);
+	ck_assert_uint_eq(bind_buf.tx[CONF_FRAME_STATUS].cycle_us, 100000);
+	ck_assert(!bind_buf.need_fd);
+	bind_free(&bind_buf);
 }
 END_TEST
 
-START_TEST(test_defaults)
+START_TEST(test_minimal_defaults)
 {
-	struct conf c;
+	char path[512];
 	struct conf_errors e;
 
-	ck_assert_int_eq(load("good-defaults.conf", &c, &e), 0);
-	ck_assert_str_eq(c.interface, "vcan0");
-	ck_assert_uint_eq(c.heartbeat_period_ms, 100);
+	unsetenv("STATE_DIRECTORY");
+	fixture("good-minimal.conf", path, sizeof(path));
+	ck_assert_int_eq(load_all(path, &conf_buf, &bind_buf, &e), 0);
+	ck_assert_str_eq(conf_buf.node, "SUSPD");
+	ck_assert_uint_eq(conf_buf.state_save_period_s, 60);
+	ck_assert_uint_eq(conf_buf.can_reopen_us, 500000);
+	ck_assert(!conf_buf.can_restart_on_bus_off);
+	ck_assert_uint_eq(conf_buf.ctl.ftt_us, 50000);
+	ck_assert_uint_eq(conf_buf.ctl.n_axles, 2);
+	ck_assert(conf_buf.ctl.sig[CTL_SIG_STROKE0].present);
+	ck_assert(!conf_buf.ctl.sig[CTL_SIG_BRAKE].present);
+	ck_assert_uint_eq(conf_buf.ctl.brake_kind, CTL_BRAKE_ABSENT);
+	ck_assert(!conf_buf.ctl.sig[CTL_SIG_TEMP0].present);
+	ck_assert_ptr_null(bind_buf.tx[CONF_FRAME_STATUS].msg);
+	ck_assert(!bind_rx_find(&bind_buf, 0x100, false)->has_e2e);
+	bind_free(&bind_buf);
+}
+END_TEST
+
+START_TEST(test_state_directory_env)
+{
+	char path[512];
+	struct conf_errors e;
+
+	fixture("good-minimal.conf", path, sizeof(path));
+	setenv("STATE_DIRECTORY", "/run/x/state:/run/y", 1);
+	memset(&e, 0, sizeof(e));
+	ck_assert_int_eq(conf_load(path, &conf_buf, &e), 0);
+	ck_assert_str_eq(conf_buf.state_dir, "/run/x/state");
+	unsetenv("STATE_DIRECTORY");
 }
 END_TEST
 
 struct bad_case {
 	const char *file;
+	const char *where;  /* "file:line: " the error starts with (after the directory) */
 	const char *expect; /* substring of the error text */
 };
 
 static const struct bad_case bad_cases[] = {
-	{ "bad-unknown-key.conf", "bad-unknown-key.conf:4: unknown setting 'heartbeat.perod_ms'" },
+	{ "bad-axles.conf",
+	  "bad-axles.conf:6: ", "'inputs.stroke_rear' is bound but vehicle.axles is 1" },
+	{ "bad-bits.conf", "bad-bits.conf:16: ",
+	  "'outputs.status.fault': \"SUSP_STATUS.Status_Alive\" must be an unsigned integer "
+	  "(factor 1, offset 0) of at least 18 bits, found 8 bits" },
+	{ "bad-cross.conf", "bad-cross.conf:5: ",
+	  "stroke0 = 45000: timeout_us + reaction_us exceeds ftt_us -- see 'inputs.stroke_front'" },
+	{ "bad-dbc-missing-file.conf",
+	  "bad-dbc-missing-file.conf:2: ", "cannot read the DBC file" },
+	{ "bad-dbc-syntax.conf", "bad-syntax.dbc:4:23: ", "expected ':' after the message name" },
+	{ "bad-direction-input.conf", "bad-direction-input.conf:7: ",
+	  "'inputs.speed.signal': \"SUSP_STATUS.Status_Mode\" is an input but our node \"SUSPD\" "
+	  "sends its message SUSP_STATUS" },
+	{ "bad-direction-output.conf", "bad-direction-output.conf:12: ",
+	  "'outputs.command.rebound_front': \"VEH_SPEED.VehSpeed\" is an output but its message "
+	  "VEH_SPEED is sent by \"MCU\"" },
+	{ "bad-e2e-layout.conf", "bad-e2e-layout.conf:17: ",
+	  "'e2e[0].crc': \"VehSpeed_Invalid\" must be one whole byte, found 1 bits at bit 12" },
+	{ "bad-e2e-message.conf",
+	  "bad-e2e-message.conf:17: ", "'e2e[0].message': no message \"VEH_SPED\"" },
+	{ "bad-enum.conf", "bad-enum.conf:17: ",
+	  "'roughness.class_on' must be one of \"A\", \"B\", \"C\", \"D\", \"E\", \"F\", \"G\", "
+	  "\"H\", found \"Z\"" },
+	{ "bad-fit.conf", "bad-fit.conf:7: ",
+	  "'inputs.speed.signal': \"VEH_SPEED.VehSpeedWide\" (bits 24..+16) does not fit its "
+	  "4-byte message VEH_SPEED" },
+	{ "bad-frame-mix.conf", "bad-frame-mix.conf:16: ",
+	  "'outputs.status.alive': \"SUSP_COUNTERS.Cnt_RxFrames\" is not in SUSP_STATUS, the "
+	  "message of the other signals of this frame" },
+	{ "bad-ifname.conf", "bad-ifname.conf:3: ", "'interface' is not a valid interface name" },
+	{ "bad-missing-dbc.conf", "bad-missing-dbc.conf:1: ", "missing required setting 'dbc'" },
+	{ "bad-mode-missing-name.conf",
+	  "bad-mode-missing-name.conf:19: ", "missing required setting 'modes[1].name'" },
+	{ "bad-mode-ref.conf", "bad-mode-ref.conf:17: ",
+	  "'mode.default' names no entry of 'modes' nor \"auto\": \"race\"" },
+	{ "bad-modes-list.conf", "bad-modes-list.conf:17: ", "'modes' must be a list of groups" },
+	{ "bad-output-range.conf", "bad-output-range.conf:11: ",
+	  "'outputs.command.comp_ls_front': \"DAMPER_CMD.DamperCmd_F_CompLS\" can express 0..100, "
+	  "but the damper's act_min..act_max needs 0..200" },
+	{ "bad-overlay.conf",
+	  "bad-overlay.conf:17: ", "'mode.overlays_auto' has an unknown overlay \"antidive\"" },
 	{ "bad-range.conf",
-	  "bad-range.conf:3: 'heartbeat.period_ms' must be in 10..10000, found 5" },
-	{ "bad-type.conf", "bad-type.conf:2: 'interface' must be a string" },
-	{ "bad-syntax.conf", "bad-syntax.conf:3: syntax error" },
+	  "bad-range.conf:17: ", "'failsafe.command_period_ms' must be in 1..1000 ms, found 5000" },
+	{ "bad-resolution.conf", "bad-resolution.conf:11: ",
+	  "'outputs.command.comp_ls_front': \"DAMPER_CMD.DamperCmd_F_CompLS\" has a resolution of "
+	  "0.5, coarser than the damper's act_step 0.25" },
+	{ "bad-scaling.conf", "bad-scaling.conf:5: ",
+	  "'inputs.stroke_front.signal': \"SUSP_STROKE_F.StrokeF_Travel\" can express 0..120 mm, "
+	  "but the configured min..max needs 0..200" },
+	{ "bad-signal-missing.conf",
+	  "bad-signal-missing.conf:7: ", "'inputs.speed.signal': no signal \"VEH_SPEED.VehSped\"" },
+	{ "bad-syntax.conf", "bad-syntax.conf:4: ", "syntax error" },
+	{ "bad-type-bool.conf",
+	  "bad-type-bool.conf:17: ", "'can.restart_on_bus_off' must be true or false" },
+	{ "bad-type-int.conf", "bad-type-int.conf:17: ", "'vehicle.axles' must be an integer" },
+	{ "bad-type-number.conf",
+	  "bad-type-number.conf:17: ", "'failsafe.ftt_ms' must be a number" },
+	{ "bad-type.conf", "bad-type.conf:3: ", "'interface' must be a string" },
+	{ "bad-unknown-group.conf", "bad-unknown-group.conf:17: ", "unknown setting 'vehicel'" },
+	{ "bad-unknown-key.conf",
+	  "bad-unknown-key.conf:18: ", "unknown setting 'failsafe.ftt_sm'" },
 };
 
 START_TEST(test_bad_files)
 {
 	const struct bad_case *bc = &bad_cases[_i];
-	struct conf c;
 	struct conf_errors e;
+	char path[512], want[1024];
+	int r;
 
-	memset(&c, 0x5a, sizeof(c));
-	ck_assert_int_eq(load(bc->file, &c, &e), -EINVAL);
-	ck_assert_msg(strstr(e.text, bc->expect), "%s: got '%s'", bc->file, e.text);
+	fixture(bc->file, path, sizeof(path));
+	memset(&conf_buf, 0x5a, sizeof(conf_buf));
+	memset(&bind_buf, 0x5a, sizeof(bind_buf));
+	r = load_all(path, &conf_buf, &bind_buf, &e);
+	ck_assert_msg(r < 0, "%s: accepted", bc->file);
 	ck_assert_uint_ge(e.count, 1);
+	snprintf(want, sizeof(want), "/conf/%s%s", bc->where, bc->expect);
+	ck_assert_msg(strstr(e.text, want), "%s: wanted '%s', got '%s'", bc->file, want, e.text);
 	/* Nothing is written on failure. */
-	ck_assert_uint_eq((unsigned char)c.interface[0], 0x5a);
+	ck_assert_uint_eq((unsigned char)bind_buf.n_axles, 0x5a);
+}
+END_TEST
+
+START_TEST(test_every_error_reported)
+{
+	struct conf_errors e;
+	static const char text[] =
+		"dbc = \"x.dbc\";\nvehicle = { axles = 7; wheelbase_m = \"1\"; };\n"
+		"failsafe = { ftt_mss = 1; };\n";
+	FILE *f = fopen("/tmp/suspd-check-conf-multi.conf", "w");
+
+	ck_assert_ptr_nonnull(f);
+	fputs(text, f);
+	fclose(f);
+	memset(&e, 0, sizeof(e));
+	ck_assert_int_eq(conf_load("/tmp/suspd-check-conf-multi.conf", &conf_buf, &e), -EINVAL);
+	ck_assert_uint_eq(e.count, 3);
+	ck_assert_ptr_nonnull(strstr(e.text, ":2: 'vehicle.axles' must be in 1..2, found 7"));
+	ck_assert_ptr_nonnull(strstr(e.text, ":2: 'vehicle.wheelbase_m' must be a number"));
+	ck_assert_ptr_nonnull(strstr(e.text, ":3: unknown setting 'failsafe.ftt_mss'"));
+	remove("/tmp/suspd-check-conf-multi.conf");
 }
 END_TEST
 
 START_TEST(test_missing_file)
 {
-	struct conf c;
 	struct conf_errors e;
+	char path[512];
 
-	ck_assert_int_eq(load("does-not-exist.conf", &c, &e), -ENOENT);
+	fixture("does-not-exist.conf", path, sizeof(path));
+	memset(&e, 0, sizeof(e));
+	ck_assert_int_eq(conf_load(path, &conf_buf, &e), -ENOENT);
 	ck_assert_ptr_nonnull(strstr(e.text, "cannot open"));
 }
 END_TEST
@@ -106,16 +258,21 @@ END_TEST
 int main(void)
 {
 	Suite *s = suite_create("conf");
-	TCase *tc = tcase_create("load");
+	TCase *tc_good = tcase_create("good");
+	TCase *tc_bad = tcase_create("bad");
 	SRunner *sr;
 	int failed;
 
-	tcase_add_test(tc, test_shipped_config_loads);
-	tcase_add_test(tc, test_defaults);
-	tcase_add_loop_test(tc, test_bad_files, 0, (int)(sizeof(bad_cases) / sizeof(bad_cases[0])));
-	tcase_add_test(tc, test_missing_file);
-	tcase_add_test(tc, test_ifname_valid);
-	suite_add_tcase(s, tc);
+	tcase_add_test(tc_good, test_shipped_config_loads);
+	tcase_add_test(tc_good, test_minimal_defaults);
+	tcase_add_test(tc_good, test_state_directory_env);
+	tcase_add_test(tc_good, test_ifname_valid);
+	tcase_add_loop_test(tc_bad, test_bad_files, 0,
+			    (int)(sizeof(bad_cases) / sizeof(bad_cases[0])));
+	tcase_add_test(tc_bad, test_every_error_reported);
+	tcase_add_test(tc_bad, test_missing_file);
+	suite_add_tcase(s, tc_good);
+	suite_add_tcase(s, tc_bad);
 	sr = srunner_create(s);
 	srunner_run_all(sr, CK_NORMAL);
 	failed = srunner_ntests_failed(sr);

@@ -1,0 +1,820 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * bind: DBC file loading, binding resolution and checks, and the run-time payload translation
+ * over the handles resolved here. Every check reports "file:line: message" with the line of the
+ * configuration setting that named the signal.
+ */
+#include "shell/bind.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define BIND_DBC_MAX_BYTES (16u * 1024u * 1024u)
+
+struct bind_ctx {
+	struct conf *c;
+	struct bind *b;
+	struct conf_errors *errs;
+};
+
+static int bind_read_file(const char *path, char **ret_buf, size_t *ret_len)
+{
+	struct stat st;
+	char *buf;
+	size_t off = 0;
+	int fd, r = 0;
+
+	fd = open(path, O_RDONLY | O_CLOEXEC);
+	if (fd < 0)
+		return -errno;
+	if (fstat(fd, &st) < 0) {
+		r = -errno;
+		goto out_close;
+	}
+	if (st.st_size < 0 || (uint64_t)st.st_size > BIND_DBC_MAX_BYTES) {
+		r = -EFBIG;
+		goto out_close;
+	}
+	buf = malloc((size_t)st.st_size + 1);
+	if (!buf) {
+		r = -ENOMEM;
+		goto out_close;
+	}
+	while (off < (size_t)st.st_size) {
+		ssize_t n = read(fd, buf + off, (size_t)st.st_size - off);
+
+		if (n < 0 && errno == EINTR)
+			continue;
+		if (n <= 0) {
+			r = n < 0 ? -errno : -EIO;
+			free(buf);
+			goto out_close;
+		}
+		off += (size_t)n;
+	}
+	buf[off] = '\0';
+	*ret_buf = buf;
+	*ret_len = off;
+out_close:
+	close(fd);
+	return r;
+}
+
+static bool bind_sent_by(const struct dbc_message *m, const char *node)
+{
+	if (strcmp(m->transmitter, node) == 0)
+		return true;
+	for (uint32_t i = 0; i < m->n_senders; i++)
+		if (strcmp(m->senders[i], node) == 0)
+			return true;
+	return false;
+}
+
+/* The physical range the signal's bits and DBC range can carry. */
+static void bind_phys_range(const struct dbc_signal *s, double *ret_lo, double *ret_hi)
+{
+	double rlo, rhi, a, b;
+
+	if (s->value_type != DBC_VALUE_INT) {
+		*ret_lo = -INFINITY;
+		*ret_hi = INFINITY;
+		return;
+	}
+	if (s->is_signed) {
+		rlo = -ldexp(1.0, s->length_bits - 1);
+		rhi = ldexp(1.0, s->length_bits - 1) - 1.0;
+	} else {
+		rlo = 0.0;
+		rhi = ldexp(1.0, s->length_bits) - 1.0;
+	}
+	a = rlo * s->factor + s->offset;
+	b = rhi * s->factor + s->offset;
+	*ret_lo = a < b ? a : b;
+	*ret_hi = a < b ? b : a;
+	if (s->min < s->max) {
+		*ret_lo = fmax(*ret_lo, s->min);
+		*ret_hi = fmin(*ret_hi, s->max);
+	}
+}
+
+/* Looks "MESSAGE.SIGNAL" up and checks direction and fit. NULL after reporting. */
+static const struct dbc_signal *bind_signal(struct bind_ctx *x, const struct conf_binding *bd,
+					    const char *path, bool output)
+{
+	const struct dbc_signal *s = dbc_signal_lookup(x->b->db, bd->name);
+	uint8_t zero[DBC_MAX_FRAME_BYTES] = { 0 };
+	struct dbc_value v;
+
+	if (!s) {
+		conf_errors_add(x->errs, "%s:%u: '%s': no signal \"%s\" in %s", x->c->file,
+				bd->line, path, bd->name, x->c->dbc_path);
+		return NULL;
+	}
+	if (output && !bind_sent_by(s->message, x->c->node)) {
+		conf_errors_add(x->errs,
+				"%s:%u: '%s': \"%s\" is an output but its message %s is sent by "
+				"\"%s\", not by our node \"%s\"",
+				x->c->file, bd->line, path, bd->name, s->message->name,
+				s->message->transmitter, x->c->node);
+		return NULL;
+	}
+	if (!output && bind_sent_by(s->message, x->c->node)) {
+		conf_errors_add(x->errs,
+				"%s:%u: '%s': \"%s\" is an input but our node \"%s\" sends its "
+				"message %s",
+				x->c->file, bd->line, path, bd->name, x->c->node, s->message->name);
+		return NULL;
+	}
+	if (dbc_signal_decode(s, zero, s->message->length, &v) < 0) {
+		conf_errors_add(x->errs,
+				"%s:%u: '%s': \"%s\" (bits %u..+%u) does not fit its %u-byte "
+				"message %s",
+				x->c->file, bd->line, path, bd->name, s->start_bit, s->length_bits,
+				s->message->length, s->message->name);
+		return NULL;
+	}
+	if (s->mux_role == DBC_MUX_MULTIPLEXED || s->mux_role == DBC_MUX_MULTIPLEXED_SWITCH) {
+		if (!output || s->mux_ranges == NULL) {
+			conf_errors_add(x->errs,
+					"%s:%u: '%s': \"%s\" is multiplexed: not supported",
+					x->c->file, bd->line, path, bd->name);
+			return NULL;
+		}
+	}
+	return s;
+}
+
+static int bind_need_range(struct bind_ctx *x, const struct conf_binding *bd, const char *path,
+			   const struct dbc_signal *s, double lo, double hi, const char *what)
+{
+	double slo, shi, eps;
+
+	bind_phys_range(s, &slo, &shi);
+	eps = fabs(s->factor) * 1e-6 + 1e-9;
+	if (slo <= lo + eps && shi >= hi - eps)
+		return 0;
+	conf_errors_add(x->errs, "%s:%u: '%s': \"%s\" can express %g..%g%s%s, but %s needs %g..%g",
+			x->c->file, bd->line, path, bd->name, slo, shi, *s->unit ? " " : "",
+			s->unit, what, lo, hi);
+	return -EINVAL;
+}
+
+static int bind_need_bits(struct bind_ctx *x, const struct conf_binding *bd, const char *path,
+			  const struct dbc_signal *s, unsigned int bits)
+{
+	if (s->value_type == DBC_VALUE_INT && !s->is_signed && s->factor == 1.0 &&
+	    s->offset == 0.0 && s->length_bits >= bits)
+		return 0;
+	conf_errors_add(x->errs,
+			"%s:%u: '%s': \"%s\" must be an unsigned integer (factor 1, offset 0) of "
+			"at least %u bits, found %u bits, factor %g, offset %g",
+			x->c->file, bd->line, path, bd->name, bits, s->length_bits, s->factor,
+			s->offset);
+	return -EINVAL;
+}
+
+static struct bind_rx_msg *bind_rx_slot(struct bind_ctx *x, const struct dbc_message *m,
+					const struct conf_binding *bd, const char *path)
+{
+	struct bind_rx_msg *rm;
+
+	for (unsigned int i = 0; i < x->b->n_rx; i++) {
+		rm = &x->b->rx[i];
+		if (rm->msg == m)
+			goto out_room;
+	}
+	if (x->b->n_rx >= BIND_MAX_RX) {
+		conf_errors_add(x->errs, "%s:%u: '%s': more than %u input messages", x->c->file,
+				bd->line, path, BIND_MAX_RX);
+		return NULL;
+	}
+	rm = &x->b->rx[x->b->n_rx++];
+	rm->msg = m;
+out_room:
+	if (rm->n_sig >= BIND_MAX_RX_SIGS) {
+		conf_errors_add(x->errs, "%s:%u: '%s': more than %u bound signals in message %s",
+				x->c->file, bd->line, path, BIND_MAX_RX_SIGS, m->name);
+		return NULL;
+	}
+	return rm;
+}
+
+static void bind_add_rx(struct bind_ctx *x, const struct dbc_signal *s, uint8_t role, uint8_t kind,
+			const struct dbc_signal *aux, const struct conf_binding *bd,
+			const char *path)
+{
+	struct bind_rx_msg *rm = bind_rx_slot(x, s->message, bd, path);
+
+	if (!rm)
+		return;
+	rm->sig[rm->n_sig++] =
+		(struct bind_rx_sig){ .sig = s, .role = role, .kind = kind, .aux = aux };
+	if (kind == BIND_RX_VALUE && (role == CTL_SIG_STROKE0 || role == CTL_SIG_STROKE1))
+		rm->has_stroke = true;
+	if (s->message->fd)
+		x->b->need_fd = true;
+}
+
+static void bind_inputs(struct bind_ctx *x)
+{
+	struct conf *c = x->c;
+
+	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++) {
+		const struct conf_input *ci = &c->in[i];
+		struct ctl_signal_params *sp = &c->ctl.sig[i];
+		const struct dbc_signal *s, *aux = NULL;
+		char path[80], apath[80];
+
+		if (!ci->signal.name[0])
+			continue;
+		if ((i == CTL_SIG_STROKE1 || i == CTL_SIG_ACCEL1 || i == CTL_SIG_TEMP1 ||
+		     i == CTL_SIG_DAMPER1) &&
+		    c->ctl.n_axles < 2) {
+			conf_errors_add(x->errs, "%s:%u: '%s' is bound but vehicle.axles is 1",
+					c->file, ci->signal.line, conf_in_path(i));
+			continue;
+		}
+		snprintf(path, sizeof(path), "%s.signal", conf_in_path(i));
+		s = bind_signal(x, &ci->signal, path, false);
+		if (!s)
+			continue;
+		if (ci->aux.name[0]) {
+			snprintf(apath, sizeof(apath), "%s.%s", conf_in_path(i),
+				 i == CTL_SIG_DAMPER0 || i == CTL_SIG_DAMPER1 ? "fault"
+									      : "invalid");
+			aux = bind_signal(x, &ci->aux, apath, false);
+			if (!aux)
+				continue;
+			if (aux->message != s->message) {
+				conf_errors_add(x->errs,
+						"%s:%u: '%s': \"%s\" must be in the message of the "
+						"value (%s)",
+						c->file, ci->aux.line, apath, ci->aux.name,
+						s->message->name);
+				continue;
+			}
+		}
+		if (i == CTL_SIG_BRAKE && c->ctl.brake_kind == CTL_BRAKE_SWITCH) {
+			if (bind_need_range(x, &ci->signal, path, s, 0.0, 1.0, "a brake switch"))
+				continue;
+		} else if (bind_need_range(x, &ci->signal, path, s, sp->min, sp->max,
+					   "the configured min..max")) {
+			continue;
+		}
+		if (!ci->cycle_set && s->message->cycle_time_ms)
+			sp->cycle_us = s->message->cycle_time_ms * 1000u;
+		bind_add_rx(x, s, (uint8_t)i, BIND_RX_VALUE, aux, &ci->signal, path);
+	}
+	if (c->svc_req_cmd.name[0]) {
+		const struct dbc_signal *s =
+			bind_signal(x, &c->svc_req_cmd, "inputs.service_request.command", false);
+
+		if (s && !bind_need_range(x, &c->svc_req_cmd, "inputs.service_request.command", s,
+					  0, 4, "the service commands"))
+			bind_add_rx(x, s, 0, BIND_RX_SVC_CMD, NULL, &c->svc_req_cmd,
+				    "inputs.service_request.command");
+	}
+	if (c->svc_req_seq.name[0]) {
+		const struct dbc_signal *s =
+			bind_signal(x, &c->svc_req_seq, "inputs.service_request.seq", false);
+
+		if (s)
+			bind_add_rx(x, s, 0, BIND_RX_SVC_SEQ, NULL, &c->svc_req_seq,
+				    "inputs.service_request.seq");
+	}
+}
+
+/* What each output must be able to carry. */
+static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_signal *s)
+{
+	const struct conf_binding *bd = &x->c->out[o];
+	const char *path = conf_out_path(o);
+	const struct ctl_params *p = &x->c->ctl;
+	int axle = o >= CONF_OUT_CMD_COMP_LS_R ? 1 : 0;
+	const struct ctl_damper_params *d = &p->axle[axle].damper;
+
+	switch (o) {
+	case CONF_OUT_CMD_COMP_LS_F:
+	case CONF_OUT_CMD_COMP_HS_F:
+	case CONF_OUT_CMD_REB_F:
+	case CONF_OUT_CMD_COMP_LS_R:
+	case CONF_OUT_CMD_COMP_HS_R:
+	case CONF_OUT_CMD_REB_R:
+		if (bind_need_range(x, bd, path, s, d->act_min, d->act_max,
+				    "the damper's act_min..act_max"))
+			return -EINVAL;
+		if (d->act_step > 0 && fabs(s->factor) > d->act_step + 1e-9) {
+			conf_errors_add(x->errs,
+					"%s:%u: '%s': \"%s\" has a resolution of %g, coarser than "
+					"the damper's act_step %g",
+					x->c->file, bd->line, path, bd->name, fabs(s->factor),
+					d->act_step);
+			return -EINVAL;
+		}
+		return 0;
+	case CONF_OUT_CMD_MODE:
+	case CONF_OUT_ST_MODE:
+	case CONF_OUT_ST_MODE_SEL:
+	case CONF_OUT_ST_ROAD_CLASS:
+	case CONF_OUT_ADV_ROAD_CLASS:
+		return bind_need_bits(x, bd, path, s, 4);
+	case CONF_OUT_ST_FS_STATE:
+		return bind_need_bits(x, bd, path, s, 3);
+	case CONF_OUT_ST_REASON:
+		return bind_need_bits(x, bd, path, s, 12);
+	case CONF_OUT_ST_FAULT:
+		return bind_need_bits(x, bd, path, s, 18);
+	case CONF_OUT_ST_ALIVE:
+	case CONF_OUT_CNT_RX_FRAMES:
+	case CONF_OUT_CNT_RX_DROPS:
+	case CONF_OUT_CNT_TX_DROPS:
+	case CONF_OUT_CNT_MODE_SWITCHES:
+	case CONF_OUT_CNT_RX_IGNORED:
+	case CONF_OUT_ADV_PAGE:
+		return bind_need_bits(x, bd, path, s, 1);
+	case CONF_OUT_SVC_CODE:
+	case CONF_OUT_SVC_SEQ:
+		return bind_need_bits(x, bd, path, s, 8);
+	case CONF_OUT_COUNT:
+		break;
+	}
+	return 0;
+}
+
+static void bind_outputs(struct bind_ctx *x)
+{
+	static const enum conf_out required[] = { CONF_OUT_CMD_COMP_LS_F, CONF_OUT_CMD_REB_F };
+
+	for (size_t i = 0; i < sizeof(required) / sizeof(required[0]); i++) {
+		if (!x->c->out[required[i]].name[0])
+			conf_errors_add(x->errs, "%s:0: missing required setting '%s'", x->c->file,
+					conf_out_path(required[i]));
+	}
+	if (x->c->ctl.n_axles > 1 &&
+	    (!x->c->out[CONF_OUT_CMD_COMP_LS_R].name[0] || !x->c->out[CONF_OUT_CMD_REB_R].name[0]))
+		conf_errors_add(x->errs,
+				"%s:0: two axles need 'outputs.command.comp_ls_rear' and "
+				"'outputs.command.rebound_rear'",
+				x->c->file);
+	for (int o = 0; o < CONF_OUT_COUNT; o++) {
+		const struct conf_binding *bd = &x->c->out[o];
+		struct bind_tx_msg *tx = &x->b->tx[conf_out_frame((enum conf_out)o)];
+		const struct dbc_signal *s;
+
+		if (!bd->name[0])
+			continue;
+		s = bind_signal(x, bd, conf_out_path((enum conf_out)o), true);
+		if (!s || bind_out_check(x, (enum conf_out)o, s))
+			continue;
+		if (tx->msg && tx->msg != s->message) {
+			conf_errors_add(
+				x->errs,
+				"%s:%u: '%s': \"%s\" is not in %s, the message of the other "
+				"signals of this frame",
+				x->c->file, bd->line, conf_out_path((enum conf_out)o), bd->name,
+				tx->msg->name);
+			continue;
+		}
+		tx->msg = s->message;
+		tx->cycle_us = s->message->cycle_time_ms * 1000u;
+		x->b->out[o] = s;
+		if (s->message->fd)
+			x->b->need_fd = true;
+	}
+}
+
+/* Bit position (little-endian numbering, bit 0 = LSB of byte 0) of a signal's LSB. */
+static unsigned int bind_lsb_pos(const struct dbc_signal *s)
+{
+	unsigned int pos = s->start_bit;
+
+	if (s->byte_order == DBC_ORDER_INTEL)
+		return pos;
+	for (unsigned int i = 1; i < s->length_bits; i++)
+		pos = pos % 8 == 0 ? pos + 15 : pos - 1;
+	return pos;
+}
+
+static void bind_e2e(struct bind_ctx *x)
+{
+	for (unsigned int i = 0; i < x->c->n_e2e; i++) {
+		const struct conf_e2e *e = &x->c->e2e[i];
+		const struct dbc_message *m = dbc_message_by_name(x->b->db, e->message.name);
+		const struct dbc_signal *crc, *ctr;
+		struct e2e_p1_config cfg;
+		unsigned int crc_pos, ctr_pos;
+		bool done = false;
+
+		if (!m) {
+			conf_errors_add(
+				x->errs, "%s:%u: 'e2e[%u].message': no message \"%s\" in %s",
+				x->c->file, e->message.line, i, e->message.name, x->c->dbc_path);
+			continue;
+		}
+		crc = dbc_signal_by_name(m, e->crc.name);
+		ctr = dbc_signal_by_name(m, e->counter.name);
+		if (!crc || !ctr) {
+			const struct conf_binding *bd = crc ? &e->counter : &e->crc;
+
+			conf_errors_add(x->errs, "%s:%u: 'e2e[%u].%s': no signal \"%s\" in %s",
+					x->c->file, bd->line, i, crc ? "counter" : "crc", bd->name,
+					m->name);
+			continue;
+		}
+		crc_pos = bind_lsb_pos(crc);
+		ctr_pos = bind_lsb_pos(ctr);
+		if (crc->length_bits != 8 || crc_pos % 8) {
+			conf_errors_add(
+				x->errs,
+				"%s:%u: 'e2e[%u].crc': \"%s\" must be one whole byte, found "
+				"%u bits at bit %u",
+				x->c->file, e->crc.line, i, e->crc.name, crc->length_bits, crc_pos);
+			continue;
+		}
+		if (ctr->length_bits != 4 || ctr_pos % 4) {
+			conf_errors_add(
+				x->errs,
+				"%s:%u: 'e2e[%u].counter': \"%s\" must be one nibble, found "
+				"%u bits at bit %u",
+				x->c->file, e->counter.line, i, e->counter.name, ctr->length_bits,
+				ctr_pos);
+			continue;
+		}
+		cfg = (struct e2e_p1_config){
+			.data_id = (uint16_t)e->data_id,
+			.id_mode = e->id_mode,
+			.max_delta_counter = e->max_delta_counter,
+			.len_bytes = m->length,
+			.crc_offset_bits = (uint16_t)crc_pos,
+			.counter_offset_bits = (uint16_t)ctr_pos,
+		};
+		if (e2e_p1_config_check(&cfg) < 0) {
+			conf_errors_add(x->errs, "%s:%u: 'e2e[%u]': inconsistent layout in %s",
+					x->c->file, e->message.line, i, m->name);
+			continue;
+		}
+		for (unsigned int r = 0; r < x->b->n_rx; r++) {
+			if (x->b->rx[r].msg == m) {
+				x->b->rx[r].has_e2e = true;
+				x->b->rx[r].e2e = cfg;
+				e2e_p1_rx_init(&x->b->rx[r].e2e_rx);
+				done = true;
+			}
+		}
+		for (int f = 0; f < CONF_FRAME_COUNT; f++) {
+			if (x->b->tx[f].msg == m) {
+				x->b->tx[f].has_e2e = true;
+				x->b->tx[f].e2e = cfg;
+				done = true;
+			}
+		}
+		if (!done && x->errs->count == 0)
+			conf_errors_add(x->errs,
+					"%s:%u: 'e2e[%u]': message %s carries no bound input or "
+					"output",
+					x->c->file, e->message.line, i, m->name);
+	}
+}
+
+/* Where the core's field names live in the file, for the line of a cross-check error. */
+static const struct {
+	const char *prefix;
+	const char *path;
+} bind_ctl_paths[] = {
+	{ "stroke0", "inputs.stroke_front" },
+	{ "stroke1", "inputs.stroke_rear" },
+	{ "speed_map", "speed_map" },
+	{ "speed", "inputs.speed" },
+	{ "brake", "inputs.brake" },
+	{ "accel0", "inputs.accel_front" },
+	{ "accel1", "inputs.accel_rear" },
+	{ "accel_cutoff", "conditioning" },
+	{ "temp0", "inputs.temp_front" },
+	{ "temp1", "inputs.temp_rear" },
+	{ "temp_", "temperature" },
+	{ "damper0", "inputs.damper_front" },
+	{ "damper1", "inputs.damper_rear" },
+	{ "mode_req", "inputs.mode_request" },
+	{ "axle", "vehicle" },
+	{ "n_axles", "vehicle" },
+	{ "modes", "modes" },
+	{ "n_modes", "modes" },
+	{ "default_mode", "mode" },
+	{ "auto_base", "mode" },
+	{ "overlays", "mode" },
+	{ "ftt", "failsafe" },
+	{ "reaction", "failsafe" },
+	{ "recover", "failsafe" },
+	{ "cmd_period", "failsafe" },
+	{ "moving", "failsafe" },
+	{ "deriv", "conditioning" },
+	{ "body_hp", "conditioning" },
+	{ "quant", "conditioning" },
+	{ "bo_", "bottom_out" },
+	{ "ad_", "anti_dive" },
+	{ "to_", "top_out" },
+	{ "rough", "roughness" },
+	{ "sm_", "speed_map" },
+	{ "n_speed", "speed_map" },
+};
+
+static void bind_ctl_check(struct bind_ctx *x)
+{
+	char msg[256];
+	const char *path = NULL;
+
+	if (ctl_params_check(&x->c->ctl, msg, sizeof(msg)) == 0)
+		return;
+	for (size_t i = 0; i < sizeof(bind_ctl_paths) / sizeof(bind_ctl_paths[0]); i++) {
+		if (strncmp(msg, bind_ctl_paths[i].prefix, strlen(bind_ctl_paths[i].prefix)) == 0) {
+			path = bind_ctl_paths[i].path;
+			break;
+		}
+	}
+	conf_errors_add(x->errs, "%s:%u: %s%s%s%s(core parameter check; core units: us, mm)",
+			x->c->file, path ? conf_line_of(x->c, path) : 1u, msg,
+			path ? " -- see '" : " ", path ? path : "", path ? "' " : "");
+}
+
+int bind_load(struct conf *c, struct bind *ret, struct conf_errors *errs)
+{
+	static struct bind b; /* large; built once per load, copied out on success */
+	struct bind_ctx x = { .c = c, .b = &b, .errs = errs };
+	struct dbc_report rep;
+	unsigned int before = errs->count;
+	char *text = NULL;
+	size_t len = 0;
+	int r;
+
+	memset(&b, 0, sizeof(b));
+	r = bind_read_file(c->dbc_path, &text, &len);
+	if (r < 0) {
+		conf_errors_add(errs, "%s:%u: cannot read the DBC file %s: %s", c->file,
+				c->dbc_line, c->dbc_path, strerror(-r));
+		return r;
+	}
+	memset(&rep, 0, sizeof(rep));
+	r = dbc_parse(text, len, NULL, &b.db, &rep);
+	free(text);
+	if (r < 0) {
+		if (rep.failed)
+			conf_errors_add(errs, "%s:%u:%u: %s", c->dbc_path, rep.error.line,
+					rep.error.column, rep.error.text);
+		else
+			conf_errors_add(errs, "%s: cannot parse: %s", c->dbc_path, strerror(-r));
+		dbc_report_free(&rep);
+		return r;
+	}
+	dbc_report_free(&rep);
+
+	bind_inputs(&x);
+	bind_outputs(&x);
+	bind_e2e(&x);
+	if (errs->count == before)
+		bind_ctl_check(&x);
+	if (errs->count != before) {
+		dbc_free(b.db);
+		b.db = NULL;
+		return -EINVAL;
+	}
+	b.n_axles = c->ctl.n_axles;
+	for (int i = 0; i < c->ctl.n_axles; i++) {
+		const struct ctl_axle_params *a = &c->ctl.axle[i];
+		struct ctl_setting s = a->safe;
+
+		if (a->damper.invert) {
+			double k = a->damper.act_min + a->damper.act_max;
+
+			s.comp_ls = k - s.comp_ls;
+			s.comp_hs = k - s.comp_hs;
+			s.rebound = k - s.rebound;
+		}
+		b.safe[i] = s;
+	}
+	*ret = b;
+	return 0;
+}
+
+void bind_free(struct bind *b)
+{
+	if (!b)
+		return;
+	dbc_free(b->db);
+	b->db = NULL;
+}
+
+struct bind_rx_msg *bind_rx_find(struct bind *b, uint32_t id, bool extended)
+{
+	for (unsigned int i = 0; i < b->n_rx; i++)
+		if (b->rx[i].msg->id == id && b->rx[i].msg->extended == extended)
+			return &b->rx[i];
+	return NULL;
+}
+
+static bool bind_push(struct ctl_sample *arr, uint8_t *n, unsigned int cap,
+		      const struct ctl_sample *s)
+{
+	if (*n >= cap)
+		return false;
+	arr[(*n)++] = *s;
+	return true;
+}
+
+static bool bind_push_role(struct ctl_inputs *in, unsigned int role, const struct ctl_sample *s)
+{
+	switch (role) {
+	case CTL_SIG_STROKE0:
+	case CTL_SIG_STROKE1:
+		return bind_push(in->stroke[role - CTL_SIG_STROKE0],
+				 &in->n_stroke[role - CTL_SIG_STROKE0], CTL_IN_MAX_STROKE, s);
+	case CTL_SIG_SPEED:
+		return bind_push(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, s);
+	case CTL_SIG_BRAKE:
+		return bind_push(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, s);
+	case CTL_SIG_ACCEL0:
+	case CTL_SIG_ACCEL1:
+		return bind_push(in->accel[role - CTL_SIG_ACCEL0],
+				 &in->n_accel[role - CTL_SIG_ACCEL0], CTL_IN_MAX_OTHER, s);
+	case CTL_SIG_TEMP0:
+	case CTL_SIG_TEMP1:
+		return bind_push(in->temp[role - CTL_SIG_TEMP0], &in->n_temp[role - CTL_SIG_TEMP0],
+				 CTL_IN_MAX_OTHER, s);
+	case CTL_SIG_DAMPER0:
+	case CTL_SIG_DAMPER1:
+		return bind_push(in->damper[role - CTL_SIG_DAMPER0],
+				 &in->n_damper[role - CTL_SIG_DAMPER0], CTL_IN_MAX_OTHER, s);
+	case CTL_SIG_MODE_REQ:
+		return bind_push(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, s);
+	default:
+		return false;
+	}
+}
+
+int bind_rx_apply(struct bind_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
+		  struct ctl_inputs *in, struct bind_svc *svc, uint32_t *ret_overflow)
+{
+	uint8_t e2e = E2E_STATUS_NONE;
+
+	if (len != rm->msg->length)
+		return -EMSGSIZE;
+	if (rm->has_e2e)
+		e2e = (uint8_t)e2e_p1_check(&rm->e2e, &rm->e2e_rx, data, len, rx_us);
+	for (unsigned int i = 0; i < rm->n_sig; i++) {
+		const struct bind_rx_sig *bs = &rm->sig[i];
+		struct ctl_sample smp = { .rx_us = rx_us, .e2e_status = e2e };
+		struct dbc_value v;
+
+		if (dbc_signal_decode(bs->sig, data, len, &v) < 0)
+			continue;
+		switch ((enum bind_rx_kind)bs->kind) {
+		case BIND_RX_VALUE:
+			break;
+		case BIND_RX_AUX:
+			continue;
+		case BIND_RX_SVC_CMD:
+			svc->seen = true;
+			svc->cmd = (uint8_t)v.phys;
+			continue;
+		case BIND_RX_SVC_SEQ:
+			svc->seq = (uint8_t)v.phys;
+			continue;
+		}
+		smp.value = v.phys;
+		if (bs->aux) {
+			struct dbc_value f;
+
+			if (dbc_signal_decode(bs->aux, data, len, &f) == 0 && f.raw.u != 0)
+				smp.flags =
+					bs->role == CTL_SIG_DAMPER0 || bs->role == CTL_SIG_DAMPER1
+						? CTL_SAMPLE_FAULT
+						: CTL_SAMPLE_INVALID;
+		}
+		if (!bind_push_role(in, bs->role, &smp))
+			(*ret_overflow)++;
+	}
+	return 0;
+}
+
+static void bind_put(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+{
+	if (s)
+		(void)dbc_encode_signal(s, phys, data, len);
+}
+
+/* Counters and bit fields: the low bits of the value (counters wrap). */
+static void bind_put_raw(const struct dbc_signal *s, uint64_t v, uint8_t *data, size_t len)
+{
+	uint64_t mask;
+
+	if (!s)
+		return;
+	mask = s->length_bits >= 64 ? ~0ull : (1ull << s->length_bits) - 1u;
+	(void)dbc_encode_raw(s, v & mask, data, len);
+}
+
+static struct bind_tx_msg *bind_tx_begin(struct bind *b, enum conf_frame f, uint8_t *data)
+{
+	struct bind_tx_msg *tx = &b->tx[f];
+
+	if (!tx->msg)
+		return NULL;
+	memset(data, 0, tx->msg->length);
+	return tx;
+}
+
+static int bind_command(struct bind *b, uint8_t mode, const struct ctl_setting *set, uint8_t *data)
+{
+	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_COMMAND, data);
+	size_t len;
+
+	if (!tx)
+		return -ENOENT;
+	len = tx->msg->length;
+	bind_put_raw(b->out[CONF_OUT_CMD_MODE], mode, data, len);
+	bind_put(b->out[CONF_OUT_CMD_COMP_LS_F], set[0].comp_ls, data, len);
+	bind_put(b->out[CONF_OUT_CMD_COMP_HS_F], set[0].comp_hs, data, len);
+	bind_put(b->out[CONF_OUT_CMD_REB_F], set[0].rebound, data, len);
+	if (b->n_axles > 1) {
+		bind_put(b->out[CONF_OUT_CMD_COMP_LS_R], set[1].comp_ls, data, len);
+		bind_put(b->out[CONF_OUT_CMD_COMP_HS_R], set[1].comp_hs, data, len);
+		bind_put(b->out[CONF_OUT_CMD_REB_R], set[1].rebound, data, len);
+	}
+	if (tx->has_e2e)
+		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
+	return (int)len;
+}
+
+int bind_build_command(struct bind *b, const struct ctl_output *o, uint8_t *data)
+{
+	struct ctl_setting set[CTL_MAX_AXLES];
+
+	for (int i = 0; i < CTL_MAX_AXLES; i++)
+		set[i] = o->axle[i].cmd;
+	return bind_command(b, o->mode_sel, set, data);
+}
+
+int bind_build_safe_command(struct bind *b, uint8_t mode, uint8_t *data)
+{
+	return bind_command(b, mode, b->safe, data);
+}
+
+int bind_build_status(struct bind *b, const struct ctl_output *o, uint8_t *data)
+{
+	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_STATUS, data);
+	size_t len;
+
+	if (!tx)
+		return -ENOENT;
+	len = tx->msg->length;
+	bind_put_raw(b->out[CONF_OUT_ST_MODE], o->mode, data, len);
+	bind_put_raw(b->out[CONF_OUT_ST_MODE_SEL], o->mode_sel, data, len);
+	bind_put_raw(b->out[CONF_OUT_ST_FS_STATE], o->fs_state, data, len);
+	bind_put_raw(b->out[CONF_OUT_ST_ROAD_CLASS], o->road_class > 7 ? 15u : o->road_class, data,
+		     len);
+	bind_put_raw(b->out[CONF_OUT_ST_REASON], o->reason, data, len);
+	bind_put_raw(b->out[CONF_OUT_ST_FAULT], o->fault, data, len);
+	bind_put_raw(b->out[CONF_OUT_ST_ALIVE], tx->alive++, data, len);
+	if (tx->has_e2e)
+		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
+	return (int)len;
+}
+
+int bind_build_counters(struct bind *b, const struct bind_counters *cnt, uint8_t *data)
+{
+	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_COUNTERS, data);
+	size_t len;
+
+	if (!tx)
+		return -ENOENT;
+	len = tx->msg->length;
+	bind_put_raw(b->out[CONF_OUT_CNT_RX_FRAMES], cnt->rx_frames, data, len);
+	bind_put_raw(b->out[CONF_OUT_CNT_RX_DROPS], cnt->rx_drops, data, len);
+	bind_put_raw(b->out[CONF_OUT_CNT_TX_DROPS], cnt->tx_drops, data, len);
+	bind_put_raw(b->out[CONF_OUT_CNT_MODE_SWITCHES], cnt->mode_switches, data, len);
+	bind_put_raw(b->out[CONF_OUT_CNT_RX_IGNORED], cnt->rx_ignored, data, len);
+	if (tx->has_e2e)
+		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
+	return (int)len;
+}
+
+int bind_build_advice(struct bind *b, const struct ctl_output *o, uint8_t *data)
+{
+	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_ADVICE, data);
+	size_t len;
+
+	if (!tx)
+		return -ENOENT;
+	len = tx->msg->length;
+	bind_put_raw(b->out[CONF_OUT_ADV_PAGE], 0, data, len);
+	bind_put_raw(b->out[CONF_OUT_ADV_ROAD_CLASS], o->road_class > 7 ? 15u : o->road_class, data,
+		     len);
+	if (tx->has_e2e)
+		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
+	return (int)len;
+}

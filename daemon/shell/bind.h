@@ -1,0 +1,116 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * bind: the configuration's "MESSAGE.SIGNAL" names resolved against the DBC, once, at load
+ * time. Owns reading and parsing the DBC file, the binding checks (the signal exists, its
+ * direction matches our node, it fits its message, its scaling can express the configured
+ * range), the E2E set-up of bound messages, the DBC cycle times copied into the core
+ * parameters, the core's cross-field check, and at run time the translation of a received
+ * payload into ctl_inputs samples and of ctl_output into payloads. It does no socket I/O, never
+ * looks a name up after bind_load() and never allocates after it.
+ */
+#ifndef SUSPD_BIND_H
+#define SUSPD_BIND_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/ctl.h"
+#include "core/e2e.h"
+#include "dbc/dbc.h"
+#include "shell/conf.h"
+
+#define BIND_MAX_RX	 16
+#define BIND_MAX_RX_SIGS 12
+
+enum bind_rx_kind {
+	BIND_RX_VALUE = 0, /* the role's value */
+	BIND_RX_AUX,	   /* its invalid / fault flag */
+	BIND_RX_SVC_CMD,
+	BIND_RX_SVC_SEQ,
+};
+
+struct bind_rx_sig {
+	const struct dbc_signal *sig;
+	uint8_t role;		      /* enum ctl_sig */
+	uint8_t kind;		      /* enum bind_rx_kind */
+	const struct dbc_signal *aux; /* for VALUE: the flag of the same role, or NULL */
+};
+
+struct bind_rx_msg {
+	const struct dbc_message *msg;
+	bool has_stroke; /* a stroke role: the control step runs on its arrival */
+	bool has_e2e;
+	struct e2e_p1_config e2e;
+	struct e2e_p1_rx e2e_rx;
+	struct bind_rx_sig sig[BIND_MAX_RX_SIGS];
+	uint8_t n_sig;
+};
+
+struct bind_tx_msg {
+	const struct dbc_message *msg; /* NULL: this frame is not configured */
+	uint32_t cycle_us;	       /* GenMsgCycleTime (0: event only) */
+	bool has_e2e;
+	struct e2e_p1_config e2e;
+	uint8_t counter; /* next E2E counter, 0..14 */
+	uint8_t alive;	 /* next alive value of the status frame */
+};
+
+struct bind {
+	struct dbc_db *db;
+	struct bind_rx_msg rx[BIND_MAX_RX];
+	unsigned int n_rx;
+	struct bind_tx_msg tx[CONF_FRAME_COUNT];
+	const struct dbc_signal *out[CONF_OUT_COUNT];
+	struct ctl_setting safe[CTL_MAX_AXLES]; /* safe command, actuator units (inverted) */
+	uint8_t n_axles;
+	bool need_fd; /* some bound message is CAN FD */
+};
+
+/*
+ * Reads c->dbc_path, parses it and resolves every binding of c. Copies GenMsgCycleTime of
+ * each bound input into c->ctl.sig[].cycle_us where the file did not set cycle_ms, then runs
+ * ctl_params_check(). Returns 0 with *ret filled, or -EINVAL (or -errno for the DBC file) with
+ * every problem in errs as "file:line: message" (DBC errors name the DBC file). Nothing is
+ * left allocated on failure. Release with bind_free().
+ */
+int bind_load(struct conf *c, struct bind *ret, struct conf_errors *errs);
+void bind_free(struct bind *b);
+
+/* The received message for (id, extended), or NULL when nothing of it is bound. */
+struct bind_rx_msg *bind_rx_find(struct bind *b, uint32_t id, bool extended);
+
+/* What a received service request asked (when bound). */
+struct bind_svc {
+	bool seen;
+	uint8_t cmd, seq;
+};
+
+/*
+ * Turns one payload of rm (exactly rm->msg->length bytes) received at rx_us into samples in
+ * *in, after the E2E check when the message is protected (the sample then carries the
+ * status; the core decides what a bad one means). A role whose sample array is full drops the
+ * sample and counts it in *ret_overflow. Returns 0, or -EMSGSIZE when len differs from the
+ * message length (nothing applied).
+ */
+int bind_rx_apply(struct bind_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
+		  struct ctl_inputs *in, struct bind_svc *svc, uint32_t *ret_overflow);
+
+/* Shell counters carried by the counters frame. */
+struct bind_counters {
+	uint64_t rx_frames, rx_drops, tx_drops, rx_ignored;
+	uint32_t mode_switches;
+};
+
+/*
+ * Payload builders: each fills data[0..tx->msg->length) (zeroed first) and returns the length,
+ * or -ENOENT when the frame is not configured. The command frame gets its E2E counter and CRC
+ * (the counter advances); the status frame's alive value advances.
+ */
+int bind_build_command(struct bind *b, const struct ctl_output *o, uint8_t *data);
+int bind_build_safe_command(struct bind *b, uint8_t mode, uint8_t *data);
+int bind_build_status(struct bind *b, const struct ctl_output *o, uint8_t *data);
+int bind_build_counters(struct bind *b, const struct bind_counters *cnt, uint8_t *data);
+int bind_build_advice(struct bind *b, const struct ctl_output *o, uint8_t *data);
+
+#endif
