@@ -1,0 +1,139 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * dbc_internal.h: what the files of the DBC engine share and nobody else sees: the arena, the
+ * growable arrays, the string hash, the lexer, the diagnostic builder and the database
+ * struct. Pure: no I/O, no logging. Not installed, not included outside daemon/dbc/.
+ */
+#ifndef SUSPD_DBC_INTERNAL_H
+#define SUSPD_DBC_INTERNAL_H
+
+#include "dbc/dbc.h"
+
+/* Arena: blocks that never move, freed all at once. */
+struct dbc_arena_block;
+struct dbc_arena {
+	struct dbc_arena_block *head;
+	size_t used;
+	size_t cap;
+};
+
+void *dbc_arena_alloc(struct dbc_arena *a, size_t size);
+char *dbc_arena_strndup(struct dbc_arena *a, const char *s, size_t n);
+void dbc_arena_free(struct dbc_arena *a);
+
+/* Growable array of elem-sized items; returns a pointer to the new zeroed item or NULL. */
+struct dbc_vec {
+	void *data;
+	size_t n;
+	size_t cap;
+};
+void *dbc_vec_push(struct dbc_vec *v, size_t elem);
+void dbc_vec_free(struct dbc_vec *v);
+
+/* Open-addressing set of indices keyed by (text, scope); the caller keeps the keys. */
+struct dbc_htab {
+	uint32_t *slots; /* index + 1, 0 = empty */
+	uint32_t *hashes;
+	size_t cap;
+	size_t n;
+};
+uint32_t dbc_hash(const char *s, size_t n, uint32_t scope);
+/* Finds the index whose key eq() accepts, or -1. */
+long dbc_htab_find(const struct dbc_htab *h, uint32_t hash,
+		   bool (*eq)(const void *ctx, uint32_t index), const void *ctx);
+int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index);
+void dbc_htab_free(struct dbc_htab *h);
+
+/* Text builder for diagnostics (no printf in the pure ring). Always NUL-terminated. */
+struct dbc_sbuf {
+	char *p;
+	size_t cap;
+	size_t n;
+};
+void dbc_sbuf_str(struct dbc_sbuf *b, const char *s);
+void dbc_sbuf_mem(struct dbc_sbuf *b, const char *s, size_t n);
+void dbc_sbuf_uint(struct dbc_sbuf *b, uint64_t v);
+void dbc_sbuf_hex(struct dbc_sbuf *b, uint64_t v);
+
+/* Numbers: exact decimal to double (Clinger fast path, strtod otherwise). */
+bool dbc_parse_double(const char *s, size_t n, double *ret);
+
+/* Lexer. */
+enum dbc_tok_kind {
+	DBC_TOK_EOF = 0,
+	DBC_TOK_IDENT,
+	DBC_TOK_NUMBER,
+	DBC_TOK_STRING,
+	DBC_TOK_PUNCT,
+	DBC_TOK_BAD, /* unterminated string or stray byte */
+};
+
+struct dbc_tok {
+	enum dbc_tok_kind kind;
+	const char *p;
+	uint32_t len;
+	uint32_t line;
+	uint32_t col;
+};
+
+struct dbc_lex {
+	const char *text;
+	const char *end;
+	const char *cur;
+	const char *line_start;
+	uint32_t line;
+	struct dbc_tok peeked;
+	bool has_peeked;
+};
+
+void dbc_lex_init(struct dbc_lex *lx, const char *text, size_t len);
+struct dbc_tok dbc_lex_next(struct dbc_lex *lx);
+const struct dbc_tok *dbc_lex_peek(struct dbc_lex *lx);
+bool dbc_tok_is(const struct dbc_tok *t, const char *word);
+bool dbc_tok_punct(const struct dbc_tok *t, char c);
+/* Skips to just after the next ';' (or EOF). */
+void dbc_lex_skip_statement(struct dbc_lex *lx);
+
+/* Attribute definitions and assignments. */
+struct dbc_attr_def {
+	const char *name;
+	enum dbc_object_kind kind;
+	enum dbc_attr_type type;
+	double min;
+	double max;
+	const char **enums;
+	uint32_t n_enums;
+	bool has_default;
+	struct dbc_attr_value def;
+	uint32_t line;
+};
+
+struct dbc_attr_set {
+	uint32_t def;
+	enum dbc_object_kind kind;
+	uint32_t object;  /* message, global signal or node index; node for relations */
+	uint32_t object2; /* relations: message or global signal index */
+	struct dbc_attr_value value;
+};
+
+struct dbc_db {
+	struct dbc_arena arena;
+	const char *version;
+	struct dbc_message *messages;
+	size_t n_messages;
+	struct dbc_signal *signals;
+	size_t n_signals;
+	const char **nodes;
+	size_t n_nodes;
+	struct dbc_attr_def *attr_defs;
+	size_t n_attr_defs;
+	struct dbc_attr_set *attr_sets;
+	size_t n_attr_sets;
+	uint64_t *by_id;		    /* (extended << 63 | id << 32 | index), sorted */
+	const struct dbc_message **by_name; /* sorted by name */
+};
+
+/* Codec layout of one signal, used by the parser's finalisation. */
+void dbc_codec_layout(struct dbc_signal *sig);
+
+#endif /* SUSPD_DBC_INTERNAL_H */

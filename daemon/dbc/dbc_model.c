@@ -1,0 +1,583 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * dbc_model.c: turns the parsed statements into the final model: resolves multiplexing
+ * (mN, mNM, SG_MUL_VAL_ ranges, cascades), computes each signal's codec layout, warns about
+ * signals that do not fit or overlap, applies the attributes the engine uses
+ * (GenMsgCycleTime, GenSigStartValue, VFrameFormat), and builds the id and name indices.
+ * Also the read-only lookups of the public API. Pure: no I/O, no logging; allocates only
+ * while parsing.
+ */
+#include "dbc/dbc_parse.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static void m_move_arrays(struct dbc_pstate *ps)
+{
+	struct dbc_db *db = ps->db;
+
+	db->messages = ps->msgs.data;
+	db->n_messages = ps->msgs.n;
+	db->signals = ps->sigs.data;
+	db->n_signals = ps->sigs.n;
+	db->nodes = ps->nodes.data;
+	db->n_nodes = ps->nodes.n;
+	db->attr_defs = ps->defs.data;
+	db->n_attr_defs = ps->defs.n;
+	db->attr_sets = ps->sets.data;
+	db->n_attr_sets = ps->sets.n;
+	memset(&ps->msgs, 0, sizeof(ps->msgs));
+	memset(&ps->sigs, 0, sizeof(ps->sigs));
+	memset(&ps->nodes, 0, sizeof(ps->nodes));
+	memset(&ps->defs, 0, sizeof(ps->defs));
+	memset(&ps->sets, 0, sizeof(ps->sets));
+}
+
+static struct dbc_signal *m_find_in(struct dbc_message *m, const char *name)
+{
+	struct dbc_signal *s = (struct dbc_signal *)m->signals;
+
+	for (uint32_t i = 0; i < m->n_signals; i++)
+		if (strcmp(s[i].name, name) == 0)
+			return &s[i];
+	return NULL;
+}
+
+static void m_warn_sig(struct dbc_pstate *ps, const struct dbc_signal *s, uint32_t col,
+		       enum dbc_warn code, const char *what)
+{
+	struct dbc_sbuf b = dbc_parse_warn_begin(ps, s->line, col, code);
+
+	dbc_sbuf_str(&b, "signal '");
+	dbc_sbuf_str(&b, s->name);
+	dbc_sbuf_str(&b, "' of message '");
+	dbc_sbuf_str(&b, s->message->name);
+	dbc_sbuf_str(&b, "' ");
+	dbc_sbuf_str(&b, what);
+}
+
+/* Switch, ranges and decode order of one message's multiplexed signals. */
+static int m_mux(struct dbc_pstate *ps, struct dbc_message *m, const struct dbc_sigx *sx)
+{
+	struct dbc_signal *sig = (struct dbc_signal *)m->signals;
+	struct dbc_signal *top = NULL;
+	uint32_t n = m->n_signals;
+	uint32_t first;
+
+	if (!n)
+		return 0;
+	first = (uint32_t)(sig - ps->db->signals);
+
+	/* An "M" switch that SG_MUL_VAL_ puts under another switch is a cascaded one. */
+	for (uint32_t i = 0; i < n; i++)
+		if (sig[i].mux_role == DBC_MUX_SWITCH && sx[first + i].switch_name)
+			sig[i].mux_role = DBC_MUX_MULTIPLEXED_SWITCH;
+	for (uint32_t i = 0; i < n && !top; i++)
+		if (sig[i].mux_role == DBC_MUX_SWITCH)
+			top = &sig[i];
+	for (uint32_t i = 0; i < n; i++) {
+		struct dbc_signal *s = &sig[i];
+		const struct dbc_sigx *x = &sx[first + i];
+		bool muxed = s->mux_role == DBC_MUX_MULTIPLEXED ||
+			     s->mux_role == DBC_MUX_MULTIPLEXED_SWITCH;
+
+		if (s->mux_role != DBC_MUX_NONE)
+			m->priv_has_mux = true;
+		if (x->switch_name && !muxed) {
+			m_warn_sig(ps, s, x->col, DBC_WARN_MUX,
+				   "has SG_MUL_VAL_ but no mN indicator: ranges ignored");
+			continue;
+		}
+		if (!muxed)
+			continue;
+		struct dbc_signal *sw = x->switch_name ? m_find_in(m, x->switch_name) : top;
+		if (sw && sw->mux_role != DBC_MUX_SWITCH &&
+		    sw->mux_role != DBC_MUX_MULTIPLEXED_SWITCH)
+			sw = NULL;
+		if (!sw || sw == s) {
+			m_warn_sig(ps, s, x->col, DBC_WARN_MUX,
+				   "has no multiplexer switch: never decoded");
+			continue;
+		}
+		s->mux_switch = sw;
+		if (x->switch_name) {
+			s->mux_ranges = x->ranges;
+			s->n_mux_ranges = x->n_ranges;
+		} else {
+			struct dbc_mux_range *r = dbc_arena_alloc(&ps->db->arena, sizeof(*r));
+
+			if (!r)
+				return dbc_parse_nomem(ps);
+			r->lo = r->hi = x->mux_value;
+			s->mux_ranges = r;
+			s->n_mux_ranges = 1;
+		}
+	}
+	/* Depth of each signal; a cycle is broken where it is found. */
+	uint32_t *depth = calloc(n ? n : 1, sizeof(*depth));
+	uint32_t *order = dbc_arena_alloc(&ps->db->arena, (n ? n : 1) * sizeof(*order));
+	uint32_t max_depth = 0;
+	if (!depth || !order) {
+		free(depth);
+		return dbc_parse_nomem(ps);
+	}
+	for (uint32_t i = 0; i < n; i++) {
+		uint32_t d = 0;
+
+		for (const struct dbc_signal *p = sig[i].mux_switch; p; p = p->mux_switch) {
+			if (++d > n) {
+				m_warn_sig(ps, &sig[i], sx[first + i].col, DBC_WARN_MUX,
+					   "is in a multiplexer cycle: never decoded");
+				sig[i].mux_switch = NULL;
+				d = 0;
+				break;
+			}
+		}
+		depth[i] = d;
+		if (d > max_depth)
+			max_depth = d;
+	}
+	/* Recompute after breaking cycles; then a stable order by depth. */
+	for (uint32_t i = 0; i < n; i++) {
+		uint32_t d = 0;
+
+		for (const struct dbc_signal *p = sig[i].mux_switch; p && d <= n; p = p->mux_switch)
+			d++;
+		depth[i] = d;
+		if (d > max_depth)
+			max_depth = d;
+	}
+	uint32_t k = 0;
+	for (uint32_t d = 0; d <= max_depth && k < n; d++)
+		for (uint32_t i = 0; i < n; i++)
+			if (depth[i] == d)
+				order[k++] = i;
+	free(depth);
+	m->priv_order = order;
+	return 0;
+}
+
+/* For each switch, the union of the ranges of what it selects. */
+static int m_select_sets(struct dbc_pstate *ps, struct dbc_message *m)
+{
+	struct dbc_signal *sig = (struct dbc_signal *)m->signals;
+
+	for (uint32_t i = 0; i < m->n_signals; i++) {
+		uint32_t cnt = 0;
+
+		for (uint32_t j = 0; j < m->n_signals; j++)
+			if (sig[j].mux_switch == &sig[i])
+				cnt += sig[j].n_mux_ranges;
+		if (!cnt)
+			continue;
+		struct dbc_mux_range *r = dbc_arena_alloc(&ps->db->arena, cnt * sizeof(*r));
+		if (!r)
+			return dbc_parse_nomem(ps);
+		cnt = 0;
+		for (uint32_t j = 0; j < m->n_signals; j++) {
+			if (sig[j].mux_switch != &sig[i])
+				continue;
+			memcpy(r + cnt, sig[j].mux_ranges, sig[j].n_mux_ranges * sizeof(*r));
+			cnt += sig[j].n_mux_ranges;
+		}
+		sig[i].priv_select = r;
+		sig[i].priv_n_select = cnt;
+	}
+	return 0;
+}
+
+/* The frame bits of a signal as a 512-bit set (bits beyond 64 bytes are dropped). */
+static void m_bits(const struct dbc_signal *s, uint64_t set[8])
+{
+	uint32_t b = s->start_bit;
+
+	memset(set, 0, 8 * sizeof(set[0]));
+	for (uint32_t i = 0; i < s->length_bits; i++) {
+		if (b < 512)
+			set[b / 64] |= 1ull << (b % 64);
+		if (s->byte_order == DBC_ORDER_INTEL)
+			b++;
+		else if (b % 8 == 0)
+			b += 15;
+		else
+			b--;
+	}
+}
+
+static bool m_ranges_meet(const struct dbc_signal *a, const struct dbc_signal *b)
+{
+	for (uint32_t i = 0; i < a->n_mux_ranges; i++)
+		for (uint32_t j = 0; j < b->n_mux_ranges; j++)
+			if (a->mux_ranges[i].lo <= b->mux_ranges[j].hi &&
+			    b->mux_ranges[j].lo <= a->mux_ranges[i].hi)
+				return true;
+	return false;
+}
+
+/* Can a and b never be present together (disjoint values of a common switch)? */
+static bool m_exclusive(const struct dbc_signal *a, const struct dbc_signal *b)
+{
+	for (const struct dbc_signal *x = a; x && x->mux_switch; x = x->mux_switch)
+		for (const struct dbc_signal *y = b; y && y->mux_switch; y = y->mux_switch)
+			if (x->mux_switch == y->mux_switch && x != y && !m_ranges_meet(x, y))
+				return true;
+	return false;
+}
+
+static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
+{
+	uint64_t(*bits)[8];
+	uint32_t n = m->n_signals;
+
+	if (n < 2)
+		return 0;
+	bits = malloc(n * sizeof(*bits));
+	if (!bits)
+		return dbc_parse_nomem(ps);
+	for (uint32_t i = 0; i < n; i++)
+		m_bits(&m->signals[i], bits[i]);
+	for (uint32_t i = 0; i < n; i++) {
+		for (uint32_t j = i + 1; j < n; j++) {
+			uint64_t meet = 0;
+
+			for (int w = 0; w < 8; w++)
+				meet |= bits[i][w] & bits[j][w];
+			if (!meet || m_exclusive(&m->signals[i], &m->signals[j]))
+				continue;
+			const struct dbc_signal *b = &m->signals[j];
+			struct dbc_sbuf sb = dbc_parse_warn_begin(ps, b->line, 1, DBC_WARN_OVERLAP);
+
+			dbc_sbuf_str(&sb, "signals '");
+			dbc_sbuf_str(&sb, m->signals[i].name);
+			dbc_sbuf_str(&sb, "' and '");
+			dbc_sbuf_str(&sb, b->name);
+			dbc_sbuf_str(&sb, "' of message '");
+			dbc_sbuf_str(&sb, m->name);
+			dbc_sbuf_str(&sb, "' overlap");
+		}
+	}
+	free(bits);
+	return 0;
+}
+
+static long m_def(const struct dbc_db *db, const char *name)
+{
+	for (size_t i = 0; i < db->n_attr_defs; i++)
+		if (strcmp(db->attr_defs[i].name, name) == 0)
+			return (long)i;
+	return -1;
+}
+
+static bool m_numeric(const struct dbc_attr_value *v)
+{
+	return v->type == DBC_ATTR_INT || v->type == DBC_ATTR_HEX || v->type == DBC_ATTR_FLOAT;
+}
+
+static bool m_says_fd(const struct dbc_attr_value *v)
+{
+	if (v->type == DBC_ATTR_ENUM || v->type == DBC_ATTR_STRING)
+		return v->text && strstr(v->text, "FD");
+	/* Vector's numbering: 14 StandardCAN_FD, 15 ExtendedCAN_FD. */
+	return v->number == 14 || v->number == 15;
+}
+
+static void m_apply_attrs(struct dbc_db *db)
+{
+	long cyc = m_def(db, "GenMsgCycleTime");
+	long start = m_def(db, "GenSigStartValue");
+	long vff = m_def(db, "VFrameFormat");
+
+	for (size_t i = 0; i < db->n_messages; i++) {
+		struct dbc_message *m = &db->messages[i];
+
+		if (cyc >= 0 && db->attr_defs[cyc].has_default &&
+		    m_numeric(&db->attr_defs[cyc].def) && db->attr_defs[cyc].def.number > 0)
+			m->cycle_time_ms = (uint32_t)db->attr_defs[cyc].def.number;
+		if (vff >= 0 && db->attr_defs[vff].has_default &&
+		    m_says_fd(&db->attr_defs[vff].def))
+			m->fd = true;
+		if (m->length > 8)
+			m->fd = true;
+	}
+	if (start >= 0 && db->attr_defs[start].has_default &&
+	    m_numeric(&db->attr_defs[start].def)) {
+		for (size_t i = 0; i < db->n_signals; i++) {
+			db->signals[i].has_start_value = true;
+			db->signals[i].start_value_raw = db->attr_defs[start].def.number;
+		}
+	}
+	for (size_t i = 0; i < db->n_attr_sets; i++) {
+		const struct dbc_attr_set *a = &db->attr_sets[i];
+
+		if ((long)a->def == cyc && a->kind == DBC_OBJ_MESSAGE && m_numeric(&a->value))
+			db->messages[a->object].cycle_time_ms =
+				a->value.number > 0 && a->value.number < 4.3e9
+					? (uint32_t)a->value.number
+					: 0;
+		if ((long)a->def == vff && a->kind == DBC_OBJ_MESSAGE)
+			db->messages[a->object].fd =
+				m_says_fd(&a->value) || db->messages[a->object].length > 8;
+		if ((long)a->def == start && a->kind == DBC_OBJ_SIGNAL && m_numeric(&a->value)) {
+			db->signals[a->object].has_start_value = true;
+			db->signals[a->object].start_value_raw = a->value.number;
+		}
+	}
+}
+
+/* SystemMessageLongSymbol and friends: names longer than 32 characters. */
+static void m_long_names(struct dbc_db *db)
+{
+	long msg = m_def(db, "SystemMessageLongSymbol");
+	long sig = m_def(db, "SystemSignalLongSymbol");
+	long node = m_def(db, "SystemNodeLongSymbol");
+
+	for (size_t i = 0; i < db->n_attr_sets; i++) {
+		const struct dbc_attr_set *a = &db->attr_sets[i];
+		const char *t = a->value.text;
+
+		if (a->value.type != DBC_ATTR_STRING || !t || !t[0])
+			continue;
+		if ((long)a->def == msg && a->kind == DBC_OBJ_MESSAGE)
+			db->messages[a->object].name = t;
+		else if ((long)a->def == sig && a->kind == DBC_OBJ_SIGNAL)
+			db->signals[a->object].name = t;
+		else if ((long)a->def == node && a->kind == DBC_OBJ_NODE)
+			db->nodes[a->object] = t;
+	}
+}
+
+static int m_cmp_u64(const void *a, const void *b)
+{
+	uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+
+	return x < y ? -1 : x > y;
+}
+
+static int m_cmp_name(const void *a, const void *b)
+{
+	const struct dbc_message *x = *(const struct dbc_message *const *)a;
+	const struct dbc_message *y = *(const struct dbc_message *const *)b;
+	int c = strcmp(x->name, y->name);
+
+	return c ? c : (x < y ? -1 : x > y);
+}
+
+static uint64_t m_id_key(uint32_t id, bool ext)
+{
+	return (uint64_t)ext << 63 | (uint64_t)id << 32;
+}
+
+static int m_indices(struct dbc_pstate *ps)
+{
+	struct dbc_db *db = ps->db;
+	size_t n = db->n_messages;
+
+	db->by_id = malloc((n ? n : 1) * sizeof(*db->by_id));
+	db->by_name = malloc((n ? n : 1) * sizeof(*db->by_name));
+	if (!db->by_id || !db->by_name)
+		return dbc_parse_nomem(ps);
+	for (size_t i = 0; i < n; i++) {
+		db->by_id[i] = m_id_key(db->messages[i].id, db->messages[i].extended) | i;
+		db->by_name[i] = &db->messages[i];
+	}
+	qsort(db->by_id, n, sizeof(*db->by_id), m_cmp_u64);
+	qsort(db->by_name, n, sizeof(*db->by_name), m_cmp_name);
+	for (size_t i = 1; i < n; i++) {
+		if ((db->by_id[i] >> 32) != (db->by_id[i - 1] >> 32))
+			continue;
+		const struct dbc_message *m = &db->messages[(uint32_t)db->by_id[i]];
+		struct dbc_sbuf b = dbc_parse_warn_begin(ps, m->line, 1, DBC_WARN_DUPLICATE);
+
+		dbc_sbuf_str(&b, "duplicate message id ");
+		dbc_sbuf_hex(&b, m->id);
+		dbc_sbuf_str(&b, " ('");
+		dbc_sbuf_str(&b, m->name);
+		dbc_sbuf_str(&b, "'): lookups find the first");
+	}
+	return 0;
+}
+
+int dbc_model_finish(struct dbc_pstate *ps)
+{
+	const struct dbc_msgx *mx = ps->msgx.data;
+	const struct dbc_sigx *sx = ps->sigx.data;
+	struct dbc_db *db = ps->db;
+
+	m_move_arrays(ps);
+	for (size_t i = 0; i < db->n_messages; i++) {
+		struct dbc_message *m = &db->messages[i];
+		struct dbc_signal *sig = mx[i].n_signals ? db->signals + mx[i].first_signal : NULL;
+
+		m->signals = sig;
+		m->n_signals = mx[i].n_signals;
+		for (uint32_t j = 0; j < m->n_signals; j++) {
+			sig[j].message = m;
+			sig[j].index = j;
+			dbc_codec_layout(&sig[j]);
+			if (sig[j].priv_end_byte > m->priv_needed_bytes)
+				m->priv_needed_bytes = sig[j].priv_end_byte;
+			if (sig[j].priv_end_byte > m->length)
+				m_warn_sig(ps, &sig[j], sx[mx[i].first_signal + j].col,
+					   DBC_WARN_SIGNAL_OUTSIDE,
+					   "does not fit the message length");
+		}
+		if (m_mux(ps, m, sx) < 0 || m_select_sets(ps, m) < 0 || m_overlaps(ps, m) < 0)
+			return -1;
+	}
+	m_apply_attrs(db);
+	m_long_names(db);
+	if (m_indices(ps) < 0)
+		return -1;
+	return ps->failed ? -1 : 0;
+}
+
+/* ---- lookups -------------------------------------------------------------------------- */
+
+size_t dbc_message_count(const struct dbc_db *db)
+{
+	return db->n_messages;
+}
+
+const struct dbc_message *dbc_message_at(const struct dbc_db *db, size_t i)
+{
+	return i < db->n_messages ? &db->messages[i] : NULL;
+}
+
+size_t dbc_signal_count(const struct dbc_db *db)
+{
+	return db->n_signals;
+}
+
+size_t dbc_node_count(const struct dbc_db *db)
+{
+	return db->n_nodes;
+}
+
+const char *dbc_node_at(const struct dbc_db *db, size_t i)
+{
+	return i < db->n_nodes ? db->nodes[i] : NULL;
+}
+
+const char *dbc_version(const struct dbc_db *db)
+{
+	return db->version;
+}
+
+const struct dbc_message *dbc_message_find(const struct dbc_db *db, uint32_t id, bool extended)
+{
+	uint64_t key = m_id_key(id, extended);
+	size_t lo = 0, hi = db->n_messages;
+
+	if (id > 0x1fffffffu)
+		return NULL;
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if ((db->by_id[mid] & ~0xffffffffull) < key)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	if (lo < db->n_messages && (db->by_id[lo] & ~0xffffffffull) == key)
+		return &db->messages[(uint32_t)db->by_id[lo]];
+	return NULL;
+}
+
+const struct dbc_message *dbc_message_by_name(const struct dbc_db *db, const char *name)
+{
+	size_t lo = 0, hi = db->n_messages;
+
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (strcmp(db->by_name[mid]->name, name) < 0)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	if (lo < db->n_messages && strcmp(db->by_name[lo]->name, name) == 0)
+		return db->by_name[lo];
+	return NULL;
+}
+
+const struct dbc_signal *dbc_signal_by_name(const struct dbc_message *msg, const char *name)
+{
+	for (uint32_t i = 0; i < msg->n_signals; i++)
+		if (strcmp(msg->signals[i].name, name) == 0)
+			return &msg->signals[i];
+	return NULL;
+}
+
+const struct dbc_signal *dbc_signal_lookup(const struct dbc_db *db, const char *dotted)
+{
+	const char *dot = strchr(dotted, '.');
+	char name[256];
+	size_t n;
+
+	if (!dot)
+		return NULL;
+	n = (size_t)(dot - dotted);
+	if (n >= sizeof(name))
+		return NULL;
+	memcpy(name, dotted, n);
+	name[n] = '\0';
+	const struct dbc_message *m = dbc_message_by_name(db, name);
+	return m ? dbc_signal_by_name(m, dot + 1) : NULL;
+}
+
+const char *dbc_value_text(const struct dbc_signal *sig, int64_t raw)
+{
+	size_t lo = 0, hi = sig->n_values;
+
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (sig->values[mid].raw < raw)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo < sig->n_values && sig->values[lo].raw == raw ? sig->values[lo].text : NULL;
+}
+
+bool dbc_attr_get(const struct dbc_db *db, const char *name, enum dbc_object_kind kind,
+		  const void *object, struct dbc_attr_value *ret)
+{
+	long d = m_def(db, name);
+	uint32_t idx = 0;
+
+	if (d < 0 || db->attr_defs[d].kind != kind)
+		return false;
+	switch (kind) {
+	case DBC_OBJ_MESSAGE:
+		idx = (uint32_t)((const struct dbc_message *)object - db->messages);
+		break;
+	case DBC_OBJ_SIGNAL:
+		idx = (uint32_t)((const struct dbc_signal *)object - db->signals);
+		break;
+	case DBC_OBJ_NODE:
+		for (idx = 0; idx < db->n_nodes && strcmp(db->nodes[idx], object); idx++)
+			;
+		if (idx == db->n_nodes)
+			return false;
+		break;
+	case DBC_OBJ_NETWORK:
+	case DBC_OBJ_ENVVAR:
+	case DBC_OBJ_REL_NODE_SIGNAL:
+	case DBC_OBJ_REL_NODE_MESSAGE:
+	case DBC_OBJ_REL_NODE_ENVVAR:
+		break;
+	}
+	for (size_t i = db->n_attr_sets; i-- > 0;) {
+		const struct dbc_attr_set *a = &db->attr_sets[i];
+
+		if ((long)a->def == d && a->kind == kind && a->object == idx) {
+			*ret = a->value;
+			return true;
+		}
+	}
+	if (!db->attr_defs[d].has_default)
+		return false;
+	*ret = db->attr_defs[d].def;
+	return true;
+}

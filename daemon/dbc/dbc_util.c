@@ -1,0 +1,281 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * dbc_util.c: the small containers of the DBC engine (arena, growable array, index hash),
+ * the diagnostic text builder and exact decimal number conversion. Used only while parsing;
+ * nothing here runs per frame. Pure: no I/O, no logging.
+ */
+#include "dbc/dbc_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+struct dbc_arena_block {
+	struct dbc_arena_block *next;
+	max_align_t align[];
+};
+
+#define DBC_ARENA_BLOCK (64u * 1024u)
+
+void *dbc_arena_alloc(struct dbc_arena *a, size_t size)
+{
+	size_t need = (size + 15u) & ~(size_t)15u;
+
+	if (need < size)
+		return NULL;
+	if (!a->head || a->cap - a->used < need) {
+		size_t cap = need > DBC_ARENA_BLOCK ? need : DBC_ARENA_BLOCK;
+		struct dbc_arena_block *b = malloc(sizeof(*b) + cap);
+
+		if (!b)
+			return NULL;
+		b->next = a->head;
+		a->head = b;
+		a->used = 0;
+		a->cap = cap;
+	}
+	void *p = (char *)a->head->align + a->used;
+	a->used += need;
+	return p;
+}
+
+char *dbc_arena_strndup(struct dbc_arena *a, const char *s, size_t n)
+{
+	char *p = dbc_arena_alloc(a, n + 1);
+
+	if (!p)
+		return NULL;
+	if (n)
+		memcpy(p, s, n);
+	p[n] = '\0';
+	return p;
+}
+
+void dbc_arena_free(struct dbc_arena *a)
+{
+	struct dbc_arena_block *b = a->head;
+
+	while (b) {
+		struct dbc_arena_block *next = b->next;
+
+		free(b);
+		b = next;
+	}
+	a->head = NULL;
+	a->used = a->cap = 0;
+}
+
+void *dbc_vec_push(struct dbc_vec *v, size_t elem)
+{
+	if (v->n == v->cap) {
+		size_t cap = v->cap ? v->cap * 2 : 16;
+		void *p;
+
+		if (cap > SIZE_MAX / elem)
+			return NULL;
+		p = realloc(v->data, cap * elem);
+		if (!p)
+			return NULL;
+		v->data = p;
+		v->cap = cap;
+	}
+	char *item = (char *)v->data + v->n * elem;
+	memset(item, 0, elem);
+	v->n++;
+	return item;
+}
+
+void dbc_vec_free(struct dbc_vec *v)
+{
+	free(v->data);
+	v->data = NULL;
+	v->n = v->cap = 0;
+}
+
+uint32_t dbc_hash(const char *s, size_t n, uint32_t scope)
+{
+	uint32_t h = 2166136261u ^ (scope * 0x9e3779b9u);
+
+	for (size_t i = 0; i < n; i++) {
+		h ^= (unsigned char)s[i];
+		h *= 16777619u;
+	}
+	return h ^ (h >> 15);
+}
+
+long dbc_htab_find(const struct dbc_htab *h, uint32_t hash,
+		   bool (*eq)(const void *ctx, uint32_t index), const void *ctx)
+{
+	if (!h->cap)
+		return -1;
+	for (size_t i = hash & (h->cap - 1);; i = (i + 1) & (h->cap - 1)) {
+		if (!h->slots[i])
+			return -1;
+		if (h->hashes[i] == hash && eq(ctx, h->slots[i] - 1))
+			return (long)(h->slots[i] - 1);
+	}
+}
+
+static void dbc_htab_put(uint32_t *slots, uint32_t *hashes, size_t cap, uint32_t hash,
+			 uint32_t slot)
+{
+	size_t i = hash & (cap - 1);
+
+	while (slots[i])
+		i = (i + 1) & (cap - 1);
+	slots[i] = slot;
+	hashes[i] = hash;
+}
+
+int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index)
+{
+	if ((h->n + 1) * 2 > h->cap) {
+		size_t cap = h->cap ? h->cap * 2 : 64;
+		uint32_t *slots = calloc(cap, sizeof(*slots));
+		uint32_t *hashes = calloc(cap, sizeof(*hashes));
+
+		if (!slots || !hashes) {
+			free(slots);
+			free(hashes);
+			return -1;
+		}
+		for (size_t i = 0; i < h->cap; i++)
+			if (h->slots[i])
+				dbc_htab_put(slots, hashes, cap, h->hashes[i], h->slots[i]);
+		free(h->slots);
+		free(h->hashes);
+		h->slots = slots;
+		h->hashes = hashes;
+		h->cap = cap;
+	}
+	dbc_htab_put(h->slots, h->hashes, h->cap, hash, index + 1);
+	h->n++;
+	return 0;
+}
+
+void dbc_htab_free(struct dbc_htab *h)
+{
+	free(h->slots);
+	free(h->hashes);
+	memset(h, 0, sizeof(*h));
+}
+
+void dbc_sbuf_mem(struct dbc_sbuf *b, const char *s, size_t n)
+{
+	if (!b->cap)
+		return;
+	for (size_t i = 0; i < n && b->n + 1 < b->cap; i++) {
+		unsigned char c = (unsigned char)s[i];
+
+		/* Keep diagnostics on one printable line. */
+		b->p[b->n++] = (c < 0x20 || c == 0x7f) ? ' ' : (char)c;
+	}
+	b->p[b->n] = '\0';
+}
+
+void dbc_sbuf_str(struct dbc_sbuf *b, const char *s)
+{
+	dbc_sbuf_mem(b, s, strlen(s));
+}
+
+void dbc_sbuf_uint(struct dbc_sbuf *b, uint64_t v)
+{
+	char tmp[24];
+	size_t i = sizeof(tmp);
+
+	do {
+		tmp[--i] = (char)('0' + v % 10);
+		v /= 10;
+	} while (v);
+	dbc_sbuf_mem(b, tmp + i, sizeof(tmp) - i);
+}
+
+void dbc_sbuf_hex(struct dbc_sbuf *b, uint64_t v)
+{
+	static const char digits[] = "0123456789abcdef";
+	char tmp[20];
+	size_t i = sizeof(tmp);
+
+	do {
+		tmp[--i] = digits[v & 15];
+		v >>= 4;
+	} while (v);
+	tmp[--i] = 'x';
+	tmp[--i] = '0';
+	dbc_sbuf_mem(b, tmp + i, sizeof(tmp) - i);
+}
+
+static const double dbc_pow10_exact[] = {
+	1e0,  1e1,  1e2,  1e3,	1e4,  1e5,  1e6,  1e7,	1e8,  1e9,  1e10, 1e11,
+	1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+};
+
+/*
+ * s[0..n) is [+-]digits[.digits][(e|E)[+-]digits] or .digits...: the lexer checked it.
+ * Clinger's fast path gives the correctly rounded value when the digits fit 2^53 and the
+ * power of ten is exact; strtod() does the rest (the C locale is assumed: a daemon never
+ * calls setlocale()).
+ */
+bool dbc_parse_double(const char *s, size_t n, double *ret)
+{
+	const char *p = s, *end = s + n;
+	bool neg = false;
+	uint64_t mant = 0;
+	int digits = 0, exp10 = 0;
+
+	if (p < end && (*p == '+' || *p == '-'))
+		neg = *p++ == '-';
+	for (; p < end && *p >= '0' && *p <= '9'; p++) {
+		if (mant == 0 && *p == '0')
+			continue;
+		if (digits < 19)
+			mant = mant * 10 + (uint64_t)(*p - '0');
+		else
+			exp10++;
+		digits++;
+	}
+	if (p < end && *p == '.') {
+		for (p++; p < end && *p >= '0' && *p <= '9'; p++) {
+			if (mant == 0 && *p == '0') {
+				exp10--;
+				continue;
+			}
+			if (digits < 19) {
+				mant = mant * 10 + (uint64_t)(*p - '0');
+				exp10--;
+			}
+			digits++;
+		}
+	}
+	if (p < end && (*p == 'e' || *p == 'E')) {
+		bool eneg = false;
+		int e = 0;
+
+		p++;
+		if (p < end && (*p == '+' || *p == '-'))
+			eneg = *p++ == '-';
+		for (; p < end && *p >= '0' && *p <= '9'; p++)
+			if (e < 100000)
+				e = e * 10 + (*p - '0');
+		exp10 += eneg ? -e : e;
+	}
+	if (p != end)
+		return false;
+	if (mant == 0) {
+		*ret = neg ? -0.0 : 0.0;
+		return true;
+	}
+	if (digits <= 19 && mant <= (1ull << 53) && exp10 >= -22 && exp10 <= 22) {
+		double v = (double)mant;
+
+		v = exp10 < 0 ? v / dbc_pow10_exact[-exp10] : v * dbc_pow10_exact[exp10];
+		*ret = neg ? -v : v;
+		return true;
+	}
+	char buf[128];
+	if (n >= sizeof(buf))
+		return false;
+	memcpy(buf, s, n);
+	buf[n] = '\0';
+	*ret = strtod(buf, NULL);
+	return true;
+}

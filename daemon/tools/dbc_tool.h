@@ -1,0 +1,72 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * dbc_tool.h: the suspd-dbc command-line tool (check, list, decode, encode and the hidden
+ * compare used by the corpus test), split so tests can link each part. Tool code: it reads
+ * files and writes to stdout/stderr; the DBC engine it drives stays pure.
+ */
+#ifndef SUSPD_DBC_TOOL_H
+#define SUSPD_DBC_TOOL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "dbc/dbc.h"
+
+/* Entry point of suspd-dbc: returns the exit status (0 ok, 1 error, 2 usage). */
+int dbc_tool_main(int argc, char **argv);
+
+/* Reads a whole file (or stdin for "-") into a malloc'd buffer. 0 or -errno. */
+int dbc_tool_read_file(const char *path, char **ret_buf, size_t *ret_len);
+
+/* Loads a DBC file, printing "file:line:column: error|warning: text" to err (warnings only
+ * when print_warnings). Returns the database or NULL. */
+struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings, FILE *err,
+			     size_t *ret_n_warnings);
+
+/* Writes v as the shortest decimal that reads back as v (JSON number; "nan"/"inf"/"-inf"
+ * quoted for the special values). out must have 32 bytes. Returns the length. */
+size_t dbc_tool_fmt_double(char *out, double v);
+/* Decimal integer. out must have 21 bytes. Returns the length. */
+size_t dbc_tool_fmt_int(char *out, int64_t v);
+size_t dbc_tool_fmt_uint(char *out, uint64_t v);
+/* The JSON number for a decoded value (integers exactly when the scaling is integral). */
+size_t dbc_tool_fmt_value(char *out, const struct dbc_value *v);
+
+/* One candump -L line. */
+struct dbc_tool_frame {
+	const char *ts; /* points into the line: the text between '(' and ')' */
+	size_t ts_len;
+	uint32_t id;
+	bool extended;
+	bool fd;
+	bool remote;
+	bool error_frame;
+	uint8_t len;
+	uint8_t data[64];
+};
+
+/* Parses one candump -L line (no newline). 0, or -EINVAL when malformed. */
+int dbc_tool_parse_candump(const char *line, size_t n, struct dbc_tool_frame *ret);
+
+/* Output buffer flushed to a FILE. */
+struct dbc_tool_out {
+	FILE *f;
+	char buf[1 << 16];
+	size_t n;
+};
+void dbc_tool_out_flush(struct dbc_tool_out *o);
+
+/* Decodes one frame into one JSON line (README format of dbc-expected). */
+void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_db *db,
+			  const struct dbc_tool_frame *fr, struct dbc_value *vals, size_t cap);
+
+/* decode FILE [LOG] (text lines) and decode FILE -i IFACE (live). Exit status. */
+int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out);
+int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out);
+
+/* compare EXPECTED ACTUAL: prints mismatches, returns their count (or -1 on read error). */
+long dbc_tool_compare_files(const char *expected, const char *actual, FILE *report);
+
+#endif /* SUSPD_DBC_TOOL_H */

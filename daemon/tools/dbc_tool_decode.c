@@ -1,0 +1,316 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * dbc_tool_decode.c: suspd-dbc decode: reads candump -L lines (classic and FD, 11- and
+ * 29-bit ids), decodes each frame with the DBC engine and writes one JSON line per frame in
+ * the format of dbc-expected/README.md. Buffered in and out; no allocation per frame.
+ */
+#include "tools/dbc_tool.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int dbc_tool_hex(char c)
+{
+	if (c >= '0' && c <= '9')
+		return c - '0';
+	if (c >= 'a' && c <= 'f')
+		return c - 'a' + 10;
+	if (c >= 'A' && c <= 'F')
+		return c - 'A' + 10;
+	return -1;
+}
+
+int dbc_tool_parse_candump(const char *line, size_t n, struct dbc_tool_frame *ret)
+{
+	const char *p = line, *end = line + n, *q;
+	uint32_t id = 0;
+	size_t digits;
+
+	memset(ret, 0, offsetof(struct dbc_tool_frame, data));
+	while (end > p && (end[-1] == '\r' || end[-1] == ' ' || end[-1] == '\t'))
+		end--;
+	if (p >= end || *p != '(')
+		return -EINVAL;
+	q = memchr(p, ')', (size_t)(end - p));
+	if (!q)
+		return -EINVAL;
+	ret->ts = p + 1;
+	ret->ts_len = (size_t)(q - p - 1);
+	p = q + 1;
+	while (p < end && *p == ' ')
+		p++;
+	while (p < end && *p != ' ') /* interface */
+		p++;
+	while (p < end && *p == ' ')
+		p++;
+	q = p;
+	while (p < end && *p != '#') {
+		int h = dbc_tool_hex(*p);
+
+		if (h < 0 || p - q >= 8)
+			return -EINVAL;
+		id = id << 4 | (uint32_t)h;
+		p++;
+	}
+	digits = (size_t)(p - q);
+	if (p >= end || (digits != 3 && digits != 8))
+		return -EINVAL;
+	ret->extended = digits == 8;
+	if (ret->extended && id > 0x1fffffffu) {
+		/* CAN_ERR_FLAG (0x20000000) marks an error frame. */
+		ret->error_frame = true;
+		id &= 0x1fffffffu;
+	}
+	ret->id = id;
+	p++;
+	if (p < end && *p == '#') {
+		ret->fd = true;
+		p++;
+		if (p >= end || dbc_tool_hex(*p) < 0)
+			return -EINVAL;
+		p++; /* flags nibble */
+	} else if (p < end && (*p == 'R' || *p == 'r')) {
+		ret->remote = true;
+		return 0;
+	}
+	size_t nbytes = 0;
+	for (; p + 1 < end && nbytes < 64; p += 2) {
+		int hi = dbc_tool_hex(p[0]), lo = dbc_tool_hex(p[1]);
+
+		if (hi < 0 || lo < 0)
+			return -EINVAL;
+		ret->data[nbytes++] = (uint8_t)(hi << 4 | lo);
+	}
+	if (p != end || (!ret->fd && nbytes > 8))
+		return -EINVAL;
+	ret->len = (uint8_t)nbytes;
+	return 0;
+}
+
+void dbc_tool_out_flush(struct dbc_tool_out *o)
+{
+	if (o->n)
+		fwrite(o->buf, 1, o->n, o->f);
+	o->n = 0;
+}
+
+static inline void dbc_tool_put(struct dbc_tool_out *o, const char *s, size_t n)
+{
+	if (o->n + n > sizeof(o->buf))
+		dbc_tool_out_flush(o);
+	if (n > sizeof(o->buf)) {
+		fwrite(s, 1, n, o->f);
+		return;
+	}
+	memcpy(o->buf + o->n, s, n);
+	o->n += n;
+}
+
+#define DBC_TOOL_PUTS(o, lit) dbc_tool_put((o), (lit), sizeof(lit) - 1)
+
+/* cp1252 bytes 0x80..0x9f as Unicode; others are Latin-1. */
+static const uint16_t dbc_tool_cp1252[32] = {
+	0x20ac, 0xfffd, 0x201a, 0x0192, 0x201e, 0x2026, 0x2020, 0x2021, 0x02c6, 0x2030, 0x0160,
+	0x2039, 0x0152, 0xfffd, 0x017d, 0xfffd, 0xfffd, 0x2018, 0x2019, 0x201c, 0x201d, 0x2022,
+	0x2013, 0x2014, 0x02dc, 0x2122, 0x0161, 0x203a, 0x0153, 0xfffd, 0x017e, 0x0178,
+};
+
+/* Length of a valid UTF-8 sequence at p, 0 if not valid. */
+static size_t dbc_tool_utf8_len(const unsigned char *p, const unsigned char *end)
+{
+	size_t n = p[0] >= 0xf0 && p[0] < 0xf5 ? 4 : p[0] >= 0xe0 ? 3 : p[0] >= 0xc2 ? 2 : 0;
+
+	if (!n || (size_t)(end - p) < n)
+		return 0;
+	for (size_t i = 1; i < n; i++)
+		if ((p[i] & 0xc0) != 0x80)
+			return 0;
+	return n;
+}
+
+/* A JSON string: escapes, and cp1252 bytes turned into UTF-8. */
+static void dbc_tool_put_json_str(struct dbc_tool_out *o, const char *s)
+{
+	const unsigned char *p = (const unsigned char *)s, *end = p + strlen(s);
+
+	DBC_TOOL_PUTS(o, "\"");
+	while (p < end) {
+		const unsigned char *run = p;
+
+		while (p < end && *p >= 0x20 && *p < 0x80 && *p != '"' && *p != '\\')
+			p++;
+		dbc_tool_put(o, (const char *)run, (size_t)(p - run));
+		if (p >= end)
+			break;
+		char esc[8];
+		if (*p == '"' || *p == '\\') {
+			esc[0] = '\\';
+			esc[1] = (char)*p++;
+			dbc_tool_put(o, esc, 2);
+		} else if (*p < 0x20) {
+			static const char hex[] = "0123456789abcdef";
+
+			memcpy(esc, "\\u00", 4);
+			esc[4] = hex[*p >> 4];
+			esc[5] = hex[*p & 15];
+			dbc_tool_put(o, esc, 6);
+			p++;
+		} else {
+			size_t n = dbc_tool_utf8_len(p, end);
+
+			if (n) {
+				dbc_tool_put(o, (const char *)p, n);
+				p += n;
+				continue;
+			}
+			unsigned cp = *p < 0xa0 ? dbc_tool_cp1252[*p - 0x80] : *p;
+			size_t k = 0;
+			if (cp < 0x800) {
+				esc[k++] = (char)(0xc0 | cp >> 6);
+			} else {
+				esc[k++] = (char)(0xe0 | cp >> 12);
+				esc[k++] = (char)(0x80 | ((cp >> 6) & 0x3f));
+			}
+			esc[k++] = (char)(0x80 | (cp & 0x3f));
+			dbc_tool_put(o, esc, k);
+			p++;
+		}
+	}
+	DBC_TOOL_PUTS(o, "\"");
+}
+
+static void dbc_tool_put_head(struct dbc_tool_out *o, const struct dbc_tool_frame *fr,
+			      const struct dbc_message *m)
+{
+	char num[24];
+
+	DBC_TOOL_PUTS(o, "{\"t\": ");
+	dbc_tool_put(o, fr->ts, fr->ts_len);
+	DBC_TOOL_PUTS(o, ", \"id\": ");
+	dbc_tool_put(o, num, dbc_tool_fmt_uint(num, fr->id));
+	if (fr->extended)
+		DBC_TOOL_PUTS(o, ", \"ext\": true, \"msg\": ");
+	else
+		DBC_TOOL_PUTS(o, ", \"ext\": false, \"msg\": ");
+	if (m)
+		dbc_tool_put_json_str(o, m->name);
+	else
+		DBC_TOOL_PUTS(o, "null");
+}
+
+static void dbc_tool_put_error(struct dbc_tool_out *o, const char *why)
+{
+	DBC_TOOL_PUTS(o, ", \"signals\": null, \"error\": \"");
+	dbc_tool_put(o, why, strlen(why));
+	DBC_TOOL_PUTS(o, "\"}\n");
+}
+
+void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_db *db,
+			  const struct dbc_tool_frame *fr, struct dbc_value *vals, size_t cap)
+{
+	const struct dbc_message *m = NULL;
+	size_t n = 0;
+	int rc;
+
+	if (!fr->remote && !fr->error_frame)
+		m = dbc_message_find(db, fr->id, fr->extended);
+	dbc_tool_put_head(o, fr, m);
+	if (fr->error_frame)
+		return dbc_tool_put_error(o, "error frame");
+	if (fr->remote)
+		return dbc_tool_put_error(o, "remote frame");
+	if (!m)
+		return dbc_tool_put_error(o, "unknown id");
+	rc = dbc_decode_frame(m, fr->data, fr->len, vals, cap, &n);
+	switch (rc) {
+	case 0:
+		break;
+	case -EMSGSIZE:
+		return dbc_tool_put_error(o, "frame shorter than the message length");
+	case -ERANGE:
+		return dbc_tool_put_error(o, "signals lie outside the message length");
+	case -ENOENT:
+		return dbc_tool_put_error(o, "multiplexer value selects no signal");
+	default:
+		return dbc_tool_put_error(o, "decode failed");
+	}
+	DBC_TOOL_PUTS(o, ", \"signals\": {");
+	for (size_t i = 0; i < n; i++) {
+		char num[40];
+
+		if (i)
+			DBC_TOOL_PUTS(o, ", ");
+		dbc_tool_put_json_str(o, vals[i].signal->name);
+		DBC_TOOL_PUTS(o, ": ");
+		dbc_tool_put(o, num, dbc_tool_fmt_value(num, &vals[i]));
+	}
+	DBC_TOOL_PUTS(o, "}}\n");
+}
+
+static size_t dbc_tool_max_signals(const struct dbc_db *db)
+{
+	size_t max = 1;
+
+	for (size_t i = 0; i < dbc_message_count(db); i++)
+		if (dbc_message_at(db, i)->n_signals > max)
+			max = dbc_message_at(db, i)->n_signals;
+	return max;
+}
+
+int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
+{
+	static struct dbc_tool_out o;
+	static char inbuf[1 << 16];
+	size_t cap = dbc_tool_max_signals(db), have = 0, lineno = 0;
+	struct dbc_value *vals = calloc(cap, sizeof(*vals));
+	struct dbc_tool_frame fr;
+	int status = 0;
+
+	if (!vals) {
+		fprintf(stderr, "suspd-dbc: out of memory\n");
+		return 1;
+	}
+	o.f = out;
+	o.n = 0;
+	for (;;) {
+		size_t got = fread(inbuf + have, 1, sizeof(inbuf) - have, in);
+		size_t total = have + got, start = 0;
+		bool eof = got == 0;
+
+		for (;;) {
+			char *nl = memchr(inbuf + start, '\n', total - start);
+			size_t len;
+
+			if (!nl && !(eof && start < total))
+				break;
+			len = nl ? (size_t)(nl - (inbuf + start)) : total - start;
+			lineno++;
+			if (len && dbc_tool_parse_candump(inbuf + start, len, &fr) == 0) {
+				dbc_tool_decode_json(&o, db, &fr, vals, cap);
+			} else if (len) {
+				dbc_tool_out_flush(&o);
+				fprintf(stderr, "suspd-dbc: line %zu: not a candump -L frame\n",
+					lineno);
+				status = 1;
+			}
+			start += len + (nl ? 1 : 0);
+		}
+		if (eof)
+			break;
+		memmove(inbuf, inbuf + start, total - start);
+		have = total - start;
+		if (have == sizeof(inbuf)) {
+			fprintf(stderr, "suspd-dbc: line %zu: line too long\n", lineno + 1);
+			have = 0;
+			status = 1;
+		}
+	}
+	dbc_tool_out_flush(&o);
+	free(vals);
+	if (ferror(in)) {
+		fprintf(stderr, "suspd-dbc: read error: %s\n", strerror(errno));
+		status = 1;
+	}
+	return status;
+}
