@@ -4,6 +4,7 @@
  */
 #include "core/adv_text.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 
@@ -156,4 +157,17 @@ size_t adv_text_len(const struct adv_text *t)
 bool adv_text_truncated(const struct adv_text *t)
 {
 	return t->len == 0 || t->want >= t->len;
+}
+
+int adv_text_fail(char *msg, size_t len, const char *field, double value, const char *why)
+{
+	struct adv_text t;
+
+	adv_text_init(&t, msg, len);
+	adv_text_str(&t, field);
+	adv_text_str(&t, ": ");
+	adv_text_num_g(&t, value);
+	adv_text_chr(&t, ' ');
+	adv_text_str(&t, why);
+	return -EINVAL;
 }

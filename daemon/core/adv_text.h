@@ -41,6 +41,13 @@ void adv_text_num(struct adv_text *t, double v, int decimals);
 /* Append v with 6 significant digits and no trailing zeros, like "%g". */
 void adv_text_num_g(struct adv_text *t, double v);
 
+/*
+ * The validation message of every check function in the advisory modules: writes
+ * "FIELD: VALUE WHY" (VALUE as adv_text_num_g) into msg[len] and returns -EINVAL, so a check
+ * can `return adv_text_fail(...)`.
+ */
+int adv_text_fail(char *msg, size_t len, const char *field, double value, const char *why);
+
 /* Length the text needs without its NUL (as snprintf returns). */
 size_t adv_text_len(const struct adv_text *t);
 

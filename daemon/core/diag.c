@@ -54,19 +54,6 @@ struct diag_params diag_params_default(void)
 	return p;
 }
 
-static int bad(char *msg, size_t len, const char *field, double v, const char *why)
-{
-	struct adv_text t;
-
-	adv_text_init(&t, msg, len);
-	adv_text_str(&t, field);
-	adv_text_str(&t, ": ");
-	adv_text_num_g(&t, v);
-	adv_text_chr(&t, ' ');
-	adv_text_str(&t, why);
-	return -EINVAL;
-}
-
 /* Finite and within [lo, hi]. */
 static bool within(double v, double lo, double hi)
 {
@@ -83,75 +70,79 @@ int diag_params_check(const struct diag_params *p, char *msg, size_t msg_len)
 		msg[0] = '\0';
 	for (i = 0; i < DIAG_AXLES; i++)
 		if (!within(p->wheel_travel_m[i], 0.005, 1.0))
-			return bad(msg, msg_len, travel_names[i], p->wheel_travel_m[i],
-				   "must be 0.005..1");
+			return adv_text_fail(msg, msg_len, travel_names[i], p->wheel_travel_m[i],
+					     "must be 0.005..1");
 	if (!within(p->moving_kph, 0.1, 50.0))
-		return bad(msg, msg_len, "moving_kph", p->moving_kph, "must be 0.1..50");
+		return adv_text_fail(msg, msg_len, "moving_kph", p->moving_kph, "must be 0.1..50");
 	if (!within(p->min_km, 0.0, 1000.0))
-		return bad(msg, msg_len, "min_km", p->min_km, "must be 0..1000");
+		return adv_text_fail(msg, msg_len, "min_km", p->min_km, "must be 0..1000");
 	if (p->min_events < 1)
-		return bad(msg, msg_len, "min_events", p->min_events, "must be >= 1");
+		return adv_text_fail(msg, msg_len, "min_events", p->min_events, "must be >= 1");
 	if (!within(p->bottom_pct, 50.0, 100.0))
-		return bad(msg, msg_len, "bottom_pct", p->bottom_pct, "must be 50..100");
+		return adv_text_fail(msg, msg_len, "bottom_pct", p->bottom_pct, "must be 50..100");
 	if (!within(p->bottom_rearm_pct, 0.0, p->bottom_pct - 0.1))
-		return bad(msg, msg_len, "bottom_rearm_pct", p->bottom_rearm_pct,
-			   "must be below bottom_pct");
+		return adv_text_fail(msg, msg_len, "bottom_rearm_pct", p->bottom_rearm_pct,
+				     "must be below bottom_pct");
 	if (!within(p->bottom_max_per_km, 0.0, 1000.0))
-		return bad(msg, msg_len, "bottom_max_per_km", p->bottom_max_per_km,
-			   "must be 0..1000");
+		return adv_text_fail(msg, msg_len, "bottom_max_per_km", p->bottom_max_per_km,
+				     "must be 0..1000");
 	if (!within(p->unused_max_pct, 0.0, 100.0))
-		return bad(msg, msg_len, "unused_max_pct", p->unused_max_pct, "must be 0..100");
+		return adv_text_fail(msg, msg_len, "unused_max_pct", p->unused_max_pct,
+				     "must be 0..100");
 	if (!within(p->topout_pct, 0.0, 50.0))
-		return bad(msg, msg_len, "topout_pct", p->topout_pct, "must be 0..50");
+		return adv_text_fail(msg, msg_len, "topout_pct", p->topout_pct, "must be 0..50");
 	if (!within(p->topout_rearm_pct, p->topout_pct + 0.1, 100.0))
-		return bad(msg, msg_len, "topout_rearm_pct", p->topout_rearm_pct,
-			   "must be above topout_pct");
+		return adv_text_fail(msg, msg_len, "topout_rearm_pct", p->topout_rearm_pct,
+				     "must be above topout_pct");
 	if (!within(p->topout_speed_m_per_s, 0.01, 10.0))
-		return bad(msg, msg_len, "topout_speed_m_per_s", p->topout_speed_m_per_s,
-			   "must be 0.01..10");
+		return adv_text_fail(msg, msg_len, "topout_speed_m_per_s", p->topout_speed_m_per_s,
+				     "must be 0.01..10");
 	if (!within(p->topout_max_per_km, 0.0, 1000.0))
-		return bad(msg, msg_len, "topout_max_per_km", p->topout_max_per_km,
-			   "must be 0..1000");
+		return adv_text_fail(msg, msg_len, "topout_max_per_km", p->topout_max_per_km,
+				     "must be 0..1000");
 	if (!within(p->hit_speed_m_per_s, 0.01, 10.0))
-		return bad(msg, msg_len, "hit_speed_m_per_s", p->hit_speed_m_per_s,
-			   "must be 0.01..10");
+		return adv_text_fail(msg, msg_len, "hit_speed_m_per_s", p->hit_speed_m_per_s,
+				     "must be 0.01..10");
 	if (p->hit_gap_us < 10000 || p->hit_gap_us > 10000000)
-		return bad(msg, msg_len, "hit_gap_us", (double)p->hit_gap_us,
-			   "must be 10000..10000000");
+		return adv_text_fail(msg, msg_len, "hit_gap_us", (double)p->hit_gap_us,
+				     "must be 10000..10000000");
 	if (p->packing_min_hits < 3 || p->packing_min_hits > 1000)
-		return bad(msg, msg_len, "packing_min_hits", p->packing_min_hits,
-			   "must be 3..1000");
+		return adv_text_fail(msg, msg_len, "packing_min_hits", p->packing_min_hits,
+				     "must be 3..1000");
 	if (!within(p->packing_rise_pct, 0.1, 100.0))
-		return bad(msg, msg_len, "packing_rise_pct", p->packing_rise_pct,
-			   "must be 0.1..100");
+		return adv_text_fail(msg, msg_len, "packing_rise_pct", p->packing_rise_pct,
+				     "must be 0.1..100");
 	if (p->packing_min_events < 1)
-		return bad(msg, msg_len, "packing_min_events", p->packing_min_events,
-			   "must be >= 1");
+		return adv_text_fail(msg, msg_len, "packing_min_events", p->packing_min_events,
+				     "must be >= 1");
 	if (!within(p->dive_min_decel_m_per_s2, 0.1, 20.0))
-		return bad(msg, msg_len, "dive_min_decel_m_per_s2", p->dive_min_decel_m_per_s2,
-			   "must be 0.1..20");
+		return adv_text_fail(msg, msg_len, "dive_min_decel_m_per_s2",
+				     p->dive_min_decel_m_per_s2, "must be 0.1..20");
 	if (p->dive_min_us > 10000000)
-		return bad(msg, msg_len, "dive_min_us", (double)p->dive_min_us,
-			   "must be <= 10000000");
+		return adv_text_fail(msg, msg_len, "dive_min_us", (double)p->dive_min_us,
+				     "must be <= 10000000");
 	if (!within(p->mass_kg, 1.0, 1000.0))
-		return bad(msg, msg_len, "mass_kg", p->mass_kg, "must be 1..1000");
+		return adv_text_fail(msg, msg_len, "mass_kg", p->mass_kg, "must be 1..1000");
 	if (!within(p->h_cg_m, 0.05, 3.0))
-		return bad(msg, msg_len, "h_cg_m", p->h_cg_m, "must be 0.05..3");
+		return adv_text_fail(msg, msg_len, "h_cg_m", p->h_cg_m, "must be 0.05..3");
 	if (!within(p->wheelbase_m, 0.2, 5.0))
-		return bad(msg, msg_len, "wheelbase_m", p->wheelbase_m, "must be 0.2..5");
+		return adv_text_fail(msg, msg_len, "wheelbase_m", p->wheelbase_m, "must be 0.2..5");
 	if (!within(p->front_wheel_rate_n_per_m, 100.0, 1e8))
-		return bad(msg, msg_len, "front_wheel_rate_n_per_m", p->front_wheel_rate_n_per_m,
-			   "must be 100..1e8");
+		return adv_text_fail(msg, msg_len, "front_wheel_rate_n_per_m",
+				     p->front_wheel_rate_n_per_m, "must be 100..1e8");
 	if (!within(p->dive_max_ratio, 0.1, 100.0))
-		return bad(msg, msg_len, "dive_max_ratio", p->dive_max_ratio, "must be 0.1..100");
+		return adv_text_fail(msg, msg_len, "dive_max_ratio", p->dive_max_ratio,
+				     "must be 0.1..100");
 	if (p->dive_min_events < 1)
-		return bad(msg, msg_len, "dive_min_events", p->dive_min_events, "must be >= 1");
+		return adv_text_fail(msg, msg_len, "dive_min_events", p->dive_min_events,
+				     "must be >= 1");
 	if (!within(p->fade_ref_c, -40.0, 150.0))
-		return bad(msg, msg_len, "fade_ref_c", p->fade_ref_c, "must be -40..150");
+		return adv_text_fail(msg, msg_len, "fade_ref_c", p->fade_ref_c, "must be -40..150");
 	if (!within(p->fade_per_c, 0.0, 0.2))
-		return bad(msg, msg_len, "fade_per_c", p->fade_per_c, "must be 0..0.2");
+		return adv_text_fail(msg, msg_len, "fade_per_c", p->fade_per_c, "must be 0..0.2");
 	if (!within(p->fade_min_ratio, 0.0, 1.0))
-		return bad(msg, msg_len, "fade_min_ratio", p->fade_min_ratio, "must be 0..1");
+		return adv_text_fail(msg, msg_len, "fade_min_ratio", p->fade_min_ratio,
+				     "must be 0..1");
 	return 0;
 }
 
@@ -259,10 +250,15 @@ static void track_packing(struct diag_axle *a, const struct diag_params *p, doub
 {
 	if (a->series_hits > 0 && t - a->last_hit_us > p->hit_gap_us)
 		end_series(a, p, travel_full_m);
+	/* A hit is the rising edge of compression speed through hit_speed, re-armed at the peak
+	 * (compression stopped); the return position is the lowest travel from that peak to the
+	 * next hit. */
+	if (v <= 0.0 && !a->hit_armed) {
+		a->hit_armed = true;
+		a->cur_min_m = x;
+	}
 	if (x < a->cur_min_m)
 		a->cur_min_m = x;
-	if (v < 0.0)
-		a->hit_armed = true;
 	if (!a->hit_armed || v <= p->hit_speed_m_per_s)
 		return;
 	if (a->series_hits > 0) {

@@ -54,26 +54,14 @@ struct sag_targets sag_targets_default(void)
 	return t;
 }
 
-static int fail_num(char *msg, size_t len, const char *field, double v, const char *why)
-{
-	struct adv_text t;
-
-	adv_text_init(&t, msg, len);
-	adv_text_str(&t, field);
-	adv_text_str(&t, ": ");
-	adv_text_num_g(&t, v);
-	adv_text_chr(&t, ' ');
-	adv_text_str(&t, why);
-	return -EINVAL;
-}
-
 static int check_band(char *msg, size_t len, const char *lo_name, const char *hi_name,
 		      struct sag_band b, double max)
 {
 	if (!isfinite(b.lo) || b.lo < 0.0 || b.lo > max)
-		return fail_num(msg, len, lo_name, b.lo, "is out of range");
+		return adv_text_fail(msg, len, lo_name, b.lo, "is out of range");
 	if (!isfinite(b.hi) || b.hi <= b.lo || b.hi > max)
-		return fail_num(msg, len, hi_name, b.hi, "must be above the low end and in range");
+		return adv_text_fail(msg, len, hi_name, b.hi,
+				     "must be above the low end and in range");
 	return 0;
 }
 
@@ -101,10 +89,11 @@ int sag_targets_check(const struct sag_targets *t, char *msg, size_t msg_len)
 	if (err)
 		return err;
 	if (!isfinite(t->swap_lo_pct) || t->swap_lo_pct < 0.0 || t->swap_lo_pct > 100.0)
-		return fail_num(msg, msg_len, "swap_lo_pct", t->swap_lo_pct, "is out of range");
+		return adv_text_fail(msg, msg_len, "swap_lo_pct", t->swap_lo_pct,
+				     "is out of range");
 	if (!isfinite(t->swap_hi_pct) || t->swap_hi_pct <= t->swap_lo_pct || t->swap_hi_pct > 100.0)
-		return fail_num(msg, msg_len, "swap_hi_pct", t->swap_hi_pct,
-				"must be above swap_lo_pct and <= 100");
+		return adv_text_fail(msg, msg_len, "swap_hi_pct", t->swap_hi_pct,
+				     "must be above swap_lo_pct and <= 100");
 	return 0;
 }
 
@@ -152,20 +141,20 @@ int sag_setup_check(const struct sag_setup *s, char *msg, size_t msg_len)
 	if (err)
 		return err;
 	if (!isfinite(s->adj.min))
-		return fail_num(msg, msg_len, "adj.min", s->adj.min, "must be finite");
+		return adv_text_fail(msg, msg_len, "adj.min", s->adj.min, "must be finite");
 	if (!isfinite(s->adj.max) || s->adj.max < s->adj.min)
-		return fail_num(msg, msg_len, "adj.max", s->adj.max, "must be >= adj.min");
+		return adv_text_fail(msg, msg_len, "adj.max", s->adj.max, "must be >= adj.min");
 	if (!isfinite(s->adj.per_turn_m) || s->adj.per_turn_m < 0.0 || s->adj.per_turn_m > 0.01)
-		return fail_num(msg, msg_len, "adj.per_turn_m", s->adj.per_turn_m,
-				"must be >= 0 and <= 0.01");
+		return adv_text_fail(msg, msg_len, "adj.per_turn_m", s->adj.per_turn_m,
+				     "must be >= 0 and <= 0.01");
 	if (s->n_springs > SAG_SPRINGS_MAX)
-		return fail_num(msg, msg_len, "n_springs", s->n_springs, "must be <= 16");
+		return adv_text_fail(msg, msg_len, "n_springs", s->n_springs, "must be <= 16");
 	for (i = 0; i < s->n_springs; i++) {
 		double r = s->spring_rates_n_per_m[i];
 
 		if (!isfinite(r) || r <= 0.0 || r > 1e8)
-			return fail_num(msg, msg_len, "spring_rates_n_per_m[i]", r,
-					"must be > 0 and <= 1e8");
+			return adv_text_fail(msg, msg_len, "spring_rates_n_per_m[i]", r,
+					     "must be > 0 and <= 1e8");
 	}
 	return 0;
 }
@@ -378,39 +367,39 @@ int sag_est_params_check(const struct sag_est_params *p, char *msg, size_t msg_l
 	if (msg && msg_len)
 		msg[0] = '\0';
 	if (!(p->standstill_kph > 0.0 && p->standstill_kph <= 10.0))
-		return fail_num(msg, msg_len, "standstill_kph", p->standstill_kph,
-				"must be > 0 and <= 10");
+		return adv_text_fail(msg, msg_len, "standstill_kph", p->standstill_kph,
+				     "must be > 0 and <= 10");
 	if (!(p->settle_speed_m_per_s > 0.0 && p->settle_speed_m_per_s < p->move_speed_m_per_s))
-		return fail_num(msg, msg_len, "settle_speed_m_per_s", p->settle_speed_m_per_s,
-				"must be > 0 and below move_speed_m_per_s");
+		return adv_text_fail(msg, msg_len, "settle_speed_m_per_s", p->settle_speed_m_per_s,
+				     "must be > 0 and below move_speed_m_per_s");
 	if (!(p->move_speed_m_per_s <= 1.0))
-		return fail_num(msg, msg_len, "move_speed_m_per_s", p->move_speed_m_per_s,
-				"must be <= 1");
+		return adv_text_fail(msg, msg_len, "move_speed_m_per_s", p->move_speed_m_per_s,
+				     "must be <= 1");
 	if (p->settle_us < 10000 || p->settle_us > 60000000)
-		return fail_num(msg, msg_len, "settle_us", (double)p->settle_us,
-				"must be 10000..60000000");
+		return adv_text_fail(msg, msg_len, "settle_us", (double)p->settle_us,
+				     "must be 10000..60000000");
 	if (!(p->free_split_pct > 0.0 && p->free_split_pct < 100.0))
-		return fail_num(msg, msg_len, "free_split_pct", p->free_split_pct,
-				"must be > 0 and < 100");
+		return adv_text_fail(msg, msg_len, "free_split_pct", p->free_split_pct,
+				     "must be > 0 and < 100");
 	if (!(p->ride_min_kph > p->standstill_kph && p->ride_min_kph <= 100.0))
-		return fail_num(msg, msg_len, "ride_min_kph", p->ride_min_kph,
-				"must be above standstill_kph and <= 100");
+		return adv_text_fail(msg, msg_len, "ride_min_kph", p->ride_min_kph,
+				     "must be above standstill_kph and <= 100");
 	if (!(p->ride_max_decel_m_per_s2 > 0.0 && p->ride_max_decel_m_per_s2 <= 20.0))
-		return fail_num(msg, msg_len, "ride_max_decel_m_per_s2", p->ride_max_decel_m_per_s2,
-				"must be > 0 and <= 20");
+		return adv_text_fail(msg, msg_len, "ride_max_decel_m_per_s2",
+				     p->ride_max_decel_m_per_s2, "must be > 0 and <= 20");
 	if (p->ride_block_us < 100000 || p->ride_block_us > 60000000)
-		return fail_num(msg, msg_len, "ride_block_us", (double)p->ride_block_us,
-				"must be 100000..60000000");
+		return adv_text_fail(msg, msg_len, "ride_block_us", (double)p->ride_block_us,
+				     "must be 100000..60000000");
 	if (!(p->ride_max_std_m > 0.0 && p->ride_max_std_m <= 0.05))
-		return fail_num(msg, msg_len, "ride_max_std_m", p->ride_max_std_m,
-				"must be > 0 and <= 0.05");
+		return adv_text_fail(msg, msg_len, "ride_max_std_m", p->ride_max_std_m,
+				     "must be > 0 and <= 0.05");
 	if (p->n_cap < 1 || p->n_cap > 100000)
-		return fail_num(msg, msg_len, "n_cap", p->n_cap, "must be 1..100000");
+		return adv_text_fail(msg, msg_len, "n_cap", p->n_cap, "must be 1..100000");
 	if (p->n_full < 1 || p->n_full > p->n_cap)
-		return fail_num(msg, msg_len, "n_full", p->n_full, "must be 1..n_cap");
+		return adv_text_fail(msg, msg_len, "n_full", p->n_full, "must be 1..n_cap");
 	if (!(p->spread_max_m > 0.0 && p->spread_max_m <= 0.1))
-		return fail_num(msg, msg_len, "spread_max_m", p->spread_max_m,
-				"must be > 0 and <= 0.1");
+		return adv_text_fail(msg, msg_len, "spread_max_m", p->spread_max_m,
+				     "must be > 0 and <= 0.1");
 	return 0;
 }
 

@@ -385,15 +385,7 @@ struct check_ctx {
 
 static int check_fail(const struct check_ctx *c, const char *field, double value, const char *why)
 {
-	struct adv_text t;
-
-	adv_text_init(&t, c->msg, c->len);
-	adv_text_str(&t, field);
-	adv_text_str(&t, ": ");
-	adv_text_num_g(&t, value);
-	adv_text_str(&t, " ");
-	adv_text_str(&t, why);
-	return -EINVAL;
+	return adv_text_fail(c->msg, c->len, field, value, why);
 }
 
 /* value must be finite and within [lo, hi] (lo_open makes the lower bound exclusive). */

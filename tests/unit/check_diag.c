@@ -236,6 +236,7 @@ START_TEST(test_packing)
 	static const double sinking[] = { 20, 20, 24, 28, 32 };
 	static const double shallow[] = { 20, 20, 22, 24, 26 };
 	static const double steady[] = { 20, 20, 20, 20, 20 };
+	static const double steep[] = { 20, 20, 40 };
 	struct ride r;
 	struct adv_finding f;
 
@@ -244,6 +245,7 @@ START_TEST(test_packing)
 	hold(&r, 1.0);
 	ride_series(&r, sinking, 5);
 	ck_assert_uint_eq(r.d.axle[0].packing_events, 1);
+	ck_assert_double_eq_tol(r.d.axle[0].packing_max_rise_m / MM, 12.0, 1e-6);
 	ck_assert_uint_eq(count_code(&r, ADV_CODE_PACKING, NULL), 0); /* needs 2 */
 	ride_series(&r, sinking, 5);
 	ck_assert_uint_eq(count_code(&r, ADV_CODE_PACKING, &f), 1);
@@ -257,11 +259,11 @@ START_TEST(test_packing)
 	ride_series(&r, steady, 5);
 	ride_series(&r, shallow, 5);
 	ck_assert_uint_eq(r.d.axle[0].packing_events, 0);
-	/* 3 hits only: series too short */
+	/* 3 hits only, sinking 20 mm: series too short */
 	ride_init(&r);
 	hold(&r, 1.0);
-	ride_series(&r, sinking, 3);
-	ride_series(&r, sinking, 3);
+	ride_series(&r, steep, 3);
+	ride_series(&r, steep, 3);
 	ck_assert_uint_eq(r.d.axle[0].packing_events, 0);
 }
 END_TEST
@@ -336,6 +338,88 @@ START_TEST(test_fade)
 }
 END_TEST
 
+/* Rules are judged when the report is made: move each limit just across the measured value. */
+START_TEST(test_limits_at_threshold)
+{
+	struct ride r;
+	struct adv_finding f;
+	double rate;
+	int k;
+
+	ride_init(&r);
+	ride_with_peaks(&r, 2.0, 3, 79);
+	ride_topouts(&r, 3, 0.02);
+	for (k = 0; k < 3; k++)
+		brake_event(&r, 10.0, 4.9);
+	r.in.oil_c[0] = 65.0;
+	hold(&r, 0.1);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BOTTOM_OUT, &f), 1);
+	rate = f.value;
+	r.p.bottom_max_per_km = rate + 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BOTTOM_OUT, NULL), 0);
+	r.p.bottom_max_per_km = rate - 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BOTTOM_OUT, NULL), 1);
+	r.p.min_events = 4;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BOTTOM_OUT, NULL), 0);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_TOP_OUT, NULL), 0);
+	r.p.min_events = 3;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_TOP_OUT, &f), 1);
+	r.p.topout_max_per_km = f.value + 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_TOP_OUT, NULL), 0);
+	r.p.min_km = r.d.distance_m / 1000.0 + 0.01;
+	r.p.topout_max_per_km = 0.5;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_TOP_OUT, NULL), 0);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BOTTOM_OUT, NULL), 0);
+	r.p.min_km = 1.0;
+	/* travel unused: strictly below the limit */
+	r.p.unused_max_pct = 100.0 * r.d.axle[0].travel_max_m / 0.080;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_TRAVEL_UNUSED, NULL), 0);
+	r.p.unused_max_pct += 0.01;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_TRAVEL_UNUSED, NULL), 1);
+	/* dive ratio 136 % */
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BRAKE_DIVE, &f), 1);
+	r.p.dive_max_ratio = f.value / 100.0 + 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BRAKE_DIVE, NULL), 0);
+	r.p.dive_max_ratio = f.value / 100.0 - 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BRAKE_DIVE, NULL), 1);
+	r.p.dive_min_events = 4;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_BRAKE_DIVE, NULL), 0);
+	/* fade 54.6 % */
+	r.p.fade_min_ratio = pow(0.985, 40) - 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_FADE, NULL), 0);
+	r.p.fade_min_ratio = pow(0.985, 40) + 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_FADE, NULL), 1);
+	r.p.fade_ref_c = 65.0;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_FADE, NULL), 0);
+}
+END_TEST
+
+START_TEST(test_packing_rise_threshold)
+{
+	static const double sinking[] = { 20, 20, 24, 28, 32 };
+	struct ride r;
+
+	/* the rise is 12 mm = 15 % of 80 mm */
+	ride_init(&r);
+	r.p.packing_rise_pct = 14.9;
+	hold(&r, 1.0);
+	ride_series(&r, sinking, 5);
+	ck_assert_uint_eq(r.d.axle[0].packing_events, 1);
+	ck_assert_double_eq_tol(r.d.axle[0].packing_max_rise_m / MM, 12.0, 1e-6);
+	ride_init(&r);
+	r.p.packing_rise_pct = 15.1;
+	hold(&r, 1.0);
+	ride_series(&r, sinking, 5);
+	ck_assert_uint_eq(r.d.axle[0].packing_events, 0);
+	/* hits further apart than the gap are no series */
+	ride_init(&r);
+	r.p.hit_gap_us = 250000;
+	hold(&r, 1.0);
+	ride_series(&r, sinking, 5);
+	ck_assert_uint_eq(r.d.axle[0].packing_events, 0);
+}
+END_TEST
+
 START_TEST(test_params_check)
 {
 	struct diag_params p = diag_params_default();
@@ -385,6 +469,8 @@ static Suite *diag_suite(void)
 	tcase_add_test(tc, test_brake_dive);
 	tcase_add_test(tc, test_fade);
 	tcase_add_test(tc, test_findings_capacity);
+	tcase_add_test(tc, test_limits_at_threshold);
+	tcase_add_test(tc, test_packing_rise_threshold);
 	suite_add_tcase(s, tc);
 	return s;
 }
