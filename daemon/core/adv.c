@@ -188,6 +188,15 @@ enum sag_proc_resp adv_service_request(struct adv_state *st, uint64_t t_us, enum
 	return sag_proc_request(&st->proc, &st->p.proc, t_us, req, speed);
 }
 
+int adv_set_style(struct adv_state *st, enum sag_style style)
+{
+	if ((unsigned)style >= SAG_STYLES)
+		return -EINVAL;
+	st->p.style = style;
+	st->p.diag = effective_diag(&st->p);
+	return 0;
+}
+
 /* Report. */
 
 static struct adv_finding *push(struct adv_report *r, enum adv_code code, unsigned axle,

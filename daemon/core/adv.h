@@ -93,6 +93,13 @@ bool adv_feed(struct adv_state *st, const struct adv_sample *s);
  */
 enum sag_proc_resp adv_service_request(struct adv_state *st, uint64_t t_us, enum sag_proc_req req);
 
+/*
+ * Change the riding style (the service request frame carries one) for the advice that follows.
+ * Returns 0 or -EINVAL for an unknown style (nothing changed). The learned state is kept: sag
+ * is measured the same way whatever the target.
+ */
+int adv_set_style(struct adv_state *st, enum sag_style style);
+
 /* The current report. Findings are in display units (see adv_code.h and docs/advisory.md). */
 struct adv_report {
 	size_t n_findings; /* written to findings[] */
