@@ -67,8 +67,13 @@ int ctl_init(struct ctl_state *st, const struct ctl_params *p)
 		return -EINVAL;
 	memset(st, 0, sizeof(*st));
 	c->p = *p;
-	for (int s = 0; s < CTL_SIG_COUNT; s++)
+	for (int s = 0; s < CTL_SIG_COUNT; s++) {
+		bool second = s == CTL_SIG_STROKE1 || s == CTL_SIG_ACCEL1 || s == CTL_SIG_TEMP1 ||
+			      s == CTL_SIG_DAMPER1;
+
 		plaus_cfg_from(&c->pc[s], &p->sig[s], p);
+		c->present[s] = p->sig[s].present && (!second || p->n_axles > 1);
+	}
 
 	double stroke_hz = 1e6 / p->sig[CTL_SIG_STROKE0].cycle_us;
 	uint64_t gap = p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_STROKE0].timeout_us;
@@ -97,10 +102,7 @@ int ctl_init(struct ctl_state *st, const struct ctl_params *p)
 
 static bool sig_present(const struct ctl_core *c, int s)
 {
-	bool second = s == CTL_SIG_STROKE1 || s == CTL_SIG_ACCEL1 || s == CTL_SIG_TEMP1 ||
-		      s == CTL_SIG_DAMPER1;
-
-	return c->p.sig[s].present && (!second || c->p.n_axles > 1);
+	return c->present[s];
 }
 
 /* Sort the indices of n samples by receive time (insertion sort: batches are nearly sorted). */

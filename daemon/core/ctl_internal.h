@@ -46,6 +46,7 @@ struct ctl_core {
 	struct ctl_params p;
 	struct plaus_cfg pc[CTL_SIG_COUNT];
 	struct plaus sig[CTL_SIG_COUNT];
+	bool present[CTL_SIG_COUNT]; /* role configured (and its axle exists) */
 	struct ctl_axle_rt ax[CTL_MAX_AXLES];
 	struct cond_deriv accel;
 	struct roadclass rc;
