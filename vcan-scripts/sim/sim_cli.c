@@ -11,6 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/ctl.h"
+#include "sim/sim_ctl.h"
 #include "sim/sim_offline.h"
 #include "sim/sim_road.h"
 #include "sim/sim_scenario.h"
@@ -114,6 +116,66 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 	return 0;
 }
 
+/* One core per process run; big, so not on the stack. */
+static struct sim_ctl ctl_storage;
+static struct sim_ctl *const ctl = &ctl_storage;
+
+static int run_ctl(const struct sim_scenario *sc, const struct sim_vehicle_params *vp,
+		   const struct sim_offline_opts *base, struct sim_metrics *m)
+{
+	struct sim_offline_opts o;
+	struct ctl_params p;
+	char msg[160];
+	int rc;
+
+	ctl_params_default(&p);
+	rc = ctl_params_check(&p, msg, sizeof(msg));
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: default control parameters: %s\n", msg);
+		return rc;
+	}
+	rc = sim_ctl_init(ctl, &p, sc->seed);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: ctl_init: %s\n", strerror(-rc));
+		return rc;
+	}
+	sim_ctl_opts(ctl, &o);
+	o.trace = base->trace;
+	o.trace_every = base->trace_every;
+	rc = sim_offline_run(sc, vp, &o, m);
+	if (rc < 0)
+		fprintf(stderr, "scooter-sim: run failed: %s\n", strerror(-rc));
+	return rc;
+}
+
+static void print_ctl_stats(const struct sim_ctl_stats *st)
+{
+	static const char *const reasons[12] = {
+		"failsafe", "bottom_out", "anti_dive", "top_out", "rough",    "speed_map",
+		"law",	    "temp_comp",  "auto",      "clipped", "no_speed", "mode_held"
+	};
+	double total = 0.0;
+
+	for (int i = 0; i < 5; i++)
+		total += (double)st->fs_us[i];
+	if (total <= 0.0)
+		total = 1.0;
+	printf("ctl.steps %u\nctl.commands %u\n", st->steps, st->cmds);
+	for (unsigned int i = 0; i < 5; i++)
+		if (st->fs_us[i])
+			printf("ctl.fs.%s %.1f %%\n", ctl_fs_state_name(i),
+			       100.0 * (double)st->fs_us[i] / total);
+	for (int b = 0; b < 12; b++)
+		if (st->reason_us[b])
+			printf("ctl.reason.%s %.1f %%\n", reasons[b],
+			       100.0 * (double)st->reason_us[b] / total);
+	printf("ctl.faults_seen 0x%x\n", st->fault_union);
+	if (st->last_road_class < SIM_ROAD_CLASSES)
+		printf("ctl.road_class %c\n", sim_road_class_letter(st->last_road_class));
+	else
+		printf("ctl.road_class -\n");
+}
+
 static int run_offline(const struct cli_args *a)
 {
 	struct sim_vehicle_params vp;
@@ -164,16 +226,21 @@ static int run_offline(const struct cli_args *a)
 		o.trace_every = 10;
 	}
 	if (a->use_ctl) {
-		fprintf(stderr, "scooter-sim: --ctl: the control core is not linked yet\n");
-		rc = -ENOSYS;
-		goto out_trace;
+		rc = run_ctl(&sc, &vp, &o, &m);
+		if (rc < 0)
+			goto out_trace;
+		printf("scenario %s\nvehicle %s\ncontrol suspd core (ctl_params_default)\n",
+		       a->scenario, vp.name);
+		print_ctl_stats(&ctl->stats);
+	} else {
+		rc = sim_offline_run(&sc, &vp, &o, &m);
+		if (rc < 0) {
+			fprintf(stderr, "scooter-sim: run failed: %s\n", strerror(-rc));
+			goto out_trace;
+		}
+		printf("scenario %s\nvehicle %s\ncontrol fixed %.3f\n", a->scenario, vp.name,
+		       a->fixed);
 	}
-	rc = sim_offline_run(&sc, &vp, &o, &m);
-	if (rc < 0) {
-		fprintf(stderr, "scooter-sim: run failed: %s\n", strerror(-rc));
-		goto out_trace;
-	}
-	printf("scenario %s\nvehicle %s\ncontrol fixed %.3f\n", a->scenario, vp.name, a->fixed);
 	sim_metrics_print(stdout, &m);
 out_trace:
 	if (trace)

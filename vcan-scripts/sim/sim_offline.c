@@ -30,6 +30,7 @@ void sim_offline_sensors(const struct sim_vehicle *v, const struct sim_scenario 
 		ret->travel_mm[i] = v->obs.travel_m[i] * 1e3;
 		ret->accel_vert_m_per_s2[i] = v->obs.axle_acc_m_per_s2[i];
 		ret->temp_c[i] = sc->temp_c;
+		ret->damper_act[i] = v->damper[i].act;
 	}
 	ret->speed_kph = v->speed_m_per_s * 3.6;
 	ret->accel_long_m_per_s2 = v->accel_m_per_s2;
@@ -62,6 +63,8 @@ int sim_offline_run(const struct sim_scenario *sc, const struct sim_vehicle_para
 	rc = sim_vehicle_init(&v, vp, &sc->road, 0.0, o->fixed, sc->temp_c);
 	if (rc < 0)
 		return rc;
+	/* The sensors read the scenario's speed from the first instant on. */
+	v.speed_m_per_s = sim_scenario_speed_at(sc, 0.0, &v.accel_m_per_s2);
 	rc = sim_metrics_init(&acc, &v, 1.0 / dt);
 	if (rc < 0)
 		return rc;

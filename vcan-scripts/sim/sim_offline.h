@@ -34,6 +34,7 @@ struct sim_sensors {
 	double temp_c[SIM_AXLES];	       /* oil */
 	bool brake;			       /* braking event in progress */
 	double distance_m;
+	struct sim_damper_setting damper_act[SIM_AXLES]; /* acting positions, fractions */
 };
 
 /*

@@ -53,8 +53,9 @@ struct sim_road_profile {
 
 /*
  * Synthesise a profile at least length_m long, grid dx_m, band [n_min, n_max] cycles/m, with
- * the PSD level gd0_m3 and phases from seed. Returns 0, -EINVAL for a non-positive or
- * non-finite argument or n_max above the grid's Nyquist frequency, -ENOMEM.
+ * the PSD level gd0_m3 and phases from seed. *p is overwritten (free an old profile first)
+ * and left empty on failure. Returns 0, -EINVAL for a non-positive or non-finite argument or
+ * n_max above the grid's Nyquist frequency, -ENOMEM.
  */
 int sim_road_profile_make(struct sim_road_profile *p, double gd0_m3, double length_m, double dx_m,
 			  double n_min, double n_max, uint64_t seed);

@@ -1,0 +1,101 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * sim_cli: exit status 2 for usage errors, 1 for unreadable or invalid files, 0 for a run,
+ * passive and with the control core; the metrics go to stdout.
+ */
+#include <check.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sim/sim_cli.h"
+
+static int run(int argc, const char *const *argv)
+{
+	char *args[16];
+	int rc;
+
+	for (int i = 0; i < argc; i++)
+		args[i] = strdup(argv[i]);
+	args[argc] = NULL;
+	/* Keep Check's output clean: the metrics and messages go to /dev/null. */
+	ck_assert_ptr_nonnull(freopen("/dev/null", "w", stdout));
+	ck_assert_ptr_nonnull(freopen("/dev/null", "w", stderr));
+	rc = sim_cli_main(argc, args);
+	for (int i = 0; i < argc; i++)
+		free(args[i]);
+	return rc;
+}
+
+START_TEST(test_usage)
+{
+	static const char *const none[] = { "scooter-sim" };
+	static const char *const what[] = { "scooter-sim", "fly" };
+	static const char *const noscn[] = { "scooter-sim", "offline" };
+	static const char *const badfix[] = { "scooter-sim", "offline", "--scenario",
+					      "x",	     "--fixed", "2" };
+	static const char *const badcls[] = { "scooter-sim", "offline", "--scenario",
+					      "x",	     "--class", "Z" };
+
+	ck_assert_int_eq(run(1, none), 2);
+	ck_assert_int_eq(run(2, what), 2);
+	ck_assert_int_eq(run(2, noscn), 2);
+	ck_assert_int_eq(run(6, badfix), 2);
+	ck_assert_int_eq(run(6, badcls), 2);
+}
+END_TEST
+
+START_TEST(test_files)
+{
+	static const char *const missing[] = { "scooter-sim", "offline", "--scenario",
+					       "/nonexistent.scn" };
+	static const char *const badveh[] = { "scooter-sim", "offline",
+					      "--scenario",  "vcan-scripts/scenarios/bump.scn",
+					      "--vehicle",   "/nonexistent.conf" };
+
+	ck_assert_int_eq(run(4, missing), 1);
+	ck_assert_int_eq(run(6, badveh), 1);
+}
+END_TEST
+
+START_TEST(test_runs)
+{
+	static const char *const passive[] = { "scooter-sim", "offline",
+					       "--scenario",  "vcan-scripts/scenarios/bump.scn",
+					       "--fixed",     "0.3",
+					       "--speed",     "15" };
+	static const char *const core[] = { "scooter-sim",
+					    "offline",
+					    "--scenario",
+					    "vcan-scripts/scenarios/random.scn",
+					    "--ctl",
+					    "--class",
+					    "B",
+					    "--seed",
+					    "4" };
+
+	ck_assert_int_eq(run(8, passive), 0);
+	ck_assert_int_eq(run(9, core), 0);
+}
+END_TEST
+
+int main(void)
+{
+	Suite *s = suite_create("sim_cli");
+	TCase *tc = tcase_create("cli");
+	SRunner *sr;
+	int failed;
+
+	tcase_set_timeout(tc, 30);
+	tcase_add_test(tc, test_usage);
+	tcase_add_test(tc, test_files);
+	tcase_add_test(tc, test_runs);
+	suite_add_tcase(s, tc);
+	sr = srunner_create(s);
+	srunner_set_fork_status(sr, CK_FORK);
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

@@ -1,0 +1,199 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Offline adapter between the simulator and the pure control core: sample scheduling at the
+ * bus rates, stepping, and mapping commands to the simulated dampers. Simulated time only;
+ * must not read a clock or do I/O.
+ */
+#include "sim/sim_ctl.h"
+
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+double sim_ctl_fraction(const struct ctl_damper_params *d, double act)
+{
+	double span = d->act_max - d->act_min;
+
+	return span > 0.0 ? (act - d->act_min) / span : 0.0;
+}
+
+double sim_ctl_units(const struct ctl_damper_params *d, double frac)
+{
+	return d->act_min + frac * (d->act_max - d->act_min);
+}
+
+/* The damper's own fraction (0 softest) for a commanded value in its units. */
+static double damper_fraction(const struct ctl_damper_params *d, double act)
+{
+	double f = sim_ctl_fraction(d, act);
+
+	return d->invert ? 1.0 - f : f;
+}
+
+static void to_fractions(const struct ctl_damper_params *d, const struct ctl_setting *s,
+			 struct sim_damper_setting *ret)
+{
+	ret->comp_low = damper_fraction(d, s->comp_ls);
+	ret->comp_high = damper_fraction(d, d->has_hs ? s->comp_hs : s->comp_ls);
+	ret->rebound = damper_fraction(d, s->rebound);
+}
+
+int sim_ctl_init(struct sim_ctl *c, const struct ctl_params *p, uint64_t seed)
+{
+	int rc;
+
+	memset(c, 0, sizeof(*c));
+	c->p = *p;
+	c->noise = (struct sim_ctl_noise){
+		.stroke_mm = 0.05,
+		.accel_m_s2 = 0.05,
+		.speed_kph = 0.05,
+		.stroke_q_mm = 0.01,
+		.accel_q_m_s2 = 0.001,
+		.speed_q_kph = 0.01,
+		.temp_q_c = 1.0,
+	};
+	sim_rng_seed(&c->rng, seed);
+	rc = ctl_init(&c->st, &c->p);
+	if (rc < 0)
+		return rc;
+	/* The safe setting is in the core's 'larger = firmer' terms: re-invert for the damper. */
+	for (int i = 0; i < SIM_AXLES && i < p->n_axles; i++) {
+		const struct ctl_damper_params *d = &p->axle[i].damper;
+		struct ctl_setting s = p->axle[i].safe;
+
+		if (d->invert) {
+			s.comp_ls = d->act_min + d->act_max - s.comp_ls;
+			s.comp_hs = d->act_min + d->act_max - s.comp_hs;
+			s.rebound = d->act_min + d->act_max - s.rebound;
+		}
+		to_fractions(d, &s, &c->cmd[i]);
+	}
+	return 0;
+}
+
+void sim_ctl_opts(struct sim_ctl *c, struct sim_offline_opts *o)
+{
+	memset(o, 0, sizeof(*o));
+	for (int i = 0; i < SIM_AXLES; i++)
+		o->fixed[i] = c->cmd[i];
+	o->ctl = sim_ctl_callback;
+	o->ctl_ctx = c;
+	o->ctl_period_us = SIM_CTL_PERIOD_US;
+}
+
+/* True when role sig is configured and a sample is due at now; schedules the next one. */
+static bool due(struct sim_ctl *c, int sig, uint64_t now)
+{
+	const struct ctl_signal_params *sp = &c->p.sig[sig];
+
+	if (!sp->present || sp->cycle_us == 0 || now < c->next_us[sig])
+		return false;
+	c->next_us[sig] += sp->cycle_us;
+	if (c->next_us[sig] <= now)
+		c->next_us[sig] = now + sp->cycle_us;
+	return true;
+}
+
+static void put(struct ctl_sample *arr, uint8_t *n, unsigned int max, uint64_t rx, double v)
+{
+	if (*n >= max)
+		return;
+	arr[*n] = (struct ctl_sample){ .rx_us = rx, .value = v };
+	(*n)++;
+}
+
+/* A sensor reads within its mechanical range only. */
+static double clamp(double v, double lo, double hi)
+{
+	return v < lo ? lo : v > hi ? hi : v;
+}
+
+/* A reading: truth plus noise of sigma, quantised to q (0 = no quantisation). */
+static double read(struct sim_ctl *c, double truth, double sigma, double q)
+{
+	double v = truth + (sigma > 0.0 ? sigma * sim_rng_gauss(&c->rng) : 0.0);
+
+	return q > 0.0 ? q * round(v / q) : v;
+}
+
+static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now)
+{
+	const struct sim_ctl_noise *nz = &c->noise;
+
+	struct ctl_inputs *in = &c->in;
+
+	for (int i = 0; i < SIM_AXLES && i < c->p.n_axles; i++) {
+		const struct ctl_axle_params *ax = &c->p.axle[i];
+		double v = ax->stroke_kind == CTL_STROKE_SHOCK ? s->stroke_mm[i] : s->travel_mm[i];
+		double full = ax->stroke_kind == CTL_STROKE_SHOCK
+				      ? ax->travel_mm / ax->leverage_ratio
+				      : ax->travel_mm;
+
+		if (due(c, CTL_SIG_STROKE0 + i, now))
+			put(in->stroke[i], &in->n_stroke[i], CTL_IN_MAX_STROKE, now,
+			    clamp(read(c, v, nz->stroke_mm, nz->stroke_q_mm), 0.0, full));
+		if (due(c, CTL_SIG_ACCEL0 + i, now))
+			put(in->accel[i], &in->n_accel[i], CTL_IN_MAX_OTHER, now,
+			    read(c, s->accel_vert_m_per_s2[i], nz->accel_m_s2, nz->accel_q_m_s2));
+		if (due(c, CTL_SIG_TEMP0 + i, now))
+			put(in->temp[i], &in->n_temp[i], CTL_IN_MAX_OTHER, now,
+			    read(c, s->temp_c[i], 0.0, nz->temp_q_c));
+		if (due(c, CTL_SIG_DAMPER0 + i, now))
+			put(in->damper[i], &in->n_damper[i], CTL_IN_MAX_OTHER, now,
+			    sim_ctl_units(&ax->damper, ax->damper.invert
+							       ? 1.0 - s->damper_act[i].comp_low
+							       : s->damper_act[i].comp_low));
+	}
+	if (due(c, CTL_SIG_SPEED, now))
+		put(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, now,
+		    fmax(0.0, read(c, s->speed_kph, nz->speed_kph, nz->speed_q_kph)));
+	if (due(c, CTL_SIG_BRAKE, now))
+		put(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, now, s->brake ? 1.0 : 0.0);
+}
+
+static void account(struct sim_ctl *c, uint64_t dt_us)
+{
+	const struct ctl_output *o = &c->out;
+
+	if (o->fs_state < 5)
+		c->stats.fs_us[o->fs_state] += dt_us;
+	for (int b = 0; b < 12; b++)
+		if (o->reason & (1u << b))
+			c->stats.reason_us[b] += dt_us;
+	c->stats.fault_union |= o->fault;
+	c->stats.last_mode_switches = o->mode_switches;
+	c->stats.last_road_class = o->road_class;
+}
+
+int sim_ctl_callback(void *ctx, const struct sim_sensors *s,
+		     struct sim_damper_setting ret[SIM_AXLES], int *ret_mode)
+{
+	struct sim_ctl *c = ctx;
+	uint64_t now = SIM_CTL_T0_US + s->now_us;
+	int rc;
+
+	if (!c->started) {
+		for (int k = 0; k < CTL_SIG_COUNT; k++)
+			c->next_us[k] = now;
+		c->last_step_us = now;
+		c->started = true;
+	}
+	ctl_inputs_clear(&c->in);
+	collect(c, s, now);
+	rc = ctl_step(&c->st, &c->in, now, &c->out);
+	if (rc < 0)
+		return rc;
+	account(c, now - c->last_step_us);
+	c->last_step_us = now;
+	c->stats.steps++;
+	if (c->out.cmd_due) {
+		for (int i = 0; i < SIM_AXLES && i < c->out.n_axles; i++)
+			to_fractions(&c->p.axle[i].damper, &c->out.axle[i].cmd, &c->cmd[i]);
+		c->stats.cmds++;
+	}
+	for (int i = 0; i < SIM_AXLES; i++)
+		ret[i] = c->cmd[i];
+	*ret_mode = (int)c->out.mode_switches;
+	return 0;
+}
