@@ -116,6 +116,8 @@ enum plaus_verdict plaus_sample(struct plaus *p, const struct plaus_cfg *c, doub
 	count_missing(p, c, rx_us);
 	p->last_rx_us = rx_us;
 
+	if (e2e_status != E2E_STATUS_CRC_ERROR && e2e_status != E2E_STATUS_WRONG_SEQUENCE)
+		p->last_alive_us = rx_us;
 	switch ((enum e2e_status)e2e_status) {
 	case E2E_STATUS_CRC_ERROR:
 	case E2E_STATUS_WRONG_SEQUENCE:
@@ -155,10 +157,13 @@ enum plaus_verdict plaus_sample(struct plaus *p, const struct plaus_cfg *c, doub
 	return PLAUS_ACCEPT;
 }
 
-/* The timeout runs from the last sample received (content judged separately), or from init. */
+/*
+ * The timeout runs from the last sample that arrived intact (its content is judged separately,
+ * by the pending time), or from init. A frame failing its E2E check counts as not arrived.
+ */
 static uint64_t last_seen(const struct plaus *p)
 {
-	return p->last_rx_us > p->last_good_us ? p->last_rx_us : p->last_good_us;
+	return p->last_alive_us > p->last_good_us ? p->last_alive_us : p->last_good_us;
 }
 
 void plaus_tick(struct plaus *p, const struct plaus_cfg *c, uint64_t now_us)

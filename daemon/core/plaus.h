@@ -11,8 +11,8 @@
  * sample of the run is confirm_us old; OK/PENDING/RECOVERING/WAITING -> FAULT at once on a timeout
  * or stuck-at; FAULT -> RECOVERING on a good sample; RECOVERING -> FAULT on a bad one, -> OK once
  * recover_n good samples were seen and recover_hold_us passed since the first of them.
- * The timeout runs from the last sample received, good or bad (communication loss); bad content
- * is confirmed by the pending time instead.
+ * The timeout runs from the last sample received with a good E2E status (a frame failing E2E
+ * counts as missing), whatever its content; bad content is confirmed by the pending time.
  */
 #ifndef SUSPD_PLAUS_H
 #define SUSPD_PLAUS_H
@@ -50,9 +50,10 @@ struct plaus {
 	uint8_t state; /* enum ctl_sig_state */
 	uint8_t cause; /* PLAUS_CAUSE_* of the current or last fault */
 	bool have_value;
-	double value;	       /* last good value */
-	uint64_t last_rx_us;   /* last sample taken in (good or bad) */
-	uint64_t last_good_us; /* last good sample (init time before the first) */
+	double value;		/* last good value */
+	uint64_t last_rx_us;	/* last sample taken in (good or bad) */
+	uint64_t last_alive_us; /* last sample that passed E2E; the timeout runs from here */
+	uint64_t last_good_us;	/* last good sample (init time before the first) */
 	uint64_t pending_since_us;
 	uint64_t good_since_us;
 	uint32_t good_run;

@@ -58,22 +58,32 @@ static void fill(struct bench *b, unsigned int k)
 		       (35.0 + 20.0 * sin(2 * M_PI * 15.0 * s)) / 2.0);
 		sample(b->in.accel[0], &b->in.n_accel[0], t, 9.81 + 2.0 * sin(2 * M_PI * 3.0 * s));
 		sample(b->in.accel[1], &b->in.n_accel[1], t, 9.81 + 2.0 * sin(2 * M_PI * 3.3 * s));
-		if (t % 20000 == 0) {
-			sample(b->in.speed, &b->in.n_speed, t, 30.0);
-			sample(b->in.brake, &b->in.n_brake, t, 1.0);
+		if (t % 10000 == 0) {
 			sample(b->in.damper[0], &b->in.n_damper[0], t, 10.0);
 			sample(b->in.damper[1], &b->in.n_damper[1], t, 10.0);
 		}
+		if (t % 20000 == 0) {
+			sample(b->in.speed, &b->in.n_speed, t, 30.0);
+			sample(b->in.brake, &b->in.n_brake, t, 1.0);
+		}
 		if (t % 100000 == 0) {
+			sample(b->in.mode_req, &b->in.n_mode_req, t, CTL_MODE_AUTO);
 			sample(b->in.temp[0], &b->in.n_temp[0], t, 60.0);
 			sample(b->in.temp[1], &b->in.n_temp[1], t, 62.0);
 		}
 	}
 }
 
-static int run(struct bench *b, unsigned int k, unsigned long steps, double *ret_ns)
+/*
+ * Step `steps` times with k stroke samples per axle, timing only ctl_step() itself. The
+ * result is the mean per step over the whole run and the lowest mean over batches of 1000
+ * (the machine is shared: the best batch is the least disturbed one).
+ */
+static int run(struct bench *b, unsigned int k, unsigned long steps, double *ret_mean_ns,
+	       double *ret_best_ns)
 {
-	uint64_t ns = 0;
+	uint64_t ns = 0, batch = 0;
+	double best = 1e30;
 
 	for (unsigned long i = 0; i < steps; i++) {
 		b->t += (uint64_t)k * STROKE_US;
@@ -85,8 +95,15 @@ static int run(struct bench *b, unsigned int k, unsigned long steps, double *ret
 		if (rc)
 			return rc;
 		ns += t2 - t1;
+		batch += t2 - t1;
+		if ((i + 1) % 1000 == 0) {
+			if ((double)batch / 1000.0 < best)
+				best = (double)batch / 1000.0;
+			batch = 0;
+		}
 	}
-	*ret_ns = (double)ns / (double)steps;
+	*ret_mean_ns = (double)ns / (double)steps;
+	*ret_best_ns = best;
 	return 0;
 }
 
@@ -94,7 +111,7 @@ static int bench_main(void)
 {
 	struct bench *b = calloc(1, sizeof(*b));
 	char msg[160];
-	double ns1, ns5;
+	double ns1, ns5, best1, best5;
 	int rc;
 
 	if (!b)
@@ -114,7 +131,7 @@ static int bench_main(void)
 	}
 	b->t = 1000000;
 	/* warm up: road estimate, recovery holds, temperatures */
-	rc = run(b, 1, 5000, &ns1);
+	rc = run(b, 1, 5000, &ns1, &best1);
 	if (rc || (b->out.reason & ALL_OVERLAYS) != ALL_OVERLAYS || b->out.fs_state != CTL_FS_OK) {
 		fprintf(stderr, "bench_ctl: overlays not all active: reason 0x%x fs %s\n",
 			(unsigned)b->out.reason, ctl_fs_state_name(b->out.fs_state));
@@ -123,8 +140,8 @@ static int bench_main(void)
 	}
 
 	struct mallinfo2 m0 = mallinfo2();
-	rc = run(b, 1, 400000, &ns1);
-	rc = rc ? rc : run(b, 5, 100000, &ns5);
+	rc = run(b, 1, 400000, &ns1, &best1);
+	rc = rc ? rc : run(b, 5, 100000, &ns5, &best5);
 	struct mallinfo2 m1 = mallinfo2();
 
 	if (rc || (b->out.reason & ALL_OVERLAYS) != ALL_OVERLAYS) {
@@ -136,9 +153,12 @@ static int bench_main(void)
 	long d_bytes = (long)m1.uordblks - (long)m0.uordblks;
 	long d_mmap = (long)m1.hblks - (long)m0.hblks;
 
-	printf("ctl_step, all overlays active (reason 0x%03x), 1 stroke sample/axle: %.0f ns\n",
-	       (unsigned)b->out.reason, ns1);
-	printf("ctl_step, all overlays active, 5 stroke samples/axle (10 ms tick): %.0f ns\n", ns5);
+	printf("ctl_step, all overlays active (reason 0x%03x), 1 stroke sample/axle: %.0f ns "
+	       "(mean of 400000), %.0f ns (best batch of 1000)\n",
+	       (unsigned)b->out.reason, ns1, best1);
+	printf("ctl_step, all overlays active, 5 stroke samples/axle (10 ms tick): %.0f ns "
+	       "(mean of 100000), %.0f ns (best batch of 1000)\n",
+	       ns5, best5);
 	printf("ctl_state size: %zu bytes (caller-owned)\n", sizeof(struct ctl_state));
 	printf("heap across the timed loops (mallinfo2): in-use delta %ld bytes, mmap blocks delta "
 	       "%ld, allocations %s\n",

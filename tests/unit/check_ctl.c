@@ -55,6 +55,11 @@ static struct rig *rig_new(void)
 	for (int s = 0; s < CTL_SIG_COUNT; s++)
 		if (s != CTL_SIG_SPEED)
 			r->p.sig[s].max_rate_per_s = 0.0;
+	r->p.sig[CTL_SIG_MODE_REQ].cycle_us = 0; /* requests are events here */
+	r->p.sig[CTL_SIG_DAMPER0].cycle_us = 20000;
+	r->p.sig[CTL_SIG_DAMPER1].cycle_us = 20000;
+	r->p.sig[CTL_SIG_TEMP0].cycle_us = 100000;
+	r->p.sig[CTL_SIG_TEMP1].cycle_us = 100000;
 	return r;
 }
 
@@ -984,18 +989,30 @@ END_TEST
 START_TEST(test_fs_e2e_errors)
 {
 	struct rig *r = rig_ready();
+	uint64_t last = r->t;
 
+	/* a frame failing E2E counts as missing: the 6 ms timeout runs from the last good one */
 	r->stroke_e2e[0] = E2E_STATUS_CRC_ERROR;
 	rig_run(r, STROKE_US);
-	uint64_t t_bad = r->t;
 	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_PENDING);
 	ck_assert(r->out.fault & CTL_FAULT_E2E);
 	r->stroke_e2e[0] = E2E_STATUS_WRONG_SEQUENCE;
-	rig_run_to(r, t_bad + 40000 - STROKE_US);
+	rig_run_to(r, last + 3 * STROKE_US - STROKE_US);
 	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
 	rig_run(r, STROKE_US);
 	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
 	ck_assert(r->out.fault & CTL_FAULT_E2E);
+	ck_assert(r->out.fault & CTL_FAULT_TIMEOUT);
+	free(r);
+
+	/* one bad frame among good ones: pending, cleared after N good ones */
+	r = rig_ready();
+	r->stroke_e2e[0] = E2E_STATUS_CRC_ERROR;
+	rig_run(r, STROKE_US);
+	r->stroke_e2e[0] = E2E_STATUS_OK;
+	rig_run(r, STROKE_US * r->p.recover_n);
+	ck_assert_uint_eq(r->out.sig_state[CTL_SIG_STROKE0], CTL_SIG_OK);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
 	free(r);
 
 	/* LOST: used, counted as missing */
@@ -1007,7 +1024,7 @@ START_TEST(test_fs_e2e_errors)
 	ck_assert_uint_eq(r->out.n_missing, miss + 1);
 	/* REPEATED: dropped as a duplicate, so the timeout runs */
 	r->stroke_e2e[0] = E2E_STATUS_REPEATED;
-	uint64_t last = r->t;
+	last = r->t;
 	rig_run(r, 3 * STROKE_US - STROKE_US);
 	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
 	rig_run(r, STROKE_US);
@@ -1160,7 +1177,7 @@ START_TEST(test_fs_damper_fault_keeps_commanding)
 	r->damper_fault[1] = false;
 	rig_run(r, 40000);
 	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
-	/* the damper status frame lost */
+	/* the damper status frame lost (and temperature, brake) */
 	r->feed_other = false;
 	rig_run(r, 400000);
 	ck_assert(r->out.fault & CTL_FAULT_DAMPER_STATUS);
