@@ -399,7 +399,7 @@ uint64_t ctl_next_deadline_us(const struct ctl_state *st);
 /* Clear every count of a ctl_inputs (cheaper than clearing the whole structure). */
 void ctl_inputs_clear(struct ctl_inputs *in);
 
-/* Name of a fail-safe state, mode bit or signal for reports; never NULL. */
+/* Name of a fail-safe state (enum ctl_fs_state) or a signal (enum ctl_sig) for reports; never NULL. */
 const char *ctl_fs_state_name(unsigned int fs_state);
 const char *ctl_sig_name(unsigned int sig);
 
