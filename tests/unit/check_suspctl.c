@@ -198,9 +198,16 @@ START_TEST(test_program)
 	size_t got = 0;
 	pid_t pid;
 
+	const char *fork_mode = getenv("CK_FORK");
+
 	snprintf(path, sizeof(path), "%s/bin/suspctl", b && *b ? b : "build/host");
 	if (access(path, X_OK) != 0) {
 		fprintf(stderr, "check_suspctl: %s not built, program test not run\n", path);
+		return;
+	}
+	/* CK_FORK=no is how tests/check-cross runs under qemu-user, where fork() hangs. */
+	if (fork_mode && strcmp(fork_mode, "no") == 0) {
+		fprintf(stderr, "check_suspctl: CK_FORK=no, program test not run\n");
 		return;
 	}
 	ck_assert_int_eq(pipe(pipefd), 0);
@@ -220,6 +227,11 @@ START_TEST(test_program)
 	close(pipefd[0]);
 	ck_assert_int_eq(waitpid(pid, &status, 0), pid);
 	ck_assert(WIFEXITED(status));
+	if (WEXITSTATUS(status) == 127) {
+		/* exec failed: e.g. a cross-built program without binfmt_misc */
+		fprintf(stderr, "check_suspctl: cannot run %s here, program test not run\n", path);
+		return;
+	}
 	ck_assert_int_eq(WEXITSTATUS(status), 0);
 	ck_assert_double_eq_tol(json_get(buf, "wheel_rate_n_per_mm"), 9.6, 1e-9);
 	/* and the usage exit status */
