@@ -12,6 +12,7 @@
 #include <stdlib.h>
 
 #include "sim/sim_road.h"
+#include "sim/sim_validate.h"
 
 START_TEST(test_class_levels)
 {
@@ -40,60 +41,39 @@ START_TEST(test_class_levels)
 }
 END_TEST
 
-/* Hann-windowed periodogram of z[0..m) (spacing dx) at spatial frequency n, one-sided. */
-static double periodogram(const double *z, size_t m, double dx, double n, double wss)
-{
-	double complex acc = 0.0;
-
-	for (size_t j = 0; j < m; j++) {
-		double w = 0.5 - 0.5 * cos(2.0 * M_PI * (double)j / (double)(m - 1));
-
-		acc += w * z[j] * cexp(-2.0 * M_PI * I * n * (double)j * dx);
-	}
-	return 2.0 * dx * creal(acc * conj(acc)) / wss;
-}
-
 START_TEST(test_profile_psd_matches_class)
 {
 	/* Vector table: class, seed. */
 	static const int cases[][2] = { { 1, 3 }, { 2, 11 }, { 4, 12345 } };
-	const double dx = 0.02, win = 160.0;
-	size_t m = (size_t)(win / dx);
-	double *z = malloc(m * sizeof(*z));
-
-	ck_assert_ptr_nonnull(z);
 	for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); c++) {
 		struct sim_road_profile p;
-		double g0 = sim_road_class_gd0_m3(cases[c][0]), var = 0.0, wss = 0.0, ratio = 0.0;
+		double g0 = sim_road_class_gd0_m3(cases[c][0]), var = 0.0, ratio;
 		double want_var = g0 * SIM_ROAD_N0 * SIM_ROAD_N0 *
 				  (1.0 / SIM_ROAD_N_MIN - 1.0 / SIM_ROAD_N_MAX);
-		int nb = 0;
 
 		ck_assert_int_eq(sim_road_profile_make(&p, g0, 300.0, SIM_ROAD_DX_M, SIM_ROAD_N_MIN,
 						       SIM_ROAD_N_MAX, (uint64_t)cases[c][1]),
 				 0);
-		for (size_t j = 0; j < m; j++) {
-			double w = 0.5 - 0.5 * cos(2.0 * M_PI * (double)j / (double)(m - 1));
-
-			/* Start off-grid, 37.3 m in: interpolation and a window not the period. */
-			z[j] = sim_road_profile_height_m(&p, 37.3 + (double)j * dx, NULL);
-			wss += w * w;
-		}
 		/* Over the whole synthesis period, the variance is the PSD's integral. */
 		for (size_t j = 0; j < p.n; j++)
 			var += p.z_m[j] * p.z_m[j];
 		var /= (double)p.n;
 		ck_assert_double_eq_tol(var, want_var, 0.03 * want_var);
-		/* Mean of periodogram / class PSD over 0.05-5 cycles/m in 0.01 steps. */
-		for (double n = 0.05; n <= 5.0; n += 0.01, nb++)
-			ratio += periodogram(z, m, dx, n, wss) / sim_road_psd_m3(g0, n);
-		ratio /= nb;
+		/* Sampled off-grid from 37.3 m over 160 m: interpolation, a window not the period. */
+		ck_assert_int_eq(sim_validate_psd_ratio(&p, 37.3, 160.0, 0.02, 0.05, 5.0, &ratio),
+				 0);
 		ck_assert_msg(fabs(ratio - 1.0) < 0.15, "class %c: PSD ratio %g",
 			      sim_road_class_letter(cases[c][0]), ratio);
 		ck_assert_int_eq(sim_road_class_of_gd0(ratio * g0), cases[c][0]);
+		/* Each octave with 32 or more lines follows the -2 slope too. */
+		for (double lo = 0.32; lo < 4.0; lo *= 2.0) {
+			ck_assert_int_eq(
+				sim_validate_psd_ratio(&p, 37.3, 160.0, 0.02, lo, 2.0 * lo, &ratio),
+				0);
+			ck_assert_msg(fabs(ratio - 1.0) < 0.35, "octave %g: ratio %g", lo, ratio);
+		}
 		sim_road_profile_free(&p);
 	}
-	free(z);
 }
 END_TEST
 

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "sim/sim_road.h"
+#include "sim/sim_validate.h"
 #include "sim/sim_vehicle.h"
 
 static const struct sim_damper_setting mid[SIM_AXLES] = { { 0.5, 0.5, 0.5 }, { 0.5, 0.5, 0.5 } };
@@ -41,6 +42,7 @@ static void linear_vehicle(struct sim_vehicle_params *p, double k, double c, boo
 		a->spring.coil.preload_m = 0.0;
 		a->spring.lr.ratio = 1.0;
 		a->spring.wheel_travel_m = 0.150;
+		a->tyre_contact_m = 0.0; /* point contact: the closed forms assume it */
 		if (rigid)
 			a->unsprung_mass_kg = 0.0;
 		linear_damper(&a->damper, c);
@@ -54,70 +56,23 @@ static void setup(void)
 	sim_road_init(&flat);
 }
 
-/* Upward zero crossings and peaks of x(t) - x0 over a free response. */
-struct response {
-	double cross_t[64];
-	int n_cross;
-	double peak[64];
-	int n_peak;
-};
-
-static void measure(struct sim_vehicle *v, int axle, double x0, double x_start, double t_end,
-		    struct response *r)
-{
-	double prev = x_start, prev2 = prev, t_prev = 0.0;
-
-	memset(r, 0, sizeof(*r));
-	while (v->t_s < t_end) {
-		double x;
-
-		sim_vehicle_step(v, &flat, SIM_VEHICLE_DT_S, 0.0, 0.0);
-		x = v->obs.travel_m[axle] - x0;
-		if (prev < 0.0 && x >= 0.0 && r->n_cross < 64)
-			r->cross_t[r->n_cross++] = t_prev + SIM_VEHICLE_DT_S * (-prev / (x - prev));
-		/* Parabolic peak through three samples. */
-		if (prev > prev2 && prev >= x && prev > 0.0 && r->n_peak < 64) {
-			double den = prev2 - 2.0 * prev + x;
-
-			r->peak[r->n_peak++] = prev - 0.125 * (prev2 - x) * (prev2 - x) / den;
-		}
-		prev2 = prev;
-		prev = x;
-		t_prev = v->t_s;
-	}
-}
-
 START_TEST(test_free_response_fn_zeta)
 {
 	/* Vector table: spring rate, damping coefficient. */
-	static const double cases[][2] = { { 20e3, 200.0 }, { 50e3, 300.0 }, { 25e3, 500.0 } };
-	struct sim_vehicle_params p;
-	struct sim_vehicle v;
-	struct response r;
+	static const double cases[][2] = {
+		{ 20e3, 200.0 }, { 50e3, 300.0 }, { 25e3, 500.0 }, { 25e3, 1500.0 }
+	};
 
 	for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); c++) {
-		double k = cases[c][0], cd = cases[c][1], m, fn, zeta, td, delta, zm, fm;
+		struct sim_validate_free r;
 
-		linear_vehicle(&p, k, cd, true);
-		ck_assert_int_eq(sim_vehicle_init(&v, &p, &flat, 0.0, mid, 20.0), 0);
-		m = v.static_load_n[SIM_FRONT] / SIM_G;
-		fn = sqrt(k / m) / (2.0 * M_PI);
-		zeta = cd / (2.0 * sqrt(k * m));
-		/* Push the front axle 10 mm down (pure front mode when decoupled). */
-		v.st.theta_rad -= 0.010 / p.wheelbase_m;
-		v.st.z_m -= 0.010 * v.b_m / p.wheelbase_m;
-		measure(&v, SIM_FRONT, v.static_travel_m[SIM_FRONT], 0.010, 1.5, &r);
-		ck_assert_int_ge(r.n_cross, 3);
-		ck_assert_int_ge(r.n_peak, 3);
-		td = (r.cross_t[r.n_cross - 1] - r.cross_t[0]) / (r.n_cross - 1);
-		delta = log(r.peak[0] / r.peak[1]);
-		zm = delta / sqrt(4.0 * M_PI * M_PI + delta * delta);
-		fm = 1.0 / td / sqrt(1.0 - zm * zm);
-		ck_assert_double_eq_tol(fm, fn, 0.01 * fn);
-		ck_assert_double_eq_tol(zm, zeta, 0.01 * zeta);
-		/* The rear, not displaced, stays put when decoupled. */
-		ck_assert_double_eq_tol(v.obs.travel_m[SIM_REAR], v.static_travel_m[SIM_REAR],
-					1e-9);
+		ck_assert_int_eq(sim_validate_free_response(cases[c][0], cases[c][1], &r), 0);
+		/* The front's sprung share of the escooter: 92 kg x 0.45 m / 1 m. */
+		ck_assert_double_eq_tol(r.mass_kg, 92.0 * 0.45, 0.05);
+		ck_assert_double_eq_tol(r.fn_formula_hz, sqrt(cases[c][0] / r.mass_kg) / (2 * M_PI),
+					1e-12);
+		ck_assert_double_eq_tol(r.fn_meas_hz, r.fn_formula_hz, 0.01 * r.fn_formula_hz);
+		ck_assert_double_eq_tol(r.zeta_meas, r.zeta_formula, 0.01 * r.zeta_formula);
 	}
 }
 END_TEST
@@ -334,7 +289,8 @@ START_TEST(test_liftoff_curb_drop)
 	ck_assert_int_eq(sim_vehicle_init(&v, &p, &r, 0.0, mid, 20.0), 0);
 	while (v.x_m < 3.0 + 2.0) {
 		sim_vehicle_step(&v, &r, SIM_VEHICLE_DT_S, 7.0, 0.0);
-		if (v.x_m < 3.0)
+		/* The contact patch reaches the edge half its length early. */
+		if (v.x_m < 3.0 - 0.5 * p.axle[SIM_FRONT].tyre_contact_m)
 			ck_assert(v.obs.in_contact[SIM_FRONT]);
 		if (t_off < 0.0 && !v.obs.in_contact[SIM_FRONT])
 			t_off = v.t_s;

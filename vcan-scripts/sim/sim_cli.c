@@ -16,6 +16,7 @@
 #include "sim/sim_offline.h"
 #include "sim/sim_road.h"
 #include "sim/sim_scenario.h"
+#include "sim/sim_validate.h"
 #include "sim/sim_vehicle.h"
 
 struct cli_args {
@@ -28,7 +29,8 @@ struct cli_args {
 
 static void usage(FILE *f)
 {
-	fprintf(f, "usage: scooter-sim offline --scenario FILE [--fixed U | --ctl]\n"
+	fprintf(f, "usage: scooter-sim validate\n"
+		   "       scooter-sim offline --scenario FILE [--fixed U | --ctl]\n"
 		   "                          [--vehicle escooter|naked|FILE] [--speed KPH]\n"
 		   "                          [--class A-H] [--seed N] [--trace FILE]\n"
 		   "  --fixed U   passive run, every adjuster at fraction U of its range (0..1,\n"
@@ -254,6 +256,16 @@ int sim_cli_main(int argc, char **argv)
 {
 	struct cli_args a;
 
+	if (argc == 2 && strcmp(argv[1], "validate") == 0) {
+		int bad = sim_validate_print(stdout);
+
+		if (bad < 0) {
+			fprintf(stderr, "scooter-sim: validate: %s\n", strerror(-bad));
+			return 1;
+		}
+		printf("validate: %s\n", bad ? "FAILED" : "all checks passed");
+		return bad ? 1 : 0;
+	}
 	if (argc < 2 || strcmp(argv[1], "offline") != 0) {
 		usage(stderr);
 		return 2;

@@ -54,6 +54,7 @@ int sim_ctl_init(struct sim_ctl *c, const struct ctl_params *p, uint64_t seed)
 		.temp_q_c = 1.0,
 	};
 	sim_rng_seed(&c->rng, seed);
+	c->mode_req = CTL_MODE_AUTO;
 	rc = ctl_init(&c->st, &c->p);
 	if (rc < 0)
 		return rc;
@@ -148,6 +149,8 @@ static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now
 	if (due(c, CTL_SIG_SPEED, now))
 		put(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, now,
 		    fmax(0.0, read(c, s->speed_kph, nz->speed_kph, nz->speed_q_kph)));
+	if (due(c, CTL_SIG_MODE_REQ, now))
+		put(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, now, c->mode_req);
 	if (due(c, CTL_SIG_BRAKE, now))
 		put(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, now, s->brake ? 1.0 : 0.0);
 }

@@ -3,7 +3,8 @@
  * The real control core (core/ctl.h) as a sim_offline controller: turns the simulated
  * sensors into the samples the bus would carry, each role at its cycle time from the core's
  * parameters (stroke and body acceleration 2 ms, speed and brake 20 ms, damper status 20 ms,
- * oil temperature at sig[].cycle_us), with simulated receive times; steps the core every
+ * oil temperature and the dashboard's mode request (mode_req, CTL_MODE_AUTO by default) at
+ * sig[].cycle_us), with simulated receive times; steps the core every
  * SIM_CTL_PERIOD_US; and, whenever the core says a command frame is due, hands its settings
  * (actuator units) to the simulated dampers as fractions of [act_min, act_max], where the
  * actuator lag of sim_damper applies. No E2E (status "none") and no bus errors: the offline
@@ -59,6 +60,7 @@ struct sim_ctl {
 	uint64_t last_step_us;
 	struct sim_damper_setting cmd[SIM_AXLES]; /* last command, fractions */
 	struct sim_ctl_stats stats;
+	double mode_req; /* what the dashboard requests: a mode index or CTL_MODE_AUTO */
 	bool started;
 };
 

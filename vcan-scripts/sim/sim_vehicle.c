@@ -63,6 +63,7 @@ void sim_vehicle_params_escooter(struct sim_vehicle_params *p)
 	f->topout_rate_n_per_m = 1e6;
 	f->tyre_rate_n_per_m = 30e3;
 	f->tyre_damping_ns_per_m = 50.0;
+	f->tyre_contact_m = 0.05;
 	f->damper = (struct sim_damper_params){
 		.comp_low_min_ns_per_m = 200.0,
 		.comp_low_max_ns_per_m = 2500.0,
@@ -85,6 +86,7 @@ void sim_vehicle_params_escooter(struct sim_vehicle_params *p)
 	r->topout_rate_n_per_m = 1e6;
 	r->tyre_rate_n_per_m = 30e3;
 	r->tyre_damping_ns_per_m = 50.0;
+	r->tyre_contact_m = 0.05;
 	/* Shaft-side coefficients: the wheel sees them divided by LR^2 = 4. */
 	r->damper = f->damper;
 	r->damper.comp_low_min_ns_per_m = 600.0;
@@ -185,6 +187,9 @@ static int check_axle(const struct sim_axle_params *a, const char *which, struct
 	if (a->unsprung_mass_kg > 0.0 && !in_range(a->tyre_rate_n_per_m, 1e3, 1e7))
 		return sim_kv_fail(err, 0, "%s.tyre_rate: %g N/m out of [1e3, 1e7]", which,
 				   a->tyre_rate_n_per_m);
+	if (!in_range(a->tyre_contact_m, 0.0, 0.5))
+		return sim_kv_fail(err, 0, "%s.tyre_contact_mm: %g out of [0, 500]", which,
+				   a->tyre_contact_m * 1e3);
 	if (!in_range(a->tyre_damping_ns_per_m, 0.0, 1e5) ||
 	    !in_range(a->bumpstop_damping_ns_per_m, 0.0, 1e6))
 		return sim_kv_fail(err, 0, "%s: tyre or bump-stop damping out of range", which);
@@ -272,6 +277,7 @@ static const struct key_def axle_keys[] = {
 	AK("topout_rate_n_per_mm", topout_rate_n_per_m, 1e3, 10.0, 1e5),
 	AK("tyre_rate_n_per_mm", tyre_rate_n_per_m, 1e3, 1.0, 1e4),
 	AK("tyre_damping_ns_per_m", tyre_damping_ns_per_m, 1.0, 0.0, 1e5),
+	AK("tyre_contact_mm", tyre_contact_m, 1e-3, 0.0, 500.0),
 	AK("damper.comp_low_min_ns_per_m", damper.comp_low_min_ns_per_m, 1.0, 1.0, 1e6),
 	AK("damper.comp_low_max_ns_per_m", damper.comp_low_max_ns_per_m, 1.0, 1.0, 1e6),
 	AK("damper.comp_high_min_ns_per_m", damper.comp_high_min_ns_per_m, 1.0, 1.0, 1e6),
@@ -432,16 +438,31 @@ struct road_in {
 	double z[SIM_AXLES], v[SIM_AXLES];
 };
 
+/* Points of the contact-patch average (Simpson weights over the contact length). */
+#define PATCH_POINTS 5
+
 static void road_at(const struct sim_vehicle *v, const struct sim_road *r, double x, double speed,
 		    struct road_in *ret)
 {
+	static const double w[PATCH_POINTS] = { 1.0 / 12, 4.0 / 12, 2.0 / 12, 4.0 / 12, 1.0 / 12 };
 	double pos[SIM_AXLES] = { x, x - v->p.wheelbase_m };
 
 	for (int i = 0; i < SIM_AXLES; i++) {
-		double slope;
+		double len = v->p.axle[i].tyre_contact_m, slope, z = 0.0, sl = 0.0;
 
-		ret->z[i] = sim_road_height_m(r, pos[i], &slope);
-		ret->v[i] = slope * speed;
+		if (len <= 0.0) {
+			ret->z[i] = sim_road_height_m(r, pos[i], &slope);
+			ret->v[i] = slope * speed;
+			continue;
+		}
+		for (int k = 0; k < PATCH_POINTS; k++) {
+			double xk = pos[i] + len * ((double)k / (PATCH_POINTS - 1) - 0.5);
+
+			z += w[k] * sim_road_height_m(r, xk, &slope);
+			sl += w[k] * slope;
+		}
+		ret->z[i] = z;
+		ret->v[i] = sl * speed;
 	}
 }
 

@@ -47,6 +47,7 @@ struct sim_axle_params {
 	double topout_rate_n_per_m;	  /* below 0 travel */
 	double tyre_rate_n_per_m;
 	double tyre_damping_ns_per_m;
+	double tyre_contact_m; /* road averaged over this length (enveloping); 0 = point */
 	struct sim_damper_params damper; /* at the shock shaft */
 };
 
