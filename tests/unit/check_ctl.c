@@ -725,6 +725,122 @@ START_TEST(test_anti_dive_min_on_dwell)
 }
 END_TEST
 
+static void pressure_brake(struct ctl_params *p)
+{
+	p->brake_kind = CTL_BRAKE_PRESSURE;
+	p->sig[CTL_SIG_BRAKE].max = 100.0;
+}
+
+START_TEST(test_anti_dive_pressure)
+{
+	struct rig *r = rig_manual(pressure_brake);
+
+	set_speed(r, 30.0);
+	r->brake = 2.9; /* below the 3 bar entry */
+	rig_run(r, 200000);
+	ck_assert(!(r->out.reason & CTL_REASON_ANTI_DIVE));
+	r->brake = 3.0;
+	rig_run(r, 40000);
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	/* 10 bar predicts 5 m/s^2 (0.5 per bar), more than measured (0): dF = 375 N */
+	r->brake = 10.0;
+	rig_run(r, 40000);
+	ck_assert_double_eq_tol(r->out.load_transfer_n, 100.0 * 5.0 * 0.9 / 1.2, 1e-9);
+	/* k = 375/735: front +3.06 -> 8, rear rebound +2.04 -> 8 */
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 8.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 8.0);
+	/* 1.6 bar keeps it (leave at 1.5), 1.5 drops it */
+	r->brake = 1.6;
+	rig_run(r, 200000);
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	r->brake = 1.5;
+	rig_run(r, 40000);
+	ck_assert(!(r->out.reason & CTL_REASON_ANTI_DIVE));
+	ck_assert_double_eq(r->out.load_transfer_n, 0.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_anti_dive_without_speed)
+{
+	struct rig *r = rig_manual(NULL);
+
+	set_speed(r, 30.0);
+	r->feed_speed = false;
+	rig_run(r, 100000);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	/* the switch alone, with the assumed 3 m/s^2: dF = 225 N, k = 0.306: +1.84, +1.22 */
+	r->brake = 1.0;
+	rig_run(r, 40000);
+	ck_assert(r->out.reason & CTL_REASON_ANTI_DIVE);
+	ck_assert_double_eq_tol(r->out.load_transfer_n, 225.0, 1e-9);
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 7.0);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 7.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_speed_implausible)
+{
+	struct rig *r = rig_ready();
+
+	set_speed(r, 20.0);
+	/* the speed sensor jumps to 80 km/h (outside 0..60 + 5) */
+	r->speed_kph = r->speed_cur = 80.0;
+	uint64_t t_bad = 0;
+	while (!t_bad) {
+		rig_run(r, STROKE_US);
+		if (r->out.sig_state[CTL_SIG_SPEED] == CTL_SIG_PENDING)
+			t_bad = r->t;
+	}
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	ck_assert_double_eq(r->out.speed_kph, 20.0); /* last good value */
+	rig_run_to(r, t_bad + 40000 - STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_OK);
+	rig_run(r, STROKE_US);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	ck_assert(r->out.fault & CTL_FAULT_SPEED);
+	ck_assert(r->out.fault & CTL_FAULT_RANGE);
+	ck_assert(r->out.reason & CTL_REASON_NO_SPEED);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_fs_accel_loss_drops_law)
+{
+	struct rig *r = rig_law(CTL_LAW_ADD, false);
+
+	ck_assert(r->out.reason & CTL_REASON_LAW);
+	r->p.sig[CTL_SIG_ACCEL0].present = false; /* the rig stops sending it */
+	rig_run(r, 3 * STROKE_US);
+	ck_assert(!(r->out.reason & CTL_REASON_LAW));
+	ck_assert(r->out.fault & CTL_FAULT_ACCEL);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	ck_assert_double_eq(r->out.axle[0].body_vel_m_s, 0.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_mode_request_timeout)
+{
+	struct rig *r = rig_new();
+
+	r->p.sig[CTL_SIG_MODE_REQ].cycle_us = 100000;
+	rig_init(r);
+	rig_step(r);
+	request_mode(r, 2);
+	uint64_t t_req = r->t;
+	ck_assert_uint_eq(r->out.mode, 2);
+	rig_run_to(r, t_req + 300000 - STROKE_US);
+	ck_assert(!(r->out.fault & CTL_FAULT_MODE_REQ));
+	rig_run(r, STROKE_US);
+	ck_assert(r->out.fault & CTL_FAULT_MODE_REQ);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_DEGRADED);
+	ck_assert_uint_eq(r->out.mode, 2); /* the last request stays */
+	free(r);
+}
+END_TEST
+
 START_TEST(test_priority_brake_during_bottom_out)
 {
 	struct rig *r = rig_braking(4.9);
@@ -855,7 +971,16 @@ START_TEST(test_law_add_and_clip)
 	r->accel[0] = 3.0;
 	ramp(r, 0, r->travel_mm[0], 300.0, 20000);
 	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 0.0);
+	/* priority: the top-out guard acts on the law's result. Extending fast while the body
+	 * accelerates down: ADD gives c_min (0) on the rebound, the guard adds its 4 on top */
+	rig_run(r, 1000000);
+	r->accel[0] = -3.0;
+	ramp(r, 0, 50.0, -1500.0, 20000);
+	ck_assert(r->out.reason & CTL_REASON_TOP_OUT);
+	ck_assert(r->out.reason & CTL_REASON_LAW);
+	ck_assert_double_eq(r->out.axle[0].cmd.rebound, 0.0 + 4.0);
 	/* the law is off in a manual mode */
+	rig_run(r, 400000);
 	request_mode(r, 1);
 	ck_assert(!(r->out.reason & CTL_REASON_LAW));
 	free(r);
@@ -1505,6 +1630,8 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_anti_dive_load_transfer);
 	tcase_add_test(tc, test_anti_dive_decel_thresholds_and_dwell);
 	tcase_add_test(tc, test_anti_dive_min_on_dwell);
+	tcase_add_test(tc, test_anti_dive_pressure);
+	tcase_add_test(tc, test_anti_dive_without_speed);
 	tcase_add_test(tc, test_priority_brake_during_bottom_out);
 	tcase_add_test(tc, test_top_out_with_anti_dive_adds);
 	tcase_add_test(tc, test_temp_compensation);
@@ -1525,6 +1652,9 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_fs_recovery_needs_n_samples);
 	tcase_add_test(tc, test_fs_bad_sample_during_recovery);
 	tcase_add_test(tc, test_fs_speed_loss_speed_independent);
+	tcase_add_test(tc, test_fs_speed_implausible);
+	tcase_add_test(tc, test_fs_accel_loss_drops_law);
+	tcase_add_test(tc, test_mode_request_timeout);
 	tcase_add_test(tc, test_fs_damper_fault_keeps_commanding);
 	tcase_add_test(tc, test_fs_bus_states);
 	tcase_add_test(tc, test_fs_startup_no_stroke);
