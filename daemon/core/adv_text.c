@@ -171,3 +171,15 @@ int adv_text_fail(char *msg, size_t len, const char *field, double value, const 
 	adv_text_str(&t, why);
 	return -EINVAL;
 }
+
+const char *adv_text_indexed(char *buf, size_t len, const char *base, unsigned index)
+{
+	struct adv_text t;
+
+	adv_text_init(&t, buf, len);
+	adv_text_str(&t, base);
+	adv_text_chr(&t, '[');
+	adv_text_int(&t, (long long)index);
+	adv_text_chr(&t, ']');
+	return buf;
+}

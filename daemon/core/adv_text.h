@@ -48,6 +48,9 @@ void adv_text_num_g(struct adv_text *t, double v);
  */
 int adv_text_fail(char *msg, size_t len, const char *field, double value, const char *why);
 
+/* "base[index]" into buf[len] (for a field name in a message); returns buf. */
+const char *adv_text_indexed(char *buf, size_t len, const char *base, unsigned index);
+
 /* Length the text needs without its NUL (as snprintf returns). */
 size_t adv_text_len(const struct adv_text *t);
 

@@ -135,6 +135,7 @@ enum sag_verdict sag_classify(double sag_pct, struct sag_band band, double swap_
 
 int sag_setup_check(const struct sag_setup *s, char *msg, size_t msg_len)
 {
+	char name[40];
 	uint32_t i;
 	int err = spring_model_check(&s->model, msg, msg_len);
 
@@ -153,8 +154,10 @@ int sag_setup_check(const struct sag_setup *s, char *msg, size_t msg_len)
 		double r = s->spring_rates_n_per_m[i];
 
 		if (!isfinite(r) || r <= 0.0 || r > 1e8)
-			return adv_text_fail(msg, msg_len, "spring_rates_n_per_m[i]", r,
-					     "must be > 0 and <= 1e8");
+			return adv_text_fail(
+				msg, msg_len,
+				adv_text_indexed(name, sizeof(name), "spring_rates_n_per_m", i), r,
+				"must be > 0 and <= 1e8");
 	}
 	return 0;
 }

@@ -438,6 +438,7 @@ static int check_dual(const struct check_ctx *c, const struct spring_dual *d)
 
 static int check_table(const struct check_ctx *c, const struct spring_table *t)
 {
+	char name[32];
 	uint32_t i;
 	int err;
 
@@ -448,11 +449,12 @@ static int check_table(const struct check_ctx *c, const struct spring_table *t)
 	if (t->force_n[0] != 0.0)
 		return check_fail(c, "table.force_n[0]", t->force_n[0], "must be 0");
 	for (i = 1; i < t->n; i++) {
-		err = check_range(c, "table.defl_m[i]", t->defl_m[i], t->defl_m[i - 1], true,
-				  LENGTH_MAX_M);
+		err = check_range(c, adv_text_indexed(name, sizeof(name), "table.defl_m", i),
+				  t->defl_m[i], t->defl_m[i - 1], true, LENGTH_MAX_M);
 		if (!err)
-			err = check_range(c, "table.force_n[i]", t->force_n[i], t->force_n[i - 1],
-					  false, FORCE_MAX_N);
+			err = check_range(c,
+					  adv_text_indexed(name, sizeof(name), "table.force_n", i),
+					  t->force_n[i], t->force_n[i - 1], false, FORCE_MAX_N);
 		if (err)
 			return err;
 	}
@@ -502,6 +504,7 @@ static int check_hydro(const struct check_ctx *c, const struct spring_hydro *h)
 
 static int check_lr(const struct check_ctx *c, const struct spring_leverage *lr)
 {
+	char name[32];
 	uint32_t i;
 	int err;
 
@@ -518,10 +521,11 @@ static int check_lr(const struct check_ctx *c, const struct spring_leverage *lr)
 	if (lr->travel_m[0] != 0.0)
 		return check_fail(c, "lr.travel_m[0]", lr->travel_m[0], "must be 0");
 	for (i = 0; i < lr->n; i++) {
-		err = check_range(c, "lr.ratio_tab[i]", lr->ratio_tab[i], 0.1, false, 10.0);
+		err = check_range(c, adv_text_indexed(name, sizeof(name), "lr.ratio_tab", i),
+				  lr->ratio_tab[i], 0.1, false, 10.0);
 		if (!err && i > 0)
-			err = check_range(c, "lr.travel_m[i]", lr->travel_m[i], lr->travel_m[i - 1],
-					  true, LENGTH_MAX_M);
+			err = check_range(c, adv_text_indexed(name, sizeof(name), "lr.travel_m", i),
+					  lr->travel_m[i], lr->travel_m[i - 1], true, LENGTH_MAX_M);
 		if (err)
 			return err;
 	}

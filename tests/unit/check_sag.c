@@ -84,6 +84,14 @@ START_TEST(test_swap_not_preload_40pct)
 	struct sag_advice a;
 
 	ck_assert_int_eq(sag_setup_check(&s, NULL, 0), 0);
+	{
+		char msg[96];
+		struct sag_setup bad = s;
+
+		bad.spring_rates_n_per_m[2] = 0.0;
+		ck_assert_int_eq(sag_setup_check(&bad, msg, sizeof(msg)), -EINVAL);
+		ck_assert_str_eq(msg, "spring_rates_n_per_m[2]: 0 must be > 0 and <= 1e8");
+	}
 	/* sag scales as 1/k: 80 N/mm brings 40 % to 25 % */
 	ck_assert_double_eq_tol(sag_rate_needed_n_per_m(&s.model, 32 * MM, 20 * MM), 80e3, 1e-3);
 	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 32 * MM, &a), 0);

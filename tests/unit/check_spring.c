@@ -315,7 +315,7 @@ static const struct bad_case bad_cases[] = {
 	{ "lr.ratio: 0 must be >= 0.1", spoil_lr },
 	{ "wheel_travel_m: 0 must be > 0", spoil_travel },
 	{ "kind: 42", spoil_kind },
-	{ "lr.travel_m[i]: 0.04 must be > 0.05", spoil_lr_table },
+	{ "lr.travel_m[2]: 0.04 must be > 0.05", spoil_lr_table },
 };
 
 START_TEST(test_check_messages)
