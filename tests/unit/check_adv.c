@@ -275,6 +275,13 @@ START_TEST(test_procedure_through_facade)
 	ck_assert(r.have_proc_advice[0]);
 	ck_assert_double_eq_tol(r.proc_advice[0].sag_pct, 27.5, 1e-6);
 	ck_assert_int_eq(r.proc_advice[0].verdict, SAG_VERDICT_IN_BAND);
+	/* an unknown speed is not a standstill */
+	fd.s.speed_kph = NAN;
+	hold(&fd, 0.05);
+	ck_assert_int_eq(adv_service_request(&st, fd.s.t_us, SAG_REQ_START),
+			 SAG_RESP_REJECT_MOVING);
+	fd.s.speed_kph = 0.0;
+	hold(&fd, 0.05);
 	/* restart, then roll away: aborted, and adv_feed says the response changed */
 	ck_assert_int_eq(adv_service_request(&st, fd.s.t_us, SAG_REQ_START), SAG_RESP_DO_L1);
 	fd.s.speed_kph = 4.0;
