@@ -7,6 +7,7 @@
 #include "core/adv.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -151,6 +152,22 @@ int adv_init(struct adv_state *st, const struct adv_params *p)
 	return 0;
 }
 
+/*
+ * Bounds of a plausible conditioned sample; anything outside is treated as invalid (travel,
+ * velocity) or unknown (speed, oil temperature), or as no deceleration, so that nothing absurd
+ * is learned and saved.
+ */
+#define SPEED_MAX_KPH	   300.0
+#define DECEL_MAX_M_PER_S2 50.0
+#define VEL_MAX_M_PER_S	   20.0
+#define OIL_MIN_C	   -60.0
+#define OIL_MAX_C	   250.0
+
+static bool plausible(double v, double lo, double hi)
+{
+	return isfinite(v) && v >= lo && v <= hi;
+}
+
 bool adv_feed(struct adv_state *st, const struct adv_sample *s)
 {
 	struct diag_input in;
@@ -158,17 +175,25 @@ bool adv_feed(struct adv_state *st, const struct adv_sample *s)
 	int i;
 
 	in.t_us = s->t_us;
-	in.speed_kph = s->speed_kph;
+	in.speed_kph = plausible(s->speed_kph, 0.0, SPEED_MAX_KPH) ? s->speed_kph : NAN;
 	in.brake = s->brake;
-	in.decel_m_per_s2 = s->decel_m_per_s2;
+	in.decel_m_per_s2 = plausible(s->decel_m_per_s2, -DECEL_MAX_M_PER_S2, DECEL_MAX_M_PER_S2)
+				    ? s->decel_m_per_s2
+				    : 0.0;
 	for (i = 0; i < ADV_AXLES; i++) {
-		x[i] = s->valid[i] ? s->travel_mm[i] / 1000.0 : NAN;
-		v[i] = s->valid[i] ? s->velocity_mm_per_s[i] / 1000.0 : NAN;
+		double travel = st->p.setup[i].model.wheel_travel_m;
+		bool ok = s->valid[i] &&
+			  plausible(s->travel_mm[i] / 1000.0, -0.5 * travel, 1.5 * travel) &&
+			  plausible(s->velocity_mm_per_s[i] / 1000.0, -VEL_MAX_M_PER_S,
+				    VEL_MAX_M_PER_S);
+
+		x[i] = ok ? s->travel_mm[i] / 1000.0 : NAN;
+		v[i] = ok ? s->velocity_mm_per_s[i] / 1000.0 : NAN;
 		in.travel_m[i] = x[i];
 		in.velocity_m_per_s[i] = v[i];
-		in.valid[i] = s->valid[i];
-		in.oil_c[i] = s->oil_c[i];
-		if (s->valid[i])
+		in.valid[i] = ok;
+		in.oil_c[i] = plausible(s->oil_c[i], OIL_MIN_C, OIL_MAX_C) ? s->oil_c[i] : NAN;
+		if (ok)
 			sag_est_feed(&st->est[i], &st->p.est, s->t_us, x[i], v[i], s->speed_kph,
 				     s->brake, s->decel_m_per_s2);
 		else
@@ -784,7 +809,7 @@ static void get_stat(struct rd *r, struct sag_stat *s, uint32_t n_cap)
 {
 	s->n = get_u32(r);
 	s->mean_m = get_f64_in(r, -1.0, 2.0);
-	s->var_m2 = get_f64_in(r, 0.0, 1.0);
+	s->var_m2 = get_f64_in(r, 0.0, 4.0);
 	/* A smaller cap in the new parameters: keep the values, cap the weight. */
 	if (s->n > n_cap)
 		s->n = n_cap;
@@ -811,9 +836,9 @@ static void get_axle(struct rd *r, struct sag_est *e, struct diag_axle *a, uint3
 	a->packing_events = get_u32(r);
 	a->packing_max_rise_m = get_f64_in(r, 0.0, 2.0);
 	a->dive_events = get_u32(r);
-	a->dive_ratio_sum = get_f64_in(r, 0.0, 1e12);
+	a->dive_ratio_sum = get_f64_in(r, 0.0, DBL_MAX);
 	a->dive_last_m = get_f64_in(r, -2.0, 2.0);
-	a->dive_last_pred_m = get_f64_in(r, 0.0, 2.0);
+	a->dive_last_pred_m = get_f64_in(r, 0.0, DBL_MAX);
 }
 
 int adv_state_load(struct adv_state *st, const uint8_t *buf, size_t len)

@@ -28,7 +28,9 @@
  * One conditioned sample, as the daemon gets it from the control core's conditioned output.
  * Wheel travel from top-out (rear already multiplied by the leverage ratio), velocity positive
  * in compression. oil_c NaN when unknown. A sample with valid[i] false is ignored for that
- * axle. speed_kph NaN when unknown: then nothing is learned from the sample, and the guided
+ * axle, and so is an implausible one (non-finite; travel outside -50..150 % of the wheel
+ * travel; |velocity| above 20 m/s). speed_kph NaN when unknown (as is any value outside
+ * 0..300): then nothing is learned from the sample, and the guided
  * procedure treats it as moving (refuses to start, aborts); do not pass 0 for an unknown
  * speed. Time must not go backwards; a gap over 1 s restarts the transient tracking.
  */

@@ -461,6 +461,49 @@ START_TEST(test_text_buffer)
 }
 END_TEST
 
+/* Garbage in: NaN, infinities, huge values, time jumps. Nothing may crash, the report stays
+ * renderable and the state saves and loads. */
+START_TEST(test_garbage_samples)
+{
+	static const double odd[] = { NAN, INFINITY, -INFINITY, 1e300, -1e300,
+				      0.0, -5.0,     25.0,	80.0,  200.0 };
+	static uint8_t buf[4096];
+	struct adv_params p = adv_params_default();
+	struct adv_sample s = { 0 };
+	struct adv_report r;
+	char text[4096];
+	uint32_t x = 12345;
+	int i, k, n;
+
+	ck_assert_int_eq(adv_init(&st, &p), 0);
+	for (i = 0; i < 200000; i++) {
+		x = x * 1103515245u + 12345u;
+		s.t_us += (x >> 28) == 0 ? 5000000 : 2000;
+		for (k = 0; k < ADV_AXLES; k++) {
+			s.travel_mm[k] = odd[(x >> (4 + k)) % 10];
+			s.velocity_mm_per_s[k] = odd[(x >> (8 + k)) % 10] * 10.0;
+			s.valid[k] = (x >> (12 + k)) & 1;
+			s.oil_c[k] = odd[(x >> (14 + k)) % 10];
+		}
+		s.speed_kph = odd[(x >> 16) % 10];
+		s.brake = (x >> 20) & 1;
+		s.decel_m_per_s2 = odd[(x >> 21) % 10];
+		adv_feed(&st, &s);
+		if (i % 5000 == 0)
+			adv_service_request(&st, s.t_us, (enum sag_proc_req)((x >> 24) % 6));
+	}
+	adv_report(&st, &r);
+	ck_assert_uint_lt(adv_report_text(&r, text, sizeof(text)), sizeof(text));
+	ck_assert_uint_gt(strlen(text), 0);
+	adv_status_text(&r, text, sizeof(text));
+	ck_assert(isfinite(r.distance_km));
+	n = adv_state_save(&st, buf, sizeof(buf));
+	ck_assert_int_gt(n, 0);
+	ck_assert_int_eq(adv_init(&st2, &p), 0);
+	ck_assert_int_eq(adv_state_load(&st2, buf, (size_t)n), 0);
+}
+END_TEST
+
 static Suite *adv_suite(void)
 {
 	Suite *s = suite_create("adv");
@@ -474,6 +517,7 @@ static Suite *adv_suite(void)
 	tcase_add_test(tc, test_diag_through_facade);
 	tcase_add_test(tc, test_procedure_through_facade);
 	tcase_add_test(tc, test_style_change);
+	tcase_add_test(tc, test_garbage_samples);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("state");
 	tcase_set_timeout(tc, 30);
