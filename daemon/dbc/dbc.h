@@ -87,41 +87,44 @@ struct dbc_mux_range {
 
 struct dbc_message;
 
+/* Fields typed uint8_t hold the enum named in their comment (kept small: a file may have
+ * tens of thousands of signals). The first group is what decoding reads. */
 struct dbc_signal {
-	const char *name;
-	const char *unit;    /* "" if none */
-	const char *comment; /* NULL if none */
-	const struct dbc_message *message;
-	uint32_t index;	     /* position in message->signals */
-	uint32_t line;	     /* line of its SG_ */
-	uint16_t start_bit;  /* as written in the DBC */
-	uint8_t length_bits; /* 1..64 */
-	enum dbc_byte_order byte_order;
+	/* Private to the codec: the bit layout, computed at parse time. */
+	uint64_t priv_mask;
+	uint16_t priv_word_byte; /* byte index of the 64-bit window (padded buffer) */
+	uint8_t priv_shift;
+	bool priv_wide;		/* shift + length > 64: one more byte */
+	uint32_t priv_end_byte; /* bytes needed to hold the signal (first byte + span) */
+	uint8_t byte_order;	/* enum dbc_byte_order */
+	uint8_t value_type;	/* enum dbc_value_type */
 	bool is_signed;
-	enum dbc_value_type value_type;
+	uint8_t length_bits; /* 1..64 */
+	uint8_t mux_role;    /* enum dbc_mux_role */
+	bool has_start_value;
+	uint16_t start_bit; /* as written in the DBC */
 	double factor;
 	double offset;
-	double min; /* physical; min == max means "no range" */
-	double max;
-	enum dbc_mux_role mux_role;
 	/* For (multiplexed) signals: the switch that selects it and the values that do. */
 	const struct dbc_signal *mux_switch;
 	const struct dbc_mux_range *mux_ranges;
 	uint32_t n_mux_ranges;
-	bool has_start_value;
+	uint32_t priv_n_select;
+	const struct dbc_mux_range *priv_select; /* switches: every value a signal selects */
+
+	const char *name;
+	const char *unit;    /* "" if none */
+	const char *comment; /* NULL if none */
+	const struct dbc_message *message;
+	uint32_t index; /* position in message->signals */
+	uint32_t line;	/* line of its SG_ */
+	double min;	/* physical; min == max means "no range" */
+	double max;
 	double start_value_raw; /* GenSigStartValue (a raw value); 0 if none */
 	const char *const *receivers;
-	uint32_t n_receivers;
 	const struct dbc_value_desc *values; /* sorted by raw */
+	uint32_t n_receivers;
 	uint32_t n_values;
-	/* Private to the codec: the bit layout, computed at parse time. */
-	uint32_t priv_end_byte;	 /* bytes needed to hold the signal (first byte + span) */
-	uint16_t priv_word_byte; /* byte index of the 64-bit window (padded buffer) */
-	uint8_t priv_shift;
-	bool priv_wide; /* shift + length > 64: one more byte */
-	uint64_t priv_mask;
-	const struct dbc_mux_range *priv_select; /* switches: every value a signal selects */
-	uint32_t priv_n_select;
 };
 
 struct dbc_message {

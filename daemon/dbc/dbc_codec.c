@@ -120,10 +120,19 @@ static inline void dbc_scale(const struct dbc_signal *sig, uint64_t bits, struct
 	}
 }
 
-static void dbc_pad_copy(uint8_t *buf, const uint8_t *data, size_t len)
+/* Only the pads and the bytes after len are zeroed: every window is masked to its field,
+ * and the field itself lies within len. */
+static inline void dbc_pad_copy(uint8_t *buf, const uint8_t *data, size_t len)
 {
-	memset(buf, 0, DBC_BUF);
-	memcpy(buf + DBC_PAD, data, len > DBC_MAX_FRAME_BYTES ? DBC_MAX_FRAME_BYTES : len);
+	if (len > DBC_MAX_FRAME_BYTES)
+		len = DBC_MAX_FRAME_BYTES;
+	memset(buf, 0, DBC_PAD);
+	if (len == 8) {
+		memcpy(buf + DBC_PAD, data, 8);
+	} else {
+		memcpy(buf + DBC_PAD, data, len);
+	}
+	memset(buf + DBC_PAD + len, 0, 8);
 }
 
 int dbc_signal_decode(const struct dbc_signal *sig, const uint8_t *data, size_t len,

@@ -17,8 +17,11 @@ struct dbc_arena {
 	size_t cap;
 };
 
+/* 16-byte aligned. */
 void *dbc_arena_alloc(struct dbc_arena *a, size_t size);
+/* Strings are packed without alignment. */
 char *dbc_arena_strndup(struct dbc_arena *a, const char *s, size_t n);
+char *dbc_arena_chars(struct dbc_arena *a, size_t n);
 void dbc_arena_free(struct dbc_arena *a);
 
 /* Growable array of elem-sized items; returns a pointer to the new zeroed item or NULL. */
@@ -28,6 +31,8 @@ struct dbc_vec {
 	size_t cap;
 };
 void *dbc_vec_push(struct dbc_vec *v, size_t elem);
+/* Room for n items without moving (large reservations cost address space, not memory). */
+int dbc_vec_reserve(struct dbc_vec *v, size_t elem, size_t n);
 void dbc_vec_free(struct dbc_vec *v);
 
 /* Open-addressing set of indices keyed by (text, scope); the caller keeps the keys. */
@@ -87,10 +92,40 @@ struct dbc_lex {
 };
 
 void dbc_lex_init(struct dbc_lex *lx, const char *text, size_t len);
-struct dbc_tok dbc_lex_next(struct dbc_lex *lx);
-const struct dbc_tok *dbc_lex_peek(struct dbc_lex *lx);
-bool dbc_tok_is(const struct dbc_tok *t, const char *word);
-bool dbc_tok_punct(const struct dbc_tok *t, char c);
+/* The next token, ignoring the peeked one: use dbc_lex_next(). */
+struct dbc_tok dbc_lex_scan(struct dbc_lex *lx);
+
+static inline struct dbc_tok dbc_lex_next(struct dbc_lex *lx)
+{
+	if (lx->has_peeked) {
+		lx->has_peeked = false;
+		return lx->peeked;
+	}
+	return dbc_lex_scan(lx);
+}
+
+static inline const struct dbc_tok *dbc_lex_peek(struct dbc_lex *lx)
+{
+	if (!lx->has_peeked) {
+		lx->peeked = dbc_lex_scan(lx);
+		lx->has_peeked = true;
+	}
+	return &lx->peeked;
+}
+
+/* Inline so that strlen() of a literal word is folded. */
+static inline bool dbc_tok_is(const struct dbc_tok *t, const char *word)
+{
+	size_t n = __builtin_strlen(word);
+
+	return t->kind == DBC_TOK_IDENT && t->len == n && __builtin_memcmp(t->p, word, n) == 0;
+}
+
+static inline bool dbc_tok_punct(const struct dbc_tok *t, char c)
+{
+	return t->kind == DBC_TOK_PUNCT && t->p[0] == c;
+}
+
 /* Skips to just after the next ';' (or EOF). */
 void dbc_lex_skip_statement(struct dbc_lex *lx);
 
@@ -129,7 +164,9 @@ struct dbc_db {
 	size_t n_attr_defs;
 	struct dbc_attr_set *attr_sets;
 	size_t n_attr_sets;
-	uint64_t *by_id;		    /* (extended << 63 | id << 32 | index), sorted */
+	uint64_t *by_id;    /* (extended << 63 | id << 32 | index), sorted */
+	uint32_t *id_slots; /* open addressing: index + 1 of the first message with an id */
+	uint32_t id_mask;   /* slots - 1: a power of two, at least twice the messages */
 	const struct dbc_message **by_name; /* sorted by name */
 };
 

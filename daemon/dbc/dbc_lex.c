@@ -87,7 +87,7 @@ static size_t dbc_lex_number_len(const char *p, const char *end)
 	return (size_t)(q - p);
 }
 
-static struct dbc_tok dbc_lex_scan(struct dbc_lex *lx)
+struct dbc_tok dbc_lex_scan(struct dbc_lex *lx)
 {
 	struct dbc_tok t;
 
@@ -149,36 +149,6 @@ static struct dbc_tok dbc_lex_scan(struct dbc_lex *lx)
 	t.len = 1;
 	lx->cur++;
 	return t;
-}
-
-struct dbc_tok dbc_lex_next(struct dbc_lex *lx)
-{
-	if (lx->has_peeked) {
-		lx->has_peeked = false;
-		return lx->peeked;
-	}
-	return dbc_lex_scan(lx);
-}
-
-const struct dbc_tok *dbc_lex_peek(struct dbc_lex *lx)
-{
-	if (!lx->has_peeked) {
-		lx->peeked = dbc_lex_scan(lx);
-		lx->has_peeked = true;
-	}
-	return &lx->peeked;
-}
-
-bool dbc_tok_is(const struct dbc_tok *t, const char *word)
-{
-	size_t n = strlen(word);
-
-	return t->kind == DBC_TOK_IDENT && t->len == n && memcmp(t->p, word, n) == 0;
-}
-
-bool dbc_tok_punct(const struct dbc_tok *t, char c)
-{
-	return t->kind == DBC_TOK_PUNCT && t->p[0] == c;
 }
 
 void dbc_lex_skip_statement(struct dbc_lex *lx)

@@ -12,9 +12,26 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Gives back the unused part of a reservation (no copy for mmap'd blocks). */
+static void m_shrink(struct dbc_vec *v, size_t elem)
+{
+	void *p;
+
+	if (!v->n || v->n == v->cap)
+		return;
+	p = realloc(v->data, v->n * elem);
+	if (p) {
+		v->data = p;
+		v->cap = v->n;
+	}
+}
+
 static void m_move_arrays(struct dbc_pstate *ps)
 {
 	struct dbc_db *db = ps->db;
+
+	m_shrink(&ps->msgs, sizeof(struct dbc_message));
+	m_shrink(&ps->sigs, sizeof(struct dbc_signal));
 
 	db->messages = ps->msgs.data;
 	db->n_messages = ps->msgs.n;
@@ -367,6 +384,12 @@ static uint64_t m_id_key(uint32_t id, bool ext)
 	return (uint64_t)ext << 63 | (uint64_t)id << 32;
 }
 
+/* key: extended << 31 | id. */
+static inline uint32_t m_id_slot(const struct dbc_db *db, uint32_t key)
+{
+	return ((key * 0x9e3779b1u) >> 7) & db->id_mask;
+}
+
 static int m_indices(struct dbc_pstate *ps)
 {
 	struct dbc_db *db = ps->db;
@@ -381,6 +404,22 @@ static int m_indices(struct dbc_pstate *ps)
 		db->by_name[i] = &db->messages[i];
 	}
 	qsort(db->by_id, n, sizeof(*db->by_id), m_cmp_u64);
+	size_t slots = 16;
+	while (slots < 2 * n)
+		slots *= 2;
+	db->id_slots = calloc(slots, sizeof(*db->id_slots));
+	if (!db->id_slots)
+		return dbc_parse_nomem(ps);
+	db->id_mask = (uint32_t)(slots - 1);
+	/* In sorted order the first of equal ids comes first: it owns the slot. */
+	for (size_t i = 0; i < n; i++) {
+		if (i && (db->by_id[i] >> 32) == (db->by_id[i - 1] >> 32))
+			continue;
+		uint32_t k = m_id_slot(db, (uint32_t)(db->by_id[i] >> 32));
+		while (db->id_slots[k])
+			k = (k + 1) & db->id_mask;
+		db->id_slots[k] = (uint32_t)db->by_id[i] + 1;
+	}
 	qsort(db->by_name, n, sizeof(*db->by_name), m_cmp_name);
 	for (size_t i = 1; i < n; i++) {
 		if ((db->by_id[i] >> 32) != (db->by_id[i - 1] >> 32))
@@ -465,22 +504,20 @@ const char *dbc_version(const struct dbc_db *db)
 
 const struct dbc_message *dbc_message_find(const struct dbc_db *db, uint32_t id, bool extended)
 {
-	uint64_t key = m_id_key(id, extended);
-	size_t lo = 0, hi = db->n_messages;
+	uint32_t key = (uint32_t)extended << 31 | id;
 
 	if (id > 0x1fffffffu)
 		return NULL;
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
+	for (uint32_t k = m_id_slot(db, key);; k = (k + 1) & db->id_mask) {
+		uint32_t slot = db->id_slots[k];
+		const struct dbc_message *m;
 
-		if ((db->by_id[mid] & ~0xffffffffull) < key)
-			lo = mid + 1;
-		else
-			hi = mid;
+		if (!slot)
+			return NULL;
+		m = &db->messages[slot - 1];
+		if (m->id == id && m->extended == extended)
+			return m;
 	}
-	if (lo < db->n_messages && (db->by_id[lo] & ~0xffffffffull) == key)
-		return &db->messages[(uint32_t)db->by_id[lo]];
-	return NULL;
 }
 
 const struct dbc_message *dbc_message_by_name(const struct dbc_db *db, const char *name)

@@ -19,50 +19,61 @@
 			return -1;                                                                 \
 	} while (0)
 
-static const char *const dbc_keywords[] = {
-	"VERSION",
-	"NS_",
-	"NS_DESC_",
-	"BS_",
-	"BU_",
-	"VAL_TABLE_",
-	"BO_",
-	"SG_",
-	"BO_TX_BU_",
-	"CM_",
-	"BA_DEF_",
-	"BA_DEF_REL_",
-	"BA_DEF_DEF_",
-	"BA_DEF_DEF_REL_",
-	"BA_",
-	"BA_REL_",
-	"VAL_",
-	"SIG_VALTYPE_",
-	"SIG_GROUP_",
-	"EV_",
-	"ENVVAR_DATA_",
-	"SGTYPE_",
-	"SIG_TYPE_REF_",
-	"SG_MUL_VAL_",
-	"CAT_DEF_",
-	"CAT_",
-	"FILTER",
-	"SGTYPE_VAL_",
-	"BA_DEF_SGTYPE_",
-	"BA_SGTYPE_",
-	"SIGTYPE_VALTYPE_",
-	"BU_SG_REL_",
-	"BU_EV_REL_",
-	"BU_BO_REL_",
-	"EV_DATA_",
+#define DBC_KW(w)                                                                                  \
+	{                                                                                          \
+		w, sizeof(w) - 1                                                                   \
+	}
+static const struct {
+	const char *word;
+	uint32_t len;
+} dbc_keywords[] = {
+	DBC_KW("VERSION"),
+	DBC_KW("NS_"),
+	DBC_KW("NS_DESC_"),
+	DBC_KW("BS_"),
+	DBC_KW("BU_"),
+	DBC_KW("VAL_TABLE_"),
+	DBC_KW("BO_"),
+	DBC_KW("SG_"),
+	DBC_KW("BO_TX_BU_"),
+	DBC_KW("CM_"),
+	DBC_KW("BA_DEF_"),
+	DBC_KW("BA_DEF_REL_"),
+	DBC_KW("BA_DEF_DEF_"),
+	DBC_KW("BA_DEF_DEF_REL_"),
+	DBC_KW("BA_"),
+	DBC_KW("BA_REL_"),
+	DBC_KW("VAL_"),
+	DBC_KW("SIG_VALTYPE_"),
+	DBC_KW("SIG_GROUP_"),
+	DBC_KW("EV_"),
+	DBC_KW("ENVVAR_DATA_"),
+	DBC_KW("SGTYPE_"),
+	DBC_KW("SIG_TYPE_REF_"),
+	DBC_KW("SG_MUL_VAL_"),
+	DBC_KW("CAT_DEF_"),
+	DBC_KW("CAT_"),
+	DBC_KW("FILTER"),
+	DBC_KW("SGTYPE_VAL_"),
+	DBC_KW("BA_DEF_SGTYPE_"),
+	DBC_KW("BA_SGTYPE_"),
+	DBC_KW("SIGTYPE_VALTYPE_"),
+	DBC_KW("BU_SG_REL_"),
+	DBC_KW("BU_EV_REL_"),
+	DBC_KW("BU_BO_REL_"),
+	DBC_KW("EV_DATA_"),
 };
 
 bool dbc_parse_is_keyword(const struct dbc_tok *t)
 {
-	if (t->kind != DBC_TOK_IDENT || t->len < 2)
+	/* Every keyword is upper case and ends in '_', but VERSION and FILTER. */
+	if (t->kind != DBC_TOK_IDENT || t->len < 3 || t->len > 16 || t->p[0] < 'A' ||
+	    t->p[0] > 'Z' ||
+	    (t->p[t->len - 1] != '_' && t->p[t->len - 1] != 'N' && t->p[t->len - 1] != 'R'))
 		return false;
 	for (size_t i = 0; i < sizeof(dbc_keywords) / sizeof(dbc_keywords[0]); i++)
-		if (dbc_tok_is(t, dbc_keywords[i]))
+		if (t->len == dbc_keywords[i].len &&
+		    memcmp(t->p, dbc_keywords[i].word, t->len) == 0)
 			return true;
 	return false;
 }
@@ -209,15 +220,20 @@ static int p_string(struct dbc_pstate *ps, struct dbc_tok *ret, const char *what
 /* Copies a string token into the arena, undoing \" and \\ escapes. */
 static const char *p_strdup_tok(struct dbc_pstate *ps, const struct dbc_tok *t)
 {
-	char *s = dbc_arena_alloc(&ps->db->arena, (size_t)t->len + 1);
+	char *s = dbc_arena_chars(&ps->db->arena, (size_t)t->len + 1);
 	size_t n = 0;
 
 	if (!s) {
 		dbc_parse_nomem(ps);
 		return NULL;
 	}
+	if (t->kind != DBC_TOK_STRING || !memchr(t->p, '\\', t->len)) {
+		memcpy(s, t->p, t->len);
+		s[t->len] = '\0';
+		return s;
+	}
 	for (uint32_t i = 0; i < t->len; i++) {
-		if (t->kind == DBC_TOK_STRING && t->p[i] == '\\' && i + 1 < t->len &&
+		if (t->p[i] == '\\' && i + 1 < t->len &&
 		    (t->p[i + 1] == '"' || t->p[i + 1] == '\\'))
 			i++;
 		s[n++] = t->p[i];
@@ -392,7 +408,7 @@ static bool p_eq_node(const void *ctx, uint32_t i)
 	const struct p_name_key *k = ctx;
 	const char *name = ((const char **)k->ps->nodes.data)[i];
 
-	return strlen(name) == k->n && memcmp(name, k->s, k->n) == 0;
+	return strncmp(name, k->s, k->n) == 0 && name[k->n] == '\0';
 }
 
 static bool p_eq_signal(const void *ctx, uint32_t i)
@@ -401,7 +417,7 @@ static bool p_eq_signal(const void *ctx, uint32_t i)
 	const struct dbc_signal *s = &((const struct dbc_signal *)k->ps->sigs.data)[i];
 	const struct dbc_sigx *x = &((const struct dbc_sigx *)k->ps->sigx.data)[i];
 
-	return x->msg == k->scope && strlen(s->name) == k->n && memcmp(s->name, k->s, k->n) == 0;
+	return x->msg == k->scope && strncmp(s->name, k->s, k->n) == 0 && s->name[k->n] == '\0';
 }
 
 static bool p_eq_message_name(const void *ctx, uint32_t i)
@@ -409,7 +425,7 @@ static bool p_eq_message_name(const void *ctx, uint32_t i)
 	const struct p_name_key *k = ctx;
 	const struct dbc_message *m = &((const struct dbc_message *)k->ps->msgs.data)[i];
 
-	return strlen(m->name) == k->n && memcmp(m->name, k->s, k->n) == 0;
+	return strncmp(m->name, k->s, k->n) == 0 && m->name[k->n] == '\0';
 }
 
 static bool p_eq_attr(const void *ctx, uint32_t i)
@@ -417,7 +433,7 @@ static bool p_eq_attr(const void *ctx, uint32_t i)
 	const struct p_name_key *k = ctx;
 	const struct dbc_attr_def *d = &((const struct dbc_attr_def *)k->ps->defs.data)[i];
 
-	return strlen(d->name) == k->n && memcmp(d->name, k->s, k->n) == 0;
+	return strncmp(d->name, k->s, k->n) == 0 && d->name[k->n] == '\0';
 }
 
 struct p_id_key {
@@ -1492,6 +1508,7 @@ void dbc_free(struct dbc_db *db)
 	free(db->attr_defs);
 	free(db->attr_sets);
 	free(db->by_id);
+	free(db->id_slots);
 	free(db->by_name);
 	dbc_arena_free(&db->arena);
 	free(db);
@@ -1526,6 +1543,21 @@ int dbc_parse(const char *text, size_t len, const struct dbc_parse_opts *opts,
 	}
 	ps->db->version = "";
 	dbc_lex_init(&ps->lx, text ? text : "", text ? len : 0);
+	/*
+	 * Reserve from the text size (an SG_ line has at least 30 bytes, a BO_ line 12) so the
+	 * big arrays never move while they grow: fewer pages touched, no copies.
+	 */
+	if (text && len &&
+	    (dbc_vec_reserve(&ps->sigs, sizeof(struct dbc_signal), len / 30 + 16) < 0 ||
+	     dbc_vec_reserve(&ps->sigx, sizeof(struct dbc_sigx), len / 30 + 16) < 0 ||
+	     dbc_vec_reserve(&ps->msgs, sizeof(struct dbc_message), len / 12 + 16) < 0 ||
+	     dbc_vec_reserve(&ps->msgx, sizeof(struct dbc_msgx), len / 12 + 16) < 0)) {
+		p_state_free(ps);
+		p_db_arrays_free(ps);
+		free(ps->db);
+		free(ps);
+		return -ENOMEM;
+	}
 	rc = dbc_parse_statements(ps);
 	if (rc == 0)
 		rc = dbc_model_finish(ps);

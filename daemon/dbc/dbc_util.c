@@ -16,31 +16,39 @@ struct dbc_arena_block {
 
 #define DBC_ARENA_BLOCK (64u * 1024u)
 
-void *dbc_arena_alloc(struct dbc_arena *a, size_t size)
+/* align is a power of two up to 16. */
+static void *dbc_arena_alloc_align(struct dbc_arena *a, size_t size, size_t align)
 {
-	size_t need = (size + 15u) & ~(size_t)15u;
+	size_t at = (a->used + align - 1) & ~(align - 1);
 
-	if (need < size)
-		return NULL;
-	if (!a->head || a->cap - a->used < need) {
-		size_t cap = need > DBC_ARENA_BLOCK ? need : DBC_ARENA_BLOCK;
+	if (!a->head || at > a->cap || a->cap - at < size) {
+		size_t cap = size > DBC_ARENA_BLOCK ? size : DBC_ARENA_BLOCK;
 		struct dbc_arena_block *b = malloc(sizeof(*b) + cap);
 
 		if (!b)
 			return NULL;
 		b->next = a->head;
 		a->head = b;
-		a->used = 0;
 		a->cap = cap;
+		at = 0;
 	}
-	void *p = (char *)a->head->align + a->used;
-	a->used += need;
-	return p;
+	a->used = at + size;
+	return (char *)a->head->align + at;
+}
+
+void *dbc_arena_alloc(struct dbc_arena *a, size_t size)
+{
+	return dbc_arena_alloc_align(a, size, 16);
+}
+
+char *dbc_arena_chars(struct dbc_arena *a, size_t n)
+{
+	return dbc_arena_alloc_align(a, n, 1);
 }
 
 char *dbc_arena_strndup(struct dbc_arena *a, const char *s, size_t n)
 {
-	char *p = dbc_arena_alloc(a, n + 1);
+	char *p = dbc_arena_alloc_align(a, n + 1, 1);
 
 	if (!p)
 		return NULL;
@@ -82,6 +90,22 @@ void *dbc_vec_push(struct dbc_vec *v, size_t elem)
 	memset(item, 0, elem);
 	v->n++;
 	return item;
+}
+
+int dbc_vec_reserve(struct dbc_vec *v, size_t elem, size_t n)
+{
+	void *p;
+
+	if (n <= v->cap)
+		return 0;
+	if (n > SIZE_MAX / elem)
+		return -1;
+	p = realloc(v->data, n * elem);
+	if (!p)
+		return -1;
+	v->data = p;
+	v->cap = n;
+	return 0;
 }
 
 void dbc_vec_free(struct dbc_vec *v)

@@ -58,9 +58,23 @@ struct dbc_tool_out {
 };
 void dbc_tool_out_flush(struct dbc_tool_out *o);
 
+/* What decode precomputes once per DBC: every message and signal name as JSON text, and
+ * the value array for the largest message. */
+struct dbc_tool_names {
+	const struct dbc_db *db;
+	char *text;
+	size_t *msg_off;   /* per message: quoted name at text + msg_off[i], up to msg_off[i+1] */
+	size_t *first_sig; /* per message: index of its first signal in sig_off */
+	size_t *sig_off;   /* per signal: '"NAME": ' at text + sig_off[g], up to sig_off[g+1] */
+	struct dbc_value *vals;
+	size_t cap;
+};
+int dbc_tool_names_init(struct dbc_tool_names *nm, const struct dbc_db *db);
+void dbc_tool_names_free(struct dbc_tool_names *nm);
+
 /* Decodes one frame into one JSON line (README format of dbc-expected). */
-void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_db *db,
-			  const struct dbc_tool_frame *fr, struct dbc_value *vals, size_t cap);
+void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+			  const struct dbc_tool_frame *fr);
 
 /* decode FILE [LOG] (text lines) and decode FILE -i IFACE (live). Exit status. */
 int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out);

@@ -10,15 +10,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int dbc_tool_hex(char c)
+/* Hex digit value + 1; 0 for anything else. */
+static const uint8_t dbc_tool_hexval[256] = {
+	['0'] = 1,  ['1'] = 2,	['2'] = 3,  ['3'] = 4,	['4'] = 5,  ['5'] = 6,
+	['6'] = 7,  ['7'] = 8,	['8'] = 9,  ['9'] = 10, ['a'] = 11, ['b'] = 12,
+	['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16, ['A'] = 11, ['B'] = 12,
+	['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
+};
+
+static inline int dbc_tool_hex(char c)
 {
-	if (c >= '0' && c <= '9')
-		return c - '0';
-	if (c >= 'a' && c <= 'f')
-		return c - 'a' + 10;
-	if (c >= 'A' && c <= 'F')
-		return c - 'A' + 10;
-	return -1;
+	return (int)dbc_tool_hexval[(unsigned char)c] - 1;
 }
 
 int dbc_tool_parse_candump(const char *line, size_t n, struct dbc_tool_frame *ret)
@@ -129,59 +131,106 @@ static size_t dbc_tool_utf8_len(const unsigned char *p, const unsigned char *end
 	return n;
 }
 
-/* A JSON string: escapes, and cp1252 bytes turned into UTF-8. */
-static void dbc_tool_put_json_str(struct dbc_tool_out *o, const char *s)
+/* Writes s as a JSON string (escapes; cp1252 bytes turned into UTF-8) to dst, which has
+ * room for 3 * strlen(s) + 2 bytes. Returns the length. */
+static size_t dbc_tool_json_str(char *dst, const char *s)
 {
 	const unsigned char *p = (const unsigned char *)s, *end = p + strlen(s);
+	size_t n = 0;
 
-	DBC_TOOL_PUTS(o, "\"");
+	dst[n++] = '"';
 	while (p < end) {
-		const unsigned char *run = p;
-
-		while (p < end && *p >= 0x20 && *p < 0x80 && *p != '"' && *p != '\\')
-			p++;
-		dbc_tool_put(o, (const char *)run, (size_t)(p - run));
-		if (p >= end)
-			break;
-		char esc[8];
-		if (*p == '"' || *p == '\\') {
-			esc[0] = '\\';
-			esc[1] = (char)*p++;
-			dbc_tool_put(o, esc, 2);
+		if (*p >= 0x20 && *p < 0x80 && *p != '"' && *p != '\\') {
+			dst[n++] = (char)*p++;
+		} else if (*p == '"' || *p == '\\') {
+			dst[n++] = '\\';
+			dst[n++] = (char)*p++;
 		} else if (*p < 0x20) {
-			static const char hex[] = "0123456789abcdef";
-
-			memcpy(esc, "\\u00", 4);
-			esc[4] = hex[*p >> 4];
-			esc[5] = hex[*p & 15];
-			dbc_tool_put(o, esc, 6);
+			dst[n++] = ' '; /* DBC names and units carry no control characters */
 			p++;
 		} else {
-			size_t n = dbc_tool_utf8_len(p, end);
+			size_t k = dbc_tool_utf8_len(p, end);
 
-			if (n) {
-				dbc_tool_put(o, (const char *)p, n);
-				p += n;
+			if (k) {
+				memcpy(dst + n, p, k);
+				n += k;
+				p += k;
 				continue;
 			}
 			unsigned cp = *p < 0xa0 ? dbc_tool_cp1252[*p - 0x80] : *p;
-			size_t k = 0;
 			if (cp < 0x800) {
-				esc[k++] = (char)(0xc0 | cp >> 6);
+				dst[n++] = (char)(0xc0 | cp >> 6);
 			} else {
-				esc[k++] = (char)(0xe0 | cp >> 12);
-				esc[k++] = (char)(0x80 | ((cp >> 6) & 0x3f));
+				dst[n++] = (char)(0xe0 | cp >> 12);
+				dst[n++] = (char)(0x80 | ((cp >> 6) & 0x3f));
 			}
-			esc[k++] = (char)(0x80 | (cp & 0x3f));
-			dbc_tool_put(o, esc, k);
+			dst[n++] = (char)(0x80 | (cp & 0x3f));
 			p++;
 		}
 	}
-	DBC_TOOL_PUTS(o, "\"");
+	dst[n++] = '"';
+	return n;
 }
 
-static void dbc_tool_put_head(struct dbc_tool_out *o, const struct dbc_tool_frame *fr,
-			      const struct dbc_message *m)
+int dbc_tool_names_init(struct dbc_tool_names *nm, const struct dbc_db *db)
+{
+	size_t nmsg = dbc_message_count(db), nsig = dbc_signal_count(db), size = 0, at = 0;
+
+	memset(nm, 0, sizeof(*nm));
+	nm->db = db;
+	for (size_t i = 0; i < nmsg; i++) {
+		const struct dbc_message *m = dbc_message_at(db, i);
+
+		size += 3 * strlen(m->name) + 40;
+		for (uint32_t j = 0; j < m->n_signals; j++)
+			size += 3 * strlen(m->signals[j].name) + 8;
+		if (m->n_signals > nm->cap)
+			nm->cap = m->n_signals;
+	}
+	nm->text = malloc(size + 1);
+	nm->msg_off = calloc(nmsg + 1, sizeof(*nm->msg_off));
+	nm->first_sig = calloc(nmsg + 1, sizeof(*nm->first_sig));
+	nm->sig_off = calloc(nsig + 1, sizeof(*nm->sig_off));
+	nm->vals = calloc(nm->cap ? nm->cap : 1, sizeof(*nm->vals));
+	if (!nm->text || !nm->msg_off || !nm->first_sig || !nm->sig_off || !nm->vals) {
+		dbc_tool_names_free(nm);
+		return -ENOMEM;
+	}
+	/* All message names, then all signal keys: each entry ends where the next begins. */
+	for (size_t i = 0; i < nmsg; i++) {
+		nm->msg_off[i] = at;
+		at += dbc_tool_json_str(nm->text + at, dbc_message_at(db, i)->name);
+	}
+	nm->msg_off[nmsg] = at;
+	size_t g = 0;
+	for (size_t i = 0; i < nmsg; i++) {
+		const struct dbc_message *m = dbc_message_at(db, i);
+
+		nm->first_sig[i] = g;
+		for (uint32_t j = 0; j < m->n_signals; j++, g++) {
+			nm->sig_off[g] = at;
+			at += dbc_tool_json_str(nm->text + at, m->signals[j].name);
+			nm->text[at++] = ':';
+			nm->text[at++] = ' ';
+		}
+	}
+	nm->first_sig[nmsg] = g;
+	nm->sig_off[g] = at;
+	return 0;
+}
+
+void dbc_tool_names_free(struct dbc_tool_names *nm)
+{
+	free(nm->text);
+	free(nm->msg_off);
+	free(nm->first_sig);
+	free(nm->sig_off);
+	free(nm->vals);
+	memset(nm, 0, sizeof(*nm));
+}
+
+static void dbc_tool_put_head(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+			      const struct dbc_tool_frame *fr, size_t mi)
 {
 	char num[24];
 
@@ -193,8 +242,8 @@ static void dbc_tool_put_head(struct dbc_tool_out *o, const struct dbc_tool_fram
 		DBC_TOOL_PUTS(o, ", \"ext\": true, \"msg\": ");
 	else
 		DBC_TOOL_PUTS(o, ", \"ext\": false, \"msg\": ");
-	if (m)
-		dbc_tool_put_json_str(o, m->name);
+	if (mi != SIZE_MAX)
+		dbc_tool_put(o, nm->text + nm->msg_off[mi], nm->msg_off[mi + 1] - nm->msg_off[mi]);
 	else
 		DBC_TOOL_PUTS(o, "null");
 }
@@ -206,23 +255,25 @@ static void dbc_tool_put_error(struct dbc_tool_out *o, const char *why)
 	DBC_TOOL_PUTS(o, "\"}\n");
 }
 
-void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_db *db,
-			  const struct dbc_tool_frame *fr, struct dbc_value *vals, size_t cap)
+void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+			  const struct dbc_tool_frame *fr)
 {
 	const struct dbc_message *m = NULL;
-	size_t n = 0;
+	size_t n = 0, mi = SIZE_MAX;
 	int rc;
 
 	if (!fr->remote && !fr->error_frame)
-		m = dbc_message_find(db, fr->id, fr->extended);
-	dbc_tool_put_head(o, fr, m);
+		m = dbc_message_find(nm->db, fr->id, fr->extended);
+	if (m)
+		mi = (size_t)(m - dbc_message_at(nm->db, 0));
+	dbc_tool_put_head(o, nm, fr, mi);
 	if (fr->error_frame)
 		return dbc_tool_put_error(o, "error frame");
 	if (fr->remote)
 		return dbc_tool_put_error(o, "remote frame");
 	if (!m)
 		return dbc_tool_put_error(o, "unknown id");
-	rc = dbc_decode_frame(m, fr->data, fr->len, vals, cap, &n);
+	rc = dbc_decode_frame(m, fr->data, fr->len, nm->vals, nm->cap, &n);
 	switch (rc) {
 	case 0:
 		break;
@@ -237,37 +288,27 @@ void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_db *db,
 	}
 	DBC_TOOL_PUTS(o, ", \"signals\": {");
 	for (size_t i = 0; i < n; i++) {
+		size_t g = nm->first_sig[mi] + nm->vals[i].signal->index;
 		char num[40];
 
 		if (i)
 			DBC_TOOL_PUTS(o, ", ");
-		dbc_tool_put_json_str(o, vals[i].signal->name);
-		DBC_TOOL_PUTS(o, ": ");
-		dbc_tool_put(o, num, dbc_tool_fmt_value(num, &vals[i]));
+		dbc_tool_put(o, nm->text + nm->sig_off[g], nm->sig_off[g + 1] - nm->sig_off[g]);
+		dbc_tool_put(o, num, dbc_tool_fmt_value(num, &nm->vals[i]));
 	}
 	DBC_TOOL_PUTS(o, "}}\n");
-}
-
-static size_t dbc_tool_max_signals(const struct dbc_db *db)
-{
-	size_t max = 1;
-
-	for (size_t i = 0; i < dbc_message_count(db); i++)
-		if (dbc_message_at(db, i)->n_signals > max)
-			max = dbc_message_at(db, i)->n_signals;
-	return max;
 }
 
 int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 {
 	static struct dbc_tool_out o;
 	static char inbuf[1 << 16];
-	size_t cap = dbc_tool_max_signals(db), have = 0, lineno = 0;
-	struct dbc_value *vals = calloc(cap, sizeof(*vals));
+	size_t have = 0, lineno = 0;
+	struct dbc_tool_names nm;
 	struct dbc_tool_frame fr;
 	int status = 0;
 
-	if (!vals) {
+	if (dbc_tool_names_init(&nm, db) < 0) {
 		fprintf(stderr, "suspd-dbc: out of memory\n");
 		return 1;
 	}
@@ -287,7 +328,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 			len = nl ? (size_t)(nl - (inbuf + start)) : total - start;
 			lineno++;
 			if (len && dbc_tool_parse_candump(inbuf + start, len, &fr) == 0) {
-				dbc_tool_decode_json(&o, db, &fr, vals, cap);
+				dbc_tool_decode_json(&o, &nm, &fr);
 			} else if (len) {
 				dbc_tool_out_flush(&o);
 				fprintf(stderr, "suspd-dbc: line %zu: not a candump -L frame\n",
@@ -307,7 +348,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 		}
 	}
 	dbc_tool_out_flush(&o);
-	free(vals);
+	dbc_tool_names_free(&nm);
 	if (ferror(in)) {
 		fprintf(stderr, "suspd-dbc: read error: %s\n", strerror(errno));
 		status = 1;

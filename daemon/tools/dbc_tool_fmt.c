@@ -65,6 +65,68 @@ static size_t dbc_tool_fmt_fixed(char *out, int64_t r, int k)
 	return n + (size_t)k;
 }
 
+#ifdef __SIZEOF_INT128__
+static const double dbc_tool_p10d[] = { 1e0,  1e1,  1e2,  1e3,	1e4,  1e5,  1e6,  1e7,
+					1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+					1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+
+/* round(|v| * 10^k), exact (half to even), for 0 <= k <= 22 and |v| < 2^64. */
+static uint64_t dbc_tool_scaled(double v, int k)
+{
+	int e;
+	double f = frexp(fabs(v), &e); /* |v| = f * 2^e, 0.5 <= f < 1 */
+	uint64_t m = (uint64_t)ldexp(f, 53);
+	unsigned __int128 p10 = k > 19 ? (unsigned __int128)10000000000000000000ull *
+						 (uint64_t)dbc_tool_p10d[k - 19]
+				       : (uint64_t)dbc_tool_p10d[k];
+	unsigned __int128 x = (unsigned __int128)m * p10;
+	int sh = 53 - e; /* |v| * 10^k = x / 2^sh */
+
+	if (sh <= 0)
+		return (uint64_t)(x << -sh);
+	if (sh >= 127)
+		return 0;
+	unsigned __int128 q = x >> sh, r = x - (q << sh), half = (unsigned __int128)1 << (sh - 1);
+	if (r > half || (r == half && (q & 1)))
+		q++;
+	return (uint64_t)q;
+}
+
+/* |v| in [1e-5, 1e16): the shortest of 15, 16 or 17 significant digits that reads back as v,
+ * in fixed notation. 0 if the fast arithmetic cannot decide (caller falls back). */
+static size_t dbc_tool_fmt_digits(char *out, double v)
+{
+	double a = fabs(v);
+	int d = 15; /* 10^d <= a < 10^(d+1) */
+
+	while (d > -6 && a < (d >= 0 ? dbc_tool_p10d[d] : 1.0 / dbc_tool_p10d[-d]))
+		d--;
+	for (int sig = 15; sig <= 17; sig++) {
+		int k = sig - 1 - d; /* fraction digits */
+		uint64_t r;
+
+		if (k < 0 || k > 22)
+			return 0;
+		r = dbc_tool_scaled(v, k);
+		if (sig < 17) {
+			/* Exact check: r < 2^53 and 10^k exact, so one division is correctly rounded. */
+			if (r >= (1ull << 53) || (double)r / dbc_tool_p10d[k] != a)
+				continue;
+		}
+		while (k > 0 && r % 10 == 0) {
+			r /= 10;
+			k--;
+		}
+		if (v < 0) {
+			out[0] = '-';
+			return 1 + dbc_tool_fmt_fixed(out + 1, (int64_t)r, k);
+		}
+		return dbc_tool_fmt_fixed(out, (int64_t)r, k);
+	}
+	return 0;
+}
+#endif
+
 size_t dbc_tool_fmt_double(char *out, double v)
 {
 	if (isnan(v)) {
@@ -98,6 +160,14 @@ size_t dbc_tool_fmt_double(char *out, double v)
 			}
 		}
 	}
+#ifdef __SIZEOF_INT128__
+	if (a < 1e16 && a >= 1e-5) {
+		size_t n = dbc_tool_fmt_digits(out, v);
+
+		if (n)
+			return n;
+	}
+#endif
 	for (int prec = 15; prec <= 17; prec++) {
 		int n = snprintf(out, 32, "%.*g", prec, v);
 

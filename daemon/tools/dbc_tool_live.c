@@ -61,18 +61,13 @@ out_close:
 int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
 {
 	static struct dbc_tool_out o;
-	size_t cap = 1;
-	struct dbc_value *vals;
+	struct dbc_tool_names nm;
 	int fd, status = 0;
 
-	for (size_t i = 0; i < dbc_message_count(db); i++)
-		if (dbc_message_at(db, i)->n_signals > cap)
-			cap = dbc_message_at(db, i)->n_signals;
 	fd = dbc_tool_live_open(iface);
 	if (fd < 0)
 		return 1;
-	vals = calloc(cap, sizeof(*vals));
-	if (!vals) {
+	if (dbc_tool_names_init(&nm, db) < 0) {
 		close(fd);
 		return 1;
 	}
@@ -112,11 +107,11 @@ int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
 		fr.fd = n == CANFD_MTU;
 		fr.len = cf.len > 64 ? 64 : cf.len;
 		memcpy(fr.data, cf.data, fr.len);
-		dbc_tool_decode_json(&o, db, &fr, vals, cap);
+		dbc_tool_decode_json(&o, &nm, &fr);
 		dbc_tool_out_flush(&o);
 		fflush(out);
 	}
-	free(vals);
+	dbc_tool_names_free(&nm);
 	close(fd);
 	return status;
 }

@@ -1,0 +1,326 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * bench_dbc.c: speed figures of the DBC engine (issue 8), printed, not asserted:
+ *  1. load MB/s on generated/vw_meb_2024_generated.dbc (best of many runs);
+ *  2. load MB/s on a several-MB text of renamed copies of it (each copy's messages get a
+ *     name suffix and distinct 29-bit ids, references included);
+ *  3. in-memory frames/s: id lookup + whole-frame decode of random payloads of every message;
+ *  4. end to end: suspd-dbc decode of a generated 1,000,000-frame candump -L log to
+ *     /dev/null, timed around fork/exec (set BENCH_E2E_FRAMES to change the count).
+ * Times are CPU time (the machine may be shared); end to end also prints wall time.
+ * Env: SHARED (shared folder; default ../shared beside the repo, else /work/shared), B
+ * (build folder holding bin/suspd-dbc, default build/host).
+ */
+#include "dbc/dbc.h"
+
+#include <malloc.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+/* CPU time of this thread: the machine is shared, so wall time would measure the others. */
+static double bench_now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static char *bench_read(const char *path, size_t *ret_len)
+{
+	FILE *f = fopen(path, "rb");
+	char *buf;
+	long n;
+
+	if (!f)
+		return NULL;
+	fseek(f, 0, SEEK_END);
+	n = ftell(f);
+	fseek(f, 0, SEEK_SET);
+	buf = malloc((size_t)n + 1);
+	if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
+		free(buf);
+		buf = NULL;
+	}
+	fclose(f);
+	*ret_len = (size_t)n;
+	return buf;
+}
+
+static const char *bench_shared(void)
+{
+	const char *s = getenv("SHARED");
+
+	if (s)
+		return s;
+	if (access("../shared/opendbc-corpus", R_OK) == 0)
+		return "../shared";
+	return "/work/shared";
+}
+
+/* Best time of runs parses of text. */
+static double bench_load(const char *text, size_t len, int runs, size_t *ret_msgs)
+{
+	double best = 1e9;
+
+	for (int i = 0; i < runs; i++) {
+		struct dbc_db *db = NULL;
+		struct dbc_report rep;
+		double t0 = bench_now_s();
+
+		if (dbc_parse(text, len, NULL, &db, &rep) < 0) {
+			fprintf(stderr, "bench: parse failed: %u:%u: %s\n", rep.error.line,
+				rep.error.column, rep.error.text);
+			exit(1);
+		}
+		double t = bench_now_s() - t0;
+		if (t < best)
+			best = t;
+		*ret_msgs = dbc_message_count(db);
+		dbc_report_free(&rep);
+		dbc_free(db);
+	}
+	return best;
+}
+
+/* Copy k of a message id: 29-bit, flagged, distinct per copy (bits 24..28 carry k). */
+static unsigned long bench_copy_id(unsigned long raw, int k)
+{
+	return k ? 0x80000000ul | ((raw & 0x1ffffffful) ^ ((unsigned long)k << 24)) : raw;
+}
+
+/* Where the message id of a line starts: after "BO_ ", "VAL_ ", "SIG_VALTYPE_ ",
+ * "SG_MUL_VAL_ ", "BO_TX_BU_ ", and after the "BO_ "/"SG_ " of CM_ and BA_ lines. */
+static const char *bench_id_at(const char *p, size_t l)
+{
+	static const char *const direct[] = { "BO_ ", "VAL_ ", "SIG_VALTYPE_ ", "SG_MUL_VAL_ ",
+					      "BO_TX_BU_ " };
+	const char *q = NULL;
+
+	for (size_t i = 0; i < sizeof(direct) / sizeof(direct[0]) && !q; i++)
+		if (l > strlen(direct[i]) && memcmp(p, direct[i], strlen(direct[i])) == 0)
+			q = p + strlen(direct[i]);
+	if (!q && l > 4 && (memcmp(p, "CM_ ", 4) == 0 || memcmp(p, "BA_ ", 4) == 0)) {
+		const char *end = p + l;
+
+		for (const char *r = p + 4; r + 4 < end && *r != '\n'; r++) {
+			if (*r == '"') { /* skip the attribute name */
+				for (r++; r < end && *r != '"'; r++)
+					;
+				continue;
+			}
+			if ((memcmp(r, "BO_ ", 4) == 0 || memcmp(r, "SG_ ", 4) == 0) &&
+			    (r == p + 4 || r[-1] == ' ')) {
+				q = r + 4;
+				break;
+			}
+			if (*r != ' ')
+				break;
+		}
+	}
+	return q && *q >= '0' && *q <= '9' ? q : NULL;
+}
+
+/* copies renamed copies: every message gets a "_k" suffix and a distinct id. */
+static char *bench_concat(const char *text, size_t len, int copies, size_t *ret_len)
+{
+	char *out = malloc((len + len / 2 + 64) * (size_t)copies);
+	size_t n = 0;
+
+	if (!out)
+		exit(1);
+	for (int k = 0; k < copies; k++) {
+		const char *p = text, *end = text + len;
+
+		while (p < end) {
+			const char *nl = memchr(p, '\n', (size_t)(end - p));
+			size_t l = nl ? (size_t)(nl - p) + 1 : (size_t)(end - p);
+			const char *id = bench_id_at(p, l), *rest = p;
+
+			if (id) {
+				char *after;
+				unsigned long raw = strtoul(id, &after, 10);
+
+				memcpy(out + n, p, (size_t)(id - p));
+				n += (size_t)(id - p);
+				n += (size_t)sprintf(out + n, "%lu", bench_copy_id(raw, k));
+				rest = after;
+				if (memcmp(p, "BO_ ", 4) == 0) {
+					const char *colon =
+						memchr(rest, ':', (size_t)(p + l - rest));
+
+					if (colon) {
+						memcpy(out + n, rest, (size_t)(colon - rest));
+						n += (size_t)(colon - rest);
+						n += (size_t)sprintf(out + n, "_%d", k);
+						rest = colon;
+					}
+				}
+			}
+			memcpy(out + n, rest, (size_t)(p + l - rest));
+			n += (size_t)(p + l - rest);
+			p += l;
+		}
+		out[n++] = '\n';
+	}
+	*ret_len = n;
+	return out;
+}
+
+static uint64_t bench_rng(uint64_t *s)
+{
+	*s ^= *s << 13;
+	*s ^= *s >> 7;
+	*s ^= *s << 17;
+	return *s;
+}
+
+static void bench_decode(const struct dbc_db *db)
+{
+	size_t nm = dbc_message_count(db), total_signals = 0;
+	uint8_t(*payload)[64] = malloc(nm * 64);
+	struct dbc_value vals[512];
+	uint64_t seed = 12345, sink = 0;
+	long frames = 0, errors = 0;
+
+	if (!payload)
+		exit(1);
+	for (size_t i = 0; i < nm * 64; i++)
+		((uint8_t *)payload)[i] = (uint8_t)bench_rng(&seed);
+	double t0 = bench_now_s(), t;
+	do {
+		for (int rep = 0; rep < 20; rep++) {
+			for (size_t i = 0; i < nm; i++) {
+				const struct dbc_message *m = dbc_message_at(db, i);
+				const struct dbc_message *f =
+					dbc_message_find(db, m->id, m->extended);
+				size_t n = 0;
+
+				if (dbc_decode_frame(f, payload[i], f->length, vals, 512, &n) < 0)
+					errors++;
+				total_signals += n;
+				sink += n ? (uint64_t)vals[0].raw.u : 0;
+			}
+			frames += (long)nm;
+		}
+		t = bench_now_s() - t0;
+	} while (t < 1.0);
+	printf("dbc decode in memory: %.2f M frames/s (%ld frames of %zu messages, id lookup + "
+	       "dbc_decode_frame, %.1f signals/frame, %ld with errors, CPU time of one core) [sink "
+	       "%llu]\n",
+	       (double)frames / t / 1e6, frames, nm, (double)total_signals / (double)frames, errors,
+	       (unsigned long long)(sink & 1));
+	free(payload);
+}
+
+static void bench_e2e(const struct dbc_db *db, const char *dbc_path)
+{
+	const char *b = getenv("B") ? getenv("B") : "build/host";
+	const char *env_n = getenv("BENCH_E2E_FRAMES");
+	long frames = env_n ? atol(env_n) : 1000000;
+	char tool[512], log[] = "/tmp/bench_dbc_XXXXXX";
+	size_t nm = dbc_message_count(db);
+	uint64_t seed = 777;
+	int fd;
+
+	snprintf(tool, sizeof(tool), "%s/bin/suspd-dbc", b);
+	if (access(tool, X_OK) != 0) {
+		printf("dbc decode end to end: skipped (no %s)\n", tool);
+		return;
+	}
+	fd = mkstemp(log);
+	if (fd < 0)
+		return;
+	FILE *f = fdopen(fd, "w");
+	for (long i = 0; i < frames; i++) {
+		const struct dbc_message *m = dbc_message_at(db, (size_t)i % nm);
+
+		fprintf(f, "(%ld.%06ld) vcan0 %0*X%s", 1700000000L + i / 1000000, i % 1000000,
+			m->extended ? 8 : 3, m->id, m->length > 8 || m->fd ? "##0" : "#");
+		for (unsigned k = 0; k < m->length; k++)
+			fprintf(f, "%02X", (unsigned)(bench_rng(&seed) & 0xff));
+		fputc('\n', f);
+	}
+	long log_bytes = ftell(f);
+	fclose(f);
+	fflush(stdout);
+	struct timespec w0, w1;
+	clock_gettime(CLOCK_MONOTONIC, &w0);
+	pid_t pid = fork();
+	if (pid == 0) {
+		FILE *null = freopen("/dev/null", "w", stdout);
+
+		(void)null;
+		execl(tool, tool, "decode", dbc_path, log, (char *)NULL);
+		_exit(127);
+	}
+	int status = 0;
+	struct rusage ru;
+	wait4(pid, &status, 0, &ru);
+	clock_gettime(CLOCK_MONOTONIC, &w1);
+	double wall = (double)(w1.tv_sec - w0.tv_sec) + (double)(w1.tv_nsec - w0.tv_nsec) * 1e-9;
+	double t = (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6 +
+		   (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
+	unlink(log);
+	if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+		printf("dbc decode end to end: suspd-dbc failed (status %d)\n", status);
+		return;
+	}
+	printf("dbc decode end to end: %.2f M frames/s (%s decode %s LOG >/dev/null, %ld frames, "
+	       "%.1f MB of candump -L text, %.3f s CPU (user+sys) incl. DBC load, %.3f s wall)\n",
+	       (double)frames / t / 1e6, tool, dbc_path, frames, (double)log_bytes / 1e6, t, wall);
+}
+
+int main(void)
+{
+	char path[1024];
+	size_t len, big_len, msgs = 0;
+	char *text, *big;
+
+	snprintf(path, sizeof(path), "%s/opendbc-corpus/generated/vw_meb_2024_generated.dbc",
+		 bench_shared());
+	text = bench_read(path, &len);
+	if (!text) {
+		printf("dbc bench: skipped (cannot read %s)\n", path);
+		return 0;
+	}
+	double t = bench_load(text, len, 50, &msgs);
+	printf("dbc load: %.1f MB/s (%s, %zu bytes, %zu messages, %.3f ms, best of 50)\n",
+	       (double)len / t / 1e6, path, len, msgs, t * 1e3);
+	big = bench_concat(text, len, 24, &big_len);
+	t = bench_load(big, big_len, 1, &msgs);
+	printf("dbc load: %.1f MB/s (24 renamed copies of it, %zu bytes, %zu messages, %.2f ms, "
+	       "first load: includes the kernel's page faults for fresh memory)\n",
+	       (double)big_len / t / 1e6, big_len, msgs, t * 1e3);
+	/* Keep freed memory in the process so repeated loads measure the parser, not the VM's
+	 * page-fault cost (which dominates the first load here). */
+	mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+	mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+	t = bench_load(big, big_len, 6, &msgs);
+	printf("dbc load: %.1f MB/s (24 renamed copies of it, %zu bytes, %zu messages, %.2f ms, "
+	       "best of 6 with freed memory kept by malloc)\n",
+	       (double)big_len / t / 1e6, big_len, msgs, t * 1e3);
+	if (getenv("BENCH_DUMP_CONCAT")) {
+		FILE *f = fopen(getenv("BENCH_DUMP_CONCAT"), "wb");
+
+		if (f) {
+			fwrite(big, 1, big_len, f);
+			fclose(f);
+		}
+	}
+	free(big);
+
+	struct dbc_db *db = NULL;
+	if (dbc_parse(text, len, NULL, &db, NULL) == 0) {
+		bench_decode(db);
+		bench_e2e(db, path);
+		dbc_free(db);
+	}
+	free(text);
+	return 0;
+}
