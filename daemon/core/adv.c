@@ -468,6 +468,16 @@ static void finding_body(struct adv_text *t, const struct adv_finding *f)
 		adv_text_str(t, " of its value at ");
 		num_unit(t, f->aux[1], 0, " C");
 		return;
+	case ADV_CODE_REBOUND_FAST:
+	case ADV_CODE_REBOUND_SLOW:
+		adv_text_str(t, "damping ratio ");
+		compare(t, f, 2, "");
+		adv_text_str(t, " after a bounce (first overshoot ");
+		num_unit(t, f->aux[0], 0, " %, settled in ");
+		num_unit(t, f->aux[1], 1, " s, ");
+		adv_text_int(t, (long long)f->aux[2]);
+		adv_text_str(t, " bounces)");
+		return;
 	case ADV_CODE_STICTION:
 		adv_text_str(t, "sag hysteresis ");
 		compare(t, f, 1, " mm");
@@ -656,11 +666,12 @@ size_t adv_status_text(const struct adv_report *r, char *buf, size_t len)
 
 /* Serialisation. */
 
-#define SER_MAGIC	  "SUSA"
-#define SER_HEADER_BYTES  10u
-#define SER_STAT_BYTES	  20u
-#define SER_STATS	  5u
-#define SER_DIAG_BYTES	  ((DIAG_TRAVEL_BINS + 2u * DIAG_VEL_BINS) * 4u + 8u + 12u + 8u + 4u + 24u)
+#define SER_MAGIC	 "SUSA"
+#define SER_HEADER_BYTES 10u
+#define SER_STAT_BYTES	 20u
+#define SER_STATS	 5u
+#define SER_DIAG_BYTES                                                                             \
+	((DIAG_TRAVEL_BINS + 2u * DIAG_VEL_BINS) * 4u + 8u + 12u + 8u + 4u + 24u + 4u + 24u)
 #define SER_AXLE_BYTES	  (8u + SER_STATS * SER_STAT_BYTES + SER_DIAG_BYTES)
 #define SER_PAYLOAD_BYTES (ADV_AXLES * SER_AXLE_BYTES + 8u)
 #define SER_TOTAL_BYTES	  (SER_HEADER_BYTES + SER_PAYLOAD_BYTES + 4u)
@@ -747,6 +758,10 @@ static void put_axle(struct wr *w, const struct adv_state *st, unsigned i)
 	put_f64(w, a->dive_ratio_sum);
 	put_f64(w, a->dive_last_m);
 	put_f64(w, a->dive_last_pred_m);
+	put_u32(w, a->bounces);
+	put_f64(w, a->bounce_zeta_sum);
+	put_f64(w, a->bounce_os_sum);
+	put_f64(w, a->bounce_settle_s_sum);
 }
 
 int adv_state_save(const struct adv_state *st, uint8_t *buf, size_t len)
@@ -839,6 +854,10 @@ static void get_axle(struct rd *r, struct sag_est *e, struct diag_axle *a, uint3
 	a->dive_ratio_sum = get_f64_in(r, 0.0, DBL_MAX);
 	a->dive_last_m = get_f64_in(r, -2.0, 2.0);
 	a->dive_last_pred_m = get_f64_in(r, 0.0, DBL_MAX);
+	a->bounces = get_u32(r);
+	a->bounce_zeta_sum = get_f64_in(r, 0.0, DBL_MAX);
+	a->bounce_os_sum = get_f64_in(r, 0.0, DBL_MAX);
+	a->bounce_settle_s_sum = get_f64_in(r, 0.0, DBL_MAX);
 }
 
 int adv_state_load(struct adv_state *st, const uint8_t *buf, size_t len)

@@ -22,6 +22,8 @@ enum adv_code {
 	ADV_CODE_BRAKE_DIVE = 5,    /* measured dive / predicted load-transfer dive too big */
 	ADV_CODE_FADE = 6,	    /* oil hot: viscosity fraction below the limit */
 	ADV_CODE_STICTION = 7,	    /* sag hysteresis (from compression - from extension) */
+	ADV_CODE_REBOUND_FAST = 8,  /* bounce test: damping ratio below the band */
+	ADV_CODE_REBOUND_SLOW = 9,  /* bounce test: damping ratio above the band */
 	/* sag and spring (sag.h) */
 	ADV_CODE_SAG_ADD_PRELOAD = 16,	  /* rider sag above the band, within the adjuster */
 	ADV_CODE_SAG_REDUCE_PRELOAD = 17, /* rider sag below the band, within the adjuster */

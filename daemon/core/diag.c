@@ -50,6 +50,14 @@ struct diag_params diag_params_default(void)
 		.fade_ref_c = 25.0,
 		.fade_per_c = 0.015,
 		.fade_min_ratio = 0.6,
+		.bounce_speed_m_per_s = 0.1,
+		.bounce_min_m = 0.010,
+		.bounce_still_m_per_s = 0.005,
+		.bounce_still_us = 300000,
+		.bounce_timeout_us = 5000000,
+		.bounce_min_events = 3,
+		.zeta_lo = 0.25,
+		.zeta_hi = 0.45,
 	};
 	return p;
 }
@@ -159,8 +167,21 @@ double diag_viscosity_ratio(double temp_c, double ref_c, double per_c)
 	return pow(1.0 - per_c, temp_c - ref_c);
 }
 
+double diag_zeta_from_overshoot(double os)
+{
+	double l;
+
+	if (!(os > 0.001))
+		return 1.0;
+	if (os >= 1.0)
+		return 0.0;
+	l = log(os);
+	return -l / sqrt(M_PI * M_PI + l * l);
+}
+
 static void axle_break(struct diag_axle *a)
 {
+	a->bounce_phase = 0;
 	a->bottom_armed = false;
 	a->top_armed = false;
 	a->hit_armed = false;
@@ -323,6 +344,93 @@ static void track_dive(struct diag_axle *a, const struct diag_params *p,
 	}
 }
 
+static void end_bounce(struct diag_axle *a, const struct diag_params *p, uint64_t t)
+{
+	double rest = a->bounce_still_sum_m / a->bounce_still_n, amp = a->bounce_peak_m - rest;
+	double os = 0.0;
+
+	a->bounce_phase = 0;
+	if (amp < p->bounce_min_m)
+		return;
+	/* Settled without turning back: the lowest point reached is the first minimum. */
+	if (!a->bounce_have_min && a->bounce_dir < 0) {
+		a->bounce_min_m = a->bounce_ext_m;
+		a->bounce_have_min = true;
+	}
+	/* Below 5 % of the push (or 1 mm) it is creep into the rest position, not an overshoot:
+	 * that only blurs damping ratios above 0.69, far outside any band. */
+	if (a->bounce_have_min && rest - a->bounce_min_m > fmax(0.001, 0.05 * amp))
+		os = (rest - a->bounce_min_m) / amp;
+	a->bounces++;
+	a->bounce_os_sum += os;
+	a->bounce_zeta_sum += diag_zeta_from_overshoot(os);
+	a->bounce_settle_s_sum += (double)(t - a->bounce_t0_us) * 1e-6;
+}
+
+/*
+ * Bounce test at standstill: a push down (compression faster than bounce_speed), released at
+ * its peak; the half-swings after the release are followed (a direction counts once |v|
+ * exceeds the still speed) until the axle is still for bounce_still_us. The first minimum
+ * below the rest position, relative to the release height, is the step overshoot.
+ */
+static void track_bounce(struct diag_axle *a, const struct diag_params *p, uint64_t t, double x,
+			 double v)
+{
+	bool still = fabs(v) < p->bounce_still_m_per_s;
+
+	if (a->bounce_phase == 0) {
+		if (v > p->bounce_speed_m_per_s)
+			a->bounce_phase = 1;
+		return;
+	}
+	if (a->bounce_phase == 1) {
+		if (v > 0.0)
+			return;
+		a->bounce_phase = 2;
+		a->bounce_t0_us = t;
+		a->bounce_peak_m = x;
+		a->bounce_ext_m = x;
+		a->bounce_dir = -1;
+		a->bounce_have_min = false;
+		a->bounce_still_n = 0;
+	}
+	if (t - a->bounce_t0_us > p->bounce_timeout_us) {
+		a->bounce_phase = 0;
+		return;
+	}
+	if (a->bounce_dir < 0) {
+		if (x < a->bounce_ext_m)
+			a->bounce_ext_m = x;
+		if (v > p->bounce_still_m_per_s) {
+			if (!a->bounce_have_min) {
+				a->bounce_min_m = a->bounce_ext_m;
+				a->bounce_have_min = true;
+			}
+			a->bounce_dir = 1;
+			a->bounce_ext_m = x;
+		}
+	} else {
+		if (x > a->bounce_ext_m)
+			a->bounce_ext_m = x;
+		if (v < -p->bounce_still_m_per_s) {
+			a->bounce_dir = -1;
+			a->bounce_ext_m = x;
+		}
+	}
+	if (!still) {
+		a->bounce_still_n = 0;
+		return;
+	}
+	if (a->bounce_still_n == 0) {
+		a->bounce_still_since_us = t;
+		a->bounce_still_sum_m = 0.0;
+	}
+	a->bounce_still_sum_m += x;
+	a->bounce_still_n++;
+	if (t - a->bounce_still_since_us >= p->bounce_still_us)
+		end_bounce(a, p, a->bounce_still_since_us);
+}
+
 void diag_feed(struct diag_state *d, const struct diag_params *p, const struct diag_input *in)
 {
 	bool moving = in->speed_kph >= p->moving_kph;
@@ -352,8 +460,14 @@ void diag_feed(struct diag_state *d, const struct diag_params *p, const struct d
 		}
 		if (i == 0)
 			track_dive(a, p, in, x, dt_s, moving);
-		if (!moving)
+		if (!moving) {
+			if (isfinite(in->speed_kph))
+				track_bounce(a, p, in->t_us, x, v);
+			else
+				a->bounce_phase = 0;
 			continue;
+		}
+		a->bounce_phase = 0;
 		count_histograms(a, pct, v, x);
 		count_stops(a, p, pct, v);
 		track_packing(a, p, p->wheel_travel_m[i], in->t_us, x, v);
@@ -450,6 +564,16 @@ static void axle_rules(const struct diag_state *d, const struct diag_params *p, 
 		if (ratio > p->dive_max_ratio)
 			emit(s, ADV_CODE_BRAKE_DIVE, i, 100.0 * ratio, 100.0 * p->dive_max_ratio,
 			     a->dive_last_m * 1000.0, a->dive_last_pred_m * 1000.0, a->dive_events);
+	}
+	if (a->bounces >= p->bounce_min_events) {
+		double zeta = a->bounce_zeta_sum / a->bounces;
+		double os = 100.0 * a->bounce_os_sum / a->bounces;
+		double settle = a->bounce_settle_s_sum / a->bounces;
+
+		if (zeta < p->zeta_lo)
+			emit(s, ADV_CODE_REBOUND_FAST, i, zeta, p->zeta_lo, os, settle, a->bounces);
+		else if (zeta > p->zeta_hi)
+			emit(s, ADV_CODE_REBOUND_SLOW, i, zeta, p->zeta_hi, os, settle, a->bounces);
 	}
 	if (a->have_oil) {
 		double r = diag_viscosity_ratio(a->oil_c, p->fade_ref_c, p->fade_per_c);

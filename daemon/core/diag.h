@@ -58,6 +58,16 @@ struct diag_params {
 	double fade_ref_c;		 /* temperature the damping was set at */
 	double fade_per_c;		 /* viscosity loss per degree, compounded (0.015) */
 	double fade_min_ratio;		 /* rule: viscosity fraction below this fires */
+	/* bounce test at standstill: a push down (compression faster than bounce_speed) and its
+	 * release; the first overshoot past the settled position gives the damping ratio */
+	double bounce_speed_m_per_s; /* a push: compression faster than this */
+	double bounce_min_m;	     /* judged only if the release started this far from rest */
+	double bounce_still_m_per_s; /* |v| below this counts as still */
+	uint64_t bounce_still_us;    /* still this long: settled */
+	uint64_t bounce_timeout_us;  /* not settled this long after the release: discarded */
+	uint32_t bounce_min_events;  /* rules need this many bounces */
+	double zeta_lo;		     /* rule: mean damping ratio below this: rebound too fast */
+	double zeta_hi;		     /* rule: mean damping ratio above this: rebound too slow */
 };
 
 struct diag_params diag_params_default(void);
@@ -73,6 +83,10 @@ double diag_brake_dive_m(double mass_kg, double decel_m_per_s2, double h_cg_m, d
 /* Oil viscosity fraction left at temp_c against ref_c: (1 - per_c)^(temp - ref), 1 below ref. */
 double diag_viscosity_ratio(double temp_c, double ref_c, double per_c);
 
+/* Damping ratio from a step overshoot fraction, the inverse of spring_step_overshoot:
+ * -ln(os) / sqrt(pi^2 + ln(os)^2); 1 when os <= 0.001 (no overshoot: at least critical). */
+double diag_zeta_from_overshoot(double os);
+
 /* One axle's learned state (saved) and its transient tracking (not worth saving). */
 struct diag_axle {
 	uint32_t travel_hist[DIAG_TRAVEL_BINS];
@@ -87,6 +101,10 @@ struct diag_axle {
 	double dive_ratio_sum;
 	double dive_last_m;
 	double dive_last_pred_m;
+	uint32_t bounces;
+	double bounce_zeta_sum;
+	double bounce_os_sum;	    /* first overshoot fractions */
+	double bounce_settle_s_sum; /* release to settled */
 	/* transient */
 	bool bottom_armed;
 	bool top_armed;
@@ -106,6 +124,16 @@ struct diag_axle {
 	bool have_ema;
 	double oil_c;
 	bool have_oil;
+	uint8_t bounce_phase; /* 0 idle, 1 pushed, 2 released */
+	int8_t bounce_dir;    /* last clear direction after the release: -1 extension, +1 */
+	uint64_t bounce_t0_us;
+	double bounce_peak_m;
+	double bounce_ext_m; /* extreme of the current half-swing */
+	double bounce_min_m; /* first minimum after the release */
+	bool bounce_have_min;
+	uint64_t bounce_still_since_us;
+	double bounce_still_sum_m;
+	uint32_t bounce_still_n;
 };
 
 struct diag_state {

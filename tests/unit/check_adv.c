@@ -243,6 +243,16 @@ START_TEST(test_diag_through_facade)
 	ck_assert_uint_eq(adv_finding_text(&g, text, sizeof(text)), strlen(text));
 	ck_assert_str_eq(text, "front bottom-out [1]: 1.50 /km > 0.50 /km (3 in 2.0 km, max 98.8 "
 			       "%) -> rebound +2 clicks; if it persists, a stiffer spring");
+	struct adv_finding h = { .code = ADV_CODE_REBOUND_FAST,
+				 .axle = 1,
+				 .value = 0.152,
+				 .limit = 0.25,
+				 .aux = { 61.8, 1.94, 3 } };
+	adv_finding_text(&h, text, sizeof(text));
+	ck_assert_str_eq(text,
+			 "rear rebound fast [8]: damping ratio 0.15 < 0.25 after a bounce (first "
+			 "overshoot 62 %, settled in 1.9 s, 3 bounces) -> rebound +2 clicks "
+			 "(slower)");
 	/* truncation is safe and reported */
 	ck_assert_uint_gt(adv_finding_text(&g, text, 10), 9);
 	ck_assert_str_eq(text, "front bot");

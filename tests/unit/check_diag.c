@@ -4,6 +4,7 @@
  * and every rule firing and not firing at its thresholds, on synthetic rides at 100 Hz.
  */
 #include "core/diag.h"
+#include "core/spring.h"
 
 #include <check.h>
 #include <errno.h>
@@ -420,6 +421,128 @@ START_TEST(test_packing_rise_threshold)
 }
 END_TEST
 
+/* Standstill bounce: push the front from 25 mm to 25 + amp mm at 0.2 m/s, release into a
+ * second-order response of damping ratio zeta at 2 Hz (zeta >= 1: an exponential return). */
+static void bounce(struct ride *r, double zeta, double amp_mm)
+{
+	double wn = 2.0 * M_PI * 2.0, a = amp_mm * MM, rest = 25 * MM;
+	int i;
+
+	r->in.speed_kph = 0.0;
+	ramp(r, rest, 0.3);
+	hold(r, 0.5);
+	ramp(r, rest + a, a / 0.2);
+	for (i = 0; i <= 400; i++) {
+		double t = i * 0.01, x, v;
+
+		if (zeta < 1.0) {
+			double wd = wn * sqrt(1.0 - zeta * zeta), e = exp(-zeta * wn * t);
+
+			x = rest +
+			    a * e * (cos(wd * t) + zeta / sqrt(1.0 - zeta * zeta) * sin(wd * t));
+			v = -a * wn / sqrt(1.0 - zeta * zeta) * e * sin(wd * t);
+		} else {
+			x = rest + a * exp(-t / 0.3);
+			v = -a / 0.3 * exp(-t / 0.3);
+		}
+		step(r, x, v);
+	}
+	hold(r, 0.5);
+}
+
+static size_t count_bounce_codes(const struct ride *r, struct adv_finding *ret)
+{
+	return count_code(r, ADV_CODE_REBOUND_FAST, ret) +
+	       count_code(r, ADV_CODE_REBOUND_SLOW, ret);
+}
+
+START_TEST(test_zeta_from_overshoot)
+{
+	double z;
+
+	for (z = 0.05; z < 0.95; z += 0.05)
+		ck_assert_double_eq_tol(diag_zeta_from_overshoot(spring_step_overshoot(z)), z,
+					1e-9);
+	ck_assert_double_eq_tol(diag_zeta_from_overshoot(0.0), 1.0, 1e-12);
+	ck_assert_double_eq_tol(diag_zeta_from_overshoot(0.372), 0.3, 0.001);
+}
+END_TEST
+
+START_TEST(test_bounce_rebound)
+{
+	struct ride r;
+	struct adv_finding f;
+	int k;
+
+	/* 0.15: 62 % overshoot, too fast */
+	ride_init(&r);
+	for (k = 0; k < 3; k++)
+		bounce(&r, 0.15, 20);
+	ck_assert_uint_eq(r.d.axle[0].bounces, 3);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_REBOUND_FAST, &f), 1);
+	ck_assert_double_eq_tol(f.value, 0.15, 0.01);
+	ck_assert_double_eq_tol(f.limit, 0.25, 1e-12);
+	/* the rest position is judged still below 5 mm/s, +-0.4 mm at 2 Hz: +-2 % */
+	ck_assert_double_eq_tol(f.aux[0], 100.0 * spring_step_overshoot(0.15), 2.0);
+	ck_assert_int_eq(f.clicks, 2);
+	ck_assert_uint_eq(r.d.axle[1].bounces, 0);
+	/* 0.3: in the band */
+	ride_init(&r);
+	for (k = 0; k < 3; k++)
+		bounce(&r, 0.3, 20);
+	ck_assert_uint_eq(r.d.axle[0].bounces, 3);
+	ck_assert_double_eq_tol(r.d.axle[0].bounce_zeta_sum / 3.0, 0.3, 0.01);
+	ck_assert_uint_eq(count_bounce_codes(&r, NULL), 0);
+	/* 0.6: too slow; and an exponential return (no overshoot) counts as 1 */
+	ride_init(&r);
+	for (k = 0; k < 3; k++)
+		bounce(&r, 0.6, 20);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_REBOUND_SLOW, &f), 1);
+	ck_assert_double_eq_tol(f.value, 0.6, 0.02);
+	ck_assert_int_eq(f.clicks, -2);
+	ride_init(&r);
+	for (k = 0; k < 3; k++)
+		bounce(&r, 2.0, 20);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_REBOUND_SLOW, &f), 1);
+	ck_assert_double_eq_tol(f.value, 1.0, 1e-12);
+	/* limits: two bounces are not enough; 5 mm pushes are not judged */
+	ride_init(&r);
+	bounce(&r, 0.15, 20);
+	bounce(&r, 0.15, 20);
+	bounce(&r, 0.15, 5);
+	ck_assert_uint_eq(r.d.axle[0].bounces, 2);
+	ck_assert_uint_eq(count_bounce_codes(&r, NULL), 0);
+	/* zeta_lo just across the measured value */
+	ride_init(&r);
+	for (k = 0; k < 3; k++)
+		bounce(&r, 0.3, 20);
+	r.p.zeta_lo = r.d.axle[0].bounce_zeta_sum / 3.0 + 1e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_REBOUND_FAST, NULL), 1);
+	r.p.zeta_lo -= 2e-6;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_REBOUND_FAST, NULL), 0);
+}
+END_TEST
+
+START_TEST(test_bounce_rolling_discarded)
+{
+	struct ride r;
+	int i;
+
+	ride_init(&r);
+	r.in.speed_kph = 0.0;
+	hold(&r, 0.5);
+	ramp(&r, 45 * MM, 0.1);
+	/* rolls away during the release */
+	for (i = 0; i < 100; i++) {
+		r.in.speed_kph = i < 20 ? 0.0 : 5.0;
+		step(&r, 45 * MM - i * 0.2 * MM, -0.02);
+	}
+	r.in.speed_kph = 0.0;
+	hold(&r, 1.0);
+	ck_assert_uint_eq(r.d.axle[0].bounces, 0);
+}
+END_TEST
+
 START_TEST(test_params_check)
 {
 	struct diag_params p = diag_params_default();
@@ -471,6 +594,9 @@ static Suite *diag_suite(void)
 	tcase_add_test(tc, test_findings_capacity);
 	tcase_add_test(tc, test_limits_at_threshold);
 	tcase_add_test(tc, test_packing_rise_threshold);
+	tcase_add_test(tc, test_zeta_from_overshoot);
+	tcase_add_test(tc, test_bounce_rebound);
+	tcase_add_test(tc, test_bounce_rolling_discarded);
 	suite_add_tcase(s, tc);
 	return s;
 }
