@@ -818,3 +818,18 @@ int bind_build_advice(struct bind *b, const struct ctl_output *o, uint8_t *data)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
 	return (int)len;
 }
+
+int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, uint8_t *data)
+{
+	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_SERVICE, data);
+	size_t len;
+
+	if (!tx)
+		return -ENOENT;
+	len = tx->msg->length;
+	bind_put_raw(b->out[CONF_OUT_SVC_CODE], code, data, len);
+	bind_put_raw(b->out[CONF_OUT_SVC_SEQ], seq, data, len);
+	if (tx->has_e2e)
+		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
+	return (int)len;
+}

@@ -112,5 +112,6 @@ int bind_build_safe_command(struct bind *b, uint8_t mode, uint8_t *data);
 int bind_build_status(struct bind *b, const struct ctl_output *o, uint8_t *data);
 int bind_build_counters(struct bind *b, const struct bind_counters *cnt, uint8_t *data);
 int bind_build_advice(struct bind *b, const struct ctl_output *o, uint8_t *data);
+int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, uint8_t *data);
 
 #endif

@@ -51,6 +51,19 @@ int cansock_ifindex(const char *ifname)
 	return (int)idx;
 }
 
+int cansock_if_up(int fd, const char *ifname)
+{
+	struct ifreq ifr;
+
+	if (!cansock_ifname_valid(ifname))
+		return -EINVAL;
+	memset(&ifr, 0, sizeof(ifr));
+	memcpy(ifr.ifr_name, ifname, strlen(ifname));
+	if (ioctl(fd, SIOCGIFFLAGS, &ifr) < 0)
+		return errno == ENXIO ? -ENODEV : -errno;
+	return (ifr.ifr_flags & IFF_UP) ? 1 : 0;
+}
+
 int cansock_open(const char *ifname, const struct cansock_opts *opts, int *ret_fd)
 {
 	struct sockaddr_can addr;

@@ -46,6 +46,10 @@ int cansock_recv(int fd, struct cansock_rx *rx);
  * -EAGAIN/-ENOBUFS when the queue is full (the frame is dropped), or another -errno. */
 int cansock_send(int fd, const struct canfd_frame *frame, bool fd_frame);
 
+/* Whether the interface that fd is bound to, `ifname`, is administratively up (IFF_UP).
+ * Returns 1 up, 0 down, or -errno (-ENODEV when it is gone). */
+int cansock_if_up(int fd, const char *ifname);
+
 /* Index of `ifname`, or -errno (-ENODEV when it does not exist). */
 int cansock_ifindex(const char *ifname);
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* clock: CLOCK_MONOTONIC in µs for the shell; nothing else in the tree reads a clock. */
+/* clock: CLOCK_MONOTONIC (and, for timestamp conversion, CLOCK_REALTIME) in µs for the shell. */
 #include "shell/clock.h"
 
 uint64_t clock_now_us(void)
@@ -7,6 +7,14 @@ uint64_t clock_now_us(void)
 	struct timespec ts;
 
 	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+uint64_t clock_real_us(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_REALTIME, &ts);
 	return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
 }
 

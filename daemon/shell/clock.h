@@ -12,6 +12,9 @@
 /* CLOCK_MONOTONIC in µs. */
 uint64_t clock_now_us(void);
 
+/* CLOCK_REALTIME in µs: only to convert kernel receive timestamps (SO_TIMESTAMP). */
+uint64_t clock_real_us(void);
+
 /* Converts µs of CLOCK_MONOTONIC to a timespec for timerfd_settime(TFD_TIMER_ABSTIME). */
 struct timespec clock_ts_from_us(uint64_t t_us);
 

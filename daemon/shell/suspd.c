@@ -1,15 +1,23 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * suspd: start-up order and the event loop. One thread; epoll over a CAN socket, a periodic
- * timerfd (absolute, so the tick does not drift), a reopen timer and a signalfd. Signals are
- * blocked first thing and read from the signalfd: no asynchronous handlers. The CAN socket may
- * vanish at run time (interface down or deleted): the daemon keeps running and reopens it by
- * name on a retry timer. It never exits after READY=1 except on SIGTERM/SIGINT.
+ * suspd: start-up order and the event loop. One thread; epoll over a CAN socket, the command
+ * tick (an absolute periodic timerfd, so it does not drift), a one-shot deadline timer armed at
+ * the core's ctl_next_deadline_us(), a reopen timer and a signalfd. Signals are blocked first
+ * thing and read from the signalfd: no asynchronous handlers. In a wake: received frames are
+ * applied to the inputs, the core steps (on a stroke frame, the tick or the deadline, whichever
+ * comes first), frames are encoded and sent, the watchdog is pinged from the tick. The CAN
+ * socket may vanish at run time (interface down or deleted): the core is told the bus is DOWN
+ * (fail-safe) and the socket is reopened by name on a retry timer. SIGHUP reloads the
+ * configuration and DBC as one unit and swaps only when every check passes. Everything is
+ * allocated before READY=1 or during a reload; it never exits after READY=1 except on
+ * SIGTERM/SIGINT.
  */
 #include "shell/suspd.h"
 
 #include <errno.h>
 #include <getopt.h>
+#include <libsocketcan.h>
+#include <math.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -20,20 +28,27 @@
 #include <sys/signalfd.h>
 #include <sys/timerfd.h>
 #include <unistd.h>
+#include <linux/can/error.h>
 
+#include "core/adv.h"
+#include "core/ctl.h"
+#include "core/statefile.h"
 #include "shell/bind.h"
 #include "shell/cansock.h"
 #include "shell/clock.h"
 #include "shell/conf.h"
 #include "shell/log.h"
 #include "shell/notify.h"
+#include "shell/state.h"
 
-#define SUSPD_RX_BUDGET	       64 /* frames drained per wake, so a flood cannot starve the tick */
-#define SUSPD_REOPEN_PERIOD_US 500000u
+#define SUSPD_PASSIVE_HOLD_US	1000000u /* error passive/warning clears after this long */
+#define SUSPD_TS_MAX_AGE_US	1000000u /* older kernel timestamps are clamped */
+#define SUSPD_DEADLINE_SLACK_US 500u	 /* a deadline this close to the tick waits for it */
 
 enum suspd_src_kind {
 	SUSPD_SRC_CAN,
 	SUSPD_SRC_TICK,
+	SUSPD_SRC_DEADLINE,
 	SUSPD_SRC_REOPEN,
 	SUSPD_SRC_SIGNAL,
 };
@@ -44,41 +59,95 @@ struct suspd_src {
 };
 
 struct suspd_counters {
-	uint64_t rx_frames;
-	uint64_t rx_bad_size;
-	uint64_t rx_kernel_drops;
+	uint64_t rx_frames;	  /* data frames of bound messages applied */
+	uint64_t rx_ignored;	  /* wrong length, remote, FD on classic, unbound id */
+	uint64_t rx_kernel_drops; /* SO_RXQ_OVFL */
+	uint64_t rx_overflow;	  /* samples beyond a role's array */
+	uint64_t rx_error_frames;
 	uint64_t tx_frames;
 	uint64_t tx_dropped;
 	uint64_t tick_overruns;
+	uint64_t steps;
 };
 
-#define SUSPD_HEARTBEAT_ID	  0x3F0u
-#define SUSPD_HEARTBEAT_PERIOD_MS 100u
-
-struct suspd {
+/* Everything a reload replaces. */
+struct suspd_cfg {
 	struct conf conf;
 	struct bind bind;
+};
+
+struct suspd {
+	struct suspd_cfg cfg[2];
+	unsigned int cur;
+	const char *conf_file;
+	const char *ifname_override;
 	int epfd;
-	struct suspd_src can, tick, reopen, sig;
+	struct suspd_src can, tick, deadline, reopen, sig;
 	bool can_up;
-	bool tx_blocked;     /* last send found the queue full: logged once per transition */
-	uint32_t drops_base; /* SO_RXQ_OVFL value when the current socket opened */
-	uint64_t next_tick_us;
+	bool tx_blocked; /* last send found the queue full: logged once per transition */
+	uint32_t drops_last;
+	bool have_drops;
+	int64_t real_off_us; /* CLOCK_REALTIME - CLOCK_MONOTONIC, refreshed every tick */
 	uint64_t period_us;
+	uint64_t next_tick_us;
+	uint64_t deadline_armed_us;
+
+	struct ctl_state ctl;
+	struct ctl_inputs in;
+	struct ctl_output out;
+	bool have_out;
+	bool brake_on;
+
+	/* Bus health as a level for the core. */
+	bool bus_off;
+	uint8_t err_level; /* CTL_BUS_OK, _ERROR_WARNING or _ERROR_PASSIVE */
+	uint64_t err_seen_us;
+	uint64_t restart_at_us;
+	bool restart_failed_logged;
+
+	struct adv_state adv;
+	bool adv_on;
+
+	uint64_t next_status_us, next_counters_us, next_advice_us, next_save_us;
+	struct suspd_counters cnt;
+
+	/* Persisted across restarts (plus what the core counted since its last init). */
+	double odo_base_m;
+	uint64_t switches_base;
+	uint64_t starts;
+	uint64_t run_base_s;
+	uint64_t start_us;
+	uint8_t *adv_buf;
+	size_t adv_len;
+	uint8_t *file_buf;
+	size_t file_cap;
+
 	uint64_t watchdog_us;
 	uint64_t last_watchdog_us;
-	uint8_t hb_seq;
-	struct suspd_counters cnt;
 	char status[256];
+	bool status_valid;
+	uint8_t st_mode, st_sel, st_fs;
+	uint32_t st_fault;
+	bool st_up;
 	bool stop;
 };
+
+static struct conf *suspd_conf(struct suspd *d)
+{
+	return &d->cfg[d->cur].conf;
+}
+
+static struct bind *suspd_bind(struct suspd *d)
+{
+	return &d->cfg[d->cur].bind;
+}
 
 static void suspd_usage(FILE *f)
 {
 	fprintf(f, "usage: suspd -c FILE [-i IFACE] [-n] [-v]\n"
 		   "  -c FILE   configuration file (libconfig)\n"
 		   "  -i IFACE  CAN interface, overrides the configuration\n"
-		   "  -n        check the configuration and exit (0 when it is valid)\n"
+		   "  -n        check the configuration and the DBC, then exit (0 when valid)\n"
 		   "  -v        verbose (debug) logging\n");
 }
 
@@ -108,35 +177,6 @@ static void suspd_set_status(struct suspd *d, const char *fmt, ...)
 	(void)notify_status(d->status);
 }
 
-static int suspd_can_open(struct suspd *d)
-{
-	struct cansock_opts opts = { .error_frames = true };
-	int fd, r;
-
-	r = cansock_open(d->conf.interface, &opts, &fd);
-	if (r < 0)
-		return r;
-	d->can.kind = SUSPD_SRC_CAN;
-	d->can.fd = fd;
-	r = suspd_epoll_add(d, &d->can);
-	if (r < 0) {
-		close(fd);
-		return r;
-	}
-	d->can_up = true;
-	d->drops_base = 0;
-	return 0;
-}
-
-static void suspd_can_close(struct suspd *d)
-{
-	if (!d->can_up)
-		return;
-	epoll_ctl(d->epfd, EPOLL_CTL_DEL, d->can.fd, NULL);
-	close(d->can.fd);
-	d->can_up = false;
-}
-
 static int suspd_arm_abs(int fd, uint64_t first_us, uint64_t period_us)
 {
 	struct itimerspec its = {
@@ -149,112 +189,588 @@ static int suspd_arm_abs(int fd, uint64_t first_us, uint64_t period_us)
 	return 0;
 }
 
-/* The interface went away or down: keep running, retry by name (a re-created interface gets a
- * new index, so the old socket can never recover). Logged once per transition. */
+/* ---- CAN socket --------------------------------------------------------------------------- */
+
+static int suspd_can_open(struct suspd *d)
+{
+	struct bind *b = suspd_bind(d);
+	struct can_filter filters[BIND_MAX_RX];
+	/* FD frames are received even on a classic matrix, to count and ignore them. */
+	struct cansock_opts opts = {
+		.fd_frames = true,
+		.filters = filters,
+		.n_filters = b->n_rx,
+		.error_frames = true,
+		.rcvbuf_bytes = suspd_conf(d)->can_rcvbuf_bytes,
+	};
+	int fd, r;
+
+	/* Remote frames of a bound id pass the filter (the RTR bit is not in the mask) so they
+	 * are counted and ignored like other malformed frames. */
+	for (unsigned int i = 0; i < b->n_rx; i++) {
+		const struct dbc_message *m = b->rx[i].msg;
+
+		filters[i].can_id = m->id | (m->extended ? CAN_EFF_FLAG : 0u);
+		filters[i].can_mask = (m->extended ? CAN_EFF_MASK : CAN_SFF_MASK) | CAN_EFF_FLAG;
+	}
+	r = cansock_open(suspd_conf(d)->interface, &opts, &fd);
+	if (r < 0)
+		return r;
+	r = cansock_if_up(fd, suspd_conf(d)->interface);
+	if (r <= 0) {
+		close(fd);
+		return r < 0 ? r : -ENETDOWN;
+	}
+	d->can.kind = SUSPD_SRC_CAN;
+	d->can.fd = fd;
+	r = suspd_epoll_add(d, &d->can);
+	if (r < 0) {
+		close(fd);
+		return r;
+	}
+	d->can_up = true;
+	d->have_drops = false;
+	d->tx_blocked = false;
+	return 0;
+}
+
+static void suspd_can_close(struct suspd *d)
+{
+	if (!d->can_up)
+		return;
+	epoll_ctl(d->epfd, EPOLL_CTL_DEL, d->can.fd, NULL);
+	close(d->can.fd);
+	d->can_up = false;
+}
+
+/* The interface went away or down: keep running (the core sees CTL_BUS_DOWN and goes
+ * fail-safe), retry by name (a re-created interface gets a new index, so the old socket can
+ * never recover). Logged once per transition. */
 static void suspd_can_lost(struct suspd *d, int err)
 {
-	log_warn("interface '%s' lost (%s); reopening every %u ms", d->conf.interface,
-		 strerror(-err), SUSPD_REOPEN_PERIOD_US / 1000u);
+	uint32_t period = suspd_conf(d)->can_reopen_us;
+
+	log_warn("interface '%s' lost (%s); fail-safe, reopening every %u ms",
+		 suspd_conf(d)->interface, strerror(-err), period / 1000u);
 	suspd_can_close(d);
-	(void)suspd_arm_abs(d->reopen.fd, clock_now_us() + SUSPD_REOPEN_PERIOD_US,
-			    SUSPD_REOPEN_PERIOD_US);
-	suspd_set_status(d, "interface %s lost; retrying", d->conf.interface);
+	(void)suspd_arm_abs(d->reopen.fd, clock_now_us() + period, period);
 }
 
 static void suspd_on_reopen(struct suspd *d)
 {
 	uint64_t exp;
-	int r;
 
 	if (read(d->reopen.fd, &exp, sizeof(exp)) < 0 && errno != EAGAIN)
 		return;
 	if (d->can_up)
 		return;
-	r = suspd_can_open(d);
-	if (r < 0)
+	if (suspd_can_open(d) < 0)
 		return;
 	(void)suspd_arm_abs(d->reopen.fd, 0, 0);
-	log_notice("interface '%s' is back", d->conf.interface);
+	d->bus_off = false;
+	d->err_level = CTL_BUS_OK;
+	log_notice("interface '%s' is back", suspd_conf(d)->interface);
 }
 
-static void suspd_on_can(struct suspd *d)
-{
-	struct cansock_rx rx;
-
-	for (int i = 0; i < SUSPD_RX_BUDGET && d->can_up; i++) {
-		int r = cansock_recv(d->can.fd, &rx);
-
-		if (r == -EAGAIN)
-			return;
-		if (r == -EMSGSIZE) {
-			d->cnt.rx_bad_size++;
-			continue;
-		}
-		if (r < 0) {
-			suspd_can_lost(d, r);
-			return;
-		}
-		if (rx.have_drops) {
-			d->cnt.rx_kernel_drops += (uint32_t)(rx.drops - d->drops_base);
-			d->drops_base = rx.drops;
-		}
-		if (rx.frame.can_id & CAN_ERR_FLAG)
-			continue;
-		d->cnt.rx_frames++;
-	}
-}
-
-/* Placeholder status frame until the DBC-bound status frame replaces it: bytes 0-3 the count of
- * received frames (little-endian), byte 4 a sequence counter, byte 5 bit 0 "interface up". */
-static void suspd_send_heartbeat(struct suspd *d)
+static void suspd_send(struct suspd *d, const struct dbc_message *m, const uint8_t *data, int len)
 {
 	struct canfd_frame f;
-	uint64_t n = d->cnt.rx_frames;
 	int r;
 
-	if (!d->can_up)
+	if (!d->can_up || len < 0)
 		return;
 	memset(&f, 0, sizeof(f));
-	f.can_id = SUSPD_HEARTBEAT_ID;
-	f.len = 8;
-	for (int i = 0; i < 4; i++)
-		f.data[i] = (uint8_t)(n >> (8 * i));
-	f.data[4] = d->hb_seq++;
-	f.data[5] = 1;
-	r = cansock_send(d->can.fd, &f, false);
+	f.can_id = m->id | (m->extended ? CAN_EFF_FLAG : 0u);
+	f.len = (uint8_t)len;
+	memcpy(f.data, data, (size_t)len);
+	r = cansock_send(d->can.fd, &f, m->fd);
 	if (r == 0) {
 		d->cnt.tx_frames++;
 		if (d->tx_blocked)
 			log_notice("transmit queue on '%s' accepts frames again",
-				   d->conf.interface);
+				   suspd_conf(d)->interface);
 		d->tx_blocked = false;
 	} else if (r == -EAGAIN || r == -ENOBUFS) {
 		d->cnt.tx_dropped++;
 		if (!d->tx_blocked)
-			log_warn("transmit queue on '%s' full: dropping frames", d->conf.interface);
+			log_warn("transmit queue on '%s' full: dropping frames",
+				 suspd_conf(d)->interface);
 		d->tx_blocked = true;
 	} else {
 		suspd_can_lost(d, r);
 	}
 }
 
-static void suspd_on_tick(struct suspd *d)
+/* ---- bus state ---------------------------------------------------------------------------- */
+
+static uint8_t suspd_bus_level(const struct suspd *d)
 {
-	uint64_t exp = 0, now;
+	if (!d->can_up)
+		return CTL_BUS_DOWN;
+	if (d->bus_off)
+		return CTL_BUS_OFF;
+	return d->err_level;
+}
+
+static void suspd_on_error_frame(struct suspd *d, const struct canfd_frame *f, uint64_t now)
+{
+	canid_t e = f->can_id & CAN_ERR_MASK;
+
+	d->cnt.rx_error_frames++;
+	if (e & CAN_ERR_BUSOFF) {
+		if (!d->bus_off) {
+			log_warn("bus-off on '%s': fail-safe%s", suspd_conf(d)->interface,
+				 suspd_conf(d)->can_restart_on_bus_off ? "; restart scheduled"
+								       : "; waiting for the bus");
+			if (suspd_conf(d)->can_restart_on_bus_off)
+				d->restart_at_us = now + suspd_conf(d)->can_restart_delay_us;
+		}
+		d->bus_off = true;
+	}
+	if (e & CAN_ERR_RESTARTED) {
+		if (d->bus_off)
+			log_notice("controller on '%s' restarted after bus-off",
+				   suspd_conf(d)->interface);
+		d->bus_off = false;
+		d->err_level = CTL_BUS_OK;
+	}
+	if ((e & CAN_ERR_CRTL) && f->len > 1) {
+		uint8_t c = f->data[1];
+
+		if (c & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) {
+			if (d->err_level != CTL_BUS_ERROR_PASSIVE)
+				log_warn("'%s' is error passive", suspd_conf(d)->interface);
+			d->err_level = CTL_BUS_ERROR_PASSIVE;
+			d->err_seen_us = now;
+		} else if (c & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) {
+			if (d->err_level == CTL_BUS_OK)
+				log_notice("'%s' reached the error warning level",
+					   suspd_conf(d)->interface);
+			if (d->err_level < CTL_BUS_ERROR_WARNING)
+				d->err_level = CTL_BUS_ERROR_WARNING;
+			d->err_seen_us = now;
+		}
+	}
+}
+
+/* Passive/warning levels decay when no error frame came for a while; bus-off clears on a
+ * restart report or on any received data frame (a bus-off controller receives nothing). */
+static void suspd_bus_housekeeping(struct suspd *d, uint64_t now)
+{
+	if (d->err_level != CTL_BUS_OK && now - d->err_seen_us >= SUSPD_PASSIVE_HOLD_US) {
+		log_notice("'%s' error counters back to active", suspd_conf(d)->interface);
+		d->err_level = CTL_BUS_OK;
+	}
+	if (d->restart_at_us && now >= d->restart_at_us) {
+		d->restart_at_us = 0;
+		/* libsocketcan prints its own failure on a virtual interface: not fatal. */
+		if (can_do_restart(suspd_conf(d)->interface) < 0) {
+			if (!d->restart_failed_logged)
+				log_warn("bus-off restart of '%s' failed (no CAP_NET_ADMIN or a "
+					 "virtual interface); waiting for the bus",
+					 suspd_conf(d)->interface);
+			d->restart_failed_logged = true;
+		} else {
+			log_notice("bus-off restart of '%s' requested", suspd_conf(d)->interface);
+		}
+	}
+}
+
+/* ---- receive ------------------------------------------------------------------------------ */
+
+static uint64_t suspd_rx_time(const struct suspd *d, const struct cansock_rx *rx, uint64_t now)
+{
+	int64_t t;
+
+	if (!rx->ts_us)
+		return now;
+	t = (int64_t)rx->ts_us - d->real_off_us;
+	if (t > (int64_t)now)
+		return now;
+	if (t < (int64_t)now - (int64_t)SUSPD_TS_MAX_AGE_US)
+		return now - SUSPD_TS_MAX_AGE_US;
+	return (uint64_t)t;
+}
+
+static void suspd_service(struct suspd *d, const struct bind_svc *svc, uint64_t now)
+{
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
+	int len;
+
+	if (d->adv_on && svc->cmd <= SAG_REQ_STATUS)
+		resp = adv_service_request(&d->adv, now, (enum sag_proc_req)svc->cmd);
+	len = bind_build_service(suspd_bind(d), (uint8_t)resp, svc->seq, data);
+	if (len > 0)
+		suspd_send(d, suspd_bind(d)->tx[CONF_FRAME_SERVICE].msg, data, len);
+}
+
+/* Drains up to rx_budget frames. Returns true when a stroke frame arrived. */
+static bool suspd_on_can(struct suspd *d, uint64_t now)
+{
+	struct bind *b = suspd_bind(d);
+	struct cansock_rx rx;
+	bool stroke = false;
+
+	for (uint32_t i = 0; i < suspd_conf(d)->rx_budget && d->can_up; i++) {
+		struct bind_svc svc = { .seen = false };
+		struct bind_rx_msg *rm;
+		uint32_t overflow = 0;
+		int r = cansock_recv(d->can.fd, &rx);
+
+		if (r == -EAGAIN)
+			break;
+		if (r == -EMSGSIZE) {
+			d->cnt.rx_ignored++;
+			continue;
+		}
+		if (r < 0) {
+			suspd_can_lost(d, r);
+			break;
+		}
+		if (rx.have_drops) {
+			if (d->have_drops)
+				d->cnt.rx_kernel_drops += (uint32_t)(rx.drops - d->drops_last);
+			else
+				d->cnt.rx_kernel_drops += rx.drops;
+			d->drops_last = rx.drops;
+			d->have_drops = true;
+		}
+		if (rx.frame.can_id & CAN_ERR_FLAG) {
+			suspd_on_error_frame(d, &rx.frame, now);
+			continue;
+		}
+		rm = bind_rx_find(b, rx.frame.can_id & CAN_EFF_MASK,
+				  (rx.frame.can_id & CAN_EFF_FLAG) != 0);
+		if (!rm || (rx.frame.can_id & CAN_RTR_FLAG) ||
+		    (rx.mtu == CANFD_MTU && !rm->msg->fd)) {
+			d->cnt.rx_ignored++;
+			continue;
+		}
+		if (bind_rx_apply(rm, rx.frame.data, rx.frame.len, suspd_rx_time(d, &rx, now),
+				  &d->in, &svc, &overflow) < 0) {
+			d->cnt.rx_ignored++;
+			continue;
+		}
+		d->cnt.rx_frames++;
+		d->cnt.rx_overflow += overflow;
+		if (d->bus_off) {
+			log_notice("'%s' receives again after bus-off", suspd_conf(d)->interface);
+			d->bus_off = false;
+			d->restart_at_us = 0;
+		}
+		stroke |= rm->has_stroke;
+		if (svc.seen)
+			suspd_service(d, &svc, now);
+	}
+	return stroke;
+}
+
+/* ---- the control step and what follows it -------------------------------------------------- */
+
+static void suspd_status_text(struct suspd *d)
+{
+	const struct ctl_output *o = &d->out;
+	const struct ctl_params *p = &suspd_conf(d)->ctl;
+	bool up = d->can_up;
+
+	if (d->status_valid && o->mode == d->st_mode && o->mode_sel == d->st_sel &&
+	    o->fs_state == d->st_fs && o->fault == d->st_fault && up == d->st_up)
+		return;
+	if (!d->status_valid || o->fs_state != d->st_fs || o->fault != d->st_fault) {
+		char sigs[CTL_SIG_COUNT * 3 + 1];
+
+		for (int i = 0; i < CTL_SIG_COUNT; i++)
+			snprintf(sigs + 3 * i, 4, "%2u ", o->sig_state[i] % 10u);
+		log_notice("fail-safe state %s, faults 0x%05x, reason 0x%04x (signal states:%s)",
+			   ctl_fs_state_name(o->fs_state), o->fault, o->reason, sigs);
+	}
+	d->status_valid = true;
+	d->st_mode = o->mode;
+	d->st_sel = o->mode_sel;
+	d->st_fs = o->fs_state;
+	d->st_fault = o->fault;
+	d->st_up = up;
+	suspd_set_status(d, "mode %s%s, %s, faults 0x%05x, %s %s",
+			 o->mode < p->n_modes ? p->modes[o->mode].name : "?",
+			 o->mode_sel == CTL_MODE_AUTO ? " (auto)" : "",
+			 ctl_fs_state_name(o->fs_state), o->fault, suspd_conf(d)->interface,
+			 up ? "up" : "down");
+}
+
+static void suspd_feed_adv(struct suspd *d, uint64_t now)
+{
+	struct adv_sample s = { .t_us = now };
+
+	if (!d->adv_on)
+		return;
+	for (int i = 0; i < ADV_AXLES && i < d->out.n_axles; i++) {
+		s.travel_mm[i] = d->out.axle[i].travel_mm;
+		s.velocity_mm_per_s[i] = d->out.axle[i].wheel_vel_mm_s;
+		s.valid[i] = d->out.axle[i].valid;
+		s.oil_c[i] = d->out.axle[i].oil_temp_c;
+	}
+	s.speed_kph = d->out.speed_valid ? d->out.speed_kph : 0.0;
+	s.brake = d->brake_on;
+	s.decel_m_per_s2 = -d->out.accel_m_s2;
+	if (adv_feed(&d->adv, &s)) {
+		struct bind_svc svc = { .seen = true, .cmd = SAG_REQ_STATUS, .seq = 0 };
+
+		suspd_service(d, &svc, now);
+	}
+}
+
+static void suspd_send_periodic(struct suspd *d, uint64_t now)
+{
+	struct bind *b = suspd_bind(d);
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+	struct bind_counters c;
+
+	if (b->tx[CONF_FRAME_STATUS].msg && b->tx[CONF_FRAME_STATUS].cycle_us &&
+	    now >= d->next_status_us) {
+		d->next_status_us = now + b->tx[CONF_FRAME_STATUS].cycle_us;
+		suspd_send(d, b->tx[CONF_FRAME_STATUS].msg, data,
+			   bind_build_status(b, &d->out, data));
+	}
+	if (b->tx[CONF_FRAME_COUNTERS].msg && b->tx[CONF_FRAME_COUNTERS].cycle_us &&
+	    now >= d->next_counters_us) {
+		d->next_counters_us = now + b->tx[CONF_FRAME_COUNTERS].cycle_us;
+		c = (struct bind_counters){
+			.rx_frames = d->cnt.rx_frames,
+			.rx_drops = d->cnt.rx_kernel_drops,
+			.tx_drops = d->cnt.tx_dropped,
+			.rx_ignored = d->cnt.rx_ignored,
+			.mode_switches = (uint32_t)(d->switches_base + d->out.mode_switches),
+		};
+		suspd_send(d, b->tx[CONF_FRAME_COUNTERS].msg, data,
+			   bind_build_counters(b, &c, data));
+	}
+	if (b->tx[CONF_FRAME_ADVICE].msg && b->tx[CONF_FRAME_ADVICE].cycle_us &&
+	    now >= d->next_advice_us) {
+		d->next_advice_us = now + b->tx[CONF_FRAME_ADVICE].cycle_us;
+		suspd_send(d, b->tx[CONF_FRAME_ADVICE].msg, data,
+			   bind_build_advice(b, &d->out, data));
+	}
+}
+
+/* The one-shot deadline timer only where the core needs to run before the next tick (a
+ * timeout or hold ending between ticks); the tick covers the rest. */
+static void suspd_arm_deadline(struct suspd *d)
+{
+	uint64_t t = d->out.next_deadline_us;
+
+	if (!t || t == d->deadline_armed_us || t + SUSPD_DEADLINE_SLACK_US >= d->next_tick_us)
+		return;
+	d->deadline_armed_us = t;
+	(void)suspd_arm_abs(d->deadline.fd, t, 0);
+}
+
+static void suspd_step(struct suspd *d, uint64_t now)
+{
+	struct bind *b = suspd_bind(d);
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+
+	if (d->in.n_brake)
+		d->brake_on = d->in.brake[d->in.n_brake - 1].value > 0.5;
+	d->in.bus_state = suspd_bus_level(d);
+	if (ctl_step(&d->ctl, &d->in, now, &d->out) < 0)
+		return;
+	ctl_inputs_clear(&d->in);
+	d->have_out = true;
+	d->cnt.steps++;
+	if (d->out.cmd_due)
+		suspd_send(d, b->tx[CONF_FRAME_COMMAND].msg, data,
+			   bind_build_command(b, &d->out, data));
+	suspd_send_periodic(d, now);
+	suspd_feed_adv(d, now);
+	suspd_status_text(d);
+	suspd_arm_deadline(d);
+}
+
+/* ---- persistence -------------------------------------------------------------------------- */
+
+static void suspd_state_save(struct suspd *d, uint64_t now)
+{
+	struct statefile_data sd = {
+		.odometer_m = d->odo_base_m + (d->have_out ? d->out.distance_m : 0.0),
+		.mode_switches = d->switches_base + (d->have_out ? d->out.mode_switches : 0u),
+		.starts = d->starts,
+		.run_time_s = d->run_base_s + (now - d->start_us) / 1000000u,
+		.rx_frames = d->cnt.rx_frames,
+		.rx_drops = d->cnt.rx_kernel_drops,
+		.tx_drops = d->cnt.tx_dropped,
+		.rx_ignored = d->cnt.rx_ignored,
+	};
+	int len, r;
+
+	if (d->adv_on && d->adv_buf) {
+		r = adv_state_save(&d->adv, d->adv_buf, d->adv_len);
+		if (r > 0) {
+			sd.adv = d->adv_buf;
+			sd.adv_len = (size_t)r;
+		}
+	}
+	len = statefile_encode(&sd, d->file_buf, d->file_cap);
+	if (len < 0) {
+		log_warn("cannot encode the state: %s", strerror(-len));
+		return;
+	}
+	r = state_write(suspd_conf(d)->state_dir, d->file_buf, (size_t)len);
+	if (r < 0)
+		log_warn("cannot save the state in '%s': %s", suspd_conf(d)->state_dir,
+			 strerror(-r));
+	else
+		log_debug("state saved (%d bytes, odometer %.0f m)", len, sd.odometer_m);
+}
+
+static void suspd_state_load(struct suspd *d)
+{
+	const char *dir = suspd_conf(d)->state_dir;
+	struct statefile_data sd;
+	int len, r;
+
+	len = state_read(dir, d->file_buf, d->file_cap);
+	if (len == -ENOENT) {
+		log_info("no saved state in '%s': fresh start", dir);
+		return;
+	}
+	if (len < 0) {
+		log_warn("cannot read the saved state in '%s': %s; fresh start", dir,
+			 strerror(-len));
+		return;
+	}
+	r = statefile_decode(d->file_buf, (size_t)len, &sd);
+	if (r < 0) {
+		log_warn("saved state in '%s/%s' is %s; fresh start", dir, STATE_FILE_NAME,
+			 r == -EPROTO ? "of another version" : "corrupt");
+		return;
+	}
+	d->odo_base_m = sd.odometer_m;
+	d->switches_base = sd.mode_switches;
+	d->starts = sd.starts;
+	d->run_base_s = sd.run_time_s;
+	if (d->adv_on && sd.adv_len) {
+		r = adv_state_load(&d->adv, sd.adv, sd.adv_len);
+		if (r < 0)
+			log_warn("advisory state in the saved state not usable (%s); it starts "
+				 "fresh",
+				 strerror(-r));
+	}
+	log_info("state loaded: odometer %.0f m, %llu mode switches, start %llu", d->odo_base_m,
+		 (unsigned long long)d->switches_base, (unsigned long long)d->starts + 1);
+}
+
+/* ---- timers and signals ------------------------------------------------------------------- */
+
+static void suspd_on_tick(struct suspd *d, uint64_t now)
+{
+	uint64_t exp = 0;
 
 	if (read(d->tick.fd, &exp, sizeof(exp)) < 0)
 		return;
 	if (exp > 1)
 		d->cnt.tick_overruns += exp - 1;
-	now = clock_now_us();
-	suspd_send_heartbeat(d);
-	if (d->can_up)
-		suspd_set_status(d, "running on %s; rx %llu frames", d->conf.interface,
-				 (unsigned long long)d->cnt.rx_frames);
+	while (d->next_tick_us <= now)
+		d->next_tick_us += d->period_us;
+	d->real_off_us = (int64_t)clock_real_us() - (int64_t)now;
+	suspd_bus_housekeeping(d, now);
+	suspd_step(d, now);
 	if (d->watchdog_us && now - d->last_watchdog_us >= d->watchdog_us / 4) {
 		(void)notify_watchdog();
 		d->last_watchdog_us = now;
 	}
+	if (suspd_conf(d)->state_save_period_s && now >= d->next_save_us) {
+		d->next_save_us = now + suspd_conf(d)->state_save_period_s * 1000000ull;
+		suspd_state_save(d, now);
+	}
+}
+
+static void suspd_on_deadline(struct suspd *d, uint64_t now)
+{
+	uint64_t exp;
+
+	if (read(d->deadline.fd, &exp, sizeof(exp)) < 0)
+		return;
+	d->deadline_armed_us = 0;
+	suspd_step(d, now);
+}
+
+static int suspd_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors *errs)
+{
+	struct suspd_cfg *c = &d->cfg[slot];
+	int r;
+
+	memset(c, 0, sizeof(*c));
+	r = conf_load(d->conf_file, &c->conf, errs);
+	if (r < 0)
+		return r;
+	if (d->ifname_override)
+		snprintf(c->conf.interface, sizeof(c->conf.interface), "%s", d->ifname_override);
+	return bind_load(&c->conf, &c->bind, errs);
+}
+
+static int suspd_core_init(struct suspd *d)
+{
+	int r = ctl_init(&d->ctl, &suspd_conf(d)->ctl);
+
+	ctl_inputs_clear(&d->in);
+	d->have_out = false;
+	d->status_valid = false;
+	d->deadline_armed_us = 0;
+	d->period_us = suspd_conf(d)->ctl.cmd_period_us;
+	return r;
+}
+
+static void suspd_reload(struct suspd *d)
+{
+	static struct conf_errors errs;
+	unsigned int slot = d->cur ^ 1u, old = d->cur;
+	uint64_t now;
+	int r;
+
+	(void)notify_reloading();
+	memset(&errs, 0, sizeof(errs));
+	r = suspd_cfg_load(d, slot, &errs);
+	if (r < 0) {
+		char first[160];
+		size_t n = strcspn(errs.text, "\n");
+
+		for (char *line = errs.text; *line;) {
+			size_t len = strcspn(line, "\n");
+
+			log_err("reload refused: %.*s", (int)len, line);
+			line += len + (line[len] == '\n');
+		}
+		snprintf(first, sizeof(first), "%.*s", (int)(n < 150 ? n : 150), errs.text);
+		bind_free(&d->cfg[slot].bind);
+		d->status[0] = '\0';
+		suspd_set_status(d,
+				 "reload refused (%u error%s, the previous configuration runs): %s",
+				 errs.count, errs.count == 1 ? "" : "s", first);
+		(void)notify_ready();
+		return;
+	}
+	/* The core restarts with the new parameters; what it counted moves to the bases. */
+	if (d->have_out) {
+		d->odo_base_m += d->out.distance_m;
+		d->switches_base += d->out.mode_switches;
+	}
+	d->cur = slot;
+	bind_free(&d->cfg[old].bind);
+	(void)suspd_core_init(d);
+	suspd_can_close(d);
+	r = suspd_can_open(d);
+	if (r < 0)
+		suspd_can_lost(d, r);
+	now = clock_now_us();
+	d->next_tick_us = now + d->period_us;
+	(void)suspd_arm_abs(d->tick.fd, d->next_tick_us, d->period_us);
+	log_info("configuration reloaded from '%s' (interface '%s', DBC '%s')", d->conf_file,
+		 suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
+	d->status[0] = '\0';
+	suspd_set_status(d, "configuration reloaded; %s %s", suspd_conf(d)->interface,
+			 d->can_up ? "up" : "down");
+	(void)notify_ready();
 }
 
 static void suspd_on_signal(struct suspd *d)
@@ -269,7 +785,8 @@ static void suspd_on_signal(struct suspd *d)
 			d->stop = true;
 			break;
 		case SIGHUP:
-			log_info("received SIGHUP; reload comes with the full configuration");
+			log_info("received SIGHUP: reloading '%s'", d->conf_file);
+			suspd_reload(d);
 			break;
 		default:
 			break;
@@ -283,6 +800,8 @@ static int suspd_loop(struct suspd *d)
 
 	while (!d->stop) {
 		int n = epoll_wait(d->epfd, evs, 8, -1);
+		bool stroke = false;
+		uint64_t now;
 
 		if (n < 0) {
 			if (errno == EINTR)
@@ -290,13 +809,16 @@ static int suspd_loop(struct suspd *d)
 			log_err("epoll_wait: %s", strerror(errno));
 			return -errno;
 		}
-		/* Order within a wake: frames first, then the tick, so the step sees fresh input. */
+		now = clock_now_us();
+		/* Frames first, so a step in this wake sees them; a stroke frame steps at once. */
 		for (int i = 0; i < n; i++) {
 			struct suspd_src *s = evs[i].data.ptr;
 
 			if (s->kind == SUSPD_SRC_CAN && d->can_up)
-				suspd_on_can(d);
+				stroke |= suspd_on_can(d, now);
 		}
+		if (stroke)
+			suspd_step(d, now);
 		for (int i = 0; i < n; i++) {
 			struct suspd_src *s = evs[i].data.ptr;
 
@@ -304,7 +826,10 @@ static int suspd_loop(struct suspd *d)
 			case SUSPD_SRC_CAN:
 				break;
 			case SUSPD_SRC_TICK:
-				suspd_on_tick(d);
+				suspd_on_tick(d, now);
+				break;
+			case SUSPD_SRC_DEADLINE:
+				suspd_on_deadline(d, now);
 				break;
 			case SUSPD_SRC_REOPEN:
 				suspd_on_reopen(d);
@@ -317,6 +842,18 @@ static int suspd_loop(struct suspd *d)
 	}
 	return 0;
 }
+
+/* SIGTERM: the damper gets the safe setting before we go. */
+static void suspd_send_safe(struct suspd *d)
+{
+	struct bind *b = suspd_bind(d);
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+	uint8_t mode = d->have_out ? d->out.mode_sel : suspd_conf(d)->ctl.default_mode;
+
+	suspd_send(d, b->tx[CONF_FRAME_COMMAND].msg, data, bind_build_safe_command(b, mode, data));
+}
+
+/* ---- start-up ----------------------------------------------------------------------------- */
 
 static int suspd_parse_args(int argc, char **argv, const char **ret_conf, const char **ret_if,
 			    bool *ret_check, bool *ret_verbose)
@@ -378,14 +915,19 @@ static int suspd_setup_fds(struct suspd *d)
 	d->sig.fd = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
 	d->tick.kind = SUSPD_SRC_TICK;
 	d->tick.fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+	d->deadline.kind = SUSPD_SRC_DEADLINE;
+	d->deadline.fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
 	d->reopen.kind = SUSPD_SRC_REOPEN;
 	d->reopen.fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
 	d->epfd = epoll_create1(EPOLL_CLOEXEC);
-	if (d->sig.fd < 0 || d->tick.fd < 0 || d->reopen.fd < 0 || d->epfd < 0)
+	if (d->sig.fd < 0 || d->tick.fd < 0 || d->deadline.fd < 0 || d->reopen.fd < 0 ||
+	    d->epfd < 0)
 		return -errno;
 	r = suspd_epoll_add(d, &d->sig);
 	if (r == 0)
 		r = suspd_epoll_add(d, &d->tick);
+	if (r == 0)
+		r = suspd_epoll_add(d, &d->deadline);
 	if (r == 0)
 		r = suspd_epoll_add(d, &d->reopen);
 	return r;
@@ -398,19 +940,41 @@ static void suspd_close_fds(struct suspd *d)
 		close(d->epfd);
 	if (d->reopen.fd >= 0)
 		close(d->reopen.fd);
+	if (d->deadline.fd >= 0)
+		close(d->deadline.fd);
 	if (d->tick.fd >= 0)
 		close(d->tick.fd);
 	if (d->sig.fd >= 0)
 		close(d->sig.fd);
 }
 
+/* The advisory and the state buffers: the last allocations of the process. */
+static int suspd_setup_state(struct suspd *d)
+{
+	struct adv_params ap = adv_params_default();
+
+	d->adv_on = adv_init(&d->adv, &ap) == 0;
+	if (!d->adv_on)
+		log_warn("advisory disabled: its default parameters do not check");
+	d->adv_len = adv_state_bytes();
+	if (d->adv_len > STATEFILE_ADV_MAX)
+		d->adv_len = 0;
+	d->adv_buf = d->adv_len ? malloc(d->adv_len) : NULL;
+	d->file_cap = statefile_size(d->adv_len);
+	d->file_buf = malloc(d->file_cap);
+	if (!d->file_buf || (d->adv_len && !d->adv_buf))
+		return -ENOMEM;
+	return 0;
+}
+
 int suspd_main(int argc, char **argv)
 {
 	static struct suspd d;
-	struct conf_errors errs = { .len = 0 };
+	static struct conf_errors errs;
 	const char *conf_file = NULL, *ifname = NULL;
 	bool check_only = false, verbose = false;
 	sigset_t mask;
+	uint64_t now;
 	int r;
 
 	/* Block the signals before anything else so none is lost before the signalfd exists. */
@@ -421,17 +985,22 @@ int suspd_main(int argc, char **argv)
 	sigprocmask(SIG_BLOCK, &mask, NULL);
 
 	memset(&d, 0, sizeof(d));
-	d.epfd = d.tick.fd = d.reopen.fd = d.sig.fd = -1;
+	memset(&errs, 0, sizeof(errs));
+	d.epfd = d.tick.fd = d.deadline.fd = d.reopen.fd = d.sig.fd = -1;
 	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose);
 	if (r > 0)
 		return 0;
 	if (r < 0)
 		return 2;
 	log_init("suspd", verbose);
+	if (ifname && !cansock_ifname_valid(ifname)) {
+		log_err("invalid interface name '%s'", ifname);
+		return 2;
+	}
+	d.conf_file = conf_file;
+	d.ifname_override = ifname;
 
-	r = conf_load(conf_file, &d.conf, &errs);
-	if (r == 0)
-		r = bind_load(&d.conf, &d.bind, &errs);
+	r = suspd_cfg_load(&d, 0, &errs);
 	if (r < 0) {
 		fputs(errs.text, stderr);
 		if (check_only)
@@ -439,17 +1008,19 @@ int suspd_main(int argc, char **argv)
 				errs.count == 1 ? "" : "s");
 		return 1;
 	}
-	if (ifname) {
-		if (!cansock_ifname_valid(ifname)) {
-			log_err("invalid interface name '%s'", ifname);
-			return 2;
-		}
-		snprintf(d.conf.interface, sizeof(d.conf.interface), "%s", ifname);
-	}
 	if (check_only) {
 		printf("configuration OK\n");
-		bind_free(&d.bind);
+		bind_free(suspd_bind(&d));
 		return 0;
+	}
+	if (suspd_core_init(&d) < 0) {
+		log_err("control core refused the parameters");
+		goto out_fail;
+	}
+	r = suspd_setup_state(&d);
+	if (r < 0) {
+		log_err("cannot allocate the state buffers: %s", strerror(-r));
+		goto out_fail;
 	}
 
 	r = suspd_setup_fds(&d);
@@ -459,40 +1030,57 @@ int suspd_main(int argc, char **argv)
 	}
 	r = suspd_can_open(&d);
 	if (r == -ENODEV) {
-		log_err("CAN interface '%s' does not exist", d.conf.interface);
+		log_err("CAN interface '%s' does not exist", suspd_conf(&d)->interface);
 		goto out_fail;
 	} else if (r == -EAFNOSUPPORT) {
-		log_err("this kernel has no SocketCAN support (interface '%s')", d.conf.interface);
+		log_err("this kernel has no SocketCAN support (interface '%s')",
+			suspd_conf(&d)->interface);
 		goto out_fail;
 	} else if (r < 0) {
-		log_err("cannot open CAN interface '%s': %s", d.conf.interface, strerror(-r));
+		log_err("cannot open CAN interface '%s': %s", suspd_conf(&d)->interface,
+			strerror(-r));
 		goto out_fail;
 	}
-	d.period_us = (uint64_t)SUSPD_HEARTBEAT_PERIOD_MS * 1000u;
-	d.next_tick_us = clock_now_us() + d.period_us;
+	suspd_state_load(&d);
+	d.starts++;
+	now = clock_now_us();
+	d.start_us = now;
+	d.real_off_us = (int64_t)clock_real_us() - (int64_t)now;
+	d.next_save_us = now + suspd_conf(&d)->state_save_period_s * 1000000ull;
+	d.next_tick_us = now + d.period_us;
 	r = suspd_arm_abs(d.tick.fd, d.next_tick_us, d.period_us);
 	if (r < 0) {
 		log_err("cannot arm the tick timer: %s", strerror(-r));
 		goto out_fail;
 	}
 	d.watchdog_us = notify_init();
-	d.last_watchdog_us = clock_now_us();
-	log_info("running on '%s', status frame 0x%03X every %u ms", d.conf.interface,
-		 SUSPD_HEARTBEAT_ID, SUSPD_HEARTBEAT_PERIOD_MS);
+	d.last_watchdog_us = now;
+	log_info("running on '%s': %u input messages, command every %u us, DBC '%s'",
+		 suspd_conf(&d)->interface, suspd_bind(&d)->n_rx, (unsigned)d.period_us,
+		 suspd_conf(&d)->dbc_path);
 	(void)notify_ready();
-	suspd_set_status(&d, "running on %s; rx 0 frames", d.conf.interface);
+	suspd_set_status(&d, "starting on %s", suspd_conf(&d)->interface);
 
 	r = suspd_loop(&d);
+	suspd_send_safe(&d);
 	(void)notify_stopping();
-	log_info("stopped: rx %llu frames, tx %llu, tx dropped %llu, kernel drops %llu",
-		 (unsigned long long)d.cnt.rx_frames, (unsigned long long)d.cnt.tx_frames,
-		 (unsigned long long)d.cnt.tx_dropped, (unsigned long long)d.cnt.rx_kernel_drops);
+	suspd_state_save(&d, clock_now_us());
+	log_info("stopped: rx %llu frames, ignored %llu, kernel drops %llu, tx %llu, tx dropped "
+		 "%llu, steps %llu, tick overruns %llu",
+		 (unsigned long long)d.cnt.rx_frames, (unsigned long long)d.cnt.rx_ignored,
+		 (unsigned long long)d.cnt.rx_kernel_drops, (unsigned long long)d.cnt.tx_frames,
+		 (unsigned long long)d.cnt.tx_dropped, (unsigned long long)d.cnt.steps,
+		 (unsigned long long)d.cnt.tick_overruns);
 	suspd_close_fds(&d);
-	bind_free(&d.bind);
+	bind_free(suspd_bind(&d));
+	free(d.adv_buf);
+	free(d.file_buf);
 	return r < 0 ? 1 : 0;
 
 out_fail:
 	suspd_close_fds(&d);
-	bind_free(&d.bind);
+	bind_free(suspd_bind(&d));
+	free(d.adv_buf);
+	free(d.file_buf);
 	return 1;
 }

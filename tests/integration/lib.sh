@@ -89,20 +89,31 @@ count_lines()
 }
 
 # daemon_start ARGS...: starts suspd with ARGS (and $SUSPD_WRAP, e.g. valgrind), logging to
-# $T/daemon.log, with this test's notify socket.
+# $T/daemon.log, with this test's notify socket. With $WATCHDOG_USEC set, WATCHDOG_PID is the
+# daemon's own pid (as systemd sets it).
 daemon_start()
 {
 	[ -n "${NOTIFY_SOCKET:-}" ] || notify_start
-	# shellcheck disable=SC2086
-	${SUSPD_WRAP_CMD:-} "$BIN/suspd" "$@" >>"$T/daemon.log" 2>&1 &
+	if [ -n "${WATCHDOG_USEC:-}" ]; then
+		# shellcheck disable=SC2086,SC2016
+		sh -c 'WATCHDOG_PID=$$; export WATCHDOG_PID; exec "$@"' suspd \
+			${SUSPD_WRAP_CMD:-} "$BIN/suspd" "$@" >>"$T/daemon.log" 2>&1 &
+	else
+		# shellcheck disable=SC2086
+		${SUSPD_WRAP_CMD:-} "$BIN/suspd" "$@" >>"$T/daemon.log" 2>&1 &
+	fi
 	DAEMON_PID=$!
 }
 
-# wait_ready [TIMEOUT_S]: waits for READY=1 on the notify socket (never a sleep).
+# wait_ready [TIMEOUT_S [COUNT]]: waits for the COUNT-th READY=1 (default 1) on the notify
+# socket (never a sleep).
 wait_ready()
 {
-	local timeout=${1:-20}
-	wait_for_file_line "$T/notify.log" ' READY=1$' "$timeout" && return 0
+	local timeout=${1:-20} count=${2:-1} i
+	for ((i = 0; i < timeout * 20; i++)); do
+		[ "$(count_lines "$T/notify.log" ' READY=1$')" -ge "$count" ] && return 0
+		sleep 0.05
+	done
 	kill -0 "$DAEMON_PID" 2>/dev/null || fail "daemon exited before READY=1"
 	fail "no READY=1 within ${timeout}s"
 }
@@ -118,12 +129,12 @@ daemon_stop()
 	return $rc
 }
 
-# candump_start FILE [ARGS...]: records this interface's traffic as candump -L into FILE.
+# candump_start FILE [FILTER]: records this interface's traffic as candump -L into FILE, all of
+# it or what FILTER ("200:700": ids 0x200-0x2FF, the daemon's outputs) lets through.
 candump_start()
 {
 	local file=$1
-	shift
-	candump -L "$@" "$IFACE" >"$file" 2>/dev/null &
+	candump -L "$IFACE${2:+,$2}" >"$file" 2>/dev/null &
 	BG_PIDS+=($!)
 	# candump binds before its first read; a short settle avoids losing the first frames.
 	sleep 0.2
@@ -138,4 +149,103 @@ conf_for_test()
 		-e "s|^dbc = .*|dbc = \"$TOP/dbc/suspension.dbc\";|" \
 		-e "s|^state_dir = .*|state_dir = \"$T/state\";|" \
 		"$TOP/config/suspd.conf" >"$T/suspd.conf"
+}
+
+# conf_set KEY=VALUE...: edits $T/suspd.conf (dotted paths; strings quoted, e.g. 'node="X"').
+conf_set()
+{
+	"$PY" "$TOP/tests/integration/conf-edit.py" "$T/suspd.conf" "$@" || fail "conf-edit $*"
+}
+
+# conf_for_bus_test: the shipped configuration with timing a User-Mode Linux guest can keep
+# (10 ms timer slop): strokes at 100 Hz with a 40 ms timeout, a 100 ms fault-tolerant time,
+# a short recovery hold and a state save every second.
+conf_for_bus_test()
+{
+	conf_for_test
+	conf_set inputs.stroke_front.cycle_ms=10 inputs.stroke_front.timeout_ms=40 \
+		inputs.stroke_rear.cycle_ms=10 inputs.stroke_rear.timeout_ms=40 \
+		inputs.accel_front.cycle_ms=10 inputs.accel_front.timeout_ms=80 \
+		inputs.accel_rear.cycle_ms=10 inputs.accel_rear.timeout_ms=80 \
+		inputs.speed.timeout_ms=120 inputs.brake.timeout_ms=120 \
+		inputs.damper_front.timeout_ms=120 inputs.damper_rear.timeout_ms=120 \
+		inputs.mode_request.cycle_ms=100 inputs.mode_request.timeout_ms=400 \
+		failsafe.ftt_ms=100 failsafe.reaction_ms=20 failsafe.recover_hold_ms=200 \
+		conditioning.deriv_cutoff_hz=20 state_save_period_s=1
+}
+
+# feed_start: starts the input feeder (canio.py feed) steered by $T/ctrl (ctrl KEY=VALUE...).
+feed_start()
+{
+	: >>"$T/ctrl"
+	bg "$PY" "$TOP/tests/integration/canio.py" feed "$IFACE" "$T/ctrl"
+}
+
+# ctrl KEY=VALUE...: changes the feeder's inputs (merged into $T/ctrl).
+ctrl()
+{
+	local kv
+	for kv in "$@"; do
+		grep -v "^${kv%%=*}=" "$T/ctrl" >"$T/ctrl.new" 2>/dev/null
+		echo "$kv" >>"$T/ctrl.new"
+		mv "$T/ctrl.new" "$T/ctrl"
+	done
+}
+
+# bus_wait EXPR SECS [AFTER]: waits for a frame of suspd in $T/dump.log satisfying EXPR (see
+# canio.py); prints its candump time.
+bus_wait()
+{
+	"$PY" "$TOP/tests/integration/canio.py" wait "$T/dump.log" "$@"
+}
+
+# now_s: the time candump stamps frames with (seconds, wall clock).
+now_s()
+{
+	date +%s.%N
+}
+
+# wait_frame REGEX [TIMEOUT_S]: waits for a frame "ID#HEX" of this interface in $T/dump.log
+# matching REGEX (anchored after the interface name), e.g. '200#....181818'.
+wait_frame()
+{
+	wait_for_file_line "$T/dump.log" " $IFACE $1" "${2:-5}"
+}
+
+# event_time KEY=VALUE: when the feeder applied that change (wall clock seconds).
+event_time()
+{
+	local i
+	for ((i = 0; i < 100; i++)); do
+		awk -v kv="$1" '$1 == kv { t = $2 } END { if (t) print t; else exit 1 }' \
+			"$T/ctrl.events" 2>/dev/null && return 0
+		sleep 0.05
+	done
+	fail "the feeder never applied $1"
+}
+
+# frame_after REGEX TIME: candump time of the first frame of this interface matching REGEX
+# after TIME (empty when none).
+frame_after()
+{
+	awk -v id="$IFACE" -v re="^$1" -v after="$2" '$2 == id && $3 ~ re {
+		t = substr($1, 2, length($1) - 2) + 0; if (t > after) { printf "%.6f\n", t; exit } }' \
+		"$T/dump.log"
+}
+
+# wait_frame_after REGEX TIME TIMEOUT_S: waits for frame_after; prints its time. Streams the
+# dump (tail -F) instead of rescanning it.
+wait_frame_after()
+{
+	local t
+	t=$(timeout "$3" tail -n 400 -F "$T/dump.log" 2>/dev/null | awk -v id="$IFACE" \
+		-v re="^$1" -v after="$2" '$2 == id && $3 ~ re {
+		t = substr($1, 2, length($1) - 2) + 0; if (t > after) { printf "%.6f\n", t; exit } }')
+	[ -n "$t" ] && echo "$t"
+}
+
+# ms A B: (B - A) in whole milliseconds.
+ms()
+{
+	echo "($2 - $1) * 1000 / 1" | bc
 }
