@@ -150,6 +150,26 @@ START_TEST(test_preload_change)
 	ck_assert_int_eq(a.verdict, SAG_VERDICT_SPRING_TOO_STIFF);
 	ck_assert_double_eq_tol(a.rate_needed_n_per_m, 50e3 * 19.4 / 27.0, 1e-3);
 	ck_assert_double_eq_tol(a.nearest_rate_n_per_m, 40e3, 1e-9);
+	/* the swap limits: 34.9 % is still preload, 35.1 % a swap; 20.1 % preload, 19.9 % a swap */
+	s.adj.max = 30 * MM;
+	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.349 * 80 * MM, &a), 0);
+	ck_assert_int_eq(a.verdict, SAG_VERDICT_ADD_PRELOAD);
+	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.351 * 80 * MM, &a), 0);
+	ck_assert_int_eq(a.verdict, SAG_VERDICT_SPRING_TOO_SOFT);
+	s.adj.min = -30 * MM; /* a model with room to reduce: only the limit decides */
+	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.201 * 80 * MM, &a), 0);
+	ck_assert_int_eq(a.verdict, SAG_VERDICT_REDUCE_PRELOAD);
+	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.199 * 80 * MM, &a), 0);
+	ck_assert_int_eq(a.verdict, SAG_VERDICT_SPRING_TOO_STIFF);
+	s.adj.min = 0;
+	s.adj.max = 15 * MM;
+	/* band edges: 25.0 and 30.0 % are in the band */
+	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.2501 * 80 * MM, &a), 0);
+	ck_assert_int_eq(a.verdict, SAG_VERDICT_IN_BAND);
+	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.2999 * 80 * MM, &a), 0);
+	ck_assert_int_eq(a.verdict, SAG_VERDICT_IN_BAND);
+	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.3001 * 80 * MM, &a), 0);
+	ck_assert_int_eq(a.verdict, SAG_VERDICT_ADD_PRELOAD);
 	/* bad input */
 	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 0.0, &a), -EINVAL);
 	ck_assert_int_eq(sag_advise(&s, &t, SAG_STYLE_STREET, 80 * MM, &a), -EINVAL);
