@@ -503,6 +503,10 @@ static void finding_body(struct adv_text *t, const struct adv_finding *f)
 		compare(t, f, 1, " %");
 		adv_text_str(t, "; to ");
 		num_unit(t, f->aux[0], 1, " % needs ");
+		if (!isfinite(f->aux[1])) {
+			adv_text_str(t, "a rate beyond 1/64..64 times the present spring");
+			return;
+		}
 		num_unit(t, f->aux[1], 1, " N/mm");
 		if (isfinite(f->aux[2])) {
 			adv_text_str(t, ", nearest available ");

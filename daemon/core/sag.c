@@ -243,34 +243,32 @@ static void advise_swap(const struct sag_setup *s, double sag_m, double target_m
 			struct sag_advice *a)
 {
 	struct spring_model t = s->model;
-	double best = 0.0, travel = s->model.wheel_travel_m;
+	double best = 0.0, need, sag2, v, travel = s->model.wheel_travel_m;
 	uint32_t i;
 
-	a->rate_needed_n_per_m = sag_rate_needed_n_per_m(&s->model, sag_m, target_m);
+	need = sag_rate_needed_n_per_m(&s->model, sag_m, target_m);
+	a->rate_needed_n_per_m = need;
+	a->nearest_rate_n_per_m = 0.0;
+	a->nearest_sag_pct = NAN;
+	a->nearest_adj = NAN;
+	if (!isfinite(need))
+		return;
 	for (i = 0; i < s->n_springs; i++) {
 		double r = s->spring_rates_n_per_m[i];
 
 		/* Nearest; on a tie the stiffer one. */
-		if (best == 0.0 ||
-		    fabs(r - a->rate_needed_n_per_m) < fabs(best - a->rate_needed_n_per_m) ||
-		    (fabs(r - a->rate_needed_n_per_m) == fabs(best - a->rate_needed_n_per_m) &&
-		     r > best))
+		if (best == 0.0 || fabs(r - need) < fabs(best - need) ||
+		    (fabs(r - need) == fabs(best - need) && r > best))
 			best = r;
 	}
 	a->nearest_rate_n_per_m = best;
-	a->nearest_sag_pct = NAN;
-	a->nearest_adj = NAN;
 	if (best == 0.0 || spring_rates_scale(&t, best / spring_nominal_rate_n_per_m(&s->model)))
 		return;
-	a->nearest_sag_pct = 100.0 * spring_travel_at_force_m(&t, a->load_n) / travel;
-	{
-		/* The sag the new spring gives, then the adjuster that trims it to target. */
-		double sag2 = spring_travel_at_force_m(&t, a->load_n);
-		double v =
-			sag2 > 0.0 && sag2 < travel ? sag_adjuster_needed(&t, sag2, target_m) : NAN;
-
-		a->nearest_adj = in_range(&s->adj, v) ? v : NAN;
-	}
+	/* The sag the listed spring gives, then the adjuster that trims it to the target. */
+	sag2 = spring_travel_at_force_m(&t, a->load_n);
+	a->nearest_sag_pct = 100.0 * sag2 / travel;
+	v = sag2 > 0.0 && sag2 < travel ? sag_adjuster_needed(&t, sag2, target_m) : NAN;
+	a->nearest_adj = in_range(&s->adj, v) ? v : NAN;
 }
 
 int sag_advise(const struct sag_setup *s, const struct sag_targets *t, enum sag_style style,
