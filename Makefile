@@ -35,6 +35,10 @@ QEMU := qemu-aarch64-static
 else ifeq ($(ARCH),armhf)
 TRIPLET := arm-linux-gnueabihf
 QEMU := qemu-arm-static
+# 32-bit: 64-bit off_t and ino_t (otherwise readdir() and stat() fail with EOVERFLOW on
+# 64-bit inode numbers and directory hashes, e.g. under qemu-user or on NFS) and a 64-bit time_t
+# (2038). Part of CC because it must reach every compile and link of this target.
+TRIPLET_FLAGS := -D_FILE_OFFSET_BITS=64 -D_TIME_BITS=64
 else ifeq ($(ARCH),all)
 # 'all' means both targets, and only 'make deps' understands it.
 ifneq ($(MAKECMDGOALS),deps)
@@ -44,7 +48,7 @@ else ifneq ($(ARCH),)
 $(error ARCH must be arm64 or armhf, not '$(ARCH)')
 endif
 ifneq ($(TRIPLET),)
-CC := $(TRIPLET)-gcc
+CC := $(TRIPLET)-gcc $(TRIPLET_FLAGS)
 PKG_CONFIG := $(TRIPLET)-pkg-config
 else
 PKG_CONFIG ?= pkg-config
