@@ -222,6 +222,19 @@ int adv_set_style(struct adv_state *st, enum sag_style style)
 	return 0;
 }
 
+void adv_reset_sag(struct adv_state *st)
+{
+	int i;
+
+	for (i = 0; i < ADV_AXLES; i++)
+		sag_est_init(&st->est[i], st->p.setup[i].model.wheel_travel_m);
+}
+
+void adv_reset_diag(struct adv_state *st)
+{
+	diag_init(&st->diag);
+}
+
 /* Report. */
 
 static struct adv_finding *push(struct adv_report *r, enum adv_code code, unsigned axle,

@@ -104,6 +104,13 @@ enum sag_proc_resp adv_service_request(struct adv_state *st, uint64_t t_us, enum
  */
 int adv_set_style(struct adv_state *st, enum sag_style style);
 
+/*
+ * Forget what was learned: adv_reset_sag the sag statistics (after a preload or spring change
+ * the old sag no longer applies), adv_reset_diag the histograms, event counters and distance.
+ */
+void adv_reset_sag(struct adv_state *st);
+void adv_reset_diag(struct adv_state *st);
+
 /* The current report. Findings are in display units (see adv_code.h and docs/advisory.md). */
 struct adv_report {
 	size_t n_findings; /* written to findings[] */

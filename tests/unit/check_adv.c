@@ -408,6 +408,15 @@ START_TEST(test_style_change)
 	ck_assert_ptr_nonnull(find(&r, ADV_CODE_SAG_REDUCE_PRELOAD, 1));
 	ck_assert_int_eq(adv_set_style(&st, (enum sag_style)9), -EINVAL);
 	ck_assert_int_eq(st.p.style, SAG_STYLE_RACE);
+	/* after a preload change the old sag is forgotten, nothing else */
+	st.diag.axle[0].bottom_outs = 4;
+	adv_reset_sag(&st);
+	adv_report(&st, &r);
+	ck_assert(!r.rider[0].valid && !r.have_advice[0]);
+	ck_assert_uint_eq(r.bottom_outs[0], 4);
+	adv_reset_diag(&st);
+	adv_report(&st, &r);
+	ck_assert_uint_eq(r.bottom_outs[0], 0);
 }
 END_TEST
 
