@@ -150,14 +150,23 @@ static int dbc_tool_list(const char *path, bool strict)
 			const struct dbc_signal *s = &m->signals[j];
 			char mux[160];
 
-			printf("  %-32s %u|%u@%d%c %s (%.17g, %.17g) [%.17g|%.17g] \"%s\"%s\n",
-			       s->name, s->start_bit, s->length_bits,
-			       s->byte_order == DBC_ORDER_INTEL, s->is_signed ? '-' : '+',
+			char num[4][40], *unit = malloc(3 * strlen(s->unit) + 3);
+			const double v[4] = { s->factor, s->offset, s->min, s->max };
+
+			for (int k = 0; k < 4; k++)
+				num[k][dbc_tool_fmt_double(num[k], v[k])] = '\0';
+			if (!unit)
+				continue;
+			unit[dbc_tool_json_str(unit, s->unit)] = '\0';
+			printf("  %-32s %u|%u@%d%c %s (%s, %s) [%s|%s] %s%s\n", s->name,
+			       s->start_bit, s->length_bits, s->byte_order == DBC_ORDER_INTEL,
+			       s->is_signed ? '-' : '+',
 			       s->value_type == DBC_VALUE_FLOAT	   ? "float"
 			       : s->value_type == DBC_VALUE_DOUBLE ? "double"
 								   : "int",
-			       s->factor, s->offset, s->min, s->max, s->unit,
+			       num[0], num[1], num[2], num[3], unit,
 			       dbc_tool_mux_text(s, mux, sizeof(mux)));
+			free(unit);
 		}
 	}
 	dbc_free(db);
@@ -165,7 +174,7 @@ static int dbc_tool_list(const char *path, bool strict)
 }
 
 static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, int n_assign,
-			   char **assign)
+			   char *const *assign)
 {
 	struct dbc_db *db = dbc_tool_load(path, strict, false, stderr, NULL);
 	uint8_t data[DBC_MAX_FRAME_BYTES] = { 0 };
@@ -198,10 +207,16 @@ static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, 
 			fprintf(stderr, "suspd-dbc: '%s' is not SIGNAL=VALUE\n", assign[i]);
 			goto out_free;
 		}
-		*eq = '\0';
-		s = dbc_signal_by_name(m, assign[i]);
+		char name[256];
+		size_t nlen = (size_t)(eq - assign[i]);
+
+		if (nlen >= sizeof(name))
+			nlen = sizeof(name) - 1;
+		memcpy(name, assign[i], nlen);
+		name[nlen] = '\0';
+		s = dbc_signal_by_name(m, name);
 		if (!s) {
-			fprintf(stderr, "suspd-dbc: no signal '%s' in message '%s'\n", assign[i],
+			fprintf(stderr, "suspd-dbc: no signal '%s' in message '%s'\n", name,
 				m->name);
 			goto out_free;
 		}

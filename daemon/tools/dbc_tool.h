@@ -34,6 +34,10 @@ size_t dbc_tool_fmt_uint(char *out, uint64_t v);
 /* The JSON number for a decoded value (integers exactly when the scaling is integral). */
 size_t dbc_tool_fmt_value(char *out, const struct dbc_value *v);
 
+/* Writes s as a quoted JSON string to dst (room for 3 * strlen(s) + 2): escapes, and cp1252
+ * bytes (not valid UTF-8) turned into UTF-8. Returns the length. */
+size_t dbc_tool_json_str(char *dst, const char *s);
+
 /* One candump -L line. */
 struct dbc_tool_frame {
 	const char *ts; /* points into the line: the text between '(' and ')' */

@@ -133,7 +133,7 @@ static size_t dbc_tool_utf8_len(const unsigned char *p, const unsigned char *end
 
 /* Writes s as a JSON string (escapes; cp1252 bytes turned into UTF-8) to dst, which has
  * room for 3 * strlen(s) + 2 bytes. Returns the length. */
-static size_t dbc_tool_json_str(char *dst, const char *s)
+size_t dbc_tool_json_str(char *dst, const char *s)
 {
 	const unsigned char *p = (const unsigned char *)s, *end = p + strlen(s);
 	size_t n = 0;
