@@ -86,13 +86,17 @@ int ctl_init(struct ctl_state *st, const struct ctl_params *p)
 				  p->reset_gap_us ? p->reset_gap_us
 						  : c->pc[CTL_SIG_ACCEL0 + i].timeout_us);
 		a->temp_c = p->temp_ref_c;
+		a->road_ratio = 1.0;
+		if (p->tyre_rate_n_per_mm[i] > 0.0 && p->wheel_rate_n_per_mm[i] > 0.0)
+			a->road_ratio = p->tyre_rate_n_per_mm[i] /
+					(p->tyre_rate_n_per_mm[i] + p->wheel_rate_n_per_mm[i]);
 		a->temp_factor_c = p->temp_ref_c;
 		a->temp_factor = 1.0;
 	}
 	cond_deriv_init(&c->accel, p->accel_cutoff_hz, 1e6 / p->sig[CTL_SIG_SPEED].cycle_us,
 			p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_SPEED].timeout_us);
-	roadclass_init(&c->rc, &c->ax[0].deriv, stroke_hz, p->rough_hp_hz, p->rough_tau_s,
-		       p->rough_min_kph, gap);
+	roadclass_init(&c->rc, &c->ax[0].deriv, stroke_hz, p->rough_hp_hz, p->rough_lp_hz,
+		       p->rough_tau_s, p->rough_min_kph, gap);
 	c->mode_sel = p->default_mode;
 	c->mode_req = CTL_MODE_NONE;
 	c->mode_base = p->default_mode == CTL_MODE_AUTO ? p->auto_base_mode : p->default_mode;
@@ -225,7 +229,7 @@ static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uin
 	a->shaft_vel_mm_s = a->wheel_vel_mm_s / ap->leverage_ratio;
 	a->have_stroke = true;
 	if (speed_valid(c))
-		roadclass_push(&c->rc, a->wheel_vel_mm_s, c->speed_kph, rx_us);
+		roadclass_push(&c->rc, a->wheel_vel_mm_s / a->road_ratio, c->speed_kph, rx_us);
 
 	/* The guards trigger on every sample so a hit between two steps is not missed. */
 	if (a->travel_pct >= p->bo_travel_pct ||

@@ -315,6 +315,16 @@ struct ctl_params {
 
 	/* Output quantisation hysteresis, in steps (0.5 + this before the value moves) */
 	double quant_hyst;
+
+	/* Added after the first version (fields only ever appended): */
+	double rough_lp_hz; /* upper band edge of the roughness estimate (below wheel hop); 0 = off */
+	/*
+	 * Per axle, for the roughness estimate: between the body mode and wheel hop the travel is
+	 * road x tyre / (tyre + wheel rate) (the tyre and the suspension in series). 0 for either
+	 * means the wheel follows the road (ratio 1).
+	 */
+	double tyre_rate_n_per_mm[CTL_MAX_AXLES];  /* tyre radial rate */
+	double wheel_rate_n_per_mm[CTL_MAX_AXLES]; /* suspension rate at the wheel */
 };
 
 /* Conditioned values for the advisory and the status frames. */

@@ -37,6 +37,7 @@ struct ctl_axle_rt {
 	double temp_factor_c; /* temperature the cached factor is for */
 	double temp_factor;   /* damping at temp_c relative to temp_ref_c */
 	bool damper_fault;
+	double road_ratio; /* travel / road displacement in the roughness band */
 	bool q_have;
 	struct ctl_setting q; /* last quantised setting (before inversion) */
 };

@@ -204,6 +204,13 @@ void ctl_params_default(struct ctl_params *p)
 	p->temp_deadband_c = 3.0;
 
 	p->quant_hyst = 0.25;
+	p->rough_lp_hz = 10.0;
+	/* physics.md: 8.5-inch tyre about 25 N/mm, fork spring about 50 N/mm; rear 100 N/mm at
+	 * leverage 2.0 = 25 N/mm at the wheel */
+	p->tyre_rate_n_per_mm[0] = 25.0;
+	p->tyre_rate_n_per_mm[1] = 25.0;
+	p->wheel_rate_n_per_mm[0] = 50.0;
+	p->wheel_rate_n_per_mm[1] = 25.0;
 }
 
 /* A minimal formatter: "<field>: <value> <why>" into msg. */
@@ -361,6 +368,10 @@ static int check_axles(const struct ctl_params *p, char *msg, size_t msg_len)
 		     "must be within 0..1e6");
 		NEED(in_range(a->c_ground_ns_m, 0.0, 1e6), "axle.c_ground_ns_m", i,
 		     a->c_ground_ns_m, "must be within 0..1e6");
+		NEED(in_range(p->tyre_rate_n_per_mm[i], 0.0, 1e5), "tyre_rate_n_per_mm", i,
+		     p->tyre_rate_n_per_mm[i], "must be within 0..1e5");
+		NEED(in_range(p->wheel_rate_n_per_mm[i], 0.0, 1e5), "wheel_rate_n_per_mm", i,
+		     p->wheel_rate_n_per_mm[i], "must be within 0..1e5");
 		NEED(a->law == CTL_LAW_NONE || p->sig[CTL_SIG_ACCEL0 + i].present, "axle.law", i,
 		     a->law, "needs the body acceleration of this axle");
 		rc = check_setting(&a->safe, d, "axle.safe", i, msg, msg_len);
@@ -514,6 +525,10 @@ static int check_overlays(const struct ctl_params *p, char *msg, size_t msg_len)
 	     "must be within 0..50");
 	NEED(in_range(p->quant_hyst, 0.0, 1.0), "quant_hyst", -1, p->quant_hyst,
 	     "must be within 0..1 step");
+	NEED(p->rough_lp_hz == 0.0 ||
+		     in_range(p->rough_lp_hz, 2.0 * p->rough_hp_hz, p->deriv_cutoff_hz),
+	     "rough_lp_hz", -1, p->rough_lp_hz,
+	     "must be 0 or within 2 x rough_hp_hz..deriv_cutoff_hz");
 	return 0;
 }
 

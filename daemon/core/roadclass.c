@@ -11,7 +11,7 @@
 #define ROADCLASS_HYST 1.4142135623730951
 
 void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double rate_hz,
-		    double hp_hz, double tau_s, double min_kph, uint64_t gap_us)
+		    double hp_hz, double lp_hz, double tau_s, double min_kph, uint64_t gap_us)
 {
 	*rc = (struct roadclass){
 		.rate_hz = rate_hz,
@@ -21,8 +21,11 @@ void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double
 		.gap_us = gap_us,
 	};
 	cond_hp1_init(&rc->hp, hp_hz, rate_hz);
+	rc->has_lp = lp_hz > 0.0;
+	if (rc->has_lp)
+		cond_biquad_lowpass(&rc->lp, lp_hz, rate_hz);
 
-	/* B = integral over (0, rate/2) of |derivative / ideal|^2 |high-pass|^2, midpoint rule */
+	/* B = integral over (0, rate/2) of |derivative / ideal|^2 |band|^2, midpoint rule */
 	const int n = 2000;
 	double df = rate_hz / 2.0 / n, b = 0.0;
 
@@ -31,6 +34,8 @@ void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double
 		double g =
 			cond_deriv_rel_mag(deriv, f, rate_hz) * cond_hp1_mag(&rc->hp, f, rate_hz);
 
+		if (rc->has_lp)
+			g *= cond_biquad_mag(&rc->lp, f, rate_hz);
 		b += g * g * df;
 	}
 	rc->band_hz = b;
@@ -63,6 +68,9 @@ void roadclass_push(struct roadclass *rc, double wheel_vel_mm_s, double speed_kp
 {
 	double v = wheel_vel_mm_s * 1e-3;
 	double y = cond_hp1_run(&rc->hp, v);
+
+	if (rc->has_lp)
+		y = cond_biquad_run(&rc->lp, y);
 	double speed = speed_kph / 3.6;
 	uint64_t last = rc->last_us;
 

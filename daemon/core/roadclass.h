@@ -4,7 +4,8 @@
  * velocity and the vehicle speed. Model: with G_d(n) = G0 (n/n0)^-2 the road's vertical
  * velocity is white in time with the one-sided PSD 4 pi^2 n0^2 G0 v (v in m/s). Between the body
  * mode and wheel hop the body hardly moves and the wheel follows the road, so the wheel travel
- * rate, band-limited by the derivative filter and a one-pole high-pass, has the variance
+ * rate, band-limited by the derivative filter, a one-pole high-pass and a 2nd-order low-pass
+ * (the band where that holds), has the variance
  * 4 pi^2 n0^2 G0 v B, B being the band's noise bandwidth (computed at init from the exact
  * discrete responses). The estimator averages v_wheel^2 / v exponentially and inverts.
  * Pure: caller-owned state, time as numbers; no I/O, no clock, no allocation.
@@ -24,6 +25,8 @@
 
 struct roadclass {
 	struct cond_hp1 hp;
+	struct cond_biquad lp; /* upper band edge (below wheel hop); lp_hz 0 = none */
+	bool has_lp;
 	double rate_hz;
 	double band_hz; /* noise bandwidth B of derivative low-pass x high-pass */
 	double tau_s;
@@ -38,10 +41,11 @@ struct roadclass {
 
 /*
  * deriv: the derivative filter whose output is pushed (for its response); rate_hz its nominal
- * rate; hp_hz the lower band edge; tau_s the averaging time; min_kph the lowest speed used.
+ * rate; hp_hz and lp_hz the band edges (lp_hz 0: the derivative's own low-pass only); tau_s the
+ * averaging time; min_kph the lowest speed used.
  */
 void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double rate_hz,
-		    double hp_hz, double tau_s, double min_kph, uint64_t gap_us);
+		    double hp_hz, double lp_hz, double tau_s, double min_kph, uint64_t gap_us);
 
 /* One wheel velocity sample (mm/s, from the derivative filter) at t_us with speed in km/h. */
 void roadclass_push(struct roadclass *rc, double wheel_vel_mm_s, double speed_kph, uint64_t t_us);

@@ -1477,7 +1477,10 @@ static double road_travel(struct rig *r, int axle)
 
 	for (int i = 0; i < ROAD_N; i++)
 		z += road_g.amp[i] * sin(2.0 * M_PI * road_g.n[i] * x + road_g.phase[i]);
-	return 35.0 + z * 1000.0;
+	/* the tyre and the suspension in series: the travel is that share of the road */
+	double kt = r->p.tyre_rate_n_per_mm[axle], kw = r->p.wheel_rate_n_per_mm[axle];
+
+	return 35.0 + z * 1000.0 * kt / (kt + kw);
 }
 
 /* Automatic mode at 20 km/h on a road of G_d(n0) = gd; mutate adjusts the params. */
@@ -1492,9 +1495,9 @@ static struct rig *rig_road(double gd, uint32_t seed, void (*mutate)(struct ctl_
 		mutate(&r->p);
 	rig_init(r);
 	road_make(&road_g, gd, 20.0 / 3.6, seed);
-	set_speed(r, 20.0);
-	r->road = road_travel;
+	r->road = road_travel; /* from the first sample: no step into the road */
 	rig_step(r);
+	set_speed(r, 20.0);
 	return r;
 }
 

@@ -41,9 +41,12 @@ START_TEST(test_band)
 	struct roadclass rc;
 
 	cond_deriv_init(&d, 50.0, 500.0, 0);
-	roadclass_init(&rc, &d, 500.0, 3.0, 2.0, 8.0, 6000);
+	roadclass_init(&rc, &d, 500.0, 3.0, 0.0, 2.0, 8.0, 6000);
 	/* analog estimate: 1.1107 fc - (pi/2) f_hp = 50.8; the discrete filters give less */
 	ck_assert_double_eq_tol(rc.band_hz, 46.33, 0.05);
+	/* with the default 10 Hz upper edge */
+	roadclass_init(&rc, &d, 500.0, 3.0, 10.0, 2.0, 8.0, 6000);
+	ck_assert_double_eq_tol(rc.band_hz, 7.03, 0.01);
 	ck_assert_uint_eq(rc.cls, ROADCLASS_UNKNOWN);
 }
 END_TEST
@@ -59,7 +62,7 @@ START_TEST(test_estimate_white_velocity)
 	uint64_t t = 1000000;
 
 	cond_deriv_init(&d, 50.0, fs, 0);
-	roadclass_init(&rc, &d, fs, 3.0, 2.0, 8.0, 6000);
+	roadclass_init(&rc, &d, fs, 3.0, 10.0, 2.0, 8.0, 6000);
 	/* white velocity with one-sided PSD S over 0..fs/2 has variance S fs / 2 */
 	double s = 4.0 * M_PI * M_PI * 0.01 * g0[_i] * v;
 	double sigma = sqrt(s * fs / 2.0);
