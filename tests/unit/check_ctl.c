@@ -612,8 +612,20 @@ START_TEST(test_top_out_enter_leave)
 	ck_assert_double_lt(r->out.axle[0].wheel_vel_mm_s, -1000.0);
 	ck_assert(!(r->out.reason & CTL_REASON_TOP_OUT));
 	rig_run(r, 300000);
-	/* 1300 mm/s: enters once the filtered velocity passes 1200 */
-	ramp(r, 0, 54.0, -1300.0, 30000);
+	/* 1300 mm/s: enters at the sample where the filtered velocity passes -1200 */
+	r->travel_mm[0] = 54.0;
+	double v_before = 0.0;
+	bool entered = false;
+	for (int k = 0; k < 15 && !entered; k++) {
+		v_before = r->out.axle[0].wheel_vel_mm_s;
+		r->travel_mm[0] -= 1300.0 * STROKE_US * 1e-6;
+		rig_run(r, STROKE_US);
+		entered = r->out.reason & CTL_REASON_TOP_OUT;
+	}
+	ck_assert(entered);
+	ck_assert_double_gt(v_before, -1200.0);
+	ck_assert_double_le(r->out.axle[0].wheel_vel_mm_s, -1200.0);
+	ramp(r, 0, r->travel_mm[0], -1300.0, 10000);
 	ck_assert(r->out.reason & CTL_REASON_TOP_OUT);
 	ck_assert(r->out.axle[0].top_out);
 	ck_assert_double_eq(r->out.axle[0].cmd.rebound, 6.0 + 4.0);
@@ -661,13 +673,17 @@ START_TEST(test_anti_dive_decel_thresholds_and_dwell)
 	/* 2.1: enters; the load transfer follows the measured deceleration */
 	r->decel_m_s2 = 2.1;
 	uint64_t t_on = 0;
+	double before = 0.0;
 	for (int k = 0; k < 1000 && !t_on; k++) {
+		before = -r->out.accel_m_s2;
 		rig_run(r, STROKE_US);
 		if (r->out.reason & CTL_REASON_ANTI_DIVE)
 			t_on = r->t;
 	}
 	ck_assert_uint_ne(t_on, 0);
 	ck_assert(r->out.send_now);
+	/* it entered at the step where the deceleration crossed 2.0, not before, not after */
+	ck_assert_double_lt(before, 2.0);
 	ck_assert_double_ge(-r->out.accel_m_s2, 2.0);
 	rig_run(r, 1000000);
 	ck_assert_double_eq_tol(r->out.load_transfer_n, 100 * 2.1 * 0.9 / 1.2, 0.01);
@@ -679,11 +695,13 @@ START_TEST(test_anti_dive_decel_thresholds_and_dwell)
 	r->decel_m_s2 = 0.0;
 	uint64_t t_off = 0;
 	for (int k = 0; k < 1000 && !t_off; k++) {
+		before = -r->out.accel_m_s2;
 		rig_run(r, STROKE_US);
 		if (!(r->out.reason & CTL_REASON_ANTI_DIVE))
 			t_off = r->t;
 	}
 	ck_assert_uint_ne(t_off, 0);
+	ck_assert_double_gt(before, 1.2);
 	ck_assert_double_le(-r->out.accel_m_s2, 1.2);
 	/* min-off dwell: braking hard at once does not re-enter before 50 ms */
 	r->decel_m_s2 = 8.0;
