@@ -56,19 +56,21 @@ START_TEST(test_moments)
 {
 	struct sim_rng r;
 	double su = 0.0, sg = 0.0, sg2 = 0.0, n = 200000.0, lo = 1.0, hi = 0.0;
+	int bad = 0;
 
 	sim_rng_seed(&r, 0);
+	/* No ck_assert inside the loop: under CK_FORK each one writes to a pipe. */
 	for (int i = 0; i < (int)n; i++) {
 		double u = sim_rng_uniform(&r), g = sim_rng_gauss(&r);
 
-		ck_assert(u >= 0.0 && u < 1.0);
-		ck_assert(isfinite(g));
+		bad += !(u >= 0.0 && u < 1.0) || !isfinite(g);
 		lo = fmin(lo, u);
 		hi = fmax(hi, u);
 		su += u;
 		sg += g;
 		sg2 += g * g;
 	}
+	ck_assert_int_eq(bad, 0);
 	ck_assert_double_eq_tol(su / n, 0.5, 0.005);
 	ck_assert_double_lt(lo, 1e-4);
 	ck_assert_double_gt(hi, 1.0 - 1e-4);

@@ -81,15 +81,17 @@ START_TEST(test_profile_reproducible)
 {
 	struct sim_road_profile a, b, c;
 	double diff = 0.0;
+	size_t same = 0;
 
 	ck_assert_int_eq(sim_road_profile_make(&a, 256e-6, 50.0, 0.01, 0.01, 10.0, 9), 0);
 	ck_assert_int_eq(sim_road_profile_make(&b, 256e-6, 50.0, 0.01, 0.01, 10.0, 9), 0);
 	ck_assert_int_eq(sim_road_profile_make(&c, 256e-6, 50.0, 0.01, 0.01, 10.0, 10), 0);
 	ck_assert_uint_eq(a.n, b.n);
 	for (size_t i = 0; i < a.n; i++) {
-		ck_assert_double_eq(a.z_m[i], b.z_m[i]);
+		same += a.z_m[i] == b.z_m[i];
 		diff += fabs(a.z_m[i] - c.z_m[i]);
 	}
+	ck_assert_uint_eq(same, a.n);
 	ck_assert_double_gt(diff / (double)a.n, 1e-3);
 	/* The interpolated slope is the derivative of the interpolated height. */
 	for (double x = 1.0; x < 2.0; x += 0.0137) {

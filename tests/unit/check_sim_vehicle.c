@@ -236,6 +236,7 @@ static double liftoff_fraction(const struct sim_vehicle_params *p, double amp, d
 	struct sim_vehicle v;
 	struct sim_road r;
 	double off = 0.0, n = 0.0;
+	int outside = 0;
 
 	sine_road(&r, amp, lambda, 60.0);
 	ck_assert_int_eq(sim_vehicle_init(&v, p, &r, 0.0, mid, 20.0), 0);
@@ -246,9 +247,9 @@ static double liftoff_fraction(const struct sim_vehicle_params *p, double amp, d
 		n += 1.0;
 		off += v.obs.tyre_force_n[SIM_FRONT] <= 0.0 ? 1.0 : 0.0;
 		/* The linear prediction holds only between the stops. */
-		ck_assert(!v.obs.bumpstop[SIM_FRONT]);
-		ck_assert_double_gt(v.obs.travel_m[SIM_FRONT], 0.0);
+		outside += v.obs.bumpstop[SIM_FRONT] || !(v.obs.travel_m[SIM_FRONT] > 0.0);
 	}
+	ck_assert_int_eq(outside, 0);
 	sim_road_free(&r);
 	return off / n;
 }
@@ -282,6 +283,7 @@ START_TEST(test_liftoff_curb_drop)
 	struct sim_road_seg s = { .kind = SIM_ROAD_CURB_DROP, .start_m = 3.0, .height_m = 0.1 };
 	struct sim_vehicle v;
 	double t_off = -1.0, t_land = -1.0;
+	int early_off = 0;
 
 	sim_road_init(&r);
 	ck_assert_int_eq(sim_road_add(&r, &s), 0);
@@ -291,12 +293,13 @@ START_TEST(test_liftoff_curb_drop)
 		sim_vehicle_step(&v, &r, SIM_VEHICLE_DT_S, 7.0, 0.0);
 		/* The contact patch reaches the edge half its length early. */
 		if (v.x_m < 3.0 - 0.5 * p.axle[SIM_FRONT].tyre_contact_m)
-			ck_assert(v.obs.in_contact[SIM_FRONT]);
+			early_off += !v.obs.in_contact[SIM_FRONT];
 		if (t_off < 0.0 && !v.obs.in_contact[SIM_FRONT])
 			t_off = v.t_s;
 		if (t_off >= 0.0 && t_land < 0.0 && v.obs.in_contact[SIM_FRONT])
 			t_land = v.t_s;
 	}
+	ck_assert_int_eq(early_off, 0);
 	ck_assert_double_ge(t_off, 0.0);
 	ck_assert_double_ge(t_land, 0.0);
 	/*

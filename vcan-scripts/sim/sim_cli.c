@@ -12,6 +12,9 @@
 #include <string.h>
 
 #include "core/ctl.h"
+#include "dbc/dbc.h"
+#include "sim/sim_bus.h"
+#include "sim/sim_kv.h"
 #include "sim/sim_ctl.h"
 #include "sim/sim_offline.h"
 #include "sim/sim_road.h"
@@ -20,8 +23,8 @@
 #include "sim/sim_vehicle.h"
 
 struct cli_args {
-	const char *scenario, *vehicle, *trace;
-	double fixed, speed_kph;
+	const char *scenario, *vehicle, *trace, *iface, *dbc;
+	double fixed, speed_kph, realtime;
 	int cls;
 	long long seed;
 	bool use_ctl;
@@ -29,13 +32,20 @@ struct cli_args {
 
 static void usage(FILE *f)
 {
-	fprintf(f, "usage: scooter-sim validate\n"
-		   "       scooter-sim offline --scenario FILE [--fixed U | --ctl]\n"
-		   "                          [--vehicle escooter|naked|FILE] [--speed KPH]\n"
-		   "                          [--class A-H] [--seed N] [--trace FILE]\n"
-		   "  --fixed U   passive run, every adjuster at fraction U of its range (0..1,\n"
-		   "              default 0.5)\n"
-		   "  --ctl       the control core with ctl_params_default() sets the dampers\n");
+	fprintf(f,
+		"usage: scooter-sim validate\n"
+		"       scooter-sim offline --scenario FILE [--fixed U | --ctl]\n"
+		"                          [--vehicle escooter|naked|FILE] [--speed KPH]\n"
+		"                          [--class A-H] [--seed N] [--trace FILE]\n"
+		"  --fixed U   passive run, every adjuster at fraction U of its range (0..1,\n"
+		"              default 0.5)\n"
+		"  --ctl       the control core with ctl_params_default() sets the dampers\n"
+		"       scooter-sim bus --scenario FILE [--iface vcan0] [--dbc FILE]\n"
+		"                      [--realtime X] [--fixed U] [--vehicle ...] [--speed KPH]\n"
+		"                      [--class A-H] [--seed N]\n"
+		"  bus         ride in real time on a CAN interface against suspd: send the\n"
+		"              vehicle's frames, apply its damper commands (U until the first)\n"
+		"  --realtime X  run X times faster than real time (default 1)\n");
 }
 
 static int parse_args(int argc, char **argv, struct cli_args *a)
@@ -49,6 +59,9 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 		{ "class", required_argument, NULL, 'C' },
 		{ "seed", required_argument, NULL, 'S' },
 		{ "trace", required_argument, NULL, 't' },
+		{ "iface", required_argument, NULL, 'i' },
+		{ "dbc", required_argument, NULL, 'd' },
+		{ "realtime", required_argument, NULL, 'r' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
@@ -58,6 +71,9 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 	memset(a, 0, sizeof(*a));
 	a->fixed = 0.5;
 	a->cls = -1;
+	a->iface = "vcan0";
+	a->dbc = "dbc/suspension.dbc";
+	a->realtime = 1.0;
 	a->seed = -1;
 	optind = 1;
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
@@ -103,6 +119,20 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 			break;
 		case 't':
 			a->trace = optarg;
+			break;
+		case 'i':
+			a->iface = optarg;
+			break;
+		case 'd':
+			a->dbc = optarg;
+			break;
+		case 'r':
+			a->realtime = strtod(optarg, &end);
+			if (*end || !(a->realtime >= 0.1 && a->realtime <= 100.0)) {
+				fprintf(stderr, "scooter-sim: --realtime '%s' must be 0.1..100\n",
+					optarg);
+				return -EINVAL;
+			}
 			break;
 		case 'h':
 			usage(stdout);
@@ -178,44 +208,54 @@ static void print_ctl_stats(const struct sim_ctl_stats *st)
 		printf("ctl.road_class -\n");
 }
 
+/* Scenario (with the overrides) and vehicle, road built. Returns 0 or 1 (message printed). */
+static int load(const struct cli_args *a, struct sim_scenario *sc, struct sim_vehicle_params *vp)
+{
+	struct sim_err err = { 0 };
+	int rc;
+
+	rc = sim_scenario_load(a->scenario, sc, &err);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: %s:%d: %s\n", a->scenario, err.line, err.msg);
+		return 1;
+	}
+	if (a->seed >= 0) {
+		sc->seed = (uint64_t)a->seed;
+		for (size_t i = 0; i < sc->road.n; i++)
+			sc->road.seg[i].seed = sc->seed + i;
+	}
+	if (a->cls >= 0)
+		sim_scenario_set_class(sc, a->cls);
+	if (a->speed_kph > 0.0 && sim_scenario_set_speed(sc, a->speed_kph) < 0) {
+		fprintf(stderr, "scooter-sim: --speed %g does not fit the braking events\n",
+			a->speed_kph);
+		return 1;
+	}
+	rc = sim_vehicle_params_load(a->vehicle ? a->vehicle : sc->vehicle, vp, &err);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: vehicle '%s':%d: %s\n",
+			a->vehicle ? a->vehicle : sc->vehicle, err.line, err.msg);
+		return 1;
+	}
+	rc = sim_scenario_build(sc);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: building the road: %s\n", strerror(-rc));
+		return 1;
+	}
+	return 0;
+}
+
 static int run_offline(const struct cli_args *a)
 {
 	struct sim_vehicle_params vp;
 	struct sim_offline_opts o;
 	struct sim_scenario sc;
 	struct sim_metrics m;
-	struct sim_err err = { 0 };
 	FILE *trace = NULL;
 	int rc;
 
-	rc = sim_scenario_load(a->scenario, &sc, &err);
-	if (rc < 0) {
-		fprintf(stderr, "scooter-sim: %s:%d: %s\n", a->scenario, err.line, err.msg);
+	if (load(a, &sc, &vp))
 		return 1;
-	}
-	if (a->seed >= 0) {
-		sc.seed = (uint64_t)a->seed;
-		for (size_t i = 0; i < sc.road.n; i++)
-			sc.road.seg[i].seed = sc.seed + i;
-	}
-	if (a->cls >= 0)
-		sim_scenario_set_class(&sc, a->cls);
-	if (a->speed_kph > 0.0 && sim_scenario_set_speed(&sc, a->speed_kph) < 0) {
-		fprintf(stderr, "scooter-sim: --speed %g does not fit the braking events\n",
-			a->speed_kph);
-		return 1;
-	}
-	rc = sim_vehicle_params_load(a->vehicle ? a->vehicle : sc.vehicle, &vp, &err);
-	if (rc < 0) {
-		fprintf(stderr, "scooter-sim: vehicle '%s':%d: %s\n",
-			a->vehicle ? a->vehicle : sc.vehicle, err.line, err.msg);
-		return 1;
-	}
-	rc = sim_scenario_build(&sc);
-	if (rc < 0) {
-		fprintf(stderr, "scooter-sim: building the road: %s\n", strerror(-rc));
-		return 1;
-	}
 	sim_offline_opts_fixed(&o, a->fixed);
 	if (a->trace) {
 		trace = fopen(a->trace, "w");
@@ -252,6 +292,67 @@ out_road:
 	return rc < 0 ? 1 : 0;
 }
 
+static int load_dbc(const char *path, struct dbc_db **ret)
+{
+	struct dbc_report rep;
+	char *text;
+	int rc;
+
+	rc = sim_kv_read_file(path, &text);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: '%s': %s\n", path, strerror(-rc));
+		return rc;
+	}
+	rc = dbc_parse(text, strlen(text), NULL, ret, &rep);
+	if (rc < 0)
+		fprintf(stderr, "scooter-sim: %s:%u:%u: %s\n", path, rep.error.line,
+			rep.error.column, rep.error.text);
+	dbc_report_free(&rep);
+	free(text);
+	return rc;
+}
+
+static int run_bus(const struct cli_args *a)
+{
+	struct sim_bus_opts o = { .iface = a->iface,
+				  .realtime_factor = a->realtime,
+				  .initial = a->fixed };
+	struct sim_vehicle_params vp;
+	struct sim_scenario sc;
+	struct sim_bus_stats st;
+	struct sim_metrics m;
+	struct sim_err err = { 0 };
+	struct dbc_db *db;
+	int rc;
+
+	if (load_dbc(a->dbc, &db) < 0)
+		return 1;
+	if (load(a, &sc, &vp)) {
+		dbc_free(db);
+		return 1;
+	}
+	o.seed = sc.seed;
+	rc = sim_bus_run(&sc, &vp, db, &o, &m, &st, &err);
+	if (rc < 0 && rc != -EINTR) {
+		fprintf(stderr, "scooter-sim: bus: %s\n", err.msg[0] ? err.msg : strerror(-rc));
+		goto out;
+	}
+	printf("scenario %s\nvehicle %s\ncontrol suspd over %s%s\n", a->scenario, vp.name, a->iface,
+	       rc == -EINTR ? " (interrupted)" : "");
+	printf("bus.tx_frames %llu\nbus.tx_drops %llu\nbus.rx_frames %llu\n",
+	       (unsigned long long)st.tx_frames, (unsigned long long)st.tx_drops,
+	       (unsigned long long)st.rx_frames);
+	printf("bus.commands_ok %u\nbus.commands_bad %u\nbus.first_command %.3f s\n", st.cmd_ok,
+	       st.cmd_bad, (double)st.first_cmd_us / 1e6);
+	printf("bus.late_max %.3f ms\n", (double)st.late_max_us / 1e3);
+	if (rc == 0)
+		sim_metrics_print(stdout, &m);
+out:
+	sim_scenario_free(&sc);
+	dbc_free(db);
+	return rc < 0 && rc != -EINTR ? 1 : 0;
+}
+
 int sim_cli_main(int argc, char **argv)
 {
 	struct cli_args a;
@@ -266,7 +367,7 @@ int sim_cli_main(int argc, char **argv)
 		printf("validate: %s\n", bad ? "FAILED" : "all checks passed");
 		return bad ? 1 : 0;
 	}
-	if (argc < 2 || strcmp(argv[1], "offline") != 0) {
+	if (argc < 2 || (strcmp(argv[1], "offline") != 0 && strcmp(argv[1], "bus") != 0)) {
 		usage(stderr);
 		return 2;
 	}
@@ -274,5 +375,5 @@ int sim_cli_main(int argc, char **argv)
 		usage(stderr);
 		return 2;
 	}
-	return run_offline(&a);
+	return strcmp(argv[1], "bus") == 0 ? run_bus(&a) : run_offline(&a);
 }

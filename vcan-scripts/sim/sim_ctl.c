@@ -44,15 +44,7 @@ int sim_ctl_init(struct sim_ctl *c, const struct ctl_params *p, uint64_t seed)
 
 	memset(c, 0, sizeof(*c));
 	c->p = *p;
-	c->noise = (struct sim_ctl_noise){
-		.stroke_mm = 0.05,
-		.accel_m_s2 = 0.05,
-		.speed_kph = 0.05,
-		.stroke_q_mm = 0.01,
-		.accel_q_m_s2 = 0.001,
-		.speed_q_kph = 0.01,
-		.temp_q_c = 1.0,
-	};
+	sim_sensor_noise_default(&c->noise);
 	sim_rng_seed(&c->rng, seed);
 	c->mode_req = CTL_MODE_AUTO;
 	rc = ctl_init(&c->st, &c->p);
@@ -110,17 +102,9 @@ static double clamp(double v, double lo, double hi)
 	return v < lo ? lo : v > hi ? hi : v;
 }
 
-/* A reading: truth plus noise of sigma, quantised to q (0 = no quantisation). */
-static double read(struct sim_ctl *c, double truth, double sigma, double q)
-{
-	double v = truth + (sigma > 0.0 ? sigma * sim_rng_gauss(&c->rng) : 0.0);
-
-	return q > 0.0 ? q * round(v / q) : v;
-}
-
 static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now)
 {
-	const struct sim_ctl_noise *nz = &c->noise;
+	const struct sim_sensor_noise *nz = &c->noise;
 
 	struct ctl_inputs *in = &c->in;
 
@@ -133,13 +117,15 @@ static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now
 
 		if (due(c, CTL_SIG_STROKE0 + i, now))
 			put(in->stroke[i], &in->n_stroke[i], CTL_IN_MAX_STROKE, now,
-			    clamp(read(c, v, nz->stroke_mm, nz->stroke_q_mm), 0.0, full));
+			    clamp(sim_sensor_read(&c->rng, v, nz->stroke_mm, nz->stroke_q_mm), 0.0,
+				  full));
 		if (due(c, CTL_SIG_ACCEL0 + i, now))
 			put(in->accel[i], &in->n_accel[i], CTL_IN_MAX_OTHER, now,
-			    read(c, s->accel_vert_m_per_s2[i], nz->accel_m_s2, nz->accel_q_m_s2));
+			    sim_sensor_read(&c->rng, s->accel_vert_m_per_s2[i], nz->accel_m_s2,
+					    nz->accel_q_m_s2));
 		if (due(c, CTL_SIG_TEMP0 + i, now))
 			put(in->temp[i], &in->n_temp[i], CTL_IN_MAX_OTHER, now,
-			    read(c, s->temp_c[i], 0.0, nz->temp_q_c));
+			    sim_sensor_read(&c->rng, s->temp_c[i], 0.0, nz->temp_q_c));
 		if (due(c, CTL_SIG_DAMPER0 + i, now))
 			put(in->damper[i], &in->n_damper[i], CTL_IN_MAX_OTHER, now,
 			    sim_ctl_units(&ax->damper, ax->damper.invert
@@ -148,7 +134,8 @@ static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now
 	}
 	if (due(c, CTL_SIG_SPEED, now))
 		put(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, now,
-		    fmax(0.0, read(c, s->speed_kph, nz->speed_kph, nz->speed_q_kph)));
+		    fmax(0.0,
+			 sim_sensor_read(&c->rng, s->speed_kph, nz->speed_kph, nz->speed_q_kph)));
 	if (due(c, CTL_SIG_MODE_REQ, now))
 		put(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, now, c->mode_req);
 	if (due(c, CTL_SIG_BRAKE, now))

@@ -35,23 +35,9 @@ struct sim_ctl_stats {
 	uint32_t fault_union; /* every fault bit seen */
 };
 
-/*
- * Sensor imperfections (a perfect simulated sensor on a smooth road would read constant and
- * trip the core's stuck-at check): Gaussian noise, then quantisation to the DBC resolution.
- */
-struct sim_ctl_noise {
-	double stroke_mm;    /* noise sigma, default 0.05 mm */
-	double accel_m_s2;   /* default 0.05 m/s^2 */
-	double speed_kph;    /* default 0.05 km/h */
-	double stroke_q_mm;  /* resolution, default 0.01 mm */
-	double accel_q_m_s2; /* default 0.001 m/s^2 */
-	double speed_q_kph;  /* default 0.01 km/h */
-	double temp_q_c;     /* default 1 deg C */
-};
-
 struct sim_ctl {
 	struct ctl_state st;
-	struct sim_ctl_noise noise;
+	struct sim_sensor_noise noise;
 	struct sim_rng rng;
 	struct ctl_params p;
 	struct ctl_inputs in;

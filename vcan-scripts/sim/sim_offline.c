@@ -13,6 +13,26 @@
 #define BRAKE_DECEL_M_PER_S2 0.5
 #define STOP_M_PER_S	     0.05
 
+void sim_sensor_noise_default(struct sim_sensor_noise *n)
+{
+	*n = (struct sim_sensor_noise){
+		.stroke_mm = 0.05,
+		.accel_m_s2 = 0.05,
+		.speed_kph = 0.05,
+		.stroke_q_mm = 0.01,
+		.accel_q_m_s2 = 0.001,
+		.speed_q_kph = 0.01,
+		.temp_q_c = 1.0,
+	};
+}
+
+double sim_sensor_read(struct sim_rng *r, double truth, double sigma, double q)
+{
+	double v = truth + (sigma > 0.0 ? sigma * sim_rng_gauss(r) : 0.0);
+
+	return q > 0.0 ? q * round(v / q) : v;
+}
+
 void sim_offline_opts_fixed(struct sim_offline_opts *o, double u)
 {
 	memset(o, 0, sizeof(*o));

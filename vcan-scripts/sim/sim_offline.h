@@ -20,6 +20,7 @@
 
 #include "sim/sim_damper.h"
 #include "sim/sim_metrics.h"
+#include "sim/sim_rng.h"
 #include "sim/sim_scenario.h"
 #include "sim/sim_vehicle.h"
 
@@ -36,6 +37,26 @@ struct sim_sensors {
 	double distance_m;
 	struct sim_damper_setting damper_act[SIM_AXLES]; /* acting positions, fractions */
 };
+
+/*
+ * Sensor imperfections (a perfect simulated sensor on a smooth road would read constant and
+ * trip a stuck-at check): Gaussian noise, then quantisation to the DBC resolution.
+ */
+struct sim_sensor_noise {
+	double stroke_mm;    /* noise sigma, default 0.05 mm */
+	double accel_m_s2;   /* default 0.05 m/s^2 */
+	double speed_kph;    /* default 0.05 km/h */
+	double stroke_q_mm;  /* resolution, default 0.01 mm */
+	double accel_q_m_s2; /* default 0.001 m/s^2 */
+	double speed_q_kph;  /* default 0.01 km/h */
+	double temp_q_c;     /* default 1 deg C */
+};
+
+/* The defaults above. */
+void sim_sensor_noise_default(struct sim_sensor_noise *n);
+
+/* A reading: truth plus Gaussian noise of sigma from r, quantised to q (0: not quantised). */
+double sim_sensor_read(struct sim_rng *r, double truth, double sigma, double q);
 
 /*
  * Controller: fill ret[] (fractions 0..1 per axle, see sim_damper.h) and *ret_mode (any
