@@ -176,7 +176,7 @@ struct ctl_inputs {
 	uint8_t n_damper[CTL_MAX_AXLES];
 	struct ctl_sample mode_req[CTL_IN_MAX_OTHER]; /* value = mode number or CTL_MODE_AUTO */
 	uint8_t n_mode_req;
-	uint8_t bus_state; /* enum ctl_bus_state, the current level */
+	uint8_t bus_state; /* enum ctl_bus_state, the current level (unknown values: as down) */
 };
 
 /* Plausibility of one signal. Units are the role's unit (mm, km/h, bar, m/s^2, deg C). */

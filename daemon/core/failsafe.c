@@ -14,7 +14,8 @@ void failsafe_init(struct failsafe *fs, uint64_t now_us)
 
 static void bus_update(struct failsafe *fs, uint8_t bus_state, uint64_t hold_us, uint64_t now_us)
 {
-	if (bus_state == CTL_BUS_OFF || bus_state == CTL_BUS_DOWN) {
+	/* bus-off, interface down, and any level this code does not know */
+	if (bus_state >= CTL_BUS_OFF) {
 		fs->bus_hold = true;
 		fs->bus_up_since_us = UINT64_MAX;
 		return;

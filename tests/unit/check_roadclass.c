@@ -119,6 +119,7 @@ START_TEST(test_failsafe_paths)
 	ck_assert_uint_eq(failsafe_update(&fs, st, 2, CTL_BUS_DOWN, false, hold, 2000),
 			  CTL_FS_SAFE);
 	ck_assert_uint_eq(fs.n_safe, 3);
+	ck_assert_uint_eq(failsafe_update(&fs, st, 2, 9, false, hold, 3000), CTL_FS_SAFE);
 	/* error passive alone is not a fail-safe reason */
 	failsafe_init(&fs, 0);
 	ck_assert_uint_eq(failsafe_update(&fs, st, 2, CTL_BUS_ERROR_PASSIVE, false, hold, 1),
