@@ -78,15 +78,20 @@ static void on_good(struct plaus *p, const struct plaus_cfg *c, double value, ui
 	}
 }
 
-static void count_missing(struct plaus *p, const struct plaus_cfg *c, uint64_t rx_us)
+/* Count the samples a gap since the previous one says were lost; returns how many. */
+static uint32_t count_missing(struct plaus *p, const struct plaus_cfg *c, uint64_t rx_us)
 {
+	uint32_t n = 0;
+
 	if (!c->cycle_us || !p->last_rx_us || rx_us <= p->last_rx_us)
-		return;
+		return 0;
 	uint64_t gap = rx_us - p->last_rx_us;
 
 	/* a gap of k cycles (rounded, with half a cycle of jitter) means k - 1 lost samples */
 	if (gap * 2 > c->cycle_us * 3)
-		p->n_missing += (uint32_t)((gap + c->cycle_us / 2) / c->cycle_us - 1);
+		n = (uint32_t)((gap + c->cycle_us / 2) / c->cycle_us - 1);
+	p->n_missing += n;
+	return n;
 }
 
 static bool stuck_check(struct plaus *p, const struct plaus_cfg *c, double value, uint64_t rx_us,
@@ -113,7 +118,8 @@ enum plaus_verdict plaus_sample(struct plaus *p, const struct plaus_cfg *c, doub
 		p->n_dup++;
 		return PLAUS_DUP;
 	}
-	count_missing(p, c, rx_us);
+	uint32_t gap_lost = count_missing(p, c, rx_us);
+
 	p->last_rx_us = rx_us;
 
 	if (e2e_status != E2E_STATUS_CRC_ERROR && e2e_status != E2E_STATUS_WRONG_SEQUENCE)
@@ -124,7 +130,9 @@ enum plaus_verdict plaus_sample(struct plaus *p, const struct plaus_cfg *c, doub
 		on_bad(p, PLAUS_CAUSE_E2E, rx_us);
 		return PLAUS_REJECT;
 	case E2E_STATUS_LOST:
-		p->n_missing++;
+		/* the counter jumped: at least one lost, unless the time gap counted them already */
+		if (!gap_lost)
+			p->n_missing++;
 		break;
 	case E2E_STATUS_NONE:
 	case E2E_STATUS_OK:

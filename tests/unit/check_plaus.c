@@ -158,11 +158,17 @@ START_TEST(test_order_dup_e2e_missing)
 	ck_assert_int_eq(plaus_sample(&p, &cfg, 10.0, 25000, E2E_STATUS_LOST, false, false),
 			 PLAUS_ACCEPT);
 	ck_assert_uint_eq(p.n_missing, 5);
-	ck_assert_int_eq(plaus_sample(&p, &cfg, 10.0, 27000, E2E_STATUS_CRC_ERROR, false, false),
+	/* a counter jump with a time gap is counted once, by the gap */
+	ck_assert_int_eq(plaus_sample(&p, &cfg, 10.0, 27000, E2E_STATUS_OK, false, false),
+			 PLAUS_ACCEPT);
+	ck_assert_int_eq(plaus_sample(&p, &cfg, 10.0, 33000, E2E_STATUS_LOST, false, false),
+			 PLAUS_ACCEPT);
+	ck_assert_uint_eq(p.n_missing, 7);
+	ck_assert_int_eq(plaus_sample(&p, &cfg, 10.0, 35000, E2E_STATUS_CRC_ERROR, false, false),
 			 PLAUS_REJECT);
 	ck_assert_uint_eq(p.cause, PLAUS_CAUSE_E2E);
 	ck_assert_int_eq(
-		plaus_sample(&p, &cfg, 10.0, 29000, E2E_STATUS_WRONG_SEQUENCE, false, false),
+		plaus_sample(&p, &cfg, 10.0, 37000, E2E_STATUS_WRONG_SEQUENCE, false, false),
 		PLAUS_REJECT);
 	ck_assert_uint_eq(p.state, CTL_SIG_PENDING);
 }
