@@ -73,6 +73,11 @@ static void m_warn_sig(struct dbc_pstate *ps, const struct dbc_signal *s, uint32
 	dbc_sbuf_str(&b, what);
 }
 
+/* Deepest cascade of switches accepted; deeper (or cyclic) chains are cut. */
+#define DBC_MUX_MAX_DEPTH 64
+/* Above this many signals in one message the pairwise overlap check is skipped. */
+#define DBC_OVERLAP_MAX_SIGNALS 2048
+
 /* Switch, ranges and decode order of one message's multiplexed signals. */
 static int m_mux(struct dbc_pstate *ps, struct dbc_message *m, const struct dbc_sigx *sx)
 {
@@ -130,9 +135,9 @@ static int m_mux(struct dbc_pstate *ps, struct dbc_message *m, const struct dbc_
 			s->n_mux_ranges = 1;
 		}
 	}
-	/* Depth of each signal; a cycle is broken where it is found. */
-	uint32_t *depth = calloc(n ? n : 1, sizeof(*depth));
-	uint32_t *order = dbc_arena_alloc(&ps->db->arena, (n ? n : 1) * sizeof(*order));
+	/* Depth of each signal; a cycle or an absurd cascade is cut where it is found. */
+	uint32_t *depth = calloc(n, sizeof(*depth));
+	uint32_t *order = dbc_arena_alloc(&ps->db->arena, n * sizeof(*order));
 	uint32_t max_depth = 0;
 	if (!depth || !order) {
 		free(depth);
@@ -142,23 +147,21 @@ static int m_mux(struct dbc_pstate *ps, struct dbc_message *m, const struct dbc_
 		uint32_t d = 0;
 
 		for (const struct dbc_signal *p = sig[i].mux_switch; p; p = p->mux_switch) {
-			if (++d > n) {
+			if (++d > DBC_MUX_MAX_DEPTH) {
 				m_warn_sig(ps, &sig[i], sx[first + i].col, DBC_WARN_MUX,
-					   "is in a multiplexer cycle: never decoded");
+					   "is in a multiplexer cycle or a cascade deeper than 64: "
+					   "never decoded");
 				sig[i].mux_switch = NULL;
-				d = 0;
 				break;
 			}
 		}
-		depth[i] = d;
-		if (d > max_depth)
-			max_depth = d;
 	}
-	/* Recompute after breaking cycles; then a stable order by depth. */
+	/* Recompute after the cuts; then a stable order by depth. */
 	for (uint32_t i = 0; i < n; i++) {
 		uint32_t d = 0;
 
-		for (const struct dbc_signal *p = sig[i].mux_switch; p && d <= n; p = p->mux_switch)
+		for (const struct dbc_signal *p = sig[i].mux_switch; p && d <= DBC_MUX_MAX_DEPTH;
+		     p = p->mux_switch)
 			d++;
 		depth[i] = d;
 		if (d > max_depth)
@@ -174,32 +177,41 @@ static int m_mux(struct dbc_pstate *ps, struct dbc_message *m, const struct dbc_
 	return 0;
 }
 
-/* For each switch, the union of the ranges of what it selects. */
+/* For each switch, the union of the ranges of what it selects. Linear in the signals. */
 static int m_select_sets(struct dbc_pstate *ps, struct dbc_message *m)
 {
 	struct dbc_signal *sig = (struct dbc_signal *)m->signals;
+	uint32_t n = m->n_signals;
+	uint32_t *fill;
 
-	for (uint32_t i = 0; i < m->n_signals; i++) {
-		uint32_t cnt = 0;
-
-		for (uint32_t j = 0; j < m->n_signals; j++)
-			if (sig[j].mux_switch == &sig[i])
-				cnt += sig[j].n_mux_ranges;
-		if (!cnt)
+	if (!m->priv_has_mux)
+		return 0;
+	for (uint32_t j = 0; j < n; j++)
+		if (sig[j].mux_switch)
+			sig[sig[j].mux_switch->index].priv_n_select += sig[j].n_mux_ranges;
+	fill = calloc(n, sizeof(*fill));
+	if (!fill)
+		return dbc_parse_nomem(ps);
+	for (uint32_t i = 0; i < n; i++) {
+		if (!sig[i].priv_n_select)
 			continue;
-		struct dbc_mux_range *r = dbc_arena_alloc(&ps->db->arena, cnt * sizeof(*r));
-		if (!r)
+		sig[i].priv_select = dbc_arena_alloc(
+			&ps->db->arena, sig[i].priv_n_select * sizeof(struct dbc_mux_range));
+		if (!sig[i].priv_select) {
+			free(fill);
 			return dbc_parse_nomem(ps);
-		cnt = 0;
-		for (uint32_t j = 0; j < m->n_signals; j++) {
-			if (sig[j].mux_switch != &sig[i])
-				continue;
-			memcpy(r + cnt, sig[j].mux_ranges, sig[j].n_mux_ranges * sizeof(*r));
-			cnt += sig[j].n_mux_ranges;
 		}
-		sig[i].priv_select = r;
-		sig[i].priv_n_select = cnt;
 	}
+	for (uint32_t j = 0; j < n; j++) {
+		const struct dbc_signal *sw = sig[j].mux_switch;
+
+		if (!sw)
+			continue;
+		memcpy((struct dbc_mux_range *)sw->priv_select + fill[sw->index], sig[j].mux_ranges,
+		       sig[j].n_mux_ranges * sizeof(struct dbc_mux_range));
+		fill[sw->index] += sig[j].n_mux_ranges;
+	}
+	free(fill);
 	return 0;
 }
 
@@ -248,6 +260,14 @@ static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
 
 	if (n < 2)
 		return 0;
+	if (n > DBC_OVERLAP_MAX_SIGNALS) {
+		struct dbc_sbuf sb = dbc_parse_warn_begin(ps, m->line, 1, DBC_WARN_OVERLAP);
+
+		dbc_sbuf_str(&sb, "message '");
+		dbc_sbuf_str(&sb, m->name);
+		dbc_sbuf_str(&sb, "' has too many signals to check them for overlaps");
+		return 0;
+	}
 	bits = malloc(n * sizeof(*bits));
 	if (!bits)
 		return dbc_parse_nomem(ps);

@@ -730,6 +730,55 @@ START_TEST(test_pseudo_message_and_lf)
 }
 END_TEST
 
+/* Cycles, absurd cascades and huge messages load (with warnings) in bounded time. */
+START_TEST(test_mux_limits)
+{
+	size_t cap = 4 << 20, len = 0;
+	char *text = malloc(cap);
+	struct dbc_report rep;
+	struct dbc_db *db = NULL;
+	struct dbc_value v[128];
+	uint8_t d[16] = { 1, 1 };
+	size_t n, cycle_warns = 0;
+
+	ck_assert_ptr_nonnull(text);
+	len += (size_t)sprintf(text + len, "BO_ 1 Cyc: 8 X\n"
+					   " SG_ A m1M : 0|8@1+ (1,0) [0|0] \"\" X\n"
+					   " SG_ B m1M : 8|8@1+ (1,0) [0|0] \"\" X\n"
+					   " SG_ P : 16|8@1+ (1,0) [0|0] \"\" X\n"
+					   "SG_MUL_VAL_ 1 A B 1-1;\nSG_MUL_VAL_ 1 B A 1-1;\n");
+	/* A cascade of 100 switches: s0 M, s(k) selected by s(k-1) = 0. */
+	len += (size_t)sprintf(text + len,
+			       "BO_ 2 Deep: 16 X\n SG_ s0 M : 0|1@1+ (1,0) [0|0] \"\" X\n");
+	for (int k = 1; k < 100; k++)
+		len += (size_t)sprintf(text + len, " SG_ s%d m0M : %d|1@1+ (1,0) [0|0] \"\" X\n", k,
+				       k);
+	for (int k = 1; k < 100; k++)
+		len += (size_t)sprintf(text + len, "SG_MUL_VAL_ 2 s%d s%d 0-0;\n", k, k - 1);
+	/* 3000 overlapping signals in one message. */
+	len += (size_t)sprintf(text + len, "BO_ 3 Huge: 8 X\n");
+	for (int k = 0; k < 3000; k++)
+		len += (size_t)sprintf(text + len, " SG_ h%d : 0|8@1+ (1,0) [0|0] \"\" X\n", k);
+	ck_assert_uint_lt(len, cap);
+	ck_assert_int_eq(dbc_parse(text, len, NULL, &db, &rep), 0);
+	for (size_t i = 0; i < rep.n_warnings; i++)
+		cycle_warns += strstr(rep.warnings[i].text, "cycle or a cascade") != NULL;
+	/* A (B then hangs below it) and s65 (s66.. hang below it): the rest never decode. */
+	ck_assert_uint_eq(cycle_warns, 2);
+	ck_assert(strstr(rep.warnings[rep.n_warnings - 1].text, "too many signals") != NULL);
+	const struct dbc_message *cyc = dbc_message_by_name(db, "Cyc");
+	ck_assert_int_eq(dbc_decode_frame(cyc, d, 8, v, 128, &n), 0);
+	ck_assert_uint_eq(n, 1); /* only P */
+	const struct dbc_message *deep = dbc_message_by_name(db, "Deep");
+	memset(d, 0, sizeof(d));
+	ck_assert_int_eq(dbc_decode_frame(deep, d, 16, v, 128, &n), 0);
+	ck_assert_uint_eq(n, 65); /* s0..s64 */
+	dbc_report_free(&rep);
+	dbc_free(db);
+	free(text);
+}
+END_TEST
+
 static Suite *dbc_suite(void)
 {
 	Suite *s = suite_create("dbc");
@@ -748,6 +797,7 @@ static Suite *dbc_suite(void)
 	tcase_add_test(tc, test_mux_simple);
 	tcase_add_test(tc, test_mux_cascade);
 	tcase_add_test(tc, test_mux_ranges);
+	tcase_add_test(tc, test_mux_limits);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("encode");
 	tcase_add_test(tc, test_encode_round_clamp);
