@@ -15,14 +15,17 @@
 #include <sys/ioctl.h>
 #include <sys/signalfd.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "sim/sim_offline.h"
 #include "sim/sim_rng.h"
 
-#define TICK_US	  1000
+/* The fastest frames are 2 ms apart: one wake per 2 ms, frames of a wake in one syscall. */
+#define TICK_US	  2000
 #define RX_BUDGET 64
+#define TX_BATCH  16
 
 struct bus {
 	int fd, sfd;
@@ -89,22 +92,32 @@ static void noisy(struct bus *b, const struct sim_sensors *in, struct sim_sensor
 
 static void send_due(struct bus *b, const struct sim_sensors *s)
 {
-	struct can_frame cf;
+	struct can_frame cf[TX_BATCH];
+	struct mmsghdr msg[TX_BATCH];
+	struct iovec iov[TX_BATCH];
 	uint8_t data[DBC_MAX_FRAME_BYTES];
+	unsigned int n = 0;
 	uint32_t id;
 	size_t len;
+	int sent;
 
-	while (sim_frames_next(&b->fr, s, s->now_us, data, &id, &len) >= 0) {
-		memset(&cf, 0, sizeof(cf));
-		cf.can_id = id;
-		cf.can_dlc = (uint8_t)(len > CAN_MAX_DLEN ? CAN_MAX_DLEN : len);
-		memcpy(cf.data, data, cf.can_dlc);
-		/* Never block: a full queue drops the frame, like a busy bus would. */
-		if (write(b->fd, &cf, CAN_MTU) == CAN_MTU)
-			b->st->tx_frames++;
-		else
-			b->st->tx_drops++;
+	while (n < TX_BATCH && sim_frames_next(&b->fr, s, s->now_us, data, &id, &len) >= 0) {
+		memset(&cf[n], 0, sizeof(cf[n]));
+		cf[n].can_id = id;
+		cf[n].can_dlc = (uint8_t)(len > CAN_MAX_DLEN ? CAN_MAX_DLEN : len);
+		memcpy(cf[n].data, data, cf[n].can_dlc);
+		iov[n] = (struct iovec){ .iov_base = &cf[n], .iov_len = CAN_MTU };
+		msg[n] = (struct mmsghdr){ .msg_hdr = { .msg_iov = &iov[n], .msg_iovlen = 1 } };
+		n++;
 	}
+	if (n == 0)
+		return;
+	/* Never block: what a full queue refuses is dropped, as on a busy bus. */
+	sent = sendmmsg(b->fd, msg, n, MSG_DONTWAIT);
+	if (sent < 0)
+		sent = 0;
+	b->st->tx_frames += (unsigned int)sent;
+	b->st->tx_drops += n - (unsigned int)sent;
 }
 
 static void receive(struct bus *b, uint64_t now_us)

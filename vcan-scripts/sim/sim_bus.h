@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Bus mode: the simulated vehicle on a SocketCAN interface, in real time, against the daemon.
- * Rides a scenario through sim_offline_run with a controller that, every millisecond of
- * simulated time, waits for the wall clock (CLOCK_MONOTONIC) to catch up, sends every frame
+ * Rides a scenario through sim_offline_run with a controller that, every 2 ms of simulated
+ * time, waits for the wall clock (CLOCK_MONOTONIC) to catch up, sends every frame
  * of the vehicle that is due (sim_frames: sensors with noise, at their GenMsgCycleTime, E2E
  * protected), drains received frames (bounded) and applies suspd's damper commands that pass
  * E2E. A vehicle that hears no command keeps its initial setting, as a real damper would.
