@@ -466,8 +466,28 @@ START_TEST(test_speed_map_enter_leave_interp)
 	rig_run(r, 40000);
 	ck_assert(!(r->out.reason & CTL_REASON_SPEED_MAP));
 	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 5.0);
-	/* not in a manual mode */
-	r->p.default_mode = 0;
+	/* not in a manual mode; and a setting beyond the damper's range is clipped */
+	set_speed(r, 45.0);
+	ck_assert(r->out.reason & CTL_REASON_SPEED_MAP);
+	request_mode(r, 2); /* firm 15/14/15 */
+	ck_assert(!(r->out.reason & CTL_REASON_SPEED_MAP));
+	ck_assert(!(r->out.reason & CTL_REASON_CLIPPED));
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 15.0);
+	rig_run(r, r->p.mode_dwell_us);
+	request_mode(r, CTL_MODE_AUTO);
+	free(r);
+
+	/* firm as the automatic base at 45 km/h: 15 + 5 = 20, 14 + 4 = 18, 15 + 3 = 18 */
+	r = rig_new();
+	r->p.auto_base_mode = 2;
+	r->p.modes[2].axle[0].comp_ls = 17.0;
+	r->p.overlays_auto &= ~CTL_REASON_ANTI_DIVE;
+	rig_init(r);
+	rig_step(r);
+	set_speed(r, 45.0);
+	ck_assert(r->out.reason & CTL_REASON_CLIPPED); /* 17 + 5 = 22 */
+	ck_assert_double_eq(r->out.axle[0].eff.comp_ls, 20.0);
+	ck_assert_double_eq(r->out.axle[0].eff.comp_hs, 18.0);
 	free(r);
 }
 END_TEST
