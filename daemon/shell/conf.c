@@ -646,8 +646,9 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 		v = conf_number(s);
 		if (conf_range(c, s, shown, path, k, v, k->type == CONF_T_MS ? " ms" : ""))
 			return -EINVAL;
+		/* llround: lround's long has 32 bits on armhf, and 3600000 ms is 3.6e9 µs. */
 		if (k->type == CONF_T_MS)
-			*(uint32_t *)(void *)field = (uint32_t)lround(v * 1000.0);
+			*(uint32_t *)(void *)field = (uint32_t)llround(v * 1000.0);
 		else
 			*(double *)(void *)field = v;
 		return 0;
