@@ -1092,9 +1092,16 @@ START_TEST(test_fs_implausible_boundary)
 	ck_assert_uint_eq(ctl_next_deadline_us(&r->st), t_bad + confirm);
 	step_empty(r, t_bad + confirm);
 	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	ck_assert(r->out.send_now && r->out.cmd_due); /* the safe command goes out now */
+	ck_assert_double_eq(r->out.axle[0].cmd.comp_ls, 12.0);
 	ck_assert(r->out.fault & CTL_FAULT_STROKE0);
 	ck_assert(r->out.fault & CTL_FAULT_RANGE);
-	ck_assert_uint_le(confirm + r->p.reaction_us, r->p.ftt_us);
+	/* which leaves reaction_us of the fault-tolerant time for the shell and the damper */
+	ck_assert_uint_eq(confirm + r->p.reaction_us, r->p.ftt_us);
+	step_empty(r, t_bad + r->p.ftt_us - 1);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
+	step_empty(r, t_bad + r->p.ftt_us);
+	ck_assert_uint_eq(r->out.fs_state, CTL_FS_SAFE);
 	free(r);
 }
 END_TEST
