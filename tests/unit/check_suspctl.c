@@ -1,8 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Unit tests of suspctl: each subcommand called in-process through suspctl_main() with
- * memory streams (text and JSON, physics.md's worked values), the usage errors and their exit
- * status, and one run of the built program ($B/bin/suspctl, B defaulting to build/host).
+ * memory streams (text and JSON, physics.md's worked values), advise on physics.md's spring
+ * swap (through suspctl_advise_print) and on the daemon's configuration, the usage errors and
+ * their exit status, and one run of the built program ($B/bin/suspctl, B defaulting to
+ * build/host). Replay has its own program, check_suspctl_replay.
  */
 #include "tools/suspctl.h"
 
@@ -21,7 +23,15 @@ struct run {
 	char *err;
 };
 
-static struct run run_argv(int argc, char **argv)
+/* What one in-process call runs: suspctl_main(argc, argv) or, with q set, the advise printer. */
+struct call {
+	int argc;
+	char **argv;
+	const struct suspctl_advise_req *q;
+	bool json;
+};
+
+static struct run run_call(const struct call *a)
 {
 	struct run r = { 0 };
 	size_t on = 0, en = 0;
@@ -30,10 +40,20 @@ static struct run run_argv(int argc, char **argv)
 
 	ck_assert_ptr_nonnull(out);
 	ck_assert_ptr_nonnull(err);
-	r.rc = suspctl_main(argc, argv, out, err);
+	if (a->q)
+		r.rc = suspctl_advise_print(a->q, a->json, out, err);
+	else
+		r.rc = suspctl_main(a->argc, a->argv, out, err);
 	fclose(out);
 	fclose(err);
 	return r;
+}
+
+static struct run run_argv(int argc, char **argv)
+{
+	struct call a = { .argc = argc, .argv = argv };
+
+	return run_call(&a);
 }
 
 #define RUN(...)                                                                                   \
@@ -133,6 +153,9 @@ START_TEST(test_wheel_rate)
 }
 END_TEST
 
+/* A configuration the daemon accepts (its advisory runs on the built-in defaults). */
+#define CONF "tests/data/replay/replay.conf"
+
 struct bad_usage {
 	const char *args[12];
 	const char *msg;
@@ -141,7 +164,19 @@ struct bad_usage {
 static const struct bad_usage bad[] = {
 	{ { NULL }, "usage: suspctl" },
 	{ { "frobnicate" }, "suspctl: unknown command 'frobnicate'" },
-	{ { "advise", "--config", "x", "--sag-mm", "20" }, "unknown command 'advise'" },
+	{ { "advise", "--sag-mm", "20" }, "advise: --config is required" },
+	{ { "advise", "--config", CONF, "--sag-mm", "20", "--axle", "middle" },
+	  "--axle: 'middle' is not one of front, rear" },
+	{ { "advise", "--config", CONF, "--sag-mm", "20", "--style", "comfy" },
+	  "--style: 'comfy' is not one of street, race, heavy" },
+	{ { "advise", "--config", CONF, "--sag-mm", "80" },
+	  "--sag-mm 80 must be > 0 and below the front wheel travel 80 mm" },
+	{ { "advise", "--config", CONF, "--sag-mm", "-1" }, "--sag-mm: -1 must be > 0" },
+	{ { "replay", "--config", CONF }, "replay: the file argument is missing" },
+	{ { "replay", "--config", CONF, "a.log", "b.log" }, "unexpected argument 'b.log'" },
+	{ { "replay", "--config", CONF, "--all-frames", "--no-frames", "-" },
+	  "--all-frames and --no-frames contradict each other" },
+	{ { "replay", "--config", CONF, "--all-frames=1", "-" }, "--all-frames takes no value" },
 	{ { "sag", "--l1", "510", "--l2", "488", "--l3", "492" }, "sag: --travel is required" },
 	{ { "sag", "--l1", "5l0", "--l2", "488", "--l3", "492", "--travel", "80" },
 	  "sag: --l1: '5l0' is not a number" },
@@ -176,15 +211,209 @@ START_TEST(test_bad_usage)
 }
 END_TEST
 
+/* physics.md: 100 kg at 40 % sag on a 50 N/mm coil, no preload, LR 1. Sag scales as 1/k: 80 N/mm
+ * gives 25 %, the street middle 27.5 % needs 72.7 N/mm, the nearest listed spring is 70 N/mm.
+ * A swap, not a preload change, although 6.1 mm of preload (within 0..10 mm) would do it. */
+static struct adv_params physics_params(void)
+{
+	struct adv_params p = adv_params_default();
+	struct sag_setup *s = &p.setup[0];
+	static const double list[] = { 50e3, 60e3, 70e3, 80e3, 90e3 };
+
+	s->model.kind = SPRING_KIND_COIL;
+	s->model.coil.rate_n_per_m = 50e3;
+	s->model.coil.preload_m = 0.0;
+	s->model.lr.kind = SPRING_LR_CONST;
+	s->model.lr.ratio = 1.0;
+	/* 981 N / 50 N/mm = 19.62 mm = 40 % */
+	s->model.wheel_travel_m = 100.0 * SPRING_G_M_PER_S2 / 50e3 / 0.40;
+	s->n_springs = 5;
+	memcpy(s->spring_rates_n_per_m, list, sizeof(list));
+	return p;
+}
+
+static struct run advise_direct(const struct suspctl_advise_req *q, bool json)
+{
+	struct call a = { .q = q, .json = json };
+
+	return run_call(&a);
+}
+
+START_TEST(test_advise_swap)
+{
+	struct adv_params p = physics_params();
+	struct suspctl_advise_req q = { .params = &p,
+					.axle = 0,
+					.style = SAG_STYLE_STREET,
+					.sag_mm = 19.62,
+					.conf_travel_mm = NAN };
+	struct run r = advise_direct(&q, true);
+
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert_double_eq_tol(json_get(r.out, "sag_pct"), 40.0, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "mass_kg"), 100.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 981.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "verdict_code"), SAG_VERDICT_SPRING_TOO_SOFT, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_for_lo_pct_n_per_mm"), 80.0, 0.01);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_needed_n_per_mm"), 72.73, 0.01);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_for_hi_pct_n_per_mm"), 66.67, 0.01);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 70.0, 1e-9);
+	/* 981 / 70 = 14.01 mm = 28.6 % */
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_sag_pct"), 100.0 * 0.4 * 50 / 70, 0.01);
+	/* preload alone would be within the adjuster, still a swap (40 % > 35 %) */
+	ck_assert_ptr_nonnull(strstr(r.out, "\"adjuster_in_range\":true"));
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_new_mm"), 19.62 - 0.275 * 49.05, 0.01);
+	ck_assert_double_eq_tol(json_get(r.out, "f_n_hz"), sqrt(50e3 / 100.0) / (2 * M_PI), 1e-3);
+	run_free(&r);
+
+	r = advise_direct(&q, false);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "sag:        19.6 mm = 40.0 % of 49.0 mm"));
+	ck_assert_ptr_nonnull(strstr(r.out, "load:       981.0 N on the wheel = 100.0 kg sprung"));
+	ck_assert_ptr_nonnull(strstr(r.out, "(sag 40.0 % > swap limit 35 %)"));
+	ck_assert_ptr_nonnull(strstr(r.out,
+				     "72.7 N/mm for the middle 27.5 % (80.0 N/mm for 25.0 %, "
+				     "66.7 N/mm for 30.0 %)"));
+	ck_assert_ptr_nonnull(strstr(r.out, "nearest:    70.0 N/mm listed: 28.6 %"));
+	ck_assert_ptr_nonnull(strstr(r.out, "preload:    alone would need 0.0 -> 6.1 mm"));
+	ck_assert_ptr_null(strstr(r.out, "note:"));
+	run_free(&r);
+
+	/* heavy style: 20-25 %, middle 22.5 % needs 88.9 N/mm, nearest 90 */
+	q.style = SAG_STYLE_HEAVY;
+	r = advise_direct(&q, true);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_needed_n_per_mm"), 50.0 * 40 / 22.5, 0.01);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 90.0, 1e-9);
+	run_free(&r);
+
+	/* beyond the travel; unusable parameters */
+	q.sag_mm = 60.0;
+	r = advise_direct(&q, false);
+	ck_assert_int_eq(r.rc, 2);
+	ck_assert_ptr_nonnull(strstr(r.err, "below the front wheel travel 49.05 mm"));
+	run_free(&r);
+	p.setup[0].model.coil.rate_n_per_m = -5;
+	q.sag_mm = 19.62;
+	r = advise_direct(&q, false);
+	ck_assert_int_eq(r.rc, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "front.coil.rate_n_per_m: -5"));
+	run_free(&r);
+}
+END_TEST
+
+/* Through the configuration, as the daemon loads it: the daemon's advisory runs on the default
+ * front coil (20 N/mm, 2 mm preload, 80 mm, adjuster 0..10 mm at 1 mm per turn). */
+START_TEST(test_advise_config)
+{
+	/* 26 mm = 32.5 %: above the band, inside the swap limits: 560 N needs 6 mm of preload to
+	 * sit at 22 mm, +4 mm = +4 turns */
+	struct run r = RUN("advise", "--config", CONF, "--sag-mm", "26", "--json");
+
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"add preload\""));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"params_source\":\"defaults\""));
+	ck_assert_double_eq_tol(json_get(r.out, "sag_pct"), 32.5, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 560.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "mass_kg"), 560.0 / 9.81, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_change_mm"), 4.0, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "turns"), 4.0, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "f_n_hz"), sqrt(20e3 * 9.81 / 560.0) / (2 * M_PI),
+				1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "config_travel_mm"), 70.0, 1e-9);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"nearest_rate_n_per_mm\":null"));
+	ck_assert(r.out[0] == '{' && strcmp(r.out + strlen(r.out) - 2, "}\n") == 0);
+	run_free(&r);
+
+	r = RUN("advise", "--config", CONF, "--sag-mm", "26");
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "verdict:    add preload"));
+	ck_assert_ptr_nonnull(strstr(r.out, "change:     2.0 -> 6.0 mm (+4.0 mm = +4.0 turns), "
+					    "within the adjuster's 0.0-10.0 mm"));
+	ck_assert_ptr_nonnull(strstr(r.out, "ride frequency 2.98 Hz (band 2.5-4.0 Hz: inside)"));
+	/* the configuration says 70 mm of travel, the advisory model 80 mm: said, not hidden */
+	ck_assert_ptr_nonnull(strstr(r.out, "note:       vehicle.front.travel_mm is 70.0 mm"));
+	ck_assert_ptr_null(strstr(r.out, "rate:"));
+	run_free(&r);
+
+	/* rear 24 of 100 mm: below the band, above the swap limit. 490 N at the wheel
+	 * (70 N/mm x (2 + 12) mm / LR 2); 27.5 mm needs 0.25 mm of preload: -1.75 mm */
+	r = RUN("--json", "advise", "--config", CONF, "--sag-mm", "24", "--axle", "rear");
+	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"reduce preload\""));
+	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 490.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_change_mm"), -1.75, 1e-3);
+	run_free(&r);
+
+	/* front 19 mm = 23.75 %: the preload would have to go to -1 mm, beyond the adjuster, so
+	 * a softer spring: 17.5 N/mm; 15 and 20 are as near, the stiffer one is taken */
+	r = RUN("--json", "advise", "--config", CONF, "--sag-mm", "19");
+	ck_assert_double_eq_tol(json_get(r.out, "verdict_code"), SAG_VERDICT_SPRING_TOO_STIFF,
+				1e-9);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"adjuster_in_range\":false"));
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_new_mm"), -1.0, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_needed_n_per_mm"), 420.0 / 24.0, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 20.0, 1e-9);
+	run_free(&r);
+
+	/* 24 mm = 30 %: in the band; race style 30-33 % too */
+	r = RUN("advise", "--config", CONF, "--sag-mm", "24", "--style", "race", "--json");
+	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"in band\""));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"style\":\"race\""));
+	run_free(&r);
+
+	/* rear: 70 N/mm at LR 2 (17.5 N/mm at the wheel), 40 of 100 mm: a stiffer spring */
+	r = RUN("advise", "--config", CONF, "--sag-mm", "40", "--axle", "rear", "--json");
+	ck_assert_ptr_nonnull(strstr(r.out, "\"axle\":\"rear\""));
+	ck_assert_double_eq_tol(json_get(r.out, "verdict_code"), SAG_VERDICT_SPRING_TOO_SOFT, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "wheel_rate_n_per_mm"), 17.5, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 90.0, 1e-9);
+	run_free(&r);
+}
+END_TEST
+
+/* The first line of a bad fixture names the message expected: "# expect: TEXT". */
+static void expected_message(const char *path, char *buf, size_t len)
+{
+	FILE *f = fopen(path, "r");
+	const char *tag = "# expect: ";
+
+	ck_assert_ptr_nonnull(f);
+	ck_assert_ptr_nonnull(fgets(buf, (int)len, f));
+	fclose(f);
+	ck_assert_int_eq(strncmp(buf, tag, strlen(tag)), 0);
+	memmove(buf, buf + strlen(tag), strlen(buf + strlen(tag)) + 1);
+	buf[strcspn(buf, "\n")] = '\0';
+}
+
+START_TEST(test_advise_bad_config)
+{
+	char want[256];
+	struct run r;
+
+	expected_message("tests/data/replay/bad-config.conf", want, sizeof(want));
+	r = RUN("advise", "--config", "tests/data/replay/bad-config.conf", "--sag-mm", "20");
+	ck_assert_int_eq(r.rc, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_msg(strstr(r.err, want) != NULL, "stderr: '%s'", r.err);
+	ck_assert_ptr_nonnull(strstr(r.err, "configuration 'tests/data/replay/bad-config.conf' has "
+					    "1 error\n"));
+	run_free(&r);
+	r = RUN("advise", "--config", "tests/data/replay/missing.conf", "--sag-mm", "20");
+	ck_assert_int_eq(r.rc, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "missing.conf"));
+	run_free(&r);
+}
+END_TEST
+
 START_TEST(test_help)
 {
 	struct run r = RUN("--help");
 
 	ck_assert_int_eq(r.rc, 0);
 	ck_assert_ptr_nonnull(strstr(r.out, "wheel-rate --spring N_PER_MM --lr RATIO"));
-	/* not offered until they work */
-	ck_assert_ptr_null(strstr(r.out, "advise"));
-	ck_assert_ptr_null(strstr(r.out, "replay"));
+	ck_assert_ptr_nonnull(strstr(r.out, "advise --config FILE --sag-mm MM"));
+	ck_assert_ptr_nonnull(strstr(r.out, "replay --config FILE"));
 	run_free(&r);
 }
 END_TEST
@@ -258,6 +487,9 @@ static Suite *suspctl_suite(void)
 	tcase_add_test(tc, test_spring);
 	tcase_add_test(tc, test_wheel_rate);
 	tcase_add_test(tc, test_help);
+	tcase_add_test(tc, test_advise_swap);
+	tcase_add_test(tc, test_advise_config);
+	tcase_add_test(tc, test_advise_bad_config);
 	tcase_add_test(tc, test_program);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("usage");

@@ -1,0 +1,78 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * What the suspctl subcommand files share: the context a command runs in, the option table
+ * and its parser, the JSON field writers and the output check. Internal to daemon/tools/
+ * suspctl*.c; the public entry points are in suspctl.h.
+ */
+#ifndef SUSPD_SUSPCTL_INTERNAL_H
+#define SUSPD_SUSPCTL_INTERNAL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "core/adv.h"
+#include "shell/bind.h"
+#include "shell/conf.h"
+
+#define EXIT_USAGE 2
+
+struct suspctl_ctx {
+	FILE *out;
+	FILE *err;
+	bool json;
+	const char *cmd;
+};
+
+/*
+ * One option of a subcommand: --name VALUE, parsed as a number (num) or kept as a string
+ * (str); or a switch without a value (flag); or, with the name "", the one positional
+ * argument (str).
+ */
+struct suspctl_opt {
+	const char *name;
+	double *num;	  /* number option, or NULL */
+	const char **str; /* string option, or NULL */
+	bool required;
+	double lo, hi; /* numbers: accepted range, lo exclusive */
+	bool seen;
+	bool *flag; /* switch: set to true when given */
+};
+
+/* Prints "suspctl: CMD: message" and the help hint to c->err; returns EXIT_USAGE. */
+int suspctl_usage_error(struct suspctl_ctx *c, const char *fmt, ...)
+	__attribute__((format(printf, 2, 3)));
+
+/*
+ * Parses argv[1..argc-1] against opts ("--name VALUE", "--name=VALUE", switches, the
+ * positional, "--json" anywhere). Returns 0, or EXIT_USAGE after printing why.
+ */
+int suspctl_parse_opts(struct suspctl_ctx *c, int argc, char **argv, struct suspctl_opt *opts,
+		       size_t n);
+
+/* JSON fields "key":value followed by ',' unless last. Numbers as %.10g; a non-finite number
+ * is written as null. */
+void suspctl_json_num(FILE *f, const char *key, double v, bool last);
+void suspctl_json_str(FILE *f, const char *key, const char *v, bool last);
+void suspctl_json_bool(FILE *f, const char *key, bool v, bool last);
+
+/* Flushes c->out: 0, or 1 after printing that writing failed. */
+int suspctl_finish(struct suspctl_ctx *c);
+
+/*
+ * Loads a configuration and its DBC as suspd does (conf_load, then bind_load). Returns 0, or 1
+ * after printing the errors as suspd prints them ("file:line: message" lines) and a count.
+ * Release *ret_bind with bind_free().
+ */
+int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *ret_conf,
+			struct bind *ret_bind);
+
+/* The advisory parameters suspd runs with for configuration c. Returns true when they come
+ * from the configuration, false for the built-in defaults. */
+bool suspctl_adv_params(const struct conf *c, struct adv_params *ret);
+
+/* The subcommands of suspctl_advise.c and suspctl_replay.c: exit status. */
+int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv);
+int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv);
+
+#endif /* SUSPD_SUSPCTL_INTERNAL_H */
