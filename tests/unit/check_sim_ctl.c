@@ -118,6 +118,11 @@ START_TEST(test_closed_loop)
 			sim_ctl_fraction(&ctl.p.axle[i].damper, ctl.out.axle[i].cmd.rebound),
 			1e-12);
 	ck_assert_uint_eq(m.mode_switches, ctl.out.mode_switches);
+	/* Road-class bookkeeping: only time on the random road with an estimate counts. */
+	ck_assert_uint_gt(ctl.stats.class_us, 0);
+	ck_assert_uint_lt(ctl.stats.class_us, total);
+	ck_assert_uint_le(ctl.stats.class_exact_us, ctl.stats.class_near_us);
+	ck_assert_uint_le(ctl.stats.class_near_us, ctl.stats.class_us);
 }
 END_TEST
 

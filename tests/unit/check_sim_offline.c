@@ -37,6 +37,7 @@ struct ctl_probe {
 	uint64_t last_us;
 	int mode_every;
 	int fail_at;
+	int class_seen; /* bit c + 1 for every true class seen (bit 0: none) */
 };
 
 static int probe(void *ctx, const struct sim_sensors *s, struct sim_damper_setting ret[SIM_AXLES],
@@ -48,6 +49,7 @@ static int probe(void *ctx, const struct sim_sensors *s, struct sim_damper_setti
 		ck_assert_uint_eq(s->now_us - p->last_us, 10000);
 	p->last_us = s->now_us;
 	p->calls++;
+	p->class_seen |= 1 << (s->true_class + 1);
 	if (p->fail_at && p->calls == p->fail_at)
 		return -EIO;
 	for (int i = 0; i < SIM_AXLES; i++)
@@ -77,6 +79,8 @@ START_TEST(test_callback_equals_passive)
 	ck_assert_int_ge(pr.calls, 540);
 	ck_assert_int_le(pr.calls, 541);
 	ck_assert_int_eq(b.road_class, 2);
+	/* The sensors carry the true class of the road under the front wheel: C all along. */
+	ck_assert_int_eq(pr.class_seen, 1 << 3);
 	ck_assert_double_eq_tol(b.distance_m, 30.0, 0.01);
 }
 END_TEST

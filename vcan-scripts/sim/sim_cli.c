@@ -202,6 +202,10 @@ static void print_ctl_stats(const struct sim_ctl_stats *st)
 			printf("ctl.reason.%s %.1f %%\n", reasons[b],
 			       100.0 * (double)st->reason_us[b] / total);
 	printf("ctl.faults_seen 0x%x\n", st->fault_union);
+	if (st->class_us)
+		printf("ctl.road_class_exact %.1f %%\nctl.road_class_within_one %.1f %%\n",
+		       100.0 * (double)st->class_exact_us / (double)st->class_us,
+		       100.0 * (double)st->class_near_us / (double)st->class_us);
 	if (st->last_road_class < SIM_ROAD_CLASSES)
 		printf("ctl.road_class %c\n", sim_road_class_letter(st->last_road_class));
 	else

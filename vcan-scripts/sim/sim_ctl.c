@@ -142,7 +142,7 @@ static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now
 		put(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, now, s->brake ? 1.0 : 0.0);
 }
 
-static void account(struct sim_ctl *c, uint64_t dt_us)
+static void account(struct sim_ctl *c, uint64_t dt_us, int true_class)
 {
 	const struct ctl_output *o = &c->out;
 
@@ -154,6 +154,15 @@ static void account(struct sim_ctl *c, uint64_t dt_us)
 	c->stats.fault_union |= o->fault;
 	c->stats.last_mode_switches = o->mode_switches;
 	c->stats.last_road_class = o->road_class;
+	if (true_class >= 0 && o->road_class < 8) {
+		int d = (int)o->road_class - true_class;
+
+		c->stats.class_us += dt_us;
+		if (d == 0)
+			c->stats.class_exact_us += dt_us;
+		if (d >= -1 && d <= 1)
+			c->stats.class_near_us += dt_us;
+	}
 }
 
 int sim_ctl_callback(void *ctx, const struct sim_sensors *s,
@@ -174,7 +183,7 @@ int sim_ctl_callback(void *ctx, const struct sim_sensors *s,
 	rc = ctl_step(&c->st, &c->in, now, &c->out);
 	if (rc < 0)
 		return rc;
-	account(c, now - c->last_step_us);
+	account(c, now - c->last_step_us, s->true_class);
 	c->last_step_us = now;
 	c->stats.steps++;
 	if (c->out.cmd_due) {

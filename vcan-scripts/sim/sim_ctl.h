@@ -33,6 +33,8 @@ struct sim_ctl_stats {
 	uint32_t last_mode_switches; /* ctl_output.mode_switches at the end */
 	uint8_t last_road_class;
 	uint32_t fault_union; /* every fault bit seen */
+	/* Road class: time on a random road with an estimate, exact, and at most one off. */
+	uint64_t class_us, class_exact_us, class_near_us;
 };
 
 struct sim_ctl {

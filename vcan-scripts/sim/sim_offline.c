@@ -56,6 +56,7 @@ void sim_offline_sensors(const struct sim_vehicle *v, const struct sim_scenario 
 	ret->accel_long_m_per_s2 = v->accel_m_per_s2;
 	ret->brake = v->accel_m_per_s2 < -BRAKE_DECEL_M_PER_S2;
 	ret->distance_m = distance_m;
+	ret->true_class = sim_road_class_at(&sc->road, v->x_m);
 }
 
 static void trace_row(FILE *f, const struct sim_vehicle *v, const struct sim_damper *d)
