@@ -182,8 +182,8 @@ struct ctl_inputs {
 /* Plausibility of one signal. Units are the role's unit (mm, km/h, bar, m/s^2, deg C). */
 struct ctl_signal_params {
 	bool present;		/* role configured (stroke and speed must be) */
-	uint32_t cycle_us;	/* nominal period (DBC GenMsgCycleTime when the binding has it) */
-	uint32_t timeout_us;	/* 0 = 3 * cycle_us; timed out when now - last_rx >= timeout */
+	uint32_t cycle_us;	/* nominal period (DBC GenMsgCycleTime); 0 = event-driven */
+	uint32_t timeout_us;	/* 0 = 3 * cycle_us (none if event-driven); from last intact rx */
 	double min, max;	/* plausible range */
 	double tolerance;	/* accepted beyond min/max (sensor and calibration error) */
 	double max_rate_per_s;	/* largest plausible |change| per second; 0 = no check */
