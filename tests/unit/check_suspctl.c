@@ -4,18 +4,27 @@
  * memory streams (text and JSON, physics.md's worked values), advise on physics.md's spring
  * swap (through suspctl_advise_print) and on the daemon's configuration, the usage errors and
  * their exit status, and one run of the built program ($B/bin/suspctl, B defaulting to
- * build/host). Replay has its own program, check_suspctl_replay.
+ * build/host). Replay: the generated ride of tests/data/replay/ride-short.log (steady, a bump
+ * into bottom-out, braking) gives command frames with the settings and status frames with the
+ * reason bits the core must choose, E2E-protected and at the command period; two runs are
+ * byte-identical (text and JSON), and so is a run of the built program reading the log from
+ * stdin; the time base, held backward time, ignored frames, comment lines and the timer order;
+ * bad logs and configurations give a clear message with file and line.
  */
 #include "tools/suspctl.h"
 
 #include <check.h>
 #include <fcntl.h>
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include "core/ctl.h"
+#include "core/e2e.h"
 
 struct run {
 	int rc;
@@ -418,63 +427,422 @@ START_TEST(test_help)
 }
 END_TEST
 
-START_TEST(test_program)
+/*
+ * Runs the built program ($B/bin/suspctl) with argv, stdin from stdin_path (or inherited) and
+ * stderr to /dev/null; *ret_out gets its stdout (malloc'd, NUL-terminated). Returns the exit
+ * status, or -1 when the program cannot be run here (not built; CK_FORK=no, as tests/check-cross
+ * runs under qemu-user where fork() hangs; exec failing, e.g. a cross build without binfmt_misc),
+ * after saying so on stderr.
+ */
+static int run_program(char *const argv[], const char *stdin_path, char **ret_out)
 {
-	const char *b = getenv("B");
-	char path[512], buf[512];
+	const char *b = getenv("B"), *fork_mode = getenv("CK_FORK");
+	size_t len = 1 << 16, got = 0;
+	char path[512], *buf;
 	int pipefd[2], status;
 	ssize_t n;
-	size_t got = 0;
 	pid_t pid;
 
-	const char *fork_mode = getenv("CK_FORK");
-
+	*ret_out = NULL;
 	snprintf(path, sizeof(path), "%s/bin/suspctl", b && *b ? b : "build/host");
-	if (access(path, X_OK) != 0) {
-		fprintf(stderr, "check_suspctl: %s not built, program test not run\n", path);
-		return;
-	}
-	/* CK_FORK=no is how tests/check-cross runs under qemu-user, where fork() hangs. */
-	if (fork_mode && strcmp(fork_mode, "no") == 0) {
-		fprintf(stderr, "check_suspctl: CK_FORK=no, program test not run\n");
-		return;
+	if (access(path, X_OK) != 0 || (fork_mode && strcmp(fork_mode, "no") == 0)) {
+		fprintf(stderr, "check_suspctl: %s not built or CK_FORK=no, program test not run\n",
+			path);
+		return -1;
 	}
 	ck_assert_int_eq(pipe(pipefd), 0);
 	pid = fork();
 	ck_assert_int_ge(pid, 0);
 	if (pid == 0) {
+		int devnull = open("/dev/null", O_WRONLY);
+
+		if (stdin_path)
+			dup2(open(stdin_path, O_RDONLY), 0);
+		dup2(devnull, 2);
 		dup2(pipefd[1], 1);
 		close(pipefd[0]);
-		execl(path, "suspctl", "--json", "wheel-rate", "--spring", "60", "--lr", "2.5",
-		      (char *)NULL);
+		execv(path, argv);
 		_exit(127);
 	}
 	close(pipefd[1]);
-	while ((n = read(pipefd[0], buf + got, sizeof(buf) - 1 - got)) > 0)
+	buf = malloc(len);
+	ck_assert_ptr_nonnull(buf);
+	while ((n = read(pipefd[0], buf + got, len - 1 - got)) > 0) {
 		got += (size_t)n;
+		if (got + 1 == len) {
+			len *= 2;
+			buf = realloc(buf, len);
+			ck_assert_ptr_nonnull(buf);
+		}
+	}
 	buf[got] = '\0';
 	close(pipefd[0]);
 	ck_assert_int_eq(waitpid(pid, &status, 0), pid);
 	ck_assert(WIFEXITED(status));
 	if (WEXITSTATUS(status) == 127) {
-		/* exec failed: e.g. a cross-built program without binfmt_misc */
 		fprintf(stderr, "check_suspctl: cannot run %s here, program test not run\n", path);
-		return;
+		free(buf);
+		return -1;
 	}
-	ck_assert_int_eq(WEXITSTATUS(status), 0);
-	ck_assert_double_eq_tol(json_get(buf, "wheel_rate_n_per_mm"), 9.6, 1e-9);
-	/* and the usage exit status */
-	pid = fork();
-	ck_assert_int_ge(pid, 0);
-	if (pid == 0) {
-		int devnull = open("/dev/null", O_WRONLY);
+	*ret_out = buf;
+	return WEXITSTATUS(status);
+}
 
-		dup2(devnull, 2);
-		execl(path, "suspctl", "sag", (char *)NULL);
-		_exit(127);
+START_TEST(test_program)
+{
+	char *json[] = { "suspctl", "--json", "wheel-rate", "--spring", "60", "--lr", "2.5", NULL };
+	char *usage[] = { "suspctl", "sag", NULL };
+	char *out;
+	int rc = run_program(json, NULL, &out);
+
+	if (rc < 0)
+		return;
+	ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq_tol(json_get(out, "wheel_rate_n_per_mm"), 9.6, 1e-9);
+	free(out);
+	/* and the usage exit status */
+	ck_assert_int_eq(run_program(usage, NULL, &out), 2);
+	free(out);
+}
+END_TEST
+
+/* replay */
+
+#define DIR  "tests/data/replay/"
+#define RIDE DIR "ride-short.log"
+#define T0   1765700000000000ull /* the log's first frame, us */
+
+/* One output frame. */
+struct frame {
+	uint64_t t_us; /* since the log's first frame */
+	uint32_t id;
+	uint8_t len;
+	uint8_t data[8];
+};
+
+/* Parses "(S.U) vcan0 ID#HEX"; false for anything else (the report's '#' lines). */
+static bool parse_frame(const char *line, struct frame *f)
+{
+	unsigned long long s, u;
+	unsigned int id;
+	char hex[40];
+	int n = 0;
+
+	if (sscanf(line, "(%llu.%6llu) vcan0 %x#%39[0-9A-F]%n", &s, &u, &id, hex, &n) != 4)
+		return false;
+	f->t_us = s * 1000000ull + u - T0;
+	f->id = id;
+	f->len = (uint8_t)(strlen(hex) / 2);
+	for (unsigned int i = 0; i < f->len && i < 8; i++)
+		sscanf(hex + 2 * i, "%2hhx", &f->data[i]);
+	return true;
+}
+
+/* What the ride shows, from the frames of one --all-frames run. */
+struct ride {
+	unsigned int n_cmd, n_status;
+	uint64_t max_cmd_gap_us;
+	bool first_is_safe;
+	bool e2e_ok;
+	bool bo_before, ad_before, bo_bump, ad_braking, ad_after;
+	bool firm_bump;	    /* front compression at 20 clicks during the bump */
+	double steady_f_ls; /* front compression LS in the steady part (clicks) */
+	double brake_f_ls, brake_r_reb, steady_r_reb;
+	uint32_t last_fault;
+	unsigned int last_fs;
+};
+
+static void ride_status(struct ride *rd, const struct frame *f)
+{
+	/* SUSP_STATUS, Motorola: reason 23|16 = bytes 2..3, fault 39|24 = bytes 4..6, fs 15|3 */
+	uint32_t reason = (uint32_t)f->data[2] << 8 | f->data[3];
+	bool bo = reason & CTL_REASON_BOTTOM_OUT, ad = reason & CTL_REASON_ANTI_DIVE;
+
+	rd->n_status++;
+	rd->last_fault = (uint32_t)f->data[4] << 16 | (uint32_t)f->data[5] << 8 | f->data[6];
+	rd->last_fs = f->data[1] >> 5;
+	if (f->t_us > 50000 && f->t_us < 1200000) {
+		rd->bo_before |= bo;
+		rd->ad_before |= ad;
 	}
-	ck_assert_int_eq(waitpid(pid, &status, 0), pid);
-	ck_assert_int_eq(WEXITSTATUS(status), 2);
+	if (f->t_us >= 1200000 && f->t_us < 1500000)
+		rd->bo_bump |= bo;
+	if (f->t_us >= 2000000 && f->t_us < 3100000)
+		rd->ad_braking |= ad;
+	if (f->t_us >= 3400000)
+		rd->ad_after |= ad;
+}
+
+static void ride_command(struct ride *rd, const struct frame *f, uint64_t *last_us,
+			 uint8_t *last_counter)
+{
+	struct e2e_p1_config e2e = { .data_id = 0x0200,
+				     .id_mode = E2E_P1_ID_BOTH,
+				     .max_delta_counter = 1,
+				     .len_bytes = 8,
+				     .crc_offset_bits = 0,
+				     .counter_offset_bits = 8 };
+	uint8_t counter = f->data[1] & 0x0f;
+
+	if (rd->n_cmd == 0)
+		rd->first_is_safe = f->t_us == 0 && f->data[2] == 24 && f->data[7] == 24;
+	else if (counter != (*last_counter + 1) % 15)
+		rd->e2e_ok = false;
+	if (f->len != 8 || f->data[0] != e2e_p1_crc(&e2e, f->data))
+		rd->e2e_ok = false;
+	if (rd->n_cmd && f->t_us - *last_us > rd->max_cmd_gap_us)
+		rd->max_cmd_gap_us = f->t_us - *last_us;
+	*last_us = f->t_us;
+	*last_counter = counter;
+	rd->n_cmd++;
+	/* DAMPER_CMD: 0.5 click per bit; F_CompLS byte 2, F_CompHS 3, R_Reb 7 */
+	if (f->t_us >= 1200000 && f->t_us < 1500000 && f->data[2] == 40 && f->data[3] == 40)
+		rd->firm_bump = true;
+	if (f->t_us >= 500000 && f->t_us < 1100000) {
+		rd->steady_f_ls = f->data[2] / 2.0;
+		rd->steady_r_reb = f->data[7] / 2.0;
+	}
+	if (f->t_us >= 2400000 && f->t_us < 2900000) {
+		if (f->data[2] / 2.0 > rd->brake_f_ls)
+			rd->brake_f_ls = f->data[2] / 2.0;
+		if (f->data[7] / 2.0 > rd->brake_r_reb)
+			rd->brake_r_reb = f->data[7] / 2.0;
+	}
+}
+
+static struct ride ride_of(const char *out)
+{
+	struct ride rd = { .e2e_ok = true };
+	uint64_t last_us = 0;
+	uint8_t last_counter = 0;
+	const char *p = out;
+
+	while (*p) {
+		size_t n = strcspn(p, "\n");
+		char line[128];
+		struct frame f;
+
+		snprintf(line, sizeof(line), "%.*s", (int)(n < 127 ? n : 127), p);
+		p += n + (p[n] == '\n');
+		if (!parse_frame(line, &f))
+			continue;
+		if (f.id == 0x200)
+			ride_command(&rd, &f, &last_us, &last_counter);
+		else if (f.id == 0x210)
+			ride_status(&rd, &f);
+	}
+	return rd;
+}
+
+/* "# N core steps" of the report */
+static unsigned long steps_of(const char *out)
+{
+	const char *p = strstr(out, "\n# ");
+
+	for (; p; p = strstr(p + 1, "\n# "))
+		if (strstr(p, " core steps;") && strstr(p, " core steps;") < strchr(p + 1, '\n'))
+			return strtoul(p + 3, NULL, 10);
+	return 0;
+}
+
+START_TEST(test_replay_ride)
+{
+	struct run r = RUN("replay", "--config", CONF, "--all-frames", RIDE);
+	struct ride rd;
+
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_str_eq(r.err, "");
+	rd = ride_of(r.out);
+	/* 3.6 s at the 10 ms period, plus the changes sent at once */
+	ck_assert_uint_ge(rd.n_cmd, 360);
+	ck_assert_uint_le(rd.n_cmd, 400);
+	ck_assert_uint_le(rd.max_cmd_gap_us, 10000);
+	/* a step per stroke frame (front and rear arrive 150 us apart) and per tick between */
+	ck_assert_uint_ge(steps_of(r.out), 3600 + 359);
+	ck_assert_uint_eq(rd.n_status, 36);
+	ck_assert_msg(rd.first_is_safe, "the first command (no stroke yet) is the safe setting");
+	ck_assert_msg(rd.e2e_ok, "command frames carry a counter +1 mod 15 and a good CRC");
+	ck_assert(!rd.bo_before && !rd.ad_before);
+	ck_assert_msg(rd.bo_bump && rd.firm_bump, "bump: bottom-out bit, firmest compression");
+	ck_assert_msg(rd.ad_braking, "braking: anti-dive bit");
+	ck_assert(!rd.ad_after);
+	ck_assert_double_eq_tol(rd.steady_f_ls, 7.0, 1e-9);
+	ck_assert_double_gt(rd.brake_f_ls, rd.steady_f_ls);
+	ck_assert_double_gt(rd.brake_r_reb, rd.steady_r_reb);
+	ck_assert_uint_eq(rd.last_fault, 0);
+	ck_assert_uint_eq(rd.last_fs, CTL_FS_OK);
+	ck_assert_ptr_nonnull(strstr(r.out, "# replay " RIDE ": 3960 lines, 3960 frames over "
+					    "3.598 s: 3960 applied, 0 ignored, 0 error frames"));
+	ck_assert_ptr_nonnull(strstr(r.out, "fail-safe ok"));
+	ck_assert_ptr_nonnull(strstr(r.out, "# advisory: sag F - R -"));
+	ck_assert_ptr_nonnull(strstr(r.out, "# front travel: max "));
+	run_free(&r);
+
+	/* without --all-frames only the command frames */
+	r = RUN("replay", "--config", CONF, RIDE);
+	ck_assert_int_eq(r.rc, 0);
+	rd = ride_of(r.out);
+	ck_assert_uint_ge(rd.n_cmd, 360);
+	ck_assert_uint_eq(rd.n_status, 0);
+	ck_assert_ptr_null(strstr(r.out, " 210#"));
+	run_free(&r);
+}
+END_TEST
+
+START_TEST(test_replay_deterministic)
+{
+	static const char *const modes[][2] = { { "--all-frames", NULL }, { "--json", NULL } };
+
+	for (size_t i = 0; i < sizeof(modes) / sizeof(modes[0]); i++) {
+		struct run a = RUN("replay", "--config", CONF, (char *)modes[i][0], RIDE);
+		struct run b = RUN("replay", "--config", CONF, (char *)modes[i][0], RIDE);
+
+		ck_assert_int_eq(a.rc, 0);
+		ck_assert_int_eq(b.rc, 0);
+		ck_assert_uint_gt(strlen(a.out), 1000);
+		ck_assert_msg(strcmp(a.out, b.out) == 0, "two runs differ (%s)", modes[i][0]);
+		run_free(&a);
+		run_free(&b);
+	}
+}
+END_TEST
+
+START_TEST(test_replay_json)
+{
+	struct run r = RUN("--json", "replay", "--config", CONF, "--no-frames", RIDE);
+	const char *p;
+
+	ck_assert_int_eq(r.rc, 0);
+	/* one object on one line */
+	ck_assert_int_eq(strncmp(r.out, "{\"replay\":{\"log\":\"" RIDE "\"", 18 + strlen(RIDE)), 0);
+	p = strchr(r.out, '\n');
+	ck_assert_ptr_nonnull(p);
+	ck_assert_str_eq(p, "\n");
+	ck_assert_ptr_nonnull(strstr(r.out, "\"rx_frames\":3960,\"rx_ignored\":0"));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"fs_state\":\"ok\""));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"advisory\":{\"status\":\"sag F - R -"));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"axles\":[{\"axle\":\"front\",\"rider_sag\":{"));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"procedure\":{\"state\":0,\"response\":\"idle\"}"));
+	ck_assert_ptr_null(strstr(r.out, "nan"));
+	run_free(&r);
+}
+END_TEST
+
+/* Writes text to a temporary file; the caller unlinks path. */
+static void write_tmp(char *path, size_t len, const char *text)
+{
+	int fd;
+
+	snprintf(path, len, "/tmp/check_suspctl_replay.XXXXXX");
+	fd = mkstemp(path);
+	ck_assert_int_ge(fd, 0);
+	ck_assert_int_eq(write(fd, text, strlen(text)), (ssize_t)strlen(text));
+	close(fd);
+}
+
+/* The time base: the printed frames keep the log's times; a line back in time is held at the
+ * last time and counted; unbound, remote and wrong-length frames are ignored and counted; an
+ * error frame is counted; comments and blank lines are skipped; timers that expire before a
+ * frame run before it, in time order. */
+START_TEST(test_replay_time)
+{
+	char path[64];
+	struct run r;
+
+	write_tmp(path, sizeof(path),
+		  "# a comment\n"
+		  "(100.000000) can1 100#5900D007\n"
+		  "\n"
+		  "(100.000150) can1 101#2D000412\n"
+		  "(99.5) can1 100#2F01D707\n"
+		  "(100.002000) can1 7FF#00\n"
+		  "(100.002100) can1 100#R\n"
+		  "(100.002200) can1 100#00\n"
+		  "(100.002300) can1 20000004#0000000000000000\n"
+		  "(100.025000) can1 100#2F01D707\n"
+		  "(100.0500001) can1 120#9800D007\n");
+	r = RUN("replay", "--config", CONF, path);
+	unlink(path);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert_int_eq(strncmp(r.out, "(0000000100.000000) can1 200#", 29), 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "\n(0000000100.000150) can1 200#"));
+	/* the tick at the 10 ms period from the first frame */
+	ck_assert_ptr_nonnull(strstr(r.out, "\n(0000000100.010000) can1 200#"));
+	ck_assert_ptr_nonnull(strstr(r.out, "\n(0000000100.050000) can1 200#"));
+	/* the stroke timeout (3 cycles of 2 ms after the last stroke frame) is a deadline the core
+	 * asks for between ticks: the safe setting goes out then, not at the next tick */
+	ck_assert_ptr_nonnull(strstr(r.out, "\n(0000000100.006150) can1 200#"));
+	ck_assert_ptr_nonnull(strstr(r.out, "181818181818\n(0000000100.010000)"));
+	/* the ticks at 10 and 20 ms step before the stroke frame at 25 ms does */
+	ck_assert_ptr_nonnull(strstr(r.out, "# 9 core steps; sent 8 command,"));
+	ck_assert_ptr_nonnull(strstr(r.out, "fail-safe safe"));
+	ck_assert_ptr_nonnull(strstr(r.out, ": 11 lines, 9 frames over 0.050 s: 5 applied, 3 "
+					    "ignored, 1 error frames"));
+	ck_assert_ptr_nonnull(strstr(r.out, "; 1 lines back in time (held)"));
+	run_free(&r);
+}
+END_TEST
+
+static const char *const bad_logs[] = { DIR "bad-line.log", DIR "bad-time.log" };
+
+START_TEST(test_replay_bad_log)
+{
+	char want[256];
+	struct run r;
+
+	expected_message(bad_logs[_i], want, sizeof(want));
+	r = RUN("replay", "--config", CONF, (char *)bad_logs[_i]);
+	ck_assert_int_eq(r.rc, 1);
+	ck_assert_msg(strstr(r.err, want) != NULL, "stderr: '%s', want '%s'", r.err, want);
+	ck_assert_int_eq(strncmp(r.err, "suspctl: replay: " DIR, 17 + strlen(DIR)), 0);
+	/* no report after the error */
+	ck_assert_ptr_null(strstr(r.out, "# replay"));
+	run_free(&r);
+}
+END_TEST
+
+START_TEST(test_replay_bad_config)
+{
+	char want[256];
+	struct run r;
+
+	expected_message(DIR "bad-config.conf", want, sizeof(want));
+	r = RUN("replay", "--config", DIR "bad-config.conf", RIDE);
+	ck_assert_int_eq(r.rc, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_msg(strstr(r.err, want) != NULL, "stderr: '%s'", r.err);
+	run_free(&r);
+	r = RUN("replay", "--config", CONF, DIR "missing.log");
+	ck_assert_int_eq(r.rc, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "cannot open '" DIR "missing.log'"));
+	run_free(&r);
+}
+END_TEST
+
+/* The built program with the log on stdin ("-") prints what the in-process run prints. */
+START_TEST(test_replay_program)
+{
+	char *argv[] = { "suspctl", "replay", "--config", CONF, "-", NULL };
+	char *buf, *a, *c;
+	struct run r;
+	int rc = run_program(argv, RIDE, &buf);
+
+	if (rc < 0)
+		return;
+	ck_assert_int_eq(rc, 0);
+	r = RUN("replay", "--config", CONF, RIDE);
+	/* the same bytes but for the log's name in the report */
+	ck_assert_ptr_nonnull(strstr(buf, "# replay stdin: 3960 lines"));
+	a = strstr(buf, "# replay ");
+	c = strstr(r.out, "# replay ");
+	ck_assert_ptr_nonnull(a);
+	ck_assert_ptr_nonnull(c);
+	ck_assert_int_eq(a - buf, c - r.out);
+	ck_assert_int_eq(memcmp(buf, r.out, (size_t)(a - buf)), 0);
+	ck_assert_str_eq(strchr(a, ':'), strchr(c, ':'));
+	run_free(&r);
+	free(buf);
 }
 END_TEST
 
@@ -491,6 +859,17 @@ static Suite *suspctl_suite(void)
 	tcase_add_test(tc, test_advise_config);
 	tcase_add_test(tc, test_advise_bad_config);
 	tcase_add_test(tc, test_program);
+	suite_add_tcase(s, tc);
+	tc = tcase_create("replay");
+	tcase_set_timeout(tc, 30);
+	tcase_add_test(tc, test_replay_ride);
+	tcase_add_test(tc, test_replay_deterministic);
+	tcase_add_test(tc, test_replay_json);
+	tcase_add_test(tc, test_replay_time);
+	tcase_add_test(tc, test_replay_program);
+	tcase_add_loop_test(tc, test_replay_bad_log, 0,
+			    (int)(sizeof(bad_logs) / sizeof(bad_logs[0])));
+	tcase_add_test(tc, test_replay_bad_config);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("usage");
 	tcase_add_loop_test(tc, test_bad_usage, 0, (int)(sizeof(bad) / sizeof(bad[0])));
