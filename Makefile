@@ -106,6 +106,8 @@ SIM_SRCS := $(call lib_srcs,$(wildcard vcan-scripts/sim/*.c))
 MAIN_SRCS := $(call main_srcs,$(wildcard daemon/*/*.c vcan-scripts/sim/*.c))
 UNIT_SRCS := $(wildcard tests/unit/check_*.c)
 BENCH_SRCS := $(wildcard tests/bench/bench_*.c)
+# Helper programs of the benchmarks (e.g. the minimal receive-and-send floor): built, not run.
+BENCH_TOOL_SRCS := $(wildcard tests/bench/tools/*.c)
 FUZZ_SRCS := $(wildcard tests/fuzz/fuzz_*.c)
 
 LIB_DBC := $(B)/lib/libsuspd_dbc.a
@@ -121,9 +123,10 @@ bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
 UNIT_PROGS := $(patsubst tests/unit/%.c,$(B)/tests/%,$(UNIT_SRCS))
 BENCH_PROGS := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
+BENCH_TOOLS := $(patsubst tests/bench/tools/%.c,$(B)/bench/tools/%,$(BENCH_TOOL_SRCS))
 
 .PHONY: all
-all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS)
+all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS) $(BENCH_TOOLS)
 
 # Pure rings: compiled without the I/O libraries' include paths, so a stray include fails.
 $(B)/obj/daemon/dbc/%.o: daemon/dbc/%.c
@@ -166,6 +169,10 @@ $(foreach m,$(MAIN_SRCS),$(eval $(call make_prog,$(m))))
 $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
+
+$(B)/bench/tools/%: $(B)/obj/tests/bench/tools/%.o $(LIBS_ALL)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
 
 $(B)/bench/%: $(B)/obj/tests/bench/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
@@ -218,7 +225,7 @@ check-cross:
 deb:
 	@MAKE='$(MAKE)' debian/make-deb $(if $(ARCH),$(ARCH),host arm64 armhf)
 
-bench: $(BENCH_PROGS) $(PROGS)
+bench: $(BENCH_PROGS) $(BENCH_TOOLS) $(PROGS)
 	@B='$(B)' tests/bench/run $(BENCH_PROGS)
 
 FUZZ_SECONDS ?= 60
