@@ -149,6 +149,10 @@ void suspctl_json_str(FILE *f, const char *key, const char *v, bool last)
 
 	fprintf(f, "\"%s\":\"", key);
 	for (p = v; *p; p++) {
+		if ((unsigned char)*p < 0x20) {
+			fprintf(f, "\\u%04x", (unsigned char)*p);
+			continue;
+		}
 		if (*p == '"' || *p == '\\')
 			fputc('\\', f);
 		fputc(*p, f);

@@ -249,8 +249,9 @@ static void print_verdict(FILE *f, const struct sag_targets *t, const struct sag
 		break;
 	case SAG_VERDICT_ADD_PRELOAD:
 	case SAG_VERDICT_REDUCE_PRELOAD:
-		fprintf(f, " (%.1f %% outside the band, within the swap limits %.0f-%.0f %%)",
-			a->sag_pct, t->swap_lo_pct, t->swap_hi_pct);
+		fprintf(f, " (%s the band, within the swap limits %.0f-%.0f %%)",
+			a->verdict == SAG_VERDICT_ADD_PRELOAD ? "above" : "below", t->swap_lo_pct,
+			t->swap_hi_pct);
 		break;
 	case SAG_VERDICT_SPRING_TOO_SOFT:
 		if (a->sag_pct > t->swap_hi_pct)
