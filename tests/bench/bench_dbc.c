@@ -289,21 +289,26 @@ int main(void)
 		printf("dbc bench: skipped (cannot read %s)\n", path);
 		return 0;
 	}
-	double t = bench_load(text, len, 50, &msgs);
-	printf("dbc load: %.1f MB/s (%s, %zu bytes, %zu messages, %.3f ms, best of 50)\n",
-	       (double)len / t / 1e6, path, len, msgs, t * 1e3);
+	/* First the cold loads (fresh memory: the kernel's page faults are part of them),
+	 * then warm ones with freed memory kept in the process (mallopt), which measure the
+	 * parser itself. Both are printed. */
 	big = bench_concat(text, len, 24, &big_len);
+	double t = bench_load(text, len, 1, &msgs);
+	printf("dbc load: %.1f MB/s (%s, %zu bytes, %zu messages, %.3f ms, first load in this "
+	       "process: includes page faults)\n",
+	       (double)len / t / 1e6, path, len, msgs, t * 1e3);
 	t = bench_load(big, big_len, 1, &msgs);
 	printf("dbc load: %.1f MB/s (24 renamed copies of it, %zu bytes, %zu messages, %.2f ms, "
-	       "first load: includes the kernel's page faults for fresh memory)\n",
+	       "first load: includes page faults)\n",
 	       (double)big_len / t / 1e6, big_len, msgs, t * 1e3);
-	/* Keep freed memory in the process so repeated loads measure the parser, not the VM's
-	 * page-fault cost (which dominates the first load here). */
 	mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
 	mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+	t = bench_load(text, len, 50, &msgs);
+	printf("dbc load: %.1f MB/s (%s, %zu bytes, %zu messages, %.3f ms, best of 50 warm)\n",
+	       (double)len / t / 1e6, path, len, msgs, t * 1e3);
 	t = bench_load(big, big_len, 6, &msgs);
 	printf("dbc load: %.1f MB/s (24 renamed copies of it, %zu bytes, %zu messages, %.2f ms, "
-	       "best of 6 with freed memory kept by malloc)\n",
+	       "best of 6 warm)\n",
 	       (double)big_len / t / 1e6, big_len, msgs, t * 1e3);
 	if (getenv("BENCH_DUMP_CONCAT")) {
 		FILE *f = fopen(getenv("BENCH_DUMP_CONCAT"), "wb");
