@@ -221,7 +221,8 @@ const char *dbc_value_text(const struct dbc_signal *sig, int64_t raw);
 /*
  * Attribute value of an object (BA_), or the default (BA_DEF_DEF_) when the object has none.
  * object: NULL for the network, else the dbc_message, dbc_signal or node name (const char *)
- * matching kind. Returns false if the attribute is undefined or has neither value nor default.
+ * matching kind; for environment variables and relations only the default is returned.
+ * Returns false if the attribute is undefined for that kind or has neither value nor default.
  */
 bool dbc_attr_get(const struct dbc_db *db, const char *name, enum dbc_object_kind kind,
 		  const void *object, struct dbc_attr_value *ret);

@@ -619,10 +619,12 @@ bool dbc_attr_get(const struct dbc_db *db, const char *name, enum dbc_object_kin
 			return false;
 		break;
 	case DBC_OBJ_NETWORK:
+		break;
 	case DBC_OBJ_ENVVAR:
 	case DBC_OBJ_REL_NODE_SIGNAL:
 	case DBC_OBJ_REL_NODE_MESSAGE:
 	case DBC_OBJ_REL_NODE_ENVVAR:
+		idx = UINT32_MAX; /* values of these are not indexed: the default only */
 		break;
 	}
 	for (size_t i = db->n_attr_sets; i-- > 0;) {

@@ -706,6 +706,11 @@ START_TEST(test_grammar_fixture)
 	ck_assert(dbc_attr_get(db, "VFrameFormat", DBC_OBJ_MESSAGE, st, &av));
 	ck_assert_str_eq(av.text, "StandardCAN");
 	ck_assert(!dbc_attr_get(db, "Nope", DBC_OBJ_MESSAGE, st, &av));
+	ck_assert(!dbc_attr_get(db, "GenMsgCycleTime", DBC_OBJ_SIGNAL, sp, &av)); /* wrong kind */
+	ck_assert(dbc_attr_get(db, "GenMsgCycleTime", DBC_OBJ_MESSAGE, st, &av));
+	ck_assert_double_eq(av.number, 100);
+	ck_assert(dbc_attr_get(db, "SigTimeout", DBC_OBJ_REL_NODE_SIGNAL, NULL, &av));
+	ck_assert_double_eq(av.number, 100); /* relations: the default */
 	dbc_free(db);
 	free(text);
 }
