@@ -349,9 +349,11 @@ static const struct suspctl_cmd commands[] = {
 	{ "advise", "--config FILE --sag-mm MM [--axle front|rear] [--style street|race|heavy]",
 	  "the sag advice the daemon gives for this configuration and a measured sag",
 	  suspctl_cmd_advise },
-	{ "replay", "--config FILE [--all-frames] [--no-frames] LOG|-",
+	{ "replay",
+	  "--config FILE [--all-frames|--no-frames] [--state FILE] [--save-state FILE] LOG|-",
 	  "a candump -L ride log through the daemon's decode, core and encode, offline: the\n"
-	  "      frames it would send (candump -L) and the advisory report at the end",
+	  "      frames it would send (candump -L) and the advisory report at the end; --state\n"
+	  "      starts from suspd's state file, --save-state writes the one it would save",
 	  suspctl_cmd_replay },
 };
 

@@ -12,7 +12,8 @@
  * suspd_send_periodic, suspd_arm_deadline, suspd_on_tick, suspd_loop), which keeps it static
  * there: keep the two in step until that schedule moves into a shared module. What replay does
  * not model: the bus state (error frames are counted, the core always sees CTL_BUS_OK), kernel
- * drops, transmit drops, a saved state (the advisory starts fresh), SIGHUP.
+ * drops, transmit drops, SIGHUP. The advisory starts fresh, or from the daemon's state file with
+ * --state; --save-state writes the state file suspd would write on exit.
  *
  * Deterministic: time comes only from the log (no clock is read), nothing depends on
  * addresses, so the same log and configuration give byte-identical output.
@@ -28,6 +29,7 @@
 
 #include "core/adv.h"
 #include "core/ctl.h"
+#include "core/statefile.h"
 #include "shell/bind.h"
 #include "shell/conf.h"
 #include "tools/dbc_tool.h"
@@ -64,6 +66,7 @@ struct rp {
 	bool brake_on;
 	struct adv_state adv;
 	bool adv_on;
+	struct statefile_data saved; /* what --state loaded (the bases), zero otherwise */
 
 	bool started;
 	uint64_t log0_us; /* log time of the first frame */
@@ -551,6 +554,83 @@ static void rp_print_json(struct rp *r, const struct adv_report *rep)
 	free(status);
 }
 
+/* ---- the saved state (suspd_state_load / suspd_state_save) ---------------------------------- */
+
+/* --state FILE: the daemon's state file, so the advisory goes on from what it had learned. */
+static int rp_state_load(struct rp *r, const char *file)
+{
+	struct statefile_data sd;
+	char *buf;
+	size_t len;
+	int e = dbc_tool_read_file(file, &buf, &len);
+
+	if (e < 0) {
+		fprintf(r->c->err, "suspctl: replay: cannot read the state '%s': %s\n", file,
+			strerror(-e));
+		return 1;
+	}
+	e = statefile_decode((const uint8_t *)buf, len, &sd);
+	if (e == 0 && r->adv_on && sd.adv_len)
+		e = adv_state_load(&r->adv, sd.adv, sd.adv_len);
+	if (e < 0) {
+		fprintf(r->c->err, "suspctl: replay: state '%s' not usable: %s\n", file,
+			e == -EPROTO   ? "another version"
+			: e == -ESTALE ? "saved for other wheel travels"
+				       : "corrupt");
+		free(buf);
+		return 1;
+	}
+	sd.adv = NULL;
+	sd.adv_len = 0;
+	r->saved = sd;
+	free(buf);
+	return 0;
+}
+
+/* --save-state FILE: what suspd saves on exit, after this ride. */
+static int rp_state_save(struct rp *r, const char *file)
+{
+	size_t adv_len = r->adv_on ? adv_state_bytes() : 0;
+	uint8_t *adv = adv_len ? malloc(adv_len) : NULL, *img = NULL;
+	struct statefile_data sd = {
+		.odometer_m = r->saved.odometer_m + (r->have_out ? r->out.distance_m : 0.0),
+		.mode_switches = r->saved.mode_switches + (r->have_out ? r->out.mode_switches : 0u),
+		.starts = r->saved.starts + 1,
+		.run_time_s = r->saved.run_time_s + (r->last_us - RP_BASE_US) / 1000000u,
+		.rx_frames = r->cnt.rx_frames,
+		.rx_ignored = r->cnt.rx_ignored,
+	};
+	FILE *f;
+	int len = -ENOMEM, rc = 1;
+
+	if (adv_len && adv && adv_state_save(&r->adv, adv, adv_len) > 0) {
+		sd.adv = adv;
+		sd.adv_len = adv_len;
+	}
+	img = (adv || !adv_len) ? malloc(statefile_size(sd.adv_len)) : NULL;
+	if (img)
+		len = statefile_encode(&sd, img, statefile_size(sd.adv_len));
+	if (len < 0) {
+		fprintf(r->c->err, "suspctl: replay: cannot encode the state: %s\n",
+			strerror(-len));
+		goto out;
+	}
+	f = fopen(file, "wb");
+	if (f) {
+		bool ok = fwrite(img, 1, (size_t)len, f) == (size_t)len;
+
+		if (fclose(f) == 0 && ok)
+			rc = 0;
+	}
+	if (rc)
+		fprintf(r->c->err, "suspctl: replay: cannot write the state '%s': %s\n", file,
+			strerror(errno));
+out:
+	free(img);
+	free(adv);
+	return rc;
+}
+
 /* ---- the command ---------------------------------------------------------------------------- */
 
 static int rp_setup(struct rp *r, const char *config)
@@ -599,10 +679,12 @@ static int rp_run(struct rp *r, FILE *in)
 
 int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv)
 {
-	const char *config = NULL, *log = NULL;
+	const char *config = NULL, *log = NULL, *state = NULL, *save = NULL;
 	bool all = false, no_frames = false;
 	struct suspctl_opt opts[] = {
 		{ "config", NULL, &config, true, 0, 0 },
+		{ "state", NULL, &state, false, 0, 0 },
+		{ "save-state", NULL, &save, false, 0, 0 },
 		{ "", NULL, &log, true, 0, 0 },
 		{ "all-frames", NULL, NULL, false, 0, 0, false, &all },
 		{ "no-frames", NULL, NULL, false, 0, 0, false, &no_frames },
@@ -636,7 +718,12 @@ int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv)
 	rc = rp_setup(r, config);
 	if (rc)
 		goto out_close;
-	rc = rp_run(r, in);
+	if (state)
+		rc = rp_state_load(r, state);
+	if (!rc)
+		rc = rp_run(r, in);
+	if (!rc && save)
+		rc = rp_state_save(r, save);
 	if (rc)
 		goto out_bind;
 	adv_report(&r->adv, rep);

@@ -784,6 +784,39 @@ START_TEST(test_replay_time)
 }
 END_TEST
 
+/* --save-state writes the state file suspd would write; --state goes on from it: the same
+ * ride again doubles the distance the advisory has seen. A truncated file is refused. */
+START_TEST(test_replay_state)
+{
+	char s1[64], s2[64];
+	struct run a, b, c;
+	double km1, km2;
+
+	write_tmp(s1, sizeof(s1), "");
+	write_tmp(s2, sizeof(s2), "");
+	a = RUN("--json", "replay", "--config", CONF, "--no-frames", "--save-state", s1, RIDE);
+	ck_assert_int_eq(a.rc, 0);
+	b = RUN("--json", "replay", "--config", CONF, "--no-frames", "--state", s1, "--save-state",
+		s2, RIDE);
+	ck_assert_int_eq(b.rc, 0);
+	km1 = json_get(a.out, "distance_km");
+	km2 = json_get(b.out, "distance_km");
+	ck_assert_double_gt(km1, 0.01);
+	ck_assert_double_eq_tol(km2, 2 * km1, 1e-6);
+	/* cut short, the state file is corrupt */
+	ck_assert_int_eq(truncate(s2, 100), 0);
+	c = RUN("replay", "--config", CONF, "--state", s2, RIDE);
+	ck_assert_int_eq(c.rc, 1);
+	ck_assert_msg(strstr(c.err, "not usable: corrupt") != NULL, "stderr: '%s'", c.err);
+	ck_assert_str_eq(c.out, "");
+	unlink(s1);
+	unlink(s2);
+	run_free(&a);
+	run_free(&b);
+	run_free(&c);
+}
+END_TEST
+
 static const char *const bad_logs[] = { DIR "bad-line.log", DIR "bad-time.log" };
 
 START_TEST(test_replay_bad_log)
@@ -866,6 +899,7 @@ static Suite *suspctl_suite(void)
 	tcase_add_test(tc, test_replay_deterministic);
 	tcase_add_test(tc, test_replay_json);
 	tcase_add_test(tc, test_replay_time);
+	tcase_add_test(tc, test_replay_state);
 	tcase_add_test(tc, test_replay_program);
 	tcase_add_loop_test(tc, test_replay_bad_log, 0,
 			    (int)(sizeof(bad_logs) / sizeof(bad_logs[0])));
