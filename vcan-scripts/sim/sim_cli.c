@@ -19,12 +19,14 @@
 #include "sim/sim_offline.h"
 #include "sim/sim_road.h"
 #include "sim/sim_scenario.h"
+#include "sim/sim_sweep.h"
 #include "sim/sim_validate.h"
 #include "sim/sim_vehicle.h"
 
 struct cli_args {
 	const char *scenario, *vehicle, *trace, *iface, *dbc;
 	double fixed, speed_kph, realtime;
+	long steps;
 	int cls;
 	long long seed;
 	bool use_ctl;
@@ -45,7 +47,12 @@ static void usage(FILE *f)
 		"                      [--class A-H] [--seed N]\n"
 		"  bus         ride in real time on a CAN interface against suspd: send the\n"
 		"              vehicle's frames, apply its damper commands (U until the first)\n"
-		"  --realtime X  run X times faster than real time (default 1)\n");
+		"  --realtime X  run X times faster than real time (default 1)\n"
+		"       scooter-sim sweep --scenario FILE [--steps N] [--vehicle ...] [--speed "
+		"KPH]\n"
+		"                        [--class A-H] [--seed N]\n"
+		"  sweep       every fixed setting 0..1 in N steps (default 9) and the core:\n"
+		"              a table and the core's gains against the best fixed setting\n");
 }
 
 static int parse_args(int argc, char **argv, struct cli_args *a)
@@ -62,6 +69,7 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 		{ "iface", required_argument, NULL, 'i' },
 		{ "dbc", required_argument, NULL, 'd' },
 		{ "realtime", required_argument, NULL, 'r' },
+		{ "steps", required_argument, NULL, 'n' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
@@ -74,6 +82,7 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 	a->iface = "vcan0";
 	a->dbc = "dbc/suspension.dbc";
 	a->realtime = 1.0;
+	a->steps = 9;
 	a->seed = -1;
 	optind = 1;
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
@@ -125,6 +134,14 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 			break;
 		case 'd':
 			a->dbc = optarg;
+			break;
+		case 'n':
+			a->steps = strtol(optarg, &end, 10);
+			if (*end || a->steps < 2 || a->steps > SIM_SWEEP_MAX) {
+				fprintf(stderr, "scooter-sim: --steps '%s' must be 2..%d\n", optarg,
+					SIM_SWEEP_MAX);
+				return -EINVAL;
+			}
 			break;
 		case 'r':
 			a->realtime = strtod(optarg, &end);
@@ -357,6 +374,51 @@ out:
 	return rc < 0 && rc != -EINTR ? 1 : 0;
 }
 
+static void sweep_row(const char *what, const struct sim_metrics *m)
+{
+	printf("%-8s %8.3f %8.3f %7.3f %7.2f %7.2f %7.2f %4u %6.1f %6.1f\n", what,
+	       m->acc_rms_m_per_s2, m->acc_wk_rms_m_per_s2, m->vel_rms_norm,
+	       100.0 * m->grip_low_any_frac, 100.0 * m->liftoff_frac[SIM_FRONT],
+	       100.0 * m->liftoff_frac[SIM_REAR],
+	       m->bottom_outs[SIM_FRONT] + m->bottom_outs[SIM_REAR], m->max_travel_pct[SIM_FRONT],
+	       m->max_travel_pct[SIM_REAR]);
+}
+
+static struct sim_sweep sweep_storage;
+
+static int run_sweep(const struct cli_args *a)
+{
+	struct sim_sweep *w = &sweep_storage;
+	struct sim_vehicle_params vp;
+	struct sim_scenario sc;
+	struct ctl_params p;
+	char what[16];
+	int rc;
+
+	if (load(a, &sc, &vp))
+		return 1;
+	ctl_params_default(&p);
+	rc = sim_sweep_run(&sc, &vp, (size_t)a->steps, &p, w);
+	sim_scenario_free(&sc);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: sweep: %s\n", strerror(-rc));
+		return 1;
+	}
+	printf("scenario %s\nvehicle %s\n", a->scenario, vp.name);
+	printf("%-8s %8s %8s %7s %7s %7s %7s %4s %6s %6s\n", "setting", "acc_rms", "acc_wk",
+	       "v_norm", "grip%", "liftF%", "liftR%", "bo", "trvF%", "trvR%");
+	for (size_t i = 0; i < w->n; i++) {
+		snprintf(what, sizeof(what), "%.3f", w->u[i]);
+		sweep_row(what, &w->fixed[i]);
+	}
+	sweep_row("core", &w->core);
+	printf("best fixed for comfort %.3f, for grip %.3f\n", w->u[w->best_comfort],
+	       w->u[w->best_grip]);
+	printf("sweep: comfort %+.1f%% grip %+.1f%% vs best fixed setting of this cell\n",
+	       100.0 * w->comfort_gain, 100.0 * w->grip_gain);
+	return 0;
+}
+
 int sim_cli_main(int argc, char **argv)
 {
 	struct cli_args a;
@@ -371,7 +433,8 @@ int sim_cli_main(int argc, char **argv)
 		printf("validate: %s\n", bad ? "FAILED" : "all checks passed");
 		return bad ? 1 : 0;
 	}
-	if (argc < 2 || (strcmp(argv[1], "offline") != 0 && strcmp(argv[1], "bus") != 0)) {
+	if (argc < 2 || (strcmp(argv[1], "offline") != 0 && strcmp(argv[1], "bus") != 0 &&
+			 strcmp(argv[1], "sweep") != 0)) {
 		usage(stderr);
 		return 2;
 	}
@@ -379,5 +442,7 @@ int sim_cli_main(int argc, char **argv)
 		usage(stderr);
 		return 2;
 	}
+	if (strcmp(argv[1], "sweep") == 0)
+		return run_sweep(&a);
 	return strcmp(argv[1], "bus") == 0 ? run_bus(&a) : run_offline(&a);
 }
