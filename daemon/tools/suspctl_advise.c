@@ -50,24 +50,17 @@ int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *re
 	return 1;
 }
 
-/* The adjuster in display units: mm of preload, kPa, kN. */
-struct adj_disp {
-	const char *unit; /* for text */
-	const char *key;  /* for JSON keys */
-	double scale;	  /* display = SI * scale */
-};
-
-static struct adj_disp adj_disp(enum spring_adj_unit u)
+struct suspctl_adj_disp suspctl_adj_disp(enum spring_adj_unit u)
 {
 	switch (u) {
 	case SPRING_ADJ_PRELOAD_M:
 		break;
 	case SPRING_ADJ_PRESSURE_PA:
-		return (struct adj_disp){ "kPa", "kpa", 1e-3 };
+		return (struct suspctl_adj_disp){ "kPa", "kpa", 1e-3 };
 	case SPRING_ADJ_HYD_PRELOAD_N:
-		return (struct adj_disp){ "kN", "kn", 1e-3 };
+		return (struct suspctl_adj_disp){ "kN", "kn", 1e-3 };
 	}
-	return (struct adj_disp){ "mm", "mm", 1e3 };
+	return (struct suspctl_adj_disp){ "mm", "mm", 1e3 };
 }
 
 static const char *adj_name(enum spring_adj_unit u)
@@ -166,7 +159,7 @@ static void print_json(FILE *f, const struct sag_setup *s, const struct sag_targ
 		       const struct suspctl_advise_req *q)
 {
 	const struct spring_model *m = &s->model;
-	struct adj_disp d = adj_disp(a->adj_unit);
+	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
 	char key[48];
 	uint32_t i;
 
@@ -230,7 +223,7 @@ static void print_json(FILE *f, const struct sag_setup *s, const struct sag_targ
 static void print_adjuster(FILE *f, const struct sag_setup *s, const struct sag_advice *a,
 			   bool swap)
 {
-	struct adj_disp d = adj_disp(a->adj_unit);
+	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
 
 	fprintf(f, "%-12s%s%.1f -> %.1f %s (%+.1f %s",
 		swap ? "preload:" : "change:", swap ? "alone would need " : "",
@@ -277,7 +270,7 @@ static void print_verdict(FILE *f, const struct sag_targets *t, const struct sag
 static void print_swap(FILE *f, const struct sag_setup *s, const struct sag_advice *a,
 		       const struct rates *r)
 {
-	struct adj_disp d = adj_disp(a->adj_unit);
+	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
 
 	fprintf(f,
 		"%-12s%.1f N/mm now (at the shock); %.1f N/mm for the middle %.1f %% "

@@ -436,6 +436,9 @@ static void rp_json_estimate(FILE *f, const char *key, const struct sag_estimate
 
 static void rp_json_advice(FILE *f, const struct sag_advice *a)
 {
+	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
+	char key[40];
+
 	fputs("\"advice\":{", f);
 	suspctl_json_num(f, "sag_mm", a->sag_m * 1e3, false);
 	suspctl_json_num(f, "sag_pct", a->sag_pct, false);
@@ -447,8 +450,8 @@ static void rp_json_advice(FILE *f, const struct sag_advice *a)
 	suspctl_json_num(f, "wheel_rate_n_per_mm", a->wheel_rate_n_per_m / 1e3, false);
 	suspctl_json_num(f, "f_n_hz", a->ride_freq_hz, false);
 	suspctl_json_bool(f, "f_n_in_band", a->freq_in_band, false);
-	suspctl_json_num(f, "adjuster_unit", (double)a->adj_unit, false);
-	suspctl_json_num(f, "adjuster_change_si", a->adj_delta, false);
+	snprintf(key, sizeof(key), "adjuster_change_%s", d.key);
+	suspctl_json_num(f, key, a->adj_delta * d.scale, false);
 	suspctl_json_bool(f, "adjuster_in_range", a->adj_in_range, false);
 	suspctl_json_num(f, "rate_needed_n_per_mm", a->rate_needed_n_per_m / 1e3, false);
 	suspctl_json_num(f, "nearest_rate_n_per_mm",

@@ -817,6 +817,84 @@ START_TEST(test_replay_state)
 }
 END_TEST
 
+/* A steady ride of secs at 20 km/h with the front at front_mm of wheel travel and the rear
+ * shock at rear_mm of stroke (a 1 mm ripple so no signal is stuck), E2E as replay.conf has
+ * it, written to a temporary file. */
+static void write_steady_ride(char *path, size_t len, double front_mm, double rear_mm, double secs)
+{
+	static const uint8_t id_f[2] = { 0x00, 0x01 }, id_r[2] = { 0x01, 0x01 },
+			     id_s[2] = { 0x20, 0x01 };
+	unsigned int n = (unsigned int)(secs * 500), cf = 0, cs = 0;
+	FILE *f;
+	int fd;
+
+	snprintf(path, len, "/tmp/check_suspctl_ride.XXXXXX");
+	fd = mkstemp(path);
+	ck_assert_int_ge(fd, 0);
+	f = fdopen(fd, "w");
+	ck_assert_ptr_nonnull(f);
+	for (unsigned int k = 0; k < n; k++) {
+		double ripple = sin(2 * M_PI * 2.0 * k / 500.0);
+		unsigned int rf = (unsigned int)lround((front_mm + ripple) * 100);
+		unsigned int rr = (unsigned int)lround((rear_mm + 0.5 * ripple) * 100);
+		uint8_t a[4] = { 0, (uint8_t)cf, (uint8_t)rf, (uint8_t)(rf >> 8) };
+		uint8_t b[4] = { 0, (uint8_t)cf, (uint8_t)(rr >> 8), (uint8_t)rr };
+		uint64_t t = T0 + 2000ull * k;
+
+		a[0] = e2e_crc8_j1850_update(e2e_crc8_j1850_update(0, id_f, 2), a + 1, 3);
+		b[0] = e2e_crc8_j1850_update(e2e_crc8_j1850_update(0, id_r, 2), b + 1, 3);
+		cf = (cf + 1) % 15;
+		fprintf(f, "(%" PRIu64 ".%06" PRIu64 ") vcan0 100#%02X%02X%02X%02X\n", t / 1000000,
+			t % 1000000, a[0], a[1], a[2], a[3]);
+		fprintf(f, "(%" PRIu64 ".%06" PRIu64 ") vcan0 101#%02X%02X%02X%02X\n",
+			(t + 150) / 1000000, (t + 150) % 1000000, b[0], b[1], b[2], b[3]);
+		if (k % 10 == 0) {
+			uint8_t c[4] = { 0, (uint8_t)cs, 2000 & 0xff, 2000 >> 8 };
+
+			c[0] = e2e_crc8_j1850_update(e2e_crc8_j1850_update(0, id_s, 2), c + 1, 3);
+			cs = (cs + 1) % 15;
+			fprintf(f,
+				"(%" PRIu64 ".%06" PRIu64 ") vcan0 120#%02X%02X%02X%02X\n"
+				"(%" PRIu64 ".%06" PRIu64 ") vcan0 121#000000\n",
+				(t + 500) / 1000000, (t + 500) % 1000000, c[0], c[1], c[2], c[3],
+				(t + 700) / 1000000, (t + 700) % 1000000);
+		}
+	}
+	ck_assert_int_eq(fclose(f), 0);
+}
+
+/* 13 s of steady riding: six 2 s blocks give a confident riding sag, and the report ends with
+ * the advisory's findings and advice. Front 26 of 80 mm (the advisory model's travel) is
+ * 32.5 %: sag high, add preload; rear 12 mm of stroke x LR 2 = 24 of 100 mm: sag low. */
+START_TEST(test_replay_advice)
+{
+	char path[64];
+	struct run j, t;
+
+	write_steady_ride(path, sizeof(path), 26.0, 12.0, 13.0);
+	j = RUN("--json", "replay", "--config", CONF, "--no-frames", path);
+	t = RUN("replay", "--config", CONF, "--no-frames", path);
+	unlink(path);
+	ck_assert_int_eq(j.rc, 0);
+	ck_assert_int_eq(t.rc, 0);
+	ck_assert_msg(strstr(j.out, "\"fault\":0,") != NULL, "%s", j.out);
+	ck_assert_msg(strstr(j.out, "{\"code\":16,\"name\":\"sag high\",\"axle\":\"front\"") !=
+			      NULL,
+		      "%s", j.out);
+	ck_assert_msg(strstr(j.out, "{\"code\":17,\"name\":\"sag low\",\"axle\":\"rear\"") != NULL,
+		      "%s", j.out);
+	ck_assert_ptr_nonnull(strstr(j.out, "\"advice\":{\"sag_mm\":"));
+	ck_assert_ptr_nonnull(strstr(j.out, "\"verdict\":\"add preload\""));
+	/* the same advice "advise --sag-mm 26" gives: 560 N, +4 mm of preload */
+	ck_assert_double_eq_tol(json_get(j.out, "load_n"), 560.0, 1.0);
+	ck_assert_double_eq_tol(json_get(j.out, "adjuster_change_mm"), 4.0, 0.05);
+	ck_assert_ptr_null(strstr(j.out, "nan"));
+	ck_assert_ptr_nonnull(strstr(t.out, "# front sag high"));
+	run_free(&j);
+	run_free(&t);
+}
+END_TEST
+
 static const char *const bad_logs[] = { DIR "bad-line.log", DIR "bad-time.log" };
 
 START_TEST(test_replay_bad_log)
@@ -900,6 +978,7 @@ static Suite *suspctl_suite(void)
 	tcase_add_test(tc, test_replay_json);
 	tcase_add_test(tc, test_replay_time);
 	tcase_add_test(tc, test_replay_state);
+	tcase_add_test(tc, test_replay_advice);
 	tcase_add_test(tc, test_replay_program);
 	tcase_add_loop_test(tc, test_replay_bad_log, 0,
 			    (int)(sizeof(bad_logs) / sizeof(bad_logs[0])));
