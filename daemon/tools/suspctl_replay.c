@@ -50,6 +50,7 @@ struct rp_counters {
 	uint64_t steps;
 	uint64_t tx[CONF_FRAME_COUNT];
 	uint64_t backwards; /* lines whose time went backwards (held at the last time) */
+	uint64_t other_if;  /* frames of another interface than the first frame's: skipped */
 };
 
 struct rp {
@@ -301,26 +302,30 @@ __attribute__((format(printf, 3, 4))) static int rp_log_error(struct rp *r, uint
 	return 1;
 }
 
-/* The interface name of a candump -L line (after the time), for the lines we print. */
-static void rp_take_ifname(struct rp *r, const char *line, size_t n)
+/* The interface name of a candump -L line (the word after the time). */
+static void rp_ifname_of(const char *line, size_t n, const char **ret_p, size_t *ret_len)
 {
 	const char *p = memchr(line, ')', n), *end = line + n, *q;
 
+	*ret_p = line;
+	*ret_len = 0;
 	if (!p)
 		return;
 	for (p++; p < end && *p == ' '; p++)
 		;
 	for (q = p; q < end && *q != ' '; q++)
 		;
-	snprintf(r->ifname, sizeof(r->ifname), "%.*s", (int)(q - p), p);
+	*ret_p = p;
+	*ret_len = (size_t)(q - p);
 }
 
 /* One line of the log: 0, or 1 after printing what is wrong with it. */
 static int rp_line(struct rp *r, const char *line, size_t n, uint64_t lineno)
 {
 	struct dbc_tool_frame fr;
+	const char *ifname;
 	uint64_t log_us, t;
-	size_t k;
+	size_t k, iflen;
 
 	while (n && (line[n - 1] == '\n' || line[n - 1] == '\r'))
 		n--;
@@ -334,12 +339,17 @@ static int rp_line(struct rp *r, const char *line, size_t n, uint64_t lineno)
 	if (rp_parse_time(fr.ts, fr.ts_len, &log_us) < 0)
 		return rp_log_error(r, lineno, "bad time '(%.*s)': want (SECONDS.MICROSECONDS)",
 				    (int)(fr.ts_len < 40 ? fr.ts_len : 40), fr.ts);
+	rp_ifname_of(line, n, &ifname, &iflen);
 	if (!r->started) {
 		r->started = true;
 		r->log0_us = log_us;
 		r->last_us = RP_BASE_US;
 		r->next_tick_us = RP_BASE_US + r->period_us;
-		rp_take_ifname(r, line, n);
+		snprintf(r->ifname, sizeof(r->ifname), "%.*s", (int)iflen, ifname);
+	} else if (iflen != strlen(r->ifname) || memcmp(ifname, r->ifname, iflen) != 0) {
+		/* suspd listens on one interface: the first frame's (candump -L any logs) */
+		r->cnt.other_if++;
+		return 0;
 	}
 	if (log_us < r->log0_us || log_us - r->log0_us < r->last_us - RP_BASE_US) {
 		r->cnt.backwards++;
@@ -398,8 +408,10 @@ static void rp_print_text(struct rp *r, const struct adv_report *rep)
 	fprintf(f, "# %" PRIu64 " core steps; sent", r->cnt.steps);
 	for (int i = 0; i < CONF_FRAME_COUNT; i++)
 		fprintf(f, "%s %" PRIu64 " %s", i ? "," : "", r->cnt.tx[i], rp_frame_key[i]);
-	fprintf(f, "; %" PRIu64 " lines back in time (held), %" PRIu64 " samples overflowed\n",
-		r->cnt.backwards, r->cnt.rx_overflow);
+	fprintf(f,
+		"; %" PRIu64 " lines back in time (held), %" PRIu64 " samples overflowed, %" PRIu64
+		" frames of other interfaces than '%s' skipped\n",
+		r->cnt.backwards, r->cnt.rx_overflow, r->cnt.other_if, r->ifname);
 	if (r->have_out)
 		fprintf(f,
 			"# last step: mode %u (selected %u), fail-safe %s, reason 0x%04" PRIx32
@@ -501,6 +513,8 @@ static void rp_print_json(struct rp *r, const struct adv_report *rep)
 	suspctl_json_num(f, "error_frames", (double)r->cnt.error_frames, false);
 	suspctl_json_num(f, "rx_overflow", (double)r->cnt.rx_overflow, false);
 	suspctl_json_num(f, "time_backwards", (double)r->cnt.backwards, false);
+	suspctl_json_str(f, "interface", r->ifname, false);
+	suspctl_json_num(f, "other_interfaces", (double)r->cnt.other_if, false);
 	suspctl_json_num(f, "duration_s", rp_duration_s(r), false);
 	suspctl_json_num(f, "steps", (double)r->cnt.steps, false);
 	fputs("\"sent\":{", f);

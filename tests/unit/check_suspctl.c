@@ -760,6 +760,7 @@ START_TEST(test_replay_time)
 		  "(100.002200) can1 100#00\n"
 		  "(100.002300) can1 20000004#0000000000000000\n"
 		  "(100.025000) can1 100#2F01D707\n"
+		  "(100.030000) can0 100#2F01D707\n"
 		  "(100.0500001) can1 120#9800D007\n");
 	r = RUN("replay", "--config", CONF, path);
 	unlink(path);
@@ -777,9 +778,10 @@ START_TEST(test_replay_time)
 	/* the ticks at 10 and 20 ms step before the stroke frame at 25 ms does */
 	ck_assert_ptr_nonnull(strstr(r.out, "# 9 core steps; sent 8 command,"));
 	ck_assert_ptr_nonnull(strstr(r.out, "fail-safe safe"));
-	ck_assert_ptr_nonnull(strstr(r.out, ": 11 lines, 9 frames over 0.050 s: 5 applied, 3 "
+	ck_assert_ptr_nonnull(strstr(r.out, ": 12 lines, 9 frames over 0.050 s: 5 applied, 3 "
 					    "ignored, 1 error frames"));
-	ck_assert_ptr_nonnull(strstr(r.out, "; 1 lines back in time (held)"));
+	ck_assert_ptr_nonnull(strstr(r.out, "; 1 lines back in time (held), 0 samples overflowed, "
+					    "1 frames of other interfaces than 'can1' skipped\n"));
 	run_free(&r);
 }
 END_TEST
