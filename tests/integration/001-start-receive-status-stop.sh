@@ -22,15 +22,21 @@ cansend "$IFACE" 121#000000 || fail "cansend failed"
 # Counters frame: bytes 0-1 are the received data frames, little-endian.
 wait_frame '211#0200' 5 || fail "counters frame never showed 2 received frames"
 
-# Periods: 10 status and 100 command frames a second, counted over the last second of the
-# dump by candump's own timestamps. A loaded User-Mode Linux guest misses ticks (each counted
-# as an overrun and caught up), so accept half.
+# Periods: the median gap between command frames is the command period (10 ms) and between
+# status frames the DBC cycle (100 ms), from candump's timestamps. The median, because a
+# loaded host stalls the whole guest now and then (the tick counts an overrun and catches up).
 sleep 1.5
-rates=$(awk -v id="$IFACE" '$2 == id { t = substr($1, 2, length($1) - 2) + 0; split($3, a, "#");
-	n++; ts[n] = t; ids[n] = a[1] } END { e = ts[n]; for (i = 1; i <= n; i++) if (ts[i] > e - 1)
-	c[ids[i]]++; print c["210"] + 0, c["200"] + 0 }' "$T/dump.log")
-read -r ns nc <<<"$rates"
-[ "$ns" -ge 5 ] && [ "$nc" -ge 50 ] || fail "only $ns status and $nc command frames in 1 s"
+median_gap()
+{
+	awk -v id="$IFACE" -v want="$1" '$2 == id { split($3, a, "#"); if (a[1] != want) next
+		t = substr($1, 2, length($1) - 2) + 0; if (p) printf "%.1f\n", (t - p) * 1000; p = t }' \
+		"$T/dump.log" | sort -n | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'
+}
+gc=$(median_gap 200)
+gs=$(median_gap 210)
+echo "median gaps: command $gc ms, status $gs ms"
+[ "$(echo "$gc >= 8 && $gc <= 12" | bc)" = 1 ] || fail "command period $gc ms, not 10"
+[ "$(echo "$gs >= 90 && $gs <= 110" | bc)" = 1 ] || fail "status period $gs ms, not 100"
 grep -q 'STATUS=mode comfort (auto), init' "$T/notify.log" || fail "STATUS= without mode and state"
 
 # Every command frame carries a good E2E CRC and a counter that advances.

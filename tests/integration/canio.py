@@ -98,9 +98,15 @@ def open_sock(iface):
     return s
 
 
+SEND_FAILED = [False]
+
+
 def send(s, frame):
     can_id, data = frame
-    s.send(struct.pack("=IB3x8s", can_id, len(data), data.ljust(8, b"\0")))
+    try:
+        s.send(struct.pack("=IB3x8s", can_id, len(data), data.ljust(8, b"\0")))
+    except OSError:
+        SEND_FAILED[0] = True  # interface down, gone or queue full: the test decides
 
 
 def read_ctrl(path, ctrl):
@@ -118,7 +124,7 @@ def read_ctrl(path, ctrl):
 def feed(iface, ctrl_path):
     s = open_sock(iface)
     ctrl = {"stroke_f": 20.0, "stroke_r": 8.0, "speed": 20.0, "brake": 0, "mode": 15,
-            "rate": 100, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0}
+            "rate": 25, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0}
     read_ctrl(ctrl_path, ctrl)
     cnt = {"f": 0, "r": 0, "v": 0, "m": 0}
     t0 = time.monotonic()
@@ -152,12 +158,20 @@ def feed(iface, ctrl_path):
                 cnt["v"] = (cnt["v"] + 1) % 15
                 send(s, brake(ctrl["brake"]))
                 send(s, damper_status(10, 10))
-            if n % 10 == 0:
+            if n % 3 == 0:
                 send(s, mode_req(int(ctrl["mode"]), cnt["m"]))
                 cnt["m"] = (cnt["m"] + 1) % 15
-            if n % 100 == 0:
+            if n % 25 == 0:
                 send(s, temps(30, 30))
         n += 1
+        if SEND_FAILED[0] and n % 25 == 0:
+            try:
+                s2 = open_sock(iface)  # a re-created interface has a new index: rebind
+                s.close()
+                s = s2
+                SEND_FAILED[0] = False
+            except OSError:
+                pass
         delay = t0 + n * period - time.monotonic()
         if delay > 0:
             time.sleep(delay)

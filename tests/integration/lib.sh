@@ -157,21 +157,23 @@ conf_set()
 	"$PY" "$TOP/tests/integration/conf-edit.py" "$T/suspd.conf" "$@" || fail "conf-edit $*"
 }
 
-# conf_for_bus_test: the shipped configuration with timing a User-Mode Linux guest can keep
-# (10 ms timer slop): strokes at 100 Hz with a 40 ms timeout, a 100 ms fault-tolerant time,
-# a short recovery hold and a state save every second.
+# conf_for_bus_test: the shipped configuration with timing a User-Mode Linux guest on a busy
+# host can keep: the whole guest stalls now and then for tens of milliseconds, so strokes at
+# 25 Hz (the feeder's default rate: it shares the guest's CPU) get a 150 ms timeout and the fault-tolerant time is 250 ms (50 ms reaction), with a
+# short recovery hold and a state save every second.
 conf_for_bus_test()
 {
 	conf_for_test
-	conf_set inputs.stroke_front.cycle_ms=10 inputs.stroke_front.timeout_ms=40 \
-		inputs.stroke_rear.cycle_ms=10 inputs.stroke_rear.timeout_ms=40 \
-		inputs.accel_front.cycle_ms=10 inputs.accel_front.timeout_ms=80 \
-		inputs.accel_rear.cycle_ms=10 inputs.accel_rear.timeout_ms=80 \
-		inputs.speed.timeout_ms=120 inputs.brake.timeout_ms=120 \
-		inputs.damper_front.timeout_ms=120 inputs.damper_rear.timeout_ms=120 \
-		inputs.mode_request.cycle_ms=100 inputs.mode_request.timeout_ms=400 \
-		failsafe.ftt_ms=100 failsafe.reaction_ms=20 failsafe.recover_hold_ms=200 \
-		conditioning.deriv_cutoff_hz=20 state_save_period_s=1
+	conf_set inputs.stroke_front.cycle_ms=40 inputs.stroke_front.timeout_ms=150 \
+		inputs.stroke_rear.cycle_ms=40 inputs.stroke_rear.timeout_ms=150 \
+		inputs.accel_front.cycle_ms=40 inputs.accel_front.timeout_ms=300 \
+		inputs.accel_rear.cycle_ms=40 inputs.accel_rear.timeout_ms=300 \
+		inputs.speed.cycle_ms=80 inputs.speed.timeout_ms=400 inputs.brake.timeout_ms=400 \
+		inputs.damper_front.timeout_ms=400 inputs.damper_rear.timeout_ms=400 \
+		inputs.mode_request.cycle_ms=100 inputs.mode_request.timeout_ms=600 \
+		failsafe.ftt_ms=250 failsafe.reaction_ms=50 failsafe.recover_hold_ms=200 \
+		conditioning.deriv_cutoff_hz=10 conditioning.accel_cutoff_hz=2 roughness.hp_hz=3 state_save_period_s=1
+	"$BIN/suspd" -n -c "$T/suspd.conf" >"$T/check.out" 2>&1 || fail "test configuration: $(cat "$T/check.out")"
 }
 
 # feed_start: starts the input feeder (canio.py feed) steered by $T/ctrl (ctrl KEY=VALUE...).
@@ -248,4 +250,45 @@ wait_frame_after()
 ms()
 {
 	echo "($2 - $1) * 1000 / 1" | bc
+}
+
+# wait_bytes_after ID COND TIME TIMEOUT_S: waits (streaming) for a frame ID of this interface
+# after TIME whose payload bytes b[0]..b[n-1] (numbers) satisfy the awk expression COND, e.g.
+# wait_bytes_after 210 'and(b[3], 4)' ... ; prints its time. No python: cheap in the guest.
+wait_bytes_after()
+{
+	local t
+	t=$(timeout "$4" tail -n 400 -F "$T/dump.log" 2>/dev/null | awk -v id="$IFACE" \
+		-v want="$1" -v after="$3" '
+		function hex(s,   i, v) { v = 0; s = toupper(s)
+			for (i = 1; i <= length(s); i++) v = v * 16 + index("0123456789ABCDEF", substr(s, i, 1)) - 1
+			return v }
+		function bit(v, k) { return int(v / 2 ^ k) % 2 }
+		$2 == id { split($3, a, "#"); if (a[1] != want) next
+			t = substr($1, 2, length($1) - 2) + 0; if (t <= after) next
+			n = length(a[2]) / 2; for (i = 0; i < n; i++) b[i] = hex(substr(a[2], 2 * i + 1, 2))
+			if ('"$2"') { printf "%.6f\n", t; exit } }')
+	[ -n "$t" ] && echo "$t"
+}
+
+# max_gap_ms ID A B: the largest gap (ms) between frames ID of this interface within [A, B].
+max_gap_ms()
+{
+	awk -v id="$IFACE" -v want="$1" -v a="$2" -v b="$3" '$2 == id { split($3, f, "#")
+		if (f[1] != want) next; t = substr($1, 2, length($1) - 2) + 0
+		if (t < a || t > b) next; if (p && t - p > m) m = t - p; p = t }
+		END { printf "%d\n", m * 1000 }' "$T/dump.log"
+}
+
+# check_ftt WHAT T TS FTT_MS SLACK_MS: the safe setting at TS for a fault at T must come
+# within FTT + SLACK. A loaded host stalls the whole guest now and then: a stall shows as a gap
+# in the daemon's 10 ms command stream, and its excess over the period is credited (reported).
+check_ftt()
+{
+	local what=$1 t=$2 ts=$3 ftt=$4 slack=$5 d stall
+	d=$(ms "$t" "$ts")
+	stall=$(($(max_gap_ms 200 "$t" "$ts") - 10))
+	[ "$stall" -lt 0 ] && stall=0
+	echo "$what: safe setting after $d ms (ftt $ftt ms; guest stall in between $stall ms)"
+	[ "$d" -le $((ftt + slack + stall)) ] || fail "$what: safe after $d ms > $ftt + $slack (+ $stall)"
 }

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Watchdog pings (WATCHDOG=1) on the test's NOTIFY_SOCKET with WATCHDOG_USEC/WATCHDOG_PID set.
+# SIGHUP with a good configuration (a new safe setting) -> RELOADING=1, READY=1 and the new
+# setting on the bus; SIGHUP with a bad one -> refused with the reason in the log and STATUS=,
+# the previous configuration keeps running, READY=1 again.
+. "$(dirname "$0")/lib.sh"
+
+vcan_up
+conf_for_bus_test
+candump_start "$T/dump.log" 200:700
+export WATCHDOG_USEC=400000
+daemon_start -c "$T/suspd.conf"
+wait_ready
+sleep 1
+n=$(count_lines "$T/notify.log" ' WATCHDOG=1$')
+[ "$n" -ge 2 ] || fail "only $n watchdog pings in 1 s (WATCHDOG_USEC 400 ms)"
+unset WATCHDOG_USEC
+
+# No inputs: the core is in init and commands the safe setting.
+wait_frame '200#....181818181818$' 5 || fail "no safe setting before the reload"
+sed -i '0,/safe = { comp_ls = 12.0;/s//safe = { comp_ls = 8.0;/' "$T/suspd.conf"
+t=$(now_s)
+kill -HUP "$DAEMON_PID"
+wait_for_file_line "$T/notify.log" ' RELOADING=1$' 5 || fail "no RELOADING=1"
+wait_ready 10 2
+wait_frame_after '200#....101818181818$' "$t" 5 >/dev/null || fail "new safe setting not sent"
+grep -q 'configuration reloaded' "$T/daemon.log" || fail "reload not logged"
+
+echo 'bogus_key = 1;' >>"$T/suspd.conf"
+t=$(now_s)
+kill -HUP "$DAEMON_PID"
+wait_ready 10 3
+grep -q "reload refused: .*unknown setting 'bogus_key'" "$T/daemon.log" ||
+	fail "refusal not logged with its reason"
+grep -q "STATUS=reload refused (1 error, the previous configuration runs): .*bogus_key" \
+	"$T/notify.log" || fail "refusal not in STATUS="
+wait_frame_after '200#....101818181818$' "$(now_s)" 5 >/dev/null ||
+	fail "the previous configuration does not run on"
+kill -0 "$DAEMON_PID" || fail "daemon died on a bad reload"
+daemon_stop TERM || fail "exit status $? after SIGTERM"
+echo "ok: $TEST_NAME"

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Learned state survives kill -9: the odometer (from the speed signal) is saved every second
+# (temporary file, fsync, rename) and loaded at the next start. A corrupt state file is a
+# warning and a fresh start, not a crash.
+. "$(dirname "$0")/lib.sh"
+
+vcan_up
+conf_for_bus_test
+ctrl stroke_f=20 stroke_r=8 speed=36
+feed_start
+daemon_start -c "$T/suspd.conf"
+wait_ready
+grep -q "no saved state" "$T/daemon.log" || fail "first start did not report a fresh start"
+sleep 3.5
+[ -s "$T/state/suspd.state" ] || fail "no periodic save"
+daemon_stop KILL
+: >"$T/notify.log"
+daemon_start -c "$T/suspd.conf"
+wait_ready
+line=$(grep "state loaded: odometer" "$T/daemon.log") || fail "state not loaded after kill -9"
+odo=$(echo "$line" | sed 's/.*odometer \([0-9]*\) m.*/\1/')
+echo "after kill -9: $line"
+[ "$odo" -ge 5 ] || fail "odometer $odo m after 3 s at 10 m/s"
+echo "$line" | grep -q 'start 2$' || fail "start count not kept"
+daemon_stop TERM || fail "exit status $? after SIGTERM"
+
+# Corrupt one byte in the middle: CRC mismatch -> warning, fresh start, still running.
+printf '\xff' | dd of="$T/state/suspd.state" bs=1 seek=20 conv=notrunc 2>/dev/null
+: >"$T/notify.log"
+daemon_start -c "$T/suspd.conf"
+wait_ready
+grep -q "suspd.state' is corrupt; fresh start" "$T/daemon.log" || fail "corruption not reported"
+kill -0 "$DAEMON_PID" || fail "daemon died on a corrupt state file"
+daemon_stop TERM || fail "exit status $? after SIGTERM"
+echo "ok: $TEST_NAME"
