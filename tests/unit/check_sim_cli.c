@@ -37,12 +37,15 @@ START_TEST(test_usage)
 					      "x",	     "--fixed", "2" };
 	static const char *const badcls[] = { "scooter-sim", "offline", "--scenario",
 					      "x",	     "--class", "Z" };
+	static const char *const badsteps[] = { "scooter-sim", "sweep",	  "--scenario",
+						"x",	       "--steps", "1" };
 
 	ck_assert_int_eq(run(1, none), 2);
 	ck_assert_int_eq(run(2, what), 2);
 	ck_assert_int_eq(run(2, noscn), 2);
 	ck_assert_int_eq(run(6, badfix), 2);
 	ck_assert_int_eq(run(6, badcls), 2);
+	ck_assert_int_eq(run(6, badsteps), 2);
 }
 END_TEST
 
