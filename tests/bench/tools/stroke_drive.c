@@ -187,10 +187,11 @@ int main(int argc, char **argv)
 
 		clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL);
 		now = mono_us();
-		if (now > next + WAKE_US) {
-			/* Far behind (a loaded guest): skip the missed wakes, never burst. */
+		if (now > next + WAKE_US / 4) {
+			/* Late (a loaded guest): start again from now, never catch up in a burst
+			 * (two stroke frames close together would read as an implausible rate). */
 			late++;
-			next = now - (now - t0) % WAKE_US;
+			next = now;
 		}
 		if (toggle && wakes % toggle == 0)
 			deep = !deep;
@@ -199,7 +200,7 @@ int main(int argc, char **argv)
 		wakes++;
 	}
 	rc = 0;
-	fprintf(stderr, "stroke_drive: %lu wakes, %lu frames sent, %lu late wakes skipped\n", wakes,
+	fprintf(stderr, "stroke_drive: %lu wakes, %lu frames sent, %lu wakes late by more than 0.5 ms\n", wakes,
 		frames, late);
 	close(fd);
 	dbc_free(db);
