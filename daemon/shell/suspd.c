@@ -502,7 +502,9 @@ static void suspd_feed_adv(struct suspd *d, uint64_t now)
 {
 	struct adv_sample s = { .t_us = now };
 
-	if (!d->adv_on)
+	/* Without a valid speed the advisory learns nothing (and a service request then finds
+	 * the vehicle "moving", which refuses the sag procedure: the safe side). */
+	if (!d->adv_on || !d->out.speed_valid)
 		return;
 	for (int i = 0; i < ADV_AXLES && i < d->out.n_axles; i++) {
 		s.travel_mm[i] = d->out.axle[i].travel_mm;
@@ -510,7 +512,7 @@ static void suspd_feed_adv(struct suspd *d, uint64_t now)
 		s.valid[i] = d->out.axle[i].valid;
 		s.oil_c[i] = d->out.axle[i].oil_temp_c;
 	}
-	s.speed_kph = d->out.speed_valid ? d->out.speed_kph : 0.0;
+	s.speed_kph = d->out.speed_kph;
 	s.brake = d->brake_on;
 	s.decel_m_per_s2 = -d->out.accel_m_s2;
 	if (adv_feed(&d->adv, &s)) {

@@ -34,7 +34,7 @@ median_gap()
 }
 gc=$(median_gap 200)
 gs=$(median_gap 210)
-echo "median gaps: command $gc ms, status $gs ms"
+echo "figure: median gaps: command $gc ms, status $gs ms"
 [ "$(echo "$gc >= 8 && $gc <= 12" | bc)" = 1 ] || fail "command period $gc ms, not 10"
 [ "$(echo "$gs >= 90 && $gs <= 110" | bc)" = 1 ] || fail "status period $gs ms, not 100"
 grep -q 'STATUS=mode comfort (auto), init' "$T/notify.log" || fail "STATUS= without mode and state"

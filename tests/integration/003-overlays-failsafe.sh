@@ -30,7 +30,7 @@ wait_frame '200#..1.141216141216$' 10 || fail "no sport command: $(grep 200# "$T
 ctrl stroke_f=67
 t=$(event_time stroke_f=67)
 tb=$(wait_frame_after '200#....2828' "$t" 10) || fail "no firmest front compression on bottom-out"
-echo "bottom-out: firmest compression $(ms "$t" "$tb") ms after the stroke"
+echo "figure: bottom-out: firmest compression $(ms "$t" "$tb") ms after the stroke"
 # Status reason bits are bytes 2-3, big-endian: bottom-out is bit 1 of byte 3.
 wait_bytes_after 210 'bit(b[3], 1)' "$t" 10 >/dev/null || fail "no bottom-out reason bit"
 ctrl stroke_f=20

@@ -3,7 +3,8 @@
 # Bus-off injected as an error frame from user space (cansend with the CAN_ERR_FLAG id
 # 20000040 = CAN_ERR_BUSOFF: vcan delivers it to sockets whose error filter asks for it) ->
 # the safe setting within the fault-tolerant time and the BUS_OFF fault bit -> data frames
-# flow again -> recovery. Then the interface is deleted and re-created -> the daemon keeps
+# flow again -> recovery; with the bus silent the BUS_OFF bit shows in the status frame and the
+# configured libsocketcan restart is tried (it fails on vcan: logged, not fatal). Then the interface is deleted and re-created -> the daemon keeps
 # running, reopens by name and recovers on the new interface; and again for down and up.
 . "$(dirname "$0")/lib.sh"
 
@@ -13,6 +14,7 @@ SAFE='200#....181818181818$'
 
 vcan_up
 conf_for_bus_test
+conf_set can.restart_on_bus_off=true # libsocketcan's restart fails on vcan: logged, not fatal
 candump_start "$T/dump.log" "200:700,#FFFFFFFF" # outputs and error frames
 ctrl stroke_f=20 stroke_r=8 speed=20
 feed_start
@@ -37,6 +39,9 @@ cansend "$IFACE" 20000040#0000000000000000 || fail "cansend of an error frame fa
 # Fault bits are bytes 4-6, big-endian: BUS_OFF (bit 10) is bit 2 of byte 5; fs is byte 1 >> 5.
 wait_bytes_after 210 'bit(b[5], 2) && int(b[1] / 32) == 3' "$t" 5 >/dev/null ||
 	fail "no BUS_OFF fault bit with fs safe"
+wait_for_file_line "$T/daemon.log" "bus-off restart of '$IFACE' failed" 5 ||
+	fail "no restart attempt (or no report of its failure)"
+kill -0 "$DAEMON_PID" || fail "daemon died on a failed restart"
 ctrl stop_all=0
 wait_frame_after '210#..[23]' "$t" 10 >/dev/null || fail "no recovery after the second bus-off"
 

@@ -40,7 +40,7 @@ sleep 0.3
 dur=$(echo "$t1 - $t0" | bc)
 read -r basegap nbase <<<"$(gaps "$(echo "$t0 - $dur" | bc)" "$t0")"
 read -r maxgap ncmd <<<"$(gaps "$t0" "$t1")"
-echo "paced flood: 2000 frames in $(ms "$t0" "$t1") ms; commands: $ncmd (largest gap" \
+echo "figure: paced flood: 2000 frames in $(ms "$t0" "$t1") ms; commands: $ncmd (largest gap" \
 	"$maxgap ms), before it $nbase (largest gap $basegap ms)"
 [ "$ncmd" -gt 0 ] || fail "no command during the flood"
 [ "$maxgap" -le $((3 * basegap + 50)) ] || fail "command gap $maxgap ms (quiet: $basegap ms)"
@@ -53,7 +53,7 @@ echo "paced flood: 2000 frames in $(ms "$t0" "$t1") ms; commands: $ncmd (largest
 t0=$(now_s)
 nice -n 19 cangen "$IFACE" -I 555 -L 8 -D i -g 0 -n 10000 2>/dev/null
 t1=$(now_s)
-echo "full flood: 10000 frames in $(ms "$t0" "$t1") ms"
+echo "figure: full flood: 10000 frames in $(ms "$t0" "$t1") ms"
 kill -0 "$DAEMON_PID" || fail "daemon died in the flood"
 wait_frame_after '210#..[23]' "$t1" 15 >/dev/null || fail "not back to ok after the flood"
 # The kernel filter dropped the flood before the socket: no queue drops (bits 16..27).

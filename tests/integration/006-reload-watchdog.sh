@@ -3,7 +3,7 @@
 # Watchdog pings (WATCHDOG=1) on the test's NOTIFY_SOCKET with WATCHDOG_USEC/WATCHDOG_PID set.
 # SIGHUP with a good configuration (a new safe setting) -> RELOADING=1, READY=1 and the new
 # setting on the bus; SIGHUP with a bad one -> refused with the reason in the log and STATUS=,
-# the previous configuration keeps running, READY=1 again.
+# the previous configuration keeps running, READY=1 again. A service request is answered.
 . "$(dirname "$0")/lib.sh"
 
 vcan_up
@@ -38,5 +38,10 @@ grep -q "STATUS=reload refused (1 error, the previous configuration runs): .*bog
 wait_frame_after '200#....101818181818$' "$(now_s)" 5 >/dev/null ||
 	fail "the previous configuration does not run on"
 kill -0 "$DAEMON_PID" || fail "daemon died on a bad reload"
+
+# A service request (guided sag procedure, start, seq 7) gets its response frame: with no ride
+# data yet the vehicle counts as moving, so the start is refused (code 8), seq echoed.
+cansend "$IFACE" 170#0100070000000000 || fail "cansend"
+wait_frame '230#0807' 5 || fail "no service response: $(grep 230# "$T/dump.log" | tail -n 1)"
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 echo "ok: $TEST_NAME"

@@ -20,7 +20,7 @@ daemon_start -c "$T/suspd.conf"
 wait_ready
 line=$(grep "state loaded: odometer" "$T/daemon.log") || fail "state not loaded after kill -9"
 odo=$(echo "$line" | sed 's/.*odometer \([0-9]*\) m.*/\1/')
-echo "after kill -9: $line"
+echo "figure: after kill -9: $line"
 [ "$odo" -ge 5 ] || fail "odometer $odo m after 3 s at 10 m/s"
 echo "$line" | grep -q 'start 2$' || fail "start count not kept"
 daemon_stop TERM || fail "exit status $? after SIGTERM"

@@ -289,6 +289,6 @@ check_ftt()
 	d=$(ms "$t" "$ts")
 	stall=$(($(max_gap_ms 200 "$t" "$ts") - 10))
 	[ "$stall" -lt 0 ] && stall=0
-	echo "$what: safe setting after $d ms (ftt $ftt ms; guest stall in between $stall ms)"
+	echo "figure: $what: safe setting after $d ms (ftt $ftt ms; guest stall in between $stall ms)"
 	[ "$d" -le $((ftt + slack + stall)) ] || fail "$what: safe after $d ms > $ftt + $slack (+ $stall)"
 }
