@@ -9,14 +9,25 @@
 
 #include "dbc/dbc.h"
 
-/* Arena: blocks that never move, freed all at once. */
+/*
+ * Arena: blocks that never move, freed all at once. The first block is a pool sized from the
+ * text (dbc_arena_init_pool): one allocation holds the model's arrays, strings and parse-time
+ * tables, so a load touches few pages, and a large pool is backed by transparent huge pages
+ * (a first touch of a 4 KB page costs far more than parsing it). Further blocks are malloc'd
+ * when the pool runs out.
+ */
 struct dbc_arena_block;
 struct dbc_arena {
 	struct dbc_arena_block *head;
 	size_t used;
 	size_t cap;
+	char *pool;
+	size_t pool_used;
+	size_t pool_cap;
 };
 
+/* One pool of about size bytes (not zeroed). 0 or -1 when out of memory. */
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size);
 /* 16-byte aligned. */
 void *dbc_arena_alloc(struct dbc_arena *a, size_t size);
 /* Strings are packed without alignment. */
@@ -29,10 +40,13 @@ struct dbc_vec {
 	void *data;
 	size_t n;
 	size_t cap;
+	bool in_arena; /* data is arena memory: not freed, copied out when it grows */
 };
 void *dbc_vec_push(struct dbc_vec *v, size_t elem);
 /* Room for n items without moving (large reservations cost address space, not memory). */
 int dbc_vec_reserve(struct dbc_vec *v, size_t elem, size_t n);
+/* Room for n items in arena memory (an empty vector only). 0 or -1. */
+int dbc_vec_reserve_arena(struct dbc_vec *v, struct dbc_arena *a, size_t elem, size_t n);
 void dbc_vec_free(struct dbc_vec *v);
 
 /* Open-addressing set of indices keyed by (text, scope); the caller keeps the keys. */
@@ -41,7 +55,10 @@ struct dbc_htab {
 	uint32_t *hashes;
 	size_t cap;
 	size_t n;
+	bool in_arena; /* slots and hashes are arena memory (not freed) */
 };
+/* An empty table with room for n keys in arena memory. 0 or -1. */
+int dbc_htab_init_arena(struct dbc_htab *h, struct dbc_arena *a, size_t n);
 uint32_t dbc_hash(const char *s, size_t n, uint32_t scope);
 /* Finds the index whose key eq() accepts, or -1. */
 long dbc_htab_find(const struct dbc_htab *h, uint32_t hash,
@@ -168,6 +185,8 @@ struct dbc_db {
 	uint32_t *id_slots; /* open addressing: index + 1 of the first message with an id */
 	uint32_t id_mask;   /* slots - 1: a power of two, at least twice the messages */
 	const struct dbc_message **by_name; /* sorted by name */
+	bool messages_in_arena;		    /* else malloc'd */
+	bool signals_in_arena;
 };
 
 /* Codec layout of one signal, used by the parser's finalisation. */

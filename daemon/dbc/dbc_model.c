@@ -17,7 +17,7 @@ static void m_shrink(struct dbc_vec *v, size_t elem)
 {
 	void *p;
 
-	if (!v->n || v->n == v->cap)
+	if (!v->n || v->n == v->cap || v->in_arena)
 		return;
 	p = realloc(v->data, v->n * elem);
 	if (p) {
@@ -34,8 +34,10 @@ static void m_move_arrays(struct dbc_pstate *ps)
 	m_shrink(&ps->sigs, sizeof(struct dbc_signal));
 
 	db->messages = ps->msgs.data;
+	db->messages_in_arena = ps->msgs.in_arena;
 	db->n_messages = ps->msgs.n;
 	db->signals = ps->sigs.data;
+	db->signals_in_arena = ps->sigs.in_arena;
 	db->n_signals = ps->sigs.n;
 	db->nodes = ps->nodes.data;
 	db->n_nodes = ps->nodes.n;

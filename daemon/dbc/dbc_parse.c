@@ -1498,12 +1498,55 @@ static void p_db_arrays_free(struct dbc_pstate *ps)
 	dbc_vec_free(&ps->sets);
 }
 
+static size_t p_htab_bytes(size_t n)
+{
+	size_t cap = 64;
+
+	while (cap < 2 * n + 2)
+		cap *= 2;
+	return cap * 2 * sizeof(uint32_t);
+}
+
+/*
+ * Sizes the pool from the text and carves the big arrays and the name tables out of it, so
+ * that they never move or grow. Every SG_ has two '|' and every BO_ a ':', which bounds the
+ * counts (strings and comments only make the bound looser).
+ */
+static int p_state_init(struct dbc_pstate *ps, const char *text, size_t len)
+{
+	struct dbc_arena *a = &ps->db->arena;
+	size_t pipes = 0, colons = 0, n_sig, n_msg, size;
+
+	for (size_t i = 0; i < len; i++) {
+		pipes += text[i] == '|';
+		colons += text[i] == ':';
+	}
+	n_sig = pipes / 2 + 16;
+	n_msg = (colons < len / 12 ? colons : len / 12) + 16;
+	size = n_sig * (sizeof(struct dbc_signal) + sizeof(struct dbc_sigx)) +
+	       n_msg * (sizeof(struct dbc_message) + sizeof(struct dbc_msgx)) +
+	       p_htab_bytes(n_sig) + 2 * p_htab_bytes(n_msg) + 16 * 6 + len + 64 * 1024;
+	if (dbc_arena_init_pool(a, size) < 0)
+		return -1;
+	if (dbc_vec_reserve_arena(&ps->sigs, a, sizeof(struct dbc_signal), n_sig) < 0 ||
+	    dbc_vec_reserve_arena(&ps->sigx, a, sizeof(struct dbc_sigx), n_sig) < 0 ||
+	    dbc_vec_reserve_arena(&ps->msgs, a, sizeof(struct dbc_message), n_msg) < 0 ||
+	    dbc_vec_reserve_arena(&ps->msgx, a, sizeof(struct dbc_msgx), n_msg) < 0 ||
+	    dbc_htab_init_arena(&ps->sig_idx, a, n_sig) < 0 ||
+	    dbc_htab_init_arena(&ps->id_idx, a, n_msg) < 0 ||
+	    dbc_htab_init_arena(&ps->msg_name_idx, a, n_msg) < 0)
+		return -1;
+	return 0;
+}
+
 void dbc_free(struct dbc_db *db)
 {
 	if (!db)
 		return;
-	free(db->messages);
-	free(db->signals);
+	if (!db->messages_in_arena)
+		free(db->messages);
+	if (!db->signals_in_arena)
+		free(db->signals);
 	free(db->nodes);
 	free(db->attr_defs);
 	free(db->attr_sets);
@@ -1543,18 +1586,10 @@ int dbc_parse(const char *text, size_t len, const struct dbc_parse_opts *opts,
 	}
 	ps->db->version = "";
 	dbc_lex_init(&ps->lx, text ? text : "", text ? len : 0);
-	/*
-	 * Reserve from the text size (an SG_ line has at least 30 bytes, a BO_ line 12) so the
-	 * big arrays never move while they grow: fewer pages touched, no copies.
-	 */
-	if (text && len &&
-	    (dbc_vec_reserve(&ps->sigs, sizeof(struct dbc_signal), len / 30 + 16) < 0 ||
-	     dbc_vec_reserve(&ps->sigx, sizeof(struct dbc_sigx), len / 30 + 16) < 0 ||
-	     dbc_vec_reserve(&ps->msgs, sizeof(struct dbc_message), len / 12 + 16) < 0 ||
-	     dbc_vec_reserve(&ps->msgx, sizeof(struct dbc_msgx), len / 12 + 16) < 0)) {
+	if (p_state_init(ps, text ? text : "", text ? len : 0) < 0) {
 		p_state_free(ps);
 		p_db_arrays_free(ps);
-		free(ps->db);
+		dbc_free(ps->db);
 		free(ps);
 		return -ENOMEM;
 	}

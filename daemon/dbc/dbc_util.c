@@ -8,6 +8,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 struct dbc_arena_block {
 	struct dbc_arena_block *next;
@@ -15,11 +16,42 @@ struct dbc_arena_block {
 };
 
 #define DBC_ARENA_BLOCK (64u * 1024u)
+/* Pools from this size up are huge-page backed: one fault instead of 512. */
+#define DBC_HUGE_PAGE	  (2u * 1024u * 1024u)
+#define DBC_POOL_HUGE_MIN (512u * 1024u)
+
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size)
+{
+	size = (size + 15) & ~(size_t)15;
+	if (size >= DBC_POOL_HUGE_MIN) {
+		size = (size + DBC_HUGE_PAGE - 1) & ~(size_t)(DBC_HUGE_PAGE - 1);
+		a->pool = aligned_alloc(DBC_HUGE_PAGE, size);
+		/*
+		 * A hint only (no effect on the results): where transparent huge pages are
+		 * "madvise", the kernel then maps and zeroes 2 MB at once on the first touch.
+		 */
+		if (a->pool)
+			(void)madvise(a->pool, size, MADV_HUGEPAGE);
+	} else {
+		a->pool = malloc(size ? size : 16);
+	}
+	if (!a->pool)
+		return -1;
+	a->pool_cap = size;
+	a->pool_used = 0;
+	return 0;
+}
 
 /* align is a power of two up to 16. */
 static void *dbc_arena_alloc_align(struct dbc_arena *a, size_t size, size_t align)
 {
-	size_t at = (a->used + align - 1) & ~(align - 1);
+	size_t at = (a->pool_used + align - 1) & ~(align - 1);
+
+	if (a->pool && at <= a->pool_cap && a->pool_cap - at >= size) {
+		a->pool_used = at + size;
+		return a->pool + at;
+	}
+	at = (a->used + align - 1) & ~(align - 1);
 
 	if (!a->head || at > a->cap || a->cap - at < size) {
 		size_t cap = size > DBC_ARENA_BLOCK ? size : DBC_ARENA_BLOCK;
@@ -68,6 +100,9 @@ void dbc_arena_free(struct dbc_arena *a)
 		free(b);
 		b = next;
 	}
+	free(a->pool);
+	a->pool = NULL;
+	a->pool_used = a->pool_cap = 0;
 	a->head = NULL;
 	a->used = a->cap = 0;
 }
@@ -80,16 +115,35 @@ void *dbc_vec_push(struct dbc_vec *v, size_t elem)
 
 		if (cap > SIZE_MAX / elem)
 			return NULL;
-		p = realloc(v->data, cap * elem);
+		if (v->in_arena) {
+			p = malloc(cap * elem);
+			if (p && v->n)
+				memcpy(p, v->data, v->n * elem);
+		} else {
+			p = realloc(v->data, cap * elem);
+		}
 		if (!p)
 			return NULL;
 		v->data = p;
 		v->cap = cap;
+		v->in_arena = false;
 	}
 	char *item = (char *)v->data + v->n * elem;
 	memset(item, 0, elem);
 	v->n++;
 	return item;
+}
+
+int dbc_vec_reserve_arena(struct dbc_vec *v, struct dbc_arena *a, size_t elem, size_t n)
+{
+	if (v->data || !n || n > SIZE_MAX / elem)
+		return -1;
+	v->data = dbc_arena_alloc(a, n * elem);
+	if (!v->data)
+		return -1;
+	v->cap = n;
+	v->in_arena = true;
+	return 0;
 }
 
 int dbc_vec_reserve(struct dbc_vec *v, size_t elem, size_t n)
@@ -98,6 +152,8 @@ int dbc_vec_reserve(struct dbc_vec *v, size_t elem, size_t n)
 
 	if (n <= v->cap)
 		return 0;
+	if (v->in_arena)
+		return -1;
 	if (n > SIZE_MAX / elem)
 		return -1;
 	p = realloc(v->data, n * elem);
@@ -110,9 +166,11 @@ int dbc_vec_reserve(struct dbc_vec *v, size_t elem, size_t n)
 
 void dbc_vec_free(struct dbc_vec *v)
 {
-	free(v->data);
+	if (!v->in_arena)
+		free(v->data);
 	v->data = NULL;
 	v->n = v->cap = 0;
+	v->in_arena = false;
 }
 
 uint32_t dbc_hash(const char *s, size_t n, uint32_t scope)
@@ -150,6 +208,26 @@ static void dbc_htab_put(uint32_t *slots, uint32_t *hashes, size_t cap, uint32_t
 	hashes[i] = hash;
 }
 
+int dbc_htab_init_arena(struct dbc_htab *h, struct dbc_arena *a, size_t n)
+{
+	size_t cap = 64;
+
+	while (cap < 2 * n + 2) {
+		if (cap > SIZE_MAX / 16)
+			return -1;
+		cap *= 2;
+	}
+	memset(h, 0, sizeof(*h));
+	h->slots = dbc_arena_alloc(a, cap * 2 * sizeof(uint32_t));
+	if (!h->slots)
+		return -1;
+	memset(h->slots, 0, cap * 2 * sizeof(uint32_t));
+	h->hashes = h->slots + cap;
+	h->cap = cap;
+	h->in_arena = true;
+	return 0;
+}
+
 int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index)
 {
 	if ((h->n + 1) * 2 > h->cap) {
@@ -165,8 +243,11 @@ int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index)
 		for (size_t i = 0; i < h->cap; i++)
 			if (h->slots[i])
 				dbc_htab_put(slots, hashes, cap, h->hashes[i], h->slots[i]);
-		free(h->slots);
-		free(h->hashes);
+		if (!h->in_arena) {
+			free(h->slots);
+			free(h->hashes);
+		}
+		h->in_arena = false;
 		h->slots = slots;
 		h->hashes = hashes;
 		h->cap = cap;
@@ -178,8 +259,10 @@ int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index)
 
 void dbc_htab_free(struct dbc_htab *h)
 {
-	free(h->slots);
-	free(h->hashes);
+	if (!h->in_arena) {
+		free(h->slots);
+		free(h->hashes);
+	}
 	memset(h, 0, sizeof(*h));
 }
 

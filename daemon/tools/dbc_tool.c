@@ -8,10 +8,14 @@
 #include "tools/dbc_tool.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 static void dbc_tool_usage(FILE *f)
 {
@@ -67,6 +71,46 @@ out_close:
 	return rc;
 }
 
+/*
+ * A regular file is mapped (read-only, populated at once): its page-cache pages are mapped
+ * instead of copied into fresh memory, which saves one page fault per 4 KB of text. *ret_map
+ * tells dbc_tool_unmap() how to release it. Anything else is read.
+ */
+static int dbc_tool_map_file(const char *path, char **ret_buf, size_t *ret_len, bool *ret_map)
+{
+	struct stat st;
+	int fd;
+
+	*ret_map = false;
+	if (strcmp(path, "-") == 0)
+		return dbc_tool_read_file(path, ret_buf, ret_len);
+	fd = open(path, O_RDONLY | O_CLOEXEC);
+	if (fd < 0)
+		return -errno;
+	if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+		void *p = mmap(NULL, (size_t)st.st_size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd,
+			       0);
+
+		if (p != MAP_FAILED) {
+			close(fd);
+			*ret_buf = p;
+			*ret_len = (size_t)st.st_size;
+			*ret_map = true;
+			return 0;
+		}
+	}
+	close(fd);
+	return dbc_tool_read_file(path, ret_buf, ret_len);
+}
+
+static void dbc_tool_unmap(char *buf, size_t len, bool map)
+{
+	if (map)
+		munmap(buf, len);
+	else
+		free(buf);
+}
+
 struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings, FILE *err,
 			     size_t *ret_n_warnings)
 {
@@ -75,15 +119,16 @@ struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings,
 	struct dbc_db *db = NULL;
 	size_t len;
 	char *text;
+	bool map;
 	int rc;
 
-	rc = dbc_tool_read_file(path, &text, &len);
+	rc = dbc_tool_map_file(path, &text, &len, &map);
 	if (rc < 0) {
 		fprintf(err, "suspd-dbc: cannot read '%s': %s\n", path, strerror(-rc));
 		return NULL;
 	}
 	rc = dbc_parse(text, len, &opts, &db, &rep);
-	free(text);
+	dbc_tool_unmap(text, len, map);
 	if (print_warnings)
 		for (size_t i = 0; i < rep.n_warnings; i++)
 			fprintf(err, "%s:%u:%u: warning: %s\n", path, rep.warnings[i].line,
