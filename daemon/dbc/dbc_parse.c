@@ -534,15 +534,31 @@ static int p_version(struct dbc_pstate *ps)
 	return ps->db->version ? 0 : -1;
 }
 
-/* The NS_ list names the keywords that may follow; only those known are consumed. */
+/*
+ * The NS_ list names the keywords that may follow; only those known are consumed. A keyword
+ * at the start of a line, or followed on its line by something that is no keyword ("CM_ BO_
+ * 1 ..." excepted: BO_ and BU_ end the list anyway), starts the next statement: files that
+ * have no BS_ after NS_ go straight on with CM_, BA_DEF_, VAL_TABLE_...
+ */
 static int p_ns(struct dbc_pstate *ps)
 {
+	uint32_t ns_line;
+
 	P_TRY(p_punct(ps, ':', "':' after NS_"));
+	ns_line = ps->lx.line; /* of the ':' (nothing is peeked yet) */
 	for (;;) {
 		const struct dbc_tok *t = p_peek(ps);
 
 		if (!dbc_parse_is_keyword(t) || dbc_tok_is(t, "VERSION") || dbc_tok_is(t, "BS_") ||
 		    dbc_tok_is(t, "BU_") || dbc_tok_is(t, "BO_") || dbc_tok_is(t, "NS_"))
+			return 0;
+		if (t->col == 1 && t->line != ns_line)
+			return 0;
+		/* Look one token further on a copy of the lexer. */
+		struct dbc_lex ahead = ps->lx;
+		ahead.has_peeked = false;
+		struct dbc_tok u = dbc_lex_scan(&ahead);
+		if (u.kind != DBC_TOK_EOF && u.line == t->line && !dbc_parse_is_keyword(&u))
 			return 0;
 		p_next(ps);
 	}
@@ -861,6 +877,8 @@ static int p_signal(struct dbc_pstate *ps, const struct dbc_tok *kw)
 	P_TRY(p_number(ps, &tmp.max, "a maximum"));
 	P_TRY(p_punct(ps, ']', "']' after the maximum"));
 	P_TRY(p_string(ps, &tunit, "a unit string"));
+	/* Receivers follow on the line where the unit string ends (it may span lines). */
+	uint32_t unit_end_line = ps->lx.line;
 
 	tmp.start_bit = (uint16_t)start;
 	tmp.length_bits = (uint8_t)len;
@@ -873,14 +891,14 @@ static int p_signal(struct dbc_pstate *ps, const struct dbc_tok *kw)
 		/* Signals of the pseudo-message: checked, then dropped. */
 		struct dbc_signal dummy = { 0 };
 
-		return p_receivers(ps, &dummy, tunit.line);
+		return p_receivers(ps, &dummy, unit_end_line);
 	}
 	tmp.unit = p_strdup_tok(ps, &tunit);
 	tmp.name = p_strdup_tok(ps, &tname);
 	if (!tmp.unit || !tmp.name)
 		return -1;
 	tmpx.msg = (uint32_t)ps->cur_msg;
-	P_TRY(p_receivers(ps, &tmp, tunit.line));
+	P_TRY(p_receivers(ps, &tmp, unit_end_line));
 
 	if (p_find_signal(ps, tmpx.msg, tname.p, tname.len) >= 0) {
 		struct dbc_sbuf b =

@@ -716,6 +716,71 @@ START_TEST(test_grammar_fixture)
 }
 END_TEST
 
+/* Loads a fixture in strict mode (no warnings allowed). */
+static struct dbc_db *load_fixture_strict(const char *name)
+{
+	char path[256];
+	size_t len;
+	struct dbc_parse_opts strict = { .strict = true };
+	struct dbc_report rep;
+	struct dbc_db *db = NULL;
+
+	snprintf(path, sizeof(path), "%s/%s", DATA_DIR, name);
+	char *text = read_file(path, &len);
+	ck_assert_msg(dbc_parse(text, len, &strict, &db, &rep) == 0, "%s:%u:%u: %s", name,
+		      rep.error.line, rep.error.column, rep.error.text);
+	dbc_report_free(&rep);
+	free(text);
+	return db;
+}
+
+/* NS_ followed by statements without a BS_ in between: they are statements, not NS_ names. */
+START_TEST(test_ns_without_bs)
+{
+	struct dbc_db *db = load_fixture_strict("ns_without_bs.dbc");
+	struct dbc_attr_value av;
+
+	ck_assert_uint_eq(dbc_node_count(db), 2);
+	ck_assert_uint_eq(dbc_message_count(db), 1);
+	const struct dbc_message *m = dbc_message_by_name(db, "Msg");
+	ck_assert_uint_eq(m->cycle_time_ms, 50);
+	ck_assert(dbc_attr_get(db, "GenMsgCycleTime", DBC_OBJ_MESSAGE, m, &av));
+	ck_assert_str_eq(sig_of(db, "Msg.Sig")->comment, "the signal");
+	dbc_free(db);
+
+	/* The one-line form of the list still works; "CM_ BO_ ..." at the start of a line after
+	 * it is a statement (here one naming a message not yet defined: a warning). */
+	struct dbc_report rep;
+	db = load_text("NS_ : CM_ BA_DEF_ VAL_\n"
+		       "CM_ BO_ 1 \"msg\";\n"
+		       "BO_ 1 M: 1 X\n",
+		       false, &rep);
+	ck_assert_msg(db, "%u:%u: %s", rep.error.line, rep.error.column, rep.error.text);
+	ck_assert_uint_eq(rep.n_warnings, 1);
+	ck_assert_str_eq(rep.warnings[0].text, "CM_ BO_ names unknown message id 1");
+	ck_assert_uint_eq(rep.warnings[0].line, 2);
+	dbc_report_free(&rep);
+	dbc_free(db);
+}
+END_TEST
+
+/* A unit string that spans lines: the receivers after it stay the signal's. */
+START_TEST(test_unit_multiline)
+{
+	struct dbc_db *db = load_fixture_strict("unit_multiline.dbc");
+	const struct dbc_signal *t = sig_of(db, "Msg.Temp");
+
+	ck_assert_str_eq(t->unit, "deg\nC");
+	ck_assert_uint_eq(t->n_receivers, 2);
+	ck_assert_str_eq(t->receivers[0], "Display");
+	ck_assert_str_eq(t->receivers[1], "Logger");
+	const struct dbc_signal *n = sig_of(db, "Msg.Next");
+	ck_assert_uint_eq(n->n_receivers, 1);
+	ck_assert_str_eq(n->receivers[0], "Logger");
+	dbc_free(db);
+}
+END_TEST
+
 START_TEST(test_pseudo_message_and_lf)
 {
 	/* VECTOR__INDEPENDENT_SIG_MSG is not a frame; references to it are silent. */
@@ -817,6 +882,8 @@ static Suite *dbc_suite(void)
 	tc = tcase_create("grammar");
 	tcase_add_test(tc, test_grammar_fixture);
 	tcase_add_test(tc, test_pseudo_message_and_lf);
+	tcase_add_test(tc, test_ns_without_bs);
+	tcase_add_test(tc, test_unit_multiline);
 	suite_add_tcase(s, tc);
 	return s;
 }
