@@ -126,6 +126,20 @@ START_TEST(test_closed_loop)
 }
 END_TEST
 
+START_TEST(test_stroke_dropout_fails_safe)
+{
+	struct sim_metrics m;
+
+	/* 10 m without the front stroke at 20 km/h: 1.8 s, far beyond the timeout. */
+	run("length_m = 60\nspeed 0 20\nroad iso B 0 60\ndropout stroke_front 20 10\n", &m);
+	ck_assert_uint_gt(ctl.stats.fs_us[CTL_FS_SAFE], 1000000);
+	ck_assert_uint_lt(ctl.stats.fs_us[CTL_FS_SAFE], 1900000);
+	ck_assert(ctl.stats.fault_union & CTL_FAULT_STROKE0);
+	/* And it comes back: the ride ends in OK. */
+	ck_assert_int_eq(ctl.out.fs_state, CTL_FS_OK);
+}
+END_TEST
+
 START_TEST(test_anti_dive_seen)
 {
 	struct sim_metrics m;
@@ -148,6 +162,7 @@ int main(void)
 	tcase_add_test(tc, test_schedule);
 	tcase_add_test(tc, test_closed_loop);
 	tcase_add_test(tc, test_anti_dive_seen);
+	tcase_add_test(tc, test_stroke_dropout_fails_safe);
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);
 	srunner_run_all(sr, CK_NORMAL);

@@ -179,6 +179,28 @@ START_TEST(test_command_rx)
 }
 END_TEST
 
+START_TEST(test_dropout_silences)
+{
+	struct sim_sensors s;
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+	int stroke_f = 0, stroke_r = 0;
+
+	sensors(&s);
+	s.dropped = SIM_DROP_STROKE_F;
+	for (uint64_t t = 0; t < 100000; t += 1000) {
+		uint32_t id;
+		size_t len;
+
+		while (sim_frames_next(&fr, &s, t, data, &id, &len) >= 0) {
+			stroke_f += id == 0x100;
+			stroke_r += id == 0x101;
+		}
+	}
+	ck_assert_int_eq(stroke_f, 0);
+	ck_assert_int_eq(stroke_r, 50);
+}
+END_TEST
+
 START_TEST(test_missing_signal)
 {
 	static const char tiny[] = "VERSION \"\"\nBU_: A\nBO_ 256 SUSP_STROKE_F: 4 A\n"
@@ -206,6 +228,7 @@ int main(void)
 	tcase_add_checked_fixture(tc, setup, teardown);
 	tcase_add_test(tc, test_cycles_and_values);
 	tcase_add_test(tc, test_command_rx);
+	tcase_add_test(tc, test_dropout_silences);
 	tcase_add_test(tc, test_missing_signal);
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);

@@ -106,6 +106,25 @@ START_TEST(test_brake_to_stop)
 }
 END_TEST
 
+START_TEST(test_dropouts)
+{
+	struct sim_scenario sc;
+	struct sim_err err = { 0 };
+
+	ck_assert_int_eq(sim_scenario_parse("dropout stroke_front 10 5\ndropout speed 12 10\n",
+					    NULL, &sc, &err),
+			 0);
+	ck_assert_uint_eq(sim_scenario_dropped(&sc, 9.99), 0);
+	ck_assert_uint_eq(sim_scenario_dropped(&sc, 10.0), SIM_DROP_STROKE_F);
+	ck_assert_uint_eq(sim_scenario_dropped(&sc, 13.0), SIM_DROP_STROKE_F | SIM_DROP_SPEED);
+	ck_assert_uint_eq(sim_scenario_dropped(&sc, 15.0), SIM_DROP_SPEED);
+	ck_assert_uint_eq(sim_scenario_dropped(&sc, 22.0), 0);
+	ck_assert_int_eq(sim_scenario_parse("\ndropout fork 1 2\n", NULL, &sc, &err), -EINVAL);
+	ck_assert_int_eq(err.line, 2);
+	ck_assert_int_eq(sim_scenario_parse("dropout speed 1\n", NULL, &sc, &err), -EINVAL);
+}
+END_TEST
+
 START_TEST(test_shipped_scenarios)
 {
 	static const char *const files[] = { "random",	"bump",	 "pothole",   "curb",
@@ -136,6 +155,7 @@ int main(void)
 	tcase_add_test(tc, test_parse_and_profile);
 	tcase_add_test(tc, test_errors);
 	tcase_add_test(tc, test_brake_to_stop);
+	tcase_add_test(tc, test_dropouts);
 	tcase_add_test(tc, test_shipped_scenarios);
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);

@@ -76,7 +76,34 @@ void sim_ctl_opts(struct sim_ctl *c, struct sim_offline_opts *o)
 }
 
 /* True when role sig is configured and a sample is due at now; schedules the next one. */
-static bool due(struct sim_ctl *c, int sig, uint64_t now)
+/* The scenario's dropout bit of each role (0: never silent). */
+static uint32_t drop_bit(int sig)
+{
+	switch (sig) {
+	case CTL_SIG_STROKE0:
+		return SIM_DROP_STROKE_F;
+	case CTL_SIG_STROKE1:
+		return SIM_DROP_STROKE_R;
+	case CTL_SIG_SPEED:
+		return SIM_DROP_SPEED;
+	case CTL_SIG_BRAKE:
+		return SIM_DROP_BRAKE;
+	case CTL_SIG_ACCEL0:
+	case CTL_SIG_ACCEL1:
+		return SIM_DROP_ACCEL;
+	case CTL_SIG_TEMP0:
+	case CTL_SIG_TEMP1:
+		return SIM_DROP_TEMP;
+	default:
+		return 0;
+	}
+}
+
+/*
+ * True when role sig is configured, not silenced and a sample is due at now; schedules the
+ * next one (a silenced sensor keeps its schedule: its samples are simply lost).
+ */
+static bool due(struct sim_ctl *c, int sig, uint64_t now, uint32_t dropped)
 {
 	const struct ctl_signal_params *sp = &c->p.sig[sig];
 
@@ -85,7 +112,7 @@ static bool due(struct sim_ctl *c, int sig, uint64_t now)
 	c->next_us[sig] += sp->cycle_us;
 	if (c->next_us[sig] <= now)
 		c->next_us[sig] = now + sp->cycle_us;
-	return true;
+	return !(dropped & drop_bit(sig));
 }
 
 static void put(struct ctl_sample *arr, uint8_t *n, unsigned int max, uint64_t rx, double v)
@@ -115,30 +142,30 @@ static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now
 				      ? ax->travel_mm / ax->leverage_ratio
 				      : ax->travel_mm;
 
-		if (due(c, CTL_SIG_STROKE0 + i, now))
+		if (due(c, CTL_SIG_STROKE0 + i, now, s->dropped))
 			put(in->stroke[i], &in->n_stroke[i], CTL_IN_MAX_STROKE, now,
 			    clamp(sim_sensor_read(&c->rng, v, nz->stroke_mm, nz->stroke_q_mm), 0.0,
 				  full));
-		if (due(c, CTL_SIG_ACCEL0 + i, now))
+		if (due(c, CTL_SIG_ACCEL0 + i, now, s->dropped))
 			put(in->accel[i], &in->n_accel[i], CTL_IN_MAX_OTHER, now,
 			    sim_sensor_read(&c->rng, s->accel_vert_m_per_s2[i], nz->accel_m_s2,
 					    nz->accel_q_m_s2));
-		if (due(c, CTL_SIG_TEMP0 + i, now))
+		if (due(c, CTL_SIG_TEMP0 + i, now, s->dropped))
 			put(in->temp[i], &in->n_temp[i], CTL_IN_MAX_OTHER, now,
 			    sim_sensor_read(&c->rng, s->temp_c[i], 0.0, nz->temp_q_c));
-		if (due(c, CTL_SIG_DAMPER0 + i, now))
+		if (due(c, CTL_SIG_DAMPER0 + i, now, s->dropped))
 			put(in->damper[i], &in->n_damper[i], CTL_IN_MAX_OTHER, now,
 			    sim_ctl_units(&ax->damper, ax->damper.invert
 							       ? 1.0 - s->damper_act[i].comp_low
 							       : s->damper_act[i].comp_low));
 	}
-	if (due(c, CTL_SIG_SPEED, now))
+	if (due(c, CTL_SIG_SPEED, now, s->dropped))
 		put(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, now,
 		    fmax(0.0,
 			 sim_sensor_read(&c->rng, s->speed_kph, nz->speed_kph, nz->speed_q_kph)));
-	if (due(c, CTL_SIG_MODE_REQ, now))
+	if (due(c, CTL_SIG_MODE_REQ, now, s->dropped))
 		put(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, now, c->mode_req);
-	if (due(c, CTL_SIG_BRAKE, now))
+	if (due(c, CTL_SIG_BRAKE, now, s->dropped))
 		put(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, now, s->brake ? 1.0 : 0.0);
 }
 

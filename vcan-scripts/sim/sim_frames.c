@@ -91,6 +91,24 @@ static int bind_e2e(const struct dbc_db *db, const struct e2e_def *d, struct e2e
 	return 0;
 }
 
+/* Which scenario dropout silences a message. */
+static uint32_t drop_mask_of(const char *message)
+{
+	static const struct {
+		const char *message;
+		uint32_t mask;
+	} map[] = {
+		{ "SUSP_STROKE_F", SIM_DROP_STROKE_F }, { "SUSP_STROKE_R", SIM_DROP_STROKE_R },
+		{ "VEH_SPEED", SIM_DROP_SPEED },	{ "BODY_ACCEL", SIM_DROP_ACCEL },
+		{ "DAMPER_TEMP", SIM_DROP_TEMP },	{ "BRAKE_STATE", SIM_DROP_BRAKE },
+	};
+
+	for (size_t i = 0; i < sizeof(map) / sizeof(map[0]); i++)
+		if (strcmp(map[i].message, message) == 0)
+			return map[i].mask;
+	return 0;
+}
+
 static struct sim_frames_tx *tx_for(struct sim_frames *f, const struct dbc_message *m)
 {
 	for (size_t i = 0; i < f->n_tx; i++)
@@ -98,7 +116,9 @@ static struct sim_frames_tx *tx_for(struct sim_frames *f, const struct dbc_messa
 			return &f->tx[i];
 	if (f->n_tx == SIM_FRAMES_TX_MAX)
 		return NULL;
-	f->tx[f->n_tx] = (struct sim_frames_tx){ .msg = m, .cycle_us = m->cycle_time_ms * 1000 };
+	f->tx[f->n_tx] = (struct sim_frames_tx){ .msg = m,
+						 .cycle_us = m->cycle_time_ms * 1000,
+						 .drop_mask = drop_mask_of(m->name) };
 	return &f->tx[f->n_tx++];
 }
 
@@ -226,6 +246,8 @@ int sim_frames_next(struct sim_frames *f, const struct sim_sensors *s, uint64_t 
 		t->next_us += t->cycle_us;
 		if (t->next_us <= now_us)
 			t->next_us = now_us + t->cycle_us;
+		if (s->dropped & t->drop_mask)
+			continue;
 		memset(data, 0, DBC_MAX_FRAME_BYTES);
 		for (size_t k = 0; k < t->n_sig; k++)
 			dbc_encode_signal(t->sig[k],

@@ -52,6 +52,7 @@ struct sim_frames_tx {
 	size_t n_sig;
 	const struct dbc_signal *sig[SIM_FRAMES_SIG_MAX];
 	uint8_t src[SIM_FRAMES_SIG_MAX]; /* enum sim_frames_src */
+	uint32_t drop_mask;		 /* SIM_DROP_* bits that silence this frame */
 	bool e2e;
 	struct e2e_p1_config e2e_cfg;
 	uint8_t counter;
@@ -78,9 +79,8 @@ struct sim_frames {
  */
 int sim_frames_init(struct sim_frames *f, const struct dbc_db *db, struct sim_err *err);
 
-/*
- * The next frame due at or before now_us (simulated), built into data (DBC_MAX_FRAME_BYTES
- * room) from s: returns its index (and schedules its next time), or -1 when none is due.
+/* * The next frame due at or before now_us (simulated), built into data (DBC_MAX_FRAME_BYTES
+ * room) from s (a frame whose sensor s->dropped silences is skipped, its slot lost): returns its index (and schedules its next time), or -1 when none is due.
  * *ret_id and *ret_len get the CAN id and the DLC.
  */
 int sim_frames_next(struct sim_frames *f, const struct sim_sensors *s, uint64_t now_us,

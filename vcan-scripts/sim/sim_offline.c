@@ -57,6 +57,7 @@ void sim_offline_sensors(const struct sim_vehicle *v, const struct sim_scenario 
 	ret->brake = v->accel_m_per_s2 < -BRAKE_DECEL_M_PER_S2;
 	ret->distance_m = distance_m;
 	ret->true_class = sim_road_class_at(&sc->road, v->x_m);
+	ret->dropped = sim_scenario_dropped(sc, v->x_m);
 }
 
 static void trace_row(FILE *f, const struct sim_vehicle *v, const struct sim_damper *d)

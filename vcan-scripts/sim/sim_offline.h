@@ -35,7 +35,8 @@ struct sim_sensors {
 	double temp_c[SIM_AXLES];	       /* oil */
 	bool brake;			       /* braking event in progress */
 	double distance_m;
-	int true_class; /* ISO 8608 class of the road under the front wheel (0 = A), -1 if none */
+	int true_class;	  /* ISO 8608 class of the road under the front wheel (0 = A), -1 if none */
+	uint32_t dropped; /* SIM_DROP_* sensors silent now (scenario dropouts) */
 	struct sim_damper_setting damper_act[SIM_AXLES]; /* acting positions, fractions */
 };
 

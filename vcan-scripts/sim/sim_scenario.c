@@ -164,6 +164,53 @@ static int parse_road(struct sim_scenario *sc, const struct sim_kv_line *l, stru
 	return 0;
 }
 
+static int parse_dropout(struct sim_scenario *sc, const struct sim_kv_line *l, struct sim_err *err)
+{
+	static const struct {
+		const char *name;
+		uint32_t mask;
+	} sensors[] = {
+		{ "stroke_front", SIM_DROP_STROKE_F },
+		{ "stroke_rear", SIM_DROP_STROKE_R },
+		{ "speed", SIM_DROP_SPEED },
+		{ "accel", SIM_DROP_ACCEL },
+		{ "temp", SIM_DROP_TEMP },
+		{ "brake", SIM_DROP_BRAKE },
+	};
+	struct sim_dropout d = { 0 };
+	double len;
+	int rc;
+
+	if (l->n != 4)
+		return sim_kv_fail(err, l->lineno, "usage: dropout <sensor> <start_m> <length_m>");
+	for (size_t i = 0; i < sizeof(sensors) / sizeof(sensors[0]); i++)
+		if (strcmp(l->tok[1], sensors[i].name) == 0)
+			d.mask = sensors[i].mask;
+	if (!d.mask)
+		return sim_kv_fail(err, l->lineno,
+				   "dropout: '%s' is not stroke_front, stroke_rear, speed, accel, "
+				   "temp or brake",
+				   l->tok[1]);
+	if (sc->n_drop == SIM_SCENARIO_DROP_MAX)
+		return sim_kv_fail(err, l->lineno, "more than %d dropouts", SIM_SCENARIO_DROP_MAX);
+	if ((rc = sim_kv_parse_double(l->tok[2], 0, 1e6, "start_m", l->lineno, err, &d.start_m)) ||
+	    (rc = sim_kv_parse_double(l->tok[3], 0.01, 1e6, "length_m", l->lineno, err, &len)))
+		return rc;
+	d.end_m = d.start_m + len;
+	sc->drop[sc->n_drop++] = d;
+	return 0;
+}
+
+uint32_t sim_scenario_dropped(const struct sim_scenario *sc, double x_m)
+{
+	uint32_t mask = 0;
+
+	for (size_t i = 0; i < sc->n_drop; i++)
+		if (x_m >= sc->drop[i].start_m && x_m < sc->drop[i].end_m)
+			mask |= sc->drop[i].mask;
+	return mask;
+}
+
 static int parse_setting(struct sim_scenario *sc, const struct sim_kv_line *l, const char *dir,
 			 struct sim_err *err)
 {
@@ -243,6 +290,8 @@ int sim_scenario_parse(const char *text, const char *dir, struct sim_scenario *s
 			if (!rc)
 				sc->brake[sc->n_brake++] =
 					(struct sim_brake_event){ a, b, c / KPH };
+		} else if (strcmp(w, "dropout") == 0) {
+			rc = parse_dropout(sc, &l, err);
 		} else if (strcmp(w, "road") == 0) {
 			rc = parse_road(sc, &l, err);
 		} else {
