@@ -2,8 +2,11 @@
 /*
  * dbc_tool_live.c: suspd-dbc decode FILE -i IFACE: reads frames from a raw CAN socket
  * (classic and FD) and writes the same JSON lines as the log decoder, timestamped with the
- * kernel's receive time (SO_TIMESTAMP). Runs until SIGINT/SIGTERM or a read error. Fails
- * with a clear message when the kernel has no AF_CAN. Test on a vcan bus:
+ * kernel's receive time (SO_TIMESTAMP). Runs until SIGINT/SIGTERM (then exit status 0, every
+ * line written) or a read error. SIGINT and SIGTERM are blocked and read from a signalfd
+ * polled with the socket; they are reset to their default first, because a shell starts
+ * background jobs with SIGINT ignored. Fails with a clear message when the kernel has no
+ * AF_CAN. Test on a vcan bus (or tests/integration/090-suspd-dbc-live.sh):
  *   ip link add dev vcan0 type vcan && ip link set vcan0 up
  *   suspd-dbc decode FILE.dbc -i vcan0 & cansend vcan0 123#0011223344556677
  */
@@ -13,8 +16,11 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
+#include <poll.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/signalfd.h>
 #include <sys/socket.h>
 #include <sys/time.h>
 #include <unistd.h>
@@ -58,21 +64,48 @@ out_close:
 	return -1;
 }
 
+/* SIGINT and SIGTERM as a descriptor; -1 after a message. */
+static int dbc_tool_live_signals(void)
+{
+	sigset_t mask;
+	int sfd;
+
+	sigemptyset(&mask);
+	sigaddset(&mask, SIGINT);
+	sigaddset(&mask, SIGTERM);
+	signal(SIGINT, SIG_DFL);
+	signal(SIGTERM, SIG_DFL);
+	if (sigprocmask(SIG_BLOCK, &mask, NULL) < 0 ||
+	    (sfd = signalfd(-1, &mask, SFD_CLOEXEC | SFD_NONBLOCK)) < 0) {
+		fprintf(stderr, "suspd-dbc: cannot set up signals: %s\n", strerror(errno));
+		return -1;
+	}
+	return sfd;
+}
+
 int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
 {
 	static struct dbc_tool_out o;
 	struct dbc_tool_names nm;
-	int fd, status = 0;
+	int fd, sfd, status = 0;
 
-	fd = dbc_tool_live_open(iface);
-	if (fd < 0)
+	sfd = dbc_tool_live_signals();
+	if (sfd < 0)
 		return 1;
+	fd = dbc_tool_live_open(iface);
+	if (fd < 0) {
+		close(sfd);
+		return 1;
+	}
 	if (dbc_tool_names_init(&nm, db) < 0) {
 		close(fd);
+		close(sfd);
 		return 1;
 	}
 	o.f = out;
 	for (;;) {
+		struct pollfd pfd[2] = { { .fd = fd, .events = POLLIN },
+					 { .fd = sfd, .events = POLLIN } };
 		struct canfd_frame cf;
 		char ctrl[CMSG_SPACE(sizeof(struct timeval))];
 		struct iovec iov = { &cf, sizeof(cf) };
@@ -81,11 +114,26 @@ int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
 		struct timeval tv = { 0 };
 		char ts[40];
 
+		if (poll(pfd, 2, -1) < 0) {
+			if (errno == EINTR)
+				continue;
+			fprintf(stderr, "suspd-dbc: poll: %s\n", strerror(errno));
+			status = 1;
+			break;
+		}
+		if (pfd[1].revents) {
+			struct signalfd_siginfo si;
+
+			if (read(sfd, &si, sizeof(si)) == (ssize_t)sizeof(si))
+				break; /* SIGINT or SIGTERM: a normal end */
+		}
+		if (!(pfd[0].revents & (POLLIN | POLLERR | POLLHUP)))
+			continue;
 		mh.msg_control = ctrl;
 		mh.msg_controllen = sizeof(ctrl);
-		ssize_t n = recvmsg(fd, &mh, 0);
+		ssize_t n = recvmsg(fd, &mh, MSG_DONTWAIT);
 		if (n < 0) {
-			if (errno == EINTR)
+			if (errno == EINTR || errno == EAGAIN)
 				continue;
 			fprintf(stderr, "suspd-dbc: read from '%s': %s\n", iface, strerror(errno));
 			status = 1;
@@ -113,5 +161,7 @@ int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
 	}
 	dbc_tool_names_free(&nm);
 	close(fd);
+	close(sfd);
+	fflush(out);
 	return status;
 }
