@@ -112,10 +112,13 @@ import os, signal, socket, subprocess, sys, time
 
 suspd, conf, out, drive = sys.argv[1:5]
 
+keep = []  # the notify sockets stay open: the daemon's later sd_notify calls succeed
+
 def start(extra_env):
     path = f"/tmp/notify.{time.monotonic_ns()}"
     s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
     s.bind(path)
+    keep.append(s)
     env = dict(os.environ, NOTIFY_SOCKET=path, **extra_env)
     t0 = time.monotonic()
     p = subprocess.Popen([suspd, "-c", conf, "-i", "vcan0"], env=env,
@@ -148,11 +151,20 @@ time.sleep(0.3)
 p, dt = start({"LD_PRELOAD": f"{out}/alloc_count.so", "ALLOC_COUNT_OUT": f"{out}/alloc.txt"})
 drv.wait()
 busy = mem(p.pid)
+by_file, cur = {}, None
+for l in open(f"/proc/{p.pid}/smaps"):
+    f = l.split()
+    if len(f) >= 5 and "-" in f[0] and not f[0].endswith(":"):
+        cur = os.path.basename(f[5]) if len(f) > 5 else "[anon]"
+    elif f and f[0] == "Rss:":
+        by_file[cur] = by_file.get(cur, 0) + int(f[1])
 p.send_signal(signal.SIGTERM)
 p.wait()
 print(f"resident memory 0.5 s after READY=1, no traffic: {idle}")
 print(f"resident memory after 15 s of traffic (alloc_count.so preloaded): {busy} "
       "(aim: under 3 MB; RssFile is the mapped binary and shared libraries)")
+print("  Rss by mapping (kB): " + ", ".join(
+    f"{k} {v}" for k, v in sorted(by_file.items(), key=lambda kv: -kv[1]) if v >= 16))
 print("heap calls (LD_PRELOAD alloc_count.so, phases split at the daemon's sd_notify): "
       + open(f"{out}/alloc.txt").read().strip())
 print(open(f"{out}/drive.err").read().strip())
@@ -160,6 +172,7 @@ for l in open(f"{out}/suspd.err"):
     if "stopped:" in l:
         last = l.strip()
 print(last)
+
 PY
 echo "\$ vcan-scripts/uml-run tests/bench/cpu.sh --guest    (runs $out/guest.py)"
 UML_TIMEOUT=300 vcan-scripts/uml-run tests/bench/cpu.sh --guest || status=1
