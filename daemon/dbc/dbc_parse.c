@@ -1525,22 +1525,55 @@ static size_t p_htab_bytes(size_t n)
 	return cap * 2 * sizeof(uint32_t);
 }
 
+typedef unsigned char p_v16 __attribute__((vector_size(16)));
+
+/*
+ * Counts the '|' bytes and the "BO_" strings of the text, 16 bytes at a time (vector
+ * extensions of gcc and clang: SSE2 or NEON code, no intrinsics). Lanes count down from 0 in
+ * signed bytes, so each block is summed before 128 steps.
+ */
+static void p_count(const char *text, size_t len, size_t *ret_pipes, size_t *ret_bo)
+{
+	size_t pipes = 0, bo = 0, i = 0;
+
+	while (i + 18 <= len) {
+		p_v16 ap = { 0 }, ab = { 0 };
+
+		for (int k = 0; k < 127 && i + 18 <= len; k++, i += 16) {
+			p_v16 a, b, c;
+
+			memcpy(&a, text + i, 16);
+			memcpy(&b, text + i + 1, 16);
+			memcpy(&c, text + i + 2, 16);
+			ap += (p_v16)(a == '|');
+			ab += (p_v16)((a == 'B') & (b == 'O') & (c == '_'));
+		}
+		for (int l = 0; l < 16; l++) {
+			pipes += (unsigned char)(0 - ap[l]);
+			bo += (unsigned char)(0 - ab[l]);
+		}
+	}
+	for (; i < len; i++) {
+		pipes += text[i] == '|';
+		bo += i + 2 < len && text[i] == 'B' && text[i + 1] == 'O' && text[i + 2] == '_';
+	}
+	*ret_pipes = pipes;
+	*ret_bo = bo;
+}
+
 /*
  * Sizes the pool from the text and carves the big arrays and the name tables out of it, so
- * that they never move or grow. Every SG_ has two '|' and every BO_ a ':', which bounds the
- * counts (strings and comments only make the bound looser).
+ * that they never move or grow. Every SG_ has two '|' and every BO_ statement a "BO_", which
+ * bounds the counts (strings, comments and references only make the bounds looser).
  */
 static int p_state_init(struct dbc_pstate *ps, const char *text, size_t len)
 {
 	struct dbc_arena *a = &ps->db->arena;
-	size_t pipes = 0, colons = 0, n_sig, n_msg, size;
+	size_t pipes, bo, n_sig, n_msg, size;
 
-	for (size_t i = 0; i < len; i++) {
-		pipes += text[i] == '|';
-		colons += text[i] == ':';
-	}
+	p_count(text, len, &pipes, &bo);
 	n_sig = pipes / 2 + 16;
-	n_msg = (colons < len / 12 ? colons : len / 12) + 16;
+	n_msg = (bo < len / 12 ? bo : len / 12) + 16;
 	size = n_sig * (sizeof(struct dbc_signal) + sizeof(struct dbc_sigx)) +
 	       n_msg * (sizeof(struct dbc_message) + sizeof(struct dbc_msgx)) +
 	       p_htab_bytes(n_sig) + 2 * p_htab_bytes(n_msg) + 16 * 6 + len + 64 * 1024;

@@ -13,6 +13,7 @@
  *     and on a merge of different opendbc files (800 KB, distinct ids): best and median of
  *     BENCH_COLD_RUNS (default 15), with the minor page faults.
  * Times are CPU time (the machine may be shared); end to end also prints wall time.
+ * BENCH_DUMP_CONCAT / BENCH_DUMP_MERGE=PATH write the 24-copies text / the merged text.
  * Env: SHARED (shared folder; default ../shared beside the repo, else /work/shared), B
  * (build folder holding bin/suspd-dbc, default build/host).
  */
@@ -485,6 +486,14 @@ static void bench_cold_all(const char *self, const char *path, const char *text,
 	}
 	free(big);
 	big = bench_merge(&n);
+	if (big && getenv("BENCH_DUMP_MERGE")) {
+		FILE *f = fopen(getenv("BENCH_DUMP_MERGE"), "wb");
+
+		if (f) {
+			fwrite(big, 1, n, f);
+			fclose(f);
+		}
+	}
 	if (big && bench_tmpfile(big, n, tmp) == 0) {
 		bench_cold(self, tmp, "11 different opendbc/cantools files merged, distinct ids",
 			   n);
