@@ -112,13 +112,18 @@ import os, signal, socket, subprocess, sys, time
 
 suspd, conf, out, drive = sys.argv[1:5]
 
-keep = []  # the notify sockets stay open: the daemon's later sd_notify calls succeed
+import threading
 
+def drain(s):
+    while True:
+        s.recv(4096)
+
+# The notify sockets stay open and are read after READY=1 as systemd reads them: the daemon's
+# later sd_notify calls (STATUS=, WATCHDOG=) succeed and never block on a full queue.
 def start(extra_env):
     path = f"/tmp/notify.{time.monotonic_ns()}"
     s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
     s.bind(path)
-    keep.append(s)
     env = dict(os.environ, NOTIFY_SOCKET=path, **extra_env)
     t0 = time.monotonic()
     p = subprocess.Popen([suspd, "-c", conf, "-i", "vcan0"], env=env,
@@ -127,7 +132,10 @@ def start(extra_env):
     while True:
         msg = s.recv(4096).decode()
         if "READY=1" in msg.split("\n"):
-            return p, time.monotonic() - t0
+            dt = time.monotonic() - t0
+            s.settimeout(None)
+            threading.Thread(target=drain, args=(s,), daemon=True).start()
+            return p, dt
 
 def mem(pid):
     st = dict(l.split(":", 1) for l in open(f"/proc/{pid}/status") if ":" in l)

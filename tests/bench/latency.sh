@@ -11,24 +11,27 @@
 #       changes the overlay set, so the core sends the command at once (send_now); the sample
 #       is the first command frame after that stroke frame that carries the new state
 #       (DamperCmd_F_CompLS = act_max under bottom-out, below it otherwise);
-#   (b) tests/bench/tools/can_echo 100 -> 200, the floor: every front stroke frame is a sample.
-# Prints p50, p99, max of both and the ratio of the p99s. Settings that differ from the shipped
-# configuration, none of them on the path from frame to command (the same decode, step and
-# encode run):
+#   (b) tests/bench/tools/can_echo 100 -> 200, the floor: every front stroke frame is a sample;
+#   (c) the same floor reading every frame of the bus (can_echo MASK 0), as the daemon reads
+#       its whole receive set, still echoing only 0x100.
+# Prints p50, p99, max of each and the ratios of the p99s. Settings that differ from the
+# shipped configuration, none of them on the path from frame to command (the same decode,
+# step and encode run):
 #  - bottom_out.hold_ms = 0: the shipped 150 ms hold allows at most ~13 caused commands a
 #    second (10,000 samples would take 13 minutes);
-#  - every input's timeout_ms = 500 (the 1 s oil temperatures keep theirs) and failsafe.ftt_ms = 1000 (which must cover it), and the
-#    front stroke's max_rate_per_s raised: on this shared, overloaded machine the whole guest
-#    is often descheduled for tens of ms, the inputs then time out (or a frame received
-#    during a long drain is stamped with the wake's time and reads as too fast a change), and
-#    the core would spend the run in fail-safe, where the guard is off and no command follows.
+#  - every input's timeout_ms = 500 (the 1 s oil temperatures keep theirs), failsafe.ftt_ms =
+#    1000 (which must cover it), and the front stroke's max_rate_per_s raised: on this shared,
+#    overloaded machine the whole guest is often descheduled for tens of ms, the inputs then
+#    time out (or a frame received during a long drain is stamped with the wake's time and
+#    reads as too fast a change), and the core would spend the run in fail-safe, where the
+#    guard is off and no command follows.
 # Owns only its output directory (build/host/bench/out/latency). Prints figures, never fails
 # on speed; exit 1 when a run fails or yields no samples, 77 when User-Mode Linux is missing.
 #
-# Environment: LAT_SECONDS (suspd run, default 210), LAT_FLOOR_SECONDS (default 60), LAT_TOGGLE
-# (wakes of 2 ms between jumps, default 10 = 20 ms: far above the floor's p99 on this machine,
-# so few samples are censored; ~50 samples a second). "latency.sh --report" prints the figures
-# of the last run again from its logs.
+# Environment: LAT_SECONDS (suspd run, default 210), LAT_FLOOR_SECONDS (each floor, default
+# 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 10 = 20 ms: far above the floor's p99
+# on this machine, so few samples are censored; ~50 samples a second). "latency.sh --report"
+# prints the figures of the last run again from its logs.
 set -u
 top=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$top" || exit 1
@@ -67,6 +70,17 @@ guest()
 	sleep 0.2
 	kill -TERM "$pid_e" "$pid_d"
 	wait 2>/dev/null
+
+	candump -L vcan0,100:7FF,200:7FF >"$out/floor-all.log" &
+	pid_d=$!
+	"$B/bench/tools/can_echo" vcan0 100 200 0 &
+	pid_e=$!
+	sleep 0.5
+	"$B/bench/tools/stroke_drive" vcan0 dbc/suspension.dbc "$LAT_FLOOR_SECONDS" 0 \
+		2>"$out/drive-floor-all.err"
+	sleep 0.2
+	kill -TERM "$pid_e" "$pid_d"
+	wait 2>/dev/null
 	return 0
 }
 
@@ -75,7 +89,7 @@ if [ "${1:-}" = --guest ]; then
 	exit $?
 fi
 
-export LAT_SECONDS=${LAT_SECONDS:-210} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-60}
+export LAT_SECONDS=${LAT_SECONDS:-210} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
 export LAT_TOGGLE=${LAT_TOGGLE:-10}
 for p in "$B/bin/suspd" "$B/bench/tools/stroke_drive" "$B/bench/tools/can_echo"; do
 	if [ ! -x "$p" ]; then
@@ -96,16 +110,17 @@ if [ "${1:-}" != --report ]; then
 		-e '/^\tstroke_front = {/,/^\t};/s/max_rate_per_s = [0-9.]*/max_rate_per_s = 1000000.0/' \
 		-e 's/^\tftt_ms = [0-9]*/\tftt_ms = 1000/' \
 		config/suspd.conf >"$out/suspd.conf"
-	cmd="UML_TIMEOUT=$((LAT_SECONDS + LAT_FLOOR_SECONDS + 120)) vcan-scripts/uml-run tests/bench/latency.sh --guest"
-	echo "\$ LAT_SECONDS=$LAT_SECONDS LAT_FLOOR_SECONDS=$LAT_FLOOR_SECONDS LAT_TOGGLE=$LAT_TOGGLE $cmd"
-	UML_TIMEOUT=$((LAT_SECONDS + LAT_FLOOR_SECONDS + 120)) vcan-scripts/uml-run tests/bench/latency.sh --guest
+	tmo=$((LAT_SECONDS + 2 * LAT_FLOOR_SECONDS + 120))
+	echo "\$ LAT_SECONDS=$LAT_SECONDS LAT_FLOOR_SECONDS=$LAT_FLOOR_SECONDS" \
+		"LAT_TOGGLE=$LAT_TOGGLE UML_TIMEOUT=$tmo vcan-scripts/uml-run tests/bench/latency.sh --guest"
+	UML_TIMEOUT=$tmo vcan-scripts/uml-run tests/bench/latency.sh --guest
 	rc=$?
 	if [ $rc -ne 0 ]; then
 		echo "latency.sh: guest run failed ($rc)" >&2
 		exit 1
 	fi
 fi
-cat "$out/drive-suspd.err" "$out/drive-floor.err"
+cat "$out/drive-suspd.err" "$out/drive-floor.err" "$out/drive-floor-all.err"
 grep -E "stopped|exit" "$out/suspd.err"
 /usr/bin/python3 - "$out" <<'PY'
 import sys
@@ -185,15 +200,21 @@ a = stats("suspd (stroke frame -> caused DAMPER_CMD)", lat,
 
 # floor: each echo carries the data of its frame (E2E counter and CRC: unique among the
 # frames in flight), so an echo that comes after the next frame is still matched.
-lat, n, pending = [], 0, {}
-for ts, cid, d in frames(f"{out}/floor.log"):
-    if cid == 0x100:
-        n += 1
-        pending[d] = ts
-    elif cid == 0x200 and d in pending:
-        lat.append(ts - pending.pop(d))
-b = stats("floor (can_echo 100 -> 200)", lat, f"{n} frames, {len(pending)} not echoed")
+def floor(log, name):
+    lat, n, pending = [], 0, {}
+    for ts, cid, d in frames(log):
+        if cid == 0x100:
+            n += 1
+            pending[d] = ts
+        elif cid == 0x200 and d in pending:
+            lat.append(ts - pending.pop(d))
+    return stats(name, lat, f"{n} frames, {len(pending)} not echoed")
+
+b = floor(f"{out}/floor.log", "floor (can_echo 100 -> 200)")
+c = floor(f"{out}/floor-all.log", "floor reading every frame (can_echo 100 -> 200, mask 0)")
 if a is None or b is None:
     sys.exit(1)
 print(f"ratio of p99 suspd / floor: {a / b:.2f} (aim: within 1.5)")
+if c:
+    print(f"ratio of p99 suspd / floor reading every frame: {a / c:.2f}")
 PY

@@ -5,7 +5,9 @@
  * frame and, at once, a write of a frame with id TXID, the same DLC and the same data. No
  * epoll, no timers, no decoding, no clock reads: whatever latency it shows is the environment's
  * (the kernel, the scheduler, the syscall cost), which is what the daemon's figure is compared
- * with. Runs until killed. Not part of the daemon.
+ * with. An optional MASK (hex, default 7FF) widens the kernel filter: with MASK 0 it reads
+ * every frame on the bus, as the daemon does with its receive set, and still echoes only
+ * RXID. Runs until killed. Not part of the daemon.
  */
 #include <errno.h>
 #include <linux/can.h>
@@ -25,15 +27,17 @@ int main(int argc, char **argv)
 	struct can_filter filt;
 	struct can_frame f;
 	struct ifreq ifr;
-	uint32_t rx_id, tx_id;
+	uint32_t rx_id, tx_id, mask = CAN_SFF_MASK;
 	int fd;
 
-	if (argc != 4 || strlen(argv[1]) >= IFNAMSIZ) {
-		fprintf(stderr, "usage: can_echo IFACE RXID TXID   (ids in hex, 11-bit)\n");
+	if ((argc != 4 && argc != 5) || strlen(argv[1]) >= IFNAMSIZ) {
+		fprintf(stderr, "usage: can_echo IFACE RXID TXID [MASK]   (hex, 11-bit ids)\n");
 		return 2;
 	}
 	rx_id = (uint32_t)strtoul(argv[2], NULL, 16) & CAN_SFF_MASK;
 	tx_id = (uint32_t)strtoul(argv[3], NULL, 16) & CAN_SFF_MASK;
+	if (argc == 5)
+		mask = (uint32_t)strtoul(argv[4], NULL, 16) & CAN_SFF_MASK;
 	fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
 	if (fd < 0) {
 		perror("can_echo: socket");
@@ -45,8 +49,8 @@ int main(int argc, char **argv)
 		perror("can_echo: SIOCGIFINDEX");
 		return 1;
 	}
-	filt.can_id = rx_id;
-	filt.can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+	filt.can_id = rx_id & mask;
+	filt.can_mask = mask | CAN_EFF_FLAG | CAN_RTR_FLAG;
 	addr.can_ifindex = ifr.ifr_ifindex;
 	if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filt, sizeof(filt)) < 0 ||
 	    bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
@@ -62,6 +66,8 @@ int main(int argc, char **argv)
 			perror("can_echo: read");
 			return 1;
 		}
+		if (f.can_id != rx_id)
+			continue;
 		f.can_id = tx_id;
 		if (write(fd, &f, CAN_MTU) < 0 && errno != ENOBUFS && errno != EAGAIN) {
 			perror("can_echo: write");
