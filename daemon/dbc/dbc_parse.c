@@ -787,6 +787,10 @@ static int p_mux_indicator(struct dbc_pstate *ps, const struct dbc_tok *t, struc
 	return p_expected(ps, t, "a multiplexer indicator (M, mN or mNM) or ':'");
 }
 
+/*
+ * The receivers of a signal. A receiver that is a node of BU_ shares the node's string and a
+ * list equal to the previous signal's shares its array: fewer bytes to write and touch.
+ */
 static int p_receivers(struct dbc_pstate *ps, struct dbc_signal *s, uint32_t line)
 {
 	struct dbc_vec v = { 0 };
@@ -813,14 +817,24 @@ static int p_receivers(struct dbc_pstate *ps, struct dbc_signal *s, uint32_t lin
 			dbc_parse_nomem(ps);
 			goto out_free;
 		}
-		*slot = p_strdup_tok(ps, &t);
+		long node = p_find_node(ps, t.p, t.len);
+		*slot = node >= 0 ? ((const char **)ps->nodes.data)[node] : p_strdup_tok(ps, &t);
 		if (!*slot)
 			goto out_free;
 	}
 	s->n_receivers = (uint32_t)v.n;
-	s->receivers = p_vec_to_arena(ps, &v, sizeof(const char *));
-	if (v.n && !s->receivers)
-		goto out_free;
+	if (v.n && v.n == ps->n_last_receivers &&
+	    memcmp(v.data, ps->last_receivers, v.n * sizeof(const char *)) == 0) {
+		s->receivers = ps->last_receivers;
+	} else {
+		s->receivers = p_vec_to_arena(ps, &v, sizeof(const char *));
+		if (v.n && !s->receivers)
+			goto out_free;
+		if (v.n) {
+			ps->last_receivers = s->receivers;
+			ps->n_last_receivers = (uint32_t)v.n;
+		}
+	}
 	rc = 0;
 out_free:
 	dbc_vec_free(&v);

@@ -52,6 +52,9 @@ struct dbc_pstate {
 	struct dbc_htab sig_idx;
 	struct dbc_htab node_idx;
 	struct dbc_htab def_idx;
+	/* The last receiver list made: consecutive signals often share it. */
+	const char *const *last_receivers;
+	uint32_t n_last_receivers;
 };
 
 bool dbc_parse_is_keyword(const struct dbc_tok *t);
