@@ -200,8 +200,8 @@ int main(int argc, char **argv)
 		wakes++;
 	}
 	rc = 0;
-	fprintf(stderr, "stroke_drive: %lu wakes, %lu frames sent, %lu wakes late by more than 0.5 ms\n", wakes,
-		frames, late);
+	fprintf(stderr, "stroke_drive: %lu wakes, %lu frames sent, %lu wakes late by > 0.5 ms\n",
+		wakes, frames, late);
 	close(fd);
 	dbc_free(db);
 	return rc;
