@@ -50,12 +50,15 @@ int dbc_vec_reserve_arena(struct dbc_vec *v, struct dbc_arena *a, size_t elem, s
 void dbc_vec_free(struct dbc_vec *v);
 
 /* Open-addressing set of indices keyed by (text, scope); the caller keeps the keys. */
+struct dbc_htab_slot {
+	uint32_t index1; /* index + 1, 0 = empty */
+	uint32_t hash;
+};
 struct dbc_htab {
-	uint32_t *slots; /* index + 1, 0 = empty */
-	uint32_t *hashes;
+	struct dbc_htab_slot *slots; /* a probe reads one cache line, not two */
 	size_t cap;
 	size_t n;
-	bool in_arena; /* slots and hashes are arena memory (not freed) */
+	bool in_arena; /* slots are arena memory (not freed) */
 };
 /* An empty table with room for n keys in arena memory. 0 or -1. */
 int dbc_htab_init_arena(struct dbc_htab *h, struct dbc_arena *a, size_t n);

@@ -190,22 +190,23 @@ long dbc_htab_find(const struct dbc_htab *h, uint32_t hash,
 	if (!h->cap)
 		return -1;
 	for (size_t i = hash & (h->cap - 1);; i = (i + 1) & (h->cap - 1)) {
-		if (!h->slots[i])
+		const struct dbc_htab_slot *sl = &h->slots[i];
+
+		if (!sl->index1)
 			return -1;
-		if (h->hashes[i] == hash && eq(ctx, h->slots[i] - 1))
-			return (long)(h->slots[i] - 1);
+		if (sl->hash == hash && eq(ctx, sl->index1 - 1))
+			return (long)(sl->index1 - 1);
 	}
 }
 
-static void dbc_htab_put(uint32_t *slots, uint32_t *hashes, size_t cap, uint32_t hash,
-			 uint32_t slot)
+static void dbc_htab_put(struct dbc_htab_slot *slots, size_t cap, uint32_t hash, uint32_t index1)
 {
 	size_t i = hash & (cap - 1);
 
-	while (slots[i])
+	while (slots[i].index1)
 		i = (i + 1) & (cap - 1);
-	slots[i] = slot;
-	hashes[i] = hash;
+	slots[i].index1 = index1;
+	slots[i].hash = hash;
 }
 
 int dbc_htab_init_arena(struct dbc_htab *h, struct dbc_arena *a, size_t n)
@@ -218,11 +219,10 @@ int dbc_htab_init_arena(struct dbc_htab *h, struct dbc_arena *a, size_t n)
 		cap *= 2;
 	}
 	memset(h, 0, sizeof(*h));
-	h->slots = dbc_arena_alloc(a, cap * 2 * sizeof(uint32_t));
+	h->slots = dbc_arena_alloc(a, cap * sizeof(*h->slots));
 	if (!h->slots)
 		return -1;
-	memset(h->slots, 0, cap * 2 * sizeof(uint32_t));
-	h->hashes = h->slots + cap;
+	memset(h->slots, 0, cap * sizeof(*h->slots));
 	h->cap = cap;
 	h->in_arena = true;
 	return 0;
@@ -232,37 +232,28 @@ int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index)
 {
 	if ((h->n + 1) * 2 > h->cap) {
 		size_t cap = h->cap ? h->cap * 2 : 64;
-		uint32_t *slots = calloc(cap, sizeof(*slots));
-		uint32_t *hashes = calloc(cap, sizeof(*hashes));
+		struct dbc_htab_slot *slots = calloc(cap, sizeof(*slots));
 
-		if (!slots || !hashes) {
-			free(slots);
-			free(hashes);
+		if (!slots)
 			return -1;
-		}
 		for (size_t i = 0; i < h->cap; i++)
-			if (h->slots[i])
-				dbc_htab_put(slots, hashes, cap, h->hashes[i], h->slots[i]);
-		if (!h->in_arena) {
+			if (h->slots[i].index1)
+				dbc_htab_put(slots, cap, h->slots[i].hash, h->slots[i].index1);
+		if (!h->in_arena)
 			free(h->slots);
-			free(h->hashes);
-		}
 		h->in_arena = false;
 		h->slots = slots;
-		h->hashes = hashes;
 		h->cap = cap;
 	}
-	dbc_htab_put(h->slots, h->hashes, h->cap, hash, index + 1);
+	dbc_htab_put(h->slots, h->cap, hash, index + 1);
 	h->n++;
 	return 0;
 }
 
 void dbc_htab_free(struct dbc_htab *h)
 {
-	if (!h->in_arena) {
+	if (!h->in_arena)
 		free(h->slots);
-		free(h->hashes);
-	}
 	memset(h, 0, sizeof(*h));
 }
 
