@@ -26,6 +26,8 @@ struct dbc_arena {
 	size_t pool_cap;
 };
 
+/* At least *size bytes (updated) on huge pages where the kernel allows: free() them. */
+void *dbc_alloc_huge(size_t *size);
 /* One pool of about size bytes (not zeroed). 0 or -1 when out of memory. */
 int dbc_arena_init_pool(struct dbc_arena *a, size_t size);
 /* 16-byte aligned. */

@@ -147,6 +147,29 @@ int dbc_parse_nomem(struct dbc_pstate *ps)
 	return -1;
 }
 
+/*
+ * A file with many warnings fills hundreds of KB of diagnostics: past 64 of them, room for
+ * all that will be kept is taken at once, on huge pages when that is large (a fault per 4 KB
+ * costs more than writing them). Out of memory here is not an error: the vector grows.
+ */
+static void p_warnings_grow(struct dbc_pstate *ps)
+{
+	struct dbc_vec *v = &ps->warnings;
+	size_t size = ps->max_warnings * sizeof(struct dbc_diag);
+	void *p;
+
+	if (v->n != v->cap || v->cap != 64 || ps->max_warnings <= 128 ||
+	    ps->max_warnings > SIZE_MAX / sizeof(struct dbc_diag) / 2)
+		return;
+	p = size >= 128 * 1024 ? dbc_alloc_huge(&size) : malloc(size);
+	if (!p)
+		return;
+	memcpy(p, v->data, v->n * sizeof(struct dbc_diag));
+	free(v->data);
+	v->data = p;
+	v->cap = size / sizeof(struct dbc_diag);
+}
+
 struct dbc_sbuf dbc_parse_warn_begin(struct dbc_pstate *ps, uint32_t line, uint32_t col,
 				     enum dbc_warn code)
 {
@@ -157,6 +180,7 @@ struct dbc_sbuf dbc_parse_warn_begin(struct dbc_pstate *ps, uint32_t line, uint3
 		ps->n_warnings_dropped++;
 		return b;
 	}
+	p_warnings_grow(ps);
 	d = dbc_vec_push(&ps->warnings, sizeof(*d));
 	if (!d) {
 		dbc_parse_nomem(ps);

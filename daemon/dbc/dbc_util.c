@@ -20,21 +20,31 @@ struct dbc_arena_block {
 #define DBC_HUGE_PAGE	  (2u * 1024u * 1024u)
 #define DBC_POOL_HUGE_MIN (512u * 1024u)
 
+void *dbc_alloc_huge(size_t *size)
+{
+	size_t n = (*size + DBC_HUGE_PAGE - 1) & ~(size_t)(DBC_HUGE_PAGE - 1);
+	void *p;
+
+	if (n < *size)
+		return NULL;
+	p = aligned_alloc(DBC_HUGE_PAGE, n);
+	/*
+	 * A hint only (no effect on the results): where transparent huge pages are "madvise",
+	 * the kernel then maps and zeroes 2 MB at once on the first touch.
+	 */
+	if (p)
+		(void)madvise(p, n, MADV_HUGEPAGE);
+	*size = n;
+	return p;
+}
+
 int dbc_arena_init_pool(struct dbc_arena *a, size_t size)
 {
 	size = (size + 15) & ~(size_t)15;
-	if (size >= DBC_POOL_HUGE_MIN) {
-		size = (size + DBC_HUGE_PAGE - 1) & ~(size_t)(DBC_HUGE_PAGE - 1);
-		a->pool = aligned_alloc(DBC_HUGE_PAGE, size);
-		/*
-		 * A hint only (no effect on the results): where transparent huge pages are
-		 * "madvise", the kernel then maps and zeroes 2 MB at once on the first touch.
-		 */
-		if (a->pool)
-			(void)madvise(a->pool, size, MADV_HUGEPAGE);
-	} else {
+	if (size >= DBC_POOL_HUGE_MIN)
+		a->pool = dbc_alloc_huge(&size);
+	else
 		a->pool = malloc(size ? size : 16);
-	}
 	if (!a->pool)
 		return -1;
 	a->pool_cap = size;
