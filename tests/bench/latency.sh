@@ -145,8 +145,9 @@ def stats(name, lat, extra):
         print(f"{name}: no samples ({extra})")
         return None
     f = lambda v: f"{v:.0f} us" if v != float("inf") else "> spacing"
-    print(f"{name}: {len(us)} samples, p50 {f(pct(us, .5))}, p99 {f(pct(us, .99))}, "
-          f"max {f(us[-1])} ({extra})")
+    over = sum(1 for v in us if v > 20000) / len(us)
+    print(f"{name}: {len(us)} samples, p50 {f(pct(us, .5))}, p90 {f(pct(us, .9))}, "
+          f"p99 {f(pct(us, .99))}, max {f(us[-1])}, {over:.1%} above 20 ms ({extra})")
     return pct(us, .99)
 
 # suspd: a trigger is a front stroke frame whose travel crossed the bottom-out thresholds. The
