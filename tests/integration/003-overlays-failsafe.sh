@@ -37,17 +37,20 @@ ctrl stroke_f=20
 t=$(event_time stroke_f=20)
 wait_frame_after '200#....[01][0-9A-F]' "$t" 10 >/dev/null || fail "bottom-out never released"
 
-# Anti-dive: brake applied at 20 km/h; the switch stands for 3 m/s^2, a load transfer of
-# 225 N of the 735 N that give the full offsets (+6 front compression, +4 rear rebound).
+# Anti-dive: the brake applied at 30 km/h and the speed falling at 3 m/s^2 (the core scales with
+# the measured deceleration while the speed is valid): a load transfer of 225 N of the 735 N that
+# give the full offsets (+6 front compression, +4 rear rebound).
 fb=$((16#14))
 rb=$((16#16))
+ctrl speed=30
+event_time speed=30 >/dev/null
 wait_frame_after '200#..1.141216141216$' "$(now_s)" 10 >/dev/null || fail "not back to sport"
-ctrl brake=1
+ctrl brake=1 decel=3
 t=$(event_time brake=1)
 wait_bytes_after 210 'bit(b[3], 2)' "$t" 10 >/dev/null || fail "no anti-dive reason bit"
 wait_bytes_after 200 "b[2] >= $fb + 2 && b[7] >= $rb + 2" "$t" 10 >/dev/null ||
-	fail "anti-dive did not raise front compression ($fb) and rear rebound ($rb)"
-ctrl brake=0
+	fail "anti-dive did not raise front compression ($fb) and rear rebound ($rb): $(grep -E " 200#" "$T/dump.log" | tail -n 3 | tr "\n" " ")"
+ctrl brake=0 decel=0 speed=20
 
 # Stroke timeout, bad CRC, frozen counter: each -> safe within the fault-tolerant time.
 for fault in stop_stroke bad_crc freeze_counter; do

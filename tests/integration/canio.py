@@ -15,7 +15,8 @@
 # The feeder appends "KEY=VALUE TIME" to CTRL.events (wall clock, as candump stamps) whenever it
 # applies a change, so a test can measure from the first frame sent with it.
 # CTRL keys: stroke_f, stroke_r (mm), speed (km/h), brake (0/1), mode (0..15), rate (Hz of the
-# stroke/accel frames), stop_stroke (1: no stroke frames), bad_crc (1: stroke frames with a
+# stroke/accel frames), decel (m/s^2: the speed sent falls at this rate from the moment it is set,
+# down to 0; 0 returns to "speed"), stop_stroke (1: no stroke frames), bad_crc (1: stroke frames with a
 # wrong CRC), freeze_counter (1: stroke counters stop), stop_all (1: send nothing).
 import math
 import os
@@ -124,13 +125,14 @@ def read_ctrl(path, ctrl):
 def feed(iface, ctrl_path):
     s = open_sock(iface)
     ctrl = {"stroke_f": 20.0, "stroke_r": 8.0, "speed": 20.0, "brake": 0, "mode": 15,
-            "rate": 25, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0}
+            "rate": 25, "decel": 0, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0}
     read_ctrl(ctrl_path, ctrl)
     cnt = {"f": 0, "r": 0, "v": 0, "m": 0}
     t0 = time.monotonic()
     n = 0
     next_ctrl = 0.0
     events = open(ctrl_path + ".events", "a", buffering=1)
+    decel_t0 = None
     while True:
         now = time.monotonic()
         if now >= next_ctrl:
@@ -140,6 +142,10 @@ def feed(iface, ctrl_path):
                 if old.get(k) != v:
                     events.write(f"{k}={v:g} {time.time():.6f}\n")
             next_ctrl = now + 0.02
+            if ctrl["decel"] > 0 and decel_t0 is None:
+                decel_t0 = now
+            elif ctrl["decel"] <= 0:
+                decel_t0 = None
         period = 1.0 / ctrl["rate"]
         t = now - t0
         if not ctrl["stop_all"]:
@@ -154,7 +160,10 @@ def feed(iface, ctrl_path):
                     cnt["r"] = (cnt["r"] + 1) % 15
             send(s, accel(0.2 * math.sin(2 * math.pi * 2 * t), 0.2 * math.cos(2 * math.pi * 2 * t)))
             if n % 2 == 0:
-                send(s, speed(ctrl["speed"], cnt["v"]))
+                v = ctrl["speed"]
+                if decel_t0 is not None:
+                    v = max(0.0, v - ctrl["decel"] * 3.6 * (now - decel_t0))
+                send(s, speed(v, cnt["v"]))
                 cnt["v"] = (cnt["v"] + 1) % 15
                 send(s, brake(ctrl["brake"]))
                 send(s, damper_status(10, 10))
