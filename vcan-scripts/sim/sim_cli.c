@@ -313,7 +313,7 @@ out_road:
 	return rc < 0 ? 1 : 0;
 }
 
-static int load_dbc(const char *path, struct dbc_db **ret)
+int sim_cli_load_dbc(const char *prog, const char *path, struct dbc_db **ret)
 {
 	struct dbc_report rep;
 	char *text;
@@ -321,13 +321,13 @@ static int load_dbc(const char *path, struct dbc_db **ret)
 
 	rc = sim_kv_read_file(path, &text);
 	if (rc < 0) {
-		fprintf(stderr, "scooter-sim: '%s': %s\n", path, strerror(-rc));
+		fprintf(stderr, "%s: '%s': %s\n", prog, path, strerror(-rc));
 		return rc;
 	}
 	rc = dbc_parse(text, strlen(text), NULL, ret, &rep);
 	if (rc < 0)
-		fprintf(stderr, "scooter-sim: %s:%u:%u: %s\n", path, rep.error.line,
-			rep.error.column, rep.error.text);
+		fprintf(stderr, "%s: %s:%u:%u: %s\n", prog, path, rep.error.line, rep.error.column,
+			rep.error.text);
 	dbc_report_free(&rep);
 	free(text);
 	return rc;
@@ -346,7 +346,7 @@ static int run_bus(const struct cli_args *a)
 	struct dbc_db *db;
 	int rc;
 
-	if (load_dbc(a->dbc, &db) < 0)
+	if (sim_cli_load_dbc("scooter-sim", a->dbc, &db) < 0)
 		return 1;
 	if (load(a, &sc, &vp)) {
 		dbc_free(db);

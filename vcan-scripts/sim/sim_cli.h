@@ -11,4 +11,10 @@
 /* Returns the process exit status: 0 ok, 1 run or file error, 2 usage. */
 int sim_cli_main(int argc, char **argv);
 
+struct dbc_db;
+/* Reads and parses the DBC file at `path` into *ret (free with dbc_free). Returns 0 or -errno;
+ * on failure one line prefixed with `prog` on stderr says why (file:line:column for a parse
+ * error). */
+int sim_cli_load_dbc(const char *prog, const char *path, struct dbc_db **ret);
+
 #endif /* SUSPD_SIM_CLI_H */

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "dbc/dbc.h"
+#include "sim/sim_cli.h"
 #include "sim/sim_frames.h"
 #include "sim/sim_kv.h"
 
@@ -66,26 +67,6 @@ static int open_can(const char *iface)
 out_close:
 	close(fd);
 	return -errno;
-}
-
-static int load_dbc(const char *path, struct dbc_db **ret)
-{
-	struct dbc_report rep;
-	char *text;
-	int rc;
-
-	rc = sim_kv_read_file(path, &text);
-	if (rc < 0) {
-		fprintf(stderr, "stroke_drive: '%s': %s\n", path, strerror(-rc));
-		return rc;
-	}
-	rc = dbc_parse(text, strlen(text), NULL, ret, &rep);
-	if (rc < 0)
-		fprintf(stderr, "stroke_drive: %s:%u:%u: %s\n", path, rep.error.line,
-			rep.error.column, rep.error.text);
-	dbc_report_free(&rep);
-	free(text);
-	return rc;
 }
 
 static void sensors_at(struct sim_sensors *s, uint64_t t_us, bool deep)
@@ -165,7 +146,7 @@ int main(int argc, char **argv)
 	}
 	secs = strtod(argv[3], NULL);
 	toggle = strtoul(argv[4], NULL, 10);
-	if (load_dbc(argv[2], &db) < 0)
+	if (sim_cli_load_dbc("stroke_drive", argv[2], &db) < 0)
 		return 1;
 	memset(&err, 0, sizeof(err));
 	if (sim_frames_init(&fr, db, &err) < 0) {
