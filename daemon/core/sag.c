@@ -430,6 +430,7 @@ void sag_est_break(struct sag_est *e)
 	still_reset(e);
 	block_reset(e);
 	e->have_time = false;
+	e->have_vel = false;
 }
 
 static void feed_riding(struct sag_est *e, const struct sag_est_params *p, uint64_t t_us, double x)
@@ -483,9 +484,35 @@ static void feed_standstill(struct sag_est *e, const struct sag_est_params *p, u
 	e->recorded = true;
 }
 
+/*
+ * The velocity the settle logic judges: the sample's, through two first-order low-passes of
+ * SAG_VEL_SMOOTH_US each. A stroke sensor's noise, differentiated at its frame rate, is
+ * several mm/s (0.05 mm at 500 Hz through a 50 Hz derivative is about 8 mm/s RMS on a rear
+ * wheel at leverage 2), more than the 5 mm/s that counts as still, so the raw velocity would
+ * never stay still long enough; smoothed, that noise is below 0.5 mm/s while a rider's push
+ * (about 3 Hz) keeps two thirds of its speed.
+ */
+static double smooth_velocity(struct sag_est *e, uint64_t dt_us, double v)
+{
+	double k;
+
+	if (!e->have_vel) {
+		e->vel_f1_m_per_s = e->vel_f2_m_per_s = v;
+		e->have_vel = true;
+		return v;
+	}
+	k = 1.0 - exp(-(double)dt_us / (double)SAG_VEL_SMOOTH_US);
+	e->vel_f1_m_per_s += (v - e->vel_f1_m_per_s) * k;
+	e->vel_f2_m_per_s += (e->vel_f1_m_per_s - e->vel_f2_m_per_s) * k;
+	return e->vel_f2_m_per_s;
+}
+
 void sag_est_feed(struct sag_est *e, const struct sag_est_params *p, uint64_t t_us, double travel_m,
 		  double velocity_m_per_s, double speed_kph, bool brake, double decel_m_per_s2)
 {
+	uint64_t dt_us = e->have_time && t_us >= e->last_us ? t_us - e->last_us : 0;
+	double ride_min_kph;
+
 	/* A gap or a step back in time: the settle and block in progress mean nothing. */
 	if (e->have_time && (t_us < e->last_us || t_us - e->last_us > 1000000))
 		sag_est_break(e);
@@ -495,6 +522,7 @@ void sag_est_feed(struct sag_est *e, const struct sag_est_params *p, uint64_t t_
 		sag_est_break(e);
 		return;
 	}
+	velocity_m_per_s = smooth_velocity(e, dt_us, velocity_m_per_s);
 	if (speed_kph < p->standstill_kph) {
 		block_reset(e);
 		feed_standstill(e, p, t_us, travel_m, velocity_m_per_s);
@@ -503,7 +531,9 @@ void sag_est_feed(struct sag_est *e, const struct sag_est_params *p, uint64_t t_
 	e->last_dir = 0;
 	e->recorded = false;
 	still_reset(e);
-	if (speed_kph >= p->ride_min_kph && !brake &&
+	/* A block under way survives speed noise around the threshold (riding at 10 km/h). */
+	ride_min_kph = p->ride_min_kph - (e->block_n ? SAG_RIDE_HYST_KPH : 0.0);
+	if (speed_kph >= ride_min_kph && !brake &&
 	    fabs(decel_m_per_s2) < p->ride_max_decel_m_per_s2)
 		feed_riding(e, p, t_us, travel_m);
 	else

@@ -224,8 +224,15 @@ struct sag_est {
 	uint32_t block_n;
 	bool have_time;
 	uint64_t last_us;
+	bool have_vel; /* the smoothed velocity below is started */
+	double vel_f1_m_per_s, vel_f2_m_per_s;
 	double wheel_travel_m;
 };
+
+/* Time constant of each of the two low-passes on the velocity the settle logic judges. */
+#define SAG_VEL_SMOOTH_US 40000
+/* Once a riding block is under way, it goes on down to ride_min_kph minus this. */
+#define SAG_RIDE_HYST_KPH 0.5
 
 /* Start empty, for an axle of wheel_travel_m full travel (used to tell free from rider sag). */
 void sag_est_init(struct sag_est *e, double wheel_travel_m);
@@ -235,7 +242,10 @@ void sag_est_break(struct sag_est *e);
 
 /*
  * Feed one sample of one axle: time, wheel travel (m), its velocity (m/s), vehicle speed
- * (km/h), brake active and deceleration (m/s^2, positive when slowing).
+ * (km/h), brake active and deceleration (m/s^2, positive when slowing). Still and moving
+ * (settle_speed, move_speed) are judged on the velocity smoothed by two low-passes of
+ * SAG_VEL_SMOOTH_US (sensor noise differentiated is larger than settle_speed); a riding block
+ * starts at ride_min_kph and goes on down to ride_min_kph - SAG_RIDE_HYST_KPH.
  */
 void sag_est_feed(struct sag_est *e, const struct sag_est_params *p, uint64_t t_us, double travel_m,
 		  double velocity_m_per_s, double speed_kph, bool brake, double decel_m_per_s2);

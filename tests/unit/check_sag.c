@@ -351,6 +351,91 @@ START_TEST(test_estimator_riding)
 }
 END_TEST
 
+/* A deterministic noise in -1..1 (the sum of three uniforms, roughly Gaussian, sigma 0.5). */
+static double noise(uint32_t *st)
+{
+	double sum = 0.0;
+
+	for (int k = 0; k < 3; k++) {
+		*st = *st * 1664525u + 1013904223u;
+		sum += (double)(*st >> 8) / 16777216.0 - 0.5;
+	}
+	return sum * 2.0 / 3.0;
+}
+
+/*
+ * Standstill with a noisy sensor at 500 Hz: 0.1 mm of noise differentiated per sample is tens
+ * of mm/s, far above settle_speed; the smoothed velocity still sees the settles, from both
+ * sides, at the true position.
+ */
+START_TEST(test_estimator_noisy_standstill)
+{
+	struct sag_est_params p = sag_est_params_default();
+	struct sag_est e;
+	struct sag_estimate st;
+	uint32_t rng = 7;
+	double x_prev = 0.020, raw_peak = 0.0;
+	uint64_t t = 0;
+
+	sag_est_init(&e, 70 * MM);
+	for (int k = 0; k < 6; k++) {
+		/* released from 12 mm below or above: a damped 3 Hz return to 20 mm */
+		double a = (k % 2 ? -12.0 : 12.0) * MM;
+
+		for (int i = 0; i < 1250; i++) {
+			double ts = i * 0.002;
+			double x = 0.020 + a * exp(-5.0 * ts) * cos(2.0 * M_PI * 3.0 * ts) +
+				   0.1 * MM * noise(&rng);
+			double v = (x - x_prev) / 0.002;
+
+			if (ts > 1.5 && fabs(v) > raw_peak)
+				raw_peak = fabs(v);
+			x_prev = x;
+			t += 2000;
+			sag_est_feed(&e, &p, t, x, v, 0.0, false, 0.0);
+		}
+	}
+	ck_assert_double_gt(raw_peak, 10.0 * p.settle_speed_m_per_s);
+	st = sag_est_rider_standstill(&e, &p);
+	ck_assert(st.valid);
+	ck_assert_uint_ge(e.rider_from_comp.n, 2);
+	ck_assert_uint_ge(e.rider_from_ext.n, 2);
+	ck_assert_double_eq_tol(st.sag_m / MM, 20.0, 0.05);
+}
+END_TEST
+
+/* Riding at the threshold speed: noise around ride_min_kph does not break every block. */
+START_TEST(test_estimator_riding_at_threshold)
+{
+	struct sag_est_params p = sag_est_params_default();
+	struct sag_est e;
+	uint64_t t = 0;
+	int i;
+
+	sag_est_init(&e, 80 * MM);
+	for (i = 0; i < 1000; i++) {
+		t += 10000;
+		sag_est_feed(&e, &p, t, 0.022, 0.0, p.ride_min_kph + (i % 2 ? 0.05 : -0.05), false,
+			     0.0);
+	}
+	ck_assert_uint_ge(sag_est_riding(&e, &p).n, 4);
+	/* but a block does not start below the threshold, nor go on below the hysteresis */
+	sag_est_init(&e, 80 * MM);
+	for (i = 0; i < 1000; i++) {
+		t += 10000;
+		sag_est_feed(&e, &p, t, 0.022, 0.0, p.ride_min_kph - 0.05, false, 0.0);
+	}
+	ck_assert_uint_eq(sag_est_riding(&e, &p).n, 0);
+	for (i = 0; i < 1000; i++) {
+		t += 10000;
+		sag_est_feed(&e, &p, t, 0.022, 0.0,
+			     i % 2 ? p.ride_min_kph : p.ride_min_kph - SAG_RIDE_HYST_KPH - 0.01,
+			     false, 0.0);
+	}
+	ck_assert_uint_eq(sag_est_riding(&e, &p).n, 0);
+}
+END_TEST
+
 START_TEST(test_stat_cap)
 {
 	struct sag_stat s = { 0 };
@@ -510,6 +595,8 @@ static Suite *sag_suite(void)
 	tc = tcase_create("estimator");
 	tcase_add_test(tc, test_estimator_standstill);
 	tcase_add_test(tc, test_estimator_riding);
+	tcase_add_test(tc, test_estimator_noisy_standstill);
+	tcase_add_test(tc, test_estimator_riding_at_threshold);
 	tcase_add_test(tc, test_stat_cap);
 	tcase_add_test(tc, test_est_params_check);
 	suite_add_tcase(s, tc);

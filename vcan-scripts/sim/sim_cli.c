@@ -20,6 +20,7 @@
 #include "sim/sim_road.h"
 #include "sim/sim_scenario.h"
 #include "sim/sim_sweep.h"
+#include "sim/sim_truth.h"
 #include "sim/sim_validate.h"
 #include "sim/sim_vehicle.h"
 
@@ -52,7 +53,8 @@ static void usage(FILE *f)
 		"KPH]\n"
 		"                        [--class A-H] [--seed N]\n"
 		"  sweep       every fixed setting 0..1 in N steps (default 9) and the core:\n"
-		"              a table and the core's gains against the best fixed setting\n");
+		"              a table and the core's gains against the best fixed setting\n"
+		"       scooter-sim truth [--quick] [--dir DIR]   the advisory against truth\n");
 }
 
 static int parse_args(int argc, char **argv, struct cli_args *a)
@@ -433,6 +435,8 @@ int sim_cli_main(int argc, char **argv)
 		printf("validate: %s\n", bad ? "FAILED" : "all checks passed");
 		return bad ? 1 : 0;
 	}
+	if (argc >= 2 && strcmp(argv[1], "truth") == 0)
+		return sim_truth_main(argc - 1, argv + 1, stdout, stderr);
 	if (argc < 2 || (strcmp(argv[1], "offline") != 0 && strcmp(argv[1], "bus") != 0 &&
 			 strcmp(argv[1], "sweep") != 0)) {
 		usage(stderr);

@@ -1,0 +1,202 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * sim_truth: the verdict logic (sag tolerance at its boundary, a missing estimate, exact and
+ * one-off classes against the 80 % share, a class two off, skipped segments, nothing judged)
+ * and a real subset: a standstill with the rider on and a ride over classes A, C and E at
+ * 20 km/h, advisory and core fed as the daemon feeds them, within the criteria; the truth
+ * command's usage errors.
+ */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "sim/sim_truth.h"
+
+static struct sim_truth_run run;
+
+static struct sim_truth_result result(double err_front_mm, double err_rear_mm)
+{
+	struct sim_truth_result r = { .true_sag_mm = { 8.0, 20.0 } };
+
+	r.rider[0] = (struct sag_estimate){ .valid = true, .sag_m = (8.0 + err_front_mm) * 1e-3 };
+	r.rider[1] = (struct sag_estimate){ .valid = true, .sag_m = (20.0 + err_rear_mm) * 1e-3 };
+	return r;
+}
+
+static void add_seg(struct sim_truth_result *r, int true_cls, int est_cls, double judged_s)
+{
+	r->seg[r->n_seg++] = (struct sim_truth_seg){ .length_m = 100.0,
+						     .true_class = true_cls,
+						     .est_class = est_cls,
+						     .judged_s = judged_s };
+}
+
+START_TEST(test_verdict_sag)
+{
+	struct sim_truth_verdict v;
+	struct sim_truth_result r = result(0.99, -0.99);
+
+	add_seg(&r, 2, 2, 5.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(sim_truth_verdict_finish(&v));
+	ck_assert_double_eq_tol(v.sag_worst_mm, 0.99, 1e-9);
+	{
+		char buf[512] = "";
+		FILE *f = fmemopen(buf, sizeof(buf), "w");
+
+		ck_assert_ptr_nonnull(f);
+		sim_truth_print_verdict(f, &v);
+		fclose(f);
+		ck_assert_msg(strstr(buf, "sag within 1.0 mm 2/2") && strstr(buf, "; PASS\n"), "%s",
+			      buf);
+	}
+	/* 1.01 mm off fails */
+	r = result(0.0, 1.01);
+	add_seg(&r, 2, 2, 5.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(!sim_truth_verdict_finish(&v));
+	ck_assert_uint_eq(v.sag_ok, 1);
+	/* no estimate on an axle fails, and the worst is infinite */
+	r = result(0.0, 0.0);
+	r.rider[1].valid = false;
+	add_seg(&r, 2, 2, 5.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(!sim_truth_verdict_finish(&v));
+	ck_assert(isinf(v.sag_worst_mm));
+}
+END_TEST
+
+START_TEST(test_verdict_classes)
+{
+	struct sim_truth_verdict v;
+	struct sim_truth_result r = result(0.0, 0.0);
+	int k;
+
+	/* 8 exact, 2 one off: 80 % exactly passes */
+	for (k = 0; k < 8; k++)
+		add_seg(&r, k % 5, k % 5, 3.0);
+	add_seg(&r, 3, 2, 3.0);
+	add_seg(&r, 1, 2, 3.0);
+	/* too short to judge: skipped, whatever it says */
+	add_seg(&r, 4, 0, 0.5);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(sim_truth_verdict_finish(&v));
+	ck_assert_uint_eq(v.segs, 10);
+	ck_assert_uint_eq(v.exact, 8);
+	ck_assert_uint_eq(v.near, 10);
+	ck_assert_uint_eq(v.skipped, 1);
+	ck_assert_int_eq(v.worst_class_off, 1);
+	/* a third one off: 8 of 11 = 73 % fails */
+	add_seg(&r, 0, 1, 3.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(!sim_truth_verdict_finish(&v));
+	/* one segment two classes off fails, however many are exact */
+	r = result(0.0, 0.0);
+	for (k = 0; k < 12; k++)
+		add_seg(&r, 2, 2, 3.0);
+	add_seg(&r, 2, 4, 3.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(!sim_truth_verdict_finish(&v));
+	ck_assert_int_eq(v.worst_class_off, 2);
+	/* judged but never estimated counts as far off */
+	r = result(0.0, 0.0);
+	add_seg(&r, 2, -1, 3.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(!sim_truth_verdict_finish(&v));
+	/* nothing judged at all is no pass */
+	r = result(0.0, 0.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert(!sim_truth_verdict_finish(&v));
+}
+END_TEST
+
+/* Classes A, C, E (120 m each) at 20 km/h after a standstill with the rider on. */
+START_TEST(test_real_subset)
+{
+	static const char text[] = "vehicle = escooter\nseed = 1\nlength_m = 360\n"
+				   "temperature_c = 25\nspeed 0 20\nroad iso A 0 120 100\n"
+				   "road iso C 120 120 101\nroad iso E 240 120 102\n";
+	struct sim_vehicle_params vp;
+	struct sim_truth_verdict v;
+	struct sim_err err = { 0 };
+	struct sim_scenario sc;
+
+	ck_assert_msg(sim_scenario_parse(text, NULL, &sc, &err) == 0, "%d: %s", err.line, err.msg);
+	ck_assert_int_eq(sim_scenario_build(&sc), 0);
+	sim_vehicle_params_escooter(&vp);
+	/* the advisory knows the vehicle's springs and travels */
+	struct adv_params ap = sim_truth_adv_params(&vp);
+
+	ck_assert_double_eq_tol(ap.setup[1].model.wheel_travel_m, vp.axle[1].spring.wheel_travel_m,
+				1e-12);
+	ck_assert_int_eq(adv_params_check(&ap, NULL, 0), 0);
+	ck_assert_int_eq(sim_truth_ride(&run, &sc, &vp, true, 1), 0);
+	sim_scenario_free(&sc);
+	sim_truth_print(stdout, "check_sim_truth", &run.res);
+	/* the rear sits at 27.7 %: its standstill estimate exists and is within the tolerance */
+	ck_assert(run.res.standstill[1].valid);
+	ck_assert_uint_ge(run.res.standstill[1].n, 4);
+	ck_assert_double_le(fabs(run.res.standstill[1].sag_m * 1e3 - run.res.true_sag_mm[1]),
+			    SIM_TRUTH_SAG_TOL_MM);
+	/* steady riding on the smooth segment gave riding estimates on both axles */
+	ck_assert(run.res.riding[0].valid && run.res.riding[1].valid);
+	ck_assert_uint_eq(run.res.n_seg, 3);
+	for (size_t k = 0; k < run.res.n_seg; k++)
+		ck_assert_double_ge(run.res.seg[k].judged_s, 10.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &run.res);
+	ck_assert(sim_truth_verdict_finish(&v));
+	ck_assert_uint_eq(v.segs, 3);
+	ck_assert_uint_eq(v.exact, 3);
+}
+END_TEST
+
+START_TEST(test_usage)
+{
+	char a0[] = "truth", a1[] = "--nope", a2[] = "extra";
+	char *bad_opt[] = { a0, a1, NULL };
+	char *bad_arg[] = { a0, a2, NULL };
+	FILE *null = fopen("/dev/null", "w");
+
+	ck_assert_ptr_nonnull(null);
+	ck_assert_int_eq(sim_truth_main(2, bad_opt, null, null), 2);
+	ck_assert_int_eq(sim_truth_main(2, bad_arg, null, null), 2);
+	fclose(null);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+	Suite *s = suite_create("sim_truth");
+	TCase *tc = tcase_create("verdict");
+
+	tcase_add_test(tc, test_verdict_sag);
+	tcase_add_test(tc, test_verdict_classes);
+	tcase_add_test(tc, test_usage);
+	suite_add_tcase(s, tc);
+	tc = tcase_create("ride");
+	tcase_add_test(tc, test_real_subset);
+	tcase_set_timeout(tc, 120);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *r = srunner_create(suite());
+	int failed;
+
+	srunner_run_all(r, CK_NORMAL);
+	failed = srunner_ntests_failed(r);
+	srunner_free(r);
+	return failed ? 1 : 0;
+}

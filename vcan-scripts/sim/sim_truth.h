@@ -1,0 +1,120 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The advisory checked against the simulator's ground truth (issue #6): a ride with the real
+ * control core in the loop (sim_ctl) whose conditioned output feeds the advisory (core/adv)
+ * exactly as suspd_feed_adv() does, preceded by a standstill with the rider on (pushed down
+ * and lifted, then released, as a rider would); afterwards the advisory's rider sag per axle
+ * is compared with the vehicle's true static sag and the core's road-class estimate with the
+ * true class of every random road segment.
+ *
+ * Criteria (sim_truth_verdict): every run has a sag estimate on both axles within
+ * SIM_TRUTH_SAG_TOL_MM of the truth; over all judged segments the class is exact in at least
+ * SIM_TRUTH_EXACT_FRAC of them and never more than one class off.
+ *
+ * A segment is judged over the part ridden after SIM_TRUTH_SETTLE_TAU averaging times of the
+ * estimator (rough_tau_s of the core's parameters) from its start, up to its end; its estimate
+ * is the class the core reported for the longest time there. Segments whose judged part is
+ * shorter than SIM_TRUTH_MIN_JUDGE_S are not judged (counted as skipped).
+ *
+ * Owns the caller's struct sim_truth_run (large: keep it off small stacks). No I/O except
+ * sim_truth_print and sim_truth_main, which write to the stream they are given.
+ */
+#ifndef SUSPD_SIM_TRUTH_H
+#define SUSPD_SIM_TRUTH_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "core/adv.h"
+#include "sim/sim_ctl.h"
+#include "sim/sim_scenario.h"
+#include "sim/sim_vehicle.h"
+
+#define SIM_TRUTH_SAG_TOL_MM  1.0
+#define SIM_TRUTH_EXACT_FRAC  0.80
+#define SIM_TRUTH_SETTLE_TAU  3.0
+#define SIM_TRUTH_MIN_JUDGE_S 1.0
+#define SIM_TRUTH_SEGS_MAX    16
+/* Standstill: releases from a push down and from a lift, each held this long. */
+#define SIM_TRUTH_RELEASES	6
+#define SIM_TRUTH_RELEASE_S	2.5
+#define SIM_TRUTH_PUSH_MM	12.0
+#define SIM_TRUTH_CLASS_UNKNOWN 8 /* index of the "no estimate" bin */
+
+/* One random road segment's verdict. */
+struct sim_truth_seg {
+	double start_m, length_m;
+	int true_class;	 /* 0 = A */
+	int est_class;	 /* class held longest over the judged part; -1 none / not judged */
+	double judged_s; /* time judged */
+	double class_s[SIM_TRUTH_CLASS_UNKNOWN + 1]; /* time per reported class, last: unknown */
+	double gd_sum_m3_s; /* time integral of the core's G_d(n0) estimate while judged */
+};
+
+/* One run's result. */
+struct sim_truth_result {
+	double true_sag_mm[SIM_AXLES];
+	struct sag_estimate rider[SIM_AXLES];	   /* what the advice uses */
+	struct sag_estimate standstill[SIM_AXLES]; /* its parts */
+	struct sag_estimate riding[SIM_AXLES];
+	size_t n_seg;
+	struct sim_truth_seg seg[SIM_TRUTH_SEGS_MAX];
+};
+
+struct sim_truth_run {
+	struct sim_ctl ctl;
+	struct adv_state adv;
+	const struct sim_scenario *sc;
+	uint64_t t_offset_us; /* simulated time of the ride's start after the standstill */
+	bool brake_on;
+	uint64_t last_us;
+	double tau_s;
+	struct sim_truth_result res;
+};
+
+/*
+ * The advisory parameters for vehicle vp: adv_params_default() with each axle's spring model
+ * (and so its wheel travel) taken from the vehicle.
+ */
+struct adv_params sim_truth_adv_params(const struct sim_vehicle_params *vp);
+
+/*
+ * Ride sc (profiles built) with vehicle vp: standstill_s > 0 first stands with the rider on
+ * for SIM_TRUTH_RELEASES releases (alternately from a push down and from a lift), then the
+ * ride. Fills r->res. Returns 0, -EINVAL (bad parameters) or the error of the run.
+ */
+int sim_truth_ride(struct sim_truth_run *r, const struct sim_scenario *sc,
+		   const struct sim_vehicle_params *vp, bool standstill, uint64_t noise_seed);
+
+/* Pooled verdict over results. */
+struct sim_truth_verdict {
+	uint32_t runs, sag_checked, sag_ok;
+	double sag_worst_mm; /* largest |estimate - truth| over runs and axles; +inf if missing */
+	uint32_t segs, exact, near, skipped;
+	int worst_class_off; /* largest |est - true| over judged segments */
+	bool pass;
+};
+
+void sim_truth_verdict_init(struct sim_truth_verdict *v);
+
+/* Add one result (its sag and its judged segments). */
+void sim_truth_verdict_add(struct sim_truth_verdict *v, const struct sim_truth_result *res);
+
+/* Apply the criteria to what was added: sets and returns v->pass. No segment judged fails. */
+bool sim_truth_verdict_finish(struct sim_truth_verdict *v);
+
+/* A result's rows (sag per axle, one per segment) prefixed by label. */
+void sim_truth_print(FILE *f, const char *label, const struct sim_truth_result *res);
+
+/* The final line: "truth: sag worst ... ; road class exact N/M (P %) ...; PASS|FAIL". */
+void sim_truth_print_verdict(FILE *f, const struct sim_truth_verdict *v);
+
+/*
+ * `scooter-sim truth [--dir SCENARIO_DIR] [--quick]`: the shipped truth matrix (truth-*.scn,
+ * speeds 10-45 km/h, several seeds) with rows on out and errors on err. Returns the exit
+ * status: 0 pass, 1 criteria failed or a run failed, 2 usage.
+ */
+int sim_truth_main(int argc, char **argv, FILE *out, FILE *err);
+
+#endif /* SUSPD_SIM_TRUTH_H */
