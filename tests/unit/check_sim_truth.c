@@ -170,6 +170,13 @@ START_TEST(test_usage)
 	ck_assert_ptr_nonnull(null);
 	ck_assert_int_eq(sim_truth_main(2, bad_opt, null, null), 2);
 	ck_assert_int_eq(sim_truth_main(2, bad_arg, null, null), 2);
+	/* one scenario that cannot be read: a run failure, status 1 */
+	{
+		char a3[] = "--scenario", a4[] = "/nonexistent/x.scn";
+		char *missing[] = { a0, a3, a4, NULL };
+
+		ck_assert_int_eq(sim_truth_main(3, missing, null, null), 1);
+	}
 	fclose(null);
 }
 END_TEST

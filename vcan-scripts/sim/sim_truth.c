@@ -310,8 +310,9 @@ static const char *const truth_scenarios[] = { "truth-classes.scn", "truth-rough
 static const double truth_speeds_kph[] = { 10.0, 20.0, 30.0, 45.0 };
 static const uint64_t truth_seeds[] = { 1, 2, 3 };
 
-static int truth_one(const char *path, double kph, uint64_t seed, FILE *out, FILE *err,
-		     struct sim_truth_verdict *v)
+/* kph 0 keeps the scenario's speed profile and seed 0 its seeds. */
+static int truth_one(const char *path, double kph, uint64_t seed, bool standstill, bool report,
+		     FILE *out, FILE *err, struct sim_truth_verdict *v)
 {
 	static struct sim_truth_run run;
 	struct sim_vehicle_params vp;
@@ -325,26 +326,39 @@ static int truth_one(const char *path, double kph, uint64_t seed, FILE *out, FIL
 		fprintf(err, "scooter-sim: %s:%d: %s\n", path, e.line, e.msg);
 		return rc;
 	}
-	sc.seed = seed;
-	for (size_t i = 0; i < sc.road.n; i++)
-		sc.road.seg[i].seed = seed * 100 + i;
-	rc = sim_scenario_set_speed(&sc, kph);
+	if (seed) {
+		sc.seed = seed;
+		for (size_t i = 0; i < sc.road.n; i++)
+			sc.road.seg[i].seed = seed * 100 + i;
+	}
+	rc = kph > 0.0 ? sim_scenario_set_speed(&sc, kph) : 0;
 	if (rc == 0)
 		rc = sim_vehicle_params_load(sc.vehicle, &vp, &e);
 	if (rc == 0)
 		rc = sim_scenario_build(&sc);
 	if (rc == 0)
-		rc = sim_truth_ride(&run, &sc, &vp, true, seed);
+		rc = sim_truth_ride(&run, &sc, &vp, standstill, seed ? seed : sc.seed);
 	if (rc < 0) {
 		fprintf(err, "scooter-sim: truth %s at %g km/h, seed %llu: %s\n", path, kph,
 			(unsigned long long)seed, strerror(-rc));
 	} else {
 		const char *base = strrchr(path, '/');
 
-		snprintf(label, sizeof(label), "%s %2.0fkph s%llu", base ? base + 1 : path, kph,
-			 (unsigned long long)seed);
+		if (kph > 0.0)
+			snprintf(label, sizeof(label), "%s %2.0fkph s%llu", base ? base + 1 : path,
+				 kph, (unsigned long long)seed);
+		else
+			snprintf(label, sizeof(label), "%s", base ? base + 1 : path);
 		sim_truth_print(out, label, &run.res);
 		sim_truth_verdict_add(v, &run.res);
+		if (report) {
+			static char text[8192];
+			struct adv_report rep;
+
+			adv_report(&run.adv, &rep);
+			adv_report_text(&rep, text, sizeof(text));
+			fprintf(out, "advisory report:\n%s", text);
+		}
 	}
 	sim_scenario_free(&sc);
 	return rc;
@@ -355,11 +369,13 @@ int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 	static const struct option opts[] = {
 		{ "dir", required_argument, NULL, 'd' },
 		{ "quick", no_argument, NULL, 'q' },
+		{ "scenario", required_argument, NULL, 's' },
+		{ "no-standstill", no_argument, NULL, 'n' },
 		{ NULL, 0, NULL, 0 },
 	};
-	const char *dir = "vcan-scripts/scenarios";
+	const char *dir = "vcan-scripts/scenarios", *one = NULL;
 	struct sim_truth_verdict v;
-	bool quick = false;
+	bool quick = false, standstill = true;
 	char path[512];
 	int c;
 
@@ -370,6 +386,10 @@ int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 			dir = optarg;
 		} else if (c == 'q') {
 			quick = true;
+		} else if (c == 's') {
+			one = optarg;
+		} else if (c == 'n') {
+			standstill = false;
 		} else {
 			fprintf(err,
 				"scooter-sim truth: unknown option '%s'\n"
@@ -383,6 +403,13 @@ int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 		return 2;
 	}
 	sim_truth_verdict_init(&v);
+	if (one) {
+		if (truth_one(one, 0.0, 0, standstill, true, out, err, &v) < 0)
+			return 1;
+		sim_truth_verdict_finish(&v);
+		sim_truth_print_verdict(out, &v);
+		return v.pass ? 0 : 1;
+	}
 	for (size_t s = 0; s < sizeof(truth_scenarios) / sizeof(truth_scenarios[0]); s++)
 		for (size_t k = 0; k < sizeof(truth_speeds_kph) / sizeof(truth_speeds_kph[0]); k++)
 			for (size_t i = 0; i < (quick ? 1 : sizeof(truth_seeds) / sizeof(uint64_t));
@@ -390,8 +417,8 @@ int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 				if (quick && k != 0 && k != 3)
 					continue;
 				snprintf(path, sizeof(path), "%s/%s", dir, truth_scenarios[s]);
-				if (truth_one(path, truth_speeds_kph[k], truth_seeds[i], out, err,
-					      &v) < 0)
+				if (truth_one(path, truth_speeds_kph[k], truth_seeds[i], true,
+					      false, out, err, &v) < 0)
 					return 1;
 			}
 	sim_truth_verdict_finish(&v);

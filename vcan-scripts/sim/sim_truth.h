@@ -112,8 +112,10 @@ void sim_truth_print_verdict(FILE *f, const struct sim_truth_verdict *v);
 
 /*
  * `scooter-sim truth [--dir SCENARIO_DIR] [--quick]`: the shipped truth matrix (truth-*.scn,
- * speeds 10-45 km/h, several seeds) with rows on out and errors on err. Returns the exit
- * status: 0 pass, 1 criteria failed or a run failed, 2 usage.
+ * speeds 10-45 km/h, seeds 1-3; --quick: seed 1 at 10 and 45 km/h) with rows on out and errors
+ * on err. `scooter-sim truth --scenario FILE [--no-standstill]`: one ride of FILE as it is
+ * (its speeds and seeds), the rows and the advisory's full report (adv_report_text).
+ * Returns the exit status: 0 pass, 1 criteria failed or a run failed, 2 usage.
  */
 int sim_truth_main(int argc, char **argv, FILE *out, FILE *err);
 
