@@ -152,6 +152,23 @@ int adv_init(struct adv_state *st, const struct adv_params *p)
 	return 0;
 }
 
+int adv_set_params(struct adv_state *st, const struct adv_params *p)
+{
+	int i;
+
+	if (adv_params_check(p, NULL, 0))
+		return -EINVAL;
+	for (i = 0; i < ADV_AXLES; i++)
+		if (p->setup[i].model.wheel_travel_m != st->p.setup[i].model.wheel_travel_m)
+			return adv_init(st, p) == 0 ? 1 : -EINVAL;
+	st->p = *p;
+	st->p.diag = effective_diag(p);
+	for (i = 0; i < ADV_AXLES; i++)
+		sag_est_break(&st->est[i]);
+	diag_break(&st->diag);
+	return 0;
+}
+
 /*
  * Bounds of a plausible conditioned sample; anything outside is treated as invalid (travel,
  * velocity) or unknown (speed, oil temperature), or as no deceleration, so that nothing absurd

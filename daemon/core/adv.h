@@ -92,6 +92,15 @@ int adv_init(struct adv_state *st, const struct adv_params *p);
 bool adv_feed(struct adv_state *st, const struct adv_sample *s);
 
 /*
+ * Apply new parameters (a configuration reload). Returns 0 when p has the same wheel travel on
+ * both axles as the running ones: the learned statistics, histograms, counts and a guided
+ * procedure in progress are kept (only the transient tracking restarts); 1 when a travel
+ * changed: st restarts with nothing learned (histograms in % of another travel would lie);
+ * -EINVAL when p does not check (st untouched).
+ */
+int adv_set_params(struct adv_state *st, const struct adv_params *p);
+
+/*
  * A service request (guided sag procedure) received at t_us; the vehicle speed is that of the
  * last sample (no sample yet counts as moving). Returns the response code to send.
  */

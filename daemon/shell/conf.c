@@ -18,53 +18,8 @@
 
 #include "core/e2e.h"
 #include "shell/cansock.h"
-
-enum conf_type {
-	CONF_T_STR,
-	CONF_T_U8,
-	CONF_T_U32,
-	CONF_T_INT,
-	CONF_T_MS,  /* a number of ms in the file, uint32_t µs in the struct */
-	CONF_T_DBL, /* int or float */
-	CONF_T_BOOL,
-	CONF_T_ENUM,	 /* a string from names[], stored as uint8_t index */
-	CONF_T_OVERLAYS, /* array of overlay names -> uint32_t CTL_REASON_* bits */
-	CONF_T_BIND,	 /* a string into struct conf_binding (with its line) */
-	CONF_T_LIST,	 /* a list of groups, walked by the caller */
-};
-
-struct conf_key {
-	const char *path; /* relative to the group walked */
-	enum conf_type type;
-	bool required;
-	double min, max;
-	const char *const *names;
-	size_t off, size;
-};
-
-#define K_(T, p, t, lo, hi, req, nm, f)                                                            \
-	{                                                                                          \
-		.path = p, .type = t, .min = lo, .max = hi, .required = req, .names = nm,          \
-		.off = offsetof(T, f), .size = sizeof(((T *)0)->f)                                 \
-	}
-#define KSTR(T, p, f)		  K_(T, p, CONF_T_STR, 0, 0, false, NULL, f)
-#define KSTR_REQ(T, p, f)	  K_(T, p, CONF_T_STR, 0, 0, true, NULL, f)
-#define KU8(T, p, lo, hi, f)	  K_(T, p, CONF_T_U8, lo, hi, false, NULL, f)
-#define KU32(T, p, lo, hi, f)	  K_(T, p, CONF_T_U32, lo, hi, false, NULL, f)
-#define KU32_REQ(T, p, lo, hi, f) K_(T, p, CONF_T_U32, lo, hi, true, NULL, f)
-#define KINT(T, p, lo, hi, f)	  K_(T, p, CONF_T_INT, lo, hi, false, NULL, f)
-#define KMS(T, p, lo, hi, f)	  K_(T, p, CONF_T_MS, lo, hi, false, NULL, f)
-#define KDBL(T, p, lo, hi, f)	  K_(T, p, CONF_T_DBL, lo, hi, false, NULL, f)
-#define KDBL_REQ(T, p, lo, hi, f) K_(T, p, CONF_T_DBL, lo, hi, true, NULL, f)
-#define KBOOL(T, p, f)		  K_(T, p, CONF_T_BOOL, 0, 1, false, NULL, f)
-#define KENUM(T, p, nm, f)	  K_(T, p, CONF_T_ENUM, 0, 0, false, nm, f)
-#define KOVL(T, p, f)		  K_(T, p, CONF_T_OVERLAYS, 0, 0, false, NULL, f)
-#define KBIND(T, p, f)		  K_(T, p, CONF_T_BIND, 0, 0, false, NULL, f)
-#define KBIND_REQ(T, p, f)	  K_(T, p, CONF_T_BIND, 0, 0, true, NULL, f)
-#define KLIST(p)                                                                                   \
-	{                                                                                          \
-		.path = p, .type = CONF_T_LIST                                                     \
-	}
+#include "shell/conf_adv.h"
+#include "shell/conf_schema.h"
 
 static const char *const brake_kinds[] = { "absent", "switch", "pressure", NULL };
 static const char *const stroke_kinds[] = { "wheel", "shock", NULL };
@@ -213,10 +168,8 @@ const char *conf_in_path(unsigned int sig)
 #define OUT_KEY(i) KBIND(struct conf, NULL, out[i])
 
 static const struct conf_key conf_schema[] = {
-	KSTR(struct conf, "interface", interface),
-	KSTR_REQ(struct conf, "dbc", dbc_path),
-	KSTR(struct conf, "node", node),
-	KSTR(struct conf, "state_dir", state_dir),
+	KSTR(struct conf, "interface", interface), KSTR_REQ(struct conf, "dbc", dbc_path),
+	KSTR(struct conf, "node", node), KSTR(struct conf, "state_dir", state_dir),
 	KU32(struct conf, "state_save_period_s", 0, 86400, state_save_period_s),
 	KBOOL(struct conf, "can.restart_on_bus_off", can_restart_on_bus_off),
 	KMS(struct conf, "can.restart_delay_ms", 0, 60000, can_restart_delay_us),
@@ -240,28 +193,15 @@ static const struct conf_key conf_schema[] = {
 	KBIND(struct conf, "inputs.service_request.seq", svc_req_seq),
 
 	/* outputs.*: the paths come from out_paths[] (filled in by conf_key_path()). */
-	OUT_KEY(CONF_OUT_CMD_MODE),
-	OUT_KEY(CONF_OUT_CMD_COMP_LS_F),
-	OUT_KEY(CONF_OUT_CMD_COMP_HS_F),
-	OUT_KEY(CONF_OUT_CMD_REB_F),
-	OUT_KEY(CONF_OUT_CMD_COMP_LS_R),
-	OUT_KEY(CONF_OUT_CMD_COMP_HS_R),
-	OUT_KEY(CONF_OUT_CMD_REB_R),
-	OUT_KEY(CONF_OUT_ST_MODE),
-	OUT_KEY(CONF_OUT_ST_MODE_SEL),
-	OUT_KEY(CONF_OUT_ST_FS_STATE),
-	OUT_KEY(CONF_OUT_ST_ROAD_CLASS),
-	OUT_KEY(CONF_OUT_ST_REASON),
-	OUT_KEY(CONF_OUT_ST_FAULT),
-	OUT_KEY(CONF_OUT_ST_ALIVE),
-	OUT_KEY(CONF_OUT_CNT_RX_FRAMES),
-	OUT_KEY(CONF_OUT_CNT_RX_DROPS),
-	OUT_KEY(CONF_OUT_CNT_TX_DROPS),
-	OUT_KEY(CONF_OUT_CNT_MODE_SWITCHES),
-	OUT_KEY(CONF_OUT_CNT_RX_IGNORED),
-	OUT_KEY(CONF_OUT_ADV_PAGE),
-	OUT_KEY(CONF_OUT_ADV_ROAD_CLASS),
-	OUT_KEY(CONF_OUT_SVC_CODE),
+	OUT_KEY(CONF_OUT_CMD_MODE), OUT_KEY(CONF_OUT_CMD_COMP_LS_F),
+	OUT_KEY(CONF_OUT_CMD_COMP_HS_F), OUT_KEY(CONF_OUT_CMD_REB_F),
+	OUT_KEY(CONF_OUT_CMD_COMP_LS_R), OUT_KEY(CONF_OUT_CMD_COMP_HS_R),
+	OUT_KEY(CONF_OUT_CMD_REB_R), OUT_KEY(CONF_OUT_ST_MODE), OUT_KEY(CONF_OUT_ST_MODE_SEL),
+	OUT_KEY(CONF_OUT_ST_FS_STATE), OUT_KEY(CONF_OUT_ST_ROAD_CLASS), OUT_KEY(CONF_OUT_ST_REASON),
+	OUT_KEY(CONF_OUT_ST_FAULT), OUT_KEY(CONF_OUT_ST_ALIVE), OUT_KEY(CONF_OUT_CNT_RX_FRAMES),
+	OUT_KEY(CONF_OUT_CNT_RX_DROPS), OUT_KEY(CONF_OUT_CNT_TX_DROPS),
+	OUT_KEY(CONF_OUT_CNT_MODE_SWITCHES), OUT_KEY(CONF_OUT_CNT_RX_IGNORED),
+	OUT_KEY(CONF_OUT_ADV_PAGE), OUT_KEY(CONF_OUT_ADV_ROAD_CLASS), OUT_KEY(CONF_OUT_SVC_CODE),
 	OUT_KEY(CONF_OUT_SVC_SEQ),
 
 	KLIST("e2e"),
@@ -270,11 +210,13 @@ static const struct conf_key conf_schema[] = {
 	KDBL(struct conf, "vehicle.mass_kg", 1, 2000, ctl.ad_mass_kg),
 	KDBL(struct conf, "vehicle.cg_height_m", 0.05, 5, ctl.ad_cg_height_m),
 	KDBL(struct conf, "vehicle.wheelbase_m", 0.2, 10, ctl.ad_wheelbase_m),
-	AXLE_KEYS("vehicle.front", 0),
-	AXLE_KEYS("vehicle.rear", 1),
+	AXLE_KEYS("vehicle.front", 0), AXLE_KEYS("vehicle.rear", 1),
+	KDBL(struct conf, "vehicle.front.tyre_rate_n_per_mm", 0, 1e5, ctl.tyre_rate_n_per_mm[0]),
+	KDBL(struct conf, "vehicle.rear.tyre_rate_n_per_mm", 0, 1e5, ctl.tyre_rate_n_per_mm[1]),
+	KDBL(struct conf, "vehicle.front.wheel_rate_n_per_mm", 0, 1e5, ctl.wheel_rate_n_per_mm[0]),
+	KDBL(struct conf, "vehicle.rear.wheel_rate_n_per_mm", 0, 1e5, ctl.wheel_rate_n_per_mm[1]),
 
-	KLIST("modes"),
-	KSTR(struct conf, "mode.default", default_mode),
+	KLIST("modes"), KSTR(struct conf, "mode.default", default_mode),
 	KSTR(struct conf, "mode.auto_base", auto_base_mode),
 	KMS(struct conf, "mode.dwell_ms", 0, 60000, ctl.mode_dwell_us),
 	KOVL(struct conf, "mode.overlays_manual", ctl.overlays_manual),
@@ -319,6 +261,7 @@ static const struct conf_key conf_schema[] = {
 
 	KDBL(struct conf, "roughness.hp_hz", 0.01, 1000, ctl.rough_hp_hz),
 	KDBL(struct conf, "roughness.tau_s", 0.01, 3600, ctl.rough_tau_s),
+	KDBL(struct conf, "roughness.lp_hz", 0, 10000, ctl.rough_lp_hz),
 	KDBL(struct conf, "roughness.min_kph", 0, 400, ctl.rough_min_kph),
 	KENUM(struct conf, "roughness.class_on", road_classes, ctl.rough_class_on),
 	KENUM(struct conf, "roughness.class_off", road_classes, ctl.rough_class_off),
@@ -326,12 +269,13 @@ static const struct conf_key conf_schema[] = {
 	SETTING_KEYS(struct conf, "roughness.offset", ctl.rough_offset),
 
 	KDBL(struct conf, "speed_map.on_kph", 0, 400, ctl.sm_on_kph),
-	KDBL(struct conf, "speed_map.off_kph", 0, 400, ctl.sm_off_kph),
-	KLIST("speed_map.points"),
+	KDBL(struct conf, "speed_map.off_kph", 0, 400, ctl.sm_off_kph), KLIST("speed_map.points"),
 
 	KDBL(struct conf, "temperature.ref_c", -50, 200, ctl.temp_ref_c),
 	KDBL(struct conf, "temperature.visc_per_c", 0.5, 1, ctl.temp_visc_per_c),
 	KDBL(struct conf, "temperature.deadband_c", 0, 100, ctl.temp_deadband_c),
+
+	KLIST("advisory"), /* conf_adv.c */
 };
 
 static const struct conf_key mode_schema[] = {
@@ -353,14 +297,6 @@ static const struct conf_key e2e_schema[] = {
 	KU32_REQ(struct conf_e2e, "data_id", 0, 0xFFFF, data_id),
 	KENUM(struct conf_e2e, "id_mode", id_modes, id_mode),
 	KU8(struct conf_e2e, "max_delta_counter", 1, E2E_P1_COUNTER_MAX, max_delta_counter),
-};
-
-#define N_OF(a) (sizeof(a) / sizeof((a)[0]))
-
-/* The walk's context: file name for messages, prefix for list elements ("modes[1]."). */
-struct conf_ctx {
-	const char *file;
-	struct conf_errors *errs;
 };
 
 void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
@@ -397,7 +333,7 @@ static const char *conf_key_path(const struct conf_key *k, size_t schema_index)
 }
 
 /* A number for messages: integers without a fraction, others with up to 6 digits. */
-static void conf_fmt_num(char *buf, size_t len, double v)
+void conf_fmt_num(char *buf, size_t len, double v)
 {
 	if (fabs(v) < 1e15 && v == floor(v))
 		snprintf(buf, len, "%.0f", v);
@@ -647,10 +583,12 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 		if (conf_range(c, s, shown, path, k, v, k->type == CONF_T_MS ? " ms" : ""))
 			return -EINVAL;
 		/* llround: lround's long has 32 bits on armhf, and 3600000 ms is 3.6e9 µs. */
-		if (k->type == CONF_T_MS)
+		if (k->type == CONF_T_MS && k->size == sizeof(uint64_t))
+			*(uint64_t *)(void *)field = (uint64_t)llround(v * 1000.0);
+		else if (k->type == CONF_T_MS)
 			*(uint32_t *)(void *)field = (uint32_t)llround(v * 1000.0);
 		else
-			*(double *)(void *)field = v;
+			*(double *)(void *)field = k->scale != 0.0 ? v * k->scale : v;
 		return 0;
 	case CONF_T_BOOL:
 		if (config_setting_type(s) != CONFIG_TYPE_BOOL) {
@@ -670,8 +608,8 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 	return 0;
 }
 
-static void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
-		      const struct conf_key *schema, size_t n, void *base)
+void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
+	       const struct conf_key *schema, size_t n, void *base)
 {
 	conf_check_unknown(c, group, "", shown, schema, n);
 	for (size_t i = 0; i < n; i++)
@@ -680,8 +618,8 @@ static void conf_walk(const struct conf_ctx *c, config_setting_t *group, const c
 
 /* A list of groups at `path`: returns it (NULL when absent) and its length in *ret_n, after
  * checking the type and the element count. */
-static config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root,
-				   const char *path, unsigned int max, unsigned int *ret_n)
+config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root, const char *path,
+			    unsigned int max, unsigned int *ret_n)
 {
 	config_setting_t *s = config_setting_lookup(root, path);
 	int n;
@@ -921,6 +859,7 @@ int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
 	conf_load_modes(&c, config_root_setting(&cfg), &out);
 	conf_load_points(&c, config_root_setting(&cfg), &out);
 	conf_load_e2e(&c, config_root_setting(&cfg), &out);
+	out.adv_given = conf_adv_load(&c, config_root_setting(&cfg), &out.ctl, &out.adv);
 	if (errs->count == 0)
 		conf_finish(&c, config_root_setting(&cfg), &out);
 	if (errs->count)

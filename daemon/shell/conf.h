@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/adv.h"
 #include "core/ctl.h"
 
 #define CONF_PATH_MAX	  4096
@@ -117,6 +118,8 @@ struct conf {
 	char auto_base_mode[CONF_MODE_REF_MAX]; /* mode name */
 
 	struct ctl_params ctl;		       /* ctl_params_default() overridden by the file */
+	struct adv_params adv;		       /* the advisory group (conf_adv.h), checked */
+	bool adv_given;			       /* the file has one (else defaults fitted) */
 	uint32_t group_line[CONF_GROUP_COUNT]; /* line of each group of conf_group_path() */
 };
 

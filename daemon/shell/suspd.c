@@ -723,6 +723,18 @@ static int suspd_core_init(struct suspd *d)
 	return r;
 }
 
+/* New advisory parameters; what was learned stays unless a wheel travel changed. */
+static void suspd_reload_adv(struct suspd *d)
+{
+	int r = adv_set_params(&d->adv, &suspd_conf(d)->adv);
+
+	d->adv_on = r >= 0;
+	if (r == 1)
+		log_notice("advisory: a wheel travel changed, learned sag and diagnostics reset");
+	else if (r < 0)
+		log_warn("advisory disabled: its parameters do not check");
+}
+
 static void suspd_reload(struct suspd *d)
 {
 	static struct conf_errors errs;
@@ -760,6 +772,7 @@ static void suspd_reload(struct suspd *d)
 	d->cur = slot;
 	bind_free(&d->cfg[old].bind);
 	(void)suspd_core_init(d);
+	suspd_reload_adv(d);
 	suspd_can_close(d);
 	r = suspd_can_open(d);
 	if (r < 0)
@@ -953,11 +966,10 @@ static void suspd_close_fds(struct suspd *d)
 /* The advisory and the state buffers: the last allocations of the process. */
 static int suspd_setup_state(struct suspd *d)
 {
-	struct adv_params ap = adv_params_default();
-
-	d->adv_on = adv_init(&d->adv, &ap) == 0;
+	/* conf_load checked the advisory group (adv_params_check): this cannot fail. */
+	d->adv_on = adv_init(&d->adv, &suspd_conf(d)->adv) == 0;
 	if (!d->adv_on)
-		log_warn("advisory disabled: its default parameters do not check");
+		log_warn("advisory disabled: its parameters do not check");
 	d->adv_len = adv_state_bytes();
 	if (d->adv_len > STATEFILE_ADV_MAX)
 		d->adv_len = 0;

@@ -22,11 +22,10 @@
 
 bool suspctl_adv_params(const struct conf *c, struct adv_params *ret)
 {
-	/* suspd's suspd_setup_state() runs the advisory on adv_params_default(): struct conf
-	 * has no advisory group yet. When it gets one, this is the one place to read it. */
-	(void)c;
-	*ret = adv_params_default();
-	return false;
+	/* What suspd_setup_state() runs the advisory on: the checked advisory group of the
+	 * configuration (the defaults, fitted to the vehicle's travels, when it has none). */
+	*ret = c->adv;
+	return c->adv_given;
 }
 
 int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *ret_conf,
@@ -303,7 +302,9 @@ static void print_text(FILE *f, const struct sag_setup *s, const struct sag_targ
 
 	fprintf(f, "%-12s%s axle, %s style (advisory parameters: %s)\n",
 		"advice:", q->axle ? "rear" : "front", sag_style_name(style),
-		q->from_conf ? "the configuration" : "built-in defaults, as the daemon uses them");
+		q->from_conf ? "the configuration"
+			     : "built-in defaults fitted to the vehicle's travels, as the daemon "
+			       "uses them");
 	fprintf(f, "%-12s", "spring:");
 	print_model(f, m);
 	fprintf(f, "%-12s", "springs:");

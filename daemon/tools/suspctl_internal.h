@@ -68,7 +68,7 @@ int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *re
 			struct bind *ret_bind);
 
 /* The advisory parameters suspd runs with for configuration c. Returns true when they come
- * from the configuration, false for the built-in defaults. */
+ * from its advisory group, false for the built-in defaults (fitted to the vehicle's travels). */
 bool suspctl_adv_params(const struct conf *c, struct adv_params *ret);
 
 /* The adjuster in display units: mm of preload, kPa of pressure, kN of hydraulic preload. */

@@ -312,6 +312,47 @@ static void learned_state(void)
 	ride_bottoming(&fd);
 }
 
+/* A reload: new parameters keep what was learned unless a wheel travel changed. */
+START_TEST(test_set_params_reload)
+{
+	struct adv_params p = adv_params_default(), q;
+	struct adv_report r;
+	uint32_t bottoms;
+
+	learned_state();
+	adv_report(&st, &r);
+	ck_assert(r.rider[0].valid);
+	bottoms = r.bottom_outs[0];
+	ck_assert_uint_gt(bottoms, 0);
+	/* a stiffer front spring on the same travel: statistics kept, advice from the new one */
+	q = p;
+	q.setup[0].model.coil.rate_n_per_m = 25e3;
+	q.diag.bottom_max_per_km = 99.0;
+	ck_assert_int_eq(adv_set_params(&st, &q), 0);
+	ck_assert_double_eq_tol(st.p.setup[0].model.coil.rate_n_per_m, 25e3, 1e-9);
+	ck_assert_double_eq_tol(st.p.diag.bottom_max_per_km, 99.0, 1e-12);
+	/* adv fills in the derived diag fields, as adv_init does */
+	ck_assert_double_eq_tol(st.p.diag.wheel_travel_m[1], 0.100, 1e-12);
+	adv_report(&st, &r);
+	ck_assert(r.rider[0].valid);
+	ck_assert_uint_eq(r.bottom_outs[0], bottoms);
+	ck_assert(r.have_advice[0]);
+	ck_assert_double_eq_tol(r.advice[0].rate_now_n_per_m, 25e3, 1e-9);
+	/* invalid: refused, nothing changed */
+	q.setup[0].model.coil.rate_n_per_m = -1.0;
+	ck_assert_int_eq(adv_set_params(&st, &q), -EINVAL);
+	ck_assert_double_eq_tol(st.p.setup[0].model.coil.rate_n_per_m, 25e3, 1e-9);
+	/* another rear travel: the histograms (in % of travel) and the sag no longer apply */
+	q = p;
+	q.setup[1].model.wheel_travel_m = 0.070;
+	ck_assert_int_eq(adv_set_params(&st, &q), 1);
+	adv_report(&st, &r);
+	ck_assert(!r.rider[0].valid && !r.rider[1].valid);
+	ck_assert_uint_eq(r.bottom_outs[0], 0);
+	ck_assert_double_eq_tol(st.p.diag.wheel_travel_m[1], 0.070, 1e-12);
+}
+END_TEST
+
 START_TEST(test_save_load_round_trip)
 {
 	static uint8_t buf[4096], buf2[4096];
@@ -541,6 +582,7 @@ static Suite *adv_suite(void)
 	tc = tcase_create("state");
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_save_load_round_trip);
+	tcase_add_test(tc, test_set_params_reload);
 	tcase_add_test(tc, test_load_rejects);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("text");

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/adv.h"
 #include "shell/bind.h"
 #include "shell/cansock.h"
 #include "shell/conf.h"
@@ -255,11 +256,199 @@ START_TEST(test_ifname_valid)
 }
 END_TEST
 
+/*
+ * The advisory group (shell/conf_adv): the shipped file's e-scooter, the defaults fitted to the
+ * vehicle when the group is absent, every spring type and the leverage table converted to SI,
+ * the control-core keys without a group of their own (roughness.lp_hz, tyre and wheel rates),
+ * and each invalid fixture tests/data/conf/bad-adv-* rejected with "file:line: message" (the
+ * expected line and message are the fixture's first line, "# expect: LINE: MESSAGE").
+ */
+static void load_ok(const char *path)
+{
+	static struct conf_errors e;
+
+	memset(&e, 0, sizeof(e));
+	ck_assert_msg(conf_load(path, &conf_buf, &e) == 0, "%s", e.text);
+	ck_assert_uint_eq(e.count, 0);
+}
+
+START_TEST(test_adv_shipped)
+{
+	const struct adv_params *p = &conf_buf.adv;
+
+	load_ok("config/suspd.conf");
+	ck_assert(conf_buf.adv_given);
+	ck_assert_int_eq(p->style, SAG_STYLE_STREET);
+	for (int i = 0; i < ADV_AXLES; i++) {
+		ck_assert_int_eq(p->setup[i].model.kind, SPRING_KIND_COIL);
+		ck_assert_double_eq_tol(p->setup[i].model.wheel_travel_m, 0.070, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].model.coil.preload_m, 0.002, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].model.wheel_travel_m,
+					conf_buf.ctl.axle[i].travel_mm / 1e3, 1e-12);
+	}
+	ck_assert_double_eq_tol(p->setup[0].model.coil.rate_n_per_m, 22e3, 1e-9);
+	ck_assert_double_eq_tol(p->setup[0].model.lr.ratio, 1.0, 1e-12);
+	ck_assert_double_eq_tol(p->setup[0].adj.max, 0.010, 1e-12);
+	ck_assert_double_eq_tol(p->setup[0].adj.per_turn_m, 0.001, 1e-12);
+	ck_assert_uint_eq(p->setup[0].n_springs, 7);
+	ck_assert_double_eq_tol(p->setup[0].spring_rates_n_per_m[0], 15e3, 1e-9);
+	ck_assert_double_eq_tol(p->setup[0].spring_rates_n_per_m[6], 32e3, 1e-9);
+	ck_assert_double_eq_tol(p->setup[1].model.coil.rate_n_per_m, 90e3, 1e-9);
+	ck_assert_int_eq(p->setup[1].model.lr.kind, SPRING_LR_CONST);
+	ck_assert_double_eq_tol(p->setup[1].model.lr.ratio, 2.0, 1e-12);
+	/* preload_max_turns = 6 of a 1.5 mm collar from 0 mm */
+	ck_assert_double_eq_tol(p->setup[1].adj.max, 0.009, 1e-12);
+	ck_assert_uint_eq(p->setup[1].n_springs, 6);
+	ck_assert_double_eq_tol(p->targets.rider_pct[SAG_STYLE_RACE].lo, 30.0, 1e-12);
+	ck_assert_double_eq_tol(p->targets.ride_freq_hz.hi, 4.0, 1e-12);
+	ck_assert_double_eq_tol(p->diag.fade_ref_c, 30.0, 1e-12);
+	/* masses and geometry come from the vehicle group */
+	ck_assert_double_eq_tol(p->diag.mass_kg, 100.0, 1e-12);
+	ck_assert_double_eq_tol(p->diag.h_cg_m, 0.9, 1e-12);
+	ck_assert_double_eq_tol(p->diag.wheelbase_m, 1.2, 1e-12);
+}
+END_TEST
+
+/* No advisory group: adv_params_default() with the vehicle's travels and leverage ratios. */
+START_TEST(test_absent_defaults_fit_vehicle)
+{
+	char path[512];
+	struct adv_params d = adv_params_default();
+	const struct adv_params *p = &conf_buf.adv;
+
+	fixture("good-minimal.conf", path, sizeof(path));
+	load_ok(path);
+	ck_assert(!conf_buf.adv_given);
+	for (int i = 0; i < ADV_AXLES; i++) {
+		ck_assert_double_eq_tol(p->setup[i].model.wheel_travel_m,
+					conf_buf.ctl.axle[i].travel_mm / 1e3, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].model.lr.ratio,
+					conf_buf.ctl.axle[i].leverage_ratio, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].model.coil.rate_n_per_m,
+					d.setup[i].model.coil.rate_n_per_m, 1e-9);
+		ck_assert_uint_eq(p->setup[i].n_springs, d.setup[i].n_springs);
+	}
+	ck_assert_double_eq_tol(p->setup[0].model.wheel_travel_m, 0.070, 1e-12);
+	ck_assert_double_eq_tol(p->setup[1].model.wheel_travel_m, 0.070, 1e-12);
+	ck_assert_int_eq(p->style, d.style);
+	ck_assert_double_eq_tol(p->min_confidence, d.min_confidence, 1e-12);
+	ck_assert_uint_eq(p->est.n_full, d.est.n_full);
+	ck_assert_uint_eq(p->proc.step_timeout_us, d.proc.step_timeout_us);
+	/* the control-core keys keep their defaults */
+	ck_assert_double_eq_tol(conf_buf.ctl.rough_lp_hz, 10.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.tyre_rate_n_per_mm[0], 25.0, 1e-12);
+}
+END_TEST
+
+START_TEST(test_air_hydro_leverage_table)
+{
+	char path[512];
+	const struct adv_params *p = &conf_buf.adv;
+	const struct spring_model *f = &p->setup[0].model, *r = &p->setup[1].model;
+
+	fixture("good-adv-kinds.conf", path, sizeof(path));
+	load_ok(path);
+	ck_assert_int_eq(p->style, SAG_STYLE_RACE);
+	ck_assert_int_eq(f->kind, SPRING_KIND_AIR);
+	ck_assert_double_eq_tol(f->air.pressure_pa, 8e5, 1e-6);
+	ck_assert_double_eq_tol(f->air.volume_m3, 150e-6, 1e-15);
+	ck_assert_double_eq_tol(f->air.area_m2, 700e-6, 1e-15);
+	ck_assert_double_eq_tol(f->air.polytropic_n, 1.1, 1e-12);
+	ck_assert_double_eq_tol(f->air.atmos_pa, SPRING_ATMOS_PA, 1e-9);
+	ck_assert_double_eq_tol(p->setup[0].adj.min, 3e5, 1e-6);
+	ck_assert_double_eq_tol(p->setup[0].adj.max, 15e5, 1e-6);
+	ck_assert_double_eq_tol(p->setup[0].adj.per_turn_m, 0.0, 1e-12);
+	ck_assert_int_eq(r->kind, SPRING_KIND_HYDRO);
+	ck_assert_double_eq_tol(r->hydro.coil_rate_n_per_m, 90e3, 1e-9);
+	ck_assert_double_eq_tol(r->hydro.coil_preload_m, 0.002, 1e-12);
+	ck_assert_double_eq_tol(r->hydro.gas_rate_n_per_m, 150e3, 1e-9);
+	ck_assert_double_eq_tol(r->hydro.hyd_preload_n, 1500.0, 1e-9);
+	ck_assert_double_eq_tol(p->setup[1].adj.min, 1000.0, 1e-9);
+	ck_assert_double_eq_tol(p->setup[1].adj.max, 2500.0, 1e-9);
+	ck_assert_int_eq(r->lr.kind, SPRING_LR_TABLE);
+	ck_assert_uint_eq(r->lr.n, 3);
+	ck_assert_double_eq_tol(r->lr.travel_m[1], 0.035, 1e-12);
+	ck_assert_double_eq_tol(r->lr.ratio_tab[2], 1.8, 1e-12);
+	ck_assert_uint_eq(p->setup[1].n_springs, 3);
+	ck_assert_double_eq_tol(p->setup[1].spring_rates_n_per_m[2], 100e3, 1e-9);
+	ck_assert_double_eq_tol(p->targets.ride_freq_hz.lo, 2.0, 1e-12);
+	ck_assert_uint_eq(p->est.settle_us, 800000);
+	ck_assert_double_eq_tol(p->est.ride_max_std_m, 0.004, 1e-12);
+	ck_assert_double_eq_tol(p->est.settle_speed_m_per_s, 0.006, 1e-12);
+	ck_assert_uint_eq(p->proc.step_timeout_us, 90000000ull);
+	ck_assert_uint_eq(p->diag.hit_gap_us, 500000);
+	ck_assert_double_eq_tol(p->diag.bottom_pct, 95.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.rough_lp_hz, 12.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.tyre_rate_n_per_mm[0], 25.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.tyre_rate_n_per_mm[1], 30.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[0], 22.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[1], 24.0, 1e-12);
+}
+END_TEST
+
+START_TEST(test_dual_rate_and_table)
+{
+	char path[512];
+	const struct adv_params *p = &conf_buf.adv;
+	const struct spring_model *f = &p->setup[0].model, *r = &p->setup[1].model;
+
+	fixture("good-adv-tables.conf", path, sizeof(path));
+	load_ok(path);
+	ck_assert_int_eq(f->kind, SPRING_KIND_DUAL_RATE);
+	ck_assert_double_eq_tol(f->dual.rate1_n_per_m, 18e3, 1e-9);
+	ck_assert_double_eq_tol(f->dual.rate2_n_per_m, 30e3, 1e-9);
+	ck_assert_double_eq_tol(f->dual.knee_m, 0.025, 1e-12);
+	ck_assert_double_eq_tol(f->dual.preload_m, 0.002, 1e-12);
+	ck_assert_double_eq_tol(p->setup[0].adj.max, 0.008, 1e-12);
+	ck_assert_int_eq(r->kind, SPRING_KIND_TABLE);
+	ck_assert_uint_eq(r->table.n, 5);
+	ck_assert_double_eq_tol(r->table.defl_m[4], 0.040, 1e-12);
+	ck_assert_double_eq_tol(r->table.force_n[4], 4200.0, 1e-9);
+	ck_assert_double_eq_tol(r->table.preload_m, 0.002, 1e-12);
+	/* the default adjuster of the coil kinds stays: 0..10 mm at 1 mm per turn */
+	ck_assert_double_eq_tol(p->setup[1].adj.max, 0.010, 1e-12);
+	/* the force curve is the table's at the shock: 1700 N at 20 mm of coil compression is
+	 * 18 mm of stroke, 36 mm of wheel travel at LR 2, 850 N at the wheel */
+	ck_assert_double_eq_tol(spring_force_n(r, 0.036), 850.0, 1e-6);
+}
+END_TEST
+
+static const char *const bad_adv_files[] = {
+	"bad-adv-unknown-key.conf", "bad-adv-travel.conf",	"bad-adv-spring-type.conf",
+	"bad-adv-range.conf",	    "bad-adv-required.conf",	"bad-adv-table.conf",
+	"bad-adv-array.conf",	    "bad-adv-array-value.conf", "bad-adv-style.conf",
+	"bad-adv-turns.conf",	    "bad-adv-ms.conf",		"bad-adv-band.conf",
+	"bad-adv-air-volume.conf",  "bad-adv-group.conf",
+};
+
+START_TEST(test_bad_adv_files)
+{
+	static struct conf_errors e;
+	char path[512], want[1024], line[400];
+	const char *tag = "# expect: ";
+	FILE *f;
+
+	fixture(bad_adv_files[_i], path, sizeof(path));
+	f = fopen(path, "r");
+	ck_assert_ptr_nonnull(f);
+	ck_assert_ptr_nonnull(fgets(line, sizeof(line), f));
+	fclose(f);
+	ck_assert_int_eq(strncmp(line, tag, strlen(tag)), 0);
+	line[strcspn(line, "\n")] = '\0';
+	snprintf(want, sizeof(want), "%s:%s", path, line + strlen(tag));
+	memset(&e, 0, sizeof(e));
+	ck_assert_int_eq(conf_load(path, &conf_buf, &e), -EINVAL);
+	ck_assert_msg(strstr(e.text, want) != NULL, "got '%s', want '%s'", e.text, want);
+	ck_assert_uint_eq(e.count, 1);
+}
+END_TEST
+
 int main(void)
 {
 	Suite *s = suite_create("conf");
 	TCase *tc_good = tcase_create("good");
 	TCase *tc_bad = tcase_create("bad");
+	TCase *tc_adv = tcase_create("advisory");
 	SRunner *sr;
 	int failed;
 
@@ -271,6 +460,13 @@ int main(void)
 			    (int)(sizeof(bad_cases) / sizeof(bad_cases[0])));
 	tcase_add_test(tc_bad, test_every_error_reported);
 	tcase_add_test(tc_bad, test_missing_file);
+	tcase_add_test(tc_adv, test_adv_shipped);
+	tcase_add_test(tc_adv, test_absent_defaults_fit_vehicle);
+	tcase_add_test(tc_adv, test_air_hydro_leverage_table);
+	tcase_add_test(tc_adv, test_dual_rate_and_table);
+	tcase_add_loop_test(tc_adv, test_bad_adv_files, 0,
+			    sizeof(bad_adv_files) / sizeof(bad_adv_files[0]));
+	suite_add_tcase(s, tc_adv);
 	suite_add_tcase(s, tc_good);
 	suite_add_tcase(s, tc_bad);
 	sr = srunner_create(s);

@@ -179,7 +179,7 @@ static const struct bad_usage bad[] = {
 	{ { "advise", "--config", CONF, "--sag-mm", "20", "--style", "comfy" },
 	  "--style: 'comfy' is not one of street, race, heavy" },
 	{ { "advise", "--config", CONF, "--sag-mm", "80" },
-	  "--sag-mm 80 must be > 0 and below the front wheel travel 80 mm" },
+	  "--sag-mm 80 must be > 0 and below the front wheel travel 70 mm" },
 	{ { "advise", "--config", CONF, "--sag-mm", "-1" }, "--sag-mm: -1 must be > 0" },
 	{ { "replay", "--config", CONF }, "replay: the file argument is missing" },
 	{ { "replay", "--config", CONF, "a.log", "b.log" }, "unexpected argument 'b.log'" },
@@ -311,67 +311,71 @@ START_TEST(test_advise_swap)
 }
 END_TEST
 
-/* Through the configuration, as the daemon loads it: the daemon's advisory runs on the default
- * front coil (20 N/mm, 2 mm preload, 80 mm, adjuster 0..10 mm at 1 mm per turn). */
+/* Through the configuration, as the daemon loads it: it has no advisory group, so the daemon's
+ * advisory runs on the default front coil (20 N/mm, 2 mm preload, adjuster 0..10 mm at 1 mm per
+ * turn) fitted to the vehicle's 70 mm of travel. */
 START_TEST(test_advise_config)
 {
-	/* 26 mm = 32.5 %: above the band, inside the swap limits: 560 N needs 6 mm of preload to
-	 * sit at 22 mm, +4 mm = +4 turns */
-	struct run r = RUN("advise", "--config", CONF, "--sag-mm", "26", "--json");
+	/* 22 mm = 31.4 %: above the band, inside the swap limits: 480 N needs 4.75 mm of preload
+	 * to sit at 19.25 mm (27.5 %), +2.75 mm = +2.75 turns */
+	struct run r = RUN("advise", "--config", CONF, "--sag-mm", "22", "--json");
 
 	ck_assert_int_eq(r.rc, 0);
 	ck_assert_str_eq(r.err, "");
 	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"add preload\""));
 	ck_assert_ptr_nonnull(strstr(r.out, "\"params_source\":\"defaults\""));
-	ck_assert_double_eq_tol(json_get(r.out, "sag_pct"), 32.5, 1e-9);
-	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 560.0, 1e-6);
-	ck_assert_double_eq_tol(json_get(r.out, "mass_kg"), 560.0 / 9.81, 1e-6);
-	ck_assert_double_eq_tol(json_get(r.out, "adjuster_change_mm"), 4.0, 1e-3);
-	ck_assert_double_eq_tol(json_get(r.out, "turns"), 4.0, 1e-3);
-	ck_assert_double_eq_tol(json_get(r.out, "f_n_hz"), sqrt(20e3 * 9.81 / 560.0) / (2 * M_PI),
+	ck_assert_double_eq_tol(json_get(r.out, "sag_pct"), 2200.0 / 70.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 480.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "mass_kg"), 480.0 / 9.81, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_change_mm"), 2.75, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "turns"), 2.75, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "f_n_hz"), sqrt(20e3 * 9.81 / 480.0) / (2 * M_PI),
 				1e-6);
 	ck_assert_double_eq_tol(json_get(r.out, "config_travel_mm"), 70.0, 1e-9);
 	ck_assert_ptr_nonnull(strstr(r.out, "\"nearest_rate_n_per_mm\":null"));
 	ck_assert(r.out[0] == '{' && strcmp(r.out + strlen(r.out) - 2, "}\n") == 0);
 	run_free(&r);
 
-	r = RUN("advise", "--config", CONF, "--sag-mm", "26");
+	r = RUN("advise", "--config", CONF, "--sag-mm", "21.62");
 	ck_assert_int_eq(r.rc, 0);
 	ck_assert_ptr_nonnull(strstr(r.out, "verdict:    add preload"));
-	ck_assert_ptr_nonnull(strstr(r.out, "change:     2.0 -> 6.0 mm (+4.0 mm = +4.0 turns), "
-					    "within the adjuster's 0.0-10.0 mm"));
-	ck_assert_ptr_nonnull(strstr(r.out, "ride frequency 2.98 Hz (band 2.5-4.0 Hz: inside)"));
-	/* the configuration says 70 mm of travel, the advisory model 80 mm: said, not hidden */
-	ck_assert_ptr_nonnull(strstr(r.out, "note:       vehicle.front.travel_mm is 70.0 mm"));
+	/* 21.62 mm: 472.4 N, preload 23.62 - 19.25 = 4.37 mm */
+	ck_assert_msg(strstr(r.out, "change:     2.0 -> 4.4 mm (+2.4 mm = +2.4 turns), "
+				    "within the adjuster's 0.0-10.0 mm") != NULL,
+		      "%s", r.out);
+	ck_assert_ptr_nonnull(strstr(r.out, "ride frequency 3.24 Hz (band 2.5-4.0 Hz: inside)"));
+	/* the defaults take the vehicle's travel: no disagreement to point out */
+	ck_assert_ptr_null(strstr(r.out, "note:"));
 	ck_assert_ptr_null(strstr(r.out, "rate:"));
 	run_free(&r);
 
-	/* rear 24 of 100 mm: below the band, above the swap limit. 490 N at the wheel
-	 * (70 N/mm x (2 + 12) mm / LR 2); 27.5 mm needs 0.25 mm of preload: -1.75 mm */
-	r = RUN("--json", "advise", "--config", CONF, "--sag-mm", "24", "--axle", "rear");
+	/* rear 16 of 70 mm: below the band, above the swap limit. 350 N at the wheel
+	 * (70 N/mm x (2 + 8) mm / LR 2); 19.25 mm (9.625 mm of stroke) needs 0.375 mm of preload:
+	 * -1.625 mm */
+	r = RUN("--json", "advise", "--config", CONF, "--sag-mm", "16", "--axle", "rear");
 	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"reduce preload\""));
-	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 490.0, 1e-6);
-	ck_assert_double_eq_tol(json_get(r.out, "adjuster_change_mm"), -1.75, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 350.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_change_mm"), -1.625, 1e-3);
 	run_free(&r);
 
-	/* front 19 mm = 23.75 %: the preload would have to go to -1 mm, beyond the adjuster, so
-	 * a softer spring: 17.5 N/mm; 15 and 20 are as near, the stiffer one is taken */
-	r = RUN("--json", "advise", "--config", CONF, "--sag-mm", "19");
+	/* front 16 mm = 22.9 %: the preload would have to go to -1.25 mm, beyond the adjuster, so
+	 * a softer spring: 360 N / 21.25 mm = 16.9 N/mm, of which 15 is the nearest */
+	r = RUN("--json", "advise", "--config", CONF, "--sag-mm", "16");
 	ck_assert_double_eq_tol(json_get(r.out, "verdict_code"), SAG_VERDICT_SPRING_TOO_STIFF,
 				1e-9);
 	ck_assert_ptr_nonnull(strstr(r.out, "\"adjuster_in_range\":false"));
-	ck_assert_double_eq_tol(json_get(r.out, "adjuster_new_mm"), -1.0, 1e-3);
-	ck_assert_double_eq_tol(json_get(r.out, "rate_needed_n_per_mm"), 420.0 / 24.0, 1e-3);
-	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 20.0, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_new_mm"), -1.25, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_needed_n_per_mm"), 360.0 / 21.25, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 15.0, 1e-9);
 	run_free(&r);
 
-	/* 24 mm = 30 %: in the band; race style 30-33 % too */
-	r = RUN("advise", "--config", CONF, "--sag-mm", "24", "--style", "race", "--json");
+	/* 22 mm = 31.4 %: in the race band 30-33 % */
+	r = RUN("advise", "--config", CONF, "--sag-mm", "22", "--style", "race", "--json");
 	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"in band\""));
 	ck_assert_ptr_nonnull(strstr(r.out, "\"style\":\"race\""));
 	run_free(&r);
 
-	/* rear: 70 N/mm at LR 2 (17.5 N/mm at the wheel), 40 of 100 mm: a stiffer spring */
+	/* rear: 70 N/mm at LR 2 (17.5 N/mm at the wheel), 40 of 70 mm: a stiffer spring */
 	r = RUN("advise", "--config", CONF, "--sag-mm", "40", "--axle", "rear", "--json");
 	ck_assert_ptr_nonnull(strstr(r.out, "\"axle\":\"rear\""));
 	ck_assert_double_eq_tol(json_get(r.out, "verdict_code"), SAG_VERDICT_SPRING_TOO_SOFT, 1e-9);
@@ -866,14 +870,14 @@ static void write_steady_ride(char *path, size_t len, double front_mm, double re
 }
 
 /* 13 s of steady riding: six 2 s blocks give a confident riding sag, and the report ends with
- * the advisory's findings and advice. Front 26 of 80 mm (the advisory model's travel) is
- * 32.5 %: sag high, add preload; rear 12 mm of stroke x LR 2 = 24 of 100 mm: sag low. */
+ * the advisory's findings and advice. Front 22 of 70 mm is 31.4 %: sag high, add preload;
+ * rear 8 mm of stroke x LR 2 = 16 of 70 mm: sag low. */
 START_TEST(test_replay_advice)
 {
 	char path[64];
 	struct run j, t;
 
-	write_steady_ride(path, sizeof(path), 26.0, 12.0, 13.0);
+	write_steady_ride(path, sizeof(path), 22.0, 8.0, 13.0);
 	j = RUN("--json", "replay", "--config", CONF, "--no-frames", path);
 	t = RUN("replay", "--config", CONF, "--no-frames", path);
 	unlink(path);
@@ -887,9 +891,9 @@ START_TEST(test_replay_advice)
 		      "%s", j.out);
 	ck_assert_ptr_nonnull(strstr(j.out, "\"advice\":{\"sag_mm\":"));
 	ck_assert_ptr_nonnull(strstr(j.out, "\"verdict\":\"add preload\""));
-	/* the same advice "advise --sag-mm 26" gives: 560 N, +4 mm of preload */
-	ck_assert_double_eq_tol(json_get(j.out, "load_n"), 560.0, 1.0);
-	ck_assert_double_eq_tol(json_get(j.out, "adjuster_change_mm"), 4.0, 0.05);
+	/* the same advice "advise --sag-mm 22" gives: 480 N, +2.75 mm of preload */
+	ck_assert_double_eq_tol(json_get(j.out, "load_n"), 480.0, 1.0);
+	ck_assert_double_eq_tol(json_get(j.out, "adjuster_change_mm"), 2.75, 0.05);
 	ck_assert_ptr_null(strstr(j.out, "nan"));
 	ck_assert_ptr_nonnull(strstr(t.out, "# front sag high"));
 	run_free(&j);

@@ -1,0 +1,101 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * conf_schema: the schema-table walker of conf.c, shared with the loaders of other groups
+ * (conf_adv.c). A schema is an array of struct conf_key, each naming a setting by its path
+ * relative to the group walked, its type, its range in the file's unit and where it goes in
+ * the target struct. conf_walk() rejects settings no key names, checks each setting's type and
+ * range and stores it; every problem is one "file:line: message" line in the context's errors.
+ * Keys of type CONF_T_LIST are only declared known: the caller reads them (lists of groups,
+ * arrays, groups with their own schema). Shell-internal: only conf*.c include this.
+ */
+#ifndef SUSPD_CONF_SCHEMA_H
+#define SUSPD_CONF_SCHEMA_H
+
+#include <libconfig.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "shell/conf.h"
+
+enum conf_type {
+	CONF_T_STR,
+	CONF_T_U8,
+	CONF_T_U32,
+	CONF_T_INT,
+	CONF_T_MS, /* a number of ms in the file, uint32_t or uint64_t (by size) µs in the struct */
+	CONF_T_DBL, /* int or float; stored times scale when scale is not 0 */
+	CONF_T_BOOL,
+	CONF_T_ENUM,	 /* a string from names[], stored as uint8_t index */
+	CONF_T_OVERLAYS, /* array of overlay names -> uint32_t CTL_REASON_* bits */
+	CONF_T_BIND,	 /* a string into struct conf_binding (with its line) */
+	CONF_T_LIST,	 /* known here, read by the caller */
+};
+
+struct conf_key {
+	const char *path; /* relative to the group walked */
+	enum conf_type type;
+	bool required;
+	double min, max; /* in the file's unit */
+	const char *const *names;
+	size_t off, size;
+	double scale; /* CONF_T_DBL: file unit to struct unit (mm -> m: 1e-3); 0 = 1 */
+};
+
+#define K_(T, p, t, lo, hi, req, nm, f)                                                            \
+	{                                                                                          \
+		.path = p, .type = t, .min = lo, .max = hi, .required = req, .names = nm,          \
+		.off = offsetof(T, f), .size = sizeof(((T *)0)->f)                                 \
+	}
+#define KSTR(T, p, f)		  K_(T, p, CONF_T_STR, 0, 0, false, NULL, f)
+#define KSTR_REQ(T, p, f)	  K_(T, p, CONF_T_STR, 0, 0, true, NULL, f)
+#define KU8(T, p, lo, hi, f)	  K_(T, p, CONF_T_U8, lo, hi, false, NULL, f)
+#define KU32(T, p, lo, hi, f)	  K_(T, p, CONF_T_U32, lo, hi, false, NULL, f)
+#define KU32_REQ(T, p, lo, hi, f) K_(T, p, CONF_T_U32, lo, hi, true, NULL, f)
+#define KINT(T, p, lo, hi, f)	  K_(T, p, CONF_T_INT, lo, hi, false, NULL, f)
+#define KMS(T, p, lo, hi, f)	  K_(T, p, CONF_T_MS, lo, hi, false, NULL, f)
+#define KDBL(T, p, lo, hi, f)	  K_(T, p, CONF_T_DBL, lo, hi, false, NULL, f)
+#define KDBL_REQ(T, p, lo, hi, f) K_(T, p, CONF_T_DBL, lo, hi, true, NULL, f)
+#define KBOOL(T, p, f)		  K_(T, p, CONF_T_BOOL, 0, 1, false, NULL, f)
+#define KENUM(T, p, nm, f)	  K_(T, p, CONF_T_ENUM, 0, 0, false, nm, f)
+#define KOVL(T, p, f)		  K_(T, p, CONF_T_OVERLAYS, 0, 0, false, NULL, f)
+#define KBIND(T, p, f)		  K_(T, p, CONF_T_BIND, 0, 0, false, NULL, f)
+#define KBIND_REQ(T, p, f)	  K_(T, p, CONF_T_BIND, 0, 0, true, NULL, f)
+#define KLIST(p)                                                                                   \
+	{                                                                                          \
+		.path = p, .type = CONF_T_LIST                                                     \
+	}
+/* A number in the file's unit stored times sc (KDBLS(..., "preload_mm", 0, 100, 1e-3, ...)). */
+#define KDBLS_(T, p, lo, hi, sc, req, f)                                                           \
+	{                                                                                          \
+		.path = p, .type = CONF_T_DBL, .min = lo, .max = hi, .required = req,              \
+		.off = offsetof(T, f), .size = sizeof(((T *)0)->f), .scale = sc                    \
+	}
+#define KDBLS(T, p, lo, hi, sc, f)     KDBLS_(T, p, lo, hi, sc, false, f)
+#define KDBLS_REQ(T, p, lo, hi, sc, f) KDBLS_(T, p, lo, hi, sc, true, f)
+
+#define N_OF(a) (sizeof(a) / sizeof((a)[0]))
+
+/* The walk's context: file name for messages and where errors go. */
+struct conf_ctx {
+	const char *file;
+	struct conf_errors *errs;
+};
+
+/*
+ * Walks `group` with `schema`: rejects unknown settings, checks and stores every known one into
+ * base (defaults are what base holds before). shown is the prefix of paths in messages
+ * ("modes[1]."). Problems are appended to c->errs.
+ */
+void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
+	       const struct conf_key *schema, size_t n, void *base);
+
+/* A list of groups at `path`: returns it (NULL when absent or wrong, then reported) and its
+ * length in *ret_n, after checking the type and that it has 1..max elements. */
+config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root, const char *path,
+			    unsigned int max, unsigned int *ret_n);
+
+/* A number for messages: integers without a fraction, others with %g. */
+void conf_fmt_num(char *buf, size_t len, double v);
+
+#endif
