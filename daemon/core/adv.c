@@ -508,6 +508,24 @@ static void finding_body(struct adv_text *t, const struct adv_finding *f)
 		adv_text_int(t, (long long)f->aux[2]);
 		adv_text_str(t, " bounces)");
 		return;
+	case ADV_CODE_WALLOW:
+		adv_text_str(t, "median travel ");
+		compare(t, f, 0, " %");
+		adv_text_str(t, " with ");
+		num_unit(t, f->aux[0], 0, " % of compression at low speed (95th percentile ");
+		num_unit(t, f->aux[1], 0, " %, ");
+		num_unit(t, f->aux[2], 1, " km)");
+		return;
+	case ADV_CODE_HARSH:
+		adv_text_str(t, "fast compression / fast rebound ");
+		compare(t, f, 2, "");
+		adv_text_str(t, " (");
+		adv_text_int(t, (long long)f->aux[0]);
+		adv_text_str(t, " / ");
+		adv_text_int(t, (long long)f->aux[1]);
+		adv_text_str(t, " samples at 0.5 m/s or more, ");
+		num_unit(t, f->aux[2], 1, " km)");
+		return;
 	case ADV_CODE_STICTION:
 		adv_text_str(t, "sag hysteresis ");
 		compare(t, f, 1, " mm");

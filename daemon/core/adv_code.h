@@ -24,6 +24,8 @@ enum adv_code {
 	ADV_CODE_STICTION = 7,	    /* sag hysteresis (from compression - from extension) */
 	ADV_CODE_REBOUND_FAST = 8,  /* bounce test: damping ratio below the band */
 	ADV_CODE_REBOUND_SLOW = 9,  /* bounce test: damping ratio above the band */
+	ADV_CODE_WALLOW = 10,	    /* rides deep from slow movement: too little LSC */
+	ADV_CODE_HARSH = 11,	    /* fast compression rarer than fast rebound: too much HSC */
 	/* sag and spring (sag.h) */
 	ADV_CODE_SAG_ADD_PRELOAD = 16,	  /* rider sag above the band, within the adjuster */
 	ADV_CODE_SAG_REDUCE_PRELOAD = 17, /* rider sag below the band, within the adjuster */

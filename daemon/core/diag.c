@@ -58,6 +58,10 @@ struct diag_params diag_params_default(void)
 		.bounce_min_events = 3,
 		.zeta_lo = 0.25,
 		.zeta_hi = 0.45,
+		.wallow_p50_pct = 45.0,
+		.wallow_ls_share_pct = 60.0,
+		.harsh_max_ratio = 0.8,
+		.harsh_min_samples = 100,
 	};
 	return p;
 }
@@ -151,6 +155,18 @@ int diag_params_check(const struct diag_params *p, char *msg, size_t msg_len)
 	if (!within(p->fade_min_ratio, 0.0, 1.0))
 		return adv_text_fail(msg, msg_len, "fade_min_ratio", p->fade_min_ratio,
 				     "must be 0..1");
+	if (!within(p->wallow_p50_pct, 1.0, 100.0))
+		return adv_text_fail(msg, msg_len, "wallow_p50_pct", p->wallow_p50_pct,
+				     "must be 1..100");
+	if (!within(p->wallow_ls_share_pct, 0.0, 100.0))
+		return adv_text_fail(msg, msg_len, "wallow_ls_share_pct", p->wallow_ls_share_pct,
+				     "must be 0..100");
+	if (!within(p->harsh_max_ratio, 0.0, 100.0))
+		return adv_text_fail(msg, msg_len, "harsh_max_ratio", p->harsh_max_ratio,
+				     "must be 0..100");
+	if (p->harsh_min_samples < 1)
+		return adv_text_fail(msg, msg_len, "harsh_min_samples", p->harsh_min_samples,
+				     "must be >= 1");
 	return 0;
 }
 
@@ -506,6 +522,29 @@ double diag_travel_quantile_m(const struct diag_state *d, const struct diag_para
 	return (double)(i + 1) / 100.0 * p->wheel_travel_m[axle];
 }
 
+uint64_t diag_vel_samples(const struct diag_state *d, unsigned axle, bool comp, double lo,
+			  double hi)
+{
+	const uint32_t *h;
+	uint64_t n = 0;
+	unsigned i, from, to;
+
+	if (axle >= DIAG_AXLES)
+		return 0;
+	h = comp ? d->axle[axle].comp_hist : d->axle[axle].reb_hist;
+	/* vel_bin(v) is the bin whose lower edge is the largest edge <= v */
+	from = vel_bin(lo);
+	to = isinf(hi) ? DIAG_VEL_BINS : vel_bin(hi);
+	for (i = from; i < to; i++)
+		n += h[i];
+	return n;
+}
+
+/* The low- and high-speed regimes of docs/physics.md, m/s. */
+#define LS_LO_M_PER_S 0.01
+#define LS_HI_M_PER_S 0.1
+#define HS_LO_M_PER_S 0.5
+
 struct sink {
 	struct adv_finding *out;
 	size_t max;
@@ -534,6 +573,40 @@ static void emit(struct sink *s, enum adv_code code, unsigned axle, double value
 	s->n++;
 }
 
+static void wallow_rule(const struct diag_state *d, const struct diag_params *p, unsigned i,
+			double km, struct sink *s)
+{
+	double travel = p->wheel_travel_m[i];
+	uint64_t ls = diag_vel_samples(d, i, true, LS_LO_M_PER_S, LS_HI_M_PER_S);
+	uint64_t all = diag_vel_samples(d, i, true, LS_LO_M_PER_S, INFINITY);
+	double p50, share;
+
+	if (diag_samples(d, i) == 0 || all == 0)
+		return;
+	/* a whole % (a bin edge): drop the rounding noise of the round trip through metres so
+	 * that 45 % is not above a 45 % limit */
+	p50 = round(100.0 * diag_travel_quantile_m(d, p, i, 0.5) / travel * 1e6) / 1e6;
+	share = 100.0 * (double)ls / (double)all;
+	if (p50 > p->wallow_p50_pct && share >= p->wallow_ls_share_pct)
+		emit(s, ADV_CODE_WALLOW, i, p50, p->wallow_p50_pct, share,
+		     100.0 * diag_travel_quantile_m(d, p, i, 0.95) / travel, km);
+}
+
+static void harsh_rule(const struct diag_state *d, const struct diag_params *p, unsigned i,
+		       double km, struct sink *s)
+{
+	uint64_t comp = diag_vel_samples(d, i, true, HS_LO_M_PER_S, INFINITY);
+	uint64_t reb = diag_vel_samples(d, i, false, HS_LO_M_PER_S, INFINITY);
+	double ratio;
+
+	if (reb < p->harsh_min_samples)
+		return;
+	ratio = (double)comp / (double)reb;
+	if (ratio < p->harsh_max_ratio)
+		emit(s, ADV_CODE_HARSH, i, ratio, p->harsh_max_ratio, (double)comp, (double)reb,
+		     km);
+}
+
 static void axle_rules(const struct diag_state *d, const struct diag_params *p, unsigned i,
 		       struct sink *s)
 {
@@ -554,6 +627,8 @@ static void axle_rules(const struct diag_state *d, const struct diag_params *p, 
 		if (a->top_outs >= p->min_events && rate > p->topout_max_per_km)
 			emit(s, ADV_CODE_TOP_OUT, i, rate, p->topout_max_per_km, a->top_outs, km,
 			     NAN);
+		wallow_rule(d, p, i, km, s);
+		harsh_rule(d, p, i, km, s);
 	}
 	if (a->packing_events >= p->packing_min_events)
 		emit(s, ADV_CODE_PACKING, i, a->packing_max_rise_m * 1000.0,

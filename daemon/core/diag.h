@@ -68,6 +68,18 @@ struct diag_params {
 	uint32_t bounce_min_events;  /* rules need this many bounces */
 	double zeta_lo;		     /* rule: mean damping ratio below this: rebound too fast */
 	double zeta_hi;		     /* rule: mean damping ratio above this: rebound too slow */
+	/* wallow (too little low-speed compression): the median moving travel above
+	 * wallow_p50_pct while at least wallow_ls_share_pct of the compression samples faster
+	 * than 0.01 m/s are low-speed (0.01..0.1 m/s): the suspension rides deep and gets there
+	 * slowly, from body movement rather than bumps */
+	double wallow_p50_pct;
+	double wallow_ls_share_pct;
+	/* harsh (too much high-speed compression, oil too thick): compression samples at 0.5 m/s
+	 * or faster fewer than harsh_max_ratio times the rebound samples at that speed, once
+	 * there are harsh_min_samples such rebound samples: the shaft cannot move fast in
+	 * compression, so the bumps reach the rider */
+	double harsh_max_ratio;
+	uint32_t harsh_min_samples;
 };
 
 struct diag_params diag_params_default(void);
@@ -166,6 +178,14 @@ void diag_feed(struct diag_state *d, const struct diag_params *p, const struct d
  * (upper bin edge); 0 when there are no samples. */
 double diag_travel_quantile_m(const struct diag_state *d, const struct diag_params *p,
 			      unsigned axle, double q);
+
+/*
+ * Velocity histogram sums for the rules: compression (comp true) or rebound samples of an
+ * axle whose shaft speed lies in [lo, hi) m/s, lo and hi taken as the bin edges at or below
+ * them (0 and INFINITY for the open ends).
+ */
+uint64_t diag_vel_samples(const struct diag_state *d, unsigned axle, bool comp, double lo,
+			  double hi);
 
 /* Samples in the travel histogram of an axle. */
 uint64_t diag_samples(const struct diag_state *d, unsigned axle);

@@ -378,6 +378,8 @@ START_TEST(test_air_hydro_leverage_table)
 	ck_assert_uint_eq(p->proc.step_timeout_us, 90000000ull);
 	ck_assert_uint_eq(p->diag.hit_gap_us, 500000);
 	ck_assert_double_eq_tol(p->diag.bottom_pct, 95.0, 1e-12);
+	ck_assert_double_eq_tol(p->diag.wallow_p50_pct, 50.0, 1e-12);
+	ck_assert_uint_eq(p->diag.harsh_min_samples, 200);
 	ck_assert_double_eq_tol(conf_buf.ctl.rough_lp_hz, 12.0, 1e-12);
 	ck_assert_double_eq_tol(conf_buf.ctl.tyre_rate_n_per_mm[0], 25.0, 1e-12);
 	ck_assert_double_eq_tol(conf_buf.ctl.tyre_rate_n_per_mm[1], 30.0, 1e-12);

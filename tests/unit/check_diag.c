@@ -556,6 +556,164 @@ START_TEST(test_params_check)
 	p.wheel_travel_m[1] = 0;
 	ck_assert_int_eq(diag_params_check(&p, msg, sizeof(msg)), -EINVAL);
 	ck_assert_str_eq(msg, "wheel_travel_m[1]: 0 must be 0.005..1");
+	p = diag_params_default();
+	p.harsh_min_samples = 0;
+	ck_assert_int_eq(diag_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_str_eq(msg, "harsh_min_samples: 0 must be >= 1");
+	p = diag_params_default();
+	p.wallow_p50_pct = 0.5;
+	ck_assert_int_eq(diag_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_str_eq(msg, "wallow_p50_pct: 0.5 must be 1..100");
+}
+END_TEST
+
+/* The histograms of a ridden state, set directly: the rule thresholds are then exact. */
+static void fake_ride(struct ride *r, double km)
+{
+	ride_init(r);
+	r->d.distance_m = km * 1000.0;
+}
+
+/* Wallow: median moving travel strictly above wallow_p50_pct (45 %) and at least
+ * wallow_ls_share_pct (60 %) of the compression at 0.01..0.1 m/s. The 1 % travel histogram
+ * gives the median as its bin's upper edge: bin 44 is 45 %, bin 45 is 46 %. */
+START_TEST(test_wallow_thresholds)
+{
+	struct ride r;
+	struct diag_axle *a = &r.d.axle[0];
+	struct adv_finding f;
+
+	fake_ride(&r, 2.0);
+	a->travel_hist[45] = 100; /* median 46 % */
+	a->comp_hist[2] = 60;	  /* 0.025..0.05 m/s: low speed */
+	a->comp_hist[6] = 40;	  /* 0.5..1 m/s */
+	a->comp_hist[0] = 1000;	  /* below 0.01 m/s: not movement, not counted */
+	a->comp_hist[5] = 0;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, &f), 1);
+	ck_assert_double_eq_tol(f.value, 46.0, 1e-9);
+	ck_assert_double_eq_tol(f.limit, 45.0, 1e-9);
+	ck_assert_double_eq_tol(f.aux[0], 60.0, 1e-9);
+	ck_assert_double_eq_tol(f.aux[1], 46.0, 1e-9); /* 95th percentile */
+	ck_assert_double_eq_tol(f.aux[2], 2.0, 1e-9);
+	ck_assert_int_eq(f.knob, ADV_KNOB_COMP_LS);
+	ck_assert_int_eq(f.clicks, 3);
+	/* median 45 % (not above) and 44 %: no */
+	memset(a->travel_hist, 0, sizeof(a->travel_hist));
+	a->travel_hist[44] = 100;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	a->travel_hist[44] = 0;
+	a->travel_hist[43] = 100;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	a->travel_hist[43] = 0;
+	a->travel_hist[45] = 100;
+	/* low-speed share 59 % no, 61 % yes */
+	a->comp_hist[2] = 59;
+	a->comp_hist[6] = 41;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	a->comp_hist[2] = 61;
+	a->comp_hist[6] = 39;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, &f), 1);
+	ck_assert_double_eq_tol(f.aux[0], 61.0, 1e-9);
+	/* 0.1..0.25 m/s is not low speed: moving samples there lower the share */
+	a->comp_hist[4] = 2;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	a->comp_hist[4] = 0;
+	/* configurable */
+	r.p.wallow_p50_pct = 46.0;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	r.p.wallow_p50_pct = 45.0;
+	r.p.wallow_ls_share_pct = 62.0;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	r.p.wallow_ls_share_pct = 60.0;
+	/* needs min_km */
+	r.d.distance_m = 999.0;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+}
+END_TEST
+
+/* Harsh: compression samples at >= 0.5 m/s strictly fewer than harsh_max_ratio (0.8) times the
+ * rebound samples there, once there are harsh_min_samples (100) of those. */
+START_TEST(test_harsh_thresholds)
+{
+	struct ride r;
+	struct diag_axle *a = &r.d.axle[0];
+	struct adv_finding f;
+
+	fake_ride(&r, 2.0);
+	a->travel_hist[25] = 100;
+	a->reb_hist[6] = 60;
+	a->reb_hist[8] = 40;
+	a->comp_hist[7] = 79;
+	a->comp_hist[5] = 500; /* 0.25..0.5 m/s: not high speed */
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, &f), 1);
+	ck_assert_double_eq_tol(f.value, 0.79, 1e-12);
+	ck_assert_double_eq_tol(f.limit, 0.8, 1e-12);
+	ck_assert_double_eq_tol(f.aux[0], 79, 1e-12);
+	ck_assert_double_eq_tol(f.aux[1], 100, 1e-12);
+	ck_assert_int_eq(f.knob, ADV_KNOB_COMP_HS);
+	ck_assert_int_eq(f.clicks, -2);
+	a->comp_hist[7] = 80; /* 0.80: not below */
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 0);
+	a->comp_hist[7] = 81;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 0);
+	a->comp_hist[7] = 79;
+	/* 99 rebound samples: not enough; then 79 / 99 would fire at 100 */
+	a->reb_hist[8] = 39;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 0);
+	r.p.harsh_min_samples = 99;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 1);
+	r.p.harsh_max_ratio = 79.0 / 99.0;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 0);
+	r.p.harsh_max_ratio = 0.8;
+	r.d.distance_m = 999.0;
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 0);
+	/* the sums behind it */
+	ck_assert_uint_eq(diag_vel_samples(&r.d, 0, true, 0.5, INFINITY), 79);
+	ck_assert_uint_eq(diag_vel_samples(&r.d, 0, true, 0.25, 0.5), 500);
+	ck_assert_uint_eq(diag_vel_samples(&r.d, 0, false, 0.0, INFINITY), 99);
+	ck_assert_uint_eq(diag_vel_samples(&r.d, 2, false, 0.0, INFINITY), 0);
+}
+END_TEST
+
+/* Move the front between lo and hi mm at v_m_s in compression and w_m_s in rebound, for km. */
+static void ride_cycles(struct ride *r, double lo_mm, double hi_mm, double v_m_s, double w_m_s,
+			double km)
+{
+	double span = (hi_mm - lo_mm) * MM;
+
+	ramp(r, lo_mm * MM, 0.5);
+	while (r->d.distance_m < km * 1000.0) {
+		ramp(r, hi_mm * MM, span / v_m_s);
+		ramp(r, lo_mm * MM, span / w_m_s);
+	}
+}
+
+/* The same rules on fed samples (80 mm of travel). */
+START_TEST(test_wallow_harsh_ridden)
+{
+	struct ride r;
+
+	/* 36..44 mm (45..55 %) at 0.05 m/s both ways: deep and slow, wallow */
+	ride_init(&r);
+	ride_cycles(&r, 36, 44, 0.05, 0.05, 1.1);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 1);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 0);
+	/* the same depth reached quickly (0.3 m/s: not low speed): no wallow */
+	ride_init(&r);
+	ride_cycles(&r, 36, 44, 0.3, 0.3, 1.1);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	/* slow at a normal ride height (20..30 %): no wallow */
+	ride_init(&r);
+	ride_cycles(&r, 16, 24, 0.05, 0.05, 1.1);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_WALLOW, NULL), 0);
+	/* bumps: compression at 0.4 m/s, rebound at 0.8 m/s: no fast compression at all */
+	ride_init(&r);
+	ride_cycles(&r, 16, 40, 0.4, 0.8, 1.1);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 1);
+	/* compression as fast as the rebound: fine */
+	ride_init(&r);
+	ride_cycles(&r, 16, 40, 0.8, 0.8, 1.1);
+	ck_assert_uint_eq(count_code(&r, ADV_CODE_HARSH, NULL), 0);
 }
 END_TEST
 
@@ -597,6 +755,9 @@ static Suite *diag_suite(void)
 	tcase_add_test(tc, test_zeta_from_overshoot);
 	tcase_add_test(tc, test_bounce_rebound);
 	tcase_add_test(tc, test_bounce_rolling_discarded);
+	tcase_add_test(tc, test_wallow_thresholds);
+	tcase_add_test(tc, test_harsh_thresholds);
+	tcase_add_test(tc, test_wallow_harsh_ridden);
 	suite_add_tcase(s, tc);
 	return s;
 }
