@@ -412,6 +412,8 @@ void adv_report(const struct adv_state *st, struct adv_report *ret)
 	ret->proc_resp = st->proc.resp;
 	ret->proc_result = st->proc.result;
 	ret->distance_km = st->diag.distance_m / 1000.0;
+	for (i = 0; i < ADV_AXLES; i++)
+		ret->wheel_travel_m[i] = st->p.setup[i].model.wheel_travel_m;
 }
 
 /* Text. */

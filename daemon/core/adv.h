@@ -139,6 +139,7 @@ struct adv_report {
 	double travel_p95_pct[ADV_AXLES];
 	uint32_t bottom_outs[ADV_AXLES];
 	uint32_t top_outs[ADV_AXLES];
+	double wheel_travel_m[ADV_AXLES]; /* the models' full travel: the base of every % */
 };
 
 void adv_report(const struct adv_state *st, struct adv_report *ret);

@@ -291,6 +291,43 @@ static void bind_inputs(struct bind_ctx *x)
 }
 
 /* What each output must be able to carry. */
+/* The advice page an output belongs to, -1 for the signals of every page and of other frames. */
+static int bind_adv_page_of(enum conf_out o)
+{
+	if (o >= CONF_OUT_ADV_SAG_F_PCT && o <= CONF_OUT_ADV_FINDINGS)
+		return BIND_ADV_SUMMARY;
+	if (o >= CONF_OUT_ADV_CODE && o <= CONF_OUT_ADV_SUGGEST)
+		return BIND_ADV_FINDING;
+	if (o >= CONF_OUT_ADV_SAG_AXLE && o <= CONF_OUT_ADV_SAG_MM)
+		return BIND_ADV_SAG;
+	if (o >= CONF_OUT_ADV_DIAG_AXLE && o <= CONF_OUT_ADV_DISTANCE)
+		return BIND_ADV_DIAG;
+	return -1;
+}
+
+static bool bind_mux_selects(const struct dbc_signal *s, unsigned int page)
+{
+	for (uint32_t i = 0; i < s->n_mux_ranges; i++)
+		if (page >= s->mux_ranges[i].lo && page <= s->mux_ranges[i].hi)
+			return true;
+	return false;
+}
+
+/* A page's output must be sent on that page: not multiplexed, or selected by its value. */
+static int bind_adv_page_check(struct bind_ctx *x, enum conf_out o, const struct dbc_signal *s)
+{
+	const struct conf_binding *bd = &x->c->out[o];
+	int page = bind_adv_page_of(o);
+
+	if (page < 0 || s->mux_role != DBC_MUX_MULTIPLEXED || bind_mux_selects(s, (unsigned)page))
+		return 0;
+	conf_errors_add(x->errs,
+			"%s:%u: '%s': \"%s\" is not sent on advice page %d, the page of this "
+			"output",
+			x->c->file, bd->line, conf_out_path(o), bd->name, page);
+	return -EINVAL;
+}
+
 static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_signal *s)
 {
 	const struct conf_binding *bd = &x->c->out[o];
@@ -340,7 +377,41 @@ static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_
 		return bind_need_bits(x, bd, path, s, 1);
 	case CONF_OUT_SVC_CODE:
 	case CONF_OUT_SVC_SEQ:
+	case CONF_OUT_ADV_CODE:
 		return bind_need_bits(x, bd, path, s, 8);
+	case CONF_OUT_ADV_AXLE:
+	case CONF_OUT_ADV_SAG_AXLE:
+	case CONF_OUT_ADV_DIAG_AXLE:
+	case CONF_OUT_ADV_ADJ_UNIT:
+	case CONF_OUT_SVC_AXLE:
+		return bind_need_bits(x, bd, path, s, 2);
+	case CONF_OUT_ADV_VERDICT:
+	case CONF_OUT_SVC_VERDICT:
+		return bind_need_bits(x, bd, path, s, 3);
+	case CONF_OUT_ADV_INDEX:
+	case CONF_OUT_ADV_FINDINGS:
+		return bind_need_bits(x, bd, path, s, 1);
+	case CONF_OUT_ADV_SUGGEST:
+		return bind_need_range(x, bd, path, s, -10, 10, "the suggested clicks");
+	case CONF_OUT_ADV_SAG_F_PCT:
+	case CONF_OUT_ADV_SAG_R_PCT:
+	case CONF_OUT_ADV_CONFIDENCE:
+	case CONF_OUT_ADV_TRAVEL_MAX:
+	case CONF_OUT_ADV_TRAVEL_P95:
+	case CONF_OUT_SVC_SAG_PCT:
+		return bind_need_range(x, bd, path, s, 0, 100, "a percentage");
+	case CONF_OUT_ADV_VALUE:
+	case CONF_OUT_ADV_LIMIT:
+	case CONF_OUT_ADV_ADJ_CHANGE:
+	case CONF_OUT_ADV_SPRING_RATE:
+	case CONF_OUT_ADV_RIDE_FREQ:
+	case CONF_OUT_ADV_SAG_MM:
+	case CONF_OUT_ADV_BOTTOM_PER_KM:
+	case CONF_OUT_ADV_TOP_PER_KM:
+	case CONF_OUT_ADV_DISTANCE:
+	case CONF_OUT_SVC_SAG_MM:
+	case CONF_OUT_SVC_HYST:
+		return 0; /* physical figures: clamped to the signal's range when sent */
 	case CONF_OUT_COUNT:
 		break;
 	}
@@ -370,7 +441,8 @@ static void bind_outputs(struct bind_ctx *x)
 		if (!bd->name[0])
 			continue;
 		s = bind_signal(x, bd, conf_out_path((enum conf_out)o), true);
-		if (!s || bind_out_check(x, (enum conf_out)o, s))
+		if (!s || bind_out_check(x, (enum conf_out)o, s) ||
+		    bind_adv_page_check(x, (enum conf_out)o, s))
 			continue;
 		if (tx->msg && tx->msg != s->message) {
 			conf_errors_add(
@@ -384,6 +456,8 @@ static void bind_outputs(struct bind_ctx *x)
 		tx->msg = s->message;
 		tx->cycle_us = s->message->cycle_time_ms * 1000u;
 		x->b->out[o] = s;
+		if (bind_adv_page_of((enum conf_out)o) >= 0)
+			x->b->adv_pages |= (uint8_t)(1u << bind_adv_page_of((enum conf_out)o));
 		if (s->message->fd)
 			x->b->need_fd = true;
 	}
@@ -803,7 +877,106 @@ int bind_build_counters(struct bind *b, const struct bind_counters *cnt, uint8_t
 	return (int)len;
 }
 
-int bind_build_advice(struct bind *b, const struct ctl_output *o, uint8_t *data)
+/* A figure that is not available: all ones, or the most negative raw value of a signed one. */
+static void bind_put_na(const struct dbc_signal *s, uint8_t *data, size_t len)
+{
+	if (!s)
+		return;
+	if (s->is_signed)
+		bind_put_raw(s, 1ull << (s->length_bits - 1), data, len);
+	else
+		bind_put_raw(s, ~0ull, data, len);
+}
+
+static void bind_put_opt(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+{
+	if (isfinite(phys))
+		bind_put(s, phys, data, len);
+	else
+		bind_put_na(s, data, len);
+}
+
+static void bind_adv_summary(struct bind *b, const struct adv_report *r, uint8_t *data, size_t len)
+{
+	static const enum conf_out sag[ADV_AXLES] = { CONF_OUT_ADV_SAG_F_PCT,
+						      CONF_OUT_ADV_SAG_R_PCT };
+	double conf = NAN;
+
+	for (unsigned int i = 0; i < ADV_AXLES; i++) {
+		const struct sag_estimate *e = r ? &r->rider[i] : NULL;
+
+		if (!e || !e->valid || i >= b->n_axles) {
+			bind_put_na(b->out[sag[i]], data, len);
+			continue;
+		}
+		bind_put(b->out[sag[i]], 100.0 * e->sag_m / r->wheel_travel_m[i], data, len);
+		/* the weakest axle's confidence: the summary is only as good as that */
+		if (!(e->confidence >= conf))
+			conf = e->confidence;
+	}
+	bind_put_opt(b->out[CONF_OUT_ADV_CONFIDENCE], 100.0 * conf, data, len);
+	if (r)
+		bind_put_raw(b->out[CONF_OUT_ADV_FINDINGS], r->n_fired, data, len);
+	else
+		bind_put_na(b->out[CONF_OUT_ADV_FINDINGS], data, len);
+}
+
+static void bind_adv_finding(struct bind *b, const struct adv_finding *f, unsigned int idx,
+			     uint8_t *data, size_t len)
+{
+	bind_put_raw(b->out[CONF_OUT_ADV_CODE], f->code, data, len);
+	bind_put_raw(b->out[CONF_OUT_ADV_AXLE], f->axle, data, len);
+	bind_put_raw(b->out[CONF_OUT_ADV_INDEX], idx, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_VALUE], f->value, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_LIMIT], f->limit, data, len);
+	bind_put(b->out[CONF_OUT_ADV_SUGGEST], f->clicks, data, len);
+}
+
+/* The adjuster change in the display unit of the DBC page: mm, kPa or kN. */
+static double bind_adj_display(enum spring_adj_unit u, double v)
+{
+	switch (u) {
+	case SPRING_ADJ_PRELOAD_M:
+		return v * 1e3;
+	case SPRING_ADJ_PRESSURE_PA:
+	case SPRING_ADJ_HYD_PRELOAD_N:
+		return v * 1e-3;
+	}
+	return NAN;
+}
+
+static void bind_adv_sag(struct bind *b, const struct sag_advice *a, unsigned int axle,
+			 uint8_t *data, size_t len)
+{
+	bool swap = a->verdict == SAG_VERDICT_SPRING_TOO_SOFT ||
+		    a->verdict == SAG_VERDICT_SPRING_TOO_STIFF;
+
+	bind_put_raw(b->out[CONF_OUT_ADV_SAG_AXLE], axle, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_SAG_MM], a->sag_m * 1e3, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_ADJ_CHANGE], bind_adj_display(a->adj_unit, a->adj_delta),
+		     data, len);
+	bind_put_raw(b->out[CONF_OUT_ADV_ADJ_UNIT], a->adj_unit, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_SPRING_RATE],
+		     (swap ? a->rate_needed_n_per_m : a->rate_now_n_per_m) * 1e-3, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_RIDE_FREQ], a->ride_freq_hz, data, len);
+	bind_put_raw(b->out[CONF_OUT_ADV_VERDICT], a->verdict, data, len);
+}
+
+static void bind_adv_diag(struct bind *b, const struct adv_report *r, unsigned int axle,
+			  uint8_t *data, size_t len)
+{
+	double km = r->distance_km > 0.0 ? r->distance_km : NAN;
+
+	bind_put_raw(b->out[CONF_OUT_ADV_DIAG_AXLE], axle, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_BOTTOM_PER_KM], r->bottom_outs[axle] / km, data, len);
+	bind_put_opt(b->out[CONF_OUT_ADV_TOP_PER_KM], r->top_outs[axle] / km, data, len);
+	bind_put(b->out[CONF_OUT_ADV_TRAVEL_MAX], r->travel_max_pct[axle], data, len);
+	bind_put(b->out[CONF_OUT_ADV_TRAVEL_P95], r->travel_p95_pct[axle], data, len);
+	bind_put(b->out[CONF_OUT_ADV_DISTANCE], r->distance_km, data, len);
+}
+
+int bind_build_advice_page(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
+			   enum bind_adv_page page, unsigned int idx, uint8_t *data)
 {
 	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_ADVICE, data);
 	size_t len;
@@ -811,17 +984,97 @@ int bind_build_advice(struct bind *b, const struct ctl_output *o, uint8_t *data)
 	if (!tx)
 		return -ENOENT;
 	len = tx->msg->length;
-	bind_put_raw(b->out[CONF_OUT_ADV_PAGE], 0, data, len);
-	bind_put_raw(b->out[CONF_OUT_ADV_ROAD_CLASS], o->road_class > 7 ? 15u : o->road_class, data,
-		     len);
+	switch (page) {
+	case BIND_ADV_SUMMARY:
+		bind_adv_summary(b, r, data, len);
+		break;
+	case BIND_ADV_FINDING:
+		if (!r || idx >= r->n_findings)
+			return -EINVAL;
+		bind_adv_finding(b, &r->findings[idx], idx, data, len);
+		break;
+	case BIND_ADV_SAG:
+		if (!r || idx >= ADV_AXLES || !r->have_advice[idx])
+			return -EINVAL;
+		bind_adv_sag(b, &r->advice[idx], idx, data, len);
+		break;
+	case BIND_ADV_DIAG:
+		if (!r || idx >= ADV_AXLES || idx >= b->n_axles)
+			return -EINVAL;
+		bind_adv_diag(b, r, idx, data, len);
+		break;
+	default:
+		return -EINVAL;
+	}
+	bind_put_raw(b->out[CONF_OUT_ADV_PAGE], page, data, len);
+	/* the road class rides on the summary page, or on every page when not multiplexed */
+	if (b->out[CONF_OUT_ADV_ROAD_CLASS] &&
+	    (b->out[CONF_OUT_ADV_ROAD_CLASS]->mux_role != DBC_MUX_MULTIPLEXED ||
+	     bind_mux_selects(b->out[CONF_OUT_ADV_ROAD_CLASS], page)))
+		bind_put_raw(b->out[CONF_OUT_ADV_ROAD_CLASS],
+			     o->road_class > 7 ? 15u : o->road_class, data, len);
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
 	return (int)len;
 }
 
-int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, uint8_t *data)
+/* A walk over the advice cycle's slots: the summary, then per page its items, each page only
+ * when some output of it is bound. Counts the slots (n) and notes where slot k points. */
+struct bind_adv_walk {
+	unsigned int k, n;
+	enum bind_adv_page page;
+	unsigned int idx;
+};
+
+static void bind_adv_slot(struct bind_adv_walk *w, const struct bind *b, enum bind_adv_page page,
+			  unsigned int idx)
+{
+	if (page != BIND_ADV_SUMMARY && !(b->adv_pages & (1u << page)))
+		return;
+	if (w->k == w->n) {
+		w->page = page;
+		w->idx = idx;
+	}
+	w->n++;
+}
+
+static void bind_adv_walk(struct bind_adv_walk *w, const struct bind *b, const struct adv_report *r)
+{
+	unsigned int i;
+
+	w->n = 0;
+	bind_adv_slot(w, b, BIND_ADV_SUMMARY, 0);
+	if (!r)
+		return;
+	for (i = 0; i < r->n_findings; i++)
+		bind_adv_slot(w, b, BIND_ADV_FINDING, i);
+	for (i = 0; i < ADV_AXLES && i < b->n_axles; i++)
+		if (r->have_advice[i])
+			bind_adv_slot(w, b, BIND_ADV_SAG, i);
+	for (i = 0; i < ADV_AXLES && i < b->n_axles; i++)
+		bind_adv_slot(w, b, BIND_ADV_DIAG, i);
+}
+
+int bind_build_advice(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
+		      uint8_t *data)
+{
+	struct bind_adv_walk w = { .k = 0 };
+
+	/* count the slots first (the report may have changed since the last call), then find
+	 * the one the cursor points at */
+	bind_adv_walk(&w, b, r);
+	w.k = b->adv_next % w.n;
+	bind_adv_walk(&w, b, r);
+	b->adv_next = w.k + 1;
+	return bind_build_advice_page(b, o, r, w.page, w.idx, data);
+}
+
+int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, const struct adv_report *r,
+		       unsigned int axle, uint8_t *data)
 {
 	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_SERVICE, data);
+	bool done = r && code == SAG_RESP_DONE && r->proc_state == SAG_PROC_DONE &&
+		    axle < ADV_AXLES && axle < b->n_axles;
 	size_t len;
 
 	if (!tx)
@@ -829,6 +1082,26 @@ int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, uint8_t *data)
 	len = tx->msg->length;
 	bind_put_raw(b->out[CONF_OUT_SVC_CODE], code, data, len);
 	bind_put_raw(b->out[CONF_OUT_SVC_SEQ], seq, data, len);
+	bind_put_raw(b->out[CONF_OUT_SVC_AXLE], done ? axle : 3u, data, len);
+	if (done) {
+		double sag_m = r->proc_result.sag_m[axle];
+
+		bind_put_opt(b->out[CONF_OUT_SVC_SAG_MM], sag_m * 1e3, data, len);
+		bind_put_opt(b->out[CONF_OUT_SVC_SAG_PCT], 100.0 * sag_m / r->wheel_travel_m[axle],
+			     data, len);
+		if (r->have_proc_advice[axle])
+			bind_put_raw(b->out[CONF_OUT_SVC_VERDICT], r->proc_advice[axle].verdict,
+				     data, len);
+		else
+			bind_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
+		bind_put_opt(b->out[CONF_OUT_SVC_HYST],
+			     fabs(r->proc_result.hysteresis_m[axle]) * 1e3, data, len);
+	} else {
+		bind_put_na(b->out[CONF_OUT_SVC_SAG_MM], data, len);
+		bind_put_na(b->out[CONF_OUT_SVC_SAG_PCT], data, len);
+		bind_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
+		bind_put_na(b->out[CONF_OUT_SVC_HYST], data, len);
+	}
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
 	return (int)len;

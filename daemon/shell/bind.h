@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/adv.h"
 #include "core/ctl.h"
 #include "core/e2e.h"
 #include "dbc/dbc.h"
@@ -64,7 +65,9 @@ struct bind {
 	const struct dbc_signal *out[CONF_OUT_COUNT];
 	struct ctl_setting safe[CTL_MAX_AXLES]; /* safe command, actuator units (inverted) */
 	uint8_t n_axles;
-	bool need_fd; /* some bound message is CAN FD */
+	bool need_fd;	   /* some bound message is CAN FD */
+	uint8_t adv_pages; /* bit p: some output of advice page p is bound (page 0 always) */
+	uint32_t adv_next; /* the advice page cycle's position (bind_build_advice) */
 };
 
 /*
@@ -111,7 +114,42 @@ int bind_build_command(struct bind *b, const struct ctl_output *o, uint8_t *data
 int bind_build_safe_command(struct bind *b, uint8_t mode, uint8_t *data);
 int bind_build_status(struct bind *b, const struct ctl_output *o, uint8_t *data);
 int bind_build_counters(struct bind *b, const struct bind_counters *cnt, uint8_t *data);
-int bind_build_advice(struct bind *b, const struct ctl_output *o, uint8_t *data);
-int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, uint8_t *data);
+
+/* The pages of the advice frame (SUSP_ADVICE's multiplexor value, docs/can-matrix.md). */
+enum bind_adv_page {
+	BIND_ADV_SUMMARY = 0, /* sag % per axle, confidence, finding count, road class */
+	BIND_ADV_FINDING = 1, /* one finding: code, axle, index, value, limit, clicks */
+	BIND_ADV_SAG = 2,  /* one axle's sag advice: sag mm, adjuster change, rate, f_n, verdict */
+	BIND_ADV_DIAG = 3, /* one axle's diagnostics: bottom/top-outs per km, travel, distance */
+};
+#define BIND_ADV_PAGES 4
+
+/*
+ * The advice frame, page `page` for item `idx` (the finding index on page 1, the axle on pages
+ * 2 and 3; ignored on page 0), from the advisory report r (NULL when the advisory is off: then
+ * only page 0, without sag figures). A figure that is not available (no estimate yet, no
+ * distance ridden) is sent as all ones (unsigned) or the most negative raw value (signed).
+ * Returns the length, -ENOENT when the frame is not configured, or -EINVAL for a page or item
+ * that r does not have (data then zeroed).
+ */
+int bind_build_advice_page(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
+			   enum bind_adv_page page, unsigned int idx, uint8_t *data);
+
+/*
+ * The next advice frame of the cycle, one page per call: the summary, each finding written to
+ * r, the sag advice of each axle with a confident estimate, the diagnostics of each axle, then
+ * the summary again. Pages none of whose outputs are bound are skipped. Returns as above.
+ */
+int bind_build_advice(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
+		      uint8_t *data);
+
+/*
+ * A service response: code and seq; with the report r of a completed guided procedure (code
+ * SAG_RESP_DONE and r->proc_state SAG_PROC_DONE) also axle `axle`'s result: sag mm and % of
+ * travel, verdict and the L2 - L3 hysteresis (one frame per axle). Otherwise the axle signal
+ * is 3 and the result signals are not available. r may be NULL.
+ */
+int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, const struct adv_report *r,
+		       unsigned int axle, uint8_t *data);
 
 #endif

@@ -68,8 +68,36 @@ static const char *const out_paths[CONF_OUT_COUNT] = {
 	[CONF_OUT_CNT_RX_IGNORED] = "outputs.counters.rx_ignored",
 	[CONF_OUT_ADV_PAGE] = "outputs.advice.page",
 	[CONF_OUT_ADV_ROAD_CLASS] = "outputs.advice.road_class",
+	[CONF_OUT_ADV_SAG_F_PCT] = "outputs.advice.sag_front_pct",
+	[CONF_OUT_ADV_SAG_R_PCT] = "outputs.advice.sag_rear_pct",
+	[CONF_OUT_ADV_CONFIDENCE] = "outputs.advice.confidence",
+	[CONF_OUT_ADV_FINDINGS] = "outputs.advice.finding_count",
+	[CONF_OUT_ADV_CODE] = "outputs.advice.code",
+	[CONF_OUT_ADV_AXLE] = "outputs.advice.axle",
+	[CONF_OUT_ADV_INDEX] = "outputs.advice.index",
+	[CONF_OUT_ADV_VALUE] = "outputs.advice.value",
+	[CONF_OUT_ADV_LIMIT] = "outputs.advice.limit",
+	[CONF_OUT_ADV_SUGGEST] = "outputs.advice.suggest_clicks",
+	[CONF_OUT_ADV_SAG_AXLE] = "outputs.advice.sag_axle",
+	[CONF_OUT_ADV_ADJ_CHANGE] = "outputs.advice.adjuster_change",
+	[CONF_OUT_ADV_ADJ_UNIT] = "outputs.advice.adjuster_unit",
+	[CONF_OUT_ADV_SPRING_RATE] = "outputs.advice.spring_rate",
+	[CONF_OUT_ADV_RIDE_FREQ] = "outputs.advice.ride_freq",
+	[CONF_OUT_ADV_VERDICT] = "outputs.advice.verdict",
+	[CONF_OUT_ADV_SAG_MM] = "outputs.advice.sag_mm",
+	[CONF_OUT_ADV_DIAG_AXLE] = "outputs.advice.diag_axle",
+	[CONF_OUT_ADV_BOTTOM_PER_KM] = "outputs.advice.bottom_outs_per_km",
+	[CONF_OUT_ADV_TOP_PER_KM] = "outputs.advice.top_outs_per_km",
+	[CONF_OUT_ADV_TRAVEL_MAX] = "outputs.advice.travel_max_pct",
+	[CONF_OUT_ADV_TRAVEL_P95] = "outputs.advice.travel_p95_pct",
+	[CONF_OUT_ADV_DISTANCE] = "outputs.advice.distance_km",
 	[CONF_OUT_SVC_CODE] = "outputs.service_response.code",
 	[CONF_OUT_SVC_SEQ] = "outputs.service_response.seq",
+	[CONF_OUT_SVC_AXLE] = "outputs.service_response.axle",
+	[CONF_OUT_SVC_SAG_MM] = "outputs.service_response.sag_mm",
+	[CONF_OUT_SVC_SAG_PCT] = "outputs.service_response.sag_pct",
+	[CONF_OUT_SVC_VERDICT] = "outputs.service_response.verdict",
+	[CONF_OUT_SVC_HYST] = "outputs.service_response.hysteresis_mm",
 };
 
 enum conf_frame conf_out_frame(enum conf_out o)
@@ -80,7 +108,7 @@ enum conf_frame conf_out_frame(enum conf_out o)
 		return CONF_FRAME_STATUS;
 	if (o <= CONF_OUT_CNT_RX_IGNORED)
 		return CONF_FRAME_COUNTERS;
-	if (o <= CONF_OUT_ADV_ROAD_CLASS)
+	if (o <= CONF_OUT_ADV_DISTANCE)
 		return CONF_FRAME_ADVICE;
 	return CONF_FRAME_SERVICE;
 }
@@ -202,7 +230,18 @@ static const struct conf_key conf_schema[] = {
 	OUT_KEY(CONF_OUT_CNT_RX_DROPS), OUT_KEY(CONF_OUT_CNT_TX_DROPS),
 	OUT_KEY(CONF_OUT_CNT_MODE_SWITCHES), OUT_KEY(CONF_OUT_CNT_RX_IGNORED),
 	OUT_KEY(CONF_OUT_ADV_PAGE), OUT_KEY(CONF_OUT_ADV_ROAD_CLASS), OUT_KEY(CONF_OUT_SVC_CODE),
-	OUT_KEY(CONF_OUT_SVC_SEQ),
+	OUT_KEY(CONF_OUT_SVC_SEQ), OUT_KEY(CONF_OUT_ADV_SAG_F_PCT), OUT_KEY(CONF_OUT_ADV_SAG_R_PCT),
+	OUT_KEY(CONF_OUT_ADV_CONFIDENCE), OUT_KEY(CONF_OUT_ADV_FINDINGS),
+	OUT_KEY(CONF_OUT_ADV_CODE), OUT_KEY(CONF_OUT_ADV_AXLE), OUT_KEY(CONF_OUT_ADV_INDEX),
+	OUT_KEY(CONF_OUT_ADV_VALUE), OUT_KEY(CONF_OUT_ADV_LIMIT), OUT_KEY(CONF_OUT_ADV_SUGGEST),
+	OUT_KEY(CONF_OUT_ADV_SAG_AXLE), OUT_KEY(CONF_OUT_ADV_ADJ_CHANGE),
+	OUT_KEY(CONF_OUT_ADV_ADJ_UNIT), OUT_KEY(CONF_OUT_ADV_SPRING_RATE),
+	OUT_KEY(CONF_OUT_ADV_RIDE_FREQ), OUT_KEY(CONF_OUT_ADV_VERDICT),
+	OUT_KEY(CONF_OUT_ADV_SAG_MM), OUT_KEY(CONF_OUT_ADV_DIAG_AXLE),
+	OUT_KEY(CONF_OUT_ADV_BOTTOM_PER_KM), OUT_KEY(CONF_OUT_ADV_TOP_PER_KM),
+	OUT_KEY(CONF_OUT_ADV_TRAVEL_MAX), OUT_KEY(CONF_OUT_ADV_TRAVEL_P95),
+	OUT_KEY(CONF_OUT_ADV_DISTANCE), OUT_KEY(CONF_OUT_SVC_AXLE), OUT_KEY(CONF_OUT_SVC_SAG_MM),
+	OUT_KEY(CONF_OUT_SVC_SAG_PCT), OUT_KEY(CONF_OUT_SVC_VERDICT), OUT_KEY(CONF_OUT_SVC_HYST),
 
 	KLIST("e2e"),
 

@@ -394,15 +394,25 @@ static uint64_t suspd_rx_time(const struct suspd *d, const struct cansock_rx *rx
 
 static void suspd_service(struct suspd *d, const struct bind_svc *svc, uint64_t now)
 {
+	static struct adv_report rep; /* large: kept off the stack */
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
+	unsigned int n = 1;
 	int len;
 
 	if (d->adv_on && svc->cmd <= SAG_REQ_STATUS)
 		resp = adv_service_request(&d->adv, now, (enum sag_proc_req)svc->cmd);
-	len = bind_build_service(suspd_bind(d), (uint8_t)resp, svc->seq, data);
-	if (len > 0)
-		suspd_send(d, suspd_bind(d)->tx[CONF_FRAME_SERVICE].msg, data, len);
+	if (d->adv_on)
+		adv_report(&d->adv, &rep);
+	/* the result of a completed procedure: one frame per axle */
+	if (resp == SAG_RESP_DONE)
+		n = suspd_bind(d)->n_axles;
+	for (unsigned int axle = 0; axle < n; axle++) {
+		len = bind_build_service(suspd_bind(d), (uint8_t)resp, svc->seq,
+					 d->adv_on ? &rep : NULL, axle, data);
+		if (len > 0)
+			suspd_send(d, suspd_bind(d)->tx[CONF_FRAME_SERVICE].msg, data, len);
+	}
 }
 
 /* Drains up to rx_budget frames. Returns true when a stroke frame arrived. */
@@ -549,9 +559,14 @@ static void suspd_send_periodic(struct suspd *d, uint64_t now)
 	}
 	if (b->tx[CONF_FRAME_ADVICE].msg && b->tx[CONF_FRAME_ADVICE].cycle_us &&
 	    now >= d->next_advice_us) {
+		static struct adv_report rep; /* large: kept off the stack */
+
 		d->next_advice_us = now + b->tx[CONF_FRAME_ADVICE].cycle_us;
+		if (d->adv_on)
+			adv_report(&d->adv, &rep);
+		/* one page per period, in turn (bind_build_advice) */
 		suspd_send(d, b->tx[CONF_FRAME_ADVICE].msg, data,
-			   bind_build_advice(b, &d->out, data));
+			   bind_build_advice(b, &d->out, d->adv_on ? &rep : NULL, data));
 	}
 }
 

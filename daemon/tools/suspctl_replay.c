@@ -104,13 +104,21 @@ static void rp_emit(struct rp *r, enum conf_frame kind, uint64_t now, const uint
 /* suspd_service */
 static void rp_service(struct rp *r, const struct bind_svc *svc, uint64_t now)
 {
+	static struct adv_report rep;
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
+	unsigned int n = 1;
 
 	if (r->adv_on && svc->cmd <= SAG_REQ_STATUS)
 		resp = adv_service_request(&r->adv, now, (enum sag_proc_req)svc->cmd);
-	rp_emit(r, CONF_FRAME_SERVICE, now, data,
-		bind_build_service(&r->bind, (uint8_t)resp, svc->seq, data));
+	if (r->adv_on)
+		adv_report(&r->adv, &rep);
+	if (resp == SAG_RESP_DONE)
+		n = r->bind.n_axles;
+	for (unsigned int axle = 0; axle < n; axle++)
+		rp_emit(r, CONF_FRAME_SERVICE, now, data,
+			bind_build_service(&r->bind, (uint8_t)resp, svc->seq,
+					   r->adv_on ? &rep : NULL, axle, data));
 }
 
 /* suspd_feed_adv */
@@ -160,8 +168,13 @@ static void rp_send_periodic(struct rp *r, uint64_t now)
 	}
 	if (b->tx[CONF_FRAME_ADVICE].msg && b->tx[CONF_FRAME_ADVICE].cycle_us &&
 	    now >= r->next_advice_us) {
+		static struct adv_report rep;
+
 		r->next_advice_us = now + b->tx[CONF_FRAME_ADVICE].cycle_us;
-		rp_emit(r, CONF_FRAME_ADVICE, now, data, bind_build_advice(b, &r->out, data));
+		if (r->adv_on)
+			adv_report(&r->adv, &rep);
+		rp_emit(r, CONF_FRAME_ADVICE, now, data,
+			bind_build_advice(b, &r->out, r->adv_on ? &rep : NULL, data));
 	}
 }
 

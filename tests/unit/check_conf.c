@@ -420,7 +420,7 @@ static const char *const bad_adv_files[] = {
 	"bad-adv-range.conf",	    "bad-adv-required.conf",	"bad-adv-table.conf",
 	"bad-adv-array.conf",	    "bad-adv-array-value.conf", "bad-adv-style.conf",
 	"bad-adv-turns.conf",	    "bad-adv-ms.conf",		"bad-adv-band.conf",
-	"bad-adv-air-volume.conf",  "bad-adv-group.conf",
+	"bad-adv-air-volume.conf",  "bad-adv-group.conf",	"bad-adv-page.conf",
 };
 
 START_TEST(test_bad_adv_files)
@@ -438,8 +438,8 @@ START_TEST(test_bad_adv_files)
 	ck_assert_int_eq(strncmp(line, tag, strlen(tag)), 0);
 	line[strcspn(line, "\n")] = '\0';
 	snprintf(want, sizeof(want), "%s:%s", path, line + strlen(tag));
-	memset(&e, 0, sizeof(e));
-	ck_assert_int_eq(conf_load(path, &conf_buf, &e), -EINVAL);
+	/* conf_load then bind_load, as "suspd -n" does */
+	ck_assert_int_eq(load_all(path, &conf_buf, &bind_buf, &e), -EINVAL);
 	ck_assert_msg(strstr(e.text, want) != NULL, "got '%s', want '%s'", e.text, want);
 	ck_assert_uint_eq(e.count, 1);
 }

@@ -7,6 +7,7 @@
  */
 #include <check.h>
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -234,6 +235,255 @@ START_TEST(test_tx_counters_wrap)
 }
 END_TEST
 
+/* The value of a signal in a payload of msg decoded with the DBC codec (multiplexing
+ * honoured); false when the frame does not carry it. */
+static bool decoded(const struct dbc_message *msg, const uint8_t *p, const char *name, double *ret)
+{
+	struct dbc_value v[64];
+	size_t n = 0;
+
+	ck_assert_int_eq(dbc_decode_frame(msg, p, msg->length, v, 64, &n), 0);
+	for (size_t i = 0; i < n; i++) {
+		if (strcmp(v[i].signal->name, name) == 0) {
+			*ret = v[i].phys;
+			return true;
+		}
+	}
+	return false;
+}
+
+static double adv_sig(const uint8_t *p, const char *name)
+{
+	double v = NAN;
+
+	ck_assert_msg(decoded(b.tx[CONF_FRAME_ADVICE].msg, p, name, &v), "%s not in the frame",
+		      name);
+	return v;
+}
+
+static double svc_sig(const uint8_t *p, const char *name)
+{
+	double v = NAN;
+
+	ck_assert_msg(decoded(b.tx[CONF_FRAME_SERVICE].msg, p, name, &v), "%s not in the frame",
+		      name);
+	return v;
+}
+
+/* A report with two findings (three fired), sag advice on both axles (a preload change in mm
+ * at the front, a spring swap with a pressure change at the rear) and diagnostics. */
+static void fill_report(struct adv_report *r)
+{
+	memset(r, 0, sizeof(*r));
+	r->wheel_travel_m[0] = r->wheel_travel_m[1] = 0.070;
+	r->rider[0] = (struct sag_estimate){ .valid = true, .sag_m = 0.020, .confidence = 0.9 };
+	r->rider[1] = (struct sag_estimate){ .valid = true, .sag_m = 0.0175, .confidence = 0.6 };
+	r->n_findings = 2;
+	r->n_fired = 3;
+	r->findings[0] = (struct adv_finding){
+		.code = ADV_CODE_WALLOW, .axle = 0, .value = 46.0, .limit = 45.0, .clicks = 3
+	};
+	r->findings[1] = (struct adv_finding){
+		.code = ADV_CODE_BOTTOM_OUT, .axle = 1, .value = 1.5, .limit = 0.5, .clicks = 2
+	};
+	r->have_advice[0] = r->have_advice[1] = true;
+	r->advice[0] = (struct sag_advice){ .sag_m = 0.022,
+					    .verdict = SAG_VERDICT_ADD_PRELOAD,
+					    .adj_unit = SPRING_ADJ_PRELOAD_M,
+					    .adj_delta = 0.00275,
+					    .rate_now_n_per_m = 20e3,
+					    .rate_needed_n_per_m = NAN,
+					    .ride_freq_hz = 3.22 };
+	r->advice[1] = (struct sag_advice){ .sag_m = 0.030,
+					    .verdict = SAG_VERDICT_SPRING_TOO_SOFT,
+					    .adj_unit = SPRING_ADJ_PRESSURE_PA,
+					    .adj_delta = 25000.0,
+					    .rate_now_n_per_m = 90e3,
+					    .rate_needed_n_per_m = 132.5e3,
+					    .ride_freq_hz = 2.1 };
+	r->distance_km = 2.0;
+	r->bottom_outs[0] = 3;
+	r->top_outs[0] = 1;
+	r->travel_max_pct[0] = 98.8;
+	r->travel_max_pct[1] = 40.0;
+	r->travel_p95_pct[0] = 80.0;
+	r->travel_p95_pct[1] = 35.0;
+}
+
+START_TEST(test_tx_advice_pages)
+{
+	static struct adv_report r;
+	struct ctl_output o;
+	uint8_t p[8];
+
+	memset(&o, 0, sizeof(o));
+	o.road_class = 2;
+	fill_report(&r);
+	/* page 0: 20 of 70 mm, 17.5 of 70 mm, the weaker confidence, all that fired */
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SUMMARY, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 28.6, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagR_pct"), 25.0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagConfidence"), 60, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_FindingCount"), 3, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_RoadClass"), 2, 1e-9);
+	/* page 1: the second finding */
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_FINDING, 1, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 1, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Code"), ADV_CODE_BOTTOM_OUT, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Axle"), 1, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Index"), 1, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Value"), 1.5, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Limit"), 0.5, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Suggest"), 2, 1e-9);
+	/* the road class is a page-0 signal: its bits are Adv_Value's here */
+	ck_assert(!decoded(b.tx[CONF_FRAME_ADVICE].msg, p, "Adv_RoadClass", &(double){ 0 }));
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_FINDING, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Code"), ADV_CODE_WALLOW, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Value"), 46.0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Suggest"), 3, 1e-9);
+	/* page 2: front preload +2.75 mm, present rate */
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagAxle"), 0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Sag_mm"), 22.0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), 2.75, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_AdjUnit"), SPRING_ADJ_PRELOAD_M, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SpringRate_N_mm"), 20.0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_RideFreq_Hz"), 3.2, 1e-9); /* 0.05 Hz steps */
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagVerdict"), SAG_VERDICT_ADD_PRELOAD, 1e-9);
+	/* rear: a swap, so the rate needed; the pressure change in kPa */
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 1, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagAxle"), 1, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), 25.0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_AdjUnit"), SPRING_ADJ_PRESSURE_PA, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SpringRate_N_mm"), 132.5, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagVerdict"), SAG_VERDICT_SPRING_TOO_SOFT, 1e-9);
+	/* page 3: 3 bottom-outs and 1 top-out in 2 km */
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_DIAG, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 3, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_DiagAxle"), 0, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_BottomOuts_per_km"), 1.5, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_TopOuts_per_km"), 0.5, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_TravelMax_pct"), 99, 1e-9); /* 1 % steps */
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_TravelP95_pct"), 80, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Distance_km"), 2.0, 1e-9);
+	/* what the report does not have */
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_FINDING, 2, p), -EINVAL);
+	r.have_advice[1] = false;
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 1, p), -EINVAL);
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, NULL, BIND_ADV_DIAG, 0, p), -EINVAL);
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, (enum bind_adv_page)4, 0, p), -EINVAL);
+}
+END_TEST
+
+/* Not available: no estimate yet, nothing ridden, the advisory off. */
+START_TEST(test_tx_advice_not_available)
+{
+	static struct adv_report r;
+	struct ctl_output o;
+	uint8_t p[8];
+
+	memset(&o, 0, sizeof(o));
+	o.road_class = 255;
+	fill_report(&r);
+	r.rider[1].valid = false;
+	r.distance_km = 0.0;
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SUMMARY, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 28.6, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagR_pct"), 102.3, 1e-9); /* raw all ones */
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagConfidence"), 90, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_RoadClass"), 15, 1e-9);
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_DIAG, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_BottomOuts_per_km"), 40.95, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_TopOuts_per_km"), 25.5, 1e-9);
+	r.advice[0].adj_delta = NAN;
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), -327.68,
+				1e-9); /* most negative */
+	ck_assert_int_eq(bind_build_advice_page(&b, &o, NULL, BIND_ADV_SUMMARY, 0, p), 8);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 102.3, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagConfidence"), 127, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_FindingCount"), 255, 1e-9);
+}
+END_TEST
+
+/* One page per call: summary, the findings, each axle's sag advice, each axle's diagnostics. */
+START_TEST(test_tx_advice_cycle)
+{
+	static const int want[][2] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 2, 0 }, { 2, 1 },
+				       { 3, 0 }, { 3, 1 }, { 0, 0 }, { 1, 0 } };
+	static struct adv_report r;
+	struct ctl_output o;
+	uint8_t p[8];
+
+	memset(&o, 0, sizeof(o));
+	fill_report(&r);
+	for (size_t k = 0; k < sizeof(want) / sizeof(want[0]); k++) {
+		ck_assert_int_eq(bind_build_advice(&b, &o, &r, p), 8);
+		ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), want[k][0], 1e-9);
+		if (want[k][0] == 1)
+			ck_assert_double_eq_tol(adv_sig(p, "Adv_Index"), want[k][1], 1e-9);
+		if (want[k][0] == 2)
+			ck_assert_double_eq_tol(adv_sig(p, "Adv_SagAxle"), want[k][1], 1e-9);
+		if (want[k][0] == 3)
+			ck_assert_double_eq_tol(adv_sig(p, "Adv_DiagAxle"), want[k][1], 1e-9);
+	}
+	/* the report shrinks (one finding, no sag advice): the cycle follows it */
+	r.n_findings = 1;
+	r.have_advice[0] = r.have_advice[1] = false;
+	ck_assert_int_eq(bind_build_advice(&b, &o, &r, p), 8); /* slot 2 of 4: diag front */
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 3, 1e-9);
+	ck_assert_double_eq_tol(adv_sig(p, "Adv_DiagAxle"), 0, 1e-9);
+	/* the advisory off: the summary only */
+	for (int k = 0; k < 3; k++) {
+		ck_assert_int_eq(bind_build_advice(&b, &o, NULL, p), 8);
+		ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 0, 1e-9);
+	}
+}
+END_TEST
+
+START_TEST(test_tx_service_result)
+{
+	static struct adv_report r;
+	uint8_t p[8];
+
+	fill_report(&r);
+	r.proc_state = SAG_PROC_DONE;
+	r.proc_result.sag_m[0] = 0.020;
+	r.proc_result.sag_m[1] = 0.0196;
+	r.proc_result.hysteresis_m[0] = 0.004;
+	r.proc_result.hysteresis_m[1] = -0.002;
+	r.have_proc_advice[0] = true;
+	r.proc_advice[0].verdict = SAG_VERDICT_IN_BAND;
+	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DONE, 7, &r, 0, p), 8);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_DONE, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Seq"), 7, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 0, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_mm"), 20.0, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_pct"), 28.6, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Verdict"), SAG_VERDICT_IN_BAND, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Hyst_mm"), 4.0, 1e-9);
+	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DONE, 7, &r, 1, p), 8);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 1, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_mm"), 19.6, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_pct"), 28.0, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Verdict"), 15, 1e-9); /* no advice */
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Hyst_mm"), 2.0, 1e-9);
+	/* a step prompt or an abort: no axle, no result */
+	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DO_L2, 8, &r, 0, p), 8);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_DO_L2, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_mm"), 655.35, 1e-9);
+	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_ABORT_MOVING, 9, NULL, 0, p), 8);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_ABORT_MOVING, 1e-9);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
+	/* DONE in the code but the report's procedure is no longer done (restarted) */
+	r.proc_state = SAG_PROC_L1;
+	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DONE, 9, &r, 0, p), 8);
+	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
+}
+END_TEST
+
 int main(void)
 {
 	Suite *s = suite_create("shell_bind");
@@ -253,6 +503,10 @@ int main(void)
 	tcase_add_test(tx, test_tx_command);
 	tcase_add_test(tx, test_tx_status_layout);
 	tcase_add_test(tx, test_tx_counters_wrap);
+	tcase_add_test(tx, test_tx_advice_pages);
+	tcase_add_test(tx, test_tx_advice_not_available);
+	tcase_add_test(tx, test_tx_advice_cycle);
+	tcase_add_test(tx, test_tx_service_result);
 	suite_add_tcase(s, rx);
 	suite_add_tcase(s, tx);
 	sr = srunner_create(s);
