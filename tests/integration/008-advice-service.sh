@@ -7,6 +7,7 @@
 # then the result comes as one frame per axle with sag mm and % and the L2 - L3 hysteresis.
 # A second procedure is aborted when the vehicle moves, and a start while moving is refused.
 # SUSP_ADVICE cycles its pages, one per period: the summary and each axle's diagnostics.
+# SIGHUP applies new advisory parameters, keeping what was learned unless a travel changed.
 . "$(dirname "$0")/lib.sh"
 
 vcan_up
@@ -97,11 +98,17 @@ line=$(resp_to_last)
 [ "$(sig "$line" SvcResp_Axle)" = 3 ] || fail "a prompt carries axle 3: $line"
 sleep 0.6
 confirm 2 # L1 taken: do L2
-# L2: rider on after a push down and release: front 22 mm, rear 10 mm of stroke (20 of wheel).
+# L2: rider on, pushed down and released: it settles at front 22 mm, rear 10 mm of stroke (20
+# of wheel). The push is a real movement (the procedure only averages from the last one): a
+# held stroke in a guest is noisy enough that a 2 mm step alone might pass for "still".
+ctrl stroke_f=40 stroke_r=16
+sleep 0.3
 ctrl stroke_f=22 stroke_r=10
 sleep 0.8
 confirm 3 # L2 taken: do L3
-# L3: rider on after a lift and release: front 20 mm, rear 9 mm of stroke (18 of wheel).
+# L3: lifted and released: it settles at front 20 mm, rear 9 mm of stroke (18 of wheel).
+ctrl stroke_f=5 stroke_r=3
+sleep 0.3
 ctrl stroke_f=20 stroke_r=9
 sleep 0.8
 confirm 4 # L3 taken: the result
@@ -146,5 +153,18 @@ frame_wait SUSP_ADVICE "$(s Adv_Page 3).*$(s Adv_DiagAxle 1)" 10 >/dev/null ||
 pages=$("$BIN/suspd-dbc" decode "$DBC" "$T/dump.log" | grep -oE '"Adv_Page": [0-9]+' |
 	awk '{ n[$2]++ } END { for (p = 0; p < 16; p++) if (n[p]) printf "page %d: %d  ", p, n[p] }')
 echo "figure: advice frames seen: $pages"
+
+# SIGHUP with another front spring on the same travel: applied, what was learned kept; with
+# another front travel (vehicle and advisory agree): the advisory starts afresh and says so.
+conf_set advisory.front.spring.rate_n_per_mm=25.0
+kill -HUP "$DAEMON_PID"
+wait_ready 20 2
+grep -q "configuration reloaded" "$T/daemon.log" || fail "reload not applied"
+grep -q "learned sag and diagnostics reset" "$T/daemon.log" && fail "same travels, yet reset"
+conf_set vehicle.front.travel_mm=75.0 advisory.front.travel_mm=75.0
+kill -HUP "$DAEMON_PID"
+wait_ready 20 3
+wait_for_file_line "$T/daemon.log" "a wheel travel changed, learned sag and diagnostics reset" 5 ||
+	fail "a new travel did not restart the advisory"
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 echo "ok: $TEST_NAME"
