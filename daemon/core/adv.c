@@ -152,6 +152,23 @@ int adv_init(struct adv_state *st, const struct adv_params *p)
 	return 0;
 }
 
+int adv_set_params(struct adv_state *st, const struct adv_params *p)
+{
+	int i;
+
+	if (adv_params_check(p, NULL, 0))
+		return -EINVAL;
+	for (i = 0; i < ADV_AXLES; i++)
+		if (p->setup[i].model.wheel_travel_m != st->p.setup[i].model.wheel_travel_m)
+			return adv_init(st, p) == 0 ? 1 : -EINVAL;
+	st->p = *p;
+	st->p.diag = effective_diag(p);
+	for (i = 0; i < ADV_AXLES; i++)
+		sag_est_break(&st->est[i]);
+	diag_break(&st->diag);
+	return 0;
+}
+
 /*
  * Bounds of a plausible conditioned sample; anything outside is treated as invalid (travel,
  * velocity) or unknown (speed, oil temperature), or as no deceleration, so that nothing absurd
@@ -395,6 +412,8 @@ void adv_report(const struct adv_state *st, struct adv_report *ret)
 	ret->proc_resp = st->proc.resp;
 	ret->proc_result = st->proc.result;
 	ret->distance_km = st->diag.distance_m / 1000.0;
+	for (i = 0; i < ADV_AXLES; i++)
+		ret->wheel_travel_m[i] = st->p.setup[i].model.wheel_travel_m;
 }
 
 /* Text. */
@@ -490,6 +509,24 @@ static void finding_body(struct adv_text *t, const struct adv_finding *f)
 		num_unit(t, f->aux[1], 1, " s, ");
 		adv_text_int(t, (long long)f->aux[2]);
 		adv_text_str(t, " bounces)");
+		return;
+	case ADV_CODE_WALLOW:
+		adv_text_str(t, "median travel ");
+		compare(t, f, 0, " %");
+		adv_text_str(t, " with ");
+		num_unit(t, f->aux[0], 0, " % of compression at low speed (95th percentile ");
+		num_unit(t, f->aux[1], 0, " %, ");
+		num_unit(t, f->aux[2], 1, " km)");
+		return;
+	case ADV_CODE_HARSH:
+		adv_text_str(t, "fast compression / fast rebound ");
+		compare(t, f, 2, "");
+		adv_text_str(t, " (");
+		adv_text_int(t, (long long)f->aux[0]);
+		adv_text_str(t, " / ");
+		adv_text_int(t, (long long)f->aux[1]);
+		adv_text_str(t, " samples at 0.5 m/s or more, ");
+		num_unit(t, f->aux[2], 1, " km)");
 		return;
 	case ADV_CODE_STICTION:
 		adv_text_str(t, "sag hysteresis ");

@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/adv.h"
 #include "core/ctl.h"
 
 #define CONF_PATH_MAX	  4096
@@ -61,8 +62,37 @@ enum conf_out {
 	CONF_OUT_CNT_RX_IGNORED,
 	CONF_OUT_ADV_PAGE,
 	CONF_OUT_ADV_ROAD_CLASS,
+	/* advice pages 0 (sag summary), 1 (a finding), 2 (sag advice), 3 (diagnostics) */
+	CONF_OUT_ADV_SAG_F_PCT,
+	CONF_OUT_ADV_SAG_R_PCT,
+	CONF_OUT_ADV_CONFIDENCE,
+	CONF_OUT_ADV_FINDINGS,
+	CONF_OUT_ADV_CODE,
+	CONF_OUT_ADV_AXLE,
+	CONF_OUT_ADV_INDEX,
+	CONF_OUT_ADV_VALUE,
+	CONF_OUT_ADV_LIMIT,
+	CONF_OUT_ADV_SUGGEST,
+	CONF_OUT_ADV_SAG_AXLE,
+	CONF_OUT_ADV_ADJ_CHANGE,
+	CONF_OUT_ADV_ADJ_UNIT,
+	CONF_OUT_ADV_SPRING_RATE,
+	CONF_OUT_ADV_RIDE_FREQ,
+	CONF_OUT_ADV_VERDICT,
+	CONF_OUT_ADV_SAG_MM,
+	CONF_OUT_ADV_DIAG_AXLE,
+	CONF_OUT_ADV_BOTTOM_PER_KM,
+	CONF_OUT_ADV_TOP_PER_KM,
+	CONF_OUT_ADV_TRAVEL_MAX,
+	CONF_OUT_ADV_TRAVEL_P95,
+	CONF_OUT_ADV_DISTANCE,
 	CONF_OUT_SVC_CODE,
 	CONF_OUT_SVC_SEQ,
+	CONF_OUT_SVC_AXLE,
+	CONF_OUT_SVC_SAG_MM,
+	CONF_OUT_SVC_SAG_PCT,
+	CONF_OUT_SVC_VERDICT,
+	CONF_OUT_SVC_HYST,
 	CONF_OUT_COUNT,
 };
 
@@ -117,6 +147,8 @@ struct conf {
 	char auto_base_mode[CONF_MODE_REF_MAX]; /* mode name */
 
 	struct ctl_params ctl;		       /* ctl_params_default() overridden by the file */
+	struct adv_params adv;		       /* the advisory group (conf_adv.h), checked */
+	bool adv_given;			       /* the file has one (else defaults fitted) */
 	uint32_t group_line[CONF_GROUP_COUNT]; /* line of each group of conf_group_path() */
 };
 
