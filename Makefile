@@ -228,6 +228,13 @@ deb:
 bench: $(BENCH_PROGS) $(BENCH_TOOLS) $(PROGS)
 	@B='$(B)' tests/bench/run $(BENCH_PROGS)
 
+# The ride-quality matrix of issue 6 (docs/simulator.md); RIDE_BENCH_ARGS for a subset or
+# another seed set. The last line is the summary.
+RIDE_BENCH_ARGS ?=
+.PHONY: ride-bench
+ride-bench: $(PROGS)
+	@$(B)/bin/scooter-sim ride-bench $(RIDE_BENCH_ARGS)
+
 FUZZ_SECONDS ?= 60
 fuzz:
 	@B='$(B)' FUZZ_SECONDS='$(FUZZ_SECONDS)' tests/fuzz/run $(FUZZ_SRCS)

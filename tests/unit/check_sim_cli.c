@@ -83,6 +83,43 @@ START_TEST(test_runs)
 }
 END_TEST
 
+START_TEST(test_ride_bench)
+{
+	static const char *const badcls[] = { "scooter-sim", "ride-bench", "--classes", "BZ" };
+	static const char *const badspd[] = { "scooter-sim", "ride-bench", "--speeds", "10,x" };
+	static const char *const extra[] = { "scooter-sim", "ride-bench", "junk" };
+	static const char *const nodir[] = { "scooter-sim", "ride-bench", "--dir", "/nonexistent" };
+	static const char *const small[] = { "scooter-sim", "ride-bench", "--classes",
+					     "D",	    "--speeds",	  "45",
+					     "--steps",	    "2",	  "--brief" };
+	char *args[10], line[256], last[256] = "";
+	FILE *f;
+
+	ck_assert_int_eq(run(4, badcls), 2);
+	ck_assert_int_eq(run(4, badspd), 2);
+	ck_assert_int_eq(run(3, extra), 2);
+	ck_assert_int_eq(run(4, nodir), 1);
+	/* A one-class, one-speed matrix: exit 0 and the summary line last. */
+	for (int i = 0; i < 9; i++)
+		args[i] = strdup(small[i]);
+	args[9] = NULL;
+	ck_assert_ptr_nonnull(freopen("ride-bench.out", "w", stdout));
+	ck_assert_int_eq(sim_cli_main(9, args), 0);
+	fflush(stdout);
+	for (int i = 0; i < 9; i++)
+		free(args[i]);
+	f = fopen("ride-bench.out", "r");
+	ck_assert_ptr_nonnull(f);
+	while (fgets(line, sizeof(line), f))
+		memcpy(last, line, sizeof(line));
+	fclose(f);
+	unlink("ride-bench.out");
+	ck_assert_msg(strncmp(last, "ride-bench: comfort ", 20) == 0, "last line '%s'", last);
+	ck_assert_ptr_nonnull(
+		strstr(last, " vs best fixed setting (classes C-E); curb bottom-outs "));
+}
+END_TEST
+
 int main(void)
 {
 	Suite *s = suite_create("sim_cli");
@@ -94,6 +131,7 @@ int main(void)
 	tcase_add_test(tc, test_usage);
 	tcase_add_test(tc, test_files);
 	tcase_add_test(tc, test_runs);
+	tcase_add_test(tc, test_ride_bench);
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);
 	srunner_set_fork_status(sr, CK_FORK);

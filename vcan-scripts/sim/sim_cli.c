@@ -7,12 +7,14 @@
 
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/ctl.h"
 #include "dbc/dbc.h"
+#include "sim/sim_bench_cli.h"
 #include "sim/sim_bus.h"
 #include "sim/sim_kv.h"
 #include "sim/sim_ctl.h"
@@ -52,7 +54,26 @@ static void usage(FILE *f)
 		"KPH]\n"
 		"                        [--class A-H] [--seed N]\n"
 		"  sweep       every fixed setting 0..1 in N steps (default 9) and the core:\n"
-		"              a table and the core's gains against the best fixed setting\n");
+		"              a table and the core's gains against the best fixed setting\n"
+		"       scooter-sim ride-bench [--classes BCDE] [--speeds 10,20,30,45] [--steps "
+		"N]\n"
+		"                             [--seed N] [--dir DIR] [--brief]\n");
+}
+
+int sim_cli_parse_ll(const char *opt, const char *arg, long long lo, long long hi, long long *ret)
+{
+	char *end;
+	long long v;
+
+	errno = 0;
+	v = strtoll(arg, &end, 10);
+	if (end == arg || *end || errno || v < lo || v > hi) {
+		fprintf(stderr, "scooter-sim: %s '%s' must be a number %lld..%lld\n", opt, arg, lo,
+			hi);
+		return -EINVAL;
+	}
+	*ret = v;
+	return 0;
 }
 
 static int parse_args(int argc, char **argv, struct cli_args *a)
@@ -73,6 +94,7 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
+	long long ll;
 	char *end;
 	int c;
 
@@ -119,12 +141,8 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 			}
 			break;
 		case 'S':
-			a->seed = strtoll(optarg, &end, 10);
-			if (*end || a->seed < 0) {
-				fprintf(stderr, "scooter-sim: --seed '%s' must be a number >= 0\n",
-					optarg);
+			if (sim_cli_parse_ll("--seed", optarg, 0, LLONG_MAX, &a->seed) < 0)
 				return -EINVAL;
-			}
 			break;
 		case 't':
 			a->trace = optarg;
@@ -136,12 +154,9 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 			a->dbc = optarg;
 			break;
 		case 'n':
-			a->steps = strtol(optarg, &end, 10);
-			if (*end || a->steps < 2 || a->steps > SIM_SWEEP_MAX) {
-				fprintf(stderr, "scooter-sim: --steps '%s' must be 2..%d\n", optarg,
-					SIM_SWEEP_MAX);
+			if (sim_cli_parse_ll("--steps", optarg, 2, SIM_SWEEP_MAX, &ll) < 0)
 				return -EINVAL;
-			}
+			a->steps = (long)ll;
 			break;
 		case 'r':
 			a->realtime = strtod(optarg, &end);
@@ -433,6 +448,8 @@ int sim_cli_main(int argc, char **argv)
 		printf("validate: %s\n", bad ? "FAILED" : "all checks passed");
 		return bad ? 1 : 0;
 	}
+	if (argc >= 2 && strcmp(argv[1], "ride-bench") == 0)
+		return sim_bench_main(argc - 1, argv + 1);
 	if (argc < 2 || (strcmp(argv[1], "offline") != 0 && strcmp(argv[1], "bus") != 0 &&
 			 strcmp(argv[1], "sweep") != 0)) {
 		usage(stderr);

@@ -1,0 +1,184 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * sim_bench: the aggregation of the ride-quality matrix on small synthetic cells (the best
+ * single setting by mean normalised score, the sums and signed gains, the class filter), the
+ * cell preparation, and the exact format of the benchmark's last line.
+ */
+#include <check.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim/sim_bench.h"
+
+/* A cell of class cls with three settings: acc[] and grip[] per setting, then the core's. */
+static void cell(struct sim_bench_cell *c, int cls, int scen, const double acc[3],
+		 const double grip[3], double core_acc, double core_grip)
+{
+	memset(c, 0, sizeof(*c));
+	c->cls = cls;
+	c->scenario = scen;
+	c->n = 3;
+	for (size_t j = 0; j < 3; j++) {
+		c->u[j] = (double)j / 2.0;
+		c->fixed[j].acc_rms_m_per_s2 = acc[j];
+		c->fixed[j].grip_low_frac = grip[j];
+		if (acc[j] < acc[c->best_comfort])
+			c->best_comfort = j;
+		if (grip[j] < grip[c->best_grip])
+			c->best_grip = j;
+	}
+	c->core.acc_rms_m_per_s2 = core_acc;
+	c->core.grip_low_frac = core_grip;
+}
+
+#define CLASS_CE ((1u << 2) | (1u << 3) | (1u << 4))
+
+START_TEST(test_best_single)
+{
+	struct sim_bench_cell cells[3];
+	struct sim_bench_summary s;
+
+	/*
+	 * Setting 2 is best in cell 0 and worst in cell 1, setting 0 the reverse, setting 1 a
+	 * close second in both: the compromise wins on the mean normalised score.
+	 */
+	cell(&cells[0], 2, 0, (const double[]){ 4.0, 2.1, 2.0 }, (const double[]){ 0.5, 0.11, 0.1 },
+	     1.0, 0.05);
+	cell(&cells[1], 3, 0, (const double[]){ 2.0, 2.1, 3.0 }, (const double[]){ 0.1, 0.11, 0.3 },
+	     1.0, 0.05);
+	/* class B: not counted, would favour setting 0 heavily */
+	cell(&cells[2], 1, 0, (const double[]){ 0.1, 9.0, 9.0 }, (const double[]){ 0.0, 0.9, 0.9 },
+	     9.0, 0.9);
+	ck_assert_int_eq(sim_bench_summarise(cells, 3, CLASS_CE, &s), 0);
+	ck_assert_uint_eq(s.n_cells, 2);
+	ck_assert_uint_eq(s.n, 3);
+	/* cell 0, setting 0: (4/2 + 0.51/0.11) / 2; cell 1: (1 + 1) / 2 = 1 */
+	ck_assert_double_eq_tol(s.score[0], ((2.0 + 0.51 / 0.11) / 2.0 + 1.0) / 2.0, 1e-12);
+	ck_assert_double_eq_tol(
+		s.score[1], ((1.05 + 0.12 / 0.11) / 2.0 + (1.05 + 0.12 / 0.11) / 2.0) / 2.0, 1e-12);
+	ck_assert_uint_eq(s.best_single, 1);
+	/* sums against setting 1 */
+	ck_assert_double_eq_tol(s.acc_single, 4.2, 1e-12);
+	ck_assert_double_eq_tol(s.grip_single, 0.22, 1e-12);
+	ck_assert_double_eq_tol(s.acc_core, 2.0, 1e-12);
+	ck_assert_double_eq_tol(s.comfort_gain, 1.0 - 2.0 / 4.2, 1e-12);
+	ck_assert_double_eq_tol(s.grip_gain, 1.0 - 0.1 / 0.22, 1e-12);
+	/* the per-cell bound: 2.0 + 2.0 and 0.1 + 0.1 */
+	ck_assert_double_eq_tol(s.acc_cell_best, 4.0, 1e-12);
+	ck_assert_double_eq_tol(s.comfort_gain_cell, 0.5, 1e-12);
+	ck_assert_double_eq_tol(s.grip_gain_cell, 0.5, 1e-12);
+	ck_assert_double_eq_tol(s.comfort_gain_passive, 1.0 - 4.0 / 4.2, 1e-12);
+	/* Class B alone picks setting 0. */
+	ck_assert_int_eq(sim_bench_summarise(cells, 3, 1u << 1, &s), 0);
+	ck_assert_uint_eq(s.best_single, 0);
+}
+END_TEST
+
+START_TEST(test_gain_sign)
+{
+	struct sim_bench_cell c;
+	struct sim_bench_summary s;
+
+	/* the core worse than every fixed setting: negative gains */
+	cell(&c, 4, 0, (const double[]){ 2.0, 2.0, 2.0 }, (const double[]){ 0.2, 0.2, 0.2 }, 3.0,
+	     0.3);
+	ck_assert_int_eq(sim_bench_summarise(&c, 1, CLASS_CE, &s), 0);
+	ck_assert_uint_eq(s.best_single, 0); /* ties go to the lower index */
+	ck_assert_double_eq_tol(s.comfort_gain, -0.5, 1e-12);
+	ck_assert_double_eq_tol(s.grip_gain, -0.5, 1e-12);
+	/* no grip loss anywhere in the reference and none for the core: 0, not a division */
+	cell(&c, 4, 0, (const double[]){ 2.0, 2.0, 2.0 }, (const double[]){ 0.0, 0.0, 0.0 }, 1.0,
+	     0.0);
+	ck_assert_int_eq(sim_bench_summarise(&c, 1, CLASS_CE, &s), 0);
+	ck_assert_double_eq(s.grip_gain, 0.0);
+	ck_assert_double_eq_tol(s.comfort_gain, 0.5, 1e-12);
+}
+END_TEST
+
+START_TEST(test_errors_and_sums)
+{
+	struct sim_bench_cell cells[2];
+	struct sim_bench_summary s;
+	double a, g, ca, cg;
+
+	cell(&cells[0], 1, 0, (const double[]){ 1, 1, 1 }, (const double[]){ 0, 0, 0 }, 1, 0);
+	ck_assert_int_eq(sim_bench_summarise(cells, 1, CLASS_CE, &s), -EINVAL);
+	cell(&cells[0], 2, 0, (const double[]){ 1, 2, 3 }, (const double[]){ 0.3, 0.2, 0.1 }, 1, 0);
+	cell(&cells[1], 3, 1, (const double[]){ 2, 2, 2 }, (const double[]){ 0.1, 0.1, 0.1 }, 1, 0);
+	cells[1].n = 2;
+	ck_assert_int_eq(sim_bench_summarise(cells, 2, CLASS_CE, &s), -EINVAL);
+	cells[1].n = 3;
+	/* scenario filter and the per-cell best (comfort and grip chosen separately) */
+	ck_assert_uint_eq(sim_bench_sums(cells, 2, CLASS_CE, 1, 0, &a, &g, &ca, &cg), 1);
+	ck_assert_double_eq(a, 2.0);
+	ck_assert_uint_eq(
+		sim_bench_sums(cells, 2, CLASS_CE, -1, SIM_BENCH_CELL_BEST, &a, &g, NULL, NULL), 2);
+	ck_assert_double_eq(a, 3.0);
+	ck_assert_double_eq_tol(g, 0.2, 1e-12);
+	ck_assert_uint_eq(sim_bench_sums(cells, 2, CLASS_CE, -1, 7, &a, &g, NULL, NULL), 0);
+}
+END_TEST
+
+START_TEST(test_last_line)
+{
+	char buf[160];
+
+	ck_assert_int_gt(sim_bench_last_line(buf, sizeof(buf), 0.2349, -0.101, 0), 0);
+	ck_assert_str_eq(buf, "ride-bench: comfort +23.5% grip -10.1% vs best fixed setting "
+			      "(classes C-E); curb bottom-outs 0");
+	/* a small loss rounds to zero: printed +0.0, never -0.0 */
+	ck_assert_int_gt(sim_bench_last_line(buf, sizeof(buf), -0.0004, 1.0, 3), 0);
+	ck_assert_str_eq(buf, "ride-bench: comfort +0.0% grip +100.0% vs best fixed setting "
+			      "(classes C-E); curb bottom-outs 3");
+	ck_assert_int_eq(sim_bench_last_line(buf, 20, 0.1, 0.1, 0), -ENOSPC);
+	ck_assert_str_eq(buf, "");
+}
+END_TEST
+
+START_TEST(test_prepare)
+{
+	struct sim_scenario sc;
+	struct sim_err err = { 0 };
+
+	ck_assert_int_eq(sim_scenario_parse("length_m = 40\nspeed 0 20\nroad bump 20 0.08\n", NULL,
+					    &sc, &err),
+			 0);
+	ck_assert_int_eq(sim_bench_prepare(&sc, 8, 30.0, 5), -EINVAL);
+	ck_assert_int_eq(sim_bench_prepare(&sc, 3, 30.0, 5), 0);
+	ck_assert_uint_eq(sc.road.n, 2);
+	ck_assert_int_eq(sc.road.seg[1].kind, SIM_ROAD_ISO);
+	ck_assert_int_eq(sc.road.seg[1].cls, 3);
+	ck_assert_double_eq(sc.road.seg[1].length_m, 40.0);
+	ck_assert_uint_eq(sc.road.seg[1].seed, 6);
+	ck_assert_double_eq_tol(sim_scenario_speed_at(&sc, 10.0, NULL), 30.0 / 3.6, 1e-9);
+	/* a scenario with its own random road only changes class and seed */
+	ck_assert_int_eq(sim_bench_prepare(&sc, 4, 20.0, 9), 0);
+	ck_assert_uint_eq(sc.road.n, 2);
+	ck_assert_int_eq(sc.road.seg[1].cls, 4);
+	ck_assert_uint_eq(sc.road.seg[0].seed, 9);
+	/* the curb cell: road untouched */
+	ck_assert_int_eq(sim_bench_prepare(&sc, -1, 25.0, 1), 0);
+	ck_assert_uint_eq(sc.road.n, 2);
+}
+END_TEST
+
+int main(void)
+{
+	Suite *s = suite_create("sim_bench");
+	TCase *tc = tcase_create("aggregate");
+	SRunner *sr;
+	int failed;
+
+	tcase_add_test(tc, test_best_single);
+	tcase_add_test(tc, test_gain_sign);
+	tcase_add_test(tc, test_errors_and_sums);
+	tcase_add_test(tc, test_last_line);
+	tcase_add_test(tc, test_prepare);
+	suite_add_tcase(s, tc);
+	sr = srunner_create(s);
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

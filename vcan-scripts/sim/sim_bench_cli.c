@@ -1,0 +1,367 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The ride-bench front end: argument parsing, the matrix loop over classes, speeds and
+ * scenarios, the tables and the summary. The arithmetic is sim_bench.c's; this file only
+ * loads, runs and prints.
+ */
+#include "sim/sim_bench_cli.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sim/sim_bench.h"
+#include "sim/sim_cli.h"
+#include "sim/sim_road.h"
+
+#define MAX_SPEEDS 8
+#define N_SCEN	   5
+#define CURB_KPH   25.0
+
+static const char *const scen_names[N_SCEN] = { "random", "bump", "pothole", "curb", "braking" };
+
+struct bench_args {
+	const char *dir;
+	uint32_t class_mask;
+	double speeds[MAX_SPEEDS];
+	size_t n_speeds;
+	long long steps;
+	long long seed;
+	bool brief;
+};
+
+static void usage(FILE *f)
+{
+	fprintf(f, "usage: scooter-sim ride-bench [--dir DIR] [--classes BCDE] [--speeds "
+		   "10,20,30,45]\n"
+		   "                             [--steps N] [--seed N] [--brief]\n");
+}
+
+static int parse_speeds(const char *s, struct bench_args *a)
+{
+	char *end;
+
+	a->n_speeds = 0;
+	while (*s) {
+		double v = strtod(s, &end);
+
+		if (end == s || !(v >= 5.0 && v <= 60.0) || a->n_speeds >= MAX_SPEEDS ||
+		    (*end && *end != ','))
+			return -EINVAL;
+		a->speeds[a->n_speeds++] = v;
+		s = *end ? end + 1 : end;
+	}
+	return a->n_speeds ? 0 : -EINVAL;
+}
+
+static int parse_classes(const char *s, uint32_t *ret)
+{
+	*ret = 0;
+	for (; *s; s++) {
+		int c = sim_road_class_parse(*s);
+
+		if (c < 0)
+			return -EINVAL;
+		*ret |= 1u << c;
+	}
+	return *ret ? 0 : -EINVAL;
+}
+
+static int parse(int argc, char **argv, struct bench_args *a)
+{
+	static const struct option opts[] = {
+		{ "dir", required_argument, NULL, 'd' },
+		{ "classes", required_argument, NULL, 'c' },
+		{ "speeds", required_argument, NULL, 'k' },
+		{ "steps", required_argument, NULL, 'n' },
+		{ "seed", required_argument, NULL, 'S' },
+		{ "brief", no_argument, NULL, 'b' },
+		{ NULL, 0, NULL, 0 },
+	};
+	int c;
+
+	*a = (struct bench_args){ .dir = "vcan-scripts/scenarios", .steps = 9, .seed = 1 };
+	parse_classes("BCDE", &a->class_mask);
+	parse_speeds("10,20,30,45", a);
+	optind = 1;
+	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+		switch (c) {
+		case 'd':
+			a->dir = optarg;
+			break;
+		case 'c':
+			if (parse_classes(optarg, &a->class_mask) < 0) {
+				fprintf(stderr, "scooter-sim: --classes '%s' must be letters A-H\n",
+					optarg);
+				return -EINVAL;
+			}
+			break;
+		case 'k':
+			if (parse_speeds(optarg, a) < 0) {
+				fprintf(stderr,
+					"scooter-sim: --speeds '%s': up to %d values "
+					"5..60 km/h, comma-separated\n",
+					optarg, MAX_SPEEDS);
+				return -EINVAL;
+			}
+			break;
+		case 'n':
+			if (sim_cli_parse_ll("--steps", optarg, 2, SIM_SWEEP_MAX, &a->steps) < 0)
+				return -EINVAL;
+			break;
+		case 'S':
+			if (sim_cli_parse_ll("--seed", optarg, 0, LLONG_MAX, &a->seed) < 0)
+				return -EINVAL;
+			break;
+		case 'b':
+			a->brief = true;
+			break;
+		default:
+			return -EINVAL;
+		}
+	}
+	if (optind < argc) {
+		fprintf(stderr, "scooter-sim: ride-bench: unexpected '%s'\n", argv[optind]);
+		return -EINVAL;
+	}
+	return 0;
+}
+
+static double mono_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static char class_letter(int cls)
+{
+	return cls < 0 ? '-' : sim_road_class_letter(cls);
+}
+
+static void print_cell(const struct sim_bench_cell *c, uint64_t seed)
+{
+	const struct sim_bench_figs *f;
+
+	printf("\ncell %c %.0f km/h %s (seed %llu)\n%-9s", class_letter(c->cls), c->speed_kph,
+	       scen_names[c->scenario], (unsigned long long)seed, "setting");
+	for (size_t j = 0; j < c->n; j++)
+		printf(" %6.3f", c->u[j]);
+	printf("   core\n%-9s", "acc");
+	for (size_t j = 0; j <= c->n; j++) {
+		f = j < c->n ? &c->fixed[j] : &c->core;
+		printf(" %6.3f", f->acc_rms_m_per_s2);
+	}
+	printf("\n%-9s", "acc_wk");
+	for (size_t j = 0; j <= c->n; j++) {
+		f = j < c->n ? &c->fixed[j] : &c->core;
+		printf(" %6.3f", f->acc_wk_rms_m_per_s2);
+	}
+	printf("\n%-9s", "grip%");
+	for (size_t j = 0; j <= c->n; j++) {
+		f = j < c->n ? &c->fixed[j] : &c->core;
+		printf(" %6.2f", 100.0 * f->grip_low_frac);
+	}
+	printf("\n%-9s", "bo");
+	for (size_t j = 0; j <= c->n; j++) {
+		f = j < c->n ? &c->fixed[j] : &c->core;
+		printf(" %6u", f->bottom_outs);
+	}
+	printf("\nbest fixed: comfort %.3f grip %.3f; core vs them: comfort %+.1f%% grip %+.1f%%\n",
+	       c->u[c->best_comfort], c->u[c->best_grip],
+	       100.0 * sim_sweep_gain(c->fixed[c->best_comfort].acc_rms_m_per_s2,
+				      c->core.acc_rms_m_per_s2),
+	       100.0 * sim_sweep_gain(c->fixed[c->best_grip].grip_low_frac, c->core.grip_low_frac));
+}
+
+static struct sim_sweep sweep_storage;
+
+/* Load, prepare, build and sweep one cell. Returns 0 or 1 (message printed). */
+static int run_cell(const struct bench_args *a, const struct ctl_params *p, int scen, int cls,
+		    double kph, uint64_t seed, struct sim_bench_cell *ret)
+{
+	struct sim_vehicle_params vp;
+	struct sim_scenario sc;
+	struct sim_err err = { 0 };
+	char path[512];
+	int rc;
+
+	snprintf(path, sizeof(path), "%s/%s.scn", a->dir, scen_names[scen]);
+	rc = sim_scenario_load(path, &sc, &err);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: %s:%d: %s\n", path, err.line,
+			err.msg[0] ? err.msg : strerror(-rc));
+		return 1;
+	}
+	rc = sim_bench_prepare(&sc, cls, kph, seed);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: %s at class %c, %.0f km/h: %s\n", path,
+			class_letter(cls), kph, strerror(-rc));
+		return 1;
+	}
+	rc = sim_vehicle_params_load(sc.vehicle, &vp, &err);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: vehicle '%s':%d: %s\n", sc.vehicle, err.line,
+			err.msg);
+		return 1;
+	}
+	rc = sim_scenario_build(&sc);
+	if (rc == 0)
+		rc = sim_sweep_run(&sc, &vp, (size_t)a->steps, p, &sweep_storage);
+	sim_scenario_free(&sc);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: %s: %s\n", path, strerror(-rc));
+		return 1;
+	}
+	sim_bench_cell_from_sweep(&sweep_storage, cls, kph, scen, ret);
+	if (!a->brief)
+		print_cell(ret, seed);
+	return 0;
+}
+
+static void print_gain_line(const char *what, double ref_acc, double ref_grip, double acc,
+			    double grip)
+{
+	printf("  %-24s comfort %+6.1f%%  grip %+6.1f%%\n", what,
+	       100.0 * sim_sweep_gain(ref_acc, acc), 100.0 * sim_sweep_gain(ref_grip, grip));
+}
+
+/* Where the core wins and loses: per class and per scenario, against setting j. */
+static void print_breakdown(const struct sim_bench_cell *cells, size_t n, uint32_t mask, size_t j)
+{
+	double ra, rg, ca, cg;
+	char what[32];
+
+	for (int cls = 0; cls < SIM_ROAD_CLASSES; cls++) {
+		if (!(mask & (1u << cls)) ||
+		    !sim_bench_sums(cells, n, 1u << cls, -1, j, &ra, &rg, &ca, &cg))
+			continue;
+		snprintf(what, sizeof(what), "class %c", sim_road_class_letter(cls));
+		print_gain_line(what, ra, rg, ca, cg);
+	}
+	for (int s = 0; s < N_SCEN; s++) {
+		if (!sim_bench_sums(cells, n, mask, s, j, &ra, &rg, &ca, &cg))
+			continue;
+		snprintf(what, sizeof(what), "scenario %s", scen_names[s]);
+		print_gain_line(what, ra, rg, ca, cg);
+	}
+}
+
+static void print_aim(const struct sim_bench_summary *s, uint32_t curb_bo)
+{
+	bool ok = s->comfort_gain >= SIM_BENCH_AIM && s->grip_gain >= SIM_BENCH_AIM && !curb_bo;
+
+	if (ok) {
+		printf("aim met: at least %.0f%% better in comfort and grip on classes C-E, no "
+		       "bottom-out on the curb\n",
+		       100.0 * SIM_BENCH_AIM);
+		return;
+	}
+	printf("aim NOT met (at least %+.0f%% in both, no curb bottom-out):\n",
+	       100.0 * SIM_BENCH_AIM);
+	if (s->comfort_gain < SIM_BENCH_AIM)
+		printf("  comfort short by %.1f points\n",
+		       100.0 * (SIM_BENCH_AIM - s->comfort_gain));
+	if (s->grip_gain < SIM_BENCH_AIM)
+		printf("  grip short by %.1f points\n", 100.0 * (SIM_BENCH_AIM - s->grip_gain));
+	if (curb_bo)
+		printf("  %u bottom-out(s) on the 100 mm curb at 25 km/h\n", curb_bo);
+	printf("  why: a passive damper set per cell would gain comfort %+.1f%% grip %+.1f%% over "
+	       "the single setting;\n"
+	       "  the core is at comfort %+.1f%% grip %+.1f%% against that per-cell bound, so the "
+	       "rest\n"
+	       "  must come from switching within a ride (semi-active law); see the breakdown "
+	       "above for\n"
+	       "  the classes and scenarios where it loses\n",
+	       100.0 * s->comfort_gain_passive, 100.0 * s->grip_gain_passive,
+	       100.0 * s->comfort_gain_cell, 100.0 * s->grip_gain_cell);
+}
+
+static uint64_t cell_seed(uint64_t base, int cls, size_t speed_idx, int scen)
+{
+	return base + 1000u * (uint64_t)(cls + 1) + 100u * speed_idx + 10u * (uint64_t)scen;
+}
+
+int sim_bench_main(int argc, char **argv)
+{
+	const uint32_t ce = (1u << 2) | (1u << 3) | (1u << 4);
+	struct sim_bench_cell *cells, curb;
+	struct sim_bench_summary s;
+	struct bench_args a;
+	struct ctl_params p;
+	size_t n = 0, max;
+	double t0 = mono_s();
+	char line[160];
+	int rc = 1;
+
+	if (parse(argc, argv, &a) < 0) {
+		usage(stderr);
+		return 2;
+	}
+	ctl_params_default(&p);
+	if (ctl_params_check(&p, line, sizeof(line)) < 0) {
+		fprintf(stderr, "scooter-sim: default control parameters: %s\n", line);
+		return 1;
+	}
+	max = SIM_ROAD_CLASSES * a.n_speeds * N_SCEN;
+	cells = calloc(max, sizeof(*cells));
+	if (!cells) {
+		fprintf(stderr, "scooter-sim: out of memory\n");
+		return 1;
+	}
+	printf("ride-bench: escooter, %lld fixed settings 0..1 (every adjuster of both axles at "
+	       "the "
+	       "same fraction) and the core (ctl_params_default), offline; seed base %lld\n",
+	       a.steps, a.seed);
+	for (int cls = 0; cls < SIM_ROAD_CLASSES; cls++) {
+		if (!(a.class_mask & (1u << cls)))
+			continue;
+		for (size_t k = 0; k < a.n_speeds; k++)
+			for (int sc = 0; sc < N_SCEN; sc++, n++)
+				if (run_cell(&a, &p, sc, cls, a.speeds[k],
+					     cell_seed((uint64_t)a.seed, cls, k, sc), &cells[n]))
+					goto out;
+	}
+	/* The bottom-out test of the issue: the curb scenario as it is, flat road, 25 km/h. */
+	if (run_cell(&a, &p, 3, -1, CURB_KPH, (uint64_t)a.seed, &curb))
+		goto out;
+	printf("\nsummary\n");
+	if (sim_bench_summarise(cells, n, ce, &s) < 0) {
+		printf("no cell of classes C-E in the matrix: no summary (use --classes with C, D "
+		       "or E)\n");
+		sim_bench_last_line(line, sizeof(line), 0.0, 0.0, curb.core.bottom_outs);
+		printf("%s\n", line);
+		rc = 0;
+		goto out;
+	}
+	printf("mean normalised score over %zu cells of classes C-E (1 = best in every cell):\n ",
+	       s.n_cells);
+	for (size_t j = 0; j < s.n; j++)
+		printf(" %.3f:%.3f", cells[0].u[j], s.score[j]);
+	printf("\nbest single fixed setting: %.3f (%.1f clicks of 20 on every adjuster)\n",
+	       cells[0].u[s.best_single], 20.0 * cells[0].u[s.best_single]);
+	printf("core against the best single setting (sums over the cells):\n");
+	print_breakdown(cells, n, a.class_mask, s.best_single);
+	print_gain_line("classes C-E", s.acc_single, s.grip_single, s.acc_core, s.grip_core);
+	printf("core against the best fixed setting of each cell (the passive bound):\n");
+	print_breakdown(cells, n, a.class_mask, SIM_BENCH_CELL_BEST);
+	print_gain_line("classes C-E", s.acc_cell_best, s.grip_cell_best, s.acc_core, s.grip_core);
+	printf("curb 100 mm at %.0f km/h: core %u bottom-out(s); fixed:", CURB_KPH,
+	       curb.core.bottom_outs);
+	for (size_t j = 0; j < curb.n; j++)
+		printf(" %.3f:%u", curb.u[j], curb.fixed[j].bottom_outs);
+	printf("\nrun time %.1f s for %zu cells x %zu runs\n", mono_s() - t0, n + 1,
+	       (size_t)a.steps + 1);
+	print_aim(&s, curb.core.bottom_outs);
+	sim_bench_last_line(line, sizeof(line), s.comfort_gain, s.grip_gain, curb.core.bottom_outs);
+	printf("%s\n", line);
+	rc = 0;
+out:
+	free(cells);
+	return rc;
+}
