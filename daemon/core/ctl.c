@@ -425,7 +425,34 @@ static double c_of_setting(const struct ctl_damper_params *d, double s)
 	       (s - d->act_min) / (d->act_max - d->act_min) * (d->c_max_ns_m - d->c_min_ns_m);
 }
 
-/* Semi-active law: sets the channel of the current stroke direction. */
+/*
+ * Split skyhook (see enum ctl_law). A body moving up is pulled down by the damper only while
+ * the wheel extends, so the rebound valve takes the skyhook demand and the compression valve,
+ * which would push it further up, is soft; the reverse while it moves down. Both channels are
+ * set, so when the stroke reverses between two commands (wheel hop is 15-30 Hz, the command
+ * 100 Hz plus the valve's lag) the valve already holds the right one.
+ */
+static void skyhook_split(const struct ctl_axle_params *ap, double v_body, double v_rel,
+			  struct ctl_setting *s)
+{
+	const struct ctl_damper_params *d = &ap->damper;
+	double vr = fmax(fabs(v_rel), ap->sky_vrel_floor_m_s);
+	double firm =
+		clampd(setting_of_c(d, ap->c_sky_ns_m * fabs(v_body) / vr), d->act_min, d->act_max);
+	double soft = d->act_min + ap->sky_soft;
+
+	if (v_body > 0.0) {
+		s->rebound = firm;
+		s->comp_ls = soft;
+		s->comp_hs = soft;
+	} else {
+		s->rebound = soft;
+		s->comp_ls = firm;
+		s->comp_hs = firm;
+	}
+}
+
+/* Semi-active law: sets the channel of the current stroke direction (split skyhook: both). */
 static bool apply_law(const struct ctl_core *c, int i, struct ctl_setting *s)
 {
 	const struct ctl_axle_params *ap = &c->p.axle[i];
@@ -437,6 +464,10 @@ static bool apply_law(const struct ctl_core *c, int i, struct ctl_setting *s)
 
 	if (ap->law == CTL_LAW_NONE || !plaus_usable(&c->sig[CTL_SIG_ACCEL0 + i]))
 		return false;
+	if (ap->law == CTL_LAW_SKYHOOK_SPLIT) {
+		skyhook_split(ap, v_body, v_rel, s);
+		return true;
+	}
 	switch ((enum ctl_law)ap->law) {
 	case CTL_LAW_SKYHOOK:
 		/* force on the body = c * v_rel; wanted -c_sky * v_body */
@@ -453,6 +484,7 @@ static bool apply_law(const struct ctl_core *c, int i, struct ctl_setting *s)
 			cd = d->c_max_ns_m;
 		break;
 	case CTL_LAW_NONE:
+	case CTL_LAW_SKYHOOK_SPLIT:
 		return false;
 	}
 	double set = clampd(setting_of_c(d, cd), d->act_min, d->act_max);

@@ -58,6 +58,14 @@ enum ctl_law {
 	CTL_LAW_SKYHOOK = 1,	/* force -c_sky * body velocity where the damper can give it */
 	CTL_LAW_GROUNDHOOK = 2, /* force -c_ground * wheel velocity where the damper can give it */
 	CTL_LAW_ADD = 3,	/* acceleration-driven: c_max when a_body * v_rel < 0, else c_min */
+	/*
+	 * Skyhook for a damper with separate compression and rebound valves, by the sign of the
+	 * body velocity v_b only: the channel that pulls the body back (rebound while it moves
+	 * up, compression while it moves down) gets c = c_sky * |v_b| / max(|v_rel|,
+	 * sky_vrel_floor_m_s), the other act_min + sky_soft. The valve itself picks the channel
+	 * by the stroke direction, so the command follows the body (a few Hz), not the wheel.
+	 */
+	CTL_LAW_SKYHOOK_SPLIT = 4,
 };
 
 /* Fail-safe state (docs/control.md has the state machine). */
@@ -226,10 +234,12 @@ struct ctl_axle_params {
 	double leverage_ratio; /* wheel travel / shock stroke (also used for shaft velocity) */
 	double travel_mm;      /* full wheel travel */
 	struct ctl_damper_params damper;
-	uint8_t law;		 /* enum ctl_law */
-	double c_sky_ns_m;	 /* skyhook gain, N*s/m */
-	double c_ground_ns_m;	 /* groundhook gain, N*s/m */
-	struct ctl_setting safe; /* fail-safe setting (default medium-firm) */
+	uint8_t law;	      /* enum ctl_law */
+	double c_sky_ns_m;    /* skyhook gain, N*s/m */
+	double c_ground_ns_m; /* groundhook gain, N*s/m */
+	double sky_soft;      /* split skyhook: other channel at act_min + this, actuator units */
+	double sky_vrel_floor_m_s; /* split skyhook: |v_rel| floor of the demand, m/s, > 0 */
+	struct ctl_setting safe;   /* fail-safe setting (default medium-firm) */
 };
 
 struct ctl_params {

@@ -12,68 +12,71 @@
 
 #include "core/ctl_internal.h"
 
-static const struct ctl_signal_params sig_default[CTL_SIG_COUNT] = {
-	[CTL_SIG_STROKE0] = { .present = true,
-			      .cycle_us = 2000,
-			      .min = 0.0,
-			      .max = 70.0,
-			      .tolerance = 5.0,
-			      .max_rate_per_s = 10000.0,
-			      .stuck_us = 1000000,
-			      .stuck_tolerance = 0.02 },
-	[CTL_SIG_STROKE1] = { .present = true,
-			      .cycle_us = 2000,
-			      .min = 0.0,
-			      .max = 35.0,
-			      .tolerance = 2.5,
-			      .max_rate_per_s = 5000.0,
-			      .stuck_us = 1000000,
-			      .stuck_tolerance = 0.01 },
-	[CTL_SIG_SPEED] = { .present = true,
-			    .cycle_us = 20000,
-			    .min = 0.0,
-			    .max = 60.0,
-			    .tolerance = 5.0,
-			    .max_rate_per_s = 60.0 },
-	[CTL_SIG_BRAKE] = { .present = true, .cycle_us = 20000, .min = 0.0, .max = 1.0 },
-	[CTL_SIG_ACCEL0] = { .present = false,
-			     .cycle_us = 2000,
-			     .min = -80.0,
-			     .max = 80.0,
-			     .tolerance = 0.0,
-			     .stuck_us = 1000000,
-			     .stuck_tolerance = 1e-4 },
-	[CTL_SIG_ACCEL1] = { .present = false,
-			     .cycle_us = 2000,
-			     .min = -80.0,
-			     .max = 80.0,
-			     .tolerance = 0.0,
-			     .stuck_us = 1000000,
-			     .stuck_tolerance = 1e-4 },
-	[CTL_SIG_TEMP0] = { .present = true,
-			    .cycle_us = 1000000,
-			    .min = -30.0,
-			    .max = 150.0,
-			    .tolerance = 5.0,
-			    .max_rate_per_s = 10.0 },
-	[CTL_SIG_TEMP1] = { .present = true,
-			    .cycle_us = 1000000,
-			    .min = -30.0,
-			    .max = 150.0,
-			    .tolerance = 5.0,
-			    .max_rate_per_s = 10.0 },
-	[CTL_SIG_DAMPER0] = { .present = true,
-			      .cycle_us = 10000,
-			      .min = 0.0,
-			      .max = 20.0,
-			      .tolerance = 0.5 },
-	[CTL_SIG_DAMPER1] = { .present = true,
-			      .cycle_us = 10000,
-			      .min = 0.0,
-			      .max = 20.0,
-			      .tolerance = 0.5 },
-	[CTL_SIG_MODE_REQ] = { .present = true, .cycle_us = 100000, .min = 0.0, .max = 15.0 },
+/*
+ * Signal defaults. The roles of the two axles share one set each (accel, temp, damper); the
+ * strokes differ: the front measures wheel travel, the rear the shock (half the travel).
+ */
+static const struct ctl_signal_params sig_stroke_front = {
+	.present = true,
+	.cycle_us = 2000,
+	.min = 0.0,
+	.max = 70.0,
+	.tolerance = 5.0,
+	.max_rate_per_s = 10000.0,
+	.stuck_us = 1000000,
+	.stuck_tolerance = 0.02,
 };
+
+static const struct ctl_signal_params sig_accel = {
+	.present = true,
+	.cycle_us = 2000,
+	.min = -80.0,
+	.max = 80.0,
+	.tolerance = 0.0,
+	.stuck_us = 1000000,
+	.stuck_tolerance = 1e-4,
+};
+
+static const struct ctl_signal_params sig_temp = {
+	.present = true,
+	.cycle_us = 1000000,
+	.min = -30.0,
+	.max = 150.0,
+	.tolerance = 5.0,
+	.max_rate_per_s = 10.0,
+};
+
+static const struct ctl_signal_params sig_damper = {
+	.present = true,
+	.cycle_us = 10000,
+	.min = 0.0,
+	.max = 20.0,
+	.tolerance = 0.5,
+};
+
+static void sig_defaults(struct ctl_signal_params *sig)
+{
+	sig[CTL_SIG_STROKE0] = sig_stroke_front;
+	sig[CTL_SIG_STROKE1] = sig_stroke_front;
+	sig[CTL_SIG_STROKE1].max = 35.0;
+	sig[CTL_SIG_STROKE1].tolerance = 2.5;
+	sig[CTL_SIG_STROKE1].max_rate_per_s = 5000.0;
+	sig[CTL_SIG_STROKE1].stuck_tolerance = 0.01;
+	sig[CTL_SIG_SPEED] = (struct ctl_signal_params){ .present = true,
+							 .cycle_us = 20000,
+							 .min = 0.0,
+							 .max = 60.0,
+							 .tolerance = 5.0,
+							 .max_rate_per_s = 60.0 };
+	sig[CTL_SIG_BRAKE] =
+		(struct ctl_signal_params){ .present = true, .cycle_us = 20000, .max = 1.0 };
+	sig[CTL_SIG_ACCEL0] = sig[CTL_SIG_ACCEL1] = sig_accel;
+	sig[CTL_SIG_TEMP0] = sig[CTL_SIG_TEMP1] = sig_temp;
+	sig[CTL_SIG_DAMPER0] = sig[CTL_SIG_DAMPER1] = sig_damper;
+	sig[CTL_SIG_MODE_REQ] = (struct ctl_signal_params){
+		.present = true, .cycle_us = 100000, .min = 0.0, .max = 15.0
+	};
+}
 
 static const struct ctl_damper_params damper_default = {
 	.act_min = 0.0,
@@ -118,9 +121,11 @@ void ctl_params_default(struct ctl_params *p)
 		.leverage_ratio = 1.0,
 		.travel_mm = 70.0,
 		.damper = damper_default,
-		.law = CTL_LAW_NONE,
+		.law = CTL_LAW_SKYHOOK_SPLIT,
 		.c_sky_ns_m = 1500.0,
 		.c_ground_ns_m = 800.0,
+		.sky_soft = 0.0,
+		.sky_vrel_floor_m_s = 0.1,
 	};
 	p->axle[1] = p->axle[0];
 	p->axle[1].pos = CTL_AXLE_REAR;
@@ -129,7 +134,7 @@ void ctl_params_default(struct ctl_params *p)
 	set(&p->axle[0].safe, 12.0, 12.0, 12.0);
 	set(&p->axle[1].safe, 12.0, 12.0, 12.0);
 
-	memcpy(p->sig, sig_default, sizeof(p->sig));
+	sig_defaults(p->sig);
 	p->brake_kind = CTL_BRAKE_SWITCH;
 
 	p->deriv_cutoff_hz = 50.0;
@@ -363,7 +368,11 @@ static int check_axles(const struct ctl_params *p, char *msg, size_t msg_len)
 		     "axle.damper.c_max_ns_m", i, d->c_max_ns_m, "must be above c_min_ns_m");
 		NEED(in_range(d->viscous_frac, 0.0, 1.0), "axle.damper.viscous_frac", i,
 		     d->viscous_frac, "must be within 0..1");
-		NEED(a->law <= CTL_LAW_ADD, "axle.law", i, a->law, "unknown law (0..3)");
+		NEED(a->law <= CTL_LAW_SKYHOOK_SPLIT, "axle.law", i, a->law, "unknown law (0..4)");
+		NEED(in_range(a->sky_soft, 0.0, d->act_max - d->act_min), "axle.sky_soft", i,
+		     a->sky_soft, "must be within 0..the damper's range");
+		NEED(in_range(a->sky_vrel_floor_m_s, 0.01, 10.0), "axle.sky_vrel_floor_m_s", i,
+		     a->sky_vrel_floor_m_s, "must be within 0.01..10");
 		NEED(in_range(a->c_sky_ns_m, 0.0, 1e6), "axle.c_sky_ns_m", i, a->c_sky_ns_m,
 		     "must be within 0..1e6");
 		NEED(in_range(a->c_ground_ns_m, 0.0, 1e6), "axle.c_ground_ns_m", i,

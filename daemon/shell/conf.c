@@ -68,7 +68,7 @@ struct conf_key {
 
 static const char *const brake_kinds[] = { "absent", "switch", "pressure", NULL };
 static const char *const stroke_kinds[] = { "wheel", "shock", NULL };
-static const char *const laws[] = { "none", "skyhook", "groundhook", "add", NULL };
+static const char *const laws[] = { "none", "skyhook", "groundhook", "add", "skyhook_split", NULL };
 static const char *const road_classes[] = { "A", "B", "C", "D", "E", "F", "G", "H", NULL };
 static const char *const id_modes[] = { "both", "alternating", "low", NULL };
 
@@ -197,6 +197,9 @@ const char *conf_in_path(unsigned int sig)
 		KENUM(struct conf, grp ".law", laws, ctl.axle[i].law),                             \
 		KDBL(struct conf, grp ".c_sky_ns_m", 0, 1e6, ctl.axle[i].c_sky_ns_m),              \
 		KDBL(struct conf, grp ".c_ground_ns_m", 0, 1e6, ctl.axle[i].c_ground_ns_m),        \
+		KDBL(struct conf, grp ".sky_soft", 0, 1000, ctl.axle[i].sky_soft),                 \
+		KDBL(struct conf, grp ".sky_vrel_floor_m_s", 0.01, 10,                             \
+		     ctl.axle[i].sky_vrel_floor_m_s),                                              \
 		KDBL(struct conf, grp ".damper.act_min", -1000, 1000, ctl.axle[i].damper.act_min), \
 		KDBL(struct conf, grp ".damper.act_max", -1000, 1000, ctl.axle[i].damper.act_max), \
 		KDBL(struct conf, grp ".damper.act_step", 0, 1000, ctl.axle[i].damper.act_step),   \
@@ -828,6 +831,9 @@ static void conf_defaults(struct conf *c)
 	ctl_params_default(&c->ctl);
 	for (int i = 0; i < CTL_SIG_COUNT; i++)
 		c->ctl.sig[i].present = false;
+	/* A law needs the axle's accelerometer, which a file may not bind: off unless it says. */
+	for (int i = 0; i < CTL_MAX_AXLES; i++)
+		c->ctl.axle[i].law = CTL_LAW_NONE;
 	snprintf(c->default_mode, sizeof(c->default_mode), "auto");
 	snprintf(c->auto_base_mode, sizeof(c->auto_base_mode), "%s", c->ctl.modes[0].name);
 }

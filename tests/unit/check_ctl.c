@@ -60,6 +60,11 @@ static struct rig *rig_new(void)
 	r->p.sig[CTL_SIG_DAMPER1].cycle_us = 20000;
 	r->p.sig[CTL_SIG_TEMP0].cycle_us = 100000;
 	r->p.sig[CTL_SIG_TEMP1].cycle_us = 100000;
+	/* no body accelerometers and no law unless a test asks (rig_law): most tests step by
+	 * hand and check the mode map's settings */
+	r->p.sig[CTL_SIG_ACCEL0].present = false;
+	r->p.sig[CTL_SIG_ACCEL1].present = false;
+	r->p.axle[0].law = r->p.axle[1].law = CTL_LAW_NONE;
 	return r;
 }
 
@@ -267,7 +272,8 @@ static void bad_brake(struct ctl_params *p)
 }
 static void bad_law(struct ctl_params *p)
 {
-	p->axle[1].law = CTL_LAW_SKYHOOK;
+	p->sig[CTL_SIG_ACCEL1].present = false;
+	p->axle[1].law = CTL_LAW_SKYHOOK_SPLIT;
 }
 static void bad_visc(struct ctl_params *p)
 {
@@ -300,7 +306,7 @@ static const struct {
 	{ bad_ftt, "stroke0 = 45000: timeout_us + reaction_us exceeds ftt_us" },
 	{ bad_speed_map, "speed_map.speed_kph[2] = 10: must be ascending" },
 	{ bad_brake, "brake_kind = 0" },
-	{ bad_law, "axle.law[1] = 1: needs the body acceleration" },
+	{ bad_law, "axle.law[1] = 4: needs the body acceleration" },
 	{ bad_visc, "temp_visc_per_c = 1.2" },
 	{ bad_rough, "rough_class_off = 3" },
 	{ bad_both_front, "axle.pos[1] = 0" },
@@ -996,6 +1002,83 @@ START_TEST(test_law_skyhook)
 }
 END_TEST
 
+/* Setting of the default damper (300..2500 N s/m over 0..20) for c, clipped. */
+static double sky_setting(double c)
+{
+	double v = (c - 300.0) / 2200.0 * 20.0;
+
+	return v < 0.0 ? 0.0 : v > 20.0 ? 20.0 : v;
+}
+
+START_TEST(test_law_skyhook_split)
+{
+	struct rig *r = rig_law(CTL_LAW_SKYHOOK_SPLIT, true);
+	const struct ctl_axle_params *ap = &r->p.axle[0];
+	double vb, vr;
+
+	ck_assert_double_eq(ap->c_sky_ns_m, 1500.0);
+	ck_assert_double_eq(ap->sky_soft, 0.0);
+	ck_assert_double_eq(ap->sky_vrel_floor_m_s, 0.1);
+	ck_assert(r->out.reason & CTL_REASON_LAW);
+	ck_assert(r->out.axle[0].law);
+	/* body still: no demand, both channels soft (the base mode's 5/4/6 is replaced) */
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, 0.0, 1e-9);
+	/* body moving up, stroke still: the rebound takes c_sky * v_b / floor, compression soft */
+	r->accel[0] = 8.0;
+	rig_run(r, 10000);
+	r->accel[0] = 0.0;
+	rig_run(r, 2000);
+	vb = r->out.axle[0].body_vel_m_s;
+	ck_assert_double_gt(vb, 0.0);
+	ck_assert_double_lt(fabs(r->out.axle[0].wheel_vel_mm_s), 1.0);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, sky_setting(1500.0 * vb / 0.1), 1e-6);
+	ck_assert_double_gt(r->out.axle[0].cmd.rebound, 3.0);
+	ck_assert_double_lt(r->out.axle[0].cmd.rebound, 19.0); /* proportional, not clipped */
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_hs, 0.0, 1e-9);
+	/* compressing at 0.3 m/s: the same channels, the demand divided by |v_rel| */
+	ramp(r, 0, 30.0, 300.0, 20000);
+	vb = r->out.axle[0].body_vel_m_s;
+	vr = r->out.axle[0].wheel_vel_mm_s * 1e-3;
+	ck_assert_double_gt(vr, 0.2);
+	ck_assert_double_gt(vb, 0.0);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, sky_setting(1500.0 * vb / vr), 1e-6);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	/* body moving down fast, stroke still: compression firm (clipped at 20), rebound soft */
+	r->accel[0] = -20.0;
+	rig_run(r, 30000);
+	ck_assert_double_lt(r->out.axle[0].body_vel_m_s, -0.2);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 20.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_hs, 20.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, 0.0, 1e-9);
+	/* the rear has no law: its base mode */
+	ck_assert(!r->out.axle[1].law);
+	ck_assert_double_eq(r->out.axle[1].cmd.rebound, 6.0);
+	free(r);
+}
+END_TEST
+
+START_TEST(test_params_sky)
+{
+	struct ctl_params p;
+	char msg[160];
+
+	ctl_params_default(&p);
+	p.axle[0].sky_vrel_floor_m_s = 0.0;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_msg(strstr(msg, "axle.sky_vrel_floor_m_s[0] = 0"), "'%s'", msg);
+	ctl_params_default(&p);
+	p.axle[1].sky_soft = 21.0;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_msg(strstr(msg, "axle.sky_soft[1] = 21"), "'%s'", msg);
+	ctl_params_default(&p);
+	p.axle[0].law = 5;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_msg(strstr(msg, "unknown law (0..4)"), "'%s'", msg);
+}
+END_TEST
+
 START_TEST(test_law_add_and_clip)
 {
 	struct rig *r = rig_law(CTL_LAW_ADD, false);
@@ -1685,6 +1768,8 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_temp_compensation);
 	tcase_add_test(tc, test_temp_deadband_hysteresis);
 	tcase_add_test(tc, test_law_skyhook);
+	tcase_add_test(tc, test_law_skyhook_split);
+	tcase_add_test(tc, test_params_sky);
 	tcase_add_test(tc, test_law_add_and_clip);
 	tcase_add_test(tc, test_law_groundhook);
 	suite_add_tcase(s, tc);

@@ -111,12 +111,19 @@ START_TEST(test_closed_loop)
 	ck_assert_uint_eq(ctl.stats.fs_us[CTL_FS_OK], total);
 	ck_assert_uint_eq(ctl.stats.fault_union, 0);
 	ck_assert_uint_ge(ctl.stats.cmds, 1070);
-	/* The core's command is what the dampers were told. */
-	for (int i = 0; i < SIM_AXLES; i++)
-		ck_assert_double_eq_tol(
-			ctl.cmd[i].rebound,
-			sim_ctl_fraction(&ctl.p.axle[i].damper, ctl.out.axle[i].cmd.rebound),
-			1e-12);
+	/* The core's command is what the dampers were told: the last step's when it was due (the
+	 * semi-active law moves the setting between commands), else a whole click. */
+	for (int i = 0; i < SIM_AXLES; i++) {
+		double clicks = ctl.cmd[i].rebound * 20.0;
+
+		if (ctl.out.cmd_due)
+			ck_assert_double_eq_tol(ctl.cmd[i].rebound,
+						sim_ctl_fraction(&ctl.p.axle[i].damper,
+								 ctl.out.axle[i].cmd.rebound),
+						1e-12);
+		else
+			ck_assert_double_eq_tol(clicks, nearbyint(clicks), 1e-9);
+	}
 	ck_assert_uint_eq(m.mode_switches, ctl.out.mode_switches);
 	/* Road-class bookkeeping: only time on the random road with an estimate counts. */
 	ck_assert_uint_gt(ctl.stats.class_us, 0);
