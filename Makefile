@@ -228,11 +228,16 @@ deb:
 bench: $(BENCH_PROGS) $(BENCH_TOOLS) $(PROGS)
 	@B='$(B)' tests/bench/run $(BENCH_PROGS)
 
-# The ride-quality matrix of issue 6 (docs/simulator.md); RIDE_BENCH_ARGS for a subset or
-# another seed set. The last line is the summary.
+# The ride-quality matrix of issue 6 (docs/simulator.md): first one cell end to end on vcan0
+# against the offline run (RIDE_E2E=0 leaves it out; its verdict does not stop the matrix),
+# then the matrix; RIDE_BENCH_ARGS for a subset or another seed set. The last line is the
+# summary.
 RIDE_BENCH_ARGS ?=
+RIDE_E2E ?= 1
 .PHONY: ride-bench
 ride-bench: $(PROGS)
+	@if [ '$(RIDE_E2E)' = 1 ]; then B='$(B)' vcan-scripts/sim/ride-e2e || \
+		echo "ride-e2e: exit $$? (see above; the matrix below is offline)"; fi
 	@$(B)/bin/scooter-sim ride-bench $(RIDE_BENCH_ARGS)
 
 FUZZ_SECONDS ?= 60

@@ -271,13 +271,14 @@ static void print_aim(const struct sim_bench_summary *s, uint32_t curb_bo)
 		printf("  grip short by %.1f points\n", 100.0 * (SIM_BENCH_AIM - s->grip_gain));
 	if (curb_bo)
 		printf("  %u bottom-out(s) on the 100 mm curb at 25 km/h\n", curb_bo);
-	printf("  why: a passive damper set per cell would gain comfort %+.1f%% grip %+.1f%% over "
-	       "the single setting;\n"
-	       "  the core is at comfort %+.1f%% grip %+.1f%% against that per-cell bound, so the "
-	       "rest\n"
-	       "  must come from switching within a ride (semi-active law); see the breakdown "
-	       "above for\n"
-	       "  the classes and scenarios where it loses\n",
+	printf("  why: a passive damper set per cell would gain only comfort %+.1f%% grip %+.1f%% "
+	       "over the\n"
+	       "  single setting, so choosing settings by road class and speed cannot reach the "
+	       "aim: the\n"
+	       "  gain has to come from the semi-active law within each ride; the core is at "
+	       "comfort\n"
+	       "  %+.1f%% grip %+.1f%% against that per-cell bound (docs/simulator.md: what limits "
+	       "the law)\n",
 	       100.0 * s->comfort_gain_passive, 100.0 * s->grip_gain_passive,
 	       100.0 * s->comfort_gain_cell, 100.0 * s->grip_gain_cell);
 }
@@ -303,6 +304,8 @@ int sim_bench_main(int argc, char **argv)
 		usage(stderr);
 		return 2;
 	}
+	/* minutes of output into a pipe or file: show each cell as it finishes */
+	setvbuf(stdout, NULL, _IOLBF, 0);
 	ctl_params_default(&p);
 	if (ctl_params_check(&p, line, sizeof(line)) < 0) {
 		fprintf(stderr, "scooter-sim: default control parameters: %s\n", line);
