@@ -484,7 +484,7 @@ static bool apply_law(const struct ctl_core *c, int i, struct ctl_setting *s)
 			cd = d->c_max_ns_m;
 		break;
 	case CTL_LAW_NONE:
-	case CTL_LAW_SKYHOOK_SPLIT:
+	case CTL_LAW_SKYHOOK_SPLIT: /* handled above: it sets both channels */
 		return false;
 	}
 	double set = clampd(setting_of_c(d, cd), d->act_min, d->act_max);
