@@ -234,11 +234,16 @@ bench: $(BENCH_PROGS) $(BENCH_TOOLS) $(PROGS)
 # summary.
 RIDE_BENCH_ARGS ?=
 RIDE_E2E ?= 1
-.PHONY: ride-bench
+.PHONY: ride-bench truth
 ride-bench: $(PROGS)
 	@if [ '$(RIDE_E2E)' = 1 ]; then B='$(B)' vcan-scripts/sim/ride-e2e || \
 		echo "ride-e2e: exit $$? (see above; the matrix below is offline)"; fi
-	@$(B)/bin/scooter-sim ride-bench $(RIDE_BENCH_ARGS)
+	@rc=0; $(B)/bin/scooter-sim truth $(TRUTH_ARGS) || rc=$$?; \
+	$(B)/bin/scooter-sim ride-bench $(RIDE_BENCH_ARGS) || rc=$$?; exit $$rc
+
+# The advisory against the simulator's ground truth alone (also the start of ride-bench).
+truth: $(PROGS)
+	@$(B)/bin/scooter-sim truth $(TRUTH_ARGS)
 
 FUZZ_SECONDS ?= 60
 fuzz:
