@@ -118,24 +118,14 @@ out_close:
 	return r;
 }
 
-int cansock_recv(int fd, struct cansock_rx *rx)
-{
-	char ctrl[CMSG_SPACE(sizeof(struct timeval)) + CMSG_SPACE(sizeof(uint32_t))];
-	struct iovec iov = { .iov_base = &rx->frame, .iov_len = sizeof(rx->frame) };
-	struct msghdr msg = {
-		.msg_iov = &iov,
-		.msg_iovlen = 1,
-		.msg_control = ctrl,
-		.msg_controllen = sizeof(ctrl),
-	};
-	ssize_t n;
+#define CANSOCK_CTRL_LEN (CMSG_SPACE(sizeof(struct timeval)) + CMSG_SPACE(sizeof(uint32_t)))
 
-	n = recvmsg(fd, &msg, MSG_DONTWAIT);
-	if (n < 0)
-		return errno == EWOULDBLOCK ? -EAGAIN : -errno;
+/* The receive timestamp and the drop counter of one read, and its size check. */
+static void cansock_rx_meta(struct cansock_rx *rx, struct msghdr *msg, size_t n)
+{
 	rx->ts_us = 0;
 	rx->have_drops = false;
-	for (struct cmsghdr *c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+	for (struct cmsghdr *c = CMSG_FIRSTHDR(msg); c; c = CMSG_NXTHDR(msg, c)) {
 		if (c->cmsg_level != SOL_SOCKET)
 			continue;
 		if (c->cmsg_type == SO_TIMESTAMP) {
@@ -148,11 +138,55 @@ int cansock_recv(int fd, struct cansock_rx *rx)
 			rx->have_drops = true;
 		}
 	}
-	if (n == CAN_MTU || n == CANFD_MTU) {
-		rx->mtu = (size_t)n;
-		return 0;
+	rx->mtu = n == CAN_MTU || n == CANFD_MTU ? n : 0;
+}
+
+int cansock_recv(int fd, struct cansock_rx *rx)
+{
+	char ctrl[CANSOCK_CTRL_LEN];
+	struct iovec iov = { .iov_base = &rx->frame, .iov_len = sizeof(rx->frame) };
+	struct msghdr msg = {
+		.msg_iov = &iov,
+		.msg_iovlen = 1,
+		.msg_control = ctrl,
+		.msg_controllen = sizeof(ctrl),
+	};
+	ssize_t n;
+
+	n = recvmsg(fd, &msg, MSG_DONTWAIT);
+	if (n < 0)
+		return errno == EWOULDBLOCK ? -EAGAIN : -errno;
+	cansock_rx_meta(rx, &msg, (size_t)n);
+	return rx->mtu ? 0 : -EMSGSIZE;
+}
+
+int cansock_recv_batch(int fd, struct cansock_rx *rx, unsigned int n)
+{
+	struct mmsghdr mm[CANSOCK_BATCH_MAX];
+	struct iovec iov[CANSOCK_BATCH_MAX];
+	char ctrl[CANSOCK_BATCH_MAX][CANSOCK_CTRL_LEN];
+	int got;
+
+	if (n == 0)
+		return -EINVAL;
+	if (n > CANSOCK_BATCH_MAX)
+		n = CANSOCK_BATCH_MAX;
+	memset(mm, 0, n * sizeof(mm[0]));
+	for (unsigned int i = 0; i < n; i++) {
+		iov[i] = (struct iovec){ .iov_base = &rx[i].frame, .iov_len = sizeof(rx[i].frame) };
+		mm[i].msg_hdr.msg_iov = &iov[i];
+		mm[i].msg_hdr.msg_iovlen = 1;
+		mm[i].msg_hdr.msg_control = ctrl[i];
+		mm[i].msg_hdr.msg_controllen = sizeof(ctrl[i]);
 	}
-	return -EMSGSIZE;
+	got = recvmmsg(fd, mm, n, MSG_DONTWAIT, NULL);
+	if (got < 0)
+		return errno == EWOULDBLOCK ? -EAGAIN : -errno;
+	if (got == 0)
+		return -EAGAIN;
+	for (int i = 0; i < got; i++)
+		cansock_rx_meta(&rx[i], &mm[i].msg_hdr, mm[i].msg_len);
+	return got;
 }
 
 int cansock_send(int fd, const struct canfd_frame *frame, bool fd_frame)

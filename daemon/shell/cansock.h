@@ -31,7 +31,7 @@ int cansock_open(const char *ifname, const struct cansock_opts *opts, int *ret_f
 
 struct cansock_rx {
 	struct canfd_frame frame;
-	size_t mtu;	/* CAN_MTU or CANFD_MTU: which kind of frame arrived */
+	size_t mtu; /* CAN_MTU or CANFD_MTU: which kind of frame arrived (batch: 0 = bad size) */
 	uint64_t ts_us; /* kernel receive time, CLOCK_REALTIME µs (0 when unavailable) */
 	uint32_t drops; /* kernel's cumulative SO_RXQ_OVFL counter for this socket */
 	bool have_drops;
@@ -41,6 +41,17 @@ struct cansock_rx {
  * nothing is queued, -EMSGSIZE for a read of any other size (counted by the caller, ignored),
  * or another -errno (-ENETDOWN, -ENODEV when the interface went away). */
 int cansock_recv(int fd, struct cansock_rx *rx);
+
+/* Most frames cansock_recv_batch() reads in one call. */
+#define CANSOCK_BATCH_MAX 16
+
+/*
+ * Reads up to n (at most CANSOCK_BATCH_MAX) queued frames in one system call (recvmmsg), into
+ * rx[0..ret). Returns how many were read (1..n; fewer than n means the queue was empty then),
+ * -EAGAIN when nothing is queued, or another -errno as cansock_recv(). Entries whose read size
+ * was not CAN_MTU or CANFD_MTU have mtu 0 (the caller counts and ignores them).
+ */
+int cansock_recv_batch(int fd, struct cansock_rx *rx, unsigned int n);
 
 /* Sends one frame (CANFD_MTU bytes when `fd_frame`, else CAN_MTU) without blocking. Returns 0,
  * -EAGAIN/-ENOBUFS when the queue is full (the frame is dropped), or another -errno. */

@@ -285,6 +285,7 @@ static const struct conf_key conf_schema[] = {
 	KU32(struct conf, "failsafe.recover_n", 1, 100000, ctl.recover_n),
 	KMS(struct conf, "failsafe.recover_hold_ms", 0, 600000, ctl.recover_hold_us),
 	KMS(struct conf, "failsafe.command_period_ms", 1, 1000, ctl.cmd_period_us),
+	KBOOL(struct conf, "failsafe.command_on_stroke", cmd_on_stroke),
 	KDBL(struct conf, "failsafe.moving_kph", 0.5, 100, ctl.moving_kph),
 
 	KDBL(struct conf, "conditioning.deriv_cutoff_hz", 0.1, 10000, ctl.deriv_cutoff_hz),

@@ -106,6 +106,7 @@ struct conf {
 	uint32_t can_reopen_us;	       /* retry period for a lost interface */
 	int can_rcvbuf_bytes;	       /* SO_RCVBUF, 0 = kernel default */
 	uint32_t rx_budget;	       /* frames drained per wake */
+	bool cmd_on_stroke;	       /* a command frame after every stroke-caused step */
 
 	struct conf_input in[CTL_SIG_COUNT];
 	struct conf_binding svc_req_cmd, svc_req_seq;

@@ -39,11 +39,11 @@
 #include "shell/conf.h"
 #include "shell/log.h"
 #include "shell/notify.h"
+#include "shell/runner.h"
 #include "shell/state.h"
 
-#define SUSPD_PASSIVE_HOLD_US	1000000u /* error passive/warning clears after this long */
-#define SUSPD_TS_MAX_AGE_US	1000000u /* older kernel timestamps are clamped */
-#define SUSPD_DEADLINE_SLACK_US 500u	 /* a deadline this close to the tick waits for it */
+#define SUSPD_PASSIVE_HOLD_US 1000000u /* error passive/warning clears after this long */
+#define SUSPD_TS_MAX_AGE_US   1000000u /* older kernel timestamps are clamped */
 
 enum suspd_src_kind {
 	SUSPD_SRC_CAN,
@@ -56,18 +56,6 @@ enum suspd_src_kind {
 struct suspd_src {
 	enum suspd_src_kind kind;
 	int fd;
-};
-
-struct suspd_counters {
-	uint64_t rx_frames;	  /* data frames of bound messages applied */
-	uint64_t rx_ignored;	  /* wrong length, remote, FD on classic, unbound id */
-	uint64_t rx_kernel_drops; /* SO_RXQ_OVFL */
-	uint64_t rx_overflow;	  /* samples beyond a role's array */
-	uint64_t rx_error_frames;
-	uint64_t tx_frames;
-	uint64_t tx_dropped;
-	uint64_t tick_overruns;
-	uint64_t steps;
 };
 
 /* Everything a reload replaces. */
@@ -88,15 +76,9 @@ struct suspd {
 	uint32_t drops_last;
 	bool have_drops;
 	int64_t real_off_us; /* CLOCK_REALTIME - CLOCK_MONOTONIC, refreshed every tick */
-	uint64_t period_us;
-	uint64_t next_tick_us;
 	uint64_t deadline_armed_us;
 
-	struct ctl_state ctl;
-	struct ctl_inputs in;
-	struct ctl_output out;
-	bool have_out;
-	bool brake_on;
+	struct runner run; /* the core and the schedule */
 
 	/* Bus health as a level for the core. */
 	bool bus_off;
@@ -108,12 +90,11 @@ struct suspd {
 	struct adv_state adv;
 	bool adv_on;
 
-	uint64_t next_status_us, next_counters_us, next_advice_us, next_save_us;
-	struct suspd_counters cnt;
+	uint64_t next_save_us;
+	uint64_t tick_overruns;
 
 	/* Persisted across restarts (plus what the core counted since its last init). */
 	double odo_base_m;
-	uint64_t switches_base;
 	uint64_t starts;
 	uint64_t run_base_s;
 	uint64_t start_us;
@@ -272,26 +253,30 @@ static void suspd_on_reopen(struct suspd *d)
 	log_notice("interface '%s' is back", suspd_conf(d)->interface);
 }
 
-static void suspd_send(struct suspd *d, const struct dbc_message *m, const uint8_t *data, int len)
+/* runner_send_fn: one frame on the bus, never blocking. A full queue drops the frame (logged
+ * once per transition); any other error means the interface went away. */
+static int suspd_send(void *ctx, enum conf_frame kind, const struct dbc_message *m,
+		      const uint8_t *data, int len, uint64_t now_us)
 {
+	struct suspd *d = ctx;
 	struct canfd_frame f;
 	int r;
 
+	(void)kind;
+	(void)now_us;
 	if (!d->can_up || len < 0)
-		return;
+		return -ENETDOWN;
 	memset(&f, 0, sizeof(f));
 	f.can_id = m->id | (m->extended ? CAN_EFF_FLAG : 0u);
 	f.len = (uint8_t)len;
 	memcpy(f.data, data, (size_t)len);
 	r = cansock_send(d->can.fd, &f, m->fd);
 	if (r == 0) {
-		d->cnt.tx_frames++;
 		if (d->tx_blocked)
 			log_notice("transmit queue on '%s' accepts frames again",
 				   suspd_conf(d)->interface);
 		d->tx_blocked = false;
 	} else if (r == -EAGAIN || r == -ENOBUFS) {
-		d->cnt.tx_dropped++;
 		if (!d->tx_blocked)
 			log_warn("transmit queue on '%s' full: dropping frames",
 				 suspd_conf(d)->interface);
@@ -299,6 +284,7 @@ static void suspd_send(struct suspd *d, const struct dbc_message *m, const uint8
 	} else {
 		suspd_can_lost(d, r);
 	}
+	return r;
 }
 
 /* ---- bus state ---------------------------------------------------------------------------- */
@@ -316,7 +302,6 @@ static void suspd_on_error_frame(struct suspd *d, const struct canfd_frame *f, u
 {
 	canid_t e = f->can_id & CAN_ERR_MASK;
 
-	d->cnt.rx_error_frames++;
 	if (e & CAN_ERR_BUSOFF) {
 		if (!d->bus_off) {
 			log_warn("bus-off on '%s': fail-safe%s", suspd_conf(d)->interface,
@@ -392,85 +377,84 @@ static uint64_t suspd_rx_time(const struct suspd *d, const struct cansock_rx *rx
 	return (uint64_t)t;
 }
 
-static void suspd_service(struct suspd *d, const struct bind_svc *svc, uint64_t now)
+/* The kernel's cumulative SO_RXQ_OVFL counter, as increments into the runner's count. */
+static void suspd_count_drops(struct suspd *d, const struct cansock_rx *rx)
 {
-	uint8_t data[DBC_MAX_FRAME_BYTES];
-	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
-	int len;
-
-	if (d->adv_on && svc->cmd <= SAG_REQ_STATUS)
-		resp = adv_service_request(&d->adv, now, (enum sag_proc_req)svc->cmd);
-	len = bind_build_service(suspd_bind(d), (uint8_t)resp, svc->seq, data);
-	if (len > 0)
-		suspd_send(d, suspd_bind(d)->tx[CONF_FRAME_SERVICE].msg, data, len);
+	if (!rx->have_drops)
+		return;
+	d->run.cnt.rx_kernel_drops +=
+		d->have_drops ? (uint32_t)(rx->drops - d->drops_last) : rx->drops;
+	d->drops_last = rx->drops;
+	d->have_drops = true;
 }
 
-/* Drains up to rx_budget frames. Returns true when a stroke frame arrived. */
-static bool suspd_on_can(struct suspd *d, uint64_t now)
+static void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause);
+
+/* One frame read from the socket: to the runner; a stroke frame steps the core at once. */
+static void suspd_on_frame(struct suspd *d, const struct cansock_rx *rx, uint64_t now)
 {
-	struct bind *b = suspd_bind(d);
-	struct cansock_rx rx;
-	bool stroke = false;
+	struct runner_frame f = {
+		.id = rx->frame.can_id & CAN_EFF_MASK,
+		.extended = (rx->frame.can_id & CAN_EFF_FLAG) != 0,
+		.remote = (rx->frame.can_id & CAN_RTR_FLAG) != 0,
+		.fd = rx->mtu == CANFD_MTU,
+		.error = (rx->frame.can_id & CAN_ERR_FLAG) != 0,
+		.data = rx->frame.data,
+		.len = rx->frame.len,
+	};
+	enum runner_rx k;
 
-	for (uint32_t i = 0; i < suspd_conf(d)->rx_budget && d->can_up; i++) {
-		struct bind_svc svc = { .seen = false };
-		struct bind_rx_msg *rm;
-		uint32_t overflow = 0;
-		int r = cansock_recv(d->can.fd, &rx);
-
-		if (r == -EAGAIN)
-			break;
-		if (r == -EMSGSIZE) {
-			d->cnt.rx_ignored++;
-			continue;
-		}
-		if (r < 0) {
-			suspd_can_lost(d, r);
-			break;
-		}
-		if (rx.have_drops) {
-			if (d->have_drops)
-				d->cnt.rx_kernel_drops += (uint32_t)(rx.drops - d->drops_last);
-			else
-				d->cnt.rx_kernel_drops += rx.drops;
-			d->drops_last = rx.drops;
-			d->have_drops = true;
-		}
-		if (rx.frame.can_id & CAN_ERR_FLAG) {
-			suspd_on_error_frame(d, &rx.frame, now);
-			continue;
-		}
-		rm = bind_rx_find(b, rx.frame.can_id & CAN_EFF_MASK,
-				  (rx.frame.can_id & CAN_EFF_FLAG) != 0);
-		if (!rm || (rx.frame.can_id & CAN_RTR_FLAG) ||
-		    (rx.mtu == CANFD_MTU && !rm->msg->fd)) {
-			d->cnt.rx_ignored++;
-			continue;
-		}
-		if (bind_rx_apply(rm, rx.frame.data, rx.frame.len, suspd_rx_time(d, &rx, now),
-				  &d->in, &svc, &overflow) < 0) {
-			d->cnt.rx_ignored++;
-			continue;
-		}
-		d->cnt.rx_frames++;
-		d->cnt.rx_overflow += overflow;
-		if (d->bus_off) {
-			log_notice("'%s' receives again after bus-off", suspd_conf(d)->interface);
-			d->bus_off = false;
-			d->restart_at_us = 0;
-		}
-		stroke |= rm->has_stroke;
-		if (svc.seen)
-			suspd_service(d, &svc, now);
+	suspd_count_drops(d, rx);
+	if (!rx->mtu) {
+		d->run.cnt.rx_ignored++;
+		return;
 	}
-	return stroke;
+	k = runner_frame(&d->run, &f, suspd_rx_time(d, rx, now), now);
+	if (k == RUNNER_RX_ERROR) {
+		suspd_on_error_frame(d, &rx->frame, now);
+		return;
+	}
+	if (k != RUNNER_RX_IGNORED && d->bus_off) {
+		log_notice("'%s' receives again after bus-off", suspd_conf(d)->interface);
+		d->bus_off = false;
+		d->restart_at_us = 0;
+	}
+	if (k == RUNNER_RX_STROKE)
+		suspd_step(d, now, RUNNER_CAUSE_STROKE);
+}
+
+/* Drains up to rx_budget frames, CANSOCK_BATCH_MAX per system call (each costs about as much
+ * as the whole control step). A stroke frame steps the core at once, before the frames behind
+ * it are applied, so its command does not wait for the backlog. A short batch means the queue
+ * was empty: epoll wakes us again for what arrives after. */
+static void suspd_on_can(struct suspd *d, uint64_t now)
+{
+	static struct cansock_rx rx[CANSOCK_BATCH_MAX];
+	uint32_t left = suspd_conf(d)->rx_budget;
+
+	while (left && d->can_up) {
+		unsigned int want = left < CANSOCK_BATCH_MAX ? left : CANSOCK_BATCH_MAX;
+		int n = cansock_recv_batch(d->can.fd, rx, want);
+
+		if (n == -EAGAIN)
+			return;
+		if (n < 0) {
+			suspd_can_lost(d, n);
+			return;
+		}
+		for (int i = 0; i < n && d->can_up; i++)
+			suspd_on_frame(d, &rx[i], now);
+		if ((unsigned int)n < want)
+			return;
+		left -= (uint32_t)n;
+	}
 }
 
 /* ---- the control step and what follows it -------------------------------------------------- */
 
 static void suspd_status_text(struct suspd *d)
 {
-	const struct ctl_output *o = &d->out;
+	const struct ctl_output *o = &d->run.out;
 	const struct ctl_params *p = &suspd_conf(d)->ctl;
 	bool up = d->can_up;
 
@@ -498,93 +482,21 @@ static void suspd_status_text(struct suspd *d)
 			 up ? "up" : "down");
 }
 
-static void suspd_feed_adv(struct suspd *d, uint64_t now)
-{
-	struct adv_sample s = { .t_us = now };
-
-	/* Without a valid speed the advisory learns nothing (and a service request then finds
-	 * the vehicle "moving", which refuses the sag procedure: the safe side). */
-	if (!d->adv_on || !d->out.speed_valid)
-		return;
-	for (int i = 0; i < ADV_AXLES && i < d->out.n_axles; i++) {
-		s.travel_mm[i] = d->out.axle[i].travel_mm;
-		s.velocity_mm_per_s[i] = d->out.axle[i].wheel_vel_mm_s;
-		s.valid[i] = d->out.axle[i].valid;
-		s.oil_c[i] = d->out.axle[i].oil_temp_c;
-	}
-	s.speed_kph = d->out.speed_kph;
-	s.brake = d->brake_on;
-	s.decel_m_per_s2 = -d->out.accel_m_s2;
-	if (adv_feed(&d->adv, &s)) {
-		struct bind_svc svc = { .seen = true, .cmd = SAG_REQ_STATUS, .seq = 0 };
-
-		suspd_service(d, &svc, now);
-	}
-}
-
-static void suspd_send_periodic(struct suspd *d, uint64_t now)
-{
-	struct bind *b = suspd_bind(d);
-	uint8_t data[DBC_MAX_FRAME_BYTES];
-	struct bind_counters c;
-
-	if (b->tx[CONF_FRAME_STATUS].msg && b->tx[CONF_FRAME_STATUS].cycle_us &&
-	    now >= d->next_status_us) {
-		d->next_status_us = now + b->tx[CONF_FRAME_STATUS].cycle_us;
-		suspd_send(d, b->tx[CONF_FRAME_STATUS].msg, data,
-			   bind_build_status(b, &d->out, data));
-	}
-	if (b->tx[CONF_FRAME_COUNTERS].msg && b->tx[CONF_FRAME_COUNTERS].cycle_us &&
-	    now >= d->next_counters_us) {
-		d->next_counters_us = now + b->tx[CONF_FRAME_COUNTERS].cycle_us;
-		c = (struct bind_counters){
-			.rx_frames = d->cnt.rx_frames,
-			.rx_drops = d->cnt.rx_kernel_drops,
-			.tx_drops = d->cnt.tx_dropped,
-			.rx_ignored = d->cnt.rx_ignored,
-			.mode_switches = (uint32_t)(d->switches_base + d->out.mode_switches),
-		};
-		suspd_send(d, b->tx[CONF_FRAME_COUNTERS].msg, data,
-			   bind_build_counters(b, &c, data));
-	}
-	if (b->tx[CONF_FRAME_ADVICE].msg && b->tx[CONF_FRAME_ADVICE].cycle_us &&
-	    now >= d->next_advice_us) {
-		d->next_advice_us = now + b->tx[CONF_FRAME_ADVICE].cycle_us;
-		suspd_send(d, b->tx[CONF_FRAME_ADVICE].msg, data,
-			   bind_build_advice(b, &d->out, data));
-	}
-}
-
-/* The one-shot deadline timer only where the core needs to run before the next tick (a
- * timeout or hold ending between ticks); the tick covers the rest. */
+/* The one-shot deadline timer, re-armed only when the runner wants another time. */
 static void suspd_arm_deadline(struct suspd *d)
 {
-	uint64_t t = d->out.next_deadline_us;
+	uint64_t t = runner_deadline_us(&d->run);
 
-	if (!t || t == d->deadline_armed_us || t + SUSPD_DEADLINE_SLACK_US >= d->next_tick_us)
+	if (!t || t == d->deadline_armed_us)
 		return;
 	d->deadline_armed_us = t;
 	(void)suspd_arm_abs(d->deadline.fd, t, 0);
 }
 
-static void suspd_step(struct suspd *d, uint64_t now)
+static void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause)
 {
-	struct bind *b = suspd_bind(d);
-	uint8_t data[DBC_MAX_FRAME_BYTES];
-
-	if (d->in.n_brake)
-		d->brake_on = d->in.brake[d->in.n_brake - 1].value > 0.5;
-	d->in.bus_state = suspd_bus_level(d);
-	if (ctl_step(&d->ctl, &d->in, now, &d->out) < 0)
+	if (runner_step(&d->run, now, suspd_bus_level(d), cause) < 0)
 		return;
-	ctl_inputs_clear(&d->in);
-	d->have_out = true;
-	d->cnt.steps++;
-	if (d->out.cmd_due)
-		suspd_send(d, b->tx[CONF_FRAME_COMMAND].msg, data,
-			   bind_build_command(b, &d->out, data));
-	suspd_send_periodic(d, now);
-	suspd_feed_adv(d, now);
 	suspd_status_text(d);
 	suspd_arm_deadline(d);
 }
@@ -594,14 +506,14 @@ static void suspd_step(struct suspd *d, uint64_t now)
 static void suspd_state_save(struct suspd *d, uint64_t now)
 {
 	struct statefile_data sd = {
-		.odometer_m = d->odo_base_m + (d->have_out ? d->out.distance_m : 0.0),
-		.mode_switches = d->switches_base + (d->have_out ? d->out.mode_switches : 0u),
+		.odometer_m = d->odo_base_m + (d->run.have_out ? d->run.out.distance_m : 0.0),
+		.mode_switches = runner_bind_counters(&d->run).mode_switches,
 		.starts = d->starts,
 		.run_time_s = d->run_base_s + (now - d->start_us) / 1000000u,
-		.rx_frames = d->cnt.rx_frames,
-		.rx_drops = d->cnt.rx_kernel_drops,
-		.tx_drops = d->cnt.tx_dropped,
-		.rx_ignored = d->cnt.rx_ignored,
+		.rx_frames = d->run.cnt.rx_frames,
+		.rx_drops = d->run.cnt.rx_kernel_drops,
+		.tx_drops = d->run.cnt.tx_dropped,
+		.rx_ignored = d->run.cnt.rx_ignored,
 	};
 	int len, r;
 
@@ -648,7 +560,7 @@ static void suspd_state_load(struct suspd *d)
 		return;
 	}
 	d->odo_base_m = sd.odometer_m;
-	d->switches_base = sd.mode_switches;
+	d->run.switches_base = sd.mode_switches;
 	d->starts = sd.starts;
 	d->run_base_s = sd.run_time_s;
 	if (d->adv_on && sd.adv_len) {
@@ -659,7 +571,7 @@ static void suspd_state_load(struct suspd *d)
 				 strerror(-r));
 	}
 	log_info("state loaded: odometer %.0f m, %llu mode switches, start %llu", d->odo_base_m,
-		 (unsigned long long)d->switches_base, (unsigned long long)d->starts + 1);
+		 (unsigned long long)d->run.switches_base, (unsigned long long)d->starts + 1);
 }
 
 /* ---- timers and signals ------------------------------------------------------------------- */
@@ -671,12 +583,10 @@ static void suspd_on_tick(struct suspd *d, uint64_t now)
 	if (read(d->tick.fd, &exp, sizeof(exp)) < 0)
 		return;
 	if (exp > 1)
-		d->cnt.tick_overruns += exp - 1;
-	while (d->next_tick_us <= now)
-		d->next_tick_us += d->period_us;
+		d->tick_overruns += exp - 1;
 	d->real_off_us = (int64_t)clock_real_us() - (int64_t)now;
 	suspd_bus_housekeeping(d, now);
-	suspd_step(d, now);
+	suspd_step(d, now, RUNNER_CAUSE_TICK);
 	if (d->watchdog_us && now - d->last_watchdog_us >= d->watchdog_us / 4) {
 		(void)notify_watchdog();
 		d->last_watchdog_us = now;
@@ -694,7 +604,7 @@ static void suspd_on_deadline(struct suspd *d, uint64_t now)
 	if (read(d->deadline.fd, &exp, sizeof(exp)) < 0)
 		return;
 	d->deadline_armed_us = 0;
-	suspd_step(d, now);
+	suspd_step(d, now, RUNNER_CAUSE_DEADLINE);
 }
 
 static int suspd_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors *errs)
@@ -711,16 +621,16 @@ static int suspd_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors
 	return bind_load(&c->conf, &c->bind, errs);
 }
 
-static int suspd_core_init(struct suspd *d)
+/* The core and the schedule for the current configuration, first tick one period after now.
+ * A reload keeps the advisory and the counters (runner_restart). */
+static int suspd_core_init(struct suspd *d, uint64_t now, bool reload)
 {
-	int r = ctl_init(&d->ctl, &suspd_conf(d)->ctl);
-
-	ctl_inputs_clear(&d->in);
-	d->have_out = false;
 	d->status_valid = false;
 	d->deadline_armed_us = 0;
-	d->period_us = suspd_conf(d)->ctl.cmd_period_us;
-	return r;
+	if (reload)
+		return runner_restart(&d->run, suspd_conf(d), suspd_bind(d), now);
+	return runner_init(&d->run, suspd_conf(d), suspd_bind(d), d->adv_on ? &d->adv : NULL,
+			   suspd_send, d, now);
 }
 
 static void suspd_reload(struct suspd *d)
@@ -753,20 +663,17 @@ static void suspd_reload(struct suspd *d)
 		return;
 	}
 	/* The core restarts with the new parameters; what it counted moves to the bases. */
-	if (d->have_out) {
-		d->odo_base_m += d->out.distance_m;
-		d->switches_base += d->out.mode_switches;
-	}
+	if (d->run.have_out)
+		d->odo_base_m += d->run.out.distance_m;
 	d->cur = slot;
 	bind_free(&d->cfg[old].bind);
-	(void)suspd_core_init(d);
 	suspd_can_close(d);
 	r = suspd_can_open(d);
 	if (r < 0)
 		suspd_can_lost(d, r);
 	now = clock_now_us();
-	d->next_tick_us = now + d->period_us;
-	(void)suspd_arm_abs(d->tick.fd, d->next_tick_us, d->period_us);
+	(void)suspd_core_init(d, now, true);
+	(void)suspd_arm_abs(d->tick.fd, runner_next_tick_us(&d->run), d->run.period_us);
 	log_info("configuration reloaded from '%s' (interface '%s', DBC '%s')", d->conf_file,
 		 suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
 	d->status[0] = '\0';
@@ -802,7 +709,6 @@ static int suspd_loop(struct suspd *d)
 
 	while (!d->stop) {
 		int n = epoll_wait(d->epfd, evs, 8, -1);
-		bool stroke = false;
 		uint64_t now;
 
 		if (n < 0) {
@@ -812,15 +718,14 @@ static int suspd_loop(struct suspd *d)
 			return -errno;
 		}
 		now = clock_now_us();
-		/* Frames first, so a step in this wake sees them; a stroke frame steps at once. */
+		/* Frames first, so a timer's step in this wake sees them; a stroke frame steps at
+		 * once, in suspd_on_can(). */
 		for (int i = 0; i < n; i++) {
 			struct suspd_src *s = evs[i].data.ptr;
 
 			if (s->kind == SUSPD_SRC_CAN && d->can_up)
-				stroke |= suspd_on_can(d, now);
+				suspd_on_can(d, now);
 		}
-		if (stroke)
-			suspd_step(d, now);
 		for (int i = 0; i < n; i++) {
 			struct suspd_src *s = evs[i].data.ptr;
 
@@ -850,9 +755,11 @@ static void suspd_send_safe(struct suspd *d)
 {
 	struct bind *b = suspd_bind(d);
 	uint8_t data[DBC_MAX_FRAME_BYTES];
-	uint8_t mode = d->have_out ? d->out.mode_sel : suspd_conf(d)->ctl.default_mode;
+	uint8_t mode = d->run.have_out ? d->run.out.mode_sel : suspd_conf(d)->ctl.default_mode;
 
-	suspd_send(d, b->tx[CONF_FRAME_COMMAND].msg, data, bind_build_safe_command(b, mode, data));
+	if (suspd_send(d, CONF_FRAME_COMMAND, b->tx[CONF_FRAME_COMMAND].msg, data,
+		       bind_build_safe_command(b, mode, data), clock_now_us()) == 0)
+		d->run.cnt.tx_frames++;
 }
 
 /* ---- start-up ----------------------------------------------------------------------------- */
@@ -986,8 +893,9 @@ int suspd_main(int argc, char **argv)
 	sigaddset(&mask, SIGHUP);
 	sigprocmask(SIG_BLOCK, &mask, NULL);
 
-	memset(&d, 0, sizeof(d));
-	memset(&errs, 0, sizeof(errs));
+	/* d and errs are static, so already zero, and suspd_main() runs once per process: no
+	 * memset, which would make all of them resident (the reload slot cfg[1] and the error
+	 * text stay untouched until a reload or an error needs them). */
 	d.epfd = d.tick.fd = d.deadline.fd = d.reopen.fd = d.sig.fd = -1;
 	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose);
 	if (r > 0)
@@ -1015,10 +923,6 @@ int suspd_main(int argc, char **argv)
 		bind_free(suspd_bind(&d));
 		return 0;
 	}
-	if (suspd_core_init(&d) < 0) {
-		log_err("control core refused the parameters");
-		goto out_fail;
-	}
 	r = suspd_setup_state(&d);
 	if (r < 0) {
 		log_err("cannot allocate the state buffers: %s", strerror(-r));
@@ -1043,14 +947,17 @@ int suspd_main(int argc, char **argv)
 			strerror(-r));
 		goto out_fail;
 	}
+	now = clock_now_us();
+	if (suspd_core_init(&d, now, false) < 0) {
+		log_err("control core refused the parameters");
+		goto out_fail;
+	}
 	suspd_state_load(&d);
 	d.starts++;
-	now = clock_now_us();
 	d.start_us = now;
 	d.real_off_us = (int64_t)clock_real_us() - (int64_t)now;
 	d.next_save_us = now + suspd_conf(&d)->state_save_period_s * 1000000ull;
-	d.next_tick_us = now + d.period_us;
-	r = suspd_arm_abs(d.tick.fd, d.next_tick_us, d.period_us);
+	r = suspd_arm_abs(d.tick.fd, runner_next_tick_us(&d.run), d.run.period_us);
 	if (r < 0) {
 		log_err("cannot arm the tick timer: %s", strerror(-r));
 		goto out_fail;
@@ -1058,7 +965,7 @@ int suspd_main(int argc, char **argv)
 	d.watchdog_us = notify_init();
 	d.last_watchdog_us = now;
 	log_info("running on '%s': %u input messages, command every %u us, DBC '%s'",
-		 suspd_conf(&d)->interface, suspd_bind(&d)->n_rx, (unsigned)d.period_us,
+		 suspd_conf(&d)->interface, suspd_bind(&d)->n_rx, (unsigned)d.run.period_us,
 		 suspd_conf(&d)->dbc_path);
 	(void)notify_ready();
 	suspd_set_status(&d, "starting on %s", suspd_conf(&d)->interface);
@@ -1069,10 +976,10 @@ int suspd_main(int argc, char **argv)
 	suspd_state_save(&d, clock_now_us());
 	log_info("stopped: rx %llu frames, ignored %llu, kernel drops %llu, tx %llu, tx dropped "
 		 "%llu, steps %llu, tick overruns %llu",
-		 (unsigned long long)d.cnt.rx_frames, (unsigned long long)d.cnt.rx_ignored,
-		 (unsigned long long)d.cnt.rx_kernel_drops, (unsigned long long)d.cnt.tx_frames,
-		 (unsigned long long)d.cnt.tx_dropped, (unsigned long long)d.cnt.steps,
-		 (unsigned long long)d.cnt.tick_overruns);
+		 (unsigned long long)d.run.cnt.rx_frames, (unsigned long long)d.run.cnt.rx_ignored,
+		 (unsigned long long)d.run.cnt.rx_kernel_drops,
+		 (unsigned long long)d.run.cnt.tx_frames, (unsigned long long)d.run.cnt.tx_dropped,
+		 (unsigned long long)d.run.cnt.steps, (unsigned long long)d.tick_overruns);
 	suspd_close_fds(&d);
 	bind_free(suspd_bind(&d));
 	free(d.adv_buf);

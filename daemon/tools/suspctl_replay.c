@@ -3,16 +3,14 @@
  * suspctl replay: a candump -L ride log through the daemon's receive -> core -> send path,
  * offline. The configuration and DBC are loaded as suspd loads them; each frame goes through
  * shell/bind (bind_rx_find, bind_rx_apply with its E2E check) at its log time as the receive
- * time; the control core steps when suspd would step it (on a stroke frame, on the command
- * tick, on a deadline the core asks for between ticks); the frames suspd would send are built
- * with bind_build_* and printed as candump -L lines on the log's time base; the advisory is fed
- * from the conditioned output as suspd feeds it, and its report ends the output.
- *
- * The schedule below mirrors daemon/shell/suspd.c (suspd_on_can, suspd_step, suspd_feed_adv,
- * suspd_send_periodic, suspd_arm_deadline, suspd_on_tick, suspd_loop), which keeps it static
- * there: keep the two in step until that schedule moves into a shared module. What replay does
- * not model: the bus state (error frames are counted, the core always sees CTL_BUS_OK), kernel
- * drops, transmit drops, SIGHUP. The advisory starts fresh, or from the daemon's state file with
+ * time. The schedule is the daemon's own module, shell/runner (suspd runs it on the bus): each
+ * frame goes through runner_frame(), a stroke frame steps the core at once, the command tick and
+ * the deadlines the core asks for between ticks step it at their times, and the frames the
+ * runner sends are printed as candump -L lines on the log's time base; the advisory is fed as
+ * suspd feeds it, and its report ends the output. This file only models suspd's event loop
+ * (which frames share a wake, when the timers expire). What replay does not model: the bus
+ * state (error frames are counted, the core always sees CTL_BUS_OK), kernel drops, transmit
+ * drops, SIGHUP. The advisory starts fresh, or from the daemon's state file with
  * --state; --save-state writes the state file suspd would write on exit.
  *
  * Deterministic: time comes only from the log (no clock is read), nothing depends on
@@ -32,23 +30,19 @@
 #include "core/statefile.h"
 #include "shell/bind.h"
 #include "shell/conf.h"
+#include "shell/runner.h"
 #include "tools/dbc_tool.h"
 #include "tools/suspctl_internal.h"
 
-#define RP_BASE_US	     1000000ull /* monotonic time given to the log's first frame */
-#define RP_DEADLINE_SLACK_US 500u	/* suspd: a deadline this close to the tick waits for it */
-#define RP_IFNAME_MAX	     32
-#define RP_LINE_MAX	     512
+#define RP_BASE_US    1000000ull /* monotonic time given to the log's first frame */
+#define RP_IFNAME_MAX 32
+#define RP_LINE_MAX   512
 
+/* What the runner does not count (it counts frames applied, ignored, error frames, steps and
+ * frames sent). */
 struct rp_counters {
 	uint64_t lines;
-	uint64_t frames;       /* data, remote and error frames read */
-	uint64_t rx_frames;    /* applied, as suspd counts rx_frames */
-	uint64_t rx_ignored;   /* unbound id, remote, FD on classic, wrong length */
-	uint64_t error_frames; /* counted only: the bus state is not modelled */
-	uint64_t rx_overflow;
-	uint64_t steps;
-	uint64_t tx[CONF_FRAME_COUNT];
+	uint64_t frames;    /* data, remote and error frames read */
 	uint64_t backwards; /* lines whose time went backwards (held at the last time) */
 	uint64_t other_if;  /* frames of another interface than the first frame's: skipped */
 };
@@ -60,11 +54,7 @@ struct rp {
 
 	struct conf conf;
 	struct bind bind;
-	struct ctl_state ctl;
-	struct ctl_inputs in;
-	struct ctl_output out;
-	bool have_out;
-	bool brake_on;
+	struct runner run;
 	struct adv_state adv;
 	bool adv_on;
 	struct statefile_data saved; /* what --state loaded (the bases), zero otherwise */
@@ -72,9 +62,7 @@ struct rp {
 	bool started;
 	uint64_t log0_us; /* log time of the first frame */
 	uint64_t last_us; /* monotonic time of the latest frame */
-	uint64_t period_us, next_tick_us, deadline_armed_us;
-	uint64_t next_status_us, next_counters_us, next_advice_us;
-	bool in_wake, wake_stroke;
+	bool in_wake;
 	uint64_t wake_us;
 	uint32_t wake_frames;
 	char ifname[RP_IFNAME_MAX];
@@ -83,161 +71,65 @@ struct rp {
 
 /* ---- sending: what suspd_send would put on the bus, as a candump -L line ------------------- */
 
-static void rp_emit(struct rp *r, enum conf_frame kind, uint64_t now, const uint8_t *data, int len)
+/* runner_send_fn: never fails (replay models no transmit queue). */
+static int rp_emit(void *ctx, enum conf_frame kind, const struct dbc_message *m,
+		   const uint8_t *data, int len, uint64_t now)
 {
-	const struct dbc_message *m = r->bind.tx[kind].msg;
+	struct rp *r = ctx;
 	uint64_t t = r->log0_us + (now - RP_BASE_US);
 	FILE *f = r->c->out;
 
-	if (!m || len < 0)
-		return;
-	r->cnt.tx[kind]++;
 	if (!r->print_frames || (kind != CONF_FRAME_COMMAND && !r->all_frames))
-		return;
+		return 0;
 	fprintf(f, "(%010" PRIu64 ".%06" PRIu64 ") %s %0*" PRIX32 "#%s", t / 1000000u, t % 1000000u,
 		r->ifname, m->extended ? 8 : 3, m->id, m->fd ? "#0" : "");
 	for (int i = 0; i < len; i++)
 		fprintf(f, "%02X", data[i]);
 	fputc('\n', f);
+	return 0;
 }
 
-/* suspd_service */
-static void rp_service(struct rp *r, const struct bind_svc *svc, uint64_t now)
-{
-	uint8_t data[DBC_MAX_FRAME_BYTES];
-	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
-
-	if (r->adv_on && svc->cmd <= SAG_REQ_STATUS)
-		resp = adv_service_request(&r->adv, now, (enum sag_proc_req)svc->cmd);
-	rp_emit(r, CONF_FRAME_SERVICE, now, data,
-		bind_build_service(&r->bind, (uint8_t)resp, svc->seq, data));
-}
-
-/* suspd_feed_adv */
-static void rp_feed_adv(struct rp *r, uint64_t now)
-{
-	struct adv_sample s = { .t_us = now };
-
-	if (!r->adv_on)
-		return;
-	for (int i = 0; i < ADV_AXLES && i < r->out.n_axles; i++) {
-		s.travel_mm[i] = r->out.axle[i].travel_mm;
-		s.velocity_mm_per_s[i] = r->out.axle[i].wheel_vel_mm_s;
-		s.valid[i] = r->out.axle[i].valid;
-		s.oil_c[i] = r->out.axle[i].oil_temp_c;
-	}
-	s.speed_kph = r->out.speed_valid ? r->out.speed_kph : 0.0;
-	s.brake = r->brake_on;
-	s.decel_m_per_s2 = -r->out.accel_m_s2;
-	if (adv_feed(&r->adv, &s)) {
-		struct bind_svc svc = { .seen = true, .cmd = SAG_REQ_STATUS, .seq = 0 };
-
-		rp_service(r, &svc, now);
-	}
-}
-
-/* suspd_send_periodic */
-static void rp_send_periodic(struct rp *r, uint64_t now)
-{
-	struct bind *b = &r->bind;
-	uint8_t data[DBC_MAX_FRAME_BYTES];
-	struct bind_counters cnt;
-
-	if (b->tx[CONF_FRAME_STATUS].msg && b->tx[CONF_FRAME_STATUS].cycle_us &&
-	    now >= r->next_status_us) {
-		r->next_status_us = now + b->tx[CONF_FRAME_STATUS].cycle_us;
-		rp_emit(r, CONF_FRAME_STATUS, now, data, bind_build_status(b, &r->out, data));
-	}
-	if (b->tx[CONF_FRAME_COUNTERS].msg && b->tx[CONF_FRAME_COUNTERS].cycle_us &&
-	    now >= r->next_counters_us) {
-		r->next_counters_us = now + b->tx[CONF_FRAME_COUNTERS].cycle_us;
-		cnt = (struct bind_counters){
-			.rx_frames = r->cnt.rx_frames,
-			.rx_ignored = r->cnt.rx_ignored,
-			.mode_switches = r->out.mode_switches,
-		};
-		rp_emit(r, CONF_FRAME_COUNTERS, now, data, bind_build_counters(b, &cnt, data));
-	}
-	if (b->tx[CONF_FRAME_ADVICE].msg && b->tx[CONF_FRAME_ADVICE].cycle_us &&
-	    now >= r->next_advice_us) {
-		r->next_advice_us = now + b->tx[CONF_FRAME_ADVICE].cycle_us;
-		rp_emit(r, CONF_FRAME_ADVICE, now, data, bind_build_advice(b, &r->out, data));
-	}
-}
-
-/* suspd_arm_deadline. A timerfd armed in the past fires at once: here one microsecond after
- * the step that armed it, so time still moves forward. */
-static void rp_arm_deadline(struct rp *r, uint64_t now)
-{
-	uint64_t t = r->out.next_deadline_us;
-
-	if (!t || t == r->deadline_armed_us || t + RP_DEADLINE_SLACK_US >= r->next_tick_us)
-		return;
-	r->deadline_armed_us = t > now ? t : now + 1;
-}
-
-/* suspd_step (the bus is always CTL_BUS_OK here) */
-static void rp_step(struct rp *r, uint64_t now)
-{
-	uint8_t data[DBC_MAX_FRAME_BYTES];
-
-	if (r->in.n_brake)
-		r->brake_on = r->in.brake[r->in.n_brake - 1].value > 0.5;
-	r->in.bus_state = CTL_BUS_OK;
-	if (ctl_step(&r->ctl, &r->in, now, &r->out) < 0)
-		return;
-	ctl_inputs_clear(&r->in);
-	r->have_out = true;
-	r->cnt.steps++;
-	if (r->out.cmd_due)
-		rp_emit(r, CONF_FRAME_COMMAND, now, data,
-			bind_build_command(&r->bind, &r->out, data));
-	rp_send_periodic(r, now);
-	rp_feed_adv(r, now);
-	rp_arm_deadline(r, now);
-}
+/* ---- suspd's event loop, modelled -------------------------------------------------------- */
 
 /* The timers (the absolute command tick, the one-shot deadline) that expire before `until`
  * (or at it, when inclusive), in time order; the deadline first on a tie. */
 static void rp_run_timers(struct rp *r, uint64_t until, bool inclusive)
 {
 	for (;;) {
-		bool deadline = r->deadline_armed_us && r->deadline_armed_us <= r->next_tick_us;
-		uint64_t t = deadline ? r->deadline_armed_us : r->next_tick_us;
+		uint64_t dl = runner_deadline_us(&r->run), tick = runner_next_tick_us(&r->run);
+		bool deadline = dl && dl <= tick;
+		uint64_t t = deadline ? dl : tick;
 
 		if (t > until || (t == until && !inclusive))
 			return;
-		if (deadline) {
-			r->deadline_armed_us = 0;
-		} else {
-			while (r->next_tick_us <= t)
-				r->next_tick_us += r->period_us;
-		}
-		rp_step(r, t);
+		(void)runner_step(&r->run, t, CTL_BUS_OK,
+				  deadline ? RUNNER_CAUSE_DEADLINE : RUNNER_CAUSE_TICK);
 	}
 }
 
-/* The end of one epoll wake in suspd_loop: a stroke frame steps at once, then the timers that
- * expired at the same time. */
+/* The end of one epoll wake in suspd_loop: the timers that expired by then. */
 static void rp_end_wake(struct rp *r)
 {
 	if (!r->in_wake)
 		return;
-	if (r->wake_stroke)
-		rp_step(r, r->wake_us);
 	rp_run_timers(r, r->wake_us, true);
 	r->in_wake = false;
-	r->wake_stroke = false;
 	r->wake_frames = 0;
 }
 
-/* One received frame at monotonic time t: suspd_on_can's checks, then bind_rx_apply. Frames
- * with the same time share a wake, up to the rx_budget suspd drains per wake. */
+/* One received frame at monotonic time t. Frames with the same time share a wake, up to the
+ * rx_budget suspd drains per wake; a stroke frame steps at once, as in suspd_on_can. */
 static void rp_frame(struct rp *r, const struct dbc_tool_frame *fr, uint64_t t)
 {
-	struct bind_svc svc = { .seen = false };
-	struct bind_rx_msg *rm;
-	uint32_t overflow = 0;
+	struct runner_frame f = {
+		.id = fr->id,
+		.extended = fr->extended,
+		.remote = fr->remote,
+		.fd = fr->fd,
+		.error = fr->error_frame,
+		.data = fr->data,
+		.len = fr->len,
+	};
 
 	if (r->in_wake && (t != r->wake_us || r->wake_frames >= r->conf.rx_budget))
 		rp_end_wake(r);
@@ -248,21 +140,8 @@ static void rp_frame(struct rp *r, const struct dbc_tool_frame *fr, uint64_t t)
 	}
 	r->wake_frames++;
 	r->cnt.frames++;
-	if (fr->error_frame) {
-		r->cnt.error_frames++;
-		return;
-	}
-	rm = bind_rx_find(&r->bind, fr->id, fr->extended);
-	if (!rm || fr->remote || (fr->fd && !rm->msg->fd) ||
-	    bind_rx_apply(rm, fr->data, fr->len, t, &r->in, &svc, &overflow) < 0) {
-		r->cnt.rx_ignored++;
-		return;
-	}
-	r->cnt.rx_frames++;
-	r->cnt.rx_overflow += overflow;
-	r->wake_stroke |= rm->has_stroke;
-	if (svc.seen)
-		rp_service(r, &svc, t);
+	if (runner_frame(&r->run, &f, t, t) == RUNNER_RX_STROKE)
+		(void)runner_step(&r->run, t, CTL_BUS_OK, RUNNER_CAUSE_STROKE);
 }
 
 /* "SECONDS.FRACTION" of a candump -L line to microseconds (digits beyond the sixth dropped). */
@@ -344,7 +223,6 @@ static int rp_line(struct rp *r, const char *line, size_t n, uint64_t lineno)
 		r->started = true;
 		r->log0_us = log_us;
 		r->last_us = RP_BASE_US;
-		r->next_tick_us = RP_BASE_US + r->period_us;
 		snprintf(r->ifname, sizeof(r->ifname), "%.*s", (int)iflen, ifname);
 	} else if (iflen != strlen(r->ifname) || memcmp(ifname, r->ifname, iflen) != 0) {
 		/* suspd listens on one interface: the first frame's (candump -L any logs) */
@@ -395,7 +273,7 @@ static char *rp_text(const struct adv_report *rep,
 static void rp_print_text(struct rp *r, const struct adv_report *rep)
 {
 	FILE *f = r->c->out;
-	const struct ctl_output *o = &r->out;
+	const struct ctl_output *o = &r->run.out;
 	char *text = rp_text(rep, adv_report_text), *status = rp_text(rep, adv_status_text);
 	const char *p;
 
@@ -403,16 +281,16 @@ static void rp_print_text(struct rp *r, const struct adv_report *rep)
 		"# replay %s: %" PRIu64 " lines, %" PRIu64 " frames over %.3f s: %" PRIu64
 		" applied, %" PRIu64 " ignored, %" PRIu64 " error frames (bus state not "
 		"modelled)\n",
-		r->log_name, r->cnt.lines, r->cnt.frames, rp_duration_s(r), r->cnt.rx_frames,
-		r->cnt.rx_ignored, r->cnt.error_frames);
-	fprintf(f, "# %" PRIu64 " core steps; sent", r->cnt.steps);
+		r->log_name, r->cnt.lines, r->cnt.frames, rp_duration_s(r), r->run.cnt.rx_frames,
+		r->run.cnt.rx_ignored, r->run.cnt.rx_error_frames);
+	fprintf(f, "# %" PRIu64 " core steps; sent", r->run.cnt.steps);
 	for (int i = 0; i < CONF_FRAME_COUNT; i++)
-		fprintf(f, "%s %" PRIu64 " %s", i ? "," : "", r->cnt.tx[i], rp_frame_key[i]);
+		fprintf(f, "%s %" PRIu64 " %s", i ? "," : "", r->run.cnt.tx[i], rp_frame_key[i]);
 	fprintf(f,
 		"; %" PRIu64 " lines back in time (held), %" PRIu64 " samples overflowed, %" PRIu64
 		" frames of other interfaces than '%s' skipped\n",
-		r->cnt.backwards, r->cnt.rx_overflow, r->cnt.other_if, r->ifname);
-	if (r->have_out)
+		r->cnt.backwards, r->run.cnt.rx_overflow, r->cnt.other_if, r->ifname);
+	if (r->run.have_out)
 		fprintf(f,
 			"# last step: mode %u (selected %u), fail-safe %s, reason 0x%04" PRIx32
 			", faults 0x%05" PRIx32 ", %.1f m ridden\n",
@@ -501,28 +379,28 @@ static void rp_json_finding(FILE *f, const struct adv_finding *fd)
 static void rp_print_json(struct rp *r, const struct adv_report *rep)
 {
 	FILE *f = r->c->out;
-	const struct ctl_output *o = &r->out;
+	const struct ctl_output *o = &r->run.out;
 	char *status = rp_text(rep, adv_status_text);
 
 	fputs("{\"replay\":{", f);
 	suspctl_json_str(f, "log", r->log_name, false);
 	suspctl_json_num(f, "lines", (double)r->cnt.lines, false);
 	suspctl_json_num(f, "frames", (double)r->cnt.frames, false);
-	suspctl_json_num(f, "rx_frames", (double)r->cnt.rx_frames, false);
-	suspctl_json_num(f, "rx_ignored", (double)r->cnt.rx_ignored, false);
-	suspctl_json_num(f, "error_frames", (double)r->cnt.error_frames, false);
-	suspctl_json_num(f, "rx_overflow", (double)r->cnt.rx_overflow, false);
+	suspctl_json_num(f, "rx_frames", (double)r->run.cnt.rx_frames, false);
+	suspctl_json_num(f, "rx_ignored", (double)r->run.cnt.rx_ignored, false);
+	suspctl_json_num(f, "error_frames", (double)r->run.cnt.rx_error_frames, false);
+	suspctl_json_num(f, "rx_overflow", (double)r->run.cnt.rx_overflow, false);
 	suspctl_json_num(f, "time_backwards", (double)r->cnt.backwards, false);
 	suspctl_json_str(f, "interface", r->ifname, false);
 	suspctl_json_num(f, "other_interfaces", (double)r->cnt.other_if, false);
 	suspctl_json_num(f, "duration_s", rp_duration_s(r), false);
-	suspctl_json_num(f, "steps", (double)r->cnt.steps, false);
+	suspctl_json_num(f, "steps", (double)r->run.cnt.steps, false);
 	fputs("\"sent\":{", f);
 	for (int i = 0; i < CONF_FRAME_COUNT; i++)
-		suspctl_json_num(f, rp_frame_key[i], (double)r->cnt.tx[i],
+		suspctl_json_num(f, rp_frame_key[i], (double)r->run.cnt.tx[i],
 				 i == CONF_FRAME_COUNT - 1);
 	fputs("},\"last\":", f);
-	if (r->have_out) {
+	if (r->run.have_out) {
 		fputc('{', f);
 		suspctl_json_num(f, "mode", o->mode, false);
 		suspctl_json_num(f, "mode_sel", o->mode_sel, false);
@@ -600,6 +478,7 @@ static int rp_state_load(struct rp *r, const char *file)
 	sd.adv = NULL;
 	sd.adv_len = 0;
 	r->saved = sd;
+	r->run.switches_base = sd.mode_switches; /* as suspd_state_load */
 	free(buf);
 	return 0;
 }
@@ -610,12 +489,12 @@ static int rp_state_save(struct rp *r, const char *file)
 	size_t adv_len = r->adv_on ? adv_state_bytes() : 0;
 	uint8_t *adv = adv_len ? malloc(adv_len) : NULL, *img = NULL;
 	struct statefile_data sd = {
-		.odometer_m = r->saved.odometer_m + (r->have_out ? r->out.distance_m : 0.0),
-		.mode_switches = r->saved.mode_switches + (r->have_out ? r->out.mode_switches : 0u),
+		.odometer_m = r->saved.odometer_m + (r->run.have_out ? r->run.out.distance_m : 0.0),
+		.mode_switches = runner_bind_counters(&r->run).mode_switches,
 		.starts = r->saved.starts + 1,
 		.run_time_s = r->saved.run_time_s + (r->last_us - RP_BASE_US) / 1000000u,
-		.rx_frames = r->cnt.rx_frames,
-		.rx_ignored = r->cnt.rx_ignored,
+		.rx_frames = r->run.cnt.rx_frames,
+		.rx_ignored = r->run.cnt.rx_ignored,
 	};
 	FILE *f;
 	int len = -ENOMEM, rc = 1;
@@ -656,16 +535,14 @@ static int rp_setup(struct rp *r, const char *config)
 
 	if (suspctl_load_config(r->c, config, &r->conf, &r->bind))
 		return 1;
-	/* suspd_core_init */
-	if (ctl_init(&r->ctl, &r->conf.ctl) < 0) {
+	/* suspd_setup_state, then suspd_core_init (the log's first frame is at RP_BASE_US) */
+	(void)suspctl_adv_params(&r->conf, &ap);
+	r->adv_on = adv_init(&r->adv, &ap) == 0;
+	if (runner_init(&r->run, &r->conf, &r->bind, r->adv_on ? &r->adv : NULL, rp_emit, r,
+			RP_BASE_US) < 0) {
 		fprintf(r->c->err, "suspctl: replay: control core refused the parameters\n");
 		return 1;
 	}
-	ctl_inputs_clear(&r->in);
-	r->period_us = r->conf.ctl.cmd_period_us;
-	/* suspd_setup_state */
-	(void)suspctl_adv_params(&r->conf, &ap);
-	r->adv_on = adv_init(&r->adv, &ap) == 0;
 	snprintf(r->ifname, sizeof(r->ifname), "%s", r->conf.interface);
 	return 0;
 }

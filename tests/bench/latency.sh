@@ -6,11 +6,12 @@
 # inside one User-Mode Linux guest (vcan-scripts/uml-run). Two runs under the same traffic
 # (tests/bench/tools/stroke_drive: the vehicle's frames at their DBC cycle, one wake per 2 ms,
 # the front stroke frame last in each wake):
-#   (a) suspd with the shipped configuration, bottom_out.hold_ms = 0 (see below), on vcan0;
-#       every TOGGLE-th wake the front travel jumps across the bottom-out thresholds, which
-#       changes the overlay set, so the core sends the command at once (send_now); the sample
-#       is the first command frame after that stroke frame that carries the new state
-#       (DamperCmd_F_CompLS = act_max under bottom-out, below it otherwise);
+#   (a) suspd with the shipped configuration plus failsafe.command_on_stroke = true (a command
+#       frame after every stroke frame's step) and bottom_out.hold_ms = 0 (see below), on
+#       vcan0; every TOGGLE-th wake the front travel jumps across the bottom-out thresholds,
+#       which changes the overlay set; the sample is the first command frame after that stroke
+#       frame that carries the new state (DamperCmd_F_CompLS = act_max under bottom-out, below
+#       it otherwise), so each sample is a command caused by its stroke frame;
 #   (b) tests/bench/tools/can_echo 100 -> 200, the floor: every front stroke frame is a sample;
 #   (c) the same floor reading every frame of the bus (can_echo MASK 0), as the daemon reads
 #       its whole receive set, still echoing only 0x100.
@@ -28,9 +29,10 @@
 # Owns only its output directory (build/host/bench/out/latency). Prints figures, never fails
 # on speed; exit 1 when a run fails or yields no samples, 77 when User-Mode Linux is missing.
 #
-# Environment: LAT_SECONDS (suspd run, default 210), LAT_FLOOR_SECONDS (each floor, default
-# 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 10 = 20 ms: far above the floor's p99
-# on this machine, so few samples are censored; ~50 samples a second). "latency.sh --report"
+# Environment: LAT_SECONDS (suspd run, default 200), LAT_FLOOR_SECONDS (each floor, default
+# 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 5 = 10 ms: above the floor's p99 on
+# this machine, so few samples are censored; up to 100 samples a second, fewer when the
+# sender wakes late). "latency.sh --report"
 # prints the figures of the last run again from its logs.
 set -u
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -89,8 +91,8 @@ if [ "${1:-}" = --guest ]; then
 	exit $?
 fi
 
-export LAT_SECONDS=${LAT_SECONDS:-210} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
-export LAT_TOGGLE=${LAT_TOGGLE:-10}
+export LAT_SECONDS=${LAT_SECONDS:-200} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
+export LAT_TOGGLE=${LAT_TOGGLE:-5}
 for p in "$B/bin/suspd" "$B/bench/tools/stroke_drive" "$B/bench/tools/can_echo"; do
 	if [ ! -x "$p" ]; then
 		echo "latency.sh: $p is missing (make bench builds it)" >&2
@@ -109,6 +111,7 @@ if [ "${1:-}" != --report ]; then
 		-e '/^inputs = {/,/^};/{/DAMPER_TEMP/!s/^\(\t\tsignal = .*\)$/\1\n\t\ttimeout_ms = 500;/}' \
 		-e '/^\tstroke_front = {/,/^\t};/s/max_rate_per_s = [0-9.]*/max_rate_per_s = 1000000.0/' \
 		-e 's/^\tftt_ms = [0-9]*/\tftt_ms = 1000/' \
+		-e 's/^\tcommand_on_stroke = false;/\tcommand_on_stroke = true;/' \
 		config/suspd.conf >"$out/suspd.conf"
 	tmo=$((LAT_SECONDS + 2 * LAT_FLOOR_SECONDS + 120))
 	echo "\$ LAT_SECONDS=$LAT_SECONDS LAT_FLOOR_SECONDS=$LAT_FLOOR_SECONDS" \
@@ -192,7 +195,7 @@ for ts, cid, d in frames(f"{out}/suspd.log"):
             lat.append(ts - pending[0])
             pending = None
         last = state
-spacing = int(__import__("os").environ.get("LAT_TOGGLE", "10")) * 2
+spacing = int(__import__("os").environ.get("LAT_TOGGLE", "5")) * 2
 lat += [float("inf")] * censored
 a = stats("suspd (stroke frame -> caused DAMPER_CMD)", lat,
           f"{trig} triggers after {WARMUP:.0f} s with the guard active, {censored} censored "

@@ -1,0 +1,219 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * runner: the schedule between received frames and sent frames, for suspd and suspctl replay.
+ * No clock, no socket, no logging, no allocation: the callers read time and own the I/O.
+ */
+#include "shell/runner.h"
+
+#include <errno.h>
+#include <string.h>
+
+static void runner_schedule_reset(struct runner *r, uint64_t now_us)
+{
+	ctl_inputs_clear(&r->in);
+	r->have_out = false;
+	r->deadline_us = 0;
+	r->period_us = r->conf->ctl.cmd_period_us;
+	r->next_tick_us = now_us + r->period_us;
+}
+
+int runner_init(struct runner *r, const struct conf *c, struct bind *b, struct adv_state *adv,
+		runner_send_fn send, void *send_ctx, uint64_t now_us)
+{
+	memset(r, 0, sizeof(*r));
+	r->conf = c;
+	r->bind = b;
+	r->adv = adv;
+	r->send = send;
+	r->send_ctx = send_ctx;
+	runner_schedule_reset(r, now_us);
+	return ctl_init(&r->ctl, &c->ctl);
+}
+
+int runner_restart(struct runner *r, const struct conf *c, struct bind *b, uint64_t now_us)
+{
+	if (r->have_out)
+		r->switches_base += r->out.mode_switches;
+	r->conf = c;
+	r->bind = b;
+	runner_schedule_reset(r, now_us);
+	return ctl_init(&r->ctl, &c->ctl);
+}
+
+static void runner_send(struct runner *r, enum conf_frame kind, const uint8_t *data, int len,
+			uint64_t now_us)
+{
+	const struct dbc_message *m = r->bind->tx[kind].msg;
+	int e;
+
+	if (!m || len < 0)
+		return;
+	e = r->send(r->send_ctx, kind, m, data, len, now_us);
+	if (e == 0) {
+		r->cnt.tx_frames++;
+		r->cnt.tx[kind]++;
+	} else if (e == -EAGAIN || e == -ENOBUFS) {
+		r->cnt.tx_dropped++;
+	}
+}
+
+static void runner_service(struct runner *r, const struct bind_svc *svc, uint64_t now_us)
+{
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
+
+	if (r->adv && svc->cmd <= SAG_REQ_STATUS)
+		resp = adv_service_request(r->adv, now_us, (enum sag_proc_req)svc->cmd);
+	runner_send(r, CONF_FRAME_SERVICE, data,
+		    bind_build_service(r->bind, (uint8_t)resp, svc->seq, data), now_us);
+}
+
+enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint64_t rx_us,
+			    uint64_t now_us)
+{
+	struct bind_svc svc = { .seen = false };
+	struct bind_rx_msg *rm;
+	uint32_t overflow = 0;
+
+	if (f->error) {
+		r->cnt.rx_error_frames++;
+		return RUNNER_RX_ERROR;
+	}
+	rm = bind_rx_find(r->bind, f->id, f->extended);
+	if (!rm || f->remote || (f->fd && !rm->msg->fd) ||
+	    bind_rx_apply(rm, f->data, f->len, rx_us, &r->in, &svc, &overflow) < 0) {
+		r->cnt.rx_ignored++;
+		return RUNNER_RX_IGNORED;
+	}
+	r->cnt.rx_frames++;
+	r->cnt.rx_overflow += overflow;
+	if (svc.seen)
+		runner_service(r, &svc, now_us);
+	return rm->has_stroke ? RUNNER_RX_STROKE : RUNNER_RX_APPLIED;
+}
+
+struct bind_counters runner_bind_counters(const struct runner *r)
+{
+	return (struct bind_counters){
+		.rx_frames = r->cnt.rx_frames,
+		.rx_drops = r->cnt.rx_kernel_drops,
+		.tx_drops = r->cnt.tx_dropped,
+		.rx_ignored = r->cnt.rx_ignored,
+		.mode_switches =
+			(uint32_t)(r->switches_base + (r->have_out ? r->out.mode_switches : 0u)),
+	};
+}
+
+/* The advisory's input, from the conditioned output. Without a valid speed the advisory learns
+ * nothing (and a service request then finds the vehicle "moving", which refuses the sag
+ * procedure: the safe side). */
+static void runner_feed_adv(struct runner *r, uint64_t now_us)
+{
+	struct adv_sample s = { .t_us = now_us };
+
+	if (!r->adv || !r->out.speed_valid)
+		return;
+	for (int i = 0; i < ADV_AXLES && i < r->out.n_axles; i++) {
+		s.travel_mm[i] = r->out.axle[i].travel_mm;
+		s.velocity_mm_per_s[i] = r->out.axle[i].wheel_vel_mm_s;
+		s.valid[i] = r->out.axle[i].valid;
+		s.oil_c[i] = r->out.axle[i].oil_temp_c;
+	}
+	s.speed_kph = r->out.speed_kph;
+	s.brake = r->brake_on;
+	s.decel_m_per_s2 = -r->out.accel_m_s2;
+	if (adv_feed(r->adv, &s)) {
+		struct bind_svc svc = { .seen = true, .cmd = SAG_REQ_STATUS, .seq = 0 };
+
+		runner_service(r, &svc, now_us);
+	}
+}
+
+/* A periodic frame whose cycle has come: true once per cycle, and the next time set. */
+static bool runner_cycle_due(const struct runner *r, enum conf_frame kind, uint64_t *next_us,
+			     uint64_t now_us)
+{
+	const struct bind_tx_msg *tx = &r->bind->tx[kind];
+
+	if (!tx->msg || !tx->cycle_us || now_us < *next_us)
+		return false;
+	*next_us = now_us + tx->cycle_us;
+	return true;
+}
+
+/* The advisory frame, kept apart from the status and counters frames. */
+static void runner_send_advice(struct runner *r, uint64_t now_us)
+{
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+
+	if (runner_cycle_due(r, CONF_FRAME_ADVICE, &r->next_advice_us, now_us))
+		runner_send(r, CONF_FRAME_ADVICE, data, bind_build_advice(r->bind, &r->out, data),
+			    now_us);
+}
+
+static void runner_send_periodic(struct runner *r, uint64_t now_us)
+{
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+
+	if (runner_cycle_due(r, CONF_FRAME_STATUS, &r->next_status_us, now_us))
+		runner_send(r, CONF_FRAME_STATUS, data, bind_build_status(r->bind, &r->out, data),
+			    now_us);
+	if (runner_cycle_due(r, CONF_FRAME_COUNTERS, &r->next_counters_us, now_us)) {
+		struct bind_counters c = runner_bind_counters(r);
+
+		runner_send(r, CONF_FRAME_COUNTERS, data, bind_build_counters(r->bind, &c, data),
+			    now_us);
+	}
+	runner_send_advice(r, now_us);
+}
+
+/* The one-shot deadline only where the core needs to run before the next tick (a timeout or
+ * hold ending between ticks). A deadline already past is wanted just after this step, as a
+ * timerfd armed in the past fires at once: time only moves forward. */
+static void runner_want_deadline(struct runner *r, uint64_t now_us)
+{
+	uint64_t t = r->out.next_deadline_us;
+
+	if (!t || t == r->deadline_us || t + RUNNER_DEADLINE_SLACK_US >= r->next_tick_us)
+		return;
+	r->deadline_us = t > now_us ? t : now_us + 1;
+}
+
+int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runner_cause cause)
+{
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+	int e;
+
+	if (cause == RUNNER_CAUSE_TICK) {
+		while (r->next_tick_us <= now_us)
+			r->next_tick_us += r->period_us;
+	} else if (cause == RUNNER_CAUSE_DEADLINE) {
+		r->deadline_us = 0;
+	}
+	if (r->in.n_brake)
+		r->brake_on = r->in.brake[r->in.n_brake - 1].value > 0.5;
+	r->in.bus_state = bus_state;
+	e = ctl_step(&r->ctl, &r->in, now_us, &r->out);
+	if (e < 0)
+		return e;
+	ctl_inputs_clear(&r->in);
+	r->have_out = true;
+	r->cnt.steps++;
+	if (r->out.cmd_due || (cause == RUNNER_CAUSE_STROKE && r->conf->cmd_on_stroke))
+		runner_send(r, CONF_FRAME_COMMAND, data, bind_build_command(r->bind, &r->out, data),
+			    now_us);
+	runner_send_periodic(r, now_us);
+	runner_feed_adv(r, now_us);
+	runner_want_deadline(r, now_us);
+	return 0;
+}
+
+uint64_t runner_next_tick_us(const struct runner *r)
+{
+	return r->next_tick_us;
+}
+
+uint64_t runner_deadline_us(const struct runner *r)
+{
+	return r->deadline_us;
+}

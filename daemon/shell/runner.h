@@ -1,0 +1,136 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * runner: the daemon's schedule, shared by suspd (on the bus) and suspctl replay (a candump log
+ * offline), so the two cannot drift. It owns what happens between a received frame and the
+ * frames sent: applying a frame to the core's inputs (bind_rx_apply with its checks), when the
+ * core steps (a stroke frame at once, the command tick, a deadline the core asks for between
+ * ticks), which frames follow a step (the command when due, or after every stroke step when
+ * configured; status, counters and advice at their cycles; service responses) and the feed of
+ * the advisory. It reads no clock and touches no socket: time is passed in as monotonic µs,
+ * frames leave through the caller's send callback, and the caller owns the timers (it arms them
+ * at runner_next_tick_us() and runner_deadline_us()). It never allocates and never logs; the
+ * bus state (error frames, interface loss) is the caller's, passed in to each step.
+ */
+#ifndef SUSPD_RUNNER_H
+#define SUSPD_RUNNER_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/adv.h"
+#include "core/ctl.h"
+#include "shell/bind.h"
+#include "shell/conf.h"
+
+/* A deadline this close before the next tick waits for the tick. */
+#define RUNNER_DEADLINE_SLACK_US 500u
+
+/*
+ * Sends one frame of `kind` (message m, len payload bytes) at now_us. Returns 0 when it went
+ * out, -EAGAIN or -ENOBUFS when the queue was full and it was dropped (counted as tx_dropped),
+ * or another -errno (the caller handles the loss; counted as neither).
+ */
+typedef int (*runner_send_fn)(void *ctx, enum conf_frame kind, const struct dbc_message *m,
+			      const uint8_t *data, int len, uint64_t now_us);
+
+struct runner_counters {
+	uint64_t rx_frames;	  /* data frames of bound messages applied */
+	uint64_t rx_ignored;	  /* wrong length, remote, FD on classic, unbound id */
+	uint64_t rx_error_frames; /* counted here; their meaning is the caller's */
+	uint64_t rx_kernel_drops; /* the caller adds SO_RXQ_OVFL increments here */
+	uint64_t rx_overflow;	  /* samples beyond a role's array */
+	uint64_t steps;
+	uint64_t tx_frames;
+	uint64_t tx_dropped;
+	uint64_t tx[CONF_FRAME_COUNT]; /* frames sent, by kind */
+};
+
+/* A received frame, without <linux/can.h>: id without flag bits. */
+struct runner_frame {
+	uint32_t id;
+	bool extended, remote, fd, error;
+	const uint8_t *data;
+	size_t len;
+};
+
+enum runner_rx {
+	RUNNER_RX_IGNORED = 0, /* counted in rx_ignored */
+	RUNNER_RX_APPLIED,     /* a bound message, applied to the inputs */
+	RUNNER_RX_STROKE,      /* applied and carries a stroke: call runner_step() now */
+	RUNNER_RX_ERROR,       /* an error frame: the caller updates its bus state */
+};
+
+enum runner_cause {
+	RUNNER_CAUSE_STROKE,
+	RUNNER_CAUSE_TICK,
+	RUNNER_CAUSE_DEADLINE,
+};
+
+struct runner {
+	/* Set by runner_init(); the configuration and binding stay the caller's. */
+	const struct conf *conf;
+	struct bind *bind;
+	struct adv_state *adv; /* NULL: no advisory */
+	runner_send_fn send;
+	void *send_ctx;
+
+	struct ctl_state ctl;
+	struct ctl_inputs in;
+	struct ctl_output out;
+	bool have_out; /* out holds a step's result */
+	bool brake_on;
+
+	uint64_t period_us;
+	uint64_t next_tick_us;
+	uint64_t deadline_us; /* the one-shot deadline wanted, 0 for none */
+	uint64_t next_status_us, next_counters_us, next_advice_us;
+	uint64_t switches_base; /* mode switches before this core's init (saved state) */
+	struct runner_counters cnt;
+};
+
+/*
+ * Initialises r for c and b (both must outlive r) with the first tick at now_us + the command
+ * period. adv may be NULL (no advisory feed, service requests answered "bad request"). Counters
+ * are zeroed. Returns 0, or the -errno of ctl_init() when the core refuses c->ctl.
+ */
+int runner_init(struct runner *r, const struct conf *c, struct bind *b, struct adv_state *adv,
+		runner_send_fn send, void *send_ctx, uint64_t now_us);
+
+/*
+ * Restarts the core and the schedule after a reload (new c and b, same advisory and counters),
+ * first tick at now_us + the new period. The mode switches so far move to switches_base.
+ * Returns 0 or the -errno of ctl_init().
+ */
+int runner_restart(struct runner *r, const struct conf *c, struct bind *b, uint64_t now_us);
+
+/*
+ * One received frame, at rx_us (its receive time) in the wake at now_us: error frames are
+ * counted, unbound ids, remote frames, FD frames of classic messages and wrong lengths are
+ * counted and ignored, the rest is applied to the inputs; a service request is answered at
+ * once. Returns an enum runner_rx.
+ */
+enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint64_t rx_us,
+			    uint64_t now_us);
+
+/*
+ * Steps the core at now_us with the bus level bus_state (enum ctl_bus_state) and sends what
+ * follows: the command when the core says it is due, or after a stroke step when
+ * conf->cmd_on_stroke; the periodic frames whose cycle has come; then the advisory feed; then
+ * the deadline the core asks for before the next tick. A tick cause first moves next_tick_us
+ * past now_us; a deadline cause clears deadline_us. Returns 0, or the -errno of ctl_step()
+ * (nothing sent).
+ */
+int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runner_cause cause);
+
+/* The next command tick (absolute, monotonic µs). */
+uint64_t runner_next_tick_us(const struct runner *r);
+
+/* The one-shot deadline to arm (absolute monotonic µs, always after the step that asked for
+ * it), or 0 when the tick covers it. */
+uint64_t runner_deadline_us(const struct runner *r);
+
+/* The counters frame's values: the runner's counts plus the mode switches of the saved state. */
+struct bind_counters runner_bind_counters(const struct runner *r);
+
+#endif

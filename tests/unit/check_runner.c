@@ -1,0 +1,339 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Unit tests of shell/runner, the schedule shared by suspd and suspctl replay, over the shipped
+ * configuration and DBC with time passed as numbers: what a received frame does (applied,
+ * stroke, ignored for each reason, error), that a stroke step sends the command only when the
+ * core says it is due unless failsafe.command_on_stroke is set (then after every stroke step),
+ * the tick and the deadline between ticks, transmit drops, service requests, the counters
+ * frame's mode switches across a restart, and the command_on_stroke key's type check.
+ */
+#include <check.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "core/e2e.h"
+#include "shell/runner.h"
+
+#define T0_US 1000000ull
+
+struct sent {
+	unsigned int n[CONF_FRAME_COUNT];
+	uint64_t last_us[CONF_FRAME_COUNT];
+	uint8_t last[CONF_FRAME_COUNT][DBC_MAX_FRAME_BYTES];
+	int ret; /* what the send callback returns */
+};
+
+static struct conf conf_buf;
+static struct bind b;
+static struct runner run;
+static struct sent sent;
+static struct adv_state adv;
+
+static int record(void *ctx, enum conf_frame kind, const struct dbc_message *m, const uint8_t *data,
+		  int len, uint64_t now_us)
+{
+	struct sent *s = ctx;
+
+	ck_assert_ptr_eq(m, b.tx[kind].msg);
+	ck_assert_int_eq(len, (int)m->length);
+	s->n[kind]++;
+	s->last_us[kind] = now_us;
+	memcpy(s->last[kind], data, (size_t)len);
+	return s->ret;
+}
+
+static void load(const char *file)
+{
+	struct conf_errors e;
+
+	memset(&e, 0, sizeof(e));
+	ck_assert_msg(conf_load(file, &conf_buf, &e) == 0, "%s", e.text);
+	ck_assert_msg(bind_load(&conf_buf, &b, &e) == 0, "%s", e.text);
+}
+
+static void start(bool with_adv)
+{
+	struct adv_params ap = adv_params_default();
+
+	memset(&sent, 0, sizeof(sent));
+	ck_assert_int_eq(adv_init(&adv, &ap), 0);
+	ck_assert_int_eq(
+		runner_init(&run, &conf_buf, &b, with_adv ? &adv : NULL, record, &sent, T0_US), 0);
+}
+
+static void setup(void)
+{
+	load("config/suspd.conf");
+	start(true);
+}
+
+static void teardown(void)
+{
+	bind_free(&b);
+}
+
+/* A front stroke frame (E2E protected, travel in 0.01 mm, little-endian) at t_us; returns what
+ * runner_frame said. The counter advances in *counter. */
+static enum runner_rx stroke_f(double mm, uint8_t *counter, uint64_t t_us)
+{
+	struct bind_rx_msg *rm = bind_rx_find(&b, 0x100, false);
+	unsigned int raw = (unsigned int)(mm / 0.01 + 0.5);
+	uint8_t p[4] = { 0, 0, (uint8_t)raw, (uint8_t)(raw >> 8) };
+	struct runner_frame f = { .id = 0x100, .data = p, .len = sizeof(p) };
+
+	ck_assert_int_eq(e2e_p1_protect(&rm->e2e, p, 4, counter), 0);
+	return runner_frame(&run, &f, t_us, t_us);
+}
+
+/* n front stroke frames 2 ms apart from t_us, each stepping at once as suspd does, with the
+ * ticks that fall between them. */
+static void ride(unsigned int n, uint64_t t_us, double mm)
+{
+	uint8_t counter = 0;
+
+	for (unsigned int i = 0; i < n; i++, t_us += 2000) {
+		while (runner_next_tick_us(&run) < t_us)
+			ck_assert_int_eq(runner_step(&run, runner_next_tick_us(&run), CTL_BUS_OK,
+						     RUNNER_CAUSE_TICK),
+					 0);
+		ck_assert_int_eq(stroke_f(mm, &counter, t_us), RUNNER_RX_STROKE);
+		ck_assert_int_eq(runner_step(&run, t_us, CTL_BUS_OK, RUNNER_CAUSE_STROKE), 0);
+	}
+}
+
+START_TEST(test_frame_kinds)
+{
+	static const uint8_t zeros[8];
+	uint8_t counter = 0;
+	struct runner_frame unbound = { .id = 0x7ff, .data = zeros, .len = 1 };
+	struct runner_frame remote = { .id = 0x100, .remote = true, .data = zeros, .len = 4 };
+	struct runner_frame fd = { .id = 0x100, .fd = true, .data = zeros, .len = 4 };
+	struct runner_frame shortf = { .id = 0x100, .data = zeros, .len = 3 };
+	struct runner_frame ext = { .id = 0x100, .extended = true, .data = zeros, .len = 4 };
+	struct runner_frame err = { .id = 0x40, .error = true, .data = zeros, .len = 8 };
+	struct runner_frame speed = { .id = 0x120, .data = zeros, .len = 4 };
+
+	ck_assert_int_eq(runner_frame(&run, &unbound, T0_US, T0_US), RUNNER_RX_IGNORED);
+	ck_assert_int_eq(runner_frame(&run, &remote, T0_US, T0_US), RUNNER_RX_IGNORED);
+	ck_assert_int_eq(runner_frame(&run, &fd, T0_US, T0_US), RUNNER_RX_IGNORED);
+	ck_assert_int_eq(runner_frame(&run, &shortf, T0_US, T0_US), RUNNER_RX_IGNORED);
+	ck_assert_int_eq(runner_frame(&run, &ext, T0_US, T0_US), RUNNER_RX_IGNORED);
+	ck_assert_uint_eq(run.cnt.rx_ignored, 5);
+	ck_assert_int_eq(runner_frame(&run, &err, T0_US, T0_US), RUNNER_RX_ERROR);
+	ck_assert_uint_eq(run.cnt.rx_error_frames, 1);
+	/* a bound message without a stroke role (the CRC is wrong: applied, the core judges) */
+	ck_assert_int_eq(runner_frame(&run, &speed, T0_US, T0_US), RUNNER_RX_APPLIED);
+	ck_assert_int_eq(stroke_f(40.0, &counter, T0_US), RUNNER_RX_STROKE);
+	ck_assert_uint_eq(run.cnt.rx_frames, 2);
+	ck_assert_uint_eq(run.cnt.rx_ignored, 5);
+	/* nothing is sent by receiving alone */
+	for (int k = 0; k < CONF_FRAME_COUNT; k++)
+		ck_assert_uint_eq(sent.n[k], 0);
+	ck_assert_uint_eq(run.cnt.steps, 0);
+}
+END_TEST
+
+/* Default: a stroke step sends the command when due (the first step, then the period). */
+START_TEST(test_stroke_command_when_due)
+{
+	ride(100, T0_US + 1000, 40.0); /* 200 ms: 19 ticks fall between the frames */
+	ck_assert_uint_eq(run.cnt.steps, 100 + 19);
+	ck_assert_uint_ge(sent.n[CONF_FRAME_COMMAND], 20);
+	ck_assert_uint_le(sent.n[CONF_FRAME_COMMAND], 25);
+	ck_assert_uint_eq(run.cnt.tx[CONF_FRAME_COMMAND], sent.n[CONF_FRAME_COMMAND]);
+	ck_assert_uint_eq(run.cnt.tx_frames,
+			  sent.n[CONF_FRAME_COMMAND] + sent.n[CONF_FRAME_STATUS] +
+				  sent.n[CONF_FRAME_COUNTERS] + sent.n[CONF_FRAME_ADVICE] +
+				  sent.n[CONF_FRAME_SERVICE]);
+	/* SUSP_STATUS at its 100 ms cycle: at the first step and 100 ms later */
+	ck_assert_uint_eq(sent.n[CONF_FRAME_STATUS], 2);
+}
+END_TEST
+
+/* failsafe.command_on_stroke: a command after every stroke step, at the stroke frame's time. */
+START_TEST(test_stroke_command_every_step)
+{
+	unsigned int before;
+
+	conf_buf.cmd_on_stroke = true;
+	ride(100, T0_US + 1000, 40.0);
+	/* every stroke step, plus the ticks whose period was due */
+	ck_assert_uint_ge(sent.n[CONF_FRAME_COMMAND], 100);
+	ck_assert_uint_le(sent.n[CONF_FRAME_COMMAND], 100 + 21);
+	ck_assert_uint_eq(sent.last_us[CONF_FRAME_COMMAND], T0_US + 1000 + 99 * 2000);
+	/* a tick step is not a stroke step: it sends only when due */
+	before = sent.n[CONF_FRAME_COMMAND];
+	ck_assert_int_eq(runner_step(&run, T0_US + 1000 + 99 * 2000 + 100, CTL_BUS_OK,
+				     RUNNER_CAUSE_DEADLINE),
+			 0);
+	ck_assert_uint_eq(sent.n[CONF_FRAME_COMMAND], before);
+}
+END_TEST
+
+/* The tick moves past now; the core asks for a deadline between ticks when the stroke stops
+ * (its timeout), which the runner keeps until a deadline step clears it. */
+START_TEST(test_tick_and_deadline)
+{
+	uint64_t t = T0_US + 1000, tick, dl;
+
+	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + conf_buf.ctl.cmd_period_us);
+	ride(1, t, 40.0);
+	dl = runner_deadline_us(&run);
+	ck_assert_uint_gt(dl, t);
+	ck_assert_uint_lt(dl + RUNNER_DEADLINE_SLACK_US, runner_next_tick_us(&run));
+	ck_assert_int_eq(runner_step(&run, dl, CTL_BUS_OK, RUNNER_CAUSE_DEADLINE), 0);
+	ck_assert_uint_ne(runner_deadline_us(&run), dl);
+	/* a late tick (three periods) moves the next tick past now, on the period grid */
+	tick = runner_next_tick_us(&run);
+	ck_assert_int_eq(runner_step(&run, tick + 3 * conf_buf.ctl.cmd_period_us + 5, CTL_BUS_OK,
+				     RUNNER_CAUSE_TICK),
+			 0);
+	ck_assert_uint_eq(runner_next_tick_us(&run), tick + 4 * conf_buf.ctl.cmd_period_us);
+}
+END_TEST
+
+/* A full transmit queue: counted as dropped, not as sent; other errors as neither. */
+START_TEST(test_tx_drops)
+{
+	sent.ret = -ENOBUFS;
+	ride(5, T0_US + 1000, 40.0);
+	ck_assert_uint_gt(sent.n[CONF_FRAME_COMMAND], 0);
+	ck_assert_uint_eq(run.cnt.tx_frames, 0);
+	ck_assert_uint_eq(run.cnt.tx_dropped,
+			  sent.n[CONF_FRAME_COMMAND] + sent.n[CONF_FRAME_STATUS] +
+				  sent.n[CONF_FRAME_COUNTERS] + sent.n[CONF_FRAME_ADVICE]);
+	ck_assert_uint_eq(runner_bind_counters(&run).tx_drops, run.cnt.tx_dropped);
+	sent.ret = -ENETDOWN;
+	memset(sent.n, 0, sizeof(sent.n));
+	run.cnt.tx_dropped = 0;
+	ride(5, T0_US + 20000, 40.0);
+	ck_assert_uint_gt(sent.n[CONF_FRAME_COMMAND], 0);
+	ck_assert_uint_eq(run.cnt.tx_frames + run.cnt.tx_dropped, 0);
+}
+END_TEST
+
+/* A service request is answered at once with its sequence number; without an advisory the
+ * answer is "bad request". */
+static void service_req(uint8_t cmd, uint8_t seq)
+{
+	uint8_t p[8] = { cmd, 0, seq };
+	struct runner_frame f = { .id = 0x170, .data = p, .len = sizeof(p) };
+
+	ck_assert_int_eq(runner_frame(&run, &f, T0_US + 5, T0_US + 7), RUNNER_RX_APPLIED);
+}
+
+START_TEST(test_service)
+{
+	uint8_t with_adv[DBC_MAX_FRAME_BYTES];
+
+	service_req(4, 0x5a); /* status */
+	ck_assert_uint_eq(sent.n[CONF_FRAME_SERVICE], 1);
+	ck_assert_uint_eq(sent.last_us[CONF_FRAME_SERVICE], T0_US + 7);
+	memcpy(with_adv, sent.last[CONF_FRAME_SERVICE], sizeof(with_adv));
+	start(false);
+	service_req(4, 0x5a);
+	ck_assert_uint_eq(sent.n[CONF_FRAME_SERVICE], 1);
+	ck_assert_int_ne(memcmp(with_adv, sent.last[CONF_FRAME_SERVICE], 8), 0);
+}
+END_TEST
+
+/* The counters frame carries the saved mode switches plus the core's; a restart moves the
+ * core's into the base and keeps the counters. */
+START_TEST(test_counters_restart)
+{
+	struct bind_counters c;
+	uint64_t rx;
+
+	run.switches_base = 7;
+	c = runner_bind_counters(&run);
+	ck_assert_uint_eq(c.mode_switches, 7);
+	ride(20, T0_US + 1000, 40.0);
+	ck_assert(run.have_out);
+	run.out.mode_switches = 3; /* as if the core had switched three times */
+	c = runner_bind_counters(&run);
+	ck_assert_uint_eq(c.mode_switches, 10);
+	ck_assert_uint_eq(c.rx_frames, 20);
+	rx = run.cnt.rx_frames;
+	ck_assert_int_eq(runner_restart(&run, &conf_buf, &b, T0_US + 100000), 0);
+	ck_assert(!run.have_out);
+	ck_assert_uint_eq(runner_bind_counters(&run).mode_switches, c.mode_switches);
+	ck_assert_uint_eq(run.cnt.rx_frames, rx);
+	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + 100000 + conf_buf.ctl.cmd_period_us);
+	ck_assert_uint_eq(runner_deadline_us(&run), 0);
+}
+END_TEST
+
+/* The shipped configuration with `failsafe.command_on_stroke = VALUE;` in place of the shipped
+ * line, written next to it (the DBC path is relative to the file). Returns conf_load's result. */
+static int load_key(const char *value, struct conf_errors *e)
+{
+	char path[] = "config/.check_runner.XXXXXX", line[512];
+	FILE *in = fopen("config/suspd.conf", "r"), *out;
+	int fd = mkstemp(path), r, found = 0;
+
+	ck_assert_ptr_nonnull(in);
+	ck_assert_int_ge(fd, 0);
+	out = fdopen(fd, "w");
+	ck_assert_ptr_nonnull(out);
+	while (fgets(line, sizeof(line), in)) {
+		if (strstr(line, "command_on_stroke = ")) {
+			fprintf(out, "\tcommand_on_stroke = %s;\n", value);
+			found++;
+		} else {
+			fputs(line, out);
+		}
+	}
+	fclose(in);
+	fclose(out);
+	ck_assert_int_eq(found, 1);
+	memset(e, 0, sizeof(*e));
+	r = conf_load(path, &conf_buf, e);
+	unlink(path);
+	return r;
+}
+
+START_TEST(test_conf_key)
+{
+	struct conf_errors e;
+
+	ck_assert(!conf_buf.cmd_on_stroke); /* shipped: off */
+	ck_assert_int_eq(load_key("true", &e), 0);
+	ck_assert(conf_buf.cmd_on_stroke);
+	ck_assert_int_eq(load_key("false", &e), 0);
+	ck_assert(!conf_buf.cmd_on_stroke);
+	ck_assert_int_eq(load_key("1", &e), -EINVAL);
+	ck_assert_msg(strstr(e.text, "'failsafe.command_on_stroke'") != NULL, "%s", e.text);
+}
+END_TEST
+
+static Suite *runner_suite(void)
+{
+	Suite *s = suite_create("runner");
+	TCase *tc = tcase_create("runner");
+
+	tcase_add_checked_fixture(tc, setup, teardown);
+	tcase_add_test(tc, test_frame_kinds);
+	tcase_add_test(tc, test_stroke_command_when_due);
+	tcase_add_test(tc, test_stroke_command_every_step);
+	tcase_add_test(tc, test_tick_and_deadline);
+	tcase_add_test(tc, test_tx_drops);
+	tcase_add_test(tc, test_service);
+	tcase_add_test(tc, test_counters_restart);
+	tcase_add_test(tc, test_conf_key);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(runner_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
