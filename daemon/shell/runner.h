@@ -130,7 +130,10 @@ uint64_t runner_next_tick_us(const struct runner *r);
  * it), or 0 when the tick covers it. */
 uint64_t runner_deadline_us(const struct runner *r);
 
-/* The counters frame's values: the runner's counts plus the mode switches of the saved state. */
+/* The counters frame's values: the runner's counts plus the mode switches of the saved state.
+ * The frame's signals are only as wide as the DBC makes them (SUSP_COUNTERS: 12 bits), so on
+ * the bus they wrap (at 4096 there), as CAN counters do: a reader takes the difference of two
+ * readings modulo 2^width. The full 64-bit counts are in the state file and the stop log line. */
 struct bind_counters runner_bind_counters(const struct runner *r);
 
 #endif

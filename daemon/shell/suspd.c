@@ -493,11 +493,16 @@ static void suspd_arm_deadline(struct suspd *d)
 	(void)suspd_arm_abs(d->deadline.fd, t, 0);
 }
 
+/* The step, then the deadline timer. The STATUS= text and the fail-safe log line follow from
+ * the tick and deadline steps only: sd_notify() is a blocking sendmsg on a socket of its own
+ * (three system calls) and the log a write to the journal, and neither belongs between one
+ * stroke frame's command and the next stroke frame. They lag by at most one command period. */
 static void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause)
 {
 	if (runner_step(&d->run, now, suspd_bus_level(d), cause) < 0)
 		return;
-	suspd_status_text(d);
+	if (cause != RUNNER_CAUSE_STROKE)
+		suspd_status_text(d);
 	suspd_arm_deadline(d);
 }
 

@@ -5,9 +5,12 @@
  * the vehicle's frames in memory with the simulator's sim_frames (every message of
  * dbc/suspension.dbc at its GenMsgCycleTime, E2E-protected where configured; 3 s makes every
  * protected message a multiple of 15 frames, so the replay never breaks an E2E counter
- * sequence), then replays them with time advancing: each frame goes through bind_rx_find and
- * bind_rx_apply (decode, E2E check), a stroke frame runs ctl_step and, when the core says a
- * command is due, bind_build_command encodes it; the 10 ms tick steps as in the daemon. Prints
+ * sequence), then replays them with time advancing through the daemon's own schedule,
+ * shell/runner: each frame goes through runner_frame (bind_rx_find, bind_rx_apply: decode, E2E
+ * check), a stroke frame steps the core at once (runner_step: ctl_step, bind_build_command when
+ * the core says a command is due, status, counters and advice at their cycles, the advisory
+ * feed), the 10 ms tick and the deadlines between ticks step it at their times. The frames the
+ * runner sends are counted, not sent. Prints
  * frames per second on one core (best and median of 5 timed runs: the machine is shared) and
  * the heap use across the timed runs (mallinfo2: must not change).
  *
@@ -22,15 +25,16 @@
 #include <string.h>
 #include <time.h>
 
+#include "core/adv.h"
 #include "core/ctl.h"
 #include "dbc/dbc.h"
 #include "shell/bind.h"
 #include "shell/conf.h"
+#include "shell/runner.h"
 #include "sim/sim_frames.h"
 
 #define CONF_PATH  "config/suspd.conf"
 #define SPAN_US	   3000000u /* one pass of the recorded frames */
-#define TICK_US	   10000u
 #define MAX_FRAMES 8192
 #define RUNS	   5
 
@@ -45,13 +49,12 @@ struct bench {
 	struct conf conf;
 	struct bind bind;
 	struct conf_errors errs;
-	struct ctl_state st;
-	struct ctl_inputs in;
-	struct ctl_output out;
+	struct adv_state adv;
+	struct runner run;
 	struct rec_frame fr[MAX_FRAMES];
 	size_t n_fr;
-	uint64_t base_us, next_tick_us;
-	unsigned long steps, cmds, ignored;
+	uint64_t base_us;
+	unsigned long cmds, sent; /* commands, all frames the runner sent */
 };
 
 static uint64_t now_ns(void)
@@ -113,16 +116,35 @@ static int record(struct bench *b)
 	return 0;
 }
 
-static void step(struct bench *b, uint64_t t)
+/* runner_send_fn: counts (the payload is built; nothing goes to a socket). */
+static int count_sent(void *ctx, enum conf_frame kind, const struct dbc_message *m,
+		      const uint8_t *data, int len, uint64_t now_us)
 {
-	uint8_t data[DBC_MAX_FRAME_BYTES];
+	struct bench *b = ctx;
 
-	if (ctl_step(&b->st, &b->in, t, &b->out) < 0)
-		return;
-	ctl_inputs_clear(&b->in);
-	b->steps++;
-	if (b->out.cmd_due && bind_build_command(&b->bind, &b->out, data) > 0)
-		b->cmds++;
+	(void)m;
+	(void)data;
+	(void)len;
+	(void)now_us;
+	b->sent++;
+	b->cmds += kind == CONF_FRAME_COMMAND;
+	return 0;
+}
+
+/* The timers (deadline first on a tie) that expired before a frame at t, as suspd's timerfds
+ * would; one expiring at t itself comes after the frame (as suspctl replay orders them). */
+static void timers(struct bench *b, uint64_t t)
+{
+	for (;;) {
+		uint64_t dl = runner_deadline_us(&b->run), tick = runner_next_tick_us(&b->run);
+		bool deadline = dl && dl <= tick;
+		uint64_t at = deadline ? dl : tick;
+
+		if (at >= t)
+			return;
+		(void)runner_step(&b->run, at, CTL_BUS_OK,
+				  deadline ? RUNNER_CAUSE_DEADLINE : RUNNER_CAUSE_TICK);
+	}
 }
 
 /* Frames n of the endless replay, from frame number `first`. */
@@ -131,21 +153,11 @@ static void replay(struct bench *b, unsigned long first, unsigned long n)
 	for (unsigned long k = first; k < first + n; k++) {
 		const struct rec_frame *f = &b->fr[k % b->n_fr];
 		uint64_t t = b->base_us + (k / b->n_fr) * (uint64_t)SPAN_US + f->t_us;
-		struct bind_svc svc = { .seen = false };
-		struct bind_rx_msg *rm;
-		uint32_t overflow = 0;
+		struct runner_frame rf = { .id = f->id, .data = f->data, .len = f->len };
 
-		while (b->next_tick_us <= t) {
-			step(b, b->next_tick_us);
-			b->next_tick_us += TICK_US;
-		}
-		rm = bind_rx_find(&b->bind, f->id, false);
-		if (!rm || bind_rx_apply(rm, f->data, f->len, t, &b->in, &svc, &overflow) < 0) {
-			b->ignored++;
-			continue;
-		}
-		if (rm->has_stroke)
-			step(b, t);
+		timers(b, t);
+		if (runner_frame(&b->run, &rf, t, t) == RUNNER_RX_STROKE)
+			(void)runner_step(&b->run, t, CTL_BUS_OK, RUNNER_CAUSE_STROKE);
 	}
 }
 
@@ -159,13 +171,15 @@ static int setup(struct bench *b)
 		fprintf(stderr, "bench_frames: %s: %s", CONF_PATH, b->errs.text);
 		return -1;
 	}
-	if (ctl_init(&b->st, &b->conf.ctl) < 0 || record(b) < 0) {
+	struct adv_params ap = adv_params_default();
+
+	b->base_us = 1000000;
+	if (adv_init(&b->adv, &ap) < 0 ||
+	    runner_init(&b->run, &b->conf, &b->bind, &b->adv, count_sent, b, b->base_us) < 0 ||
+	    record(b) < 0) {
 		fprintf(stderr, "bench_frames: set-up failed\n");
 		return -1;
 	}
-	ctl_inputs_clear(&b->in);
-	b->base_us = 1000000;
-	b->next_tick_us = b->base_us + TICK_US;
 	return 0;
 }
 
@@ -185,13 +199,14 @@ static int timed(struct bench *b)
 
 	replay(b, pos, 2 * b->n_fr); /* warm-up: filters, recovery holds */
 	pos += 2 * b->n_fr;
-	if (b->out.fs_state != CTL_FS_OK) {
+	if (b->run.out.fs_state != CTL_FS_OK) {
 		fprintf(stderr,
 			"bench_frames: the core is not in normal operation (%s, faults 0x%x)\n",
-			ctl_fs_state_name(b->out.fs_state), (unsigned)b->out.fault);
+			ctl_fs_state_name(b->run.out.fs_state), (unsigned)b->run.out.fault);
 		return 1;
 	}
-	b->steps = b->cmds = b->ignored = 0;
+	b->cmds = b->sent = 0;
+	memset(&b->run.cnt, 0, sizeof(b->run.cnt));
 	m0 = mallinfo2();
 	for (int r = 0; r < RUNS; r++) {
 		t0 = now_ns();
@@ -201,16 +216,19 @@ static int timed(struct bench *b)
 	}
 	m1 = mallinfo2();
 	qsort(fps, RUNS, sizeof(fps[0]), cmp_double);
-	printf("frames through bind_rx_apply -> ctl_step (stroke frames, 10 ms tick) -> "
-	       "bind_build_command, shipped config, %zu-frame recording replayed:\n",
+	printf("frames through shell/runner (bind_rx_apply -> ctl_step on stroke frames, the 10 ms "
+	       "tick and deadlines -> bind_build_* and the advisory feed), shipped config, "
+	       "%zu-frame recording replayed:\n",
 	       b->n_fr);
 	printf("  %.0f frames/s best, %.0f frames/s median of %d runs of %lu frames (one core; "
 	       "%.0f ns/frame best)\n",
 	       fps[RUNS - 1], fps[RUNS / 2], RUNS, per_run, 1e9 / fps[RUNS - 1]);
-	printf("  per run: %lu steps, %lu commands encoded, %lu frames ignored; core state %s, "
-	       "faults 0x%x, reason 0x%x\n",
-	       b->steps / RUNS, b->cmds / RUNS, b->ignored / RUNS,
-	       ctl_fs_state_name(b->out.fs_state), (unsigned)b->out.fault, (unsigned)b->out.reason);
+	printf("  per run: %llu steps, %lu commands encoded (%lu frames built in all), %llu frames "
+	       "ignored; core state %s, faults 0x%x, reason 0x%x\n",
+	       (unsigned long long)b->run.cnt.steps / RUNS, b->cmds / RUNS, b->sent / RUNS,
+	       (unsigned long long)b->run.cnt.rx_ignored / RUNS,
+	       ctl_fs_state_name(b->run.out.fs_state), (unsigned)b->run.out.fault,
+	       (unsigned)b->run.out.reason);
 	printf("  heap across the timed runs (mallinfo2): in-use delta %ld bytes, mmap blocks "
 	       "delta %ld\n",
 	       (long)m1.uordblks - (long)m0.uordblks, (long)m1.hblks - (long)m0.hblks);
@@ -228,8 +246,10 @@ int main(int argc, char **argv)
 		unsigned long n = strtoul(argv[2], NULL, 10);
 
 		replay(&b, 0, n);
-		printf("frames %lu steps %lu commands %lu ignored %lu fs %s\n", n, b.steps, b.cmds,
-		       b.ignored, ctl_fs_state_name(b.out.fs_state));
+		printf("frames %lu steps %llu commands %lu ignored %llu fs %s\n", n,
+		       (unsigned long long)b.run.cnt.steps, b.cmds,
+		       (unsigned long long)b.run.cnt.rx_ignored,
+		       ctl_fs_state_name(b.run.out.fs_state));
 		rc = 0;
 	} else if (argc == 1) {
 		rc = timed(&b);

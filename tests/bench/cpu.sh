@@ -141,12 +141,38 @@ def mem(pid):
     st = dict(l.split(":", 1) for l in open(f"/proc/{pid}/status") if ":" in l)
     return ", ".join(f"{k} {st[k].strip()}" for k in ("VmRSS", "VmHWM", "RssAnon", "RssFile"))
 
+def rollup(pid):
+    r = {}
+    for l in open(f"/proc/{pid}/smaps_rollup"):
+        f = l.split()
+        if len(f) == 3 and f[2] == "kB":
+            r[f[0].rstrip(":")] = int(f[1])
+    return (f"Pss {r.get('Pss', 0)} kB, Private_Clean {r.get('Private_Clean', 0)} kB, "
+            f"Private_Dirty {r.get('Private_Dirty', 0)} kB, Shared_Clean "
+            f"{r.get('Shared_Clean', 0)} kB, AnonHugePages {r.get('AnonHugePages', 0)} kB")
+
+# Who the resident pages belong to: the daemon's own (its binary, heap, stack, anonymous
+# mappings), the C library (libc, ld.so), libm, libsystemd with what it pulls in, the rest.
+GROUPS = [("suspd's own (binary, heap, stack, anonymous)", ("suspd", "[anon]", "[heap]", "[stack]")),
+          ("libc + ld.so", ("libc.so", "ld-linux")), ("libm", ("libm.so",)),
+          ("libsystemd + libgcrypt, libgpg-error, libzstd, liblzma, liblz4, libcap",
+           ("libsystemd", "libgcrypt", "libgpg-error", "libzstd", "liblzma", "liblz4", "libcap")),
+          ("libconfig + libsocketcan", ("libconfig", "libsocketcan"))]
+
+def groups(by_file):
+    tot = {}
+    for k, v in by_file.items():
+        g = next((n for n, keys in GROUPS if any(k.startswith(x) for x in keys)), "other")
+        tot[g] = tot.get(g, 0) + v
+    return "; ".join(f"{n} {tot[n]}" for n, _ in GROUPS + [("other", ())] if n in tot)
+
 times = []
 for _ in range(5):
     p, dt = start({})
     times.append(dt * 1000)
     time.sleep(0.5)
     idle = mem(p.pid)
+    idle_roll = rollup(p.pid)
     p.send_signal(signal.SIGTERM)
     p.wait()
 times.sort()
@@ -159,6 +185,7 @@ time.sleep(0.3)
 p, dt = start({"LD_PRELOAD": f"{out}/alloc_count.so", "ALLOC_COUNT_OUT": f"{out}/alloc.txt"})
 drv.wait()
 busy = mem(p.pid)
+busy_roll = rollup(p.pid)
 by_file, cur = {}, None
 for l in open(f"/proc/{p.pid}/smaps"):
     f = l.split()
@@ -168,9 +195,10 @@ for l in open(f"/proc/{p.pid}/smaps"):
         by_file[cur] = by_file.get(cur, 0) + int(f[1])
 p.send_signal(signal.SIGTERM)
 p.wait()
-print(f"resident memory 0.5 s after READY=1, no traffic: {idle}")
-print(f"resident memory after 15 s of traffic (alloc_count.so preloaded): {busy} "
+print(f"resident memory 0.5 s after READY=1, no traffic: {idle}; {idle_roll}")
+print(f"resident memory after 15 s of traffic (alloc_count.so preloaded): {busy}; {busy_roll} "
       "(aim: under 3 MB; RssFile is the mapped binary and shared libraries)")
+print("  Rss by owner (kB): " + groups(by_file))
 print("  Rss by mapping (kB): " + ", ".join(
     f"{k} {v}" for k, v in sorted(by_file.items(), key=lambda kv: -kv[1]) if v >= 16))
 print("heap calls (LD_PRELOAD alloc_count.so, phases split at the daemon's sd_notify): "

@@ -149,8 +149,11 @@ def stats(name, lat, extra):
         return None
     f = lambda v: f"{v:.0f} us" if v != float("inf") else "> spacing"
     over = sum(1 for v in us if v > 20000) / len(us)
+    sp = int(__import__("os").environ.get("LAT_TOGGLE", "5")) * 2
+    over_sp = sum(1 for v in us if v > sp * 1000) / len(us)
     print(f"{name}: {len(us)} samples, p50 {f(pct(us, .5))}, p90 {f(pct(us, .9))}, "
-          f"p99 {f(pct(us, .99))}, max {f(us[-1])}, {over:.1%} above 20 ms ({extra})")
+          f"p99 {f(pct(us, .99))}, max {f(us[-1])}, {over_sp:.1%} above {sp} ms, "
+          f"{over:.1%} above 20 ms ({extra})")
     return pct(us, .99)
 
 # suspd: a trigger is a front stroke frame whose travel crossed the bottom-out thresholds. The
