@@ -131,9 +131,10 @@ uint64_t runner_next_tick_us(const struct runner *r);
 uint64_t runner_deadline_us(const struct runner *r);
 
 /* The counters frame's values: the runner's counts plus the mode switches of the saved state.
- * The frame's signals are only as wide as the DBC makes them (SUSP_COUNTERS: 12 bits), so on
- * the bus they wrap (at 4096 there), as CAN counters do: a reader takes the difference of two
- * readings modulo 2^width. The full 64-bit counts are in the state file and the stop log line. */
+ * The frame's signals are only as wide as the DBC makes them (SUSP_COUNTERS: 16 bits for the
+ * received frames, 12 for the rest), so on the bus they wrap, as CAN counters do: a reader
+ * takes the difference of two readings modulo 2^width. The full 64-bit counts are in the state
+ * file and the stop log line. */
 struct bind_counters runner_bind_counters(const struct runner *r);
 
 #endif
