@@ -71,6 +71,11 @@ struct dbc_report {
 struct dbc_parse_opts {
 	bool strict;	     /* promote every warning to a fatal error */
 	size_t max_warnings; /* keep at most this many (0: 1000) */
+	/* Back a large parse pool (512 KB and up) and a large warnings array with transparent
+	 * huge pages: a faster load, but where the kernel grants them the database then keeps up
+	 * to 2 MB more resident for its lifetime. For short-lived tools; off by default (and
+	 * with NULL opts), as a daemon that keeps its database wants. */
+	bool huge_pages;
 };
 
 /* One VAL_ or VAL_TABLE_ entry: raw value and its description. */

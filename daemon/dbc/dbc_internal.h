@@ -12,9 +12,9 @@
 /*
  * Arena: blocks that never move, freed all at once. The first block is a pool sized from the
  * text (dbc_arena_init_pool): one allocation holds the model's arrays, strings and parse-time
- * tables, so a load touches few pages, and a large pool is backed by transparent huge pages
- * (a first touch of a 4 KB page costs far more than parsing it). Further blocks are malloc'd
- * when the pool runs out.
+ * tables, so a load touches few pages, and when the caller asks for it (dbc_parse_opts
+ * .huge_pages) a large pool is backed by transparent huge pages (a first touch of a 4 KB page
+ * costs far more than parsing it). Further blocks are malloc'd when the pool runs out.
  */
 struct dbc_arena_block;
 struct dbc_arena {
@@ -29,7 +29,8 @@ struct dbc_arena {
 /* At least *size bytes (updated) on huge pages where the kernel allows: free() them. */
 void *dbc_alloc_huge(size_t *size);
 /* One pool of about size bytes (not zeroed). 0 or -1 when out of memory. */
-int dbc_arena_init_pool(struct dbc_arena *a, size_t size);
+/* The arena's first block of `size` bytes; huge: on huge pages when it is large. 0 or -1. */
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size, bool huge);
 /* 16-byte aligned. */
 void *dbc_arena_alloc(struct dbc_arena *a, size_t size);
 /* Strings are packed without alignment. */

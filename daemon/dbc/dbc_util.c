@@ -16,7 +16,7 @@ struct dbc_arena_block {
 };
 
 #define DBC_ARENA_BLOCK (64u * 1024u)
-/* Pools from this size up are huge-page backed: one fault instead of 512. */
+/* Pools from this size up are huge-page backed when asked: one fault instead of 512. */
 #define DBC_HUGE_PAGE	  (2u * 1024u * 1024u)
 #define DBC_POOL_HUGE_MIN (512u * 1024u)
 
@@ -38,10 +38,10 @@ void *dbc_alloc_huge(size_t *size)
 	return p;
 }
 
-int dbc_arena_init_pool(struct dbc_arena *a, size_t size)
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size, bool huge)
 {
 	size = (size + 15) & ~(size_t)15;
-	if (size >= DBC_POOL_HUGE_MIN)
+	if (huge && size >= DBC_POOL_HUGE_MIN)
 		a->pool = dbc_alloc_huge(&size);
 	else
 		a->pool = malloc(size ? size : 16);

@@ -114,7 +114,8 @@ static void dbc_tool_unmap(char *buf, size_t len, bool map)
 struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings, FILE *err,
 			     size_t *ret_n_warnings)
 {
-	struct dbc_parse_opts opts = { .strict = strict };
+	/* A short-lived tool: huge pages for a fast load of a large file. */
+	struct dbc_parse_opts opts = { .strict = strict, .huge_pages = true };
 	struct dbc_report rep;
 	struct dbc_db *db = NULL;
 	size_t len;
