@@ -161,8 +161,9 @@ def stats(name, lat, extra):
 # setting, anything else = normal); the caused command of a trigger is the first command after
 # it whose state differs from the previous command's and is the trigger's state. A trigger
 # whose caused command does not come before the next trigger (LAT_TOGGLE wakes later) is
-# censored: its latency is at least that spacing (or the daemon drained both triggers in one
-# wake and stepped once), and it counts in the percentiles as infinite, so a p99 shown as
+# censored: its latency is at least that spacing (the daemon steps on each stroke frame, so two
+# triggers read in one wake still get a command each, but the next trigger's state change hides
+# the late one), and it counts in the percentiles as infinite, so a p99 shown as
 # "> spacing" means more than 1 % were censored. Triggers while the status frame (SUSP_STATUS,
 # 100 ms) reports a state other than ok or degraded (init, safe, recovering: the guard is off)
 # are not counted. The first WARMUP seconds are left out: the core starts in its init state
