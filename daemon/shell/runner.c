@@ -168,13 +168,19 @@ static void runner_send_periodic(struct runner *r, uint64_t now_us)
 }
 
 /* The one-shot deadline only where the core needs to run before the next tick (a timeout or
- * hold ending between ticks). A deadline already past is wanted just after this step, as a
- * timerfd armed in the past fires at once: time only moves forward. */
+ * hold ending between ticks). Each step's answer replaces the last: a deadline wanted by an
+ * earlier step that this one no longer asks for is dropped (it would only step the core again
+ * for nothing). A deadline already past is wanted just after this step, as a timerfd armed in
+ * the past fires at once: time only moves forward. */
 static void runner_want_deadline(struct runner *r, uint64_t now_us)
 {
 	uint64_t t = r->out.next_deadline_us;
 
-	if (!t || t == r->deadline_us || t + RUNNER_DEADLINE_SLACK_US >= r->next_tick_us)
+	if (!t || t + RUNNER_DEADLINE_SLACK_US >= r->next_tick_us) {
+		r->deadline_us = 0;
+		return;
+	}
+	if (t == r->deadline_us)
 		return;
 	r->deadline_us = t > now_us ? t : now_us + 1;
 }

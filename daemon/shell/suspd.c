@@ -482,12 +482,13 @@ static void suspd_status_text(struct suspd *d)
 			 up ? "up" : "down");
 }
 
-/* The one-shot deadline timer, re-armed only when the runner wants another time. */
+/* The one-shot deadline timer, set only when the runner wants another time; disarmed (time 0)
+ * when it no longer wants one, so a stale deadline does not wake the loop for nothing. */
 static void suspd_arm_deadline(struct suspd *d)
 {
 	uint64_t t = runner_deadline_us(&d->run);
 
-	if (!t || t == d->deadline_armed_us)
+	if (t == d->deadline_armed_us)
 		return;
 	d->deadline_armed_us = t;
 	(void)suspd_arm_abs(d->deadline.fd, t, 0);

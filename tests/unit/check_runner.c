@@ -88,6 +88,18 @@ static enum runner_rx stroke_f(double mm, uint8_t *counter, uint64_t t_us)
 	return runner_frame(&run, &f, t_us, t_us);
 }
 
+/* After a step at now_us, the deadline wanted is exactly the core's latest answer: none when
+ * it has none or the next tick covers it (an earlier step's deadline is dropped), else its
+ * time, or just after now when that is already past. */
+static void check_deadline(uint64_t now_us)
+{
+	uint64_t t = run.out.next_deadline_us, want = 0;
+
+	if (t && t + RUNNER_DEADLINE_SLACK_US < runner_next_tick_us(&run))
+		want = t > now_us ? t : now_us + 1;
+	ck_assert_uint_eq(runner_deadline_us(&run), want);
+}
+
 /* n front stroke frames 2 ms apart from t_us, each stepping at once as suspd does, with the
  * ticks that fall between them. */
 static void ride(unsigned int n, uint64_t t_us, double mm)
@@ -95,12 +107,15 @@ static void ride(unsigned int n, uint64_t t_us, double mm)
 	uint8_t counter = 0;
 
 	for (unsigned int i = 0; i < n; i++, t_us += 2000) {
-		while (runner_next_tick_us(&run) < t_us)
-			ck_assert_int_eq(runner_step(&run, runner_next_tick_us(&run), CTL_BUS_OK,
-						     RUNNER_CAUSE_TICK),
-					 0);
+		while (runner_next_tick_us(&run) < t_us) {
+			uint64_t tick = runner_next_tick_us(&run);
+
+			ck_assert_int_eq(runner_step(&run, tick, CTL_BUS_OK, RUNNER_CAUSE_TICK), 0);
+			check_deadline(tick);
+		}
 		ck_assert_int_eq(stroke_f(mm, &counter, t_us), RUNNER_RX_STROKE);
 		ck_assert_int_eq(runner_step(&run, t_us, CTL_BUS_OK, RUNNER_CAUSE_STROKE), 0);
+		check_deadline(t_us);
 	}
 }
 
