@@ -65,6 +65,8 @@ enum runner_cause {
 	RUNNER_CAUSE_STROKE,
 	RUNNER_CAUSE_TICK,
 	RUNNER_CAUSE_DEADLINE,
+	RUNNER_CAUSE_BUS, /* the caller's bus state changed (an error frame): the core must see it
+			   * before a later frame can end it */
 };
 
 struct runner {

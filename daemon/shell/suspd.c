@@ -411,7 +411,13 @@ static void suspd_on_frame(struct suspd *d, const struct cansock_rx *rx, uint64_
 	}
 	k = runner_frame(&d->run, &f, suspd_rx_time(d, rx, now), now);
 	if (k == RUNNER_RX_ERROR) {
+		uint8_t before = suspd_bus_level(d);
+
 		suspd_on_error_frame(d, &rx->frame, now);
+		/* A data frame right behind a bus-off report ends it: step now, so the core goes
+		 * fail-safe on it even when no tick comes in between. */
+		if (suspd_bus_level(d) != before)
+			suspd_step(d, now, RUNNER_CAUSE_BUS);
 		return;
 	}
 	if (k != RUNNER_RX_IGNORED && d->bus_off) {

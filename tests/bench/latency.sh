@@ -29,10 +29,10 @@
 # Owns only its output directory (build/host/bench/out/latency). Prints figures, never fails
 # on speed; exit 1 when a run fails or yields no samples, 77 when User-Mode Linux is missing.
 #
-# Environment: LAT_SECONDS (suspd run, default 200), LAT_FLOOR_SECONDS (each floor, default
-# 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 5 = 10 ms: above the floor's p99 on
-# this machine, so few samples are censored; up to 100 samples a second, fewer when the
-# sender wakes late). "latency.sh --report"
+# Environment: LAT_SECONDS (suspd run, default 480), LAT_FLOOR_SECONDS (each floor, default
+# 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 15 = 30 ms: far above the floor's p99
+# on this machine, so fewer than 1 % of the samples are censored and the p99 is a number; up
+# to 33 samples a second, about 21 with the sender's late wakes: 10,000 in 480 s). "latency.sh --report"
 # prints the figures of the last run again from its logs.
 set -u
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -91,8 +91,8 @@ if [ "${1:-}" = --guest ]; then
 	exit $?
 fi
 
-export LAT_SECONDS=${LAT_SECONDS:-200} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
-export LAT_TOGGLE=${LAT_TOGGLE:-5}
+export LAT_SECONDS=${LAT_SECONDS:-480} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
+export LAT_TOGGLE=${LAT_TOGGLE:-15}
 for p in "$B/bin/suspd" "$B/bench/tools/stroke_drive" "$B/bench/tools/can_echo"; do
 	if [ ! -x "$p" ]; then
 		echo "latency.sh: $p is missing (make bench builds it)" >&2
@@ -149,7 +149,7 @@ def stats(name, lat, extra):
         return None
     f = lambda v: f"{v:.0f} us" if v != float("inf") else "> spacing"
     over = sum(1 for v in us if v > 20000) / len(us)
-    sp = int(__import__("os").environ.get("LAT_TOGGLE", "5")) * 2
+    sp = int(__import__("os").environ.get("LAT_TOGGLE", "15")) * 2
     over_sp = sum(1 for v in us if v > sp * 1000) / len(us)
     print(f"{name}: {len(us)} samples, p50 {f(pct(us, .5))}, p90 {f(pct(us, .9))}, "
           f"p99 {f(pct(us, .99))}, max {f(us[-1])}, {over_sp:.1%} above {sp} ms, "
@@ -199,7 +199,7 @@ for ts, cid, d in frames(f"{out}/suspd.log"):
             lat.append(ts - pending[0])
             pending = None
         last = state
-spacing = int(__import__("os").environ.get("LAT_TOGGLE", "5")) * 2
+spacing = int(__import__("os").environ.get("LAT_TOGGLE", "15")) * 2
 lat += [float("inf")] * censored
 a = stats("suspd (stroke frame -> caused DAMPER_CMD)", lat,
           f"{trig} triggers after {WARMUP:.0f} s with the guard active, {censored} censored "

@@ -185,6 +185,14 @@ START_TEST(test_stroke_command_every_step)
 				     RUNNER_CAUSE_DEADLINE),
 			 0);
 	ck_assert_uint_eq(sent.n[CONF_FRAME_COMMAND], before);
+	/* a bus step: the core sees the bus level at once (it was fail-safe already here, the
+	 * rear stroke being absent: the bus-off fault bit is what changes) */
+	ck_assert_uint_eq(run.out.fault & CTL_FAULT_BUS_OFF, 0);
+	ck_assert_int_eq(
+		runner_step(&run, T0_US + 1000 + 99 * 2000 + 200, CTL_BUS_OFF, RUNNER_CAUSE_BUS),
+		0);
+	ck_assert_uint_eq(run.out.fs_state, CTL_FS_SAFE);
+	ck_assert_uint_ne(run.out.fault & CTL_FAULT_BUS_OFF, 0);
 }
 END_TEST
 
