@@ -6,11 +6,12 @@
 # inside one User-Mode Linux guest (vcan-scripts/uml-run). Two runs under the same traffic
 # (tests/bench/tools/stroke_drive: the vehicle's frames at their DBC cycle, one wake per 2 ms,
 # the front stroke frame last in each wake):
-#   (a) suspd with the shipped configuration, bottom_out.hold_ms = 0 (see below), on vcan0;
-#       every TOGGLE-th wake the front travel jumps across the bottom-out thresholds, which
-#       changes the overlay set, so the core sends the command at once (send_now); the sample
-#       is the first command frame after that stroke frame that carries the new state
-#       (DamperCmd_F_CompLS = act_max under bottom-out, below it otherwise);
+#   (a) suspd with the shipped configuration plus failsafe.command_on_stroke = true (a command
+#       frame after every stroke frame's step) and bottom_out.hold_ms = 0 (see below), on
+#       vcan0; every TOGGLE-th wake the front travel jumps across the bottom-out thresholds,
+#       which changes the overlay set; the sample is the first command frame after that stroke
+#       frame that carries the new state (DamperCmd_F_CompLS = act_max under bottom-out, below
+#       it otherwise), so each sample is a command caused by its stroke frame;
 #   (b) tests/bench/tools/can_echo 100 -> 200, the floor: every front stroke frame is a sample;
 #   (c) the same floor reading every frame of the bus (can_echo MASK 0), as the daemon reads
 #       its whole receive set, still echoing only 0x100.
@@ -28,9 +29,10 @@
 # Owns only its output directory (build/host/bench/out/latency). Prints figures, never fails
 # on speed; exit 1 when a run fails or yields no samples, 77 when User-Mode Linux is missing.
 #
-# Environment: LAT_SECONDS (suspd run, default 210), LAT_FLOOR_SECONDS (each floor, default
-# 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 10 = 20 ms: far above the floor's p99
-# on this machine, so few samples are censored; ~50 samples a second). "latency.sh --report"
+# Environment: LAT_SECONDS (suspd run, default 480), LAT_FLOOR_SECONDS (each floor, default
+# 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 15 = 30 ms: far above the floor's p99
+# on this machine, so fewer than 1 % of the samples are censored and the p99 is a number; up
+# to 33 samples a second, about 21 with the sender's late wakes: 10,000 in 480 s). "latency.sh --report"
 # prints the figures of the last run again from its logs.
 set -u
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -89,8 +91,8 @@ if [ "${1:-}" = --guest ]; then
 	exit $?
 fi
 
-export LAT_SECONDS=${LAT_SECONDS:-210} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
-export LAT_TOGGLE=${LAT_TOGGLE:-10}
+export LAT_SECONDS=${LAT_SECONDS:-480} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
+export LAT_TOGGLE=${LAT_TOGGLE:-15}
 for p in "$B/bin/suspd" "$B/bench/tools/stroke_drive" "$B/bench/tools/can_echo"; do
 	if [ ! -x "$p" ]; then
 		echo "latency.sh: $p is missing (make bench builds it)" >&2
@@ -109,6 +111,7 @@ if [ "${1:-}" != --report ]; then
 		-e '/^inputs = {/,/^};/{/DAMPER_TEMP/!s/^\(\t\tsignal = .*\)$/\1\n\t\ttimeout_ms = 500;/}' \
 		-e '/^\tstroke_front = {/,/^\t};/s/max_rate_per_s = [0-9.]*/max_rate_per_s = 1000000.0/' \
 		-e 's/^\tftt_ms = [0-9]*/\tftt_ms = 1000/' \
+		-e 's/^\tcommand_on_stroke = false;/\tcommand_on_stroke = true;/' \
 		config/suspd.conf >"$out/suspd.conf"
 	tmo=$((LAT_SECONDS + 2 * LAT_FLOOR_SECONDS + 120))
 	echo "\$ LAT_SECONDS=$LAT_SECONDS LAT_FLOOR_SECONDS=$LAT_FLOOR_SECONDS" \
@@ -146,8 +149,11 @@ def stats(name, lat, extra):
         return None
     f = lambda v: f"{v:.0f} us" if v != float("inf") else "> spacing"
     over = sum(1 for v in us if v > 20000) / len(us)
+    sp = int(__import__("os").environ.get("LAT_TOGGLE", "15")) * 2
+    over_sp = sum(1 for v in us if v > sp * 1000) / len(us)
     print(f"{name}: {len(us)} samples, p50 {f(pct(us, .5))}, p90 {f(pct(us, .9))}, "
-          f"p99 {f(pct(us, .99))}, max {f(us[-1])}, {over:.1%} above 20 ms ({extra})")
+          f"p99 {f(pct(us, .99))}, max {f(us[-1])}, {over_sp:.1%} above {sp} ms, "
+          f"{over:.1%} above 20 ms ({extra})")
     return pct(us, .99)
 
 # suspd: a trigger is a front stroke frame whose travel crossed the bottom-out thresholds. The
@@ -155,8 +161,9 @@ def stats(name, lat, extra):
 # setting, anything else = normal); the caused command of a trigger is the first command after
 # it whose state differs from the previous command's and is the trigger's state. A trigger
 # whose caused command does not come before the next trigger (LAT_TOGGLE wakes later) is
-# censored: its latency is at least that spacing (or the daemon drained both triggers in one
-# wake and stepped once), and it counts in the percentiles as infinite, so a p99 shown as
+# censored: its latency is at least that spacing (the daemon steps on each stroke frame, so two
+# triggers read in one wake still get a command each, but the next trigger's state change hides
+# the late one), and it counts in the percentiles as infinite, so a p99 shown as
 # "> spacing" means more than 1 % were censored. Triggers while the status frame (SUSP_STATUS,
 # 100 ms) reports a state other than ok or degraded (init, safe, recovering: the guard is off)
 # are not counted. The first WARMUP seconds are left out: the core starts in its init state
@@ -192,7 +199,7 @@ for ts, cid, d in frames(f"{out}/suspd.log"):
             lat.append(ts - pending[0])
             pending = None
         last = state
-spacing = int(__import__("os").environ.get("LAT_TOGGLE", "10")) * 2
+spacing = int(__import__("os").environ.get("LAT_TOGGLE", "15")) * 2
 lat += [float("inf")] * censored
 a = stats("suspd (stroke frame -> caused DAMPER_CMD)", lat,
           f"{trig} triggers after {WARMUP:.0f} s with the guard active, {censored} censored "
