@@ -249,9 +249,9 @@ static const struct conf_key conf_schema[] = {
 	KLIST("e2e"),
 
 	KU8(struct conf, "vehicle.axles", 1, 2, ctl.n_axles),
-	KDBL(struct conf, "vehicle.mass_kg", 1, 2000, ctl.ad_mass_kg),
-	KDBL(struct conf, "vehicle.cg_height_m", 0.05, 5, ctl.ad_cg_height_m),
-	KDBL(struct conf, "vehicle.wheelbase_m", 0.2, 10, ctl.ad_wheelbase_m),
+	KDBL(struct conf, "vehicle.mass_kg", 1, 1000, ctl.ad_mass_kg),
+	KDBL(struct conf, "vehicle.cg_height_m", 0.05, 3, ctl.ad_cg_height_m),
+	KDBL(struct conf, "vehicle.wheelbase_m", 0.2, 5, ctl.ad_wheelbase_m),
 	AXLE_KEYS("vehicle.front", 0), AXLE_KEYS("vehicle.rear", 1),
 	KDBL(struct conf, "vehicle.front.tyre_rate_n_per_mm", 0, 1e5, ctl.tyre_rate_n_per_mm[0]),
 	KDBL(struct conf, "vehicle.rear.tyre_rate_n_per_mm", 0, 1e5, ctl.tyre_rate_n_per_mm[1]),

@@ -3,7 +3,8 @@
 # conf-edit FILE PATH=VALUE...: sets settings of a suspd configuration in place, for tests.
 # Works on the shipped file's layout (one setting per line, "name = {" opening a group on its
 # own line, "};" closing it): replaces an existing "key = ...;" at PATH, else adds it at the top
-# of its group, else appends the groups at the end. VALUE is written as given (quote strings).
+# of its group, else adds the missing groups as blocks a later edit finds again. VALUE is
+# written as given (quote strings).
 import re
 import sys
 
@@ -48,18 +49,20 @@ for e in edits:
         lines[i] = f"{indent}{key.rsplit('.', 1)[-1]} = {value};"
         continue
     parts = key.split(".")
+
+    def block(names, depth):
+        """The missing groups as multi-line blocks, so that the next edit's scan finds them."""
+        pad = "\t" * depth
+        if not names:
+            return [f"{pad}{parts[-1]} = {value};"]
+        return [f"{pad}{names[0]} = {{"] + block(names[1:], depth + 1) + [f"{pad}}};"]
+
     for n in range(len(parts) - 1, 0, -1):
         parent = ".".join(parts[:n])
         if parent in found and found[parent][1] == "group":
             i = found[parent][0]
-            text = parts[-1] + " = " + value + ";"
-            for g in reversed(parts[n:-1]):
-                text = f"{g} = {{ {text} }};"
-            lines.insert(i + 1, "\t" * n + text)
+            lines[i + 1 : i + 1] = block(parts[n:-1], n)
             break
     else:
-        text = parts[-1] + " = " + value + ";"
-        for g in reversed(parts[:-1]):
-            text = f"{g} = {{ {text} }};"
-        lines.append(text)
+        lines.extend(block(parts[:-1], 0))
 open(path, "w").write("\n".join(lines))

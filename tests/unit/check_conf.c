@@ -421,6 +421,7 @@ static const char *const bad_adv_files[] = {
 	"bad-adv-array.conf",	    "bad-adv-array-value.conf", "bad-adv-style.conf",
 	"bad-adv-turns.conf",	    "bad-adv-ms.conf",		"bad-adv-band.conf",
 	"bad-adv-air-volume.conf",  "bad-adv-group.conf",	"bad-adv-page.conf",
+	"bad-adv-mass.conf",
 };
 
 START_TEST(test_bad_adv_files)
