@@ -98,22 +98,24 @@ line=$(resp_to_last)
 [ "$(sig "$line" SvcResp_Axle)" = 3 ] || fail "a prompt carries axle 3: $line"
 sleep 0.6
 confirm 2 # L1 taken: do L2
-# L2: rider on, pushed down and released: it settles at front 22 mm, rear 10 mm of stroke (20
+# The figures are those of the shipped configuration's scooter (the simulated one of "make
+# demo": front fork 50 N/mm, rear shock 100 N/mm at LR 2, both without preload).
+# L2: rider on, pushed down and released: it settles at front 11 mm, rear 11 mm of stroke (22
 # of wheel). The push is a real movement (the procedure only averages from the last one): a
 # held stroke in a guest is noisy enough that a 2 mm step alone might pass for "still".
 ctrl stroke_f=40 stroke_r=16
 sleep 0.3
-ctrl stroke_f=22 stroke_r=10
+ctrl stroke_f=11 stroke_r=11
 sleep 0.8
 confirm 3 # L2 taken: do L3
-# L3: lifted and released: it settles at front 20 mm, rear 9 mm of stroke (18 of wheel).
+# L3: lifted and released: it settles at front 9 mm, rear 10 mm of stroke (20 of wheel).
 ctrl stroke_f=5 stroke_r=3
 sleep 0.3
-ctrl stroke_f=20 stroke_r=9
+ctrl stroke_f=9 stroke_r=10
 sleep 0.8
 confirm 4 # L3 taken: the result
-# Sag = (L2 + L3) / 2 - L1: front 21 - 2 = 19 mm of 70 = 27.1 %, hysteresis 2 mm; rear
-# 19 - 2 = 17 mm (wheel travel, LR 2) = 24.3 %, hysteresis 2 mm. The feeder's 0.3 mm wobble
+# Sag = (L2 + L3) / 2 - L1: front 10 - 2 = 8 mm of 70 = 11.4 %, hysteresis 2 mm; rear
+# 21 - 2 = 19 mm (wheel travel, LR 2) = 27.1 %, hysteresis 2 mm. The feeder's 0.3 mm wobble
 # and the settle averaging leave some tenths.
 front=$(resp_to_last 0)
 rear=$(resp_to_last 1)
@@ -123,12 +125,12 @@ r_mm=$(sig "$rear" SvcResp_Sag_mm) r_pct=$(sig "$rear" SvcResp_Sag_pct)
 r_hyst=$(sig "$rear" SvcResp_Hyst_mm) r_verdict=$(sig "$rear" SvcResp_Verdict)
 printf 'figure: guided procedure: front sag %.2f mm = %.1f %% (verdict %s, hysteresis %.2f mm); rear %.2f mm = %.1f %% (verdict %s, hysteresis %.2f mm)\n' \
 	"$f_mm" "$f_pct" "$f_verdict" "$f_hyst" "$r_mm" "$r_pct" "$r_verdict" "$r_hyst"
-close "$f_mm" 19 0.6 "$f_pct" 27.1 1.0 "$f_hyst" 2 0.6 "$r_mm" 17 0.8 "$r_pct" 24.3 1.2 "$r_hyst" 2 0.8 ||
+close "$f_mm" 8 0.6 "$f_pct" 11.4 1.0 "$f_hyst" 2 0.6 "$r_mm" 19 0.8 "$r_pct" 27.1 1.2 "$r_hyst" 2 0.8 ||
 	fail "result out of tolerance: $front / $rear"
-# 27.1 % is inside the street band (verdict 0); 24.3 % is below it and 0.9 mm of preload (of
-# the 2 mm set) lifts it to 27.5 %: reduce preload (verdict 2)
-[ "$f_verdict" = 0 ] || fail "front verdict: $front"
-[ "$r_verdict" = 2 ] || fail "rear verdict: $rear"
+# 11.4 % is below the 20 % swap limit: the front spring is too stiff (verdict 4; 50 N/mm x 8 mm
+# = 400 N wants 400 / 19.25 = 20.8 N/mm for 27.5 %). 27.1 % is inside the street band (0).
+[ "$f_verdict" = 4 ] || fail "front verdict: $front"
+[ "$r_verdict" = 0 ] || fail "rear verdict: $rear"
 
 # A second procedure, aborted when the vehicle moves: the daemon sends the abort by itself.
 ctrl stroke_f=2 stroke_r=1

@@ -276,36 +276,42 @@ START_TEST(test_adv_shipped)
 {
 	const struct adv_params *p = &conf_buf.adv;
 
+	/* the simulated escooter (vcan-scripts/sim/sim_vehicle.c); check_suspctl compares the two */
 	load_ok("config/suspd.conf");
 	ck_assert(conf_buf.adv_given);
 	ck_assert_int_eq(p->style, SAG_STYLE_STREET);
 	for (int i = 0; i < ADV_AXLES; i++) {
 		ck_assert_int_eq(p->setup[i].model.kind, SPRING_KIND_COIL);
 		ck_assert_double_eq_tol(p->setup[i].model.wheel_travel_m, 0.070, 1e-12);
-		ck_assert_double_eq_tol(p->setup[i].model.coil.preload_m, 0.002, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].model.coil.preload_m, 0.0, 1e-12);
 		ck_assert_double_eq_tol(p->setup[i].model.wheel_travel_m,
 					conf_buf.ctl.axle[i].travel_mm / 1e3, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].adj.min, 0.0, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].adj.max, 0.010, 1e-12);
+		ck_assert_double_eq_tol(p->setup[i].adj.per_turn_m, 0.001, 1e-12);
+		ck_assert_double_eq_tol(conf_buf.ctl.tyre_rate_n_per_mm[i], 30.0, 1e-12);
 	}
-	ck_assert_double_eq_tol(p->setup[0].model.coil.rate_n_per_m, 22e3, 1e-9);
+	ck_assert_double_eq_tol(p->setup[0].model.coil.rate_n_per_m, 50e3, 1e-9);
 	ck_assert_double_eq_tol(p->setup[0].model.lr.ratio, 1.0, 1e-12);
-	ck_assert_double_eq_tol(p->setup[0].adj.max, 0.010, 1e-12);
-	ck_assert_double_eq_tol(p->setup[0].adj.per_turn_m, 0.001, 1e-12);
-	ck_assert_uint_eq(p->setup[0].n_springs, 7);
-	ck_assert_double_eq_tol(p->setup[0].spring_rates_n_per_m[0], 15e3, 1e-9);
-	ck_assert_double_eq_tol(p->setup[0].spring_rates_n_per_m[6], 32e3, 1e-9);
-	ck_assert_double_eq_tol(p->setup[1].model.coil.rate_n_per_m, 90e3, 1e-9);
+	ck_assert_uint_eq(p->setup[0].n_springs, 9);
+	ck_assert_double_eq_tol(p->setup[0].spring_rates_n_per_m[0], 20e3, 1e-9);
+	ck_assert_double_eq_tol(p->setup[0].spring_rates_n_per_m[8], 60e3, 1e-9);
+	ck_assert_double_eq_tol(p->setup[1].model.coil.rate_n_per_m, 100e3, 1e-9);
 	ck_assert_int_eq(p->setup[1].model.lr.kind, SPRING_LR_CONST);
 	ck_assert_double_eq_tol(p->setup[1].model.lr.ratio, 2.0, 1e-12);
-	/* preload_max_turns = 6 of a 1.5 mm collar from 0 mm */
-	ck_assert_double_eq_tol(p->setup[1].adj.max, 0.009, 1e-12);
+	/* preload_max_turns = 10 of a 1 mm collar from 0 mm */
 	ck_assert_uint_eq(p->setup[1].n_springs, 6);
+	ck_assert_double_eq_tol(p->setup[1].spring_rates_n_per_m[5], 140e3, 1e-9);
+	/* the wheel rates are the springs': 50 N/mm at LR 1, 100 N/mm / LR^2 = 25 N/mm */
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[0], 50.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[1], 25.0, 1e-12);
 	ck_assert_double_eq_tol(p->targets.rider_pct[SAG_STYLE_RACE].lo, 30.0, 1e-12);
 	ck_assert_double_eq_tol(p->targets.ride_freq_hz.hi, 4.0, 1e-12);
 	ck_assert_double_eq_tol(p->diag.fade_ref_c, 30.0, 1e-12);
 	/* masses and geometry come from the vehicle group */
 	ck_assert_double_eq_tol(p->diag.mass_kg, 100.0, 1e-12);
-	ck_assert_double_eq_tol(p->diag.h_cg_m, 0.9, 1e-12);
-	ck_assert_double_eq_tol(p->diag.wheelbase_m, 1.2, 1e-12);
+	ck_assert_double_eq_tol(p->diag.h_cg_m, 0.95, 1e-12);
+	ck_assert_double_eq_tol(p->diag.wheelbase_m, 1.0, 1e-12);
 }
 END_TEST
 

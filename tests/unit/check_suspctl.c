@@ -23,8 +23,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "core/adv.h"
 #include "core/ctl.h"
 #include "core/e2e.h"
+#include "core/sag.h"
+#include "shell/conf.h"
+#include "sim/sim_truth.h"
+#include "sim/sim_vehicle.h"
 
 struct run {
 	int rc;
@@ -382,6 +387,148 @@ START_TEST(test_advise_config)
 	ck_assert_double_eq_tol(json_get(r.out, "wheel_rate_n_per_mm"), 17.5, 1e-9);
 	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 90.0, 1e-9);
 	run_free(&r);
+}
+END_TEST
+
+/*
+ * The shipped configuration (config/suspd.conf) describes the simulated scooter of "make demo"
+ * (scooter-sim's escooter): front fork coil 50 N/mm, no preload, LR 1, 70 mm; rear shock
+ * 100 N/mm, no preload, LR 2 (25 N/mm at the wheel), 70 mm of wheel travel. The sim's static
+ * loads: 100 kg, 55 % on the rear tyre; the front spring carries 45 - 2.5 kg unsprung = 42.5 kg
+ * = 416.8 N, at 8.34 mm of sag (11.9 %), the rear 55 - 5.5 = 49.5 kg = 485.4 N, at 19.42 mm of
+ * wheel travel (27.7 %). The figures below are worked by hand from those springs.
+ */
+#define SHIPPED "config/suspd.conf"
+
+START_TEST(test_advise_shipped)
+{
+	/*
+	 * Front, 8.3 mm = 11.86 % of 70 mm: below the 20 % swap limit, too stiff. The spring
+	 * carries 50 N/mm x 8.3 mm = 415 N (42.30 kg at 9.81 m/s^2); the band middle 27.5 % =
+	 * 19.25 mm needs 415 / 19.25 = 21.56 N/mm (25 %, 17.5 mm: 23.71; 30 %, 21 mm: 19.76). The
+	 * nearest listed spring is 20 N/mm (1.56 away; 25 is 3.44): 415 / 20 = 20.75 mm = 29.64 %
+	 * with no preload, and 415 / 20 - 19.25 = 1.5 mm of preload trims it to 27.5 %. The
+	 * preload alone would have to be 415 / 50 - 19.25 = -10.95 mm: beyond the adjuster.
+	 * Ride frequency sqrt(50e3 N/m / 42.30 kg) / 2 pi = 5.47 Hz, above 2.5-4 Hz.
+	 */
+	struct run r = RUN("advise", "--config", SHIPPED, "--sag-mm", "8.3", "--json");
+
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert_ptr_nonnull(strstr(r.out, "\"params_source\":\"configuration\""));
+	ck_assert_double_eq_tol(json_get(r.out, "spring_rate_n_per_mm"), 50.0, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "sag_pct"), 830.0 / 70.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "verdict_code"), SAG_VERDICT_SPRING_TOO_STIFF,
+				1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 415.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "mass_kg"), 415.0 / 9.81, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_needed_n_per_mm"), 415.0 / 19.25, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_for_lo_pct_n_per_mm"), 415.0 / 17.5, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "rate_for_hi_pct_n_per_mm"), 415.0 / 21.0, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_rate_n_per_mm"), 20.0, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_sag_pct"), 100.0 * 20.75 / 70.0, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "nearest_adjuster_mm"), 1.5, 1e-3);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"adjuster_in_range\":false"));
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_new_mm"), -10.95, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "f_n_hz"), sqrt(50e3 * 9.81 / 415.0) / (2 * M_PI),
+				1e-6);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"f_n_in_band\":false"));
+	run_free(&r);
+
+	/*
+	 * Rear, 19.4 mm of wheel travel = 27.71 %: in the street band. 9.7 mm of shock stroke x
+	 * 100 N/mm = 970 N at the shock = 485 N at the wheel (LR 2). The middle, 19.25 mm = 9.625
+	 * mm of stroke, needs 970 / 100 - 9.625 = 0.075 mm of preload (+0.075 turns at 1 mm per
+	 * turn). Ride frequency sqrt(25e3 N/m x 9.81 / 485 N) / 2 pi = 3.58 Hz, inside the band.
+	 */
+	r = RUN("advise", "--config", SHIPPED, "--sag-mm", "19.4", "--axle", "rear", "--json");
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"in band\""));
+	ck_assert_double_eq_tol(json_get(r.out, "load_n"), 485.0, 1e-6);
+	ck_assert_double_eq_tol(json_get(r.out, "wheel_rate_n_per_mm"), 25.0, 1e-9);
+	ck_assert_double_eq_tol(json_get(r.out, "adjuster_change_mm"), 0.075, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "turns"), 0.075, 1e-3);
+	ck_assert_double_eq_tol(json_get(r.out, "f_n_hz"), sqrt(25e3 * 9.81 / 485.0) / (2 * M_PI),
+				1e-6);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"f_n_in_band\":true"));
+	run_free(&r);
+}
+END_TEST
+
+/* The sim's static sprung load on axle i, N: the tyre's share of the whole mass less the
+ * unsprung mass (sim_vehicle.c, static_loads). */
+static double sim_static_load_n(const struct sim_vehicle_params *vp, int i)
+{
+	double share = i == SIM_REAR ? vp->rear_load_share : 1.0 - vp->rear_load_share;
+
+	return (share * sim_vehicle_total_mass_kg(vp) - vp->axle[i].unsprung_mass_kg) * SIM_G;
+}
+
+static struct conf shipped_conf;
+
+/*
+ * The shipped configuration against the simulator's escooter: the same springs, preloads,
+ * leverage, travels, masses and geometry, so the daemon's advice in "make demo" is the advice
+ * scooter-sim truth computes with the true springs (sim_truth_adv_params): the same verdict
+ * and the same spring rate needed at the sim's static sag. The front is too stiff on purpose
+ * (the demo's advice means something); a listed spring must then put it in the band.
+ */
+START_TEST(test_shipped_matches_sim)
+{
+	struct sim_vehicle_params vp;
+	struct adv_params truth;
+	const struct adv_params *cp = &shipped_conf.adv;
+	const struct ctl_params *ctl = &shipped_conf.ctl;
+	struct conf_errors e;
+
+	memset(&e, 0, sizeof(e));
+	ck_assert_msg(conf_load(SHIPPED, &shipped_conf, &e) == 0, "%s", e.text);
+	ck_assert(shipped_conf.adv_given);
+	sim_vehicle_params_escooter(&vp);
+	truth = sim_truth_adv_params(&vp);
+	ck_assert_double_eq_tol(ctl->ad_mass_kg, sim_vehicle_total_mass_kg(&vp), 1e-9);
+	ck_assert_double_eq_tol(ctl->ad_cg_height_m, vp.cg_height_m, 1e-9);
+	ck_assert_double_eq_tol(ctl->ad_wheelbase_m, vp.wheelbase_m, 1e-9);
+	for (int i = 0; i < ADV_AXLES; i++) {
+		const struct spring_model *m = &cp->setup[i].model, *t = &truth.setup[i].model;
+		double load = sim_static_load_n(&vp, i), sag_m, lr = t->lr.ratio;
+		struct sag_advice a, b;
+
+		ck_assert_int_eq(m->kind, SPRING_KIND_COIL);
+		ck_assert_int_eq(t->kind, SPRING_KIND_COIL);
+		ck_assert_double_eq_tol(m->coil.rate_n_per_m, t->coil.rate_n_per_m, 1e-6);
+		ck_assert_double_eq_tol(m->coil.preload_m, t->coil.preload_m, 1e-12);
+		ck_assert_int_eq(m->lr.kind, t->lr.kind);
+		ck_assert_double_eq_tol(m->lr.ratio, lr, 1e-12);
+		ck_assert_double_eq_tol(m->wheel_travel_m, t->wheel_travel_m, 1e-12);
+		ck_assert_double_eq_tol(ctl->axle[i].travel_mm, t->wheel_travel_m * 1e3, 1e-9);
+		ck_assert_double_eq_tol(ctl->axle[i].leverage_ratio, lr, 1e-12);
+		ck_assert_double_eq_tol(ctl->tyre_rate_n_per_mm[i],
+					vp.axle[i].tyre_rate_n_per_m / 1e3, 1e-9);
+		ck_assert_double_eq_tol(ctl->wheel_rate_n_per_mm[i],
+					t->coil.rate_n_per_m / (lr * lr) / 1e3, 1e-9);
+		/* a linear coil without preload: the static sag is load / wheel rate */
+		sag_m = load / (t->coil.rate_n_per_m / (lr * lr));
+		ck_assert_int_eq(sag_advise(&cp->setup[i], &cp->targets, cp->style, sag_m, &a), 0);
+		ck_assert_int_eq(
+			sag_advise(&truth.setup[i], &truth.targets, truth.style, sag_m, &b), 0);
+		ck_assert_int_eq(a.verdict, b.verdict);
+		ck_assert_double_eq_tol(a.load_n, load, 1e-6);
+		ck_assert_double_eq_tol(a.load_n, b.load_n, 1e-9);
+		if (i == SIM_FRONT) {
+			/* 416.8 N at 8.34 mm = 11.9 %: 416.8 / 19.25 = 21.65 N/mm, 20 listed */
+			ck_assert_int_eq(a.verdict, SAG_VERDICT_SPRING_TOO_STIFF);
+			ck_assert_double_eq_tol(a.rate_needed_n_per_m, load / 0.01925, 1.0);
+			ck_assert_double_eq_tol(a.rate_needed_n_per_m, b.rate_needed_n_per_m, 1e-6);
+			ck_assert_double_eq_tol(a.nearest_rate_n_per_m, 20e3, 1e-9);
+			ck_assert(a.nearest_sag_pct >= a.band_pct.lo &&
+				  a.nearest_sag_pct <= a.band_pct.hi);
+			ck_assert(isfinite(a.nearest_adj));
+		} else {
+			/* 485.4 N at 19.42 mm of wheel travel = 27.7 % */
+			ck_assert_int_eq(a.verdict, SAG_VERDICT_IN_BAND);
+		}
+	}
 }
 END_TEST
 
@@ -976,6 +1123,8 @@ static Suite *suspctl_suite(void)
 	tcase_add_test(tc, test_help);
 	tcase_add_test(tc, test_advise_swap);
 	tcase_add_test(tc, test_advise_config);
+	tcase_add_test(tc, test_advise_shipped);
+	tcase_add_test(tc, test_shipped_matches_sim);
 	tcase_add_test(tc, test_advise_bad_config);
 	tcase_add_test(tc, test_program);
 	suite_add_tcase(s, tc);
