@@ -37,15 +37,16 @@ ctrl stroke_f=20
 t=$(event_time stroke_f=20)
 wait_frame_after '200#....[01][0-9A-F]' "$t" 10 >/dev/null || fail "bottom-out never released"
 
-# Anti-dive: the brake applied at 30 km/h and the speed falling at 3 m/s^2 (the core scales with
-# the measured deceleration while the speed is valid): a load transfer of 225 N of the 735 N that
-# give the full offsets (+6 front compression, +4 rear rebound).
+# Anti-dive: the brake applied at 30 km/h and the speed falling at 3.8 m/s^2 (the core scales with
+# the measured deceleration while the speed is valid): a load transfer of 100 kg x 3.8 x 0.95 m /
+# 1.0 m = 361 N of the 932 N (1 g) that give the full offsets (+6 front compression, +4 rear
+# rebound).
 fb=$((16#14))
 rb=$((16#16))
 ctrl speed=30
 event_time speed=30 >/dev/null
 wait_frame_after '200#..1.141216141216$' "$(now_s)" 10 >/dev/null || fail "not back to sport"
-ctrl brake=1 decel=3
+ctrl brake=1 decel=3.8
 t=$(event_time brake=1)
 wait_bytes_after 210 'bit(b[3], 2)' "$t" 10 >/dev/null || fail "no anti-dive reason bit"
 wait_bytes_after 200 "b[2] >= $fb + 2 && b[7] >= $rb + 2" "$t" 10 >/dev/null ||
