@@ -86,17 +86,23 @@ int ctl_init(struct ctl_state *st, const struct ctl_params *p)
 				  p->reset_gap_us ? p->reset_gap_us
 						  : c->pc[CTL_SIG_ACCEL0 + i].timeout_us);
 		a->temp_c = p->temp_ref_c;
-		a->road_ratio = 1.0;
-		if (p->tyre_rate_n_per_mm[i] > 0.0 && p->wheel_rate_n_per_mm[i] > 0.0)
-			a->road_ratio = p->tyre_rate_n_per_mm[i] /
-					(p->tyre_rate_n_per_mm[i] + p->wheel_rate_n_per_mm[i]);
 		a->temp_factor_c = p->temp_ref_c;
 		a->temp_factor = 1.0;
+		roadclass_init(&c->rc[i], &a->deriv, stroke_hz, p->rough_hp_hz, p->rough_lp_hz,
+			       p->rough_tau_s, p->rough_min_kph, gap);
+		/* ranges checked by ctl_params_check: cannot fail */
+		(void)roadclass_set_plant(&c->rc[i],
+					  &(struct roadclass_plant){
+						  .tyre_n_per_m = p->tyre_rate_n_per_mm[i] * 1e3,
+						  .wheel_n_per_m = p->wheel_rate_n_per_mm[i] * 1e3,
+						  .sprung_kg = p->sprung_mass_kg[i],
+						  .unsprung_kg = p->unsprung_mass_kg[i],
+						  .c_min_ns_m = p->axle[i].damper.c_min_ns_m,
+						  .c_max_ns_m = p->axle[i].damper.c_max_ns_m,
+					  });
 	}
 	cond_deriv_init(&c->accel, p->accel_cutoff_hz, 1e6 / p->sig[CTL_SIG_SPEED].cycle_us,
 			p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_SPEED].timeout_us);
-	roadclass_init(&c->rc, &c->ax[0].deriv, stroke_hz, p->rough_hp_hz, p->rough_lp_hz,
-		       p->rough_tau_s, p->rough_min_kph, gap);
 	c->mode_sel = p->default_mode;
 	c->mode_req = CTL_MODE_NONE;
 	c->mode_base = p->default_mode == CTL_MODE_AUTO ? p->auto_base_mode : p->default_mode;
@@ -215,6 +221,35 @@ static bool speed_valid(const struct ctl_core *c)
 	return plaus_usable(&c->sig[CTL_SIG_SPEED]);
 }
 
+/*
+ * The estimate that is reported and acts: the front axle's, whose wheel hop (about 28 Hz on the
+ * e-scooter) lies well above the band, so its wheel follows the road there; the rear's hub-motor
+ * wheel hops at about 16 Hz, close above the band, where its travel is amplified. The rear's
+ * own estimate takes over only while the front stroke is unusable.
+ */
+static const struct roadclass *road_est(const struct ctl_core *c)
+{
+	if (c->p.n_axles > 1 && !plaus_usable(&c->sig[CTL_SIG_STROKE0]) &&
+	    plaus_usable(&c->sig[CTL_SIG_STROKE1]))
+		return &c->rc[1];
+	return &c->rc[0];
+}
+
+static double c_of_setting(const struct ctl_damper_params *d, double s);
+
+/*
+ * The wheel-referred damping acting on axle i for the roughness estimate: the last setting
+ * sent (the safe setting before the first), the mean of its compression and rebound valves,
+ * since the travel in the band reverses many times per body cycle and meets both.
+ */
+static double road_damping_ns_m(const struct ctl_core *c, int i)
+{
+	const struct ctl_axle_rt *a = &c->ax[i];
+	const struct ctl_setting *s = a->q_have ? &a->q : &c->p.axle[i].safe;
+
+	return c_of_setting(&c->p.axle[i].damper, (s->comp_ls + s->rebound) / 2.0);
+}
+
 static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
 {
 	int i = sig - CTL_SIG_STROKE0;
@@ -228,8 +263,10 @@ static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uin
 	a->wheel_vel_mm_s = cond_deriv_push(&a->deriv, a->travel_mm, rx_us);
 	a->shaft_vel_mm_s = a->wheel_vel_mm_s / ap->leverage_ratio;
 	a->have_stroke = true;
-	if (speed_valid(c))
-		roadclass_push(&c->rc, a->wheel_vel_mm_s / a->road_ratio, c->speed_kph, rx_us);
+	if (speed_valid(c)) {
+		roadclass_set_damping(&c->rc[i], road_damping_ns_m(c, i));
+		roadclass_push(&c->rc[i], a->wheel_vel_mm_s, c->speed_kph, rx_us);
+	}
 
 	/* The guards trigger on every sample so a hit between two steps is not missed. */
 	if (a->travel_pct >= p->bo_travel_pct ||
@@ -336,10 +373,11 @@ static void update_overlays(struct ctl_core *c, uint64_t now_us)
 		ovl_force_off(&c->rough, now_us);
 		ovl_force_off(&c->sm, now_us);
 	} else {
-		bool known = c->rc.cls != ROADCLASS_UNKNOWN;
+		uint8_t cls = road_est(c)->cls;
+		bool known = cls != ROADCLASS_UNKNOWN;
 
-		ovl_update(&c->rough, known && c->rc.cls >= p->rough_class_on,
-			   !known || c->rc.cls <= p->rough_class_off, now_us, p->rough_dwell_us,
+		ovl_update(&c->rough, known && cls >= p->rough_class_on,
+			   !known || cls <= p->rough_class_off, now_us, p->rough_dwell_us,
 			   p->rough_dwell_us);
 		ovl_update(&c->sm, c->speed_kph >= p->sm_on_kph, c->speed_kph < p->sm_off_kph,
 			   now_us, 0, 0);
@@ -729,6 +767,7 @@ static void fill_conditioned(const struct ctl_core *c, struct ctl_output *out)
 		o->shaft_vel_mm_s = a->shaft_vel_mm_s;
 		o->body_vel_m_s = plaus_usable(&c->sig[CTL_SIG_ACCEL0 + i]) ? a->body.vel : 0.0;
 		o->oil_temp_c = a->temp_c;
+		o->road_gd_m3 = c->rc[i].gd_m3;
 	}
 	for (int s = 0; s < CTL_SIG_COUNT; s++)
 		out->sig_state[s] = sig_present(c, s) ? c->sig[s].state : CTL_SIG_ABSENT;
@@ -736,8 +775,8 @@ static void fill_conditioned(const struct ctl_core *c, struct ctl_output *out)
 	out->speed_valid = speed_valid(c);
 	out->speed_kph = out->speed_valid ? c->speed_kph : 0.0;
 	out->accel_m_s2 = out->speed_valid ? c->accel_m_s2 : 0.0;
-	out->road_class = c->rc.cls;
-	out->road_gd_m3 = c->rc.gd_m3;
+	out->road_class = road_est(c)->cls;
+	out->road_gd_m3 = road_est(c)->gd_m3;
 	out->distance_m = c->distance_m;
 }
 

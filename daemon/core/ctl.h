@@ -335,6 +335,13 @@ struct ctl_params {
 	 */
 	double tyre_rate_n_per_mm[CTL_MAX_AXLES];  /* tyre radial rate */
 	double wheel_rate_n_per_mm[CTL_MAX_AXLES]; /* suspension rate at the wheel */
+	/*
+	 * Per axle, for the roughness estimate's quarter car (roadclass_plant): the sprung mass
+	 * carried by the axle (its static tyre load / g less the unsprung mass) and the unsprung
+	 * mass. 0 = unknown: a body that stays still in the band, a massless wheel.
+	 */
+	double sprung_mass_kg[CTL_MAX_AXLES];
+	double unsprung_mass_kg[CTL_MAX_AXLES];
 };
 
 /* Conditioned values for the advisory and the status frames. */
@@ -349,6 +356,7 @@ struct ctl_axle_out {
 	double body_vel_m_s;	/* from integrated acceleration, 0 when absent */
 	double oil_temp_c;	/* last valid, NaN-free: temp_ref_c when absent */
 	bool bottom_out, top_out, law;
+	double road_gd_m3; /* this axle's own ISO 8608 G_d(n0) estimate, m^3 (0 until estimated) */
 };
 
 struct ctl_output {

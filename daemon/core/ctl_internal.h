@@ -37,7 +37,6 @@ struct ctl_axle_rt {
 	double temp_factor_c; /* temperature the cached factor is for */
 	double temp_factor;   /* damping at temp_c relative to temp_ref_c */
 	bool damper_fault;
-	double road_ratio; /* travel / road displacement in the roughness band */
 	bool q_have;
 	struct ctl_setting q; /* last quantised setting (before inversion) */
 };
@@ -50,7 +49,11 @@ struct ctl_core {
 	bool present[CTL_SIG_COUNT]; /* role configured (and its axle exists) */
 	struct ctl_axle_rt ax[CTL_MAX_AXLES];
 	struct cond_deriv accel;
-	struct roadclass rc;
+	/*
+	 * One estimator per axle: each filter state sees one stroke signal at its own sample rate
+	 * (interleaving the axles through one state doubled its rate and mixed the signals).
+	 */
+	struct roadclass rc[CTL_MAX_AXLES];
 	struct failsafe fs;
 	struct ctl_ovl ad, rough, sm;
 	bool started;

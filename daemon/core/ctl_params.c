@@ -188,7 +188,6 @@ void ctl_params_default(struct ctl_params *p)
 	p->to_hold_us = 100000;
 	p->to_reb_add = 4.0;
 
-	p->rough_hp_hz = 3.0;
 	p->rough_tau_s = 2.0;
 	p->rough_min_kph = 8.0;
 	p->rough_class_on = 3;
@@ -209,13 +208,26 @@ void ctl_params_default(struct ctl_params *p)
 	p->temp_deadband_c = 3.0;
 
 	p->quant_hyst = 0.25;
-	p->rough_lp_hz = 10.0;
+	/*
+	 * Between the body modes (2.5-4 Hz) and the front wheel hop (near 30 Hz), clear of both, so
+	 * the travel is the tyre-spring share of the road with little body motion in it.
+	 */
+	p->rough_hp_hz = 7.0;
+	p->rough_lp_hz = 14.0;
 	/* physics.md: 8.5-inch tyre about 25 N/mm, fork spring about 50 N/mm; rear 100 N/mm at
 	 * leverage 2.0 = 25 N/mm at the wheel */
 	p->tyre_rate_n_per_mm[0] = 25.0;
 	p->tyre_rate_n_per_mm[1] = 25.0;
 	p->wheel_rate_n_per_mm[0] = 50.0;
 	p->wheel_rate_n_per_mm[1] = 25.0;
+	/*
+	 * 100 kg with rider, 55 % on the rear tyre; unsprung 2.5 kg front (plain 10-inch wheel),
+	 * 5.5 kg rear (hub motor): physics.md and docs/simulator.md
+	 */
+	p->sprung_mass_kg[0] = 45.0 - 2.5;
+	p->sprung_mass_kg[1] = 55.0 - 5.5;
+	p->unsprung_mass_kg[0] = 2.5;
+	p->unsprung_mass_kg[1] = 5.5;
 }
 
 /* A minimal formatter: "<field>: <value> <why>" into msg. */
@@ -381,6 +393,10 @@ static int check_axles(const struct ctl_params *p, char *msg, size_t msg_len)
 		     p->tyre_rate_n_per_mm[i], "must be within 0..1e5");
 		NEED(in_range(p->wheel_rate_n_per_mm[i], 0.0, 1e5), "wheel_rate_n_per_mm", i,
 		     p->wheel_rate_n_per_mm[i], "must be within 0..1e5");
+		NEED(in_range(p->sprung_mass_kg[i], 0.0, 1e4), "sprung_mass_kg", i,
+		     p->sprung_mass_kg[i], "must be within 0..1e4");
+		NEED(in_range(p->unsprung_mass_kg[i], 0.0, 1e3), "unsprung_mass_kg", i,
+		     p->unsprung_mass_kg[i], "must be within 0..1e3");
 		NEED(a->law == CTL_LAW_NONE || p->sig[CTL_SIG_ACCEL0 + i].present, "axle.law", i,
 		     a->law, "needs the body acceleration of this axle");
 		rc = check_setting(&a->safe, d, "axle.safe", i, msg, msg_len);

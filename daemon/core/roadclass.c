@@ -5,40 +5,129 @@
  */
 #include "core/roadclass.h"
 
+#include <complex.h>
+#include <errno.h>
 #include <math.h>
 
 /* Class changes need the estimate this factor beyond the bound (a quarter class in log4). */
 #define ROADCLASS_HYST 1.4142135623730951
 
+/* Midpoint rule over (0, rate/2): the band is smooth, 2000 points are far below 0.1 %. */
+#define ROADCLASS_N_INT 2000
+
+/* |derivative / ideal|^2 x |band|^2 at f_hz. */
+static double band_sq(const struct roadclass *rc, double f_hz)
+{
+	double g = cond_deriv_rel_mag(&rc->deriv, f_hz, rc->rate_hz) *
+		   cond_hp1_mag(&rc->hp, f_hz, rc->rate_hz) *
+		   cond_hp1_mag(&rc->hp2, f_hz, rc->rate_hz);
+
+	if (rc->has_lp)
+		g *= cond_biquad_mag(&rc->lp, f_hz, rc->rate_hz);
+	return g * g;
+}
+
 void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double rate_hz,
 		    double hp_hz, double lp_hz, double tau_s, double min_kph, uint64_t gap_us)
 {
 	*rc = (struct roadclass){
+		.deriv = *deriv,
 		.rate_hz = rate_hz,
+		.gain_now = 1.0,
 		.tau_s = tau_s,
 		.min_m_s = min_kph / 3.6,
 		.cls = ROADCLASS_UNKNOWN,
 		.gap_us = gap_us,
 	};
 	cond_hp1_init(&rc->hp, hp_hz, rate_hz);
+	cond_hp1_init(&rc->hp2, hp_hz, rate_hz);
 	rc->has_lp = lp_hz > 0.0;
 	if (rc->has_lp)
 		cond_biquad_lowpass(&rc->lp, lp_hz, rate_hz);
+	for (int k = 0; k < ROADCLASS_N_DAMP; k++)
+		rc->gain[k] = 1.0;
 
-	/* B = integral over (0, rate/2) of |derivative / ideal|^2 |band|^2, midpoint rule */
-	const int n = 2000;
-	double df = rate_hz / 2.0 / n, b = 0.0;
+	/* B = integral over (0, rate/2) of |derivative / ideal|^2 |band|^2 */
+	double df = rate_hz / 2.0 / ROADCLASS_N_INT, b = 0.0;
 
-	for (int i = 0; i < n; i++) {
-		double f = (i + 0.5) * df;
-		double g =
-			cond_deriv_rel_mag(deriv, f, rate_hz) * cond_hp1_mag(&rc->hp, f, rate_hz);
-
-		if (rc->has_lp)
-			g *= cond_biquad_mag(&rc->lp, f, rate_hz);
-		b += g * g * df;
-	}
+	for (int i = 0; i < ROADCLASS_N_INT; i++)
+		b += band_sq(rc, (i + 0.5) * df) * df;
 	rc->band_hz = b;
+}
+
+static bool plant_ok(const struct roadclass_plant *pl)
+{
+	return pl->tyre_n_per_m >= 0.0 && pl->wheel_n_per_m >= 0.0 && pl->sprung_kg >= 0.0 &&
+	       pl->unsprung_kg >= 0.0 && pl->c_min_ns_m >= 0.0 &&
+	       pl->c_max_ns_m >= pl->c_min_ns_m && isfinite(pl->tyre_n_per_m) &&
+	       isfinite(pl->wheel_n_per_m) && isfinite(pl->sprung_kg) &&
+	       isfinite(pl->unsprung_kg) && isfinite(pl->c_max_ns_m);
+}
+
+double roadclass_plant_gain(const struct roadclass_plant *pl, double f_hz, double c_ns_m)
+{
+	if (!pl || !(pl->tyre_n_per_m > 0.0) || !(pl->wheel_n_per_m > 0.0))
+		return 1.0;
+	/*
+	 * The quarter car at w: body  -w^2 m_s Z_s = D (Z_u - Z_s), D = k_w + j w c;
+	 * wheel  -w^2 m_u Z_u = k_t (R - Z_u) - D (Z_u - Z_s). Travel S = Z_u - Z_s = Z_u t with
+	 * t = -w^2 m_s / (D - w^2 m_s) (1 for a body that stays still, m_s 0 taken as that),
+	 * and Z_u = k_t R / (k_t - w^2 m_u + D t).
+	 */
+	double w = 2.0 * M_PI * f_hz;
+	double complex d = pl->wheel_n_per_m + I * w * c_ns_m;
+	double complex t = 1.0;
+
+	if (pl->sprung_kg > 0.0)
+		t = -w * w * pl->sprung_kg / (d - w * w * pl->sprung_kg);
+	double complex h =
+		pl->tyre_n_per_m * t / (pl->tyre_n_per_m - w * w * pl->unsprung_kg + d * t);
+	double m = cabs(h);
+
+	return m * m;
+}
+
+int roadclass_set_plant(struct roadclass *rc, const struct roadclass_plant *pl)
+{
+	if (!plant_ok(pl))
+		return -EINVAL;
+	rc->c_min_ns_m = pl->c_min_ns_m;
+	rc->c_max_ns_m = pl->c_max_ns_m;
+
+	/* G(c) = integral of |band|^2 |H(f, c)|^2 over the same grid, over B */
+	double df = rc->rate_hz / 2.0 / ROADCLASS_N_INT;
+
+	for (int k = 0; k < ROADCLASS_N_DAMP; k++) {
+		double c = pl->c_min_ns_m +
+			   (pl->c_max_ns_m - pl->c_min_ns_m) * k / (ROADCLASS_N_DAMP - 1);
+		double g = 0.0;
+
+		for (int i = 0; i < ROADCLASS_N_INT; i++) {
+			double f = (i + 0.5) * df;
+
+			g += band_sq(rc, f) * roadclass_plant_gain(pl, f, c) * df;
+		}
+		rc->gain[k] = g / rc->band_hz;
+	}
+	rc->gain_now = rc->gain[0];
+	return 0;
+}
+
+void roadclass_set_damping(struct roadclass *rc, double c_ns_m)
+{
+	double span = rc->c_max_ns_m - rc->c_min_ns_m;
+	double x = span > 0.0 ? (c_ns_m - rc->c_min_ns_m) / span * (ROADCLASS_N_DAMP - 1) : 0.0;
+
+	if (!(x > 0.0))
+		x = 0.0;
+	if (x > ROADCLASS_N_DAMP - 1)
+		x = ROADCLASS_N_DAMP - 1;
+	int k = (int)x;
+
+	if (k == ROADCLASS_N_DAMP - 1)
+		k--;
+	/* G(c) is smooth and monotonic over the range: linear in between is enough */
+	rc->gain_now = rc->gain[k] + (rc->gain[k + 1] - rc->gain[k]) * (x - k);
 }
 
 uint8_t roadclass_of(double gd_m3)
@@ -67,7 +156,7 @@ double roadclass_upper_m3(uint8_t cls)
 void roadclass_push(struct roadclass *rc, double wheel_vel_mm_s, double speed_kph, uint64_t t_us)
 {
 	double v = wheel_vel_mm_s * 1e-3;
-	double y = cond_hp1_run(&rc->hp, v);
+	double y = cond_hp1_run(&rc->hp2, cond_hp1_run(&rc->hp, v));
 
 	if (rc->has_lp)
 		y = cond_biquad_run(&rc->lp, y);
@@ -83,7 +172,8 @@ void roadclass_push(struct roadclass *rc, double wheel_vel_mm_s, double speed_kp
 	rc->t_acc_s += dt;
 	double k = dt / (rc->t_acc_s < rc->tau_s ? rc->t_acc_s : rc->tau_s);
 
-	rc->q += (y * y / speed - rc->q) * k;
+	/* each sample is referred to the road at the damping acting while it was taken */
+	rc->q += (y * y / (speed * rc->gain_now) - rc->q) * k;
 	if (rc->t_acc_s < rc->tau_s)
 		return;
 	rc->gd_m3 = rc->q / (4.0 * M_PI * M_PI * ROADCLASS_N0 * ROADCLASS_N0 * rc->band_hz);

@@ -257,6 +257,10 @@ static const struct conf_key conf_schema[] = {
 	KDBL(struct conf, "vehicle.rear.tyre_rate_n_per_mm", 0, 1e5, ctl.tyre_rate_n_per_mm[1]),
 	KDBL(struct conf, "vehicle.front.wheel_rate_n_per_mm", 0, 1e5, ctl.wheel_rate_n_per_mm[0]),
 	KDBL(struct conf, "vehicle.rear.wheel_rate_n_per_mm", 0, 1e5, ctl.wheel_rate_n_per_mm[1]),
+	KDBL(struct conf, "vehicle.front.sprung_mass_kg", 0, 1e4, ctl.sprung_mass_kg[0]),
+	KDBL(struct conf, "vehicle.rear.sprung_mass_kg", 0, 1e4, ctl.sprung_mass_kg[1]),
+	KDBL(struct conf, "vehicle.front.unsprung_mass_kg", 0, 1e3, ctl.unsprung_mass_kg[0]),
+	KDBL(struct conf, "vehicle.rear.unsprung_mass_kg", 0, 1e3, ctl.unsprung_mass_kg[1]),
 
 	KLIST("modes"), KSTR(struct conf, "mode.default", default_mode),
 	KSTR(struct conf, "mode.auto_base", auto_base_mode),

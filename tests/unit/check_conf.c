@@ -335,7 +335,8 @@ START_TEST(test_absent_defaults_fit_vehicle)
 	ck_assert_uint_eq(p->est.n_full, d.est.n_full);
 	ck_assert_uint_eq(p->proc.step_timeout_us, d.proc.step_timeout_us);
 	/* the control-core keys keep their defaults */
-	ck_assert_double_eq_tol(conf_buf.ctl.rough_lp_hz, 10.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.rough_lp_hz, 14.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.sprung_mass_kg[0], 42.5, 1e-12);
 	ck_assert_double_eq_tol(conf_buf.ctl.tyre_rate_n_per_mm[0], 25.0, 1e-12);
 }
 END_TEST

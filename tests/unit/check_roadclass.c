@@ -35,19 +35,46 @@ START_TEST(test_class_table)
 }
 END_TEST
 
+/*
+ * The analog band the discrete filters approximate: the derivative's 2nd-order Butterworth at
+ * fd_hz, two 1st-order high-pass sections at hp_hz, a 2nd-order Butterworth at lp_hz (0: none),
+ * by the trapezoidal rule on a grid of its own, up to fs/2.
+ */
+static double analog_band_hz(double fd_hz, double hp_hz, double lp_hz, double fs)
+{
+	double b = 0.0, df = 0.01;
+
+	for (double f = df; f < fs / 2.0; f += df) {
+		double h = (f / hp_hz) * (f / hp_hz);
+		double g = h / (1.0 + h) / sqrt(1.0 + pow(f / fd_hz, 4.0));
+
+		if (lp_hz > 0.0)
+			g /= sqrt(1.0 + pow(f / lp_hz, 4.0));
+		b += g * g * df;
+	}
+	return b;
+}
+
 START_TEST(test_band)
 {
+	static const struct {
+		double hp_hz, lp_hz;
+	} band[] = { { 3.0, 0.0 }, { 7.0, 14.0 }, { 6.0, 12.0 }, { 3.0, 10.0 } };
 	struct cond_deriv d;
 	struct roadclass rc;
 
 	cond_deriv_init(&d, 50.0, 500.0, 0);
-	roadclass_init(&rc, &d, 500.0, 3.0, 0.0, 2.0, 8.0, 6000);
-	/* analog estimate: 1.1107 fc - (pi/2) f_hp = 50.8; the discrete filters give less */
-	ck_assert_double_eq_tol(rc.band_hz, 46.33, 0.05);
-	/* with the default 10 Hz upper edge */
-	roadclass_init(&rc, &d, 500.0, 3.0, 10.0, 2.0, 8.0, 6000);
-	ck_assert_double_eq_tol(rc.band_hz, 7.03, 0.01);
-	ck_assert_uint_eq(rc.cls, ROADCLASS_UNKNOWN);
+	for (size_t k = 0; k < sizeof(band) / sizeof(band[0]); k++) {
+		double a = analog_band_hz(50.0, band[k].hp_hz, band[k].lp_hz, 500.0);
+
+		roadclass_init(&rc, &d, 500.0, band[k].hp_hz, band[k].lp_hz, 2.0, 8.0, 6000);
+		/* the bilinear filters fall faster towards fs/2 than the analog: 7-13 % less */
+		ck_assert_msg(rc.band_hz < a && rc.band_hz > 0.85 * a, "%g..%g Hz: B %g, analog %g",
+			      band[k].hp_hz, band[k].lp_hz, rc.band_hz, a);
+		ck_assert_uint_eq(rc.cls, ROADCLASS_UNKNOWN);
+		for (int i = 0; i < ROADCLASS_N_DAMP; i++)
+			ck_assert_double_eq(rc.gain[i], 1.0);
+	}
 }
 END_TEST
 

@@ -23,6 +23,26 @@ struct adv_params sim_truth_adv_params(const struct sim_vehicle_params *vp)
 	return p;
 }
 
+void sim_truth_ctl_params(const struct sim_vehicle_params *vp, struct ctl_params *ret)
+{
+	double m_tot = sim_vehicle_total_mass_kg(vp);
+
+	ctl_params_default(ret);
+	for (int i = 0; i < SIM_AXLES; i++) {
+		const struct sim_axle_params *a = &vp->axle[i];
+		double share = i == SIM_REAR ? vp->rear_load_share : 1.0 - vp->rear_load_share;
+
+		double sprung_kg = m_tot * share - a->unsprung_mass_kg;
+		/* the wheel rate at the static travel, where the ride is */
+		double sag_m = spring_travel_at_force_m(&a->spring, sprung_kg * SIM_G);
+
+		ret->tyre_rate_n_per_mm[i] = a->tyre_rate_n_per_m * 1e-3;
+		ret->wheel_rate_n_per_mm[i] = spring_rate_n_per_m(&a->spring, sag_m) * 1e-3;
+		ret->unsprung_mass_kg[i] = a->unsprung_mass_kg;
+		ret->sprung_mass_kg[i] = sprung_kg;
+	}
+}
+
 /* The random segment under x_m (the last added, as sim_road_class_at), or -1. */
 static int seg_at(const struct sim_truth_result *res, double x_m)
 {
@@ -149,7 +169,7 @@ int sim_truth_ride(struct sim_truth_run *r, const struct sim_scenario *sc,
 	int rc;
 
 	memset(r, 0, sizeof(*r));
-	ctl_params_default(&cp);
+	sim_truth_ctl_params(vp, &cp);
 	rc = sim_ctl_init(&r->ctl, &cp, noise_seed);
 	if (rc < 0)
 		return rc;

@@ -80,6 +80,13 @@ struct sim_truth_run {
 struct adv_params sim_truth_adv_params(const struct sim_vehicle_params *vp);
 
 /*
+ * The core's parameters for vehicle vp: ctl_params_default() with each axle's quarter car for
+ * the roughness estimate (tyre rate, wheel rate at the static travel, sprung share of the
+ * static tyre load, unsprung mass) taken from the vehicle, as its configuration would state.
+ */
+void sim_truth_ctl_params(const struct sim_vehicle_params *vp, struct ctl_params *ret);
+
+/*
  * Ride sc (profiles built) with vehicle vp: standstill_s > 0 first stands with the rider on
  * for SIM_TRUTH_RELEASES releases (alternately from a push down and from a lift), then the
  * ride. Fills r->res. Returns 0, -EINVAL (bad parameters) or the error of the run.
