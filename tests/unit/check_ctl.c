@@ -1645,6 +1645,39 @@ START_TEST(test_road_class_estimate)
 }
 END_TEST
 
+/* The rear on a flat road (its sensor still dithers): only the front sees the profile. */
+static double road_front_only(struct rig *r, int axle)
+{
+	return axle == 0 ? road_travel(r, 0) : 35.0 + 0.01 * (double)((r->t / 2000) % 3);
+}
+
+/*
+ * Each axle has its own estimator: the front's estimate is the same sample for sample
+ * whether the rear carries the same road or none, the reported class is the front's, and the
+ * rear's own estimate follows its own input.
+ */
+START_TEST(test_road_axles_independent)
+{
+	struct rig *a = rig_road(1024e-6, 4242u, NULL);
+	struct rig *b = rig_road(1024e-6, 4242u, NULL);
+
+	b->road = road_front_only;
+	for (int k = 0; k < 400; k++) {
+		rig_run(a, 20000);
+		rig_run(b, 20000);
+		ck_assert_double_eq(a->out.axle[0].road_gd_m3, b->out.axle[0].road_gd_m3);
+		ck_assert_double_eq(a->out.road_gd_m3, a->out.axle[0].road_gd_m3);
+		ck_assert_uint_eq(a->out.road_class, b->out.road_class);
+	}
+	ck_assert_uint_eq(a->out.road_class, 3);
+	/* the rear on the same road reads about the same; on a flat one, class A */
+	ck_assert_double_gt(a->out.axle[1].road_gd_m3, 1024e-6 / 2.0);
+	ck_assert_double_lt(b->out.axle[1].road_gd_m3, roadclass_upper_m3(0));
+	free(a);
+	free(b);
+}
+END_TEST
+
 static void rough_only(struct ctl_params *p)
 {
 	p->axle[0].damper.act_step = 0.0;
@@ -1802,6 +1835,7 @@ static Suite *ctl_suite(void)
 	tcase_set_timeout(tc, 60);
 	tcase_add_loop_test(tc, test_road_class_estimate, 0, 5);
 	tcase_add_test(tc, test_road_rough_overlay_enter_leave);
+	tcase_add_test(tc, test_road_axles_independent);
 	tcase_add_test(tc, test_distance_and_switch_rate);
 	suite_add_tcase(s, tc);
 	return s;

@@ -7,6 +7,7 @@
 #include "core/roadclass.h"
 
 #include <check.h>
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -78,35 +79,162 @@ START_TEST(test_band)
 }
 END_TEST
 
-/* Feed band-limited white road velocity of the PSD 4 pi^2 n0^2 G0 v through the filters. */
+/* White velocity with the one-sided PSD 4 pi^2 n0^2 G0 v of a road of G0 at v m/s. */
+static double road_vel_sigma(double g0_m3, double v_m_s, double fs_hz)
+{
+	/* white with one-sided PSD S over 0..fs/2 has variance S fs / 2 */
+	return sqrt(4.0 * M_PI * M_PI * 0.01 * g0_m3 * v_m_s * fs_hz / 2.0);
+}
+
+static double uniform_unit(uint32_t *seed)
+{
+	*seed = *seed * 1664525u + 1013904223u;
+	return (*seed / 4294967296.0 - 0.5) * sqrt(12.0); /* zero mean, unit variance */
+}
+
+/* No plant: the travel is the road. Classes B, E, G at 3, 10 and 12.5 m/s. */
 START_TEST(test_estimate_white_velocity)
 {
-	static const double g0[] = { 64e-6, 1024e-6, 16384e-6 };
+	static const double g0[] = { 64e-6, 4096e-6, 65536e-6 };
+	static const double speed_m_s[] = { 3.0, 10.0, 12.5 };
+	double g = g0[_i % 3], v = speed_m_s[_i / 3], fs = 500.0, z = 0.0;
 	struct cond_deriv d;
 	struct roadclass rc;
-	double v = 10.0, fs = 500.0, z = 0.0;
-	uint32_t seed = 7;
+	uint32_t seed = 7u + (uint32_t)_i;
 	uint64_t t = 1000000;
 
 	cond_deriv_init(&d, 50.0, fs, 0);
-	roadclass_init(&rc, &d, fs, 3.0, 10.0, 2.0, 8.0, 6000);
-	/* white velocity with one-sided PSD S over 0..fs/2 has variance S fs / 2 */
-	double s = 4.0 * M_PI * M_PI * 0.01 * g0[_i] * v;
-	double sigma = sqrt(s * fs / 2.0);
+	roadclass_init(&rc, &d, fs, 7.0, 14.0, 20.0, 8.0, 6000);
+	double sigma = road_vel_sigma(g, v, fs);
 
-	for (int k = 0; k < 500 * 20; k++, t += 2000) {
-		seed = seed * 1664525u + 1013904223u;
-		double u = (seed / 4294967296.0 - 0.5) * sqrt(12.0);
-
-		z += sigma * u / fs * 1000.0; /* travel in mm */
+	for (int k = 0; k < 500 * 60; k++, t += 2000) {
+		z += sigma * uniform_unit(&seed) / fs * 1000.0; /* travel in mm */
 		roadclass_push(&rc, cond_deriv_push(&d, z, t), v * 3.6, t);
 	}
-	ck_assert_uint_eq(rc.cls, roadclass_of(g0[_i]));
-	ck_assert_double_eq_tol(rc.gd_m3, g0[_i], g0[_i] * 0.15);
+	ck_assert_uint_eq(rc.cls, roadclass_of(g));
+	/* within 0.1 class (4^0.1 = 1.15): 60 s of a 7 Hz band leave a few % of scatter */
+	ck_assert_msg(fabs(0.5 * log2(rc.gd_m3 / g)) < 0.1, "%g m/s: %g for %g", v, rc.gd_m3, g);
 	/* below the minimum speed nothing changes */
 	double q = rc.q;
 	roadclass_push(&rc, 1000.0, 5.0, t);
 	ck_assert_double_eq(rc.q, q);
+}
+END_TEST
+
+/* The e-scooter's front quarter car (docs/simulator.md) with the core's damper range. */
+static const struct roadclass_plant front = {
+	.tyre_n_per_m = 30e3,
+	.wheel_n_per_m = 50e3,
+	.sprung_kg = 42.5,
+	.unsprung_kg = 2.5,
+	.c_min_ns_m = 300.0,
+	.c_max_ns_m = 2500.0,
+};
+
+START_TEST(test_plant_gain)
+{
+	struct roadclass_plant p = front;
+	double ratio = 30.0 / 80.0;
+
+	/* no plant, or a rate of 0: the travel is the road */
+	ck_assert_double_eq(roadclass_plant_gain(NULL, 10.0, 1000.0), 1.0);
+	p.tyre_n_per_m = 0.0;
+	ck_assert_double_eq(roadclass_plant_gain(&p, 10.0, 1000.0), 1.0);
+	/* massless, undamped: the tyre and the spring in series at every frequency */
+	p = (struct roadclass_plant){ .tyre_n_per_m = 30e3, .wheel_n_per_m = 50e3 };
+	for (double f = 0.5; f < 100.0; f *= 2.0)
+		ck_assert_double_eq_tol(roadclass_plant_gain(&p, f, 0.0), ratio * ratio, 1e-12);
+	/*
+	 * With the masses: no travel far below the body mode; undamped at 10 Hz the series share
+	 * amplified by the body above its mode, (1 + (3.3/10)^2)^2, and the wheel below its hop,
+	 * 1 / (1 - (10/28)^2)^2, about 1.6 in all; much less with the firm damper.
+	 */
+	ck_assert_double_lt(roadclass_plant_gain(&front, 0.2, 300.0), 1e-3);
+	double mid = roadclass_plant_gain(&front, 10.0, 0.0);
+
+	ck_assert_double_gt(mid, ratio * ratio);
+	ck_assert_double_lt(mid, 1.8 * ratio * ratio);
+	ck_assert_double_gt(mid, 1.4 * ratio * ratio);
+	ck_assert_double_lt(roadclass_plant_gain(&front, 10.0, 2500.0), 0.5 * mid);
+	/* the table: G falls with the damping; out-of-range plants are refused */
+	struct cond_deriv d;
+	struct roadclass rc;
+
+	cond_deriv_init(&d, 50.0, 500.0, 0);
+	roadclass_init(&rc, &d, 500.0, 7.0, 14.0, 2.0, 8.0, 6000);
+	ck_assert_int_eq(roadclass_set_plant(&rc, &front), 0);
+	for (int k = 1; k < ROADCLASS_N_DAMP; k++)
+		ck_assert_double_lt(rc.gain[k], rc.gain[k - 1]);
+	roadclass_set_damping(&rc, 0.0); /* clamped to c_min */
+	ck_assert_double_eq(rc.gain_now, rc.gain[0]);
+	roadclass_set_damping(&rc, 1e9);
+	ck_assert_double_eq(rc.gain_now, rc.gain[ROADCLASS_N_DAMP - 1]);
+	roadclass_set_damping(&rc, (300.0 + 2500.0) / 2.0);
+	ck_assert_double_eq_tol(rc.gain_now, rc.gain[ROADCLASS_N_DAMP / 2], 1e-12);
+	p = front;
+	p.c_max_ns_m = 100.0; /* below c_min */
+	ck_assert_int_eq(roadclass_set_plant(&rc, &p), -EINVAL);
+	p = front;
+	p.sprung_kg = -1.0;
+	ck_assert_int_eq(roadclass_set_plant(&rc, &p), -EINVAL);
+	ck_assert_double_eq(rc.c_max_ns_m, 2500.0);
+}
+END_TEST
+
+/*
+ * A linear quarter car in the time domain (semi-implicit Euler at 10 kHz), white road
+ * velocity of a class C road, the travel sampled at 500 Hz: with the plant at the damping that
+ * acts, the estimate is the road's at both ends of the damper range and at two speeds. Without
+ * the plant the same travel reads more than a class apart between the two dampings.
+ */
+START_TEST(test_estimate_quarter_car)
+{
+	static const double speed_m_s[] = { 4.0, 12.5 };
+	const double g = 256e-6, fs = 500.0, dt = 1e-4;
+	double c = _i % 2 ? front.c_max_ns_m : front.c_min_ns_m, v = speed_m_s[_i / 2];
+	double zr = 0.0, zu = 0.0, vu = 0.0, zs = 0.0, vs = 0.0;
+	struct cond_deriv d, d0;
+	struct roadclass rc, rc0;
+	uint32_t seed = 11u + (uint32_t)_i;
+	uint64_t t = 1000000;
+
+	cond_deriv_init(&d, 50.0, fs, 0);
+	d0 = d;
+	roadclass_init(&rc, &d, fs, 7.0, 14.0, 20.0, 8.0, 6000);
+	rc0 = rc;
+	ck_assert_int_eq(roadclass_set_plant(&rc, &front), 0);
+	roadclass_set_damping(&rc, c);
+	double sigma = road_vel_sigma(g, v, 1.0 / dt);
+
+	for (int k = 0; k < 10000 * 60; k++) {
+		double fsusp = front.wheel_n_per_m * (zu - zs) + c * (vu - vs);
+		double ft = front.tyre_n_per_m * (zr - zu);
+
+		vu += (ft - fsusp) / front.unsprung_kg * dt;
+		vs += fsusp / front.sprung_kg * dt;
+		zu += vu * dt;
+		zs += vs * dt;
+		zr += sigma * uniform_unit(&seed) * dt;
+		if (k % 20 == 19) {
+			t += 2000;
+			double s_mm = (zu - zs) * 1000.0;
+
+			roadclass_push(&rc, cond_deriv_push(&d, s_mm, t), v * 3.6, t);
+			roadclass_push(&rc0, cond_deriv_push(&d0, s_mm, t), v * 3.6, t);
+		}
+	}
+	double err = 0.5 * log2(rc.gd_m3 / g);
+
+	ck_assert_msg(fabs(err) < 0.15, "c %g, %g m/s: %+.2f classes", c, v, err);
+	ck_assert_uint_eq(rc.cls, roadclass_of(g));
+	/* the uncorrected reading: the series share alone would be +-0.2 class; the damping
+	 * makes the difference */
+	double raw = 0.5 * log2(rc0.gd_m3 / g);
+
+	if (_i % 2)
+		ck_assert_msg(raw < -1.0, "c_max, %g m/s: uncorrected %+.2f", v, raw);
+	else
+		ck_assert_msg(raw < -0.3 && raw > -1.0, "c_min, %g m/s: uncorrected %+.2f", v, raw);
 }
 END_TEST
 
@@ -161,7 +289,9 @@ static Suite *roadclass_suite(void)
 
 	tcase_add_test(tc, test_class_table);
 	tcase_add_test(tc, test_band);
-	tcase_add_loop_test(tc, test_estimate_white_velocity, 0, 3);
+	tcase_add_loop_test(tc, test_estimate_white_velocity, 0, 9);
+	tcase_add_test(tc, test_plant_gain);
+	tcase_add_loop_test(tc, test_estimate_quarter_car, 0, 4);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("failsafe");
 	tcase_add_test(tc, test_failsafe_paths);
