@@ -304,7 +304,7 @@ struct ctl_params {
 	double to_reb_add; /* offset on the rebound */
 
 	/* Road roughness (ISO 8608) */
-	double rough_hp_hz;		 /* lower band edge of the velocity used */
+	double rough_hp_hz;		 /* lower band edge of the velocity used (2nd-order) */
 	double rough_tau_s;		 /* averaging time constant */
 	double rough_min_kph;		 /* no update below this speed */
 	uint8_t rough_class_on;		 /* 0 = A .. 7 = H: enter at this class or rougher */
@@ -329,9 +329,10 @@ struct ctl_params {
 	/* Added after the first version (fields only ever appended): */
 	double rough_lp_hz; /* upper band edge of the roughness estimate (below wheel hop); 0 = off */
 	/*
-	 * Per axle, for the roughness estimate: between the body mode and wheel hop the travel is
-	 * road x tyre / (tyre + wheel rate) (the tyre and the suspension in series). 0 for either
-	 * means the wheel follows the road (ratio 1).
+	 * Per axle, for the roughness estimate's quarter car (with the masses below and the
+	 * damper's c_min..c_max): between the body mode and wheel hop, undamped, the travel is about
+	 * road x tyre / (tyre + wheel rate), the tyre and the suspension in series. 0 for either
+	 * means the travel is taken as the road (ratio 1).
 	 */
 	double tyre_rate_n_per_mm[CTL_MAX_AXLES];  /* tyre radial rate */
 	double wheel_rate_n_per_mm[CTL_MAX_AXLES]; /* suspension rate at the wheel */
