@@ -1654,7 +1654,7 @@ static double road_front_only(struct rig *r, int axle)
 /*
  * Each axle has its own estimator: the front's estimate is the same sample for sample
  * whether the rear carries the same road or none, the reported class is the front's, and the
- * rear's own estimate follows its own input.
+ * rear's own estimate follows its own input and is reported once the front stroke is lost.
  */
 START_TEST(test_road_axles_independent)
 {
@@ -1673,6 +1673,12 @@ START_TEST(test_road_axles_independent)
 	/* the rear on the same road reads about the same; on a flat one, class A */
 	ck_assert_double_gt(a->out.axle[1].road_gd_m3, 1024e-6 / 2.0);
 	ck_assert_double_lt(b->out.axle[1].road_gd_m3, roadclass_upper_m3(0));
+	/* the front stroke lost: the rear's estimate is reported */
+	a->feed_stroke[0] = false;
+	rig_run(a, 200000);
+	ck_assert(!a->out.axle[0].valid);
+	ck_assert_double_eq(a->out.road_gd_m3, a->out.axle[1].road_gd_m3);
+	ck_assert_double_ne(a->out.road_gd_m3, a->out.axle[0].road_gd_m3);
 	free(a);
 	free(b);
 }
