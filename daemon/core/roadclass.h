@@ -9,9 +9,10 @@
  * high-pass (two 1st-order sections at hp_hz) and a 2nd-order low-pass at lp_hz: its variance is
  * 4 pi^2 n0^2 G0 v B G(c), B the band's noise bandwidth and G(c) the band-weighted mean of
  * |H|^2 at the damping c, both from the exact discrete filter responses. The band sits between the
- * body modes and the front wheel hop, where H depends least on the damping; what is left of that
- * dependence is G(c), taken at the damping the core commands (roadclass_set_damping). The
- * estimator averages v_travel^2 / (v G(c)) exponentially and inverts.
+ * body modes and the front wheel hop, clear of both resonances; there the damper's j w c is of
+ * the order of the tyre and spring rates, so G(c) is taken at the damping the core commands
+ * (roadclass_set_damping). The estimator averages v_travel^2 / (v G(c)) exponentially and
+ * inverts.
  * Pure: caller-owned state, time as numbers; no I/O, no clock, no allocation.
  */
 #ifndef SUSPD_ROADCLASS_H
@@ -56,7 +57,7 @@ struct roadclass {
 	double gain_now; /* gain at the damping last set */
 	double tau_s;
 	double min_m_s;
-	double q;	/* running mean of v_wheel^2 / v, m/s */
+	double q;	/* running mean of v_travel^2 / (v G), m/s */
 	double t_acc_s; /* time accumulated (for the warm-up) */
 	double gd_m3;	/* current G_d(n0) estimate, 0 until warmed up */
 	uint8_t cls;	/* 0 = A .. 7 = H, ROADCLASS_UNKNOWN */
