@@ -426,22 +426,21 @@ static double c_of_setting(const struct ctl_damper_params *d, double s)
 }
 
 /*
- * Split skyhook (see enum ctl_law). A body moving up is pulled down by the damper only while
- * the wheel extends, so the rebound valve takes the skyhook demand and the compression valve,
- * which would push it further up, is soft; the reverse while it moves down. Both channels are
- * set, so when the stroke reverses between two commands (wheel hop is 15-30 Hz, the command
- * 100 Hz plus the valve's lag) the valve already holds the right one.
+ * Both channels of a split law: the one that pulls the body down (rebound, when up is true)
+ * or pushes it up (compression) gets the coefficient giving force_n at the current stroke
+ * velocity (floored), the other act_min + sky_soft. Both are set, so when the stroke reverses
+ * between two commands (wheel hop is 15-30 Hz, the command 100 Hz plus the valve's lag) the
+ * valve already holds the right one.
  */
-static void skyhook_split(const struct ctl_axle_params *ap, double v_body, double v_rel,
-			  struct ctl_setting *s)
+static void split_set(const struct ctl_axle_params *ap, bool up, double force_n, double v_rel,
+		      struct ctl_setting *s)
 {
 	const struct ctl_damper_params *d = &ap->damper;
 	double vr = fmax(fabs(v_rel), ap->sky_vrel_floor_m_s);
-	double firm =
-		clampd(setting_of_c(d, ap->c_sky_ns_m * fabs(v_body) / vr), d->act_min, d->act_max);
+	double firm = clampd(setting_of_c(d, force_n / vr), d->act_min, d->act_max);
 	double soft = d->act_min + ap->sky_soft;
 
-	if (v_body > 0.0) {
+	if (up) {
 		s->rebound = firm;
 		s->comp_ls = soft;
 		s->comp_hs = soft;
@@ -452,7 +451,35 @@ static void skyhook_split(const struct ctl_axle_params *ap, double v_body, doubl
 	}
 }
 
-/* Semi-active law: sets the channel of the current stroke direction (split skyhook: both). */
+/*
+ * Split skyhook (see enum ctl_law). A body moving up is pulled down by the damper only while
+ * the wheel extends, so the rebound valve takes the skyhook demand and the compression valve,
+ * which would push it further up, is soft; the reverse while it moves down.
+ */
+static void skyhook_split(const struct ctl_axle_params *ap, double v_body, double v_rel,
+			  struct ctl_setting *s)
+{
+	split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, s);
+}
+
+/*
+ * Mixed skyhook-ADD, split form (see enum ctl_law). Where the body acceleration dominates
+ * (|a_b| > alpha |v_b|) the body motion is above the crossover and the damper is set against
+ * the acceleration rather than the velocity, so the firm channel is chosen by the sign of a_b;
+ * the demand force c_sky |a_b| / alpha equals c_sky |v_b| on the switching surface.
+ */
+static void sh_add_split(const struct ctl_axle_params *ap, double v_body, double a_body,
+			 double v_rel, struct ctl_setting *s)
+{
+	double alpha = 2.0 * M_PI * ap->mix_cross_hz;
+
+	if (fabs(a_body) <= alpha * fabs(v_body))
+		split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, s);
+	else
+		split_set(ap, a_body > 0.0, ap->c_sky_ns_m * fabs(a_body) / alpha, v_rel, s);
+}
+
+/* Semi-active law: sets the channel of the current stroke direction (split laws: both). */
 static bool apply_law(const struct ctl_core *c, int i, struct ctl_setting *s)
 {
 	const struct ctl_axle_params *ap = &c->p.axle[i];
@@ -466,6 +493,10 @@ static bool apply_law(const struct ctl_core *c, int i, struct ctl_setting *s)
 		return false;
 	if (ap->law == CTL_LAW_SKYHOOK_SPLIT) {
 		skyhook_split(ap, v_body, v_rel, s);
+		return true;
+	}
+	if (ap->law == CTL_LAW_SH_ADD_SPLIT) {
+		sh_add_split(ap, v_body, a->body.accel_hp, v_rel, s);
 		return true;
 	}
 	switch ((enum ctl_law)ap->law) {
@@ -484,7 +515,8 @@ static bool apply_law(const struct ctl_core *c, int i, struct ctl_setting *s)
 			cd = d->c_max_ns_m;
 		break;
 	case CTL_LAW_NONE:
-	case CTL_LAW_SKYHOOK_SPLIT: /* handled above: it sets both channels */
+	case CTL_LAW_SKYHOOK_SPLIT: /* handled above: the split laws set both channels */
+	case CTL_LAW_SH_ADD_SPLIT:
 		return false;
 	}
 	double set = clampd(setting_of_c(d, cd), d->act_min, d->act_max);

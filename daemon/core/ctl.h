@@ -66,6 +66,15 @@ enum ctl_law {
 	 * by the stroke direction, so the command follows the body (a few Hz), not the wheel.
 	 */
 	CTL_LAW_SKYHOOK_SPLIT = 4,
+	/*
+	 * Mixed skyhook-ADD (Savaresi & Spelta) in the split form: per sample, where
+	 * |a_b| <= alpha * |v_b| (alpha = 2 pi mix_cross_hz: body motion below the crossover) it is
+	 * the split skyhook above; where the acceleration dominates (above the crossover, the
+	 * band the rider feels most) the channel that opposes the body acceleration a_b takes the
+	 * demand c_sky * |a_b| / alpha / max(|v_rel|, sky_vrel_floor_m_s) (the same force at the
+	 * switching surface, so the demand is continuous) and the other is soft.
+	 */
+	CTL_LAW_SH_ADD_SPLIT = 5,
 };
 
 /* Fail-safe state (docs/control.md has the state machine). */
@@ -239,6 +248,7 @@ struct ctl_axle_params {
 	double c_ground_ns_m; /* groundhook gain, N*s/m */
 	double sky_soft;      /* split skyhook: other channel at act_min + this, actuator units */
 	double sky_vrel_floor_m_s; /* split skyhook: |v_rel| floor of the demand, m/s, > 0 */
+	double mix_cross_hz;	   /* sh_add_split: skyhook/ADD crossover, Hz, 0.5..20 */
 	struct ctl_setting safe;   /* fail-safe setting (default medium-firm) */
 };
 

@@ -121,11 +121,12 @@ void ctl_params_default(struct ctl_params *p)
 		.leverage_ratio = 1.0,
 		.travel_mm = 70.0,
 		.damper = damper_default,
-		.law = CTL_LAW_SKYHOOK_SPLIT,
-		.c_sky_ns_m = 1500.0,
+		.law = CTL_LAW_SH_ADD_SPLIT,
+		.c_sky_ns_m = 3000.0,
 		.c_ground_ns_m = 800.0,
 		.sky_soft = 0.0,
 		.sky_vrel_floor_m_s = 0.1,
+		.mix_cross_hz = 5.0,
 	};
 	p->axle[1] = p->axle[0];
 	p->axle[1].pos = CTL_AXLE_REAR;
@@ -368,7 +369,9 @@ static int check_axles(const struct ctl_params *p, char *msg, size_t msg_len)
 		     "axle.damper.c_max_ns_m", i, d->c_max_ns_m, "must be above c_min_ns_m");
 		NEED(in_range(d->viscous_frac, 0.0, 1.0), "axle.damper.viscous_frac", i,
 		     d->viscous_frac, "must be within 0..1");
-		NEED(a->law <= CTL_LAW_SKYHOOK_SPLIT, "axle.law", i, a->law, "unknown law (0..4)");
+		NEED(a->law <= CTL_LAW_SH_ADD_SPLIT, "axle.law", i, a->law, "unknown law (0..5)");
+		NEED(a->law != CTL_LAW_SH_ADD_SPLIT || in_range(a->mix_cross_hz, 0.5, 20.0),
+		     "axle.mix_cross_hz", i, a->mix_cross_hz, "must be within 0.5..20");
 		NEED(in_range(a->sky_soft, 0.0, d->act_max - d->act_min), "axle.sky_soft", i,
 		     a->sky_soft, "must be within 0..the damper's range");
 		NEED(in_range(a->sky_vrel_floor_m_s, 0.01, 10.0), "axle.sky_vrel_floor_m_s", i,

@@ -23,7 +23,8 @@
 
 static const char *const brake_kinds[] = { "absent", "switch", "pressure", NULL };
 static const char *const stroke_kinds[] = { "wheel", "shock", NULL };
-static const char *const laws[] = { "none", "skyhook", "groundhook", "add", "skyhook_split", NULL };
+static const char *const laws[] = { "none",	     "skyhook",	     "groundhook", "add",
+				    "skyhook_split", "sh_add_split", NULL };
 static const char *const road_classes[] = { "A", "B", "C", "D", "E", "F", "G", "H", NULL };
 static const char *const id_modes[] = { "both", "alternating", "low", NULL };
 
@@ -183,6 +184,7 @@ const char *conf_in_path(unsigned int sig)
 		KDBL(struct conf, grp ".sky_soft", 0, 1000, ctl.axle[i].sky_soft),                 \
 		KDBL(struct conf, grp ".sky_vrel_floor_m_s", 0.01, 10,                             \
 		     ctl.axle[i].sky_vrel_floor_m_s),                                              \
+		KDBL(struct conf, grp ".mix_cross_hz", 0.5, 20, ctl.axle[i].mix_cross_hz),         \
 		KDBL(struct conf, grp ".damper.act_min", -1000, 1000, ctl.axle[i].damper.act_min), \
 		KDBL(struct conf, grp ".damper.act_max", -1000, 1000, ctl.axle[i].damper.act_max), \
 		KDBL(struct conf, grp ".damper.act_step", 0, 1000, ctl.axle[i].damper.act_step),   \

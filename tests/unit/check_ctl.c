@@ -215,18 +215,27 @@ static struct rig *rig_braking(double decel)
 }
 
 /* Automatic mode with a semi-active law on the front and its body acceleration. */
-static struct rig *rig_law(uint8_t law, bool continuous)
+/* A law on the front axle only; rig_law at c_sky 1500 (the gain the older hand-computed cases
+ * use), rig_law_default at ctl_params_default()'s. */
+static struct rig *rig_law_gain(uint8_t law, bool continuous, bool default_gain)
 {
 	struct rig *r = rig_new();
 
 	r->p.sig[CTL_SIG_ACCEL0].present = true;
 	r->p.axle[0].law = law;
+	if (!default_gain)
+		r->p.axle[0].c_sky_ns_m = 1500.0;
 	if (continuous)
 		r->p.axle[0].damper.act_step = 0.0;
 	rig_init(r);
 	rig_step(r);
 	rig_run(r, 200000);
 	return r;
+}
+
+static struct rig *rig_law(uint8_t law, bool continuous)
+{
+	return rig_law_gain(law, continuous, false);
 }
 
 /* ---------------------------------------------------------------------------------------- */
@@ -1059,6 +1068,85 @@ START_TEST(test_law_skyhook_split)
 }
 END_TEST
 
+/*
+ * One 2 ms step with the accelerometer at a_m_s2; returns the bias-removed acceleration the law
+ * saw, recovered from two published body velocities by the integrator's own update
+ * (v1 = v0 + (a_hp - w v0) dt, w = 2 pi body_hp_hz).
+ */
+static double accel_step(struct rig *r, double a_m_s2)
+{
+	double w = 2.0 * M_PI * r->p.body_hp_hz, dt = STROKE_US * 1e-6;
+	double v0 = r->out.axle[0].body_vel_m_s;
+
+	r->accel[0] = a_m_s2;
+	rig_run(r, STROKE_US);
+	return (r->out.axle[0].body_vel_m_s - v0) / dt + w * v0;
+}
+
+START_TEST(test_law_sh_add_split)
+{
+	struct rig *r = rig_law_gain(CTL_LAW_SH_ADD_SPLIT, true, true);
+	const struct ctl_axle_params *ap = &r->p.axle[0];
+	double alpha = 2.0 * M_PI * 5.0, a, vb;
+
+	ck_assert_double_eq(ap->c_sky_ns_m, 3000.0);
+	ck_assert_double_eq(ap->mix_cross_hz, 5.0);
+	ck_assert_double_eq(ap->sky_vrel_floor_m_s, 0.1);
+	ck_assert(r->out.axle[0].law);
+	/* body still: no demand, both channels soft */
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, 0.0, 1e-9);
+	/*
+	 * Acceleration dominates (a 1 m/s^2 step from rest: |a| ~ 1 > alpha |v_b| ~ 0.06), upward:
+	 * the rebound opposes it with c_sky |a| / alpha / floor (3000 * 1 / 31.4 / 0.1 = 955 N s/m,
+	 * about 6 clicks), compression soft.
+	 */
+	a = accel_step(r, 1.0);
+	vb = r->out.axle[0].body_vel_m_s;
+	ck_assert_double_gt(a, 0.99);
+	ck_assert_double_gt(fabs(a), alpha * fabs(vb));
+	ck_assert_double_lt(fabs(r->out.axle[0].wheel_vel_mm_s), 1.0);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, sky_setting(3000.0 * a / alpha / 0.1),
+				1e-6);
+	ck_assert_double_gt(r->out.axle[0].cmd.rebound, 5.5);
+	ck_assert_double_lt(r->out.axle[0].cmd.rebound, 6.5);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_hs, 0.0, 1e-9);
+	/*
+	 * Body still moving up (v_b > 0) but now accelerating down: skyhook would firm the
+	 * rebound; the acceleration dominates, so the compression takes the demand instead.
+	 */
+	accel_step(r, 3.0);
+	a = accel_step(r, -1.5);
+	vb = r->out.axle[0].body_vel_m_s;
+	ck_assert_double_gt(vb, 0.0);
+	ck_assert_double_lt(a, -1.4);
+	ck_assert_double_gt(fabs(a), alpha * fabs(vb));
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls,
+				sky_setting(3000.0 * fabs(a) / alpha / 0.1), 1e-6);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_hs, r->out.axle[0].cmd.comp_ls, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, 0.0, 1e-9);
+	/* a hard upward kick: the demand clips at act_max */
+	a = accel_step(r, 20.0);
+	ck_assert_double_gt(3000.0 * a / alpha / 0.1, 2500.0);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, 20.0, 1e-9);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	/*
+	 * Let the body coast up (input 0): the velocity dominates (|a_hp| = the small bias left,
+	 * alpha v_b well above it) and the law is the split skyhook, c_sky v_b / floor.
+	 */
+	accel_step(r, 0.0);
+	a = accel_step(r, 0.0);
+	vb = r->out.axle[0].body_vel_m_s;
+	ck_assert_double_gt(vb, 0.03);
+	ck_assert_double_lt(fabs(a), alpha * vb);
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.rebound, sky_setting(3000.0 * vb / 0.1), 1e-6);
+	ck_assert_double_lt(r->out.axle[0].cmd.rebound, 19.0); /* proportional, not clipped */
+	ck_assert_double_eq_tol(r->out.axle[0].cmd.comp_ls, 0.0, 1e-9);
+	free(r);
+}
+END_TEST
+
 START_TEST(test_params_sky)
 {
 	struct ctl_params p;
@@ -1073,9 +1161,22 @@ START_TEST(test_params_sky)
 	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
 	ck_assert_msg(strstr(msg, "axle.sky_soft[1] = 21"), "'%s'", msg);
 	ctl_params_default(&p);
-	p.axle[0].law = 5;
+	p.axle[0].law = 6;
 	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
-	ck_assert_msg(strstr(msg, "unknown law (0..4)"), "'%s'", msg);
+	ck_assert_msg(strstr(msg, "unknown law (0..5)"), "'%s'", msg);
+	/* the crossover is checked where the mixed law uses it, ignored by the others */
+	ctl_params_default(&p);
+	ck_assert_int_eq(p.axle[0].law, CTL_LAW_SH_ADD_SPLIT);
+	p.axle[1].mix_cross_hz = 0.4;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_msg(strstr(msg, "axle.mix_cross_hz[1] = 0.4"), "'%s'", msg);
+	p.axle[1].mix_cross_hz = 20.5;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	p.axle[1].mix_cross_hz = 20.0;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), 0);
+	p.axle[1].mix_cross_hz = 0.4;
+	p.axle[1].law = CTL_LAW_SKYHOOK_SPLIT;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), 0);
 }
 END_TEST
 
@@ -1769,6 +1870,7 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_temp_deadband_hysteresis);
 	tcase_add_test(tc, test_law_skyhook);
 	tcase_add_test(tc, test_law_skyhook_split);
+	tcase_add_test(tc, test_law_sh_add_split);
 	tcase_add_test(tc, test_params_sky);
 	tcase_add_test(tc, test_law_add_and_clip);
 	tcase_add_test(tc, test_law_groundhook);
