@@ -160,7 +160,8 @@ conf_set()
 # conf_for_bus_test: the shipped configuration with timing a User-Mode Linux guest on a busy
 # host can keep: the whole guest stalls now and then for tens of milliseconds, so strokes at
 # 25 Hz (the feeder's default rate: it shares the guest's CPU) get a 150 ms timeout and the fault-tolerant time is 250 ms (50 ms reaction), with a
-# short recovery hold and a state save every second.
+# short recovery hold and a state save every second. At 25 Hz the road-class band (7-14 Hz in
+# the shipped file) cannot be seen: it moves to 3-6 Hz, below the derivative cut-off.
 conf_for_bus_test()
 {
 	conf_for_test
@@ -172,7 +173,8 @@ conf_for_bus_test()
 		inputs.damper_front.timeout_ms=400 inputs.damper_rear.timeout_ms=400 \
 		inputs.mode_request.cycle_ms=100 inputs.mode_request.timeout_ms=600 \
 		failsafe.ftt_ms=250 failsafe.reaction_ms=50 failsafe.recover_hold_ms=200 \
-		conditioning.deriv_cutoff_hz=10 conditioning.accel_cutoff_hz=2 roughness.hp_hz=3 state_save_period_s=1
+		conditioning.deriv_cutoff_hz=10 conditioning.accel_cutoff_hz=2 roughness.hp_hz=3 roughness.lp_hz=6 \
+		state_save_period_s=1
 	"$BIN/suspd" -n -c "$T/suspd.conf" >"$T/check.out" 2>&1 || fail "test configuration: $(cat "$T/check.out")"
 }
 
