@@ -141,25 +141,6 @@ static void cansock_rx_meta(struct cansock_rx *rx, struct msghdr *msg, size_t n)
 	rx->mtu = n == CAN_MTU || n == CANFD_MTU ? n : 0;
 }
 
-int cansock_recv(int fd, struct cansock_rx *rx)
-{
-	char ctrl[CANSOCK_CTRL_LEN];
-	struct iovec iov = { .iov_base = &rx->frame, .iov_len = sizeof(rx->frame) };
-	struct msghdr msg = {
-		.msg_iov = &iov,
-		.msg_iovlen = 1,
-		.msg_control = ctrl,
-		.msg_controllen = sizeof(ctrl),
-	};
-	ssize_t n;
-
-	n = recvmsg(fd, &msg, MSG_DONTWAIT);
-	if (n < 0)
-		return errno == EWOULDBLOCK ? -EAGAIN : -errno;
-	cansock_rx_meta(rx, &msg, (size_t)n);
-	return rx->mtu ? 0 : -EMSGSIZE;
-}
-
 int cansock_recv_batch(int fd, struct cansock_rx *rx, unsigned int n)
 {
 	struct mmsghdr mm[CANSOCK_BATCH_MAX];

@@ -37,19 +37,15 @@ struct cansock_rx {
 	bool have_drops;
 };
 
-/* Reads one frame. Returns 0 on a frame of exactly CAN_MTU or CANFD_MTU bytes, -EAGAIN when
- * nothing is queued, -EMSGSIZE for a read of any other size (counted by the caller, ignored),
- * or another -errno (-ENETDOWN, -ENODEV when the interface went away). */
-int cansock_recv(int fd, struct cansock_rx *rx);
-
 /* Most frames cansock_recv_batch() reads in one call. */
 #define CANSOCK_BATCH_MAX 16
 
 /*
  * Reads up to n (at most CANSOCK_BATCH_MAX) queued frames in one system call (recvmmsg), into
  * rx[0..ret). Returns how many were read (1..n; fewer than n means the queue was empty then),
- * -EAGAIN when nothing is queued, or another -errno as cansock_recv(). Entries whose read size
- * was not CAN_MTU or CANFD_MTU have mtu 0 (the caller counts and ignores them).
+ * -EAGAIN when nothing is queued, or another -errno (-ENETDOWN, -ENODEV when the interface went
+ * away). Entries whose read size was not CAN_MTU or CANFD_MTU have mtu 0 (the caller counts and
+ * ignores them).
  */
 int cansock_recv_batch(int fd, struct cansock_rx *rx, unsigned int n);
 

@@ -59,7 +59,6 @@ static void runner_send(struct runner *r, enum conf_frame kind, const uint8_t *d
 
 static void runner_service(struct runner *r, const struct bind_svc *svc, uint64_t now_us)
 {
-	static struct adv_report rep; /* large: kept off the stack */
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
 	unsigned int n = 1;
@@ -67,14 +66,14 @@ static void runner_service(struct runner *r, const struct bind_svc *svc, uint64_
 	if (r->adv && svc->cmd <= SAG_REQ_STATUS)
 		resp = adv_service_request(r->adv, now_us, (enum sag_proc_req)svc->cmd);
 	if (r->adv)
-		adv_report(r->adv, &rep);
+		adv_report(r->adv, &r->rep);
 	/* the result of a completed procedure: one frame per axle */
 	if (resp == SAG_RESP_DONE)
 		n = r->bind->n_axles;
 	for (unsigned int axle = 0; axle < n; axle++)
 		runner_send(r, CONF_FRAME_SERVICE, data,
 			    bind_build_service(r->bind, (uint8_t)resp, svc->seq,
-					       r->adv ? &rep : NULL, axle, data),
+					       r->adv ? &r->rep : NULL, axle, data),
 			    now_us);
 }
 
@@ -154,16 +153,15 @@ static bool runner_cycle_due(const struct runner *r, enum conf_frame kind, uint6
 /* The advisory frame, kept apart from the status and counters frames. */
 static void runner_send_advice(struct runner *r, uint64_t now_us)
 {
-	static struct adv_report rep; /* large: kept off the stack */
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 
 	if (!runner_cycle_due(r, CONF_FRAME_ADVICE, &r->next_advice_us, now_us))
 		return;
 	if (r->adv)
-		adv_report(r->adv, &rep);
+		adv_report(r->adv, &r->rep);
 	/* one page per period, in turn (bind_build_advice) */
 	runner_send(r, CONF_FRAME_ADVICE, data,
-		    bind_build_advice(r->bind, &r->out, r->adv ? &rep : NULL, data), now_us);
+		    bind_build_advice(r->bind, &r->out, r->adv ? &r->rep : NULL, data), now_us);
 }
 
 static void runner_send_periodic(struct runner *r, uint64_t now_us)

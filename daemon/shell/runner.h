@@ -74,6 +74,7 @@ struct runner {
 	const struct conf *conf;
 	struct bind *bind;
 	struct adv_state *adv; /* NULL: no advisory */
+	struct adv_report rep; /* scratch: the report behind service and advice frames */
 	runner_send_fn send;
 	void *send_ctx;
 
