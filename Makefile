@@ -4,12 +4,14 @@
 #
 # Sources are discovered by directory, so a new module needs no edit here:
 #   daemon/dbc/*.c          -> lib libsuspd_dbc.a    (pure ring: DBC engine)
-#   daemon/core/*.c         -> lib libsuspd_core.a   (pure ring: control core, advisory, checks)
+#   daemon/core/*.c         -> lib libsuspd_core.a   (pure ring: control core)
+#   daemon/adv/*.c          -> lib libsuspd_adv.a    (pure ring: spring models, sag, advisory)
+#   daemon/map/*.c          -> lib libsuspd_map.a    (pure ring: DBC <-> core mapping, schedule)
 #   daemon/shell/*.c        -> lib libsuspd_shell.a  (I/O shell)
 #   daemon/tools/*.c        -> lib libsuspd_tools.a  (front ends of the tools)
-#   vcan-scripts/sim/*.c    -> lib libsuspd_sim.a    (scooter simulator)
+#   sim/*.c                 -> lib libsuspd_sim.a    (scooter simulator)
 #   any *_main.c            -> a program named after it, '_' -> '-' (suspd_dbc_main.c -> suspd-dbc)
-#   tests/unit/check_*.c    -> one Check program per module
+#   tests/unit/check_*.c, sim/tests/check_*.c -> one Check program per module
 #   tests/bench/bench_*.c   -> benchmarks run by 'make bench'
 #   tests/fuzz/fuzz_*.c     -> libFuzzer targets (clang) run by 'make fuzz'
 # Only the *_main.c files stay out of the test programs.
@@ -86,7 +88,7 @@ PKG_LIBS = $(shell $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null)
 CHECK_CFLAGS = $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
 CHECK_LIBS = $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
 
-INCLUDES := -Idaemon -Ivcan-scripts
+INCLUDES := -Idaemon -I.
 BASE_CFLAGS := -std=c17 -D_DEFAULT_SOURCE -D_GNU_SOURCE $(OPT) $(WARN) $(HARDEN_CFLAGS) \
 	$(SAN_FLAGS) $(INCLUDES) -MMD -MP
 # The user's CFLAGS and LDFLAGS come last so they can override ours.
@@ -100,11 +102,13 @@ objs = $(patsubst %.c,$(B)/obj/%.o,$(1))
 
 DBC_SRCS := $(call lib_srcs,$(wildcard daemon/dbc/*.c))
 CORE_SRCS := $(call lib_srcs,$(wildcard daemon/core/*.c))
+ADV_SRCS := $(call lib_srcs,$(wildcard daemon/adv/*.c))
+MAP_SRCS := $(call lib_srcs,$(wildcard daemon/map/*.c))
 SHELL_SRCS := $(call lib_srcs,$(wildcard daemon/shell/*.c))
 TOOLS_SRCS := $(call lib_srcs,$(wildcard daemon/tools/*.c))
-SIM_SRCS := $(call lib_srcs,$(wildcard vcan-scripts/sim/*.c))
-MAIN_SRCS := $(call main_srcs,$(wildcard daemon/*/*.c vcan-scripts/sim/*.c))
-UNIT_SRCS := $(wildcard tests/unit/check_*.c)
+SIM_SRCS := $(call lib_srcs,$(wildcard sim/*.c))
+MAIN_SRCS := $(call main_srcs,$(wildcard daemon/*/*.c sim/*.c))
+UNIT_SRCS := $(wildcard tests/unit/check_*.c sim/tests/check_*.c)
 BENCH_SRCS := $(wildcard tests/bench/bench_*.c)
 # Helper programs of the benchmarks (e.g. the minimal receive-and-send floor): built, not run.
 BENCH_TOOL_SRCS := $(wildcard tests/bench/tools/*.c)
@@ -112,16 +116,18 @@ FUZZ_SRCS := $(wildcard tests/fuzz/fuzz_*.c)
 
 LIB_DBC := $(B)/lib/libsuspd_dbc.a
 LIB_CORE := $(B)/lib/libsuspd_core.a
+LIB_ADV := $(B)/lib/libsuspd_adv.a
+LIB_MAP := $(B)/lib/libsuspd_map.a
 LIB_SHELL := $(B)/lib/libsuspd_shell.a
 LIB_TOOLS := $(B)/lib/libsuspd_tools.a
 LIB_SIM := $(B)/lib/libsuspd_sim.a
 # Link order: users before what they use.
-LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_CORE) $(LIB_DBC)
-PURE_LIBS := $(LIB_DBC) $(LIB_CORE)
+LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC)
+PURE_LIBS := $(LIB_DBC) $(LIB_CORE) $(LIB_ADV)
 
 bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
-UNIT_PROGS := $(patsubst tests/unit/%.c,$(B)/tests/%,$(UNIT_SRCS))
+UNIT_PROGS := $(foreach u,$(UNIT_SRCS),$(B)/tests/$(basename $(notdir $(u))))
 BENCH_PROGS := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
 BENCH_TOOLS := $(patsubst tests/bench/tools/%.c,$(B)/bench/tools/%,$(BENCH_TOOL_SRCS))
 
@@ -137,6 +143,14 @@ $(B)/obj/daemon/core/%.o: daemon/core/%.c
 	@mkdir -p $(@D)
 	$(CC) $(PURE_CFLAGS) -c -o $@ $<
 
+$(B)/obj/daemon/adv/%.o: daemon/adv/%.c
+	@mkdir -p $(@D)
+	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+
+$(B)/obj/daemon/map/%.o: daemon/map/%.c
+	@mkdir -p $(@D)
+	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+
 $(B)/obj/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
@@ -149,6 +163,8 @@ $(1): $(call objs,$(2))
 endef
 $(eval $(call make_lib,$(LIB_DBC),$(DBC_SRCS)))
 $(eval $(call make_lib,$(LIB_CORE),$(CORE_SRCS)))
+$(eval $(call make_lib,$(LIB_ADV),$(ADV_SRCS)))
+$(eval $(call make_lib,$(LIB_MAP),$(MAP_SRCS)))
 $(eval $(call make_lib,$(LIB_SHELL),$(SHELL_SRCS)))
 $(eval $(call make_lib,$(LIB_TOOLS),$(TOOLS_SRCS)))
 $(eval $(call make_lib,$(LIB_SIM),$(SIM_SRCS)))
@@ -165,6 +181,10 @@ $(B)/bin/$(call bin_name,$(1)): $(call objs,$(1)) $(LIBS_ALL)
 	$$(CC) $$(ALL_LDFLAGS) -o $$@ $$< $(LIBS_ALL) $$(PKG_LIBS) -lm
 endef
 $(foreach m,$(MAIN_SRCS),$(eval $(call make_prog,$(m))))
+
+$(B)/tests/check_sim_%: $(B)/obj/sim/tests/check_sim_%.o $(LIBS_ALL)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
 
 $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
@@ -236,7 +256,7 @@ RIDE_BENCH_ARGS ?=
 RIDE_E2E ?= 1
 .PHONY: ride-bench truth
 ride-bench: $(PROGS)
-	@if [ '$(RIDE_E2E)' = 1 ]; then B='$(B)' vcan-scripts/sim/ride-e2e || \
+	@if [ '$(RIDE_E2E)' = 1 ]; then B='$(B)' sim/ride-e2e || \
 		echo "ride-e2e: exit $$? (see above; the matrix below is offline)"; fi
 	@rc=0; $(B)/bin/scooter-sim truth $(TRUTH_ARGS) || rc=$$?; \
 	$(B)/bin/scooter-sim ride-bench $(RIDE_BENCH_ARGS) || rc=$$?; exit $$rc

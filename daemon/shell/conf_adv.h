@@ -6,7 +6,7 @@
  * units (mm, N/mm, bar, cm^3, mm^2, kN, ms) to the advisory's SI, the cross-field checks
  * against the rest of the file (wheel travel and leverage ratio of vehicle.front/rear, vehicle
  * mass and geometry) and the final adv_params_check(). The physics and the field checks of the
- * result are the pure ring's (core/adv, core/sag, core/spring). docs/configuration.md
+ * result are the pure ring's (adv/adv, adv/sag, adv/spring). docs/configuration.md
  * documents every key.
  */
 #ifndef SUSPD_CONF_ADV_H
@@ -14,7 +14,7 @@
 
 #include <libconfig.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
 
 struct conf_ctx;

@@ -16,7 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "shell/conf.h"
+#include "map/conf.h"
 
 enum conf_type {
 	CONF_T_STR,

@@ -30,16 +30,16 @@
 #include <unistd.h>
 #include <linux/can/error.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
 #include "core/statefile.h"
-#include "shell/bind.h"
+#include "map/map.h"
 #include "shell/cansock.h"
 #include "shell/clock.h"
-#include "shell/conf.h"
+#include "shell/conf_load.h"
 #include "shell/log.h"
 #include "shell/notify.h"
-#include "shell/runner.h"
+#include "map/runner.h"
 #include "shell/state.h"
 
 #define SUSPD_PASSIVE_HOLD_US 1000000u /* error passive/warning clears after this long */
@@ -61,7 +61,7 @@ struct suspd_src {
 /* Everything a reload replaces. */
 struct suspd_cfg {
 	struct conf conf;
-	struct bind bind;
+	struct map map;
 };
 
 struct suspd {
@@ -118,9 +118,9 @@ static struct conf *suspd_conf(struct suspd *d)
 	return &d->cfg[d->cur].conf;
 }
 
-static struct bind *suspd_bind(struct suspd *d)
+static struct map *suspd_bind(struct suspd *d)
 {
-	return &d->cfg[d->cur].bind;
+	return &d->cfg[d->cur].map;
 }
 
 static void suspd_usage(FILE *f)
@@ -174,8 +174,8 @@ static int suspd_arm_abs(int fd, uint64_t first_us, uint64_t period_us)
 
 static int suspd_can_open(struct suspd *d)
 {
-	struct bind *b = suspd_bind(d);
-	struct can_filter filters[BIND_MAX_RX];
+	struct map *b = suspd_bind(d);
+	struct can_filter filters[MAP_MAX_RX];
 	/* FD frames are received even on a classic matrix, to count and ignore them. */
 	struct cansock_opts opts = {
 		.fd_frames = true,
@@ -630,7 +630,7 @@ static int suspd_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors
 		return r;
 	if (d->ifname_override)
 		snprintf(c->conf.interface, sizeof(c->conf.interface), "%s", d->ifname_override);
-	return bind_load(&c->conf, &c->bind, errs);
+	return map_load(&c->conf, &c->map, errs);
 }
 
 /* The core and the schedule for the current configuration, first tick one period after now.
@@ -678,7 +678,7 @@ static void suspd_reload(struct suspd *d)
 			line += len + (line[len] == '\n');
 		}
 		snprintf(first, sizeof(first), "%.*s", (int)(n < 150 ? n : 150), errs.text);
-		bind_free(&d->cfg[slot].bind);
+		map_free(&d->cfg[slot].map);
 		d->status[0] = '\0';
 		suspd_set_status(d,
 				 "reload refused (%u error%s, the previous configuration runs): %s",
@@ -690,7 +690,7 @@ static void suspd_reload(struct suspd *d)
 	if (d->run.have_out)
 		d->odo_base_m += d->run.out.distance_m;
 	d->cur = slot;
-	bind_free(&d->cfg[old].bind);
+	map_free(&d->cfg[old].map);
 	suspd_reload_adv(d);
 	suspd_can_close(d);
 	r = suspd_can_open(d);
@@ -778,12 +778,12 @@ static int suspd_loop(struct suspd *d)
 /* SIGTERM: the damper gets the safe setting before we go. */
 static void suspd_send_safe(struct suspd *d)
 {
-	struct bind *b = suspd_bind(d);
+	struct map *b = suspd_bind(d);
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 	uint8_t mode = d->run.have_out ? d->run.out.mode_sel : suspd_conf(d)->ctl.default_mode;
 
 	if (suspd_send(d, CONF_FRAME_COMMAND, b->tx[CONF_FRAME_COMMAND].msg, data,
-		       bind_build_safe_command(b, mode, data), clock_now_us()) == 0)
+		       map_build_safe_command(b, mode, data), clock_now_us()) == 0)
 		d->run.cnt.tx_frames++;
 }
 
@@ -944,7 +944,7 @@ int suspd_main(int argc, char **argv)
 	}
 	if (check_only) {
 		printf("configuration OK\n");
-		bind_free(suspd_bind(&d));
+		map_free(suspd_bind(&d));
 		return 0;
 	}
 	r = suspd_setup_state(&d);
@@ -1005,14 +1005,14 @@ int suspd_main(int argc, char **argv)
 		 (unsigned long long)d.run.cnt.tx_frames, (unsigned long long)d.run.cnt.tx_dropped,
 		 (unsigned long long)d.run.cnt.steps, (unsigned long long)d.tick_overruns);
 	suspd_close_fds(&d);
-	bind_free(suspd_bind(&d));
+	map_free(suspd_bind(&d));
 	free(d.adv_buf);
 	free(d.file_buf);
 	return r < 0 ? 1 : 0;
 
 out_fail:
 	suspd_close_fds(&d);
-	bind_free(suspd_bind(&d));
+	map_free(suspd_bind(&d));
 	free(d.adv_buf);
 	free(d.file_buf);
 	return 1;

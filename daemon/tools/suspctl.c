@@ -15,8 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/sag.h"
-#include "core/spring.h"
+#include "adv/sag.h"
+#include "adv/spring.h"
 #include "tools/suspctl_internal.h"
 
 struct suspctl_cmd {

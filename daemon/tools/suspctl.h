@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * suspctl: the field engineers' tool. Subcommands over the pure advisory modules
- * (core/sag, core/spring): sag from L1/L2/L3, spring rate to ride frequency and static
+ * (adv/sag, adv/spring): sag from L1/L2/L3, spring rate to ride frequency and static
  * deflection, wheel rate from spring rate and leverage; and over the daemon's own
  * configuration loader, DBC binding and core: "advise" (the sag advice the daemon gives for a
  * configuration and a measured sag) and "replay" (a candump -L ride log through the daemon's
@@ -9,7 +9,7 @@
  * --json, JSON whose keys name their SI-derived units (sag_mm, sag_pct, f_n_hz).
  *
  * Owns argument parsing, the offline schedule of replay and output formatting only; the
- * physics is in core/, the decoding and encoding in shell/bind.
+ * physics is in core/, the decoding and encoding in map/map.
  */
 #ifndef SUSPD_SUSPCTL_H
 #define SUSPD_SUSPCTL_H
@@ -17,7 +17,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 
 /*
  * Run suspctl with argv[0..argc-1] (argv[0] is the program name), writing results to out and

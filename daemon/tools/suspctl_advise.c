@@ -1,13 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * suspctl advise: the sag advice the daemon gives for a configuration and a measured sag.
- * Loads the configuration and its DBC the way suspd does (conf_load, bind_load; errors
+ * Loads the configuration and its DBC the way suspd does (conf_load, map_load; errors
  * printed as the daemon prints them, exit 1), takes the advisory parameters the daemon runs
- * with (suspctl_adv_params) and prints core/sag's sag_advise() for one axle with every number
+ * with (suspctl_adv_params) and prints adv/sag's sag_advise() for one axle with every number
  * behind it: sag against the band, sprung load, wheel rate and ride frequency against their
  * band, the preload (pressure, hydraulic preload) change and the adjuster's range, and on a
  * spring swap the rate needed for the band middle and edges and the nearest listed spring.
- * Owns the formatting only; the physics is core/sag and core/spring.
+ * Owns the formatting only; the physics is adv/sag and adv/spring.
  */
 #include "tools/suspctl.h"
 
@@ -16,8 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "shell/bind.h"
-#include "shell/conf.h"
+#include "map/map.h"
+#include "shell/conf_load.h"
 #include "tools/suspctl_internal.h"
 
 bool suspctl_adv_params(const struct conf *c, struct adv_params *ret)
@@ -29,7 +29,7 @@ bool suspctl_adv_params(const struct conf *c, struct adv_params *ret)
 }
 
 int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *ret_conf,
-			struct bind *ret_bind)
+			struct map *ret_bind)
 {
 	static struct conf_errors errs;
 	int r;
@@ -37,7 +37,7 @@ int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *re
 	memset(&errs, 0, sizeof(errs));
 	r = conf_load(file, ret_conf, &errs);
 	if (r == 0)
-		r = bind_load(ret_conf, ret_bind, &errs);
+		r = map_load(ret_conf, ret_bind, &errs);
 	if (r == 0)
 		return 0;
 	if (errs.len)
@@ -377,7 +377,7 @@ int suspctl_advise_print(const struct suspctl_advise_req *q, bool json, FILE *ou
 int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv)
 {
 	static struct conf conf;
-	static struct bind bind;
+	static struct map map;
 	const char *file = NULL, *axle_name = "front", *style_name = NULL;
 	double sag_mm = 0;
 	struct suspctl_opt opts[] = {
@@ -403,9 +403,9 @@ int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv)
 	if (style_name && sag_style_parse(style_name, &style))
 		return suspctl_usage_error(c, "--style: '%s' is not one of street, race, heavy",
 					   style_name);
-	if (suspctl_load_config(c, file, &conf, &bind))
+	if (suspctl_load_config(c, file, &conf, &map))
 		return 1;
-	bind_free(&bind);
+	map_free(&map);
 	q.from_conf = suspctl_adv_params(&conf, &p);
 	q.axle = axle;
 	q.style = style_name ? style : p.style;

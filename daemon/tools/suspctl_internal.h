@@ -11,9 +11,9 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "core/adv.h"
-#include "shell/bind.h"
-#include "shell/conf.h"
+#include "adv/adv.h"
+#include "map/map.h"
+#include "shell/conf_load.h"
 
 #define EXIT_USAGE 2
 
@@ -60,12 +60,12 @@ void suspctl_json_bool(FILE *f, const char *key, bool v, bool last);
 int suspctl_finish(struct suspctl_ctx *c);
 
 /*
- * Loads a configuration and its DBC as suspd does (conf_load, then bind_load). Returns 0, or 1
+ * Loads a configuration and its DBC as suspd does (conf_load, then map_load). Returns 0, or 1
  * after printing the errors as suspd prints them ("file:line: message" lines) and a count.
- * Release *ret_bind with bind_free().
+ * Release *ret_bind with map_free().
  */
 int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *ret_conf,
-			struct bind *ret_bind);
+			struct map *ret_bind);
 
 /* The advisory parameters suspd runs with for configuration c. Returns true when they come
  * from its advisory group, false for the built-in defaults (fitted to the vehicle's travels). */

@@ -2,8 +2,8 @@
 /*
  * suspctl replay: a candump -L ride log through the daemon's receive -> core -> send path,
  * offline. The configuration and DBC are loaded as suspd loads them; each frame goes through
- * shell/bind (bind_rx_find, bind_rx_apply with its E2E check) at its log time as the receive
- * time. The schedule is the daemon's own module, shell/runner (suspd runs it on the bus): each
+ * map/map (map_rx_find, map_rx_apply with its E2E check) at its log time as the receive
+ * time. The schedule is the daemon's own module, map/runner (suspd runs it on the bus): each
  * frame goes through runner_frame(), a stroke frame steps the core at once, the command tick and
  * the deadlines the core asks for between ticks step it at their times, and the frames the
  * runner sends are printed as candump -L lines on the log's time base; the advisory is fed as
@@ -25,12 +25,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
 #include "core/statefile.h"
-#include "shell/bind.h"
-#include "shell/conf.h"
-#include "shell/runner.h"
+#include "map/map.h"
+#include "shell/conf_load.h"
+#include "map/runner.h"
 #include "tools/dbc_tool.h"
 #include "tools/suspctl_internal.h"
 
@@ -53,7 +53,7 @@ struct rp {
 	bool print_frames, all_frames;
 
 	struct conf conf;
-	struct bind bind;
+	struct map map;
 	struct runner run;
 	struct adv_state adv;
 	bool adv_on;
@@ -533,12 +533,12 @@ static int rp_setup(struct rp *r, const char *config)
 {
 	struct adv_params ap;
 
-	if (suspctl_load_config(r->c, config, &r->conf, &r->bind))
+	if (suspctl_load_config(r->c, config, &r->conf, &r->map))
 		return 1;
 	/* suspd_setup_state, then suspd_core_init (the log's first frame is at RP_BASE_US) */
 	(void)suspctl_adv_params(&r->conf, &ap);
 	r->adv_on = adv_init(&r->adv, &ap) == 0;
-	if (runner_init(&r->run, &r->conf, &r->bind, r->adv_on ? &r->adv : NULL, rp_emit, r,
+	if (runner_init(&r->run, &r->conf, &r->map, r->adv_on ? &r->adv : NULL, rp_emit, r,
 			RP_BASE_US) < 0) {
 		fprintf(r->c->err, "suspctl: replay: control core refused the parameters\n");
 		return 1;
@@ -627,7 +627,7 @@ int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv)
 		rp_print_text(r, rep);
 	rc = suspctl_finish(c);
 out_bind:
-	bind_free(&r->bind);
+	map_free(&r->map);
 out_close:
 	if (in != stdin)
 		fclose(in);

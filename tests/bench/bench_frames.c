@@ -1,13 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * bench_frames: the daemon's per-frame work in one process, without the bus. Loads the shipped
- * configuration and DBC exactly as suspd does (conf_load, bind_load, ctl_init), builds 3 s of
+ * configuration and DBC exactly as suspd does (conf_load, map_load, ctl_init), builds 3 s of
  * the vehicle's frames in memory with the simulator's sim_frames (every message of
  * dbc/suspension.dbc at its GenMsgCycleTime, E2E-protected where configured; 3 s makes every
  * protected message a multiple of 15 frames, so the replay never breaks an E2E counter
  * sequence), then replays them with time advancing through the daemon's own schedule,
- * shell/runner: each frame goes through runner_frame (bind_rx_find, bind_rx_apply: decode, E2E
- * check), a stroke frame steps the core at once (runner_step: ctl_step, bind_build_command when
+ * map/runner: each frame goes through runner_frame (map_rx_find, map_rx_apply: decode, E2E
+ * check), a stroke frame steps the core at once (runner_step: ctl_step, map_build_command when
  * the core says a command is due, status, counters and advice at their cycles, the advisory
  * feed), the 10 ms tick and the deadlines between ticks step it at their times. The frames the
  * runner sends are counted, not sent. Prints
@@ -25,12 +25,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
 #include "dbc/dbc.h"
-#include "shell/bind.h"
-#include "shell/conf.h"
-#include "shell/runner.h"
+#include "map/map.h"
+#include "shell/conf_load.h"
+#include "map/runner.h"
 #include "sim/sim_frames.h"
 
 #define CONF_PATH  "config/suspd.conf"
@@ -47,7 +47,7 @@ struct rec_frame {
 
 struct bench {
 	struct conf conf;
-	struct bind bind;
+	struct map map;
 	struct conf_errors errs;
 	struct adv_state adv;
 	struct runner run;
@@ -95,7 +95,7 @@ static int record(struct bench *b)
 	size_t len;
 
 	memset(&err, 0, sizeof(err));
-	if (sim_frames_init(&sf, b->bind.db, &err) < 0) {
+	if (sim_frames_init(&sf, b->map.db, &err) < 0) {
 		fprintf(stderr, "bench_frames: sim_frames_init: %s\n", err.msg);
 		return -1;
 	}
@@ -166,7 +166,7 @@ static int setup(struct bench *b)
 	int r = conf_load(CONF_PATH, &b->conf, &b->errs);
 
 	if (r == 0)
-		r = bind_load(&b->conf, &b->bind, &b->errs);
+		r = map_load(&b->conf, &b->map, &b->errs);
 	if (r < 0) {
 		fprintf(stderr, "bench_frames: %s: %s", CONF_PATH, b->errs.text);
 		return -1;
@@ -175,7 +175,7 @@ static int setup(struct bench *b)
 
 	b->base_us = 1000000;
 	if (adv_init(&b->adv, &ap) < 0 ||
-	    runner_init(&b->run, &b->conf, &b->bind, &b->adv, count_sent, b, b->base_us) < 0 ||
+	    runner_init(&b->run, &b->conf, &b->map, &b->adv, count_sent, b, b->base_us) < 0 ||
 	    record(b) < 0) {
 		fprintf(stderr, "bench_frames: set-up failed\n");
 		return -1;
@@ -216,8 +216,8 @@ static int timed(struct bench *b)
 	}
 	m1 = mallinfo2();
 	qsort(fps, RUNS, sizeof(fps[0]), cmp_double);
-	printf("frames through shell/runner (bind_rx_apply -> ctl_step on stroke frames, the 10 ms "
-	       "tick and deadlines -> bind_build_* and the advisory feed), shipped config, "
+	printf("frames through map/runner (map_rx_apply -> ctl_step on stroke frames, the 10 ms "
+	       "tick and deadlines -> map_build_* and the advisory feed), shipped config, "
 	       "%zu-frame recording replayed:\n",
 	       b->n_fr);
 	printf("  %.0f frames/s best, %.0f frames/s median of %d runs of %lu frames (one core; "
@@ -257,6 +257,6 @@ int main(int argc, char **argv)
 		fprintf(stderr, "usage: bench_frames [--count N]\n");
 		rc = 2;
 	}
-	bind_free(&b.bind);
+	map_free(&b.map);
 	return rc;
 }

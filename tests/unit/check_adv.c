@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Unit tests of core/adv: parameters, the facade over samples (sag advice, diagnostics, the
+ * Unit tests of adv/adv: parameters, the facade over samples (sag advice, diagnostics, the
  * guided procedure), the text renderings, and the state serialisation (round trip, layout,
  * corrupt, truncated, other version, other configuration).
  */
-#include "core/adv.h"
-#include "core/adv_text.h"
+#include "adv/adv.h"
+#include "adv/adv_text.h"
 
 #include <check.h>
 #include <errno.h>

@@ -12,13 +12,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/adv.h"
-#include "shell/bind.h"
+#include "adv/adv.h"
+#include "map/map.h"
 #include "shell/cansock.h"
-#include "shell/conf.h"
+#include "shell/conf_load.h"
 
 static struct conf conf_buf;
-static struct bind bind_buf;
+static struct map map_buf;
 
 static const char *data_dir(void)
 {
@@ -32,8 +32,8 @@ static void fixture(const char *name, char *path, size_t len)
 	snprintf(path, len, "%s/conf/%s", data_dir(), name);
 }
 
-/* conf_load then bind_load, as "suspd -n" does. */
-static int load_all(const char *path, struct conf *c, struct bind *b, struct conf_errors *e)
+/* conf_load then map_load, as "suspd -n" does. */
+static int load_all(const char *path, struct conf *c, struct map *b, struct conf_errors *e)
 {
 	int r;
 
@@ -41,7 +41,7 @@ static int load_all(const char *path, struct conf *c, struct bind *b, struct con
 	r = conf_load(path, c, e);
 	if (r < 0)
 		return r;
-	return bind_load(c, b, e);
+	return map_load(c, b, e);
 }
 
 START_TEST(test_shipped_config_loads)
@@ -49,7 +49,7 @@ START_TEST(test_shipped_config_loads)
 	struct conf_errors e;
 
 	unsetenv("STATE_DIRECTORY");
-	ck_assert_int_eq(load_all("config/suspd.conf", &conf_buf, &bind_buf, &e), 0);
+	ck_assert_int_eq(load_all("config/suspd.conf", &conf_buf, &map_buf, &e), 0);
 	ck_assert_msg(e.count == 0, "%s", e.text);
 	ck_assert_str_eq(conf_buf.interface, "vcan0");
 	ck_assert_str_eq(conf_buf.dbc_path, "config/../dbc/suspension.dbc");
@@ -69,16 +69,16 @@ START_TEST(test_shipped_config_loads)
 	ck_assert(conf_buf.ctl.sig[CTL_SIG_ACCEL1].present);
 	ck_assert_uint_eq(conf_buf.ctl.brake_kind, CTL_BRAKE_SWITCH);
 	/* Every input message that has E2E in the file is checked; the command is protected. */
-	ck_assert_ptr_nonnull(bind_rx_find(&bind_buf, 0x100, false));
-	ck_assert(bind_rx_find(&bind_buf, 0x100, false)->has_e2e);
-	ck_assert(bind_rx_find(&bind_buf, 0x100, false)->has_stroke);
-	ck_assert(!bind_rx_find(&bind_buf, 0x121, false)->has_e2e);
-	ck_assert_ptr_null(bind_rx_find(&bind_buf, 0x200, false));
-	ck_assert(bind_buf.tx[CONF_FRAME_COMMAND].has_e2e);
-	ck_assert_uint_eq(bind_buf.tx[CONF_FRAME_COMMAND].cycle_us, 10000);
-	ck_assert_uint_eq(bind_buf.tx[CONF_FRAME_STATUS].cycle_us, 100000);
-	ck_assert(!bind_buf.need_fd);
-	bind_free(&bind_buf);
+	ck_assert_ptr_nonnull(map_rx_find(&map_buf, 0x100, false));
+	ck_assert(map_rx_find(&map_buf, 0x100, false)->has_e2e);
+	ck_assert(map_rx_find(&map_buf, 0x100, false)->has_stroke);
+	ck_assert(!map_rx_find(&map_buf, 0x121, false)->has_e2e);
+	ck_assert_ptr_null(map_rx_find(&map_buf, 0x200, false));
+	ck_assert(map_buf.tx[CONF_FRAME_COMMAND].has_e2e);
+	ck_assert_uint_eq(map_buf.tx[CONF_FRAME_COMMAND].cycle_us, 10000);
+	ck_assert_uint_eq(map_buf.tx[CONF_FRAME_STATUS].cycle_us, 100000);
+	ck_assert(!map_buf.need_fd);
+	map_free(&map_buf);
 }
 END_TEST
 
@@ -89,7 +89,7 @@ START_TEST(test_minimal_defaults)
 
 	unsetenv("STATE_DIRECTORY");
 	fixture("good-minimal.conf", path, sizeof(path));
-	ck_assert_int_eq(load_all(path, &conf_buf, &bind_buf, &e), 0);
+	ck_assert_int_eq(load_all(path, &conf_buf, &map_buf, &e), 0);
 	ck_assert_str_eq(conf_buf.node, "SUSPD");
 	ck_assert_uint_eq(conf_buf.state_save_period_s, 60);
 	ck_assert_uint_eq(conf_buf.can_reopen_us, 500000);
@@ -100,9 +100,9 @@ START_TEST(test_minimal_defaults)
 	ck_assert(!conf_buf.ctl.sig[CTL_SIG_BRAKE].present);
 	ck_assert_uint_eq(conf_buf.ctl.brake_kind, CTL_BRAKE_ABSENT);
 	ck_assert(!conf_buf.ctl.sig[CTL_SIG_TEMP0].present);
-	ck_assert_ptr_null(bind_buf.tx[CONF_FRAME_STATUS].msg);
-	ck_assert(!bind_rx_find(&bind_buf, 0x100, false)->has_e2e);
-	bind_free(&bind_buf);
+	ck_assert_ptr_null(map_buf.tx[CONF_FRAME_STATUS].msg);
+	ck_assert(!map_rx_find(&map_buf, 0x100, false)->has_e2e);
+	map_free(&map_buf);
 }
 END_TEST
 
@@ -199,14 +199,14 @@ START_TEST(test_bad_files)
 
 	fixture(bc->file, path, sizeof(path));
 	memset(&conf_buf, 0x5a, sizeof(conf_buf));
-	memset(&bind_buf, 0x5a, sizeof(bind_buf));
-	r = load_all(path, &conf_buf, &bind_buf, &e);
+	memset(&map_buf, 0x5a, sizeof(map_buf));
+	r = load_all(path, &conf_buf, &map_buf, &e);
 	ck_assert_msg(r < 0, "%s: accepted", bc->file);
 	ck_assert_uint_ge(e.count, 1);
 	snprintf(want, sizeof(want), "/conf/%s%s", bc->where, bc->expect);
 	ck_assert_msg(strstr(e.text, want), "%s: wanted '%s', got '%s'", bc->file, want, e.text);
 	/* Nothing is written on failure. */
-	ck_assert_uint_eq((unsigned char)bind_buf.n_axles, 0x5a);
+	ck_assert_uint_eq((unsigned char)map_buf.n_axles, 0x5a);
 }
 END_TEST
 
@@ -276,7 +276,7 @@ START_TEST(test_adv_shipped)
 {
 	const struct adv_params *p = &conf_buf.adv;
 
-	/* the simulated escooter (vcan-scripts/sim/sim_vehicle.c); check_suspctl compares the two */
+	/* the simulated escooter (sim/sim_vehicle.c); check_suspctl compares the two */
 	load_ok("config/suspd.conf");
 	ck_assert(conf_buf.adv_given);
 	ck_assert_int_eq(p->style, SAG_STYLE_STREET);
@@ -446,8 +446,8 @@ START_TEST(test_bad_adv_files)
 	ck_assert_int_eq(strncmp(line, tag, strlen(tag)), 0);
 	line[strcspn(line, "\n")] = '\0';
 	snprintf(want, sizeof(want), "%s:%s", path, line + strlen(tag));
-	/* conf_load then bind_load, as "suspd -n" does */
-	ck_assert_int_eq(load_all(path, &conf_buf, &bind_buf, &e), -EINVAL);
+	/* conf_load then map_load, as "suspd -n" does */
+	ck_assert_int_eq(load_all(path, &conf_buf, &map_buf, &e), -EINVAL);
 	ck_assert_msg(strstr(e.text, want) != NULL, "got '%s', want '%s'", e.text, want);
 	ck_assert_uint_eq(e.count, 1);
 }

@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Unit tests of core/diag: the brake-dive and viscosity formulas, histograms and quantiles,
+ * Unit tests of adv/diag: the brake-dive and viscosity formulas, histograms and quantiles,
  * and every rule firing and not firing at its thresholds, on synthetic rides at 100 Hz.
  */
-#include "core/diag.h"
-#include "core/spring.h"
+#include "adv/diag.h"
+#include "adv/spring.h"
 
 #include <check.h>
 #include <errno.h>

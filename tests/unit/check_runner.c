@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Unit tests of shell/runner, the schedule shared by suspd and suspctl replay, over the shipped
+ * Unit tests of map/runner, the schedule shared by suspd and suspctl replay, over the shipped
  * configuration and DBC with time passed as numbers: what a received frame does (applied,
  * stroke, ignored for each reason, error), that a stroke step sends the command only when the
  * core says it is due unless failsafe.command_on_stroke is set (then after every stroke step),
@@ -15,7 +15,8 @@
 #include <unistd.h>
 
 #include "core/e2e.h"
-#include "shell/runner.h"
+#include "map/runner.h"
+#include "shell/conf_load.h"
 
 #define T0_US 1000000ull
 
@@ -27,7 +28,7 @@ struct sent {
 };
 
 static struct conf conf_buf;
-static struct bind b;
+static struct map b;
 static struct runner run;
 static struct sent sent;
 static struct adv_state adv;
@@ -51,7 +52,7 @@ static void load(const char *file)
 
 	memset(&e, 0, sizeof(e));
 	ck_assert_msg(conf_load(file, &conf_buf, &e) == 0, "%s", e.text);
-	ck_assert_msg(bind_load(&conf_buf, &b, &e) == 0, "%s", e.text);
+	ck_assert_msg(map_load(&conf_buf, &b, &e) == 0, "%s", e.text);
 }
 
 static void start(bool with_adv)
@@ -72,14 +73,14 @@ static void setup(void)
 
 static void teardown(void)
 {
-	bind_free(&b);
+	map_free(&b);
 }
 
 /* A front stroke frame (E2E protected, travel in 0.01 mm, little-endian) at t_us; returns what
  * runner_frame said. The counter advances in *counter. */
 static enum runner_rx stroke_f(double mm, uint8_t *counter, uint64_t t_us)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x100, false);
+	struct map_rx_msg *rm = map_rx_find(&b, 0x100, false);
 	unsigned int raw = (unsigned int)(mm / 0.01 + 0.5);
 	uint8_t p[4] = { 0, 0, (uint8_t)raw, (uint8_t)(raw >> 8) };
 	struct runner_frame f = { .id = 0x100, .data = p, .len = sizeof(p) };
@@ -267,7 +268,7 @@ END_TEST
  * core's into the base and keeps the counters. */
 START_TEST(test_counters_restart)
 {
-	struct bind_counters c;
+	struct map_counters c;
 	uint64_t rx;
 
 	run.switches_base = 7;

@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Unit tests of core/sag: Race Tech arithmetic, targets, advice for each spring kind
+ * Unit tests of adv/sag: Race Tech arithmetic, targets, advice for each spring kind
  * (preload, pressure, hydraulic preload, spring swap), the automatic estimator and the
  * guided L1/L2/L3 procedure including its aborts.
  */
-#include "core/sag.h"
+#include "adv/sag.h"
 
 #include <check.h>
 #include <errno.h>

@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Unit tests of core/spring: the worked values of docs/physics.md, each spring kind's force
+ * Unit tests of adv/spring: the worked values of docs/physics.md, each spring kind's force
  * curve against hand-computed points, the regressive knee of the hydro-pneumatic spring,
  * leverage tables, the inverse, the adjuster and the validation messages.
  */
-#include "core/spring.h"
+#include "adv/spring.h"
 
 #include <check.h>
 #include <errno.h>

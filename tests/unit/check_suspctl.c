@@ -23,11 +23,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
 #include "core/e2e.h"
-#include "core/sag.h"
-#include "shell/conf.h"
+#include "adv/sag.h"
+#include "shell/conf_load.h"
 #include "sim/sim_truth.h"
 #include "sim/sim_vehicle.h"
 

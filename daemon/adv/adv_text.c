@@ -2,7 +2,7 @@
 /*
  * Text building without the printf family (see adv_text.h). Owns nothing; pure.
  */
-#include "core/adv_text.h"
+#include "adv/adv_text.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The advisory checked against the simulator's ground truth (issue #6): a ride with the real
- * control core in the loop (sim_ctl) whose conditioned output feeds the advisory (core/adv)
+ * control core in the loop (sim_ctl) whose conditioned output feeds the advisory (adv/adv)
  * exactly as suspd_feed_adv() does, preceded by a standstill with the rider on (pushed down
  * and lifted, then released, as a rider would); afterwards the advisory's rider sag per axle
  * is compared with the vehicle's true static sag and the core's road-class estimate with the
@@ -26,7 +26,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "sim/sim_ctl.h"
 #include "sim/sim_scenario.h"
 #include "sim/sim_vehicle.h"

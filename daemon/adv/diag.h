@@ -19,7 +19,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/adv_code.h"
+#include "adv/adv_code.h"
 
 #define DIAG_AXLES	 2
 #define DIAG_TRAVEL_BINS 100 /* 1 % of travel each */

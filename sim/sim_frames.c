@@ -66,8 +66,8 @@ static uint16_t lsb_offset(const struct dbc_signal *s)
 	return (uint16_t)(s->start_bit - (s->length_bits - 1));
 }
 
-static int bind_e2e(const struct dbc_db *db, const struct e2e_def *d, struct e2e_p1_config *cfg,
-		    struct sim_err *err)
+static int map_e2e(const struct dbc_db *db, const struct e2e_def *d, struct e2e_p1_config *cfg,
+		   struct sim_err *err)
 {
 	const struct dbc_message *m = dbc_message_by_name(db, d->message);
 	const struct dbc_signal *crc = m ? dbc_signal_by_name(m, d->crc) : NULL;
@@ -122,7 +122,7 @@ static struct sim_frames_tx *tx_for(struct sim_frames *f, const struct dbc_messa
 	return &f->tx[f->n_tx++];
 }
 
-static int bind_tx(struct sim_frames *f, const struct dbc_db *db, struct sim_err *err)
+static int map_tx(struct sim_frames *f, const struct dbc_db *db, struct sim_err *err)
 {
 	for (size_t i = 0; i < sizeof(tx_defs) / sizeof(tx_defs[0]); i++) {
 		const struct tx_def *d = &tx_defs[i];
@@ -155,13 +155,13 @@ int sim_frames_init(struct sim_frames *f, const struct dbc_db *db, struct sim_er
 	f->act_max = 20.0;
 	f->mode_req = 15.0;
 	f->bar_per_m_s2 = 2.0;
-	rc = bind_tx(f, db, err);
+	rc = map_tx(f, db, err);
 	if (rc < 0)
 		return rc;
 	for (size_t i = 0; i + 1 < n_e2e; i++) {
 		struct sim_frames_tx *t = tx_for(f, dbc_message_by_name(db, e2e_defs[i].message));
 
-		rc = bind_e2e(db, &e2e_defs[i], &t->e2e_cfg, err);
+		rc = map_e2e(db, &e2e_defs[i], &t->e2e_cfg, err);
 		if (rc < 0)
 			return rc;
 		t->e2e = true;
@@ -183,7 +183,7 @@ int sim_frames_init(struct sim_frames *f, const struct dbc_db *db, struct sim_er
 		}
 	}
 	e2e_p1_rx_init(&f->cmd_rx);
-	return bind_e2e(db, &e2e_defs[n_e2e - 1], &f->cmd_e2e, err);
+	return map_e2e(db, &e2e_defs[n_e2e - 1], &f->cmd_e2e, err);
 }
 
 static double units(const struct sim_frames *f, double frac)

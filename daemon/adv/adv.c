@@ -4,14 +4,14 @@
  * procedure; the report, its text, and the portable state serialisation.
  * Pure: no I/O, no clock, no logging, no allocation.
  */
-#include "core/adv.h"
+#include "adv/adv.h"
 
 #include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <string.h>
 
-#include "core/adv_text.h"
+#include "adv/adv_text.h"
 
 static const char *const axle_names[ADV_AXLES] = { "front", "rear" };
 

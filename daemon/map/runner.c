@@ -3,7 +3,7 @@
  * runner: the schedule between received frames and sent frames, for suspd and suspctl replay.
  * No clock, no socket, no logging, no allocation: the callers read time and own the I/O.
  */
-#include "shell/runner.h"
+#include "map/runner.h"
 
 #include <errno.h>
 #include <string.h>
@@ -17,12 +17,12 @@ static void runner_schedule_reset(struct runner *r, uint64_t now_us)
 	r->next_tick_us = now_us + r->period_us;
 }
 
-int runner_init(struct runner *r, const struct conf *c, struct bind *b, struct adv_state *adv,
+int runner_init(struct runner *r, const struct conf *c, struct map *b, struct adv_state *adv,
 		runner_send_fn send, void *send_ctx, uint64_t now_us)
 {
 	memset(r, 0, sizeof(*r));
 	r->conf = c;
-	r->bind = b;
+	r->map = b;
 	r->adv = adv;
 	r->send = send;
 	r->send_ctx = send_ctx;
@@ -30,12 +30,12 @@ int runner_init(struct runner *r, const struct conf *c, struct bind *b, struct a
 	return ctl_init(&r->ctl, &c->ctl);
 }
 
-int runner_restart(struct runner *r, const struct conf *c, struct bind *b, uint64_t now_us)
+int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64_t now_us)
 {
 	if (r->have_out)
 		r->switches_base += r->out.mode_switches;
 	r->conf = c;
-	r->bind = b;
+	r->map = b;
 	runner_schedule_reset(r, now_us);
 	return ctl_init(&r->ctl, &c->ctl);
 }
@@ -43,7 +43,7 @@ int runner_restart(struct runner *r, const struct conf *c, struct bind *b, uint6
 static void runner_send(struct runner *r, enum conf_frame kind, const uint8_t *data, int len,
 			uint64_t now_us)
 {
-	const struct dbc_message *m = r->bind->tx[kind].msg;
+	const struct dbc_message *m = r->map->tx[kind].msg;
 	int e;
 
 	if (!m || len < 0)
@@ -57,7 +57,7 @@ static void runner_send(struct runner *r, enum conf_frame kind, const uint8_t *d
 	}
 }
 
-static void runner_service(struct runner *r, const struct bind_svc *svc, uint64_t now_us)
+static void runner_service(struct runner *r, const struct map_svc *svc, uint64_t now_us)
 {
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
@@ -69,28 +69,28 @@ static void runner_service(struct runner *r, const struct bind_svc *svc, uint64_
 		adv_report(r->adv, &r->rep);
 	/* the result of a completed procedure: one frame per axle */
 	if (resp == SAG_RESP_DONE)
-		n = r->bind->n_axles;
+		n = r->map->n_axles;
 	for (unsigned int axle = 0; axle < n; axle++)
 		runner_send(r, CONF_FRAME_SERVICE, data,
-			    bind_build_service(r->bind, (uint8_t)resp, svc->seq,
-					       r->adv ? &r->rep : NULL, axle, data),
+			    map_build_service(r->map, (uint8_t)resp, svc->seq,
+					      r->adv ? &r->rep : NULL, axle, data),
 			    now_us);
 }
 
 enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint64_t rx_us,
 			    uint64_t now_us)
 {
-	struct bind_svc svc = { .seen = false };
-	struct bind_rx_msg *rm;
+	struct map_svc svc = { .seen = false };
+	struct map_rx_msg *rm;
 	uint32_t overflow = 0;
 
 	if (f->error) {
 		r->cnt.rx_error_frames++;
 		return RUNNER_RX_ERROR;
 	}
-	rm = bind_rx_find(r->bind, f->id, f->extended);
+	rm = map_rx_find(r->map, f->id, f->extended);
 	if (!rm || f->remote || (f->fd && !rm->msg->fd) ||
-	    bind_rx_apply(rm, f->data, f->len, rx_us, &r->in, &svc, &overflow) < 0) {
+	    map_rx_apply(rm, f->data, f->len, rx_us, &r->in, &svc, &overflow) < 0) {
 		r->cnt.rx_ignored++;
 		return RUNNER_RX_IGNORED;
 	}
@@ -101,9 +101,9 @@ enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint
 	return rm->has_stroke ? RUNNER_RX_STROKE : RUNNER_RX_APPLIED;
 }
 
-struct bind_counters runner_bind_counters(const struct runner *r)
+struct map_counters runner_bind_counters(const struct runner *r)
 {
-	return (struct bind_counters){
+	return (struct map_counters){
 		.rx_frames = r->cnt.rx_frames,
 		.rx_drops = r->cnt.rx_kernel_drops,
 		.tx_drops = r->cnt.tx_dropped,
@@ -132,7 +132,7 @@ static void runner_feed_adv(struct runner *r, uint64_t now_us)
 	s.brake = r->brake_on;
 	s.decel_m_per_s2 = -r->out.accel_m_s2;
 	if (adv_feed(r->adv, &s)) {
-		struct bind_svc svc = { .seen = true, .cmd = SAG_REQ_STATUS, .seq = 0 };
+		struct map_svc svc = { .seen = true, .cmd = SAG_REQ_STATUS, .seq = 0 };
 
 		runner_service(r, &svc, now_us);
 	}
@@ -142,7 +142,7 @@ static void runner_feed_adv(struct runner *r, uint64_t now_us)
 static bool runner_cycle_due(const struct runner *r, enum conf_frame kind, uint64_t *next_us,
 			     uint64_t now_us)
 {
-	const struct bind_tx_msg *tx = &r->bind->tx[kind];
+	const struct map_tx_msg *tx = &r->map->tx[kind];
 
 	if (!tx->msg || !tx->cycle_us || now_us < *next_us)
 		return false;
@@ -159,9 +159,9 @@ static void runner_send_advice(struct runner *r, uint64_t now_us)
 		return;
 	if (r->adv)
 		adv_report(r->adv, &r->rep);
-	/* one page per period, in turn (bind_build_advice) */
+	/* one page per period, in turn (map_build_advice) */
 	runner_send(r, CONF_FRAME_ADVICE, data,
-		    bind_build_advice(r->bind, &r->out, r->adv ? &r->rep : NULL, data), now_us);
+		    map_build_advice(r->map, &r->out, r->adv ? &r->rep : NULL, data), now_us);
 }
 
 static void runner_send_periodic(struct runner *r, uint64_t now_us)
@@ -169,12 +169,12 @@ static void runner_send_periodic(struct runner *r, uint64_t now_us)
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 
 	if (runner_cycle_due(r, CONF_FRAME_STATUS, &r->next_status_us, now_us))
-		runner_send(r, CONF_FRAME_STATUS, data, bind_build_status(r->bind, &r->out, data),
+		runner_send(r, CONF_FRAME_STATUS, data, map_build_status(r->map, &r->out, data),
 			    now_us);
 	if (runner_cycle_due(r, CONF_FRAME_COUNTERS, &r->next_counters_us, now_us)) {
-		struct bind_counters c = runner_bind_counters(r);
+		struct map_counters c = runner_bind_counters(r);
 
-		runner_send(r, CONF_FRAME_COUNTERS, data, bind_build_counters(r->bind, &c, data),
+		runner_send(r, CONF_FRAME_COUNTERS, data, map_build_counters(r->map, &c, data),
 			    now_us);
 	}
 	runner_send_advice(r, now_us);
@@ -219,7 +219,7 @@ int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runne
 	r->have_out = true;
 	r->cnt.steps++;
 	if (r->out.cmd_due || (cause == RUNNER_CAUSE_STROKE && r->conf->cmd_on_stroke))
-		runner_send(r, CONF_FRAME_COMMAND, data, bind_build_command(r->bind, &r->out, data),
+		runner_send(r, CONF_FRAME_COMMAND, data, map_build_command(r->map, &r->out, data),
 			    now_us);
 	runner_send_periodic(r, now_us);
 	runner_feed_adv(r, now_us);

@@ -89,7 +89,7 @@ START_TEST(test_read_file)
 	char *text = NULL;
 
 	ck_assert_int_eq(sim_kv_read_file("/nonexistent/file", &text), -ENOENT);
-	ck_assert_int_eq(sim_kv_read_file("vcan-scripts/scenarios/bump.scn", &text), 0);
+	ck_assert_int_eq(sim_kv_read_file("sim/scenarios/bump.scn", &text), 0);
 	ck_assert_ptr_nonnull(strstr(text, "road bump"));
 	free(text);
 }

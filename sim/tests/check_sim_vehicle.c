@@ -356,7 +356,7 @@ START_TEST(test_shipped_files_match_builtins)
 		struct sim_vehicle_params b, f;
 		struct sim_err err = { 0 };
 
-		snprintf(path, sizeof(path), "vcan-scripts/vehicles/%s.conf", names[i]);
+		snprintf(path, sizeof(path), "sim/vehicles/%s.conf", names[i]);
 		ck_assert_int_eq(sim_vehicle_params_load(names[i], &b, &err), 0);
 		ck_assert_msg(sim_vehicle_params_load(path, &f, &err) == 0, "%s:%d: %s", path,
 			      err.line, err.msg);

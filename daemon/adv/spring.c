@@ -4,12 +4,12 @@
  * spring kind, the leverage ratio and stroke integral, and their combination at the wheel.
  * Pure: no I/O, no clock, no logging, no allocation; does not know about advice or config.
  */
-#include "core/spring.h"
+#include "adv/spring.h"
 
 #include <errno.h>
 #include <math.h>
 
-#include "core/adv_text.h"
+#include "adv/adv_text.h"
 
 /* Shock side: force, rate and energy over coil or chamber, as a function of shock stroke. */
 struct shock_point {

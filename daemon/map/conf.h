@@ -15,7 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
 
 #define CONF_PATH_MAX	  4096
@@ -181,11 +181,6 @@ struct conf_errors {
 	size_t len;
 	unsigned int count;
 };
-
-/* Reads `file` into *ret. Returns 0, or -EINVAL with every problem appended to `errs` (one
- * "file:line: message" line each), or -errno when the file cannot be read. *ret is written
- * only on success. $STATE_DIRECTORY (first entry when several) replaces state_dir. */
-int conf_load(const char *file, struct conf *ret, struct conf_errors *errs);
 
 /* printf-style append of one error line. */
 void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)

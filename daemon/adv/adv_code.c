@@ -2,7 +2,7 @@
 /*
  * The static table of advisory codes (see adv_code.h). Pure data.
  */
-#include "core/adv_code.h"
+#include "adv/adv_code.h"
 
 static const struct adv_code_info unknown = { "unknown", "", "?", "", ADV_KNOB_NONE, 0 };
 

@@ -54,7 +54,7 @@ START_TEST(test_files)
 	static const char *const missing[] = { "scooter-sim", "offline", "--scenario",
 					       "/nonexistent.scn" };
 	static const char *const badveh[] = { "scooter-sim", "offline",
-					      "--scenario",  "vcan-scripts/scenarios/bump.scn",
+					      "--scenario",  "sim/scenarios/bump.scn",
 					      "--vehicle",   "/nonexistent.conf" };
 
 	ck_assert_int_eq(run(4, missing), 1);
@@ -65,13 +65,13 @@ END_TEST
 START_TEST(test_runs)
 {
 	static const char *const passive[] = { "scooter-sim", "offline",
-					       "--scenario",  "vcan-scripts/scenarios/bump.scn",
+					       "--scenario",  "sim/scenarios/bump.scn",
 					       "--fixed",     "0.3",
 					       "--speed",     "15" };
 	static const char *const core[] = { "scooter-sim",
 					    "offline",
 					    "--scenario",
-					    "vcan-scripts/scenarios/random.scn",
+					    "sim/scenarios/random.scn",
 					    "--ctl",
 					    "--class",
 					    "B",

@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * bind: DBC file loading, binding resolution and checks, and the run-time payload translation
+ * map: DBC file loading, binding resolution and checks, and the run-time payload translation
  * over the handles resolved here. Every check reports "file:line: message" with the line of the
  * configuration setting that named the signal.
  */
-#include "shell/bind.h"
+#include "map/map.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -15,15 +15,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define BIND_DBC_MAX_BYTES (16u * 1024u * 1024u)
+#define MAP_DBC_MAX_BYTES (16u * 1024u * 1024u)
 
-struct bind_ctx {
+struct map_ctx {
 	struct conf *c;
-	struct bind *b;
+	struct map *b;
 	struct conf_errors *errs;
 };
 
-static int bind_read_file(const char *path, char **ret_buf, size_t *ret_len)
+static int map_read_file(const char *path, char **ret_buf, size_t *ret_len)
 {
 	struct stat st;
 	char *buf;
@@ -37,7 +37,7 @@ static int bind_read_file(const char *path, char **ret_buf, size_t *ret_len)
 		r = -errno;
 		goto out_close;
 	}
-	if (st.st_size < 0 || (uint64_t)st.st_size > BIND_DBC_MAX_BYTES) {
+	if (st.st_size < 0 || (uint64_t)st.st_size > MAP_DBC_MAX_BYTES) {
 		r = -EFBIG;
 		goto out_close;
 	}
@@ -66,7 +66,7 @@ out_close:
 	return r;
 }
 
-static bool bind_sent_by(const struct dbc_message *m, const char *node)
+static bool map_sent_by(const struct dbc_message *m, const char *node)
 {
 	if (strcmp(m->transmitter, node) == 0)
 		return true;
@@ -77,7 +77,7 @@ static bool bind_sent_by(const struct dbc_message *m, const char *node)
 }
 
 /* The physical range the signal's bits and DBC range can carry. */
-static void bind_phys_range(const struct dbc_signal *s, double *ret_lo, double *ret_hi)
+static void map_phys_range(const struct dbc_signal *s, double *ret_lo, double *ret_hi)
 {
 	double rlo, rhi, a, b;
 
@@ -104,8 +104,8 @@ static void bind_phys_range(const struct dbc_signal *s, double *ret_lo, double *
 }
 
 /* Looks "MESSAGE.SIGNAL" up and checks direction and fit. NULL after reporting. */
-static const struct dbc_signal *bind_signal(struct bind_ctx *x, const struct conf_binding *bd,
-					    const char *path, bool output)
+static const struct dbc_signal *map_signal(struct map_ctx *x, const struct conf_binding *bd,
+					   const char *path, bool output)
 {
 	const struct dbc_signal *s = dbc_signal_lookup(x->b->db, bd->name);
 	uint8_t zero[DBC_MAX_FRAME_BYTES] = { 0 };
@@ -116,7 +116,7 @@ static const struct dbc_signal *bind_signal(struct bind_ctx *x, const struct con
 				bd->line, path, bd->name, x->c->dbc_path);
 		return NULL;
 	}
-	if (output && !bind_sent_by(s->message, x->c->node)) {
+	if (output && !map_sent_by(s->message, x->c->node)) {
 		conf_errors_add(x->errs,
 				"%s:%u: '%s': \"%s\" is an output but its message %s is sent by "
 				"\"%s\", not by our node \"%s\"",
@@ -124,7 +124,7 @@ static const struct dbc_signal *bind_signal(struct bind_ctx *x, const struct con
 				s->message->transmitter, x->c->node);
 		return NULL;
 	}
-	if (!output && bind_sent_by(s->message, x->c->node)) {
+	if (!output && map_sent_by(s->message, x->c->node)) {
 		conf_errors_add(x->errs,
 				"%s:%u: '%s': \"%s\" is an input but our node \"%s\" sends its "
 				"message %s",
@@ -150,12 +150,12 @@ static const struct dbc_signal *bind_signal(struct bind_ctx *x, const struct con
 	return s;
 }
 
-static int bind_need_range(struct bind_ctx *x, const struct conf_binding *bd, const char *path,
-			   const struct dbc_signal *s, double lo, double hi, const char *what)
+static int map_need_range(struct map_ctx *x, const struct conf_binding *bd, const char *path,
+			  const struct dbc_signal *s, double lo, double hi, const char *what)
 {
 	double slo, shi, eps;
 
-	bind_phys_range(s, &slo, &shi);
+	map_phys_range(s, &slo, &shi);
 	eps = fabs(s->factor) * 1e-6 + 1e-9;
 	if (slo <= lo + eps && shi >= hi - eps)
 		return 0;
@@ -165,8 +165,8 @@ static int bind_need_range(struct bind_ctx *x, const struct conf_binding *bd, co
 	return -EINVAL;
 }
 
-static int bind_need_bits(struct bind_ctx *x, const struct conf_binding *bd, const char *path,
-			  const struct dbc_signal *s, unsigned int bits)
+static int map_need_bits(struct map_ctx *x, const struct conf_binding *bd, const char *path,
+			 const struct dbc_signal *s, unsigned int bits)
 {
 	if (s->value_type == DBC_VALUE_INT && !s->is_signed && s->factor == 1.0 &&
 	    s->offset == 0.0 && s->length_bits >= bits)
@@ -179,49 +179,49 @@ static int bind_need_bits(struct bind_ctx *x, const struct conf_binding *bd, con
 	return -EINVAL;
 }
 
-static struct bind_rx_msg *bind_rx_slot(struct bind_ctx *x, const struct dbc_message *m,
-					const struct conf_binding *bd, const char *path)
+static struct map_rx_msg *map_rx_slot(struct map_ctx *x, const struct dbc_message *m,
+				      const struct conf_binding *bd, const char *path)
 {
-	struct bind_rx_msg *rm;
+	struct map_rx_msg *rm;
 
 	for (unsigned int i = 0; i < x->b->n_rx; i++) {
 		rm = &x->b->rx[i];
 		if (rm->msg == m)
 			goto out_room;
 	}
-	if (x->b->n_rx >= BIND_MAX_RX) {
+	if (x->b->n_rx >= MAP_MAX_RX) {
 		conf_errors_add(x->errs, "%s:%u: '%s': more than %u input messages", x->c->file,
-				bd->line, path, BIND_MAX_RX);
+				bd->line, path, MAP_MAX_RX);
 		return NULL;
 	}
 	rm = &x->b->rx[x->b->n_rx++];
 	rm->msg = m;
 out_room:
-	if (rm->n_sig >= BIND_MAX_RX_SIGS) {
+	if (rm->n_sig >= MAP_MAX_RX_SIGS) {
 		conf_errors_add(x->errs, "%s:%u: '%s': more than %u bound signals in message %s",
-				x->c->file, bd->line, path, BIND_MAX_RX_SIGS, m->name);
+				x->c->file, bd->line, path, MAP_MAX_RX_SIGS, m->name);
 		return NULL;
 	}
 	return rm;
 }
 
-static void bind_add_rx(struct bind_ctx *x, const struct dbc_signal *s, uint8_t role, uint8_t kind,
-			const struct dbc_signal *aux, const struct conf_binding *bd,
-			const char *path)
+static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t role, uint8_t kind,
+		       const struct dbc_signal *aux, const struct conf_binding *bd,
+		       const char *path)
 {
-	struct bind_rx_msg *rm = bind_rx_slot(x, s->message, bd, path);
+	struct map_rx_msg *rm = map_rx_slot(x, s->message, bd, path);
 
 	if (!rm)
 		return;
 	rm->sig[rm->n_sig++] =
-		(struct bind_rx_sig){ .sig = s, .role = role, .kind = kind, .aux = aux };
-	if (kind == BIND_RX_VALUE && (role == CTL_SIG_STROKE0 || role == CTL_SIG_STROKE1))
+		(struct map_rx_sig){ .sig = s, .role = role, .kind = kind, .aux = aux };
+	if (kind == MAP_RX_VALUE && (role == CTL_SIG_STROKE0 || role == CTL_SIG_STROKE1))
 		rm->has_stroke = true;
 	if (s->message->fd)
 		x->b->need_fd = true;
 }
 
-static void bind_inputs(struct bind_ctx *x)
+static void map_inputs(struct map_ctx *x)
 {
 	struct conf *c = x->c;
 
@@ -241,14 +241,14 @@ static void bind_inputs(struct bind_ctx *x)
 			continue;
 		}
 		snprintf(path, sizeof(path), "%s.signal", conf_in_path(i));
-		s = bind_signal(x, &ci->signal, path, false);
+		s = map_signal(x, &ci->signal, path, false);
 		if (!s)
 			continue;
 		if (ci->aux.name[0]) {
 			snprintf(apath, sizeof(apath), "%s.%s", conf_in_path(i),
 				 i == CTL_SIG_DAMPER0 || i == CTL_SIG_DAMPER1 ? "fault"
 									      : "invalid");
-			aux = bind_signal(x, &ci->aux, apath, false);
+			aux = map_signal(x, &ci->aux, apath, false);
 			if (!aux)
 				continue;
 			if (aux->message != s->message) {
@@ -261,51 +261,51 @@ static void bind_inputs(struct bind_ctx *x)
 			}
 		}
 		if (i == CTL_SIG_BRAKE && c->ctl.brake_kind == CTL_BRAKE_SWITCH) {
-			if (bind_need_range(x, &ci->signal, path, s, 0.0, 1.0, "a brake switch"))
+			if (map_need_range(x, &ci->signal, path, s, 0.0, 1.0, "a brake switch"))
 				continue;
-		} else if (bind_need_range(x, &ci->signal, path, s, sp->min, sp->max,
-					   "the configured min..max")) {
+		} else if (map_need_range(x, &ci->signal, path, s, sp->min, sp->max,
+					  "the configured min..max")) {
 			continue;
 		}
 		if (!ci->cycle_set && s->message->cycle_time_ms)
 			sp->cycle_us = s->message->cycle_time_ms * 1000u;
-		bind_add_rx(x, s, (uint8_t)i, BIND_RX_VALUE, aux, &ci->signal, path);
+		map_add_rx(x, s, (uint8_t)i, MAP_RX_VALUE, aux, &ci->signal, path);
 	}
 	if (c->svc_req_cmd.name[0]) {
 		const struct dbc_signal *s =
-			bind_signal(x, &c->svc_req_cmd, "inputs.service_request.command", false);
+			map_signal(x, &c->svc_req_cmd, "inputs.service_request.command", false);
 
-		if (s && !bind_need_range(x, &c->svc_req_cmd, "inputs.service_request.command", s,
-					  0, 4, "the service commands"))
-			bind_add_rx(x, s, 0, BIND_RX_SVC_CMD, NULL, &c->svc_req_cmd,
-				    "inputs.service_request.command");
+		if (s && !map_need_range(x, &c->svc_req_cmd, "inputs.service_request.command", s, 0,
+					 4, "the service commands"))
+			map_add_rx(x, s, 0, MAP_RX_SVC_CMD, NULL, &c->svc_req_cmd,
+				   "inputs.service_request.command");
 	}
 	if (c->svc_req_seq.name[0]) {
 		const struct dbc_signal *s =
-			bind_signal(x, &c->svc_req_seq, "inputs.service_request.seq", false);
+			map_signal(x, &c->svc_req_seq, "inputs.service_request.seq", false);
 
 		if (s)
-			bind_add_rx(x, s, 0, BIND_RX_SVC_SEQ, NULL, &c->svc_req_seq,
-				    "inputs.service_request.seq");
+			map_add_rx(x, s, 0, MAP_RX_SVC_SEQ, NULL, &c->svc_req_seq,
+				   "inputs.service_request.seq");
 	}
 }
 
 /* What each output must be able to carry. */
 /* The advice page an output belongs to, -1 for the signals of every page and of other frames. */
-static int bind_adv_page_of(enum conf_out o)
+static int map_adv_page_of(enum conf_out o)
 {
 	if (o >= CONF_OUT_ADV_SAG_F_PCT && o <= CONF_OUT_ADV_FINDINGS)
-		return BIND_ADV_SUMMARY;
+		return MAP_ADV_SUMMARY;
 	if (o >= CONF_OUT_ADV_CODE && o <= CONF_OUT_ADV_SUGGEST)
-		return BIND_ADV_FINDING;
+		return MAP_ADV_FINDING;
 	if (o >= CONF_OUT_ADV_SAG_AXLE && o <= CONF_OUT_ADV_SAG_MM)
-		return BIND_ADV_SAG;
+		return MAP_ADV_SAG;
 	if (o >= CONF_OUT_ADV_DIAG_AXLE && o <= CONF_OUT_ADV_DISTANCE)
-		return BIND_ADV_DIAG;
+		return MAP_ADV_DIAG;
 	return -1;
 }
 
-static bool bind_mux_selects(const struct dbc_signal *s, unsigned int page)
+static bool map_mux_selects(const struct dbc_signal *s, unsigned int page)
 {
 	for (uint32_t i = 0; i < s->n_mux_ranges; i++)
 		if (page >= s->mux_ranges[i].lo && page <= s->mux_ranges[i].hi)
@@ -314,12 +314,12 @@ static bool bind_mux_selects(const struct dbc_signal *s, unsigned int page)
 }
 
 /* A page's output must be sent on that page: not multiplexed, or selected by its value. */
-static int bind_adv_page_check(struct bind_ctx *x, enum conf_out o, const struct dbc_signal *s)
+static int map_adv_page_check(struct map_ctx *x, enum conf_out o, const struct dbc_signal *s)
 {
 	const struct conf_binding *bd = &x->c->out[o];
-	int page = bind_adv_page_of(o);
+	int page = map_adv_page_of(o);
 
-	if (page < 0 || s->mux_role != DBC_MUX_MULTIPLEXED || bind_mux_selects(s, (unsigned)page))
+	if (page < 0 || s->mux_role != DBC_MUX_MULTIPLEXED || map_mux_selects(s, (unsigned)page))
 		return 0;
 	conf_errors_add(x->errs,
 			"%s:%u: '%s': \"%s\" is not sent on advice page %d, the page of this "
@@ -328,7 +328,7 @@ static int bind_adv_page_check(struct bind_ctx *x, enum conf_out o, const struct
 	return -EINVAL;
 }
 
-static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_signal *s)
+static int map_out_check(struct map_ctx *x, enum conf_out o, const struct dbc_signal *s)
 {
 	const struct conf_binding *bd = &x->c->out[o];
 	const char *path = conf_out_path(o);
@@ -343,8 +343,8 @@ static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_
 	case CONF_OUT_CMD_COMP_LS_R:
 	case CONF_OUT_CMD_COMP_HS_R:
 	case CONF_OUT_CMD_REB_R:
-		if (bind_need_range(x, bd, path, s, d->act_min, d->act_max,
-				    "the damper's act_min..act_max"))
+		if (map_need_range(x, bd, path, s, d->act_min, d->act_max,
+				   "the damper's act_min..act_max"))
 			return -EINVAL;
 		if (d->act_step > 0 && fabs(s->factor) > d->act_step + 1e-9) {
 			conf_errors_add(x->errs,
@@ -360,13 +360,13 @@ static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_
 	case CONF_OUT_ST_MODE_SEL:
 	case CONF_OUT_ST_ROAD_CLASS:
 	case CONF_OUT_ADV_ROAD_CLASS:
-		return bind_need_bits(x, bd, path, s, 4);
+		return map_need_bits(x, bd, path, s, 4);
 	case CONF_OUT_ST_FS_STATE:
-		return bind_need_bits(x, bd, path, s, 3);
+		return map_need_bits(x, bd, path, s, 3);
 	case CONF_OUT_ST_REASON:
-		return bind_need_bits(x, bd, path, s, 12);
+		return map_need_bits(x, bd, path, s, 12);
 	case CONF_OUT_ST_FAULT:
-		return bind_need_bits(x, bd, path, s, 18);
+		return map_need_bits(x, bd, path, s, 18);
 	case CONF_OUT_ST_ALIVE:
 	case CONF_OUT_CNT_RX_FRAMES:
 	case CONF_OUT_CNT_RX_DROPS:
@@ -374,32 +374,32 @@ static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_
 	case CONF_OUT_CNT_MODE_SWITCHES:
 	case CONF_OUT_CNT_RX_IGNORED:
 	case CONF_OUT_ADV_PAGE:
-		return bind_need_bits(x, bd, path, s, 1);
+		return map_need_bits(x, bd, path, s, 1);
 	case CONF_OUT_SVC_CODE:
 	case CONF_OUT_SVC_SEQ:
 	case CONF_OUT_ADV_CODE:
-		return bind_need_bits(x, bd, path, s, 8);
+		return map_need_bits(x, bd, path, s, 8);
 	case CONF_OUT_ADV_AXLE:
 	case CONF_OUT_ADV_SAG_AXLE:
 	case CONF_OUT_ADV_DIAG_AXLE:
 	case CONF_OUT_ADV_ADJ_UNIT:
 	case CONF_OUT_SVC_AXLE:
-		return bind_need_bits(x, bd, path, s, 2);
+		return map_need_bits(x, bd, path, s, 2);
 	case CONF_OUT_ADV_VERDICT:
 	case CONF_OUT_SVC_VERDICT:
-		return bind_need_bits(x, bd, path, s, 3);
+		return map_need_bits(x, bd, path, s, 3);
 	case CONF_OUT_ADV_INDEX:
 	case CONF_OUT_ADV_FINDINGS:
-		return bind_need_bits(x, bd, path, s, 1);
+		return map_need_bits(x, bd, path, s, 1);
 	case CONF_OUT_ADV_SUGGEST:
-		return bind_need_range(x, bd, path, s, -10, 10, "the suggested clicks");
+		return map_need_range(x, bd, path, s, -10, 10, "the suggested clicks");
 	case CONF_OUT_ADV_SAG_F_PCT:
 	case CONF_OUT_ADV_SAG_R_PCT:
 	case CONF_OUT_ADV_CONFIDENCE:
 	case CONF_OUT_ADV_TRAVEL_MAX:
 	case CONF_OUT_ADV_TRAVEL_P95:
 	case CONF_OUT_SVC_SAG_PCT:
-		return bind_need_range(x, bd, path, s, 0, 100, "a percentage");
+		return map_need_range(x, bd, path, s, 0, 100, "a percentage");
 	case CONF_OUT_ADV_VALUE:
 	case CONF_OUT_ADV_LIMIT:
 	case CONF_OUT_ADV_ADJ_CHANGE:
@@ -418,7 +418,7 @@ static int bind_out_check(struct bind_ctx *x, enum conf_out o, const struct dbc_
 	return 0;
 }
 
-static void bind_outputs(struct bind_ctx *x)
+static void map_outputs(struct map_ctx *x)
 {
 	static const enum conf_out required[] = { CONF_OUT_CMD_COMP_LS_F, CONF_OUT_CMD_REB_F };
 
@@ -435,14 +435,14 @@ static void bind_outputs(struct bind_ctx *x)
 				x->c->file);
 	for (int o = 0; o < CONF_OUT_COUNT; o++) {
 		const struct conf_binding *bd = &x->c->out[o];
-		struct bind_tx_msg *tx = &x->b->tx[conf_out_frame((enum conf_out)o)];
+		struct map_tx_msg *tx = &x->b->tx[conf_out_frame((enum conf_out)o)];
 		const struct dbc_signal *s;
 
 		if (!bd->name[0])
 			continue;
-		s = bind_signal(x, bd, conf_out_path((enum conf_out)o), true);
-		if (!s || bind_out_check(x, (enum conf_out)o, s) ||
-		    bind_adv_page_check(x, (enum conf_out)o, s))
+		s = map_signal(x, bd, conf_out_path((enum conf_out)o), true);
+		if (!s || map_out_check(x, (enum conf_out)o, s) ||
+		    map_adv_page_check(x, (enum conf_out)o, s))
 			continue;
 		if (tx->msg && tx->msg != s->message) {
 			conf_errors_add(
@@ -456,15 +456,15 @@ static void bind_outputs(struct bind_ctx *x)
 		tx->msg = s->message;
 		tx->cycle_us = s->message->cycle_time_ms * 1000u;
 		x->b->out[o] = s;
-		if (bind_adv_page_of((enum conf_out)o) >= 0)
-			x->b->adv_pages |= (uint8_t)(1u << bind_adv_page_of((enum conf_out)o));
+		if (map_adv_page_of((enum conf_out)o) >= 0)
+			x->b->adv_pages |= (uint8_t)(1u << map_adv_page_of((enum conf_out)o));
 		if (s->message->fd)
 			x->b->need_fd = true;
 	}
 }
 
 /* Bit position (little-endian numbering, bit 0 = LSB of byte 0) of a signal's LSB. */
-static unsigned int bind_lsb_pos(const struct dbc_signal *s)
+static unsigned int map_lsb_pos(const struct dbc_signal *s)
 {
 	unsigned int pos = s->start_bit;
 
@@ -475,7 +475,7 @@ static unsigned int bind_lsb_pos(const struct dbc_signal *s)
 	return pos;
 }
 
-static void bind_e2e(struct bind_ctx *x)
+static void map_e2e(struct map_ctx *x)
 {
 	for (unsigned int i = 0; i < x->c->n_e2e; i++) {
 		const struct conf_e2e *e = &x->c->e2e[i];
@@ -501,8 +501,8 @@ static void bind_e2e(struct bind_ctx *x)
 					m->name);
 			continue;
 		}
-		crc_pos = bind_lsb_pos(crc);
-		ctr_pos = bind_lsb_pos(ctr);
+		crc_pos = map_lsb_pos(crc);
+		ctr_pos = map_lsb_pos(ctr);
 		if (crc->length_bits != 8 || crc_pos % 8) {
 			conf_errors_add(
 				x->errs,
@@ -560,7 +560,7 @@ static void bind_e2e(struct bind_ctx *x)
 static const struct {
 	const char *prefix;
 	const char *path;
-} bind_ctl_paths[] = {
+} map_ctl_paths[] = {
 	{ "stroke0", "inputs.stroke_front" },
 	{ "stroke1", "inputs.stroke_rear" },
 	{ "speed_map", "speed_map" },
@@ -598,16 +598,16 @@ static const struct {
 	{ "n_speed", "speed_map" },
 };
 
-static void bind_ctl_check(struct bind_ctx *x)
+static void map_ctl_check(struct map_ctx *x)
 {
 	char msg[256];
 	const char *path = NULL;
 
 	if (ctl_params_check(&x->c->ctl, msg, sizeof(msg)) == 0)
 		return;
-	for (size_t i = 0; i < sizeof(bind_ctl_paths) / sizeof(bind_ctl_paths[0]); i++) {
-		if (strncmp(msg, bind_ctl_paths[i].prefix, strlen(bind_ctl_paths[i].prefix)) == 0) {
-			path = bind_ctl_paths[i].path;
+	for (size_t i = 0; i < sizeof(map_ctl_paths) / sizeof(map_ctl_paths[0]); i++) {
+		if (strncmp(msg, map_ctl_paths[i].prefix, strlen(map_ctl_paths[i].prefix)) == 0) {
+			path = map_ctl_paths[i].path;
 			break;
 		}
 	}
@@ -616,10 +616,10 @@ static void bind_ctl_check(struct bind_ctx *x)
 			path ? " -- see '" : " ", path ? path : "", path ? "' " : "");
 }
 
-int bind_load(struct conf *c, struct bind *ret, struct conf_errors *errs)
+int map_load(struct conf *c, struct map *ret, struct conf_errors *errs)
 {
-	static struct bind b; /* large; built once per load, copied out on success */
-	struct bind_ctx x = { .c = c, .b = &b, .errs = errs };
+	static struct map b; /* large; built once per load, copied out on success */
+	struct map_ctx x = { .c = c, .b = &b, .errs = errs };
 	struct dbc_report rep;
 	unsigned int before = errs->count;
 	char *text = NULL;
@@ -627,7 +627,7 @@ int bind_load(struct conf *c, struct bind *ret, struct conf_errors *errs)
 	int r;
 
 	memset(&b, 0, sizeof(b));
-	r = bind_read_file(c->dbc_path, &text, &len);
+	r = map_read_file(c->dbc_path, &text, &len);
 	if (r < 0) {
 		conf_errors_add(errs, "%s:%u: cannot read the DBC file %s: %s", c->file,
 				c->dbc_line, c->dbc_path, strerror(-r));
@@ -647,11 +647,11 @@ int bind_load(struct conf *c, struct bind *ret, struct conf_errors *errs)
 	}
 	dbc_report_free(&rep);
 
-	bind_inputs(&x);
-	bind_outputs(&x);
-	bind_e2e(&x);
+	map_inputs(&x);
+	map_outputs(&x);
+	map_e2e(&x);
 	if (errs->count == before)
-		bind_ctl_check(&x);
+		map_ctl_check(&x);
 	if (errs->count != before) {
 		dbc_free(b.db);
 		b.db = NULL;
@@ -675,7 +675,7 @@ int bind_load(struct conf *c, struct bind *ret, struct conf_errors *errs)
 	return 0;
 }
 
-void bind_free(struct bind *b)
+void map_free(struct map *b)
 {
 	if (!b)
 		return;
@@ -683,7 +683,7 @@ void bind_free(struct bind *b)
 	b->db = NULL;
 }
 
-struct bind_rx_msg *bind_rx_find(struct bind *b, uint32_t id, bool extended)
+struct map_rx_msg *map_rx_find(struct map *b, uint32_t id, bool extended)
 {
 	for (unsigned int i = 0; i < b->n_rx; i++)
 		if (b->rx[i].msg->id == id && b->rx[i].msg->extended == extended)
@@ -691,8 +691,8 @@ struct bind_rx_msg *bind_rx_find(struct bind *b, uint32_t id, bool extended)
 	return NULL;
 }
 
-static bool bind_push(struct ctl_sample *arr, uint8_t *n, unsigned int cap,
-		      const struct ctl_sample *s)
+static bool map_push(struct ctl_sample *arr, uint8_t *n, unsigned int cap,
+		     const struct ctl_sample *s)
 {
 	if (*n >= cap)
 		return false;
@@ -700,38 +700,38 @@ static bool bind_push(struct ctl_sample *arr, uint8_t *n, unsigned int cap,
 	return true;
 }
 
-static bool bind_push_role(struct ctl_inputs *in, unsigned int role, const struct ctl_sample *s)
+static bool map_push_role(struct ctl_inputs *in, unsigned int role, const struct ctl_sample *s)
 {
 	switch (role) {
 	case CTL_SIG_STROKE0:
 	case CTL_SIG_STROKE1:
-		return bind_push(in->stroke[role - CTL_SIG_STROKE0],
-				 &in->n_stroke[role - CTL_SIG_STROKE0], CTL_IN_MAX_STROKE, s);
+		return map_push(in->stroke[role - CTL_SIG_STROKE0],
+				&in->n_stroke[role - CTL_SIG_STROKE0], CTL_IN_MAX_STROKE, s);
 	case CTL_SIG_SPEED:
-		return bind_push(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, s);
+		return map_push(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, s);
 	case CTL_SIG_BRAKE:
-		return bind_push(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, s);
+		return map_push(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, s);
 	case CTL_SIG_ACCEL0:
 	case CTL_SIG_ACCEL1:
-		return bind_push(in->accel[role - CTL_SIG_ACCEL0],
-				 &in->n_accel[role - CTL_SIG_ACCEL0], CTL_IN_MAX_OTHER, s);
+		return map_push(in->accel[role - CTL_SIG_ACCEL0],
+				&in->n_accel[role - CTL_SIG_ACCEL0], CTL_IN_MAX_OTHER, s);
 	case CTL_SIG_TEMP0:
 	case CTL_SIG_TEMP1:
-		return bind_push(in->temp[role - CTL_SIG_TEMP0], &in->n_temp[role - CTL_SIG_TEMP0],
-				 CTL_IN_MAX_OTHER, s);
+		return map_push(in->temp[role - CTL_SIG_TEMP0], &in->n_temp[role - CTL_SIG_TEMP0],
+				CTL_IN_MAX_OTHER, s);
 	case CTL_SIG_DAMPER0:
 	case CTL_SIG_DAMPER1:
-		return bind_push(in->damper[role - CTL_SIG_DAMPER0],
-				 &in->n_damper[role - CTL_SIG_DAMPER0], CTL_IN_MAX_OTHER, s);
+		return map_push(in->damper[role - CTL_SIG_DAMPER0],
+				&in->n_damper[role - CTL_SIG_DAMPER0], CTL_IN_MAX_OTHER, s);
 	case CTL_SIG_MODE_REQ:
-		return bind_push(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, s);
+		return map_push(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, s);
 	default:
 		return false;
 	}
 }
 
-int bind_rx_apply(struct bind_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
-		  struct ctl_inputs *in, struct bind_svc *svc, uint32_t *ret_overflow)
+int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
+		 struct ctl_inputs *in, struct map_svc *svc, uint32_t *ret_overflow)
 {
 	uint8_t e2e = E2E_STATUS_NONE;
 
@@ -740,22 +740,22 @@ int bind_rx_apply(struct bind_rx_msg *rm, const uint8_t *data, size_t len, uint6
 	if (rm->has_e2e)
 		e2e = (uint8_t)e2e_p1_check(&rm->e2e, &rm->e2e_rx, data, len, rx_us);
 	for (unsigned int i = 0; i < rm->n_sig; i++) {
-		const struct bind_rx_sig *bs = &rm->sig[i];
+		const struct map_rx_sig *bs = &rm->sig[i];
 		struct ctl_sample smp = { .rx_us = rx_us, .e2e_status = e2e };
 		struct dbc_value v;
 
 		if (dbc_signal_decode(bs->sig, data, len, &v) < 0)
 			continue;
-		switch ((enum bind_rx_kind)bs->kind) {
-		case BIND_RX_VALUE:
+		switch ((enum map_rx_kind)bs->kind) {
+		case MAP_RX_VALUE:
 			break;
-		case BIND_RX_AUX:
+		case MAP_RX_AUX:
 			continue;
-		case BIND_RX_SVC_CMD:
+		case MAP_RX_SVC_CMD:
 			svc->seen = true;
 			svc->cmd = (uint8_t)v.phys;
 			continue;
-		case BIND_RX_SVC_SEQ:
+		case MAP_RX_SVC_SEQ:
 			svc->seq = (uint8_t)v.phys;
 			continue;
 		}
@@ -769,20 +769,20 @@ int bind_rx_apply(struct bind_rx_msg *rm, const uint8_t *data, size_t len, uint6
 						? CTL_SAMPLE_FAULT
 						: CTL_SAMPLE_INVALID;
 		}
-		if (!bind_push_role(in, bs->role, &smp))
+		if (!map_push_role(in, bs->role, &smp))
 			(*ret_overflow)++;
 	}
 	return 0;
 }
 
-static void bind_put(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+static void map_put(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
 {
 	if (s)
 		(void)dbc_encode_signal(s, phys, data, len);
 }
 
 /* Counters and bit fields: the low bits of the value (counters wrap). */
-static void bind_put_raw(const struct dbc_signal *s, uint64_t v, uint8_t *data, size_t len)
+static void map_put_raw(const struct dbc_signal *s, uint64_t v, uint8_t *data, size_t len)
 {
 	uint64_t mask;
 
@@ -792,9 +792,9 @@ static void bind_put_raw(const struct dbc_signal *s, uint64_t v, uint8_t *data, 
 	(void)dbc_encode_raw(s, v & mask, data, len);
 }
 
-static struct bind_tx_msg *bind_tx_begin(struct bind *b, enum conf_frame f, uint8_t *data)
+static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame f, uint8_t *data)
 {
-	struct bind_tx_msg *tx = &b->tx[f];
+	struct map_tx_msg *tx = &b->tx[f];
 
 	if (!tx->msg)
 		return NULL;
@@ -802,101 +802,101 @@ static struct bind_tx_msg *bind_tx_begin(struct bind *b, enum conf_frame f, uint
 	return tx;
 }
 
-static int bind_command(struct bind *b, uint8_t mode, const struct ctl_setting *set, uint8_t *data)
+static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *set, uint8_t *data)
 {
-	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_COMMAND, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COMMAND, data);
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
 	len = tx->msg->length;
-	bind_put_raw(b->out[CONF_OUT_CMD_MODE], mode, data, len);
-	bind_put(b->out[CONF_OUT_CMD_COMP_LS_F], set[0].comp_ls, data, len);
-	bind_put(b->out[CONF_OUT_CMD_COMP_HS_F], set[0].comp_hs, data, len);
-	bind_put(b->out[CONF_OUT_CMD_REB_F], set[0].rebound, data, len);
+	map_put_raw(b->out[CONF_OUT_CMD_MODE], mode, data, len);
+	map_put(b->out[CONF_OUT_CMD_COMP_LS_F], set[0].comp_ls, data, len);
+	map_put(b->out[CONF_OUT_CMD_COMP_HS_F], set[0].comp_hs, data, len);
+	map_put(b->out[CONF_OUT_CMD_REB_F], set[0].rebound, data, len);
 	if (b->n_axles > 1) {
-		bind_put(b->out[CONF_OUT_CMD_COMP_LS_R], set[1].comp_ls, data, len);
-		bind_put(b->out[CONF_OUT_CMD_COMP_HS_R], set[1].comp_hs, data, len);
-		bind_put(b->out[CONF_OUT_CMD_REB_R], set[1].rebound, data, len);
+		map_put(b->out[CONF_OUT_CMD_COMP_LS_R], set[1].comp_ls, data, len);
+		map_put(b->out[CONF_OUT_CMD_COMP_HS_R], set[1].comp_hs, data, len);
+		map_put(b->out[CONF_OUT_CMD_REB_R], set[1].rebound, data, len);
 	}
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
 	return (int)len;
 }
 
-int bind_build_command(struct bind *b, const struct ctl_output *o, uint8_t *data)
+int map_build_command(struct map *b, const struct ctl_output *o, uint8_t *data)
 {
 	struct ctl_setting set[CTL_MAX_AXLES];
 
 	for (int i = 0; i < CTL_MAX_AXLES; i++)
 		set[i] = o->axle[i].cmd;
-	return bind_command(b, o->mode_sel, set, data);
+	return map_command(b, o->mode_sel, set, data);
 }
 
-int bind_build_safe_command(struct bind *b, uint8_t mode, uint8_t *data)
+int map_build_safe_command(struct map *b, uint8_t mode, uint8_t *data)
 {
-	return bind_command(b, mode, b->safe, data);
+	return map_command(b, mode, b->safe, data);
 }
 
-int bind_build_status(struct bind *b, const struct ctl_output *o, uint8_t *data)
+int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data)
 {
-	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_STATUS, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_STATUS, data);
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
 	len = tx->msg->length;
-	bind_put_raw(b->out[CONF_OUT_ST_MODE], o->mode, data, len);
-	bind_put_raw(b->out[CONF_OUT_ST_MODE_SEL], o->mode_sel, data, len);
-	bind_put_raw(b->out[CONF_OUT_ST_FS_STATE], o->fs_state, data, len);
-	bind_put_raw(b->out[CONF_OUT_ST_ROAD_CLASS], o->road_class > 7 ? 15u : o->road_class, data,
-		     len);
-	bind_put_raw(b->out[CONF_OUT_ST_REASON], o->reason, data, len);
-	bind_put_raw(b->out[CONF_OUT_ST_FAULT], o->fault, data, len);
-	bind_put_raw(b->out[CONF_OUT_ST_ALIVE], tx->alive++, data, len);
+	map_put_raw(b->out[CONF_OUT_ST_MODE], o->mode, data, len);
+	map_put_raw(b->out[CONF_OUT_ST_MODE_SEL], o->mode_sel, data, len);
+	map_put_raw(b->out[CONF_OUT_ST_FS_STATE], o->fs_state, data, len);
+	map_put_raw(b->out[CONF_OUT_ST_ROAD_CLASS], o->road_class > 7 ? 15u : o->road_class, data,
+		    len);
+	map_put_raw(b->out[CONF_OUT_ST_REASON], o->reason, data, len);
+	map_put_raw(b->out[CONF_OUT_ST_FAULT], o->fault, data, len);
+	map_put_raw(b->out[CONF_OUT_ST_ALIVE], tx->alive++, data, len);
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
 	return (int)len;
 }
 
-int bind_build_counters(struct bind *b, const struct bind_counters *cnt, uint8_t *data)
+int map_build_counters(struct map *b, const struct map_counters *cnt, uint8_t *data)
 {
-	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_COUNTERS, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COUNTERS, data);
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
 	len = tx->msg->length;
-	bind_put_raw(b->out[CONF_OUT_CNT_RX_FRAMES], cnt->rx_frames, data, len);
-	bind_put_raw(b->out[CONF_OUT_CNT_RX_DROPS], cnt->rx_drops, data, len);
-	bind_put_raw(b->out[CONF_OUT_CNT_TX_DROPS], cnt->tx_drops, data, len);
-	bind_put_raw(b->out[CONF_OUT_CNT_MODE_SWITCHES], cnt->mode_switches, data, len);
-	bind_put_raw(b->out[CONF_OUT_CNT_RX_IGNORED], cnt->rx_ignored, data, len);
+	map_put_raw(b->out[CONF_OUT_CNT_RX_FRAMES], cnt->rx_frames, data, len);
+	map_put_raw(b->out[CONF_OUT_CNT_RX_DROPS], cnt->rx_drops, data, len);
+	map_put_raw(b->out[CONF_OUT_CNT_TX_DROPS], cnt->tx_drops, data, len);
+	map_put_raw(b->out[CONF_OUT_CNT_MODE_SWITCHES], cnt->mode_switches, data, len);
+	map_put_raw(b->out[CONF_OUT_CNT_RX_IGNORED], cnt->rx_ignored, data, len);
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
 	return (int)len;
 }
 
 /* A figure that is not available: all ones, or the most negative raw value of a signed one. */
-static void bind_put_na(const struct dbc_signal *s, uint8_t *data, size_t len)
+static void map_put_na(const struct dbc_signal *s, uint8_t *data, size_t len)
 {
 	if (!s)
 		return;
 	if (s->is_signed)
-		bind_put_raw(s, 1ull << (s->length_bits - 1), data, len);
+		map_put_raw(s, 1ull << (s->length_bits - 1), data, len);
 	else
-		bind_put_raw(s, ~0ull, data, len);
+		map_put_raw(s, ~0ull, data, len);
 }
 
-static void bind_put_opt(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+static void map_put_opt(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
 {
 	if (isfinite(phys))
-		bind_put(s, phys, data, len);
+		map_put(s, phys, data, len);
 	else
-		bind_put_na(s, data, len);
+		map_put_na(s, data, len);
 }
 
-static void bind_adv_summary(struct bind *b, const struct adv_report *r, uint8_t *data, size_t len)
+static void map_adv_summary(struct map *b, const struct adv_report *r, uint8_t *data, size_t len)
 {
 	static const enum conf_out sag[ADV_AXLES] = { CONF_OUT_ADV_SAG_F_PCT,
 						      CONF_OUT_ADV_SAG_R_PCT };
@@ -906,34 +906,34 @@ static void bind_adv_summary(struct bind *b, const struct adv_report *r, uint8_t
 		const struct sag_estimate *e = r ? &r->rider[i] : NULL;
 
 		if (!e || !e->valid || i >= b->n_axles) {
-			bind_put_na(b->out[sag[i]], data, len);
+			map_put_na(b->out[sag[i]], data, len);
 			continue;
 		}
-		bind_put(b->out[sag[i]], 100.0 * e->sag_m / r->wheel_travel_m[i], data, len);
+		map_put(b->out[sag[i]], 100.0 * e->sag_m / r->wheel_travel_m[i], data, len);
 		/* the weakest axle's confidence: the summary is only as good as that */
 		if (!(e->confidence >= conf))
 			conf = e->confidence;
 	}
-	bind_put_opt(b->out[CONF_OUT_ADV_CONFIDENCE], 100.0 * conf, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_CONFIDENCE], 100.0 * conf, data, len);
 	if (r)
-		bind_put_raw(b->out[CONF_OUT_ADV_FINDINGS], r->n_fired, data, len);
+		map_put_raw(b->out[CONF_OUT_ADV_FINDINGS], r->n_fired, data, len);
 	else
-		bind_put_na(b->out[CONF_OUT_ADV_FINDINGS], data, len);
+		map_put_na(b->out[CONF_OUT_ADV_FINDINGS], data, len);
 }
 
-static void bind_adv_finding(struct bind *b, const struct adv_finding *f, unsigned int idx,
-			     uint8_t *data, size_t len)
+static void map_adv_finding(struct map *b, const struct adv_finding *f, unsigned int idx,
+			    uint8_t *data, size_t len)
 {
-	bind_put_raw(b->out[CONF_OUT_ADV_CODE], f->code, data, len);
-	bind_put_raw(b->out[CONF_OUT_ADV_AXLE], f->axle, data, len);
-	bind_put_raw(b->out[CONF_OUT_ADV_INDEX], idx, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_VALUE], f->value, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_LIMIT], f->limit, data, len);
-	bind_put(b->out[CONF_OUT_ADV_SUGGEST], f->clicks, data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_CODE], f->code, data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_AXLE], f->axle, data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_INDEX], idx, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_VALUE], f->value, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_LIMIT], f->limit, data, len);
+	map_put(b->out[CONF_OUT_ADV_SUGGEST], f->clicks, data, len);
 }
 
 /* The adjuster change in the display unit of the DBC page: mm, kPa or kN. */
-static double bind_adj_display(enum spring_adj_unit u, double v)
+static double map_adj_display(enum spring_adj_unit u, double v)
 {
 	switch (u) {
 	case SPRING_ADJ_PRELOAD_M:
@@ -945,74 +945,74 @@ static double bind_adj_display(enum spring_adj_unit u, double v)
 	return NAN;
 }
 
-static void bind_adv_sag(struct bind *b, const struct sag_advice *a, unsigned int axle,
-			 uint8_t *data, size_t len)
+static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int axle, uint8_t *data,
+			size_t len)
 {
 	bool swap = a->verdict == SAG_VERDICT_SPRING_TOO_SOFT ||
 		    a->verdict == SAG_VERDICT_SPRING_TOO_STIFF;
 
-	bind_put_raw(b->out[CONF_OUT_ADV_SAG_AXLE], axle, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_SAG_MM], a->sag_m * 1e3, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_ADJ_CHANGE], bind_adj_display(a->adj_unit, a->adj_delta),
-		     data, len);
-	bind_put_raw(b->out[CONF_OUT_ADV_ADJ_UNIT], a->adj_unit, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_SPRING_RATE],
-		     (swap ? a->rate_needed_n_per_m : a->rate_now_n_per_m) * 1e-3, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_RIDE_FREQ], a->ride_freq_hz, data, len);
-	bind_put_raw(b->out[CONF_OUT_ADV_VERDICT], a->verdict, data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_SAG_AXLE], axle, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_SAG_MM], a->sag_m * 1e3, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_ADJ_CHANGE], map_adj_display(a->adj_unit, a->adj_delta),
+		    data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_ADJ_UNIT], a->adj_unit, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_SPRING_RATE],
+		    (swap ? a->rate_needed_n_per_m : a->rate_now_n_per_m) * 1e-3, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_RIDE_FREQ], a->ride_freq_hz, data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_VERDICT], a->verdict, data, len);
 }
 
-static void bind_adv_diag(struct bind *b, const struct adv_report *r, unsigned int axle,
-			  uint8_t *data, size_t len)
+static void map_adv_diag(struct map *b, const struct adv_report *r, unsigned int axle,
+			 uint8_t *data, size_t len)
 {
 	double km = r->distance_km > 0.0 ? r->distance_km : NAN;
 
-	bind_put_raw(b->out[CONF_OUT_ADV_DIAG_AXLE], axle, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_BOTTOM_PER_KM], r->bottom_outs[axle] / km, data, len);
-	bind_put_opt(b->out[CONF_OUT_ADV_TOP_PER_KM], r->top_outs[axle] / km, data, len);
-	bind_put(b->out[CONF_OUT_ADV_TRAVEL_MAX], r->travel_max_pct[axle], data, len);
-	bind_put(b->out[CONF_OUT_ADV_TRAVEL_P95], r->travel_p95_pct[axle], data, len);
-	bind_put(b->out[CONF_OUT_ADV_DISTANCE], r->distance_km, data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_DIAG_AXLE], axle, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_BOTTOM_PER_KM], r->bottom_outs[axle] / km, data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_TOP_PER_KM], r->top_outs[axle] / km, data, len);
+	map_put(b->out[CONF_OUT_ADV_TRAVEL_MAX], r->travel_max_pct[axle], data, len);
+	map_put(b->out[CONF_OUT_ADV_TRAVEL_P95], r->travel_p95_pct[axle], data, len);
+	map_put(b->out[CONF_OUT_ADV_DISTANCE], r->distance_km, data, len);
 }
 
-int bind_build_advice_page(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
-			   enum bind_adv_page page, unsigned int idx, uint8_t *data)
+int map_build_advice_page(struct map *b, const struct ctl_output *o, const struct adv_report *r,
+			  enum map_adv_page page, unsigned int idx, uint8_t *data)
 {
-	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_ADVICE, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_ADVICE, data);
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
 	len = tx->msg->length;
 	switch (page) {
-	case BIND_ADV_SUMMARY:
-		bind_adv_summary(b, r, data, len);
+	case MAP_ADV_SUMMARY:
+		map_adv_summary(b, r, data, len);
 		break;
-	case BIND_ADV_FINDING:
+	case MAP_ADV_FINDING:
 		if (!r || idx >= r->n_findings)
 			return -EINVAL;
-		bind_adv_finding(b, &r->findings[idx], idx, data, len);
+		map_adv_finding(b, &r->findings[idx], idx, data, len);
 		break;
-	case BIND_ADV_SAG:
+	case MAP_ADV_SAG:
 		if (!r || idx >= ADV_AXLES || !r->have_advice[idx])
 			return -EINVAL;
-		bind_adv_sag(b, &r->advice[idx], idx, data, len);
+		map_adv_sag(b, &r->advice[idx], idx, data, len);
 		break;
-	case BIND_ADV_DIAG:
+	case MAP_ADV_DIAG:
 		if (!r || idx >= ADV_AXLES || idx >= b->n_axles)
 			return -EINVAL;
-		bind_adv_diag(b, r, idx, data, len);
+		map_adv_diag(b, r, idx, data, len);
 		break;
 	default:
 		return -EINVAL;
 	}
-	bind_put_raw(b->out[CONF_OUT_ADV_PAGE], page, data, len);
+	map_put_raw(b->out[CONF_OUT_ADV_PAGE], page, data, len);
 	/* the road class rides on the summary page, or on every page when not multiplexed */
 	if (b->out[CONF_OUT_ADV_ROAD_CLASS] &&
 	    (b->out[CONF_OUT_ADV_ROAD_CLASS]->mux_role != DBC_MUX_MULTIPLEXED ||
-	     bind_mux_selects(b->out[CONF_OUT_ADV_ROAD_CLASS], page)))
-		bind_put_raw(b->out[CONF_OUT_ADV_ROAD_CLASS],
-			     o->road_class > 7 ? 15u : o->road_class, data, len);
+	     map_mux_selects(b->out[CONF_OUT_ADV_ROAD_CLASS], page)))
+		map_put_raw(b->out[CONF_OUT_ADV_ROAD_CLASS],
+			    o->road_class > 7 ? 15u : o->road_class, data, len);
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
 	return (int)len;
@@ -1020,16 +1020,16 @@ int bind_build_advice_page(struct bind *b, const struct ctl_output *o, const str
 
 /* A walk over the advice cycle's slots: the summary, then per page its items, each page only
  * when some output of it is bound. Counts the slots (n) and notes where slot k points. */
-struct bind_adv_walk {
+struct map_adv_walk {
 	unsigned int k, n;
-	enum bind_adv_page page;
+	enum map_adv_page page;
 	unsigned int idx;
 };
 
-static void bind_adv_slot(struct bind_adv_walk *w, const struct bind *b, enum bind_adv_page page,
-			  unsigned int idx)
+static void map_adv_slot(struct map_adv_walk *w, const struct map *b, enum map_adv_page page,
+			 unsigned int idx)
 {
-	if (page != BIND_ADV_SUMMARY && !(b->adv_pages & (1u << page)))
+	if (page != MAP_ADV_SUMMARY && !(b->adv_pages & (1u << page)))
 		return;
 	if (w->k == w->n) {
 		w->page = page;
@@ -1038,41 +1038,41 @@ static void bind_adv_slot(struct bind_adv_walk *w, const struct bind *b, enum bi
 	w->n++;
 }
 
-static void bind_adv_walk(struct bind_adv_walk *w, const struct bind *b, const struct adv_report *r)
+static void map_adv_walk(struct map_adv_walk *w, const struct map *b, const struct adv_report *r)
 {
 	unsigned int i;
 
 	w->n = 0;
-	bind_adv_slot(w, b, BIND_ADV_SUMMARY, 0);
+	map_adv_slot(w, b, MAP_ADV_SUMMARY, 0);
 	if (!r)
 		return;
 	for (i = 0; i < r->n_findings; i++)
-		bind_adv_slot(w, b, BIND_ADV_FINDING, i);
+		map_adv_slot(w, b, MAP_ADV_FINDING, i);
 	for (i = 0; i < ADV_AXLES && i < b->n_axles; i++)
 		if (r->have_advice[i])
-			bind_adv_slot(w, b, BIND_ADV_SAG, i);
+			map_adv_slot(w, b, MAP_ADV_SAG, i);
 	for (i = 0; i < ADV_AXLES && i < b->n_axles; i++)
-		bind_adv_slot(w, b, BIND_ADV_DIAG, i);
+		map_adv_slot(w, b, MAP_ADV_DIAG, i);
 }
 
-int bind_build_advice(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
-		      uint8_t *data)
+int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv_report *r,
+		     uint8_t *data)
 {
-	struct bind_adv_walk w = { .k = 0 };
+	struct map_adv_walk w = { .k = 0 };
 
 	/* count the slots first (the report may have changed since the last call), then find
 	 * the one the cursor points at */
-	bind_adv_walk(&w, b, r);
+	map_adv_walk(&w, b, r);
 	w.k = b->adv_next % w.n;
-	bind_adv_walk(&w, b, r);
+	map_adv_walk(&w, b, r);
 	b->adv_next = w.k + 1;
-	return bind_build_advice_page(b, o, r, w.page, w.idx, data);
+	return map_build_advice_page(b, o, r, w.page, w.idx, data);
 }
 
-int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, const struct adv_report *r,
-		       unsigned int axle, uint8_t *data)
+int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
+		      unsigned int axle, uint8_t *data)
 {
-	struct bind_tx_msg *tx = bind_tx_begin(b, CONF_FRAME_SERVICE, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_SERVICE, data);
 	bool done = r && code == SAG_RESP_DONE && r->proc_state == SAG_PROC_DONE &&
 		    axle < ADV_AXLES && axle < b->n_axles;
 	size_t len;
@@ -1080,27 +1080,27 @@ int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, const struct a
 	if (!tx)
 		return -ENOENT;
 	len = tx->msg->length;
-	bind_put_raw(b->out[CONF_OUT_SVC_CODE], code, data, len);
-	bind_put_raw(b->out[CONF_OUT_SVC_SEQ], seq, data, len);
-	bind_put_raw(b->out[CONF_OUT_SVC_AXLE], done ? axle : 3u, data, len);
+	map_put_raw(b->out[CONF_OUT_SVC_CODE], code, data, len);
+	map_put_raw(b->out[CONF_OUT_SVC_SEQ], seq, data, len);
+	map_put_raw(b->out[CONF_OUT_SVC_AXLE], done ? axle : 3u, data, len);
 	if (done) {
 		double sag_m = r->proc_result.sag_m[axle];
 
-		bind_put_opt(b->out[CONF_OUT_SVC_SAG_MM], sag_m * 1e3, data, len);
-		bind_put_opt(b->out[CONF_OUT_SVC_SAG_PCT], 100.0 * sag_m / r->wheel_travel_m[axle],
-			     data, len);
+		map_put_opt(b->out[CONF_OUT_SVC_SAG_MM], sag_m * 1e3, data, len);
+		map_put_opt(b->out[CONF_OUT_SVC_SAG_PCT], 100.0 * sag_m / r->wheel_travel_m[axle],
+			    data, len);
 		if (r->have_proc_advice[axle])
-			bind_put_raw(b->out[CONF_OUT_SVC_VERDICT], r->proc_advice[axle].verdict,
-				     data, len);
+			map_put_raw(b->out[CONF_OUT_SVC_VERDICT], r->proc_advice[axle].verdict,
+				    data, len);
 		else
-			bind_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
-		bind_put_opt(b->out[CONF_OUT_SVC_HYST],
-			     fabs(r->proc_result.hysteresis_m[axle]) * 1e3, data, len);
+			map_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
+		map_put_opt(b->out[CONF_OUT_SVC_HYST],
+			    fabs(r->proc_result.hysteresis_m[axle]) * 1e3, data, len);
 	} else {
-		bind_put_na(b->out[CONF_OUT_SVC_SAG_MM], data, len);
-		bind_put_na(b->out[CONF_OUT_SVC_SAG_PCT], data, len);
-		bind_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
-		bind_put_na(b->out[CONF_OUT_SVC_HYST], data, len);
+		map_put_na(b->out[CONF_OUT_SVC_SAG_MM], data, len);
+		map_put_na(b->out[CONF_OUT_SVC_SAG_PCT], data, len);
+		map_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
+		map_put_na(b->out[CONF_OUT_SVC_HYST], data, len);
 	}
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);

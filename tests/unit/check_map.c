@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Unit tests of shell/bind at run time, over the shipped configuration and DBC: received
+ * Unit tests of map/map at run time, over the shipped configuration and DBC: received
  * payloads become ctl_inputs samples (both byte orders, flags, E2E results, wrong lengths),
  * and ctl_output becomes the command, status and counters payloads with the layout of
  * dbc/suspension.dbc (E2E counter and CRC on the command, the safe command, wrapping counters).
@@ -12,11 +12,11 @@
 #include <string.h>
 
 #include "core/e2e.h"
-#include "shell/bind.h"
-#include "shell/conf.h"
+#include "map/map.h"
+#include "shell/conf_load.h"
 
 static struct conf conf_buf;
-static struct bind b;
+static struct map b;
 static struct ctl_inputs in;
 
 static void setup(void)
@@ -25,19 +25,19 @@ static void setup(void)
 
 	memset(&e, 0, sizeof(e));
 	ck_assert_int_eq(conf_load("config/suspd.conf", &conf_buf, &e), 0);
-	ck_assert_msg(bind_load(&conf_buf, &b, &e) == 0, "%s", e.text);
+	ck_assert_msg(map_load(&conf_buf, &b, &e) == 0, "%s", e.text);
 	ctl_inputs_clear(&in);
 }
 
 static void teardown(void)
 {
-	bind_free(&b);
+	map_free(&b);
 }
 
 /* A front stroke frame as the sensor sends it: CRC byte 0, counter nibble, travel LE. */
 static void stroke_f(uint8_t *p, double mm, uint8_t counter, bool invalid)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x100, false);
+	struct map_rx_msg *rm = map_rx_find(&b, 0x100, false);
 	unsigned int raw = (unsigned int)(mm / 0.01 + 0.5);
 
 	memset(p, 0, 4);
@@ -49,22 +49,22 @@ static void stroke_f(uint8_t *p, double mm, uint8_t counter, bool invalid)
 
 START_TEST(test_rx_stroke_intel_e2e)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x100, false);
-	struct bind_svc svc = { .seen = false };
+	struct map_rx_msg *rm = map_rx_find(&b, 0x100, false);
+	struct map_svc svc = { .seen = false };
 	uint32_t ovf = 0;
 	uint8_t p[4];
 
 	ck_assert_ptr_nonnull(rm);
 	stroke_f(p, 31.25, 0, false);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 4, 1000, &in, &svc, &ovf), 0);
+	ck_assert_int_eq(map_rx_apply(rm, p, 4, 1000, &in, &svc, &ovf), 0);
 	stroke_f(p, 31.5, 1, true);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 4, 3000, &in, &svc, &ovf), 0);
+	ck_assert_int_eq(map_rx_apply(rm, p, 4, 3000, &in, &svc, &ovf), 0);
 	stroke_f(p, 32.0, 2, false);
 	p[0] ^= 1; /* corrupt the CRC */
-	ck_assert_int_eq(bind_rx_apply(rm, p, 4, 5000, &in, &svc, &ovf), 0);
+	ck_assert_int_eq(map_rx_apply(rm, p, 4, 5000, &in, &svc, &ovf), 0);
 	stroke_f(p, 32.0, 2, false);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 4, 7000, &in, &svc, &ovf), 0);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 4, 9000, &in, &svc, &ovf), 0); /* repeated */
+	ck_assert_int_eq(map_rx_apply(rm, p, 4, 7000, &in, &svc, &ovf), 0);
+	ck_assert_int_eq(map_rx_apply(rm, p, 4, 9000, &in, &svc, &ovf), 0); /* repeated */
 	ck_assert_uint_eq(in.n_stroke[0], 5);
 	ck_assert_double_eq_tol(in.stroke[0][0].value, 31.25, 1e-9);
 	ck_assert_uint_eq(in.stroke[0][0].rx_us, 1000);
@@ -82,15 +82,15 @@ END_TEST
 
 START_TEST(test_rx_stroke_motorola)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x101, false);
-	struct bind_svc svc = { .seen = false };
+	struct map_rx_msg *rm = map_rx_find(&b, 0x101, false);
+	struct map_svc svc = { .seen = false };
 	uint8_t counter = 0, p[4] = { 0, 0, 0x0B, 0xB8 }; /* 3000 * 0.01 = 30 mm, big-endian */
 	uint32_t ovf = 0;
 
 	ck_assert_ptr_nonnull(rm);
 	ck_assert(rm->has_stroke);
 	ck_assert_int_eq(e2e_p1_protect(&rm->e2e, p, 4, &counter), 0);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 4, 10, &in, &svc, &ovf), 0);
+	ck_assert_int_eq(map_rx_apply(rm, p, 4, 10, &in, &svc, &ovf), 0);
 	ck_assert_uint_eq(in.n_stroke[1], 1);
 	ck_assert_double_eq_tol(in.stroke[1][0].value, 30.0, 1e-9);
 	ck_assert_uint_eq(in.stroke[1][0].e2e_status, E2E_STATUS_OK);
@@ -99,27 +99,27 @@ END_TEST
 
 START_TEST(test_rx_wrong_length)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x100, false);
-	struct bind_svc svc = { .seen = false };
+	struct map_rx_msg *rm = map_rx_find(&b, 0x100, false);
+	struct map_svc svc = { .seen = false };
 	uint8_t p[8] = { 0 };
 	uint32_t ovf = 0;
 
-	ck_assert_int_eq(bind_rx_apply(rm, p, 3, 10, &in, &svc, &ovf), -EMSGSIZE);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), -EMSGSIZE);
+	ck_assert_int_eq(map_rx_apply(rm, p, 3, 10, &in, &svc, &ovf), -EMSGSIZE);
+	ck_assert_int_eq(map_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), -EMSGSIZE);
 	ck_assert_uint_eq(in.n_stroke[0], 0);
 }
 END_TEST
 
 START_TEST(test_rx_multi_role_message)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x150, false);
-	struct bind_svc svc = { .seen = false };
+	struct map_rx_msg *rm = map_rx_find(&b, 0x150, false);
+	struct map_svc svc = { .seen = false };
 	uint8_t p[8] = { 20, 22, 30, 32, 0x02, 0, 0, 7 }; /* F 10 clicks, R 15, rear fault */
 	uint32_t ovf = 0;
 
 	ck_assert_ptr_nonnull(rm);
 	ck_assert(!rm->has_stroke);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), 0);
+	ck_assert_int_eq(map_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), 0);
 	ck_assert_uint_eq(in.n_damper[0], 1);
 	ck_assert_uint_eq(in.n_damper[1], 1);
 	ck_assert_double_eq_tol(in.damper[0][0].value, 10.0, 1e-9);
@@ -132,13 +132,13 @@ END_TEST
 
 START_TEST(test_rx_overflow_counted)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x121, false);
-	struct bind_svc svc = { .seen = false };
+	struct map_rx_msg *rm = map_rx_find(&b, 0x121, false);
+	struct map_svc svc = { .seen = false };
 	uint8_t p[3] = { 1, 0, 0 };
 	uint32_t ovf = 0;
 
 	for (int i = 0; i < CTL_IN_MAX_OTHER + 3; i++)
-		ck_assert_int_eq(bind_rx_apply(rm, p, 3, (uint64_t)i, &in, &svc, &ovf), 0);
+		ck_assert_int_eq(map_rx_apply(rm, p, 3, (uint64_t)i, &in, &svc, &ovf), 0);
 	ck_assert_uint_eq(in.n_brake, CTL_IN_MAX_OTHER);
 	ck_assert_uint_eq(ovf, 3);
 }
@@ -146,13 +146,13 @@ END_TEST
 
 START_TEST(test_rx_service_request)
 {
-	struct bind_rx_msg *rm = bind_rx_find(&b, 0x170, false);
-	struct bind_svc svc = { .seen = false };
+	struct map_rx_msg *rm = map_rx_find(&b, 0x170, false);
+	struct map_svc svc = { .seen = false };
 	uint8_t p[8] = { 1, 0, 42, 0, 0, 0, 0, 0 };
 	uint32_t ovf = 0;
 
 	ck_assert_ptr_nonnull(rm);
-	ck_assert_int_eq(bind_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), 0);
+	ck_assert_int_eq(map_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), 0);
 	ck_assert(svc.seen);
 	ck_assert_uint_eq(svc.cmd, 1);
 	ck_assert_uint_eq(svc.seq, 42);
@@ -171,7 +171,7 @@ START_TEST(test_tx_command)
 	o.axle[1].cmd = (struct ctl_setting){ 20.0, 19.5, 0.0 };
 	e2e_p1_rx_init(&rx);
 	for (int i = 0; i < 20; i++) {
-		ck_assert_int_eq(bind_build_command(&b, &o, p), 8);
+		ck_assert_int_eq(map_build_command(&b, &o, p), 8);
 		ck_assert_uint_eq(p[1] & 0x0F, (unsigned)(i % 15));
 		ck_assert_uint_eq(p[1] >> 4, CTL_MODE_AUTO);
 		ck_assert_uint_eq(
@@ -184,7 +184,7 @@ START_TEST(test_tx_command)
 	ck_assert_uint_eq(p[5], 40);
 	ck_assert_uint_eq(p[6], 39);
 	ck_assert_uint_eq(p[7], 0);
-	ck_assert_int_eq(bind_build_safe_command(&b, 2, p), 8);
+	ck_assert_int_eq(map_build_safe_command(&b, 2, p), 8);
 	for (int i = 2; i < 8; i++)
 		ck_assert_uint_eq(p[i], 24); /* 12 clicks */
 	ck_assert_uint_eq(p[1] >> 4, 2);
@@ -203,28 +203,28 @@ START_TEST(test_tx_status_layout)
 	o.road_class = 255;
 	o.reason = CTL_REASON_FAILSAFE | CTL_REASON_AUTO;
 	o.fault = CTL_FAULT_STROKE0 | CTL_FAULT_E2E;
-	ck_assert_int_eq(bind_build_status(&b, &o, p), 8);
+	ck_assert_int_eq(map_build_status(&b, &o, p), 8);
 	ck_assert_uint_eq(p[0], 0x1F);		     /* mode 1, selected 15 */
 	ck_assert_uint_eq(p[1], (3u << 5) | 15u);    /* safe, road class unknown */
 	ck_assert_uint_eq(p[2] << 8 | p[3], 0x0101); /* reason, big-endian */
 	ck_assert_uint_eq(p[4] << 16 | p[5] << 8 | p[6], 0x010001);
 	ck_assert_uint_eq(p[7], 0);
-	ck_assert_int_eq(bind_build_status(&b, &o, p), 8);
+	ck_assert_int_eq(map_build_status(&b, &o, p), 8);
 	ck_assert_uint_eq(p[7], 1); /* alive */
 }
 END_TEST
 
 START_TEST(test_tx_counters_wrap)
 {
-	struct bind_counters c = { .rx_frames = 65537,
-				   .rx_drops = 4095,
-				   .tx_drops = 4096,
-				   .rx_ignored = 3,
-				   .mode_switches = 4097 };
+	struct map_counters c = { .rx_frames = 65537,
+				  .rx_drops = 4095,
+				  .tx_drops = 4096,
+				  .rx_ignored = 3,
+				  .mode_switches = 4097 };
 	uint8_t p[8];
 	uint64_t v = 0;
 
-	ck_assert_int_eq(bind_build_counters(&b, &c, p), 8);
+	ck_assert_int_eq(map_build_counters(&b, &c, p), 8);
 	for (int i = 7; i >= 0; i--)
 		v = v << 8 | p[i];
 	ck_assert_uint_eq(v & 0xFFFF, 1);
@@ -320,7 +320,7 @@ START_TEST(test_tx_advice_pages)
 	o.road_class = 2;
 	fill_report(&r);
 	/* page 0: 20 of 70 mm, 17.5 of 70 mm, the weaker confidence, all that fired */
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SUMMARY, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SUMMARY, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 28.6, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagR_pct"), 25.0, 1e-9);
@@ -328,7 +328,7 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_FindingCount"), 3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_RoadClass"), 2, 1e-9);
 	/* page 1: the second finding */
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_FINDING, 1, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 1, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 1, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Code"), ADV_CODE_BOTTOM_OUT, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Axle"), 1, 1e-9);
@@ -338,12 +338,12 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Suggest"), 2, 1e-9);
 	/* the road class is a page-0 signal: its bits are Adv_Value's here */
 	ck_assert(!decoded(b.tx[CONF_FRAME_ADVICE].msg, p, "Adv_RoadClass", &(double){ 0 }));
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_FINDING, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Code"), ADV_CODE_WALLOW, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Value"), 46.0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Suggest"), 3, 1e-9);
 	/* page 2: front preload +2.75 mm, present rate */
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagAxle"), 0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Sag_mm"), 22.0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), 2.75, 1e-9);
@@ -352,14 +352,14 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_RideFreq_Hz"), 3.2, 1e-9); /* 0.05 Hz steps */
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagVerdict"), SAG_VERDICT_ADD_PRELOAD, 1e-9);
 	/* rear: a swap, so the rate needed; the pressure change in kPa */
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 1, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 1, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagAxle"), 1, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), 25.0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_AdjUnit"), SPRING_ADJ_PRESSURE_PA, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SpringRate_N_mm"), 132.5, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagVerdict"), SAG_VERDICT_SPRING_TOO_SOFT, 1e-9);
 	/* page 3: 3 bottom-outs and 1 top-out in 2 km */
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_DIAG, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_DIAG, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_DiagAxle"), 0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_BottomOuts_per_km"), 1.5, 1e-9);
@@ -368,11 +368,11 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_TravelP95_pct"), 80, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Distance_km"), 2.0, 1e-9);
 	/* what the report does not have */
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_FINDING, 2, p), -EINVAL);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 2, p), -EINVAL);
 	r.have_advice[1] = false;
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 1, p), -EINVAL);
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, NULL, BIND_ADV_DIAG, 0, p), -EINVAL);
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, (enum bind_adv_page)4, 0, p), -EINVAL);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 1, p), -EINVAL);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, NULL, MAP_ADV_DIAG, 0, p), -EINVAL);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, (enum map_adv_page)4, 0, p), -EINVAL);
 }
 END_TEST
 
@@ -388,19 +388,19 @@ START_TEST(test_tx_advice_not_available)
 	fill_report(&r);
 	r.rider[1].valid = false;
 	r.distance_km = 0.0;
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SUMMARY, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SUMMARY, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 28.6, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagR_pct"), 102.3, 1e-9); /* raw all ones */
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagConfidence"), 90, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_RoadClass"), 15, 1e-9);
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_DIAG, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_DIAG, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_BottomOuts_per_km"), 40.95, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_TopOuts_per_km"), 25.5, 1e-9);
 	r.advice[0].adj_delta = NAN;
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, &r, BIND_ADV_SAG, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), -327.68,
 				1e-9); /* most negative */
-	ck_assert_int_eq(bind_build_advice_page(&b, &o, NULL, BIND_ADV_SUMMARY, 0, p), 8);
+	ck_assert_int_eq(map_build_advice_page(&b, &o, NULL, MAP_ADV_SUMMARY, 0, p), 8);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 102.3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagConfidence"), 127, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_FindingCount"), 255, 1e-9);
@@ -419,7 +419,7 @@ START_TEST(test_tx_advice_cycle)
 	memset(&o, 0, sizeof(o));
 	fill_report(&r);
 	for (size_t k = 0; k < sizeof(want) / sizeof(want[0]); k++) {
-		ck_assert_int_eq(bind_build_advice(&b, &o, &r, p), 8);
+		ck_assert_int_eq(map_build_advice(&b, &o, &r, p), 8);
 		ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), want[k][0], 1e-9);
 		if (want[k][0] == 1)
 			ck_assert_double_eq_tol(adv_sig(p, "Adv_Index"), want[k][1], 1e-9);
@@ -431,12 +431,12 @@ START_TEST(test_tx_advice_cycle)
 	/* the report shrinks (one finding, no sag advice): the cycle follows it */
 	r.n_findings = 1;
 	r.have_advice[0] = r.have_advice[1] = false;
-	ck_assert_int_eq(bind_build_advice(&b, &o, &r, p), 8); /* slot 2 of 4: diag front */
+	ck_assert_int_eq(map_build_advice(&b, &o, &r, p), 8); /* slot 2 of 4: diag front */
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_DiagAxle"), 0, 1e-9);
 	/* the advisory off: the summary only */
 	for (int k = 0; k < 3; k++) {
-		ck_assert_int_eq(bind_build_advice(&b, &o, NULL, p), 8);
+		ck_assert_int_eq(map_build_advice(&b, &o, NULL, p), 8);
 		ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 0, 1e-9);
 	}
 }
@@ -455,7 +455,7 @@ START_TEST(test_tx_service_result)
 	r.proc_result.hysteresis_m[1] = -0.002;
 	r.have_proc_advice[0] = true;
 	r.proc_advice[0].verdict = SAG_VERDICT_IN_BAND;
-	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DONE, 7, &r, 0, p), 8);
+	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DONE, 7, &r, 0, p), 8);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_DONE, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Seq"), 7, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 0, 1e-9);
@@ -463,23 +463,23 @@ START_TEST(test_tx_service_result)
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_pct"), 28.6, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Verdict"), SAG_VERDICT_IN_BAND, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Hyst_mm"), 4.0, 1e-9);
-	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DONE, 7, &r, 1, p), 8);
+	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DONE, 7, &r, 1, p), 8);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 1, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_mm"), 19.6, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_pct"), 28.0, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Verdict"), 15, 1e-9); /* no advice */
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Hyst_mm"), 2.0, 1e-9);
 	/* a step prompt or an abort: no axle, no result */
-	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DO_L2, 8, &r, 0, p), 8);
+	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DO_L2, 8, &r, 0, p), 8);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_DO_L2, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_mm"), 655.35, 1e-9);
-	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_ABORT_MOVING, 9, NULL, 0, p), 8);
+	ck_assert_int_eq(map_build_service(&b, SAG_RESP_ABORT_MOVING, 9, NULL, 0, p), 8);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_ABORT_MOVING, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
 	/* DONE in the code but the report's procedure is no longer done (restarted) */
 	r.proc_state = SAG_PROC_L1;
-	ck_assert_int_eq(bind_build_service(&b, SAG_RESP_DONE, 9, &r, 0, p), 8);
+	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DONE, 9, &r, 0, p), 8);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
 }
 END_TEST

@@ -22,7 +22,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/spring.h"
+#include "adv/spring.h"
 
 /* Axles measured together: 0 front, 1 rear. */
 #define SAG_AXLES 2

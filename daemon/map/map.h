@@ -1,54 +1,54 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * bind: the configuration's "MESSAGE.SIGNAL" names resolved against the DBC, once, at load
+ * map: the configuration's "MESSAGE.SIGNAL" names resolved against the DBC, once, at load
  * time. Owns reading and parsing the DBC file, the binding checks (the signal exists, its
  * direction matches our node, it fits its message, its scaling can express the configured
  * range), the E2E set-up of bound messages, the DBC cycle times copied into the core
  * parameters, the core's cross-field check, and at run time the translation of a received
  * payload into ctl_inputs samples and of ctl_output into payloads. It does no socket I/O, never
- * looks a name up after bind_load() and never allocates after it.
+ * looks a name up after map_load() and never allocates after it.
  */
-#ifndef SUSPD_BIND_H
-#define SUSPD_BIND_H
+#ifndef SUSPD_MAP_H
+#define SUSPD_MAP_H
 
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
 #include "core/e2e.h"
 #include "dbc/dbc.h"
-#include "shell/conf.h"
+#include "map/conf.h"
 
-#define BIND_MAX_RX	 16
-#define BIND_MAX_RX_SIGS 12
+#define MAP_MAX_RX	16
+#define MAP_MAX_RX_SIGS 12
 
-enum bind_rx_kind {
-	BIND_RX_VALUE = 0, /* the role's value */
-	BIND_RX_AUX,	   /* its invalid / fault flag */
-	BIND_RX_SVC_CMD,
-	BIND_RX_SVC_SEQ,
+enum map_rx_kind {
+	MAP_RX_VALUE = 0, /* the role's value */
+	MAP_RX_AUX,	  /* its invalid / fault flag */
+	MAP_RX_SVC_CMD,
+	MAP_RX_SVC_SEQ,
 };
 
-struct bind_rx_sig {
+struct map_rx_sig {
 	const struct dbc_signal *sig;
 	uint8_t role;		      /* enum ctl_sig */
-	uint8_t kind;		      /* enum bind_rx_kind */
+	uint8_t kind;		      /* enum map_rx_kind */
 	const struct dbc_signal *aux; /* for VALUE: the flag of the same role, or NULL */
 };
 
-struct bind_rx_msg {
+struct map_rx_msg {
 	const struct dbc_message *msg;
 	bool has_stroke; /* a stroke role: the control step runs on its arrival */
 	bool has_e2e;
 	struct e2e_p1_config e2e;
 	struct e2e_p1_rx e2e_rx;
-	struct bind_rx_sig sig[BIND_MAX_RX_SIGS];
+	struct map_rx_sig sig[MAP_MAX_RX_SIGS];
 	uint8_t n_sig;
 };
 
-struct bind_tx_msg {
+struct map_tx_msg {
 	const struct dbc_message *msg; /* NULL: this frame is not configured */
 	uint32_t cycle_us;	       /* GenMsgCycleTime (0: event only) */
 	bool has_e2e;
@@ -57,17 +57,17 @@ struct bind_tx_msg {
 	uint8_t alive;	 /* next alive value of the status frame */
 };
 
-struct bind {
+struct map {
 	struct dbc_db *db;
-	struct bind_rx_msg rx[BIND_MAX_RX];
+	struct map_rx_msg rx[MAP_MAX_RX];
 	unsigned int n_rx;
-	struct bind_tx_msg tx[CONF_FRAME_COUNT];
+	struct map_tx_msg tx[CONF_FRAME_COUNT];
 	const struct dbc_signal *out[CONF_OUT_COUNT];
 	struct ctl_setting safe[CTL_MAX_AXLES]; /* safe command, actuator units (inverted) */
 	uint8_t n_axles;
 	bool need_fd;	   /* some bound message is CAN FD */
 	uint8_t adv_pages; /* bit p: some output of advice page p is bound (page 0 always) */
-	uint32_t adv_next; /* the advice page cycle's position (bind_build_advice) */
+	uint32_t adv_next; /* the advice page cycle's position (map_build_advice) */
 };
 
 /*
@@ -75,16 +75,16 @@ struct bind {
  * each bound input into c->ctl.sig[].cycle_us where the file did not set cycle_ms, then runs
  * ctl_params_check(). Returns 0 with *ret filled, or -EINVAL (or -errno for the DBC file) with
  * every problem in errs as "file:line: message" (DBC errors name the DBC file). Nothing is
- * left allocated on failure. Release with bind_free().
+ * left allocated on failure. Release with map_free().
  */
-int bind_load(struct conf *c, struct bind *ret, struct conf_errors *errs);
-void bind_free(struct bind *b);
+int map_load(struct conf *c, struct map *ret, struct conf_errors *errs);
+void map_free(struct map *b);
 
 /* The received message for (id, extended), or NULL when nothing of it is bound. */
-struct bind_rx_msg *bind_rx_find(struct bind *b, uint32_t id, bool extended);
+struct map_rx_msg *map_rx_find(struct map *b, uint32_t id, bool extended);
 
 /* What a received service request asked (when bound). */
-struct bind_svc {
+struct map_svc {
 	bool seen;
 	uint8_t cmd, seq;
 };
@@ -96,11 +96,11 @@ struct bind_svc {
  * sample and counts it in *ret_overflow. Returns 0, or -EMSGSIZE when len differs from the
  * message length (nothing applied).
  */
-int bind_rx_apply(struct bind_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
-		  struct ctl_inputs *in, struct bind_svc *svc, uint32_t *ret_overflow);
+int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
+		 struct ctl_inputs *in, struct map_svc *svc, uint32_t *ret_overflow);
 
 /* Shell counters carried by the counters frame. */
-struct bind_counters {
+struct map_counters {
 	uint64_t rx_frames, rx_drops, tx_drops, rx_ignored;
 	uint32_t mode_switches;
 };
@@ -110,19 +110,19 @@ struct bind_counters {
  * or -ENOENT when the frame is not configured. The command frame gets its E2E counter and CRC
  * (the counter advances); the status frame's alive value advances.
  */
-int bind_build_command(struct bind *b, const struct ctl_output *o, uint8_t *data);
-int bind_build_safe_command(struct bind *b, uint8_t mode, uint8_t *data);
-int bind_build_status(struct bind *b, const struct ctl_output *o, uint8_t *data);
-int bind_build_counters(struct bind *b, const struct bind_counters *cnt, uint8_t *data);
+int map_build_command(struct map *b, const struct ctl_output *o, uint8_t *data);
+int map_build_safe_command(struct map *b, uint8_t mode, uint8_t *data);
+int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data);
+int map_build_counters(struct map *b, const struct map_counters *cnt, uint8_t *data);
 
 /* The pages of the advice frame (SUSP_ADVICE's multiplexor value, docs/can-matrix.md). */
-enum bind_adv_page {
-	BIND_ADV_SUMMARY = 0, /* sag % per axle, confidence, finding count, road class */
-	BIND_ADV_FINDING = 1, /* one finding: code, axle, index, value, limit, clicks */
-	BIND_ADV_SAG = 2,  /* one axle's sag advice: sag mm, adjuster change, rate, f_n, verdict */
-	BIND_ADV_DIAG = 3, /* one axle's diagnostics: bottom/top-outs per km, travel, distance */
+enum map_adv_page {
+	MAP_ADV_SUMMARY = 0, /* sag % per axle, confidence, finding count, road class */
+	MAP_ADV_FINDING = 1, /* one finding: code, axle, index, value, limit, clicks */
+	MAP_ADV_SAG = 2,  /* one axle's sag advice: sag mm, adjuster change, rate, f_n, verdict */
+	MAP_ADV_DIAG = 3, /* one axle's diagnostics: bottom/top-outs per km, travel, distance */
 };
-#define BIND_ADV_PAGES 4
+#define MAP_ADV_PAGES 4
 
 /*
  * The advice frame, page `page` for item `idx` (the finding index on page 1, the axle on pages
@@ -132,16 +132,16 @@ enum bind_adv_page {
  * Returns the length, -ENOENT when the frame is not configured, or -EINVAL for a page or item
  * that r does not have (data then zeroed).
  */
-int bind_build_advice_page(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
-			   enum bind_adv_page page, unsigned int idx, uint8_t *data);
+int map_build_advice_page(struct map *b, const struct ctl_output *o, const struct adv_report *r,
+			  enum map_adv_page page, unsigned int idx, uint8_t *data);
 
 /*
  * The next advice frame of the cycle, one page per call: the summary, each finding written to
  * r, the sag advice of each axle with a confident estimate, the diagnostics of each axle, then
  * the summary again. Pages none of whose outputs are bound are skipped. Returns as above.
  */
-int bind_build_advice(struct bind *b, const struct ctl_output *o, const struct adv_report *r,
-		      uint8_t *data);
+int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv_report *r,
+		     uint8_t *data);
 
 /*
  * A service response: code and seq; with the report r of a completed guided procedure (code
@@ -149,7 +149,7 @@ int bind_build_advice(struct bind *b, const struct ctl_output *o, const struct a
  * travel, verdict and the L2 - L3 hysteresis (one frame per axle). Otherwise the axle signal
  * is 3 and the result signals are not available. r may be NULL.
  */
-int bind_build_service(struct bind *b, uint8_t code, uint8_t seq, const struct adv_report *r,
-		       unsigned int axle, uint8_t *data);
+int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
+		      unsigned int axle, uint8_t *data);
 
 #endif

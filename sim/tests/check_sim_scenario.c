@@ -135,7 +135,7 @@ START_TEST(test_shipped_scenarios)
 		struct sim_err err = { 0 };
 		char path[128];
 
-		snprintf(path, sizeof(path), "vcan-scripts/scenarios/%s.scn", files[i]);
+		snprintf(path, sizeof(path), "sim/scenarios/%s.scn", files[i]);
 		ck_assert_msg(sim_scenario_load(path, &sc, &err) == 0, "%s:%d: %s", path, err.line,
 			      err.msg);
 		ck_assert_int_eq(sim_scenario_build(&sc), 0);

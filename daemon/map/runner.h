@@ -2,7 +2,7 @@
 /*
  * runner: the daemon's schedule, shared by suspd (on the bus) and suspctl replay (a candump log
  * offline), so the two cannot drift. It owns what happens between a received frame and the
- * frames sent: applying a frame to the core's inputs (bind_rx_apply with its checks), when the
+ * frames sent: applying a frame to the core's inputs (map_rx_apply with its checks), when the
  * core steps (a stroke frame at once, the command tick, a deadline the core asks for between
  * ticks), which frames follow a step (the command when due, or after every stroke step when
  * configured; status, counters and advice at their cycles; service responses) and the feed of
@@ -18,10 +18,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/adv.h"
+#include "adv/adv.h"
 #include "core/ctl.h"
-#include "shell/bind.h"
-#include "shell/conf.h"
+#include "map/map.h"
+#include "map/conf.h"
 
 /* A deadline this close before the next tick waits for the tick. */
 #define RUNNER_DEADLINE_SLACK_US 500u
@@ -72,7 +72,7 @@ enum runner_cause {
 struct runner {
 	/* Set by runner_init(); the configuration and binding stay the caller's. */
 	const struct conf *conf;
-	struct bind *bind;
+	struct map *map;
 	struct adv_state *adv; /* NULL: no advisory */
 	struct adv_report rep; /* scratch: the report behind service and advice frames */
 	runner_send_fn send;
@@ -97,7 +97,7 @@ struct runner {
  * period. adv may be NULL (no advisory feed, service requests answered "bad request"). Counters
  * are zeroed. Returns 0, or the -errno of ctl_init() when the core refuses c->ctl.
  */
-int runner_init(struct runner *r, const struct conf *c, struct bind *b, struct adv_state *adv,
+int runner_init(struct runner *r, const struct conf *c, struct map *b, struct adv_state *adv,
 		runner_send_fn send, void *send_ctx, uint64_t now_us);
 
 /*
@@ -105,7 +105,7 @@ int runner_init(struct runner *r, const struct conf *c, struct bind *b, struct a
  * first tick at now_us + the new period. The mode switches so far move to switches_base.
  * Returns 0 or the -errno of ctl_init().
  */
-int runner_restart(struct runner *r, const struct conf *c, struct bind *b, uint64_t now_us);
+int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64_t now_us);
 
 /*
  * One received frame, at rx_us (its receive time) in the wake at now_us: error frames are
@@ -138,6 +138,6 @@ uint64_t runner_deadline_us(const struct runner *r);
  * received frames, 12 for the rest), so on the bus they wrap, as CAN counters do: a reader
  * takes the difference of two readings modulo 2^width. The full 64-bit counts are in the state
  * file and the stop log line. */
-struct bind_counters runner_bind_counters(const struct runner *r);
+struct map_counters runner_bind_counters(const struct runner *r);
 
 #endif

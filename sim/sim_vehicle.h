@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The simulated vehicle: a rigid sprung body with heave and pitch on two axles, each with an
- * unsprung mass, a spring (core/spring.h model, seen through its leverage), the semi-active
+ * unsprung mass, a spring (adv/spring.h model, seen through its leverage), the semi-active
  * damper of sim_damper, stiff bump and top-out stops, and a tyre that is a unilateral
  * spring-damper (it pulls never, so lift-off is real). With pitch_inertia_kgm2 = 0 the inertia
  * is m a b, for which the two axles decouple exactly into two quarter-cars with sprung shares
@@ -28,7 +28,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "core/spring.h"
+#include "adv/spring.h"
 #include "sim/sim_damper.h"
 #include "sim/sim_kv.h"
 #include "sim/sim_road.h"

@@ -393,7 +393,7 @@ int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 		{ "no-standstill", no_argument, NULL, 'n' },
 		{ NULL, 0, NULL, 0 },
 	};
-	const char *dir = "vcan-scripts/scenarios", *one = NULL;
+	const char *dir = "sim/scenarios", *one = NULL;
 	struct sim_truth_verdict v;
 	bool quick = false, standstill = true;
 	char path[512];

@@ -3,13 +3,13 @@
  * Ride diagnostics (see diag.h): statistics over conditioned samples and the rules of the
  * physics.md symptom table. Pure: no I/O, no clock, no logging, no allocation.
  */
-#include "core/diag.h"
+#include "adv/diag.h"
 
 #include <errno.h>
 #include <math.h>
 #include <string.h>
 
-#include "core/adv_text.h"
+#include "adv/adv_text.h"
 
 const double diag_vel_edges_m_per_s[DIAG_VEL_BINS - 1] = { 0.01, 0.025, 0.05, 0.1, 0.25,
 							   0.5,	 1.0,	2.0,  3.0 };

@@ -4,13 +4,13 @@
  * advice solver over the spring models, the automatic estimator and the guided procedure.
  * Pure: no I/O, no clock, no logging, no allocation.
  */
-#include "core/sag.h"
+#include "adv/sag.h"
 
 #include <errno.h>
 #include <math.h>
 #include <string.h>
 
-#include "core/adv_text.h"
+#include "adv/adv_text.h"
 
 static const char *const style_names[SAG_STYLES] = { "street", "race", "heavy" };
 

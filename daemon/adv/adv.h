@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The advisory facade the daemon calls: feeds conditioned samples to the sag estimators
- * (core/sag), the ride diagnostics (core/diag) and the guided L1/L2/L3 procedure; produces the
+ * (adv/sag), the ride diagnostics (adv/diag) and the guided L1/L2/L3 procedure; produces the
  * current findings with their figures (adv_report), renders them as text for logs and
  * STATUS=, and saves/loads the learned state to/from a caller-provided byte buffer.
  *
@@ -16,10 +16,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/adv_code.h"
-#include "core/diag.h"
-#include "core/sag.h"
-#include "core/spring.h"
+#include "adv/adv_code.h"
+#include "adv/diag.h"
+#include "adv/sag.h"
+#include "adv/spring.h"
 
 #define ADV_AXLES	 2 /* 0 front, 1 rear */
 #define ADV_FINDINGS_MAX 24

@@ -9,7 +9,7 @@
 
 /*
  * argv[0] is "ride-bench". Options: --dir DIR (scenario files, default
- * vcan-scripts/scenarios), --classes LETTERS (default BCDE), --speeds LIST (km/h, comma
+ * sim/scenarios), --classes LETTERS (default BCDE), --speeds LIST (km/h, comma
  * separated, default 10,20,30,45), --steps N (fixed settings 0..1, default 9), --seed N (base
  * seed of the random roads, default 1), --brief (no per-cell tables). Returns the exit
  * status: 0 done (whether the aim is met or not), 1 a file or run error, 2 usage.

@@ -1,12 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * conf: the schema tables and their walker over a libconfig tree. libconfig's typed lookups
+ * conf_load: the schema tables and their walker over a libconfig tree. libconfig's typed lookups
  * cannot tell a missing key from a wrongly typed one, so each setting's type is checked here.
  * Lists of groups (modes, speed map points, E2E entries) are walked element by element with
  * their own tables. Defaults are whatever the target holds before the walk: the core's from
  * ctl_params_default(), the shell's from conf_defaults().
  */
-#include "shell/conf.h"
+#include "shell/conf_load.h"
 
 #include <errno.h>
 #include <libconfig.h>
@@ -18,6 +18,7 @@
 
 #include "core/e2e.h"
 #include "shell/cansock.h"
+#include "map/conf.h"
 #include "shell/conf_adv.h"
 #include "shell/conf_schema.h"
 
@@ -37,124 +38,6 @@ static const struct {
 	{ "speed_map", CTL_REASON_SPEED_MAP },	 { "law", CTL_REASON_LAW },
 	{ "temp_comp", CTL_REASON_TEMP_COMP },
 };
-
-static const char *const in_paths[CTL_SIG_COUNT] = {
-	[CTL_SIG_STROKE0] = "inputs.stroke_front",  [CTL_SIG_STROKE1] = "inputs.stroke_rear",
-	[CTL_SIG_SPEED] = "inputs.speed",	    [CTL_SIG_BRAKE] = "inputs.brake",
-	[CTL_SIG_ACCEL0] = "inputs.accel_front",    [CTL_SIG_ACCEL1] = "inputs.accel_rear",
-	[CTL_SIG_TEMP0] = "inputs.temp_front",	    [CTL_SIG_TEMP1] = "inputs.temp_rear",
-	[CTL_SIG_DAMPER0] = "inputs.damper_front",  [CTL_SIG_DAMPER1] = "inputs.damper_rear",
-	[CTL_SIG_MODE_REQ] = "inputs.mode_request",
-};
-
-static const char *const out_paths[CONF_OUT_COUNT] = {
-	[CONF_OUT_CMD_MODE] = "outputs.command.mode",
-	[CONF_OUT_CMD_COMP_LS_F] = "outputs.command.comp_ls_front",
-	[CONF_OUT_CMD_COMP_HS_F] = "outputs.command.comp_hs_front",
-	[CONF_OUT_CMD_REB_F] = "outputs.command.rebound_front",
-	[CONF_OUT_CMD_COMP_LS_R] = "outputs.command.comp_ls_rear",
-	[CONF_OUT_CMD_COMP_HS_R] = "outputs.command.comp_hs_rear",
-	[CONF_OUT_CMD_REB_R] = "outputs.command.rebound_rear",
-	[CONF_OUT_ST_MODE] = "outputs.status.mode",
-	[CONF_OUT_ST_MODE_SEL] = "outputs.status.mode_select",
-	[CONF_OUT_ST_FS_STATE] = "outputs.status.fs_state",
-	[CONF_OUT_ST_ROAD_CLASS] = "outputs.status.road_class",
-	[CONF_OUT_ST_REASON] = "outputs.status.reason",
-	[CONF_OUT_ST_FAULT] = "outputs.status.fault",
-	[CONF_OUT_ST_ALIVE] = "outputs.status.alive",
-	[CONF_OUT_CNT_RX_FRAMES] = "outputs.counters.rx_frames",
-	[CONF_OUT_CNT_RX_DROPS] = "outputs.counters.rx_drops",
-	[CONF_OUT_CNT_TX_DROPS] = "outputs.counters.tx_drops",
-	[CONF_OUT_CNT_MODE_SWITCHES] = "outputs.counters.mode_switches",
-	[CONF_OUT_CNT_RX_IGNORED] = "outputs.counters.rx_ignored",
-	[CONF_OUT_ADV_PAGE] = "outputs.advice.page",
-	[CONF_OUT_ADV_ROAD_CLASS] = "outputs.advice.road_class",
-	[CONF_OUT_ADV_SAG_F_PCT] = "outputs.advice.sag_front_pct",
-	[CONF_OUT_ADV_SAG_R_PCT] = "outputs.advice.sag_rear_pct",
-	[CONF_OUT_ADV_CONFIDENCE] = "outputs.advice.confidence",
-	[CONF_OUT_ADV_FINDINGS] = "outputs.advice.finding_count",
-	[CONF_OUT_ADV_CODE] = "outputs.advice.code",
-	[CONF_OUT_ADV_AXLE] = "outputs.advice.axle",
-	[CONF_OUT_ADV_INDEX] = "outputs.advice.index",
-	[CONF_OUT_ADV_VALUE] = "outputs.advice.value",
-	[CONF_OUT_ADV_LIMIT] = "outputs.advice.limit",
-	[CONF_OUT_ADV_SUGGEST] = "outputs.advice.suggest_clicks",
-	[CONF_OUT_ADV_SAG_AXLE] = "outputs.advice.sag_axle",
-	[CONF_OUT_ADV_ADJ_CHANGE] = "outputs.advice.adjuster_change",
-	[CONF_OUT_ADV_ADJ_UNIT] = "outputs.advice.adjuster_unit",
-	[CONF_OUT_ADV_SPRING_RATE] = "outputs.advice.spring_rate",
-	[CONF_OUT_ADV_RIDE_FREQ] = "outputs.advice.ride_freq",
-	[CONF_OUT_ADV_VERDICT] = "outputs.advice.verdict",
-	[CONF_OUT_ADV_SAG_MM] = "outputs.advice.sag_mm",
-	[CONF_OUT_ADV_DIAG_AXLE] = "outputs.advice.diag_axle",
-	[CONF_OUT_ADV_BOTTOM_PER_KM] = "outputs.advice.bottom_outs_per_km",
-	[CONF_OUT_ADV_TOP_PER_KM] = "outputs.advice.top_outs_per_km",
-	[CONF_OUT_ADV_TRAVEL_MAX] = "outputs.advice.travel_max_pct",
-	[CONF_OUT_ADV_TRAVEL_P95] = "outputs.advice.travel_p95_pct",
-	[CONF_OUT_ADV_DISTANCE] = "outputs.advice.distance_km",
-	[CONF_OUT_SVC_CODE] = "outputs.service_response.code",
-	[CONF_OUT_SVC_SEQ] = "outputs.service_response.seq",
-	[CONF_OUT_SVC_AXLE] = "outputs.service_response.axle",
-	[CONF_OUT_SVC_SAG_MM] = "outputs.service_response.sag_mm",
-	[CONF_OUT_SVC_SAG_PCT] = "outputs.service_response.sag_pct",
-	[CONF_OUT_SVC_VERDICT] = "outputs.service_response.verdict",
-	[CONF_OUT_SVC_HYST] = "outputs.service_response.hysteresis_mm",
-};
-
-enum conf_frame conf_out_frame(enum conf_out o)
-{
-	if (o <= CONF_OUT_CMD_REB_R)
-		return CONF_FRAME_COMMAND;
-	if (o <= CONF_OUT_ST_ALIVE)
-		return CONF_FRAME_STATUS;
-	if (o <= CONF_OUT_CNT_RX_IGNORED)
-		return CONF_FRAME_COUNTERS;
-	if (o <= CONF_OUT_ADV_DISTANCE)
-		return CONF_FRAME_ADVICE;
-	return CONF_FRAME_SERVICE;
-}
-
-const char *conf_out_path(enum conf_out o)
-{
-	return (unsigned)o < CONF_OUT_COUNT ? out_paths[o] : "outputs.?";
-}
-
-static const char *const group_paths[CONF_GROUP_COUNT] = {
-	[CONF_GROUP_INPUTS] = "inputs",
-	[CONF_GROUP_OUTPUTS] = "outputs",
-	[CONF_GROUP_VEHICLE] = "vehicle",
-	[CONF_GROUP_MODES] = "modes",
-	[CONF_GROUP_MODE] = "mode",
-	[CONF_GROUP_FAILSAFE] = "failsafe",
-	[CONF_GROUP_CONDITIONING] = "conditioning",
-	[CONF_GROUP_BOTTOM_OUT] = "bottom_out",
-	[CONF_GROUP_ANTI_DIVE] = "anti_dive",
-	[CONF_GROUP_TOP_OUT] = "top_out",
-	[CONF_GROUP_ROUGHNESS] = "roughness",
-	[CONF_GROUP_SPEED_MAP] = "speed_map",
-	[CONF_GROUP_TEMPERATURE] = "temperature",
-};
-
-const char *conf_group_path(unsigned int g)
-{
-	return g < CONF_GROUP_COUNT ? group_paths[g] : "?";
-}
-
-uint32_t conf_line_of(const struct conf *c, const char *path)
-{
-	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++)
-		if (strcmp(path, in_paths[i]) == 0 && c->in[i].group_line)
-			return c->in[i].group_line;
-	for (unsigned int g = 0; g < CONF_GROUP_COUNT; g++)
-		if (strcmp(path, group_paths[g]) == 0 && c->group_line[g])
-			return c->group_line[g];
-	return 1;
-}
-
-const char *conf_in_path(unsigned int sig)
-{
-	return sig < CTL_SIG_COUNT ? in_paths[sig] : "inputs.?";
-}
 
 /* One input role: the binding, an optional flag and its plausibility parameters. */
 #define IN_KEYS(grp, auxname, i)                                                                   \
@@ -348,27 +231,6 @@ static const struct conf_key e2e_schema[] = {
 	KU8(struct conf_e2e, "max_delta_counter", 1, E2E_P1_COUNTER_MAX, max_delta_counter),
 };
 
-void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
-{
-	va_list ap;
-	int n;
-
-	errs->count++;
-	if (errs->len >= sizeof(errs->text) - 1)
-		return;
-	va_start(ap, fmt);
-	n = vsnprintf(errs->text + errs->len, sizeof(errs->text) - errs->len, fmt, ap);
-	va_end(ap);
-	if (n < 0)
-		return;
-	errs->len += (size_t)n;
-	if (errs->len >= sizeof(errs->text) - 1)
-		errs->len = sizeof(errs->text) - 1;
-	else
-		errs->text[errs->len++] = '\n';
-	errs->text[errs->len] = '\0';
-}
-
 static const char *conf_key_path(const struct conf_key *k, size_t schema_index)
 {
 	if (k->path)
@@ -376,7 +238,7 @@ static const char *conf_key_path(const struct conf_key *k, size_t schema_index)
 	/* Output keys: their index in the schema follows out_paths[]; find it by offset. */
 	for (size_t i = 0; i < CONF_OUT_COUNT; i++)
 		if (k->off == offsetof(struct conf, out[i]))
-			return out_paths[i];
+			return conf_out_path((enum conf_out)i);
 	(void)schema_index;
 	return "?";
 }
@@ -850,13 +712,13 @@ static void conf_finish(const struct conf_ctx *c, config_setting_t *root, struct
 		char path[64];
 
 		out->ctl.sig[i].present = out->in[i].signal.name[0] != '\0';
-		snprintf(path, sizeof(path), "%s.cycle_ms", in_paths[i]);
+		snprintf(path, sizeof(path), "%s.cycle_ms", conf_in_path((unsigned int)i));
 		out->in[i].cycle_set = config_setting_lookup(root, path) != NULL;
-		s = config_setting_lookup(root, in_paths[i]);
+		s = config_setting_lookup(root, conf_in_path((unsigned int)i));
 		out->in[i].group_line = s ? config_setting_source_line(s) : 0;
 	}
 	for (unsigned int g = 0; g < CONF_GROUP_COUNT; g++) {
-		s = config_setting_lookup(root, group_paths[g]);
+		s = config_setting_lookup(root, conf_group_path(g));
 		out->group_line[g] = s ? config_setting_source_line(s) : 0;
 	}
 	if (!out->ctl.sig[CTL_SIG_BRAKE].present)

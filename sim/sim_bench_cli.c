@@ -84,7 +84,7 @@ static int parse(int argc, char **argv, struct bench_args *a)
 	};
 	int c;
 
-	*a = (struct bench_args){ .dir = "vcan-scripts/scenarios", .steps = 9, .seed = 1 };
+	*a = (struct bench_args){ .dir = "sim/scenarios", .steps = 9, .seed = 1 };
 	parse_classes("BCDE", &a->class_mask);
 	parse_speeds("10,20,30,45", a);
 	optind = 1;
