@@ -83,10 +83,21 @@ SAN_FLAGS := -fsanitize=$(SANITIZE) -fno-sanitize-recover=all
 endif
 
 PKGS := libsocketcan libsystemd libconfig
-PKG_CFLAGS = $(shell $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
-PKG_LIBS = $(shell $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null)
-CHECK_CFLAGS = $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
-CHECK_LIBS = $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
+# Evaluated once per make run (simple variables), not once per compile.
+PKG_CFLAGS := $(shell $(PKG_CONFIG) --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS := $(shell $(PKG_CONFIG) --libs $(PKGS) 2>/dev/null)
+CHECK_CFLAGS := $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
+CHECK_LIBS := $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
+
+# Build output in the kernel's style ("  CC      daemon/core/ctl.c"); V=1 prints full commands.
+V ?= 0
+ifeq ($(V),1)
+Q :=
+msg =
+else
+Q := @
+msg = @printf '  %-7s %s\n' '$(1)' '$(2)';
+endif
 
 INCLUDES := -Idaemon -I.
 BASE_CFLAGS := -std=c17 -D_DEFAULT_SOURCE -D_GNU_SOURCE $(OPT) $(WARN) $(HARDEN_CFLAGS) \
@@ -137,29 +148,28 @@ all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS) $(BENCH_TOOLS)
 # Pure rings: compiled without the I/O libraries' include paths, so a stray include fails.
 $(B)/obj/daemon/dbc/%.o: daemon/dbc/%.c
 	@mkdir -p $(@D)
-	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
 
 $(B)/obj/daemon/core/%.o: daemon/core/%.c
 	@mkdir -p $(@D)
-	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
 
 $(B)/obj/daemon/adv/%.o: daemon/adv/%.c
 	@mkdir -p $(@D)
-	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
 
 $(B)/obj/daemon/map/%.o: daemon/map/%.c
 	@mkdir -p $(@D)
-	$(CC) $(PURE_CFLAGS) -c -o $@ $<
+	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
 
 $(B)/obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+	$(call msg,CC,$<)$(CC) $(ALL_CFLAGS) -c -o $@ $<
 
 define make_lib
 $(1): $(call objs,$(2))
 	@mkdir -p $$(@D)
-	rm -f $$@
-	$$(AR) rcs $$@ $$^
+	$$(call msg,AR,$$@)rm -f $$@ && $$(AR) rcs $$@ $$^
 endef
 $(eval $(call make_lib,$(LIB_DBC),$(DBC_SRCS)))
 $(eval $(call make_lib,$(LIB_CORE),$(CORE_SRCS)))
@@ -172,31 +182,31 @@ $(eval $(call make_lib,$(LIB_SIM),$(SIM_SRCS)))
 # An archive may have no module yet; give ar one empty object so the link still works.
 $(B)/obj/empty.o:
 	@mkdir -p $(@D)
-	echo 'typedef int suspd_empty_unit;' | $(CC) $(PURE_CFLAGS) -x c -c -o $@ -
+	$(Q)echo 'typedef int suspd_empty_unit;' | $(CC) $(PURE_CFLAGS) -x c -c -o $@ -
 $(LIBS_ALL): $(B)/obj/empty.o
 
 define make_prog
 $(B)/bin/$(call bin_name,$(1)): $(call objs,$(1)) $(LIBS_ALL)
 	@mkdir -p $$(@D)
-	$$(CC) $$(ALL_LDFLAGS) -o $$@ $$< $(LIBS_ALL) $$(PKG_LIBS) -lm
+	$$(call msg,LD,$$@)$$(CC) $$(ALL_LDFLAGS) -o $$@ $$< $(LIBS_ALL) $$(PKG_LIBS) -lm
 endef
 $(foreach m,$(MAIN_SRCS),$(eval $(call make_prog,$(m))))
 
 $(B)/tests/check_sim_%: $(B)/obj/sim/tests/check_sim_%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
 
 $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
 
 $(B)/bench/tools/%: $(B)/obj/tests/bench/tools/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
 
 $(B)/bench/%: $(B)/obj/tests/bench/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
 
 -include $(shell find $(B)/obj -name '*.d' 2>/dev/null)
 
