@@ -14,8 +14,9 @@
  *     BENCH_COLD_RUNS (default 15), with the minor page faults.
  * Times are CPU time (the machine may be shared); end to end also prints wall time.
  * BENCH_DUMP_CONCAT / BENCH_DUMP_MERGE=PATH write the 24-copies text / the merged text.
- * Env: SHARED (shared folder; default ../shared beside the repo, else /work/shared), B
- * (build folder holding bin/suspd-dbc, default build/host).
+ * Env: DBC_CORPUS (the corpus folder, default tests/data/dbc-corpus: relative to the
+ * repository root, where 'make bench' runs this program), B (build folder holding
+ * bin/suspd-dbc, default build/host).
  */
 #include "dbc/dbc.h"
 
@@ -59,15 +60,12 @@ static char *bench_read(const char *path, size_t *ret_len)
 	return buf;
 }
 
-static const char *bench_shared(void)
+/* The folder of the DBC corpora (tests/data/dbc-corpus/README.md). */
+static const char *bench_corpus(void)
 {
-	const char *s = getenv("SHARED");
+	const char *s = getenv("DBC_CORPUS");
 
-	if (s)
-		return s;
-	if (access("../shared/opendbc-corpus", R_OK) == 0)
-		return "../shared";
-	return "/work/shared";
+	return s ? s : "tests/data/dbc-corpus";
 }
 
 /* Best time of runs parses of text. */
@@ -313,7 +311,7 @@ static char *bench_merge(size_t *ret_len)
 	char path[1024], *out;
 
 	for (size_t i = 0; i < nf; i++) {
-		snprintf(path, sizeof(path), "%s/%s", bench_shared(), bench_merge_files[i]);
+		snprintf(path, sizeof(path), "%s/%s", bench_corpus(), bench_merge_files[i]);
 		texts[i] = bench_read(path, &lens[i]);
 		if (!texts[i])
 			return NULL;
@@ -511,11 +509,13 @@ int main(int argc, char **argv)
 	if (argc == 3 && strcmp(argv[1], "--cold") == 0)
 		return bench_cold_child(argv[2]);
 	snprintf(path, sizeof(path), "%s/opendbc-corpus/generated/vw_meb_2024_generated.dbc",
-		 bench_shared());
+		 bench_corpus());
 	text = bench_read(path, &len);
 	if (!text) {
-		printf("dbc bench: skipped (cannot read %s)\n", path);
-		return 0;
+		printf("dbc bench: cannot read %s (run from the repository root, or set "
+		       "DBC_CORPUS)\n",
+		       path);
+		return 1;
 	}
 	/* First the cold loads, each in a fresh process (the kernel's page faults are part of
 	 * them), then warm ones with freed memory kept in this process (mallopt), which
