@@ -243,6 +243,11 @@ check-systemd:
 check-purity: $(PURE_LIBS)
 	@tests/check-purity $(PURE_LIBS)
 
+# Nothing in the tree names a place outside the checkout (issue 20).
+.PHONY: check-paths
+check-paths:
+	@tests/check-paths
+
 format-check:
 	@files=$$(git ls-files '*.c' '*.h' 2>/dev/null || find daemon tests vcan-scripts -name '*.[ch]'); \
 	clang-format --dry-run --Werror $$files && echo "format-check: $$(echo $$files | wc -w) files clean"
