@@ -71,11 +71,16 @@ struct dbc_report {
 struct dbc_parse_opts {
 	bool strict;	     /* promote every warning to a fatal error */
 	size_t max_warnings; /* keep at most this many (0: 1000) */
-	/* Back a large parse pool (512 KB and up) and a large warnings array with transparent
-	 * huge pages: a faster load, but where the kernel grants them the database then keeps up
-	 * to 2 MB more resident for its lifetime. For short-lived tools; off by default (and
-	 * with NULL opts), as a daemon that keeps its database wants. */
-	bool huge_pages;
+	/*
+	 * Optional allocator of the parse's large blocks: the pool of a large text (512 KB and
+	 * up, kept by the database for its lifetime) and a large warnings array (128 KB and up).
+	 * Returns at least *size bytes, which free() releases, and may raise *size to what it
+	 * gave (the parser then uses all of it); NULL means "use malloc". How such a block is
+	 * backed (e.g. transparent huge pages for a short-lived tool) is the caller's decision:
+	 * the engine makes no system call. NULL here (and NULL opts): malloc, as a daemon that
+	 * keeps its database wants.
+	 */
+	void *(*alloc_large)(size_t *size);
 };
 
 /* One VAL_ or VAL_TABLE_ entry: raw value and its description. */

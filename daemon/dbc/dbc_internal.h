@@ -12,9 +12,10 @@
 /*
  * Arena: blocks that never move, freed all at once. The first block is a pool sized from the
  * text (dbc_arena_init_pool): one allocation holds the model's arrays, strings and parse-time
- * tables, so a load touches few pages, and when the caller asks for it (dbc_parse_opts
- * .huge_pages) a large pool is backed by transparent huge pages (a first touch of a 4 KB page
- * costs far more than parsing it). Further blocks are malloc'd when the pool runs out.
+ * tables, so a load touches few pages. A large pool comes from the caller's allocator when
+ * it gives one (dbc_parse_opts.alloc_large: a tool may back it with huge pages, as a first
+ * touch of a 4 KB page costs far more than parsing it). Further blocks are malloc'd when the
+ * pool runs out.
  */
 struct dbc_arena_block;
 struct dbc_arena {
@@ -26,11 +27,9 @@ struct dbc_arena {
 	size_t pool_cap;
 };
 
-/* At least *size bytes (updated) on huge pages where the kernel allows: free() them. */
-void *dbc_alloc_huge(size_t *size);
-/* One pool of about size bytes (not zeroed). 0 or -1 when out of memory. */
-/* The arena's first block of `size` bytes; huge: on huge pages when it is large. 0 or -1. */
-int dbc_arena_init_pool(struct dbc_arena *a, size_t size, bool huge);
+/* The arena's first block of about `size` bytes (not zeroed): from alloc_large when it is not
+ * NULL and the pool is large, else malloc. 0 or -1 when out of memory. */
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size, void *(*alloc_large)(size_t *size));
 /* 16-byte aligned. */
 void *dbc_arena_alloc(struct dbc_arena *a, size_t size);
 /* Strings are packed without alignment. */

@@ -149,8 +149,9 @@ int dbc_parse_nomem(struct dbc_pstate *ps)
 
 /*
  * A file with many warnings fills hundreds of KB of diagnostics: past 64 of them, room for
- * all that will be kept is taken at once, on huge pages when that is large and the caller
- * asked for them (a fault per 4 KB costs more than writing them). Out of memory here is not an error: the vector grows.
+ * all that will be kept is taken at once, from the caller's allocator when that is large and
+ * it gave one (a fault per 4 KB costs more than writing them). Out of memory here is not an
+ * error: the vector grows.
  */
 static void p_warnings_grow(struct dbc_pstate *ps)
 {
@@ -161,7 +162,7 @@ static void p_warnings_grow(struct dbc_pstate *ps)
 	if (v->n != v->cap || v->cap != 64 || ps->max_warnings <= 128 ||
 	    ps->max_warnings > SIZE_MAX / sizeof(struct dbc_diag) / 2)
 		return;
-	p = ps->huge_pages && size >= 128 * 1024 ? dbc_alloc_huge(&size) : malloc(size);
+	p = ps->alloc_large && size >= 128 * 1024 ? ps->alloc_large(&size) : malloc(size);
 	if (!p)
 		return;
 	memcpy(p, v->data, v->n * sizeof(struct dbc_diag));
@@ -1615,7 +1616,7 @@ static int p_state_init(struct dbc_pstate *ps, const char *text, size_t len)
 	size = n_sig * (sizeof(struct dbc_signal) + sizeof(struct dbc_sigx)) +
 	       n_msg * (sizeof(struct dbc_message) + sizeof(struct dbc_msgx)) +
 	       p_htab_bytes(n_sig) + 2 * p_htab_bytes(n_msg) + 16 * 6 + len + 64 * 1024;
-	if (dbc_arena_init_pool(a, size, ps->huge_pages) < 0)
+	if (dbc_arena_init_pool(a, size, ps->alloc_large) < 0)
 		return -1;
 	if (dbc_vec_reserve_arena(&ps->sigs, a, sizeof(struct dbc_signal), n_sig) < 0 ||
 	    dbc_vec_reserve_arena(&ps->sigx, a, sizeof(struct dbc_sigx), n_sig) < 0 ||
@@ -1667,7 +1668,7 @@ int dbc_parse(const char *text, size_t len, const struct dbc_parse_opts *opts,
 	if (!ps)
 		return -ENOMEM;
 	ps->strict = opts && opts->strict;
-	ps->huge_pages = opts && opts->huge_pages;
+	ps->alloc_large = opts ? opts->alloc_large : NULL;
 	ps->max_warnings = opts && opts->max_warnings ? opts->max_warnings : 1000;
 	ps->db = calloc(1, sizeof(*ps->db));
 	if (!ps->db) {

@@ -31,7 +31,7 @@ struct dbc_pstate {
 	struct dbc_lex lx;
 	struct dbc_db *db;
 	bool strict;
-	bool huge_pages; /* dbc_parse_opts.huge_pages */
+	void *(*alloc_large)(size_t *size); /* dbc_parse_opts.alloc_large */
 	size_t max_warnings;
 	bool failed;
 	bool nomem;

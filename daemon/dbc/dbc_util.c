@@ -8,7 +8,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 
 struct dbc_arena_block {
 	struct dbc_arena_block *next;
@@ -16,33 +15,14 @@ struct dbc_arena_block {
 };
 
 #define DBC_ARENA_BLOCK (64u * 1024u)
-/* Pools from this size up are huge-page backed when asked: one fault instead of 512. */
-#define DBC_HUGE_PAGE	  (2u * 1024u * 1024u)
-#define DBC_POOL_HUGE_MIN (512u * 1024u)
+/* Pools from this size up come from dbc_parse_opts.alloc_large when the caller gives one. */
+#define DBC_POOL_LARGE_MIN (512u * 1024u)
 
-void *dbc_alloc_huge(size_t *size)
-{
-	size_t n = (*size + DBC_HUGE_PAGE - 1) & ~(size_t)(DBC_HUGE_PAGE - 1);
-	void *p;
-
-	if (n < *size)
-		return NULL;
-	p = aligned_alloc(DBC_HUGE_PAGE, n);
-	/*
-	 * A hint only (no effect on the results): where transparent huge pages are "madvise",
-	 * the kernel then maps and zeroes 2 MB at once on the first touch.
-	 */
-	if (p)
-		(void)madvise(p, n, MADV_HUGEPAGE);
-	*size = n;
-	return p;
-}
-
-int dbc_arena_init_pool(struct dbc_arena *a, size_t size, bool huge)
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size, void *(*alloc_large)(size_t *size))
 {
 	size = (size + 15) & ~(size_t)15;
-	if (huge && size >= DBC_POOL_HUGE_MIN)
-		a->pool = dbc_alloc_huge(&size);
+	if (alloc_large && size >= DBC_POOL_LARGE_MIN)
+		a->pool = alloc_large(&size);
 	else
 		a->pool = malloc(size ? size : 16);
 	if (!a->pool)

@@ -111,11 +111,33 @@ static void dbc_tool_unmap(char *buf, size_t len, bool map)
 		free(buf);
 }
 
+/* Huge pages: one fault per 2 MB instead of 512 for a pool the tool touches whole. */
+#define DBC_TOOL_HUGE_PAGE (2u * 1024u * 1024u)
+
+void *dbc_tool_alloc_huge(size_t *size)
+{
+	size_t n = (*size + DBC_TOOL_HUGE_PAGE - 1) & ~(size_t)(DBC_TOOL_HUGE_PAGE - 1);
+	void *p;
+
+	if (n < *size)
+		return NULL;
+	p = aligned_alloc(DBC_TOOL_HUGE_PAGE, n);
+	if (!p)
+		return NULL;
+	/*
+	 * A hint only (no effect on the results): where transparent huge pages are "madvise",
+	 * the kernel then maps and zeroes 2 MB at once on the first touch.
+	 */
+	(void)madvise(p, n, MADV_HUGEPAGE);
+	*size = n;
+	return p;
+}
+
 struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings, FILE *err,
 			     size_t *ret_n_warnings)
 {
 	/* A short-lived tool: huge pages for a fast load of a large file. */
-	struct dbc_parse_opts opts = { .strict = strict, .huge_pages = true };
+	struct dbc_parse_opts opts = { .strict = strict, .alloc_large = dbc_tool_alloc_huge };
 	struct dbc_report rep;
 	struct dbc_db *db = NULL;
 	size_t len;

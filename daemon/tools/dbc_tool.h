@@ -20,6 +20,11 @@ int dbc_tool_main(int argc, char **argv);
 /* Reads a whole file (or stdin for "-") into a malloc'd buffer. 0 or -errno. */
 int dbc_tool_read_file(const char *path, char **ret_buf, size_t *ret_len);
 
+/* The allocator suspd-dbc gives the parser (dbc_parse_opts.alloc_large): *size rounded up to
+ * whole 2 MB pages (updated), 2 MB aligned, with a transparent-huge-page hint; free() it.
+ * NULL when out of memory (*size then unchanged). */
+void *dbc_tool_alloc_huge(size_t *size);
+
 /* Loads a DBC file, printing "file:line:column: error|warning: text" to err (warnings only
  * when print_warnings). Returns the database or NULL. */
 struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings, FILE *err,
