@@ -6,7 +6,7 @@
  * field is one or two 64-bit windows; no alignment is assumed. Never allocates, never
  * touches anything but its arguments.
  */
-#include "dbc/dbc_internal.h"
+#include "dbc/dbc_codec.h"
 
 #include <errno.h>
 #include <math.h>

@@ -148,6 +148,9 @@ static inline bool dbc_tok_punct(const struct dbc_tok *t, char c)
 	return t->kind == DBC_TOK_PUNCT && t->p[0] == c;
 }
 
+/* True for a DBC keyword (VERSION, NS_, BO_, SG_, CM_, BA_DEF_, ... every section name). */
+bool dbc_lex_is_keyword(const struct dbc_tok *t);
+
 /* Skips to just after the next ';' (or EOF). */
 void dbc_lex_skip_statement(struct dbc_lex *lx);
 
@@ -194,7 +197,10 @@ struct dbc_db {
 	bool signals_in_arena;
 };
 
-/* Codec layout of one signal, used by the parser's finalisation. */
-void dbc_codec_layout(struct dbc_signal *sig);
+/* The first id slot to probe for key (extended << 31 | id); db->id_mask + 1 slots. */
+static inline uint32_t dbc_id_slot(const struct dbc_db *db, uint32_t key)
+{
+	return ((key * 0x9e3779b1u) >> 7) & db->id_mask;
+}
 
 #endif /* SUSPD_DBC_INTERNAL_H */

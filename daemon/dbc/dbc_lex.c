@@ -160,3 +160,62 @@ void dbc_lex_skip_statement(struct dbc_lex *lx)
 			return;
 	}
 }
+
+#define DBC_KW(w)                                                                                  \
+	{                                                                                          \
+		w, sizeof(w) - 1                                                                   \
+	}
+static const struct {
+	const char *word;
+	uint32_t len;
+} dbc_keywords[] = {
+	DBC_KW("VERSION"),
+	DBC_KW("NS_"),
+	DBC_KW("NS_DESC_"),
+	DBC_KW("BS_"),
+	DBC_KW("BU_"),
+	DBC_KW("VAL_TABLE_"),
+	DBC_KW("BO_"),
+	DBC_KW("SG_"),
+	DBC_KW("BO_TX_BU_"),
+	DBC_KW("CM_"),
+	DBC_KW("BA_DEF_"),
+	DBC_KW("BA_DEF_REL_"),
+	DBC_KW("BA_DEF_DEF_"),
+	DBC_KW("BA_DEF_DEF_REL_"),
+	DBC_KW("BA_"),
+	DBC_KW("BA_REL_"),
+	DBC_KW("VAL_"),
+	DBC_KW("SIG_VALTYPE_"),
+	DBC_KW("SIG_GROUP_"),
+	DBC_KW("EV_"),
+	DBC_KW("ENVVAR_DATA_"),
+	DBC_KW("SGTYPE_"),
+	DBC_KW("SIG_TYPE_REF_"),
+	DBC_KW("SG_MUL_VAL_"),
+	DBC_KW("CAT_DEF_"),
+	DBC_KW("CAT_"),
+	DBC_KW("FILTER"),
+	DBC_KW("SGTYPE_VAL_"),
+	DBC_KW("BA_DEF_SGTYPE_"),
+	DBC_KW("BA_SGTYPE_"),
+	DBC_KW("SIGTYPE_VALTYPE_"),
+	DBC_KW("BU_SG_REL_"),
+	DBC_KW("BU_EV_REL_"),
+	DBC_KW("BU_BO_REL_"),
+	DBC_KW("EV_DATA_"),
+};
+
+bool dbc_lex_is_keyword(const struct dbc_tok *t)
+{
+	/* Every keyword is upper case and ends in '_', but VERSION and FILTER. */
+	if (t->kind != DBC_TOK_IDENT || t->len < 3 || t->len > 16 || t->p[0] < 'A' ||
+	    t->p[0] > 'Z' ||
+	    (t->p[t->len - 1] != '_' && t->p[t->len - 1] != 'N' && t->p[t->len - 1] != 'R'))
+		return false;
+	for (size_t i = 0; i < sizeof(dbc_keywords) / sizeof(dbc_keywords[0]); i++)
+		if (t->len == dbc_keywords[i].len &&
+		    memcmp(t->p, dbc_keywords[i].word, t->len) == 0)
+			return true;
+	return false;
+}

@@ -2,15 +2,17 @@
 /*
  * dbc_model.c: turns the parsed statements into the final model: resolves multiplexing
  * (mN, mNM, SG_MUL_VAL_ ranges, cascades), computes each signal's codec layout, warns about
- * signals that do not fit or overlap, applies the attributes the engine uses
- * (GenMsgCycleTime, GenSigStartValue, VFrameFormat), and builds the id and name indices.
- * Also the read-only lookups of the public API. Pure: no I/O, no logging; allocates only
- * while parsing.
+ * signals that do not fit or overlap, has the attributes the engine uses applied
+ * (dbc_attr.c), and builds the id and name indices that dbc_lookup.c reads. Pure: no I/O, no
+ * logging; allocates only while parsing.
  */
-#include "dbc/dbc_parse.h"
+#include "dbc/dbc_model.h"
 
 #include <stdlib.h>
 #include <string.h>
+
+#include "dbc/dbc_attr.h"
+#include "dbc/dbc_codec.h"
 
 /* Gives back the unused part of a reservation (no copy for mmap'd blocks). */
 static void m_shrink(struct dbc_vec *v, size_t elem)
@@ -65,7 +67,7 @@ static struct dbc_signal *m_find_in(struct dbc_message *m, const char *name)
 static void m_warn_sig(struct dbc_pstate *ps, const struct dbc_signal *s, uint32_t col,
 		       enum dbc_warn code, const char *what)
 {
-	struct dbc_sbuf b = dbc_parse_warn_begin(ps, s->line, col, code);
+	struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, s->line, col, code);
 
 	dbc_sbuf_str(&b, "signal '");
 	dbc_sbuf_str(&b, s->name);
@@ -131,7 +133,7 @@ static int m_mux(struct dbc_pstate *ps, struct dbc_message *m, const struct dbc_
 			struct dbc_mux_range *r = dbc_arena_alloc(&ps->db->arena, sizeof(*r));
 
 			if (!r)
-				return dbc_parse_nomem(ps);
+				return dbc_pstate_nomem(ps);
 			r->lo = r->hi = x->mux_value;
 			s->mux_ranges = r;
 			s->n_mux_ranges = 1;
@@ -143,7 +145,7 @@ static int m_mux(struct dbc_pstate *ps, struct dbc_message *m, const struct dbc_
 	uint32_t max_depth = 0;
 	if (!depth || !order) {
 		free(depth);
-		return dbc_parse_nomem(ps);
+		return dbc_pstate_nomem(ps);
 	}
 	for (uint32_t i = 0; i < n; i++) {
 		uint32_t d = 0;
@@ -193,7 +195,7 @@ static int m_select_sets(struct dbc_pstate *ps, struct dbc_message *m)
 			sig[sig[j].mux_switch->index].priv_n_select += sig[j].n_mux_ranges;
 	fill = calloc(n, sizeof(*fill));
 	if (!fill)
-		return dbc_parse_nomem(ps);
+		return dbc_pstate_nomem(ps);
 	for (uint32_t i = 0; i < n; i++) {
 		if (!sig[i].priv_n_select)
 			continue;
@@ -201,7 +203,7 @@ static int m_select_sets(struct dbc_pstate *ps, struct dbc_message *m)
 			&ps->db->arena, sig[i].priv_n_select * sizeof(struct dbc_mux_range));
 		if (!sig[i].priv_select) {
 			free(fill);
-			return dbc_parse_nomem(ps);
+			return dbc_pstate_nomem(ps);
 		}
 	}
 	for (uint32_t j = 0; j < n; j++) {
@@ -263,7 +265,7 @@ static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
 	if (n < 2)
 		return 0;
 	if (n > DBC_OVERLAP_MAX_SIGNALS) {
-		struct dbc_sbuf sb = dbc_parse_warn_begin(ps, m->line, 1, DBC_WARN_OVERLAP);
+		struct dbc_sbuf sb = dbc_diag_warn_begin(&ps->diag, m->line, 1, DBC_WARN_OVERLAP);
 
 		dbc_sbuf_str(&sb, "message '");
 		dbc_sbuf_str(&sb, m->name);
@@ -272,7 +274,7 @@ static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
 	}
 	bits = malloc(n * sizeof(*bits));
 	if (!bits)
-		return dbc_parse_nomem(ps);
+		return dbc_pstate_nomem(ps);
 	for (uint32_t i = 0; i < n; i++)
 		m_bits(&m->signals[i], bits[i]);
 	for (uint32_t i = 0; i < n; i++) {
@@ -284,7 +286,8 @@ static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
 			if (!meet || m_exclusive(&m->signals[i], &m->signals[j]))
 				continue;
 			const struct dbc_signal *b = &m->signals[j];
-			struct dbc_sbuf sb = dbc_parse_warn_begin(ps, b->line, 1, DBC_WARN_OVERLAP);
+			struct dbc_sbuf sb =
+				dbc_diag_warn_begin(&ps->diag, b->line, 1, DBC_WARN_OVERLAP);
 
 			dbc_sbuf_str(&sb, "signals '");
 			dbc_sbuf_str(&sb, m->signals[i].name);
@@ -297,92 +300,6 @@ static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
 	}
 	free(bits);
 	return 0;
-}
-
-static long m_def(const struct dbc_db *db, const char *name)
-{
-	for (size_t i = 0; i < db->n_attr_defs; i++)
-		if (strcmp(db->attr_defs[i].name, name) == 0)
-			return (long)i;
-	return -1;
-}
-
-static bool m_numeric(const struct dbc_attr_value *v)
-{
-	return v->type == DBC_ATTR_INT || v->type == DBC_ATTR_HEX || v->type == DBC_ATTR_FLOAT;
-}
-
-static bool m_says_fd(const struct dbc_attr_value *v)
-{
-	if (v->type == DBC_ATTR_ENUM || v->type == DBC_ATTR_STRING)
-		return v->text && strstr(v->text, "FD");
-	/* Vector's numbering: 14 StandardCAN_FD, 15 ExtendedCAN_FD. */
-	return v->number == 14 || v->number == 15;
-}
-
-static void m_apply_attrs(struct dbc_db *db)
-{
-	long cyc = m_def(db, "GenMsgCycleTime");
-	long start = m_def(db, "GenSigStartValue");
-	long vff = m_def(db, "VFrameFormat");
-
-	for (size_t i = 0; i < db->n_messages; i++) {
-		struct dbc_message *m = &db->messages[i];
-
-		if (cyc >= 0 && db->attr_defs[cyc].has_default &&
-		    m_numeric(&db->attr_defs[cyc].def) && db->attr_defs[cyc].def.number > 0)
-			m->cycle_time_ms = (uint32_t)db->attr_defs[cyc].def.number;
-		if (vff >= 0 && db->attr_defs[vff].has_default &&
-		    m_says_fd(&db->attr_defs[vff].def))
-			m->fd = true;
-		if (m->length > 8)
-			m->fd = true;
-	}
-	if (start >= 0 && db->attr_defs[start].has_default &&
-	    m_numeric(&db->attr_defs[start].def)) {
-		for (size_t i = 0; i < db->n_signals; i++) {
-			db->signals[i].has_start_value = true;
-			db->signals[i].start_value_raw = db->attr_defs[start].def.number;
-		}
-	}
-	for (size_t i = 0; i < db->n_attr_sets; i++) {
-		const struct dbc_attr_set *a = &db->attr_sets[i];
-
-		if ((long)a->def == cyc && a->kind == DBC_OBJ_MESSAGE && m_numeric(&a->value))
-			db->messages[a->object].cycle_time_ms =
-				a->value.number > 0 && a->value.number < 4.3e9
-					? (uint32_t)a->value.number
-					: 0;
-		if ((long)a->def == vff && a->kind == DBC_OBJ_MESSAGE)
-			db->messages[a->object].fd =
-				m_says_fd(&a->value) || db->messages[a->object].length > 8;
-		if ((long)a->def == start && a->kind == DBC_OBJ_SIGNAL && m_numeric(&a->value)) {
-			db->signals[a->object].has_start_value = true;
-			db->signals[a->object].start_value_raw = a->value.number;
-		}
-	}
-}
-
-/* SystemMessageLongSymbol and friends: names longer than 32 characters. */
-static void m_long_names(struct dbc_db *db)
-{
-	long msg = m_def(db, "SystemMessageLongSymbol");
-	long sig = m_def(db, "SystemSignalLongSymbol");
-	long node = m_def(db, "SystemNodeLongSymbol");
-
-	for (size_t i = 0; i < db->n_attr_sets; i++) {
-		const struct dbc_attr_set *a = &db->attr_sets[i];
-		const char *t = a->value.text;
-
-		if (a->value.type != DBC_ATTR_STRING || !t || !t[0])
-			continue;
-		if ((long)a->def == msg && a->kind == DBC_OBJ_MESSAGE)
-			db->messages[a->object].name = t;
-		else if ((long)a->def == sig && a->kind == DBC_OBJ_SIGNAL)
-			db->signals[a->object].name = t;
-		else if ((long)a->def == node && a->kind == DBC_OBJ_NODE)
-			db->nodes[a->object] = t;
-	}
 }
 
 static int m_cmp_u64(const void *a, const void *b)
@@ -406,12 +323,6 @@ static uint64_t m_id_key(uint32_t id, bool ext)
 	return (uint64_t)ext << 63 | (uint64_t)id << 32;
 }
 
-/* key: extended << 31 | id. */
-static inline uint32_t m_id_slot(const struct dbc_db *db, uint32_t key)
-{
-	return ((key * 0x9e3779b1u) >> 7) & db->id_mask;
-}
-
 static int m_indices(struct dbc_pstate *ps)
 {
 	struct dbc_db *db = ps->db;
@@ -420,7 +331,7 @@ static int m_indices(struct dbc_pstate *ps)
 	db->by_id = malloc((n ? n : 1) * sizeof(*db->by_id));
 	db->by_name = malloc((n ? n : 1) * sizeof(*db->by_name));
 	if (!db->by_id || !db->by_name)
-		return dbc_parse_nomem(ps);
+		return dbc_pstate_nomem(ps);
 	for (size_t i = 0; i < n; i++) {
 		db->by_id[i] = m_id_key(db->messages[i].id, db->messages[i].extended) | i;
 		db->by_name[i] = &db->messages[i];
@@ -431,13 +342,13 @@ static int m_indices(struct dbc_pstate *ps)
 		slots *= 2;
 	db->id_slots = calloc(slots, sizeof(*db->id_slots));
 	if (!db->id_slots)
-		return dbc_parse_nomem(ps);
+		return dbc_pstate_nomem(ps);
 	db->id_mask = (uint32_t)(slots - 1);
 	/* In sorted order the first of equal ids comes first: it owns the slot. */
 	for (size_t i = 0; i < n; i++) {
 		if (i && (db->by_id[i] >> 32) == (db->by_id[i - 1] >> 32))
 			continue;
-		uint32_t k = m_id_slot(db, (uint32_t)(db->by_id[i] >> 32));
+		uint32_t k = dbc_id_slot(db, (uint32_t)(db->by_id[i] >> 32));
 		while (db->id_slots[k])
 			k = (k + 1) & db->id_mask;
 		db->id_slots[k] = (uint32_t)db->by_id[i] + 1;
@@ -447,7 +358,7 @@ static int m_indices(struct dbc_pstate *ps)
 		if ((db->by_id[i] >> 32) != (db->by_id[i - 1] >> 32))
 			continue;
 		const struct dbc_message *m = &db->messages[(uint32_t)db->by_id[i]];
-		struct dbc_sbuf b = dbc_parse_warn_begin(ps, m->line, 1, DBC_WARN_DUPLICATE);
+		struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, m->line, 1, DBC_WARN_DUPLICATE);
 
 		dbc_sbuf_str(&b, "duplicate message id ");
 		dbc_sbuf_hex(&b, m->id);
@@ -485,160 +396,8 @@ int dbc_model_finish(struct dbc_pstate *ps)
 		if (m_mux(ps, m, sx) < 0 || m_select_sets(ps, m) < 0 || m_overlaps(ps, m) < 0)
 			return -1;
 	}
-	m_apply_attrs(db);
-	m_long_names(db);
+	dbc_attr_apply(db);
 	if (m_indices(ps) < 0)
 		return -1;
-	return ps->failed ? -1 : 0;
-}
-
-/* ---- lookups -------------------------------------------------------------------------- */
-
-size_t dbc_message_count(const struct dbc_db *db)
-{
-	return db->n_messages;
-}
-
-const struct dbc_message *dbc_message_at(const struct dbc_db *db, size_t i)
-{
-	return i < db->n_messages ? &db->messages[i] : NULL;
-}
-
-size_t dbc_signal_count(const struct dbc_db *db)
-{
-	return db->n_signals;
-}
-
-size_t dbc_node_count(const struct dbc_db *db)
-{
-	return db->n_nodes;
-}
-
-const char *dbc_node_at(const struct dbc_db *db, size_t i)
-{
-	return i < db->n_nodes ? db->nodes[i] : NULL;
-}
-
-const char *dbc_version(const struct dbc_db *db)
-{
-	return db->version;
-}
-
-const struct dbc_message *dbc_message_find(const struct dbc_db *db, uint32_t id, bool extended)
-{
-	uint32_t key = (uint32_t)extended << 31 | id;
-
-	if (id > 0x1fffffffu)
-		return NULL;
-	for (uint32_t k = m_id_slot(db, key);; k = (k + 1) & db->id_mask) {
-		uint32_t slot = db->id_slots[k];
-		const struct dbc_message *m;
-
-		if (!slot)
-			return NULL;
-		m = &db->messages[slot - 1];
-		if (m->id == id && m->extended == extended)
-			return m;
-	}
-}
-
-const struct dbc_message *dbc_message_by_name(const struct dbc_db *db, const char *name)
-{
-	size_t lo = 0, hi = db->n_messages;
-
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (strcmp(db->by_name[mid]->name, name) < 0)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	if (lo < db->n_messages && strcmp(db->by_name[lo]->name, name) == 0)
-		return db->by_name[lo];
-	return NULL;
-}
-
-const struct dbc_signal *dbc_signal_by_name(const struct dbc_message *msg, const char *name)
-{
-	for (uint32_t i = 0; i < msg->n_signals; i++)
-		if (strcmp(msg->signals[i].name, name) == 0)
-			return &msg->signals[i];
-	return NULL;
-}
-
-const struct dbc_signal *dbc_signal_lookup(const struct dbc_db *db, const char *dotted)
-{
-	const char *dot = strchr(dotted, '.');
-	char name[256];
-	size_t n;
-
-	if (!dot)
-		return NULL;
-	n = (size_t)(dot - dotted);
-	if (n >= sizeof(name))
-		return NULL;
-	memcpy(name, dotted, n);
-	name[n] = '\0';
-	const struct dbc_message *m = dbc_message_by_name(db, name);
-	return m ? dbc_signal_by_name(m, dot + 1) : NULL;
-}
-
-const char *dbc_value_text(const struct dbc_signal *sig, int64_t raw)
-{
-	size_t lo = 0, hi = sig->n_values;
-
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (sig->values[mid].raw < raw)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo < sig->n_values && sig->values[lo].raw == raw ? sig->values[lo].text : NULL;
-}
-
-bool dbc_attr_get(const struct dbc_db *db, const char *name, enum dbc_object_kind kind,
-		  const void *object, struct dbc_attr_value *ret)
-{
-	long d = m_def(db, name);
-	uint32_t idx = 0;
-
-	if (d < 0 || db->attr_defs[d].kind != kind)
-		return false;
-	switch (kind) {
-	case DBC_OBJ_MESSAGE:
-		idx = (uint32_t)((const struct dbc_message *)object - db->messages);
-		break;
-	case DBC_OBJ_SIGNAL:
-		idx = (uint32_t)((const struct dbc_signal *)object - db->signals);
-		break;
-	case DBC_OBJ_NODE:
-		for (idx = 0; idx < db->n_nodes && strcmp(db->nodes[idx], object); idx++)
-			;
-		if (idx == db->n_nodes)
-			return false;
-		break;
-	case DBC_OBJ_NETWORK:
-		break;
-	case DBC_OBJ_ENVVAR:
-	case DBC_OBJ_REL_NODE_SIGNAL:
-	case DBC_OBJ_REL_NODE_MESSAGE:
-	case DBC_OBJ_REL_NODE_ENVVAR:
-		idx = UINT32_MAX; /* values of these are not indexed: the default only */
-		break;
-	}
-	for (size_t i = db->n_attr_sets; i-- > 0;) {
-		const struct dbc_attr_set *a = &db->attr_sets[i];
-
-		if ((long)a->def == d && a->kind == kind && a->object == idx) {
-			*ret = a->value;
-			return true;
-		}
-	}
-	if (!db->attr_defs[d].has_default)
-		return false;
-	*ret = db->attr_defs[d].def;
-	return true;
+	return ps->diag.failed ? -1 : 0;
 }
