@@ -3,6 +3,7 @@
 # suspd: one non-recursive GNU Makefile for the daemon, its tools, the simulator and every test.
 #
 # Sources are discovered by directory, so a new module needs no edit here:
+#   daemon/util/*.c         -> lib libsuspd_util.a   (pure ring, the lowest: text builder)
 #   daemon/dbc/*.c          -> lib libsuspd_dbc.a    (pure ring: DBC engine)
 #   daemon/core/*.c         -> lib libsuspd_core.a   (pure ring: control core)
 #   daemon/adv/*.c          -> lib libsuspd_adv.a    (pure ring: spring models, sag, advisory)
@@ -111,6 +112,7 @@ main_srcs = $(filter %_main.c,$(1))
 lib_srcs = $(filter-out %_main.c,$(1))
 objs = $(patsubst %.c,$(B)/obj/%.o,$(1))
 
+UTIL_SRCS := $(call lib_srcs,$(wildcard daemon/util/*.c))
 DBC_SRCS := $(call lib_srcs,$(wildcard daemon/dbc/*.c))
 CORE_SRCS := $(call lib_srcs,$(wildcard daemon/core/*.c))
 ADV_SRCS := $(call lib_srcs,$(wildcard daemon/adv/*.c))
@@ -125,6 +127,7 @@ BENCH_SRCS := $(wildcard tests/bench/bench_*.c)
 BENCH_TOOL_SRCS := $(wildcard tests/bench/tools/*.c)
 FUZZ_SRCS := $(wildcard tests/fuzz/fuzz_*.c)
 
+LIB_UTIL := $(B)/lib/libsuspd_util.a
 LIB_DBC := $(B)/lib/libsuspd_dbc.a
 LIB_CORE := $(B)/lib/libsuspd_core.a
 LIB_ADV := $(B)/lib/libsuspd_adv.a
@@ -133,8 +136,9 @@ LIB_SHELL := $(B)/lib/libsuspd_shell.a
 LIB_TOOLS := $(B)/lib/libsuspd_tools.a
 LIB_SIM := $(B)/lib/libsuspd_sim.a
 # Link order: users before what they use.
-LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC)
-PURE_LIBS := $(LIB_DBC) $(LIB_CORE) $(LIB_ADV)
+LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC) \
+	$(LIB_UTIL)
+PURE_LIBS := $(LIB_DBC) $(LIB_CORE) $(LIB_ADV) $(LIB_UTIL)
 
 bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
@@ -146,6 +150,10 @@ BENCH_TOOLS := $(patsubst tests/bench/tools/%.c,$(B)/bench/tools/%,$(BENCH_TOOL_
 all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS) $(BENCH_TOOLS)
 
 # Pure rings: compiled without the I/O libraries' include paths, so a stray include fails.
+$(B)/obj/daemon/util/%.o: daemon/util/%.c
+	@mkdir -p $(@D)
+	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
+
 $(B)/obj/daemon/dbc/%.o: daemon/dbc/%.c
 	@mkdir -p $(@D)
 	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
@@ -171,6 +179,7 @@ $(1): $(call objs,$(2))
 	@mkdir -p $$(@D)
 	$$(call msg,AR,$$@)rm -f $$@ && $$(AR) rcs $$@ $$^
 endef
+$(eval $(call make_lib,$(LIB_UTIL),$(UTIL_SRCS)))
 $(eval $(call make_lib,$(LIB_DBC),$(DBC_SRCS)))
 $(eval $(call make_lib,$(LIB_CORE),$(CORE_SRCS)))
 $(eval $(call make_lib,$(LIB_ADV),$(ADV_SRCS)))

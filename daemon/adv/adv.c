@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "adv/adv_text.h"
+#include "util/strbuf.h"
 
 static const char *const axle_names[ADV_AXLES] = { "front", "rear" };
 
@@ -69,22 +70,22 @@ static struct diag_params effective_diag(const struct adv_params *p)
 static int prefixed(char *msg, size_t len, const char *prefix, int err)
 {
 	char tmp[160];
-	struct adv_text t;
+	struct strbuf t;
 
 	if (!err || !msg || len == 0)
 		return err;
 	memcpy(tmp, msg, sizeof(tmp) - 1 < len ? sizeof(tmp) - 1 : len);
 	tmp[sizeof(tmp) - 1] = '\0';
-	adv_text_init(&t, msg, len);
-	adv_text_str(&t, prefix);
-	adv_text_str(&t, tmp);
+	strbuf_init(&t, msg, len);
+	strbuf_str(&t, prefix);
+	strbuf_str(&t, tmp);
 	return err;
 }
 
 int adv_params_check(const struct adv_params *p, char *msg, size_t msg_len)
 {
 	struct diag_params d;
-	struct adv_text t;
+	struct strbuf t;
 	int i, err;
 
 	if (msg && msg_len)
@@ -98,10 +99,10 @@ int adv_params_check(const struct adv_params *p, char *msg, size_t msg_len)
 	if (err)
 		return prefixed(msg, msg_len, "targets.", err);
 	if ((unsigned)p->style >= SAG_STYLES) {
-		adv_text_init(&t, msg, msg_len);
-		adv_text_str(&t, "style: ");
-		adv_text_int(&t, (long long)p->style);
-		adv_text_str(&t, " is not a riding style");
+		strbuf_init(&t, msg, msg_len);
+		strbuf_str(&t, "style: ");
+		strbuf_int(&t, (long long)p->style);
+		strbuf_str(&t, " is not a riding style");
 		return -EINVAL;
 	}
 	err = sag_est_params_check(&p->est, msg, msg_len);
@@ -110,9 +111,9 @@ int adv_params_check(const struct adv_params *p, char *msg, size_t msg_len)
 	if (!(p->proc.standstill_kph > 0.0 && p->proc.standstill_kph <= 10.0) ||
 	    !(p->proc.settle_speed_m_per_s > 0.0 && p->proc.settle_speed_m_per_s <= 1.0) ||
 	    p->proc.settle_us < 10000 || p->proc.step_timeout_us <= p->proc.settle_us) {
-		adv_text_init(&t, msg, msg_len);
-		adv_text_str(&t, "proc: standstill_kph 0..10, settle_speed_m_per_s 0..1, settle_us "
-				 ">= 10000 and step_timeout_us > settle_us required");
+		strbuf_init(&t, msg, msg_len);
+		strbuf_str(&t, "proc: standstill_kph 0..10, settle_speed_m_per_s 0..1, settle_us "
+			       ">= 10000 and step_timeout_us > settle_us required");
 		return -EINVAL;
 	}
 	d = effective_diag(p);
@@ -120,17 +121,17 @@ int adv_params_check(const struct adv_params *p, char *msg, size_t msg_len)
 	if (err)
 		return prefixed(msg, msg_len, "diag.", err);
 	if (!(p->min_confidence >= 0.0 && p->min_confidence <= 1.0)) {
-		adv_text_init(&t, msg, msg_len);
-		adv_text_str(&t, "min_confidence: ");
-		adv_text_num_g(&t, p->min_confidence);
-		adv_text_str(&t, " must be 0..1");
+		strbuf_init(&t, msg, msg_len);
+		strbuf_str(&t, "min_confidence: ");
+		strbuf_num_g(&t, p->min_confidence);
+		strbuf_str(&t, " must be 0..1");
 		return -EINVAL;
 	}
 	if (!(p->stiction_max_mm > 0.0 && p->stiction_max_mm <= 50.0)) {
-		adv_text_init(&t, msg, msg_len);
-		adv_text_str(&t, "stiction_max_mm: ");
-		adv_text_num_g(&t, p->stiction_max_mm);
-		adv_text_str(&t, " must be > 0 and <= 50");
+		strbuf_init(&t, msg, msg_len);
+		strbuf_str(&t, "stiction_max_mm: ");
+		strbuf_num_g(&t, p->stiction_max_mm);
+		strbuf_str(&t, " must be > 0 and <= 50");
 		return -EINVAL;
 	}
 	return 0;
@@ -431,154 +432,154 @@ static const char *adj_unit_name(uint8_t u)
 	return "";
 }
 
-static void num_unit(struct adv_text *t, double v, int dec, const char *unit)
+static void num_unit(struct strbuf *t, double v, int dec, const char *unit)
 {
-	adv_text_num(t, v, dec);
-	adv_text_str(t, unit);
+	strbuf_num(t, v, dec);
+	strbuf_str(t, unit);
 }
 
 /* "value unit rule limit unit" */
-static void compare(struct adv_text *t, const struct adv_finding *f, int dec, const char *unit)
+static void compare(struct strbuf *t, const struct adv_finding *f, int dec, const char *unit)
 {
 	num_unit(t, f->value, dec, unit);
-	adv_text_chr(t, ' ');
-	adv_text_str(t, adv_code_info(f->code)->rule);
-	adv_text_chr(t, ' ');
+	strbuf_chr(t, ' ');
+	strbuf_str(t, adv_code_info(f->code)->rule);
+	strbuf_chr(t, ' ');
 	num_unit(t, f->limit, dec, unit);
 }
 
-static void signed_num(struct adv_text *t, double v, int dec)
+static void signed_num(struct strbuf *t, double v, int dec)
 {
 	if (v >= 0.0)
-		adv_text_chr(t, '+');
-	adv_text_num(t, v, dec);
+		strbuf_chr(t, '+');
+	strbuf_num(t, v, dec);
 }
 
-static void finding_body(struct adv_text *t, const struct adv_finding *f)
+static void finding_body(struct strbuf *t, const struct adv_finding *f)
 {
 	switch (f->code) {
 	case ADV_CODE_BOTTOM_OUT:
 	case ADV_CODE_TOP_OUT:
 		compare(t, f, 2, " /km");
-		adv_text_str(t, " (");
-		adv_text_int(t, (long long)f->aux[0]);
-		adv_text_str(t, " in ");
+		strbuf_str(t, " (");
+		strbuf_int(t, (long long)f->aux[0]);
+		strbuf_str(t, " in ");
 		num_unit(t, f->aux[1], 1, " km");
 		if (f->code == ADV_CODE_BOTTOM_OUT) {
-			adv_text_str(t, ", max ");
+			strbuf_str(t, ", max ");
 			num_unit(t, f->aux[2], 1, " %");
 		}
-		adv_text_chr(t, ')');
+		strbuf_chr(t, ')');
 		return;
 	case ADV_CODE_TRAVEL_UNUSED:
-		adv_text_str(t, "max ");
+		strbuf_str(t, "max ");
 		compare(t, f, 1, " %");
-		adv_text_str(t, " (95th percentile ");
+		strbuf_str(t, " (95th percentile ");
 		num_unit(t, f->aux[0], 0, " %");
-		adv_text_str(t, ", ");
+		strbuf_str(t, ", ");
 		num_unit(t, f->aux[1], 1, " km)");
 		return;
 	case ADV_CODE_PACKING:
-		adv_text_str(t, "sank ");
+		strbuf_str(t, "sank ");
 		compare(t, f, 1, " mm");
-		adv_text_str(t, " over a series of hits (");
-		adv_text_int(t, (long long)f->aux[0]);
-		adv_text_str(t, " series)");
+		strbuf_str(t, " over a series of hits (");
+		strbuf_int(t, (long long)f->aux[0]);
+		strbuf_str(t, " series)");
 		return;
 	case ADV_CODE_BRAKE_DIVE:
 		compare(t, f, 0, " % of predicted");
-		adv_text_str(t, " (last ");
+		strbuf_str(t, " (last ");
 		num_unit(t, f->aux[0], 1, " mm, predicted ");
 		num_unit(t, f->aux[1], 2, " mm, ");
-		adv_text_int(t, (long long)f->aux[2]);
-		adv_text_str(t, " stops)");
+		strbuf_int(t, (long long)f->aux[2]);
+		strbuf_str(t, " stops)");
 		return;
 	case ADV_CODE_FADE:
-		adv_text_str(t, "oil ");
+		strbuf_str(t, "oil ");
 		num_unit(t, f->aux[0], 0, " C leaves viscosity ");
 		compare(t, f, 0, " %");
-		adv_text_str(t, " of its value at ");
+		strbuf_str(t, " of its value at ");
 		num_unit(t, f->aux[1], 0, " C");
 		return;
 	case ADV_CODE_REBOUND_FAST:
 	case ADV_CODE_REBOUND_SLOW:
-		adv_text_str(t, "damping ratio ");
+		strbuf_str(t, "damping ratio ");
 		compare(t, f, 2, "");
-		adv_text_str(t, " after a bounce (first overshoot ");
+		strbuf_str(t, " after a bounce (first overshoot ");
 		num_unit(t, f->aux[0], 0, " %, settled in ");
 		num_unit(t, f->aux[1], 1, " s, ");
-		adv_text_int(t, (long long)f->aux[2]);
-		adv_text_str(t, " bounces)");
+		strbuf_int(t, (long long)f->aux[2]);
+		strbuf_str(t, " bounces)");
 		return;
 	case ADV_CODE_WALLOW:
-		adv_text_str(t, "median travel ");
+		strbuf_str(t, "median travel ");
 		compare(t, f, 0, " %");
-		adv_text_str(t, " with ");
+		strbuf_str(t, " with ");
 		num_unit(t, f->aux[0], 0, " % of compression at low speed (95th percentile ");
 		num_unit(t, f->aux[1], 0, " %, ");
 		num_unit(t, f->aux[2], 1, " km)");
 		return;
 	case ADV_CODE_HARSH:
-		adv_text_str(t, "fast compression / fast rebound ");
+		strbuf_str(t, "fast compression / fast rebound ");
 		compare(t, f, 2, "");
-		adv_text_str(t, " (");
-		adv_text_int(t, (long long)f->aux[0]);
-		adv_text_str(t, " / ");
-		adv_text_int(t, (long long)f->aux[1]);
-		adv_text_str(t, " samples at 0.5 m/s or more, ");
+		strbuf_str(t, " (");
+		strbuf_int(t, (long long)f->aux[0]);
+		strbuf_str(t, " / ");
+		strbuf_int(t, (long long)f->aux[1]);
+		strbuf_str(t, " samples at 0.5 m/s or more, ");
 		num_unit(t, f->aux[2], 1, " km)");
 		return;
 	case ADV_CODE_STICTION:
-		adv_text_str(t, "sag hysteresis ");
+		strbuf_str(t, "sag hysteresis ");
 		compare(t, f, 1, " mm");
 		return;
 	case ADV_CODE_SAG_ADD_PRELOAD:
 	case ADV_CODE_SAG_REDUCE_PRELOAD:
-		adv_text_str(t, "sag ");
+		strbuf_str(t, "sag ");
 		compare(t, f, 1, " %");
-		adv_text_str(t, "; to ");
+		strbuf_str(t, "; to ");
 		num_unit(t, f->aux[0], 1, " %: ");
-		adv_text_str(t, f->adj_unit == SPRING_ADJ_PRESSURE_PA ? "pressure " : "preload ");
+		strbuf_str(t, f->adj_unit == SPRING_ADJ_PRESSURE_PA ? "pressure " : "preload ");
 		signed_num(t, f->aux[1], 2);
-		adv_text_str(t, adj_unit_name(f->adj_unit));
+		strbuf_str(t, adj_unit_name(f->adj_unit));
 		if (isfinite(f->aux[2])) {
-			adv_text_str(t, " (");
+			strbuf_str(t, " (");
 			signed_num(t, f->aux[2], 1);
-			adv_text_str(t, " turns)");
+			strbuf_str(t, " turns)");
 		}
 		return;
 	case ADV_CODE_SAG_STIFFER_SPRING:
 	case ADV_CODE_SAG_SOFTER_SPRING:
-		adv_text_str(t, "sag ");
+		strbuf_str(t, "sag ");
 		compare(t, f, 1, " %");
-		adv_text_str(t, "; to ");
+		strbuf_str(t, "; to ");
 		num_unit(t, f->aux[0], 1, " % needs ");
 		if (!isfinite(f->aux[1])) {
-			adv_text_str(t, "a rate beyond 1/64..64 times the present spring");
+			strbuf_str(t, "a rate beyond 1/64..64 times the present spring");
 			return;
 		}
 		num_unit(t, f->aux[1], 1, " N/mm");
 		if (isfinite(f->aux[2])) {
-			adv_text_str(t, ", nearest available ");
+			strbuf_str(t, ", nearest available ");
 			num_unit(t, f->aux[2], 1, " N/mm");
 		}
 		return;
 	case ADV_CODE_SAG_OUT_OF_RANGE:
-		adv_text_str(t, "sag ");
+		strbuf_str(t, "sag ");
 		num_unit(t, f->value, 1, " %");
-		adv_text_str(t, "; to ");
+		strbuf_str(t, "; to ");
 		num_unit(t, f->aux[0], 1, " % needs ");
 		num_unit(t, f->aux[1], 1, adj_unit_name(f->adj_unit));
 		return;
 	case ADV_CODE_FREE_SAG_LOW:
 	case ADV_CODE_FREE_SAG_HIGH:
-		adv_text_str(t, "free sag ");
+		strbuf_str(t, "free sag ");
 		compare(t, f, 1, " %");
 		return;
 	case ADV_CODE_RIDE_FREQ_LOW:
 	case ADV_CODE_RIDE_FREQ_HIGH:
 		compare(t, f, 2, " Hz");
-		adv_text_str(t, " (sprung ");
+		strbuf_str(t, " (sprung ");
 		num_unit(t, f->aux[0], 1, " kg on this wheel)");
 		return;
 	case ADV_CODE_NONE:
@@ -587,135 +588,134 @@ static void finding_body(struct adv_text *t, const struct adv_finding *f)
 	num_unit(t, f->value, 2, "");
 }
 
-static void finding_line(struct adv_text *t, const struct adv_finding *f)
+static void finding_line(struct strbuf *t, const struct adv_finding *f)
 {
 	const struct adv_code_info *info = adv_code_info(f->code);
 
-	adv_text_str(t, f->axle < ADV_AXLES ? axle_names[f->axle] : "?");
-	adv_text_chr(t, ' ');
-	adv_text_str(t, info->name);
-	adv_text_str(t, " [");
-	adv_text_int(t, (long long)f->code);
-	adv_text_str(t, "]: ");
+	strbuf_str(t, f->axle < ADV_AXLES ? axle_names[f->axle] : "?");
+	strbuf_chr(t, ' ');
+	strbuf_str(t, info->name);
+	strbuf_str(t, " [");
+	strbuf_int(t, (long long)f->code);
+	strbuf_str(t, "]: ");
 	finding_body(t, f);
-	adv_text_str(t, " -> ");
-	adv_text_str(t, info->advice);
+	strbuf_str(t, " -> ");
+	strbuf_str(t, info->advice);
 }
 
 size_t adv_finding_text(const struct adv_finding *f, char *buf, size_t len)
 {
-	struct adv_text t;
+	struct strbuf t;
 
-	adv_text_init(&t, buf, len);
+	strbuf_init(&t, buf, len);
 	finding_line(&t, f);
-	return adv_text_len(&t);
+	return strbuf_len(&t);
 }
 
-static void sag_line(struct adv_text *t, const struct adv_report *r, unsigned i)
+static void sag_line(struct strbuf *t, const struct adv_report *r, unsigned i)
 {
 	const struct sag_estimate *e = &r->rider[i];
 
-	adv_text_str(t, axle_names[i]);
+	strbuf_str(t, axle_names[i]);
 	if (!e->valid) {
-		adv_text_str(t, " sag: not measured yet");
+		strbuf_str(t, " sag: not measured yet");
 		return;
 	}
-	adv_text_str(t, " sag: ");
+	strbuf_str(t, " sag: ");
 	num_unit(t, e->sag_m * 1000.0, 1, " mm");
 	if (r->have_advice[i]) {
-		adv_text_str(t, " = ");
+		strbuf_str(t, " = ");
 		num_unit(t, r->advice[i].sag_pct, 1, " % (band ");
-		adv_text_num(t, r->advice[i].band_pct.lo, 0);
-		adv_text_chr(t, '-');
+		strbuf_num(t, r->advice[i].band_pct.lo, 0);
+		strbuf_chr(t, '-');
 		num_unit(t, r->advice[i].band_pct.hi, 0, " %), ");
-		adv_text_str(t, sag_verdict_name(r->advice[i].verdict));
-		adv_text_str(t, "; load ");
+		strbuf_str(t, sag_verdict_name(r->advice[i].verdict));
+		strbuf_str(t, "; load ");
 		num_unit(t, r->advice[i].load_n, 0, " N, ride ");
 		num_unit(t, r->advice[i].ride_freq_hz, 2, " Hz");
 	}
-	adv_text_str(t, "; confidence ");
+	strbuf_str(t, "; confidence ");
 	num_unit(t, 100.0 * e->confidence, 0, " % from ");
-	adv_text_int(t, e->n);
-	adv_text_str(t, " values, spread ");
+	strbuf_int(t, e->n);
+	strbuf_str(t, " values, spread ");
 	num_unit(t, e->spread_m * 1000.0, 1, " mm");
 }
 
 size_t adv_report_text(const struct adv_report *r, char *buf, size_t len)
 {
-	struct adv_text t;
+	struct strbuf t;
 	size_t k;
 	unsigned i;
 
-	adv_text_init(&t, buf, len);
+	strbuf_init(&t, buf, len);
 	for (i = 0; i < ADV_AXLES; i++) {
 		sag_line(&t, r, i);
-		adv_text_chr(&t, '\n');
+		strbuf_chr(&t, '\n');
 	}
 	for (i = 0; i < ADV_AXLES; i++) {
-		adv_text_str(&t, axle_names[i]);
-		adv_text_str(&t, " travel: max ");
+		strbuf_str(&t, axle_names[i]);
+		strbuf_str(&t, " travel: max ");
 		num_unit(&t, r->travel_max_pct[i], 1, " %, 95th percentile ");
 		num_unit(&t, r->travel_p95_pct[i], 0, " %, ");
-		adv_text_int(&t, r->bottom_outs[i]);
-		adv_text_str(&t, " bottom-outs, ");
-		adv_text_int(&t, r->top_outs[i]);
-		adv_text_str(&t, " top-outs in ");
+		strbuf_int(&t, r->bottom_outs[i]);
+		strbuf_str(&t, " bottom-outs, ");
+		strbuf_int(&t, r->top_outs[i]);
+		strbuf_str(&t, " top-outs in ");
 		num_unit(&t, r->distance_km, 2, " km\n");
 	}
 	if (r->proc_state != SAG_PROC_IDLE) {
-		adv_text_str(&t, "sag procedure: ");
-		adv_text_str(&t, sag_proc_resp_name(r->proc_resp));
+		strbuf_str(&t, "sag procedure: ");
+		strbuf_str(&t, sag_proc_resp_name(r->proc_resp));
 		if (r->proc_state == SAG_PROC_DONE) {
 			for (i = 0; i < ADV_AXLES; i++) {
-				adv_text_str(&t, i == 0 ? ", front " : ", rear ");
+				strbuf_str(&t, i == 0 ? ", front " : ", rear ");
 				num_unit(&t, r->proc_result.sag_m[i] * 1000.0, 1, " mm");
 				if (r->have_proc_advice[i]) {
-					adv_text_str(&t, " = ");
+					strbuf_str(&t, " = ");
 					num_unit(&t, r->proc_advice[i].sag_pct, 1, " % ");
-					adv_text_str(&t,
-						     sag_verdict_name(r->proc_advice[i].verdict));
+					strbuf_str(&t, sag_verdict_name(r->proc_advice[i].verdict));
 				}
 			}
 		}
-		adv_text_chr(&t, '\n');
+		strbuf_chr(&t, '\n');
 	}
 	for (k = 0; k < r->n_findings; k++) {
 		finding_line(&t, &r->findings[k]);
-		adv_text_chr(&t, '\n');
+		strbuf_chr(&t, '\n');
 	}
 	if (r->n_fired > r->n_findings) {
-		adv_text_int(&t, (long long)(r->n_fired - r->n_findings));
-		adv_text_str(&t, " more findings not shown\n");
+		strbuf_int(&t, (long long)(r->n_fired - r->n_findings));
+		strbuf_str(&t, " more findings not shown\n");
 	}
-	return adv_text_len(&t);
+	return strbuf_len(&t);
 }
 
 size_t adv_status_text(const struct adv_report *r, char *buf, size_t len)
 {
-	struct adv_text t;
+	struct strbuf t;
 	size_t k;
 	unsigned i;
 
-	adv_text_init(&t, buf, len);
-	adv_text_str(&t, "sag");
+	strbuf_init(&t, buf, len);
+	strbuf_str(&t, "sag");
 	for (i = 0; i < ADV_AXLES; i++) {
-		adv_text_str(&t, i == 0 ? " F " : " R ");
+		strbuf_str(&t, i == 0 ? " F " : " R ");
 		if (r->have_advice[i])
 			num_unit(&t, r->advice[i].sag_pct, 1, "%");
 		else
-			adv_text_chr(&t, '-');
+			strbuf_chr(&t, '-');
 	}
-	adv_text_str(&t, "; ");
-	adv_text_int(&t, (long long)r->n_fired);
-	adv_text_str(&t, r->n_fired == 1 ? " finding" : " findings");
+	strbuf_str(&t, "; ");
+	strbuf_int(&t, (long long)r->n_fired);
+	strbuf_str(&t, r->n_fired == 1 ? " finding" : " findings");
 	for (k = 0; k < r->n_findings && k < 4; k++) {
-		adv_text_str(&t, k == 0 ? ": " : ", ");
-		adv_text_str(&t, r->findings[k].axle == 0 ? "F " : "R ");
-		adv_text_str(&t, adv_code_info(r->findings[k].code)->name);
+		strbuf_str(&t, k == 0 ? ": " : ", ");
+		strbuf_str(&t, r->findings[k].axle == 0 ? "F " : "R ");
+		strbuf_str(&t, adv_code_info(r->findings[k].code)->name);
 	}
 	if (r->n_fired > 4)
-		adv_text_str(&t, ", ...");
-	return adv_text_len(&t);
+		strbuf_str(&t, ", ...");
+	return strbuf_len(&t);
 }
 
 /* Serialisation. */

@@ -10,6 +10,7 @@
 #include <math.h>
 
 #include "adv/adv_text.h"
+#include "util/strbuf.h"
 
 /* Shock side: force, rate and energy over coil or chamber, as a function of shock stroke. */
 struct shock_point {
@@ -392,18 +393,18 @@ static int check_fail(const struct check_ctx *c, const char *field, double value
 static int check_range(const struct check_ctx *c, const char *field, double value, double lo,
 		       bool lo_open, double hi)
 {
-	struct adv_text t;
+	struct strbuf t;
 
 	if (isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi)
 		return 0;
-	adv_text_init(&t, c->msg, c->len);
-	adv_text_str(&t, field);
-	adv_text_str(&t, ": ");
-	adv_text_num_g(&t, value);
-	adv_text_str(&t, lo_open ? " must be > " : " must be >= ");
-	adv_text_num_g(&t, lo);
-	adv_text_str(&t, " and <= ");
-	adv_text_num_g(&t, hi);
+	strbuf_init(&t, c->msg, c->len);
+	strbuf_str(&t, field);
+	strbuf_str(&t, ": ");
+	strbuf_num_g(&t, value);
+	strbuf_str(&t, lo_open ? " must be > " : " must be >= ");
+	strbuf_num_g(&t, lo);
+	strbuf_str(&t, " and <= ");
+	strbuf_num_g(&t, hi);
 	return -EINVAL;
 }
 

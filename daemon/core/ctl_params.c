@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "core/ctl_internal.h"
+#include "util/strbuf.h"
 
 /*
  * Signal defaults. The roles of the two axles share one set each (accel, temp, damper); the
@@ -231,53 +232,27 @@ void ctl_params_default(struct ctl_params *p)
 	p->unsprung_mass_kg[1] = 5.5;
 }
 
-/* A minimal formatter: "<field>: <value> <why>" into msg. */
-struct msgbuf {
-	char *s;
-	size_t len, pos;
-};
-
-static void put_str(struct msgbuf *m, const char *str)
-{
-	while (*str && m->pos + 1 < m->len)
-		m->s[m->pos++] = *str++;
-	if (m->len)
-		m->s[m->pos] = '\0';
-}
-
-static void put_uint(struct msgbuf *m, uint64_t v)
-{
-	char tmp[24];
-	int n = 0;
-
-	do {
-		tmp[n++] = (char)('0' + v % 10);
-		v /= 10;
-	} while (v && n < (int)sizeof(tmp));
-	while (n--) {
-		char c[2] = { tmp[n], '\0' };
-
-		put_str(m, c);
-	}
-}
-
-static void put_double(struct msgbuf *m, double v)
+/*
+ * The number of a parameter message: three decimals at most, trailing zeros dropped, "nan",
+ * "inf" and "-inf" (and "inf" from 1e18 up).
+ */
+static void put_double(struct strbuf *m, double v)
 {
 	if (isnan(v)) {
-		put_str(m, "nan");
+		strbuf_str(m, "nan");
 		return;
 	}
 	if (v < 0) {
-		put_str(m, "-");
+		strbuf_chr(m, '-');
 		v = -v;
 	}
 	if (isinf(v) || v >= 1e18) {
-		put_str(m, "inf");
+		strbuf_str(m, "inf");
 		return;
 	}
 	uint64_t scaled = (uint64_t)llround(v * 1000.0);
 
-	put_uint(m, scaled / 1000);
+	strbuf_uint(m, scaled / 1000);
 	if (scaled % 1000) {
 		char frac[5] = { '.', (char)('0' + scaled / 100 % 10),
 				 (char)('0' + scaled / 10 % 10), (char)('0' + scaled % 10), '\0' };
@@ -285,26 +260,26 @@ static void put_double(struct msgbuf *m, double v)
 
 		while (frac[end] == '0')
 			frac[end--] = '\0';
-		put_str(m, frac);
+		strbuf_str(m, frac);
 	}
 }
 
+/* "<field>[<idx>] = <value>: <why>" into msg (no index when idx < 0). Returns -EINVAL. */
 static int fail_d(char *msg, size_t len, const char *field, int idx, double v, const char *why)
 {
-	struct msgbuf m = { msg, len, 0 };
+	struct strbuf m;
 
-	if (len)
-		msg[0] = '\0';
-	put_str(&m, field);
+	strbuf_init(&m, msg, len);
+	strbuf_str(&m, field);
 	if (idx >= 0) {
-		put_str(&m, "[");
-		put_uint(&m, (uint64_t)idx);
-		put_str(&m, "]");
+		strbuf_chr(&m, '[');
+		strbuf_uint(&m, (uint64_t)idx);
+		strbuf_chr(&m, ']');
 	}
-	put_str(&m, " = ");
+	strbuf_str(&m, " = ");
 	put_double(&m, v);
-	put_str(&m, ": ");
-	put_str(&m, why);
+	strbuf_str(&m, ": ");
+	strbuf_str(&m, why);
 	return -EINVAL;
 }
 

@@ -84,12 +84,11 @@ int dbc_attr_parse_def(struct dbc_pstate *ps, bool rel)
 		return -1;
 	DBC_TRY(a_type(ps, &d));
 	if (dbc_pstate_find_attr(ps, t.p, t.len) >= 0) {
-		struct dbc_sbuf b =
-			dbc_diag_warn_begin(&ps->diag, t.line, t.col, DBC_WARN_DUPLICATE);
+		struct strbuf b = dbc_diag_warn_begin(&ps->diag, t.line, t.col, DBC_WARN_DUPLICATE);
 
-		dbc_sbuf_str(&b, "duplicate attribute definition '");
-		dbc_sbuf_str(&b, d.name);
-		dbc_sbuf_str(&b, "', ignored");
+		strbuf_str(&b, "duplicate attribute definition '");
+		strbuf_str(&b, d.name);
+		strbuf_str(&b, "', ignored");
 		return 0;
 	}
 	struct dbc_attr_def *slot = dbc_vec_push(&ps->defs, sizeof(*slot));
@@ -117,12 +116,12 @@ static int a_value_tok(struct dbc_pstate *ps, struct dbc_tok *ret, double *num)
 static void a_warn(struct dbc_pstate *ps, const struct dbc_tok *t, const struct dbc_attr_def *d,
 		   const char *what)
 {
-	struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_ATTR_VALUE);
+	struct strbuf b = dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_ATTR_VALUE);
 
-	dbc_sbuf_str(&b, "value of attribute '");
-	dbc_sbuf_str(&b, d->name);
-	dbc_sbuf_str(&b, "' ");
-	dbc_sbuf_str(&b, what);
+	strbuf_str(&b, "value of attribute '");
+	strbuf_str(&b, d->name);
+	strbuf_str(&b, "' ");
+	strbuf_str(&b, what);
 }
 
 /* Checks a value against its definition; false (after a warning) when it is unusable. */
@@ -177,12 +176,12 @@ static long a_lookup(struct dbc_pstate *ps, const struct dbc_tok *t)
 	long d = dbc_pstate_find_attr(ps, t->p, t->len);
 
 	if (d < 0) {
-		struct dbc_sbuf b =
+		struct strbuf b =
 			dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_UNKNOWN_ATTR);
 
-		dbc_sbuf_str(&b, "attribute '");
-		dbc_sbuf_mem(&b, t->p, t->len);
-		dbc_sbuf_str(&b, "' has no BA_DEF_, ignored");
+		strbuf_str(&b, "attribute '");
+		strbuf_mem(&b, t->p, t->len);
+		strbuf_str(&b, "' has no BA_DEF_, ignored");
 	}
 	return d;
 }
@@ -225,12 +224,12 @@ static int a_object(struct dbc_pstate *ps, enum dbc_object_kind *ret_kind, uint3
 			return 1;
 		n = dbc_pstate_find_node(ps, tsig.p, tsig.len);
 		if (n < 0) {
-			struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, tsig.line, tsig.col,
-								DBC_WARN_UNKNOWN_OBJECT);
+			struct strbuf b = dbc_diag_warn_begin(&ps->diag, tsig.line, tsig.col,
+							      DBC_WARN_UNKNOWN_OBJECT);
 
-			dbc_sbuf_str(&b, "BA_ names unknown node '");
-			dbc_sbuf_mem(&b, tsig.p, tsig.len);
-			dbc_sbuf_str(&b, "'");
+			strbuf_str(&b, "BA_ names unknown node '");
+			strbuf_mem(&b, tsig.p, tsig.len);
+			strbuf_str(&b, "'");
 			return 0;
 		}
 		*ret_object = (uint32_t)n;
@@ -318,12 +317,12 @@ int dbc_attr_parse_value(struct dbc_pstate *ps, bool rel)
 		return 0;
 	const struct dbc_attr_def *def = &((struct dbc_attr_def *)ps->defs.data)[d];
 	if (def->kind != set.kind) {
-		struct dbc_sbuf b =
+		struct strbuf b =
 			dbc_diag_warn_begin(&ps->diag, tname.line, tname.col, DBC_WARN_ATTR_VALUE);
 
-		dbc_sbuf_str(&b, "attribute '");
-		dbc_sbuf_str(&b, def->name);
-		dbc_sbuf_str(&b, "' is set on the wrong kind of object, ignored");
+		strbuf_str(&b, "attribute '");
+		strbuf_str(&b, def->name);
+		strbuf_str(&b, "' is set on the wrong kind of object, ignored");
 		return 0;
 	}
 	set.def = (uint32_t)d;

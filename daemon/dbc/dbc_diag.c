@@ -9,40 +9,40 @@
 #include <stdlib.h>
 #include <string.h>
 
-void dbc_diag_tok_desc(struct dbc_sbuf *b, const struct dbc_tok *t)
+void dbc_diag_tok_desc(struct strbuf *b, const struct dbc_tok *t)
 {
 	size_t n = t->len > 40 ? 40 : t->len;
 
 	switch (t->kind) {
 	case DBC_TOK_EOF:
-		dbc_sbuf_str(b, "end of file");
+		strbuf_str(b, "end of file");
 		return;
 	case DBC_TOK_STRING:
-		dbc_sbuf_str(b, "string \"");
-		dbc_sbuf_mem(b, t->p, n);
-		dbc_sbuf_str(b, t->len > n ? "...\"" : "\"");
+		strbuf_str(b, "string \"");
+		strbuf_mem(b, t->p, n);
+		strbuf_str(b, t->len > n ? "...\"" : "\"");
 		return;
 	case DBC_TOK_BAD:
 		if (t->p[0] == '"') {
-			dbc_sbuf_str(b, "an unterminated string");
+			strbuf_str(b, "an unterminated string");
 			return;
 		}
-		dbc_sbuf_str(b, "byte ");
-		dbc_sbuf_hex(b, (unsigned char)t->p[0]);
+		strbuf_str(b, "byte ");
+		strbuf_hex(b, (unsigned char)t->p[0]);
 		return;
 	case DBC_TOK_IDENT:
 	case DBC_TOK_NUMBER:
 	case DBC_TOK_PUNCT:
 		break;
 	}
-	dbc_sbuf_str(b, "'");
-	dbc_sbuf_mem(b, t->p, n);
-	dbc_sbuf_str(b, t->len > n ? "...'" : "'");
+	strbuf_str(b, "'");
+	strbuf_mem(b, t->p, n);
+	strbuf_str(b, t->len > n ? "...'" : "'");
 }
 
-struct dbc_sbuf dbc_diag_error_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col)
+struct strbuf dbc_diag_error_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col)
 {
-	struct dbc_sbuf b = { 0 };
+	struct strbuf b = { 0 };
 
 	if (d->failed)
 		return b; /* the first error wins; cap 0 makes the builder a no-op */
@@ -50,29 +50,28 @@ struct dbc_sbuf dbc_diag_error_begin(struct dbc_diag_list *d, uint32_t line, uin
 	d->error.line = line;
 	d->error.column = col;
 	d->error.code = DBC_WARN_NONE;
-	b.p = d->error.text;
-	b.cap = sizeof(d->error.text);
-	b.p[0] = '\0';
+	strbuf_init(&b, d->error.text, sizeof(d->error.text));
+	b.one_line = true; /* keep diagnostics on one printable line */
 	return b;
 }
 
 int dbc_diag_expected(struct dbc_diag_list *d, const struct dbc_tok *t, const char *what)
 {
-	struct dbc_sbuf b = dbc_diag_error_begin(d, t->line, t->col);
+	struct strbuf b = dbc_diag_error_begin(d, t->line, t->col);
 
-	dbc_sbuf_str(&b, "expected ");
-	dbc_sbuf_str(&b, what);
-	dbc_sbuf_str(&b, ", found ");
+	strbuf_str(&b, "expected ");
+	strbuf_str(&b, what);
+	strbuf_str(&b, ", found ");
 	dbc_diag_tok_desc(&b, t);
 	return -1;
 }
 
 int dbc_diag_nomem(struct dbc_diag_list *d)
 {
-	struct dbc_sbuf b = dbc_diag_error_begin(d, *d->cur_line, 1);
+	struct strbuf b = dbc_diag_error_begin(d, *d->cur_line, 1);
 
 	d->nomem = true;
-	dbc_sbuf_str(&b, "out of memory");
+	strbuf_str(&b, "out of memory");
 	return -1;
 }
 
@@ -100,10 +99,10 @@ static void dbc_diag_warnings_grow(struct dbc_diag_list *d)
 	v->cap = size / sizeof(struct dbc_diag);
 }
 
-struct dbc_sbuf dbc_diag_warn_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col,
-				    enum dbc_warn code)
+struct strbuf dbc_diag_warn_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col,
+				  enum dbc_warn code)
 {
-	struct dbc_sbuf b = { 0 };
+	struct strbuf b = { 0 };
 	struct dbc_diag *w;
 
 	if (d->warnings.n >= d->max_warnings) {
@@ -119,9 +118,8 @@ struct dbc_sbuf dbc_diag_warn_begin(struct dbc_diag_list *d, uint32_t line, uint
 	w->line = line;
 	w->column = col;
 	w->code = code;
-	b.p = w->text;
-	b.cap = sizeof(w->text);
-	b.p[0] = '\0';
+	strbuf_init(&b, w->text, sizeof(w->text));
+	b.one_line = true;
 	return b;
 }
 

@@ -21,17 +21,17 @@ struct dbc_diag_list {
 };
 
 /* Starts the fatal error (the first one wins) and returns a builder for its text. */
-struct dbc_sbuf dbc_diag_error_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col);
+struct strbuf dbc_diag_error_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col);
 /* Adds a warning and returns a builder for its text (a no-op builder beyond the cap, or when
  * out of memory: then the fatal error is set). */
-struct dbc_sbuf dbc_diag_warn_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col,
-				    enum dbc_warn code);
+struct strbuf dbc_diag_warn_begin(struct dbc_diag_list *d, uint32_t line, uint32_t col,
+				  enum dbc_warn code);
 /* The fatal "out of memory" at the lexer's line. Returns -1. */
 int dbc_diag_nomem(struct dbc_diag_list *d);
 /* The fatal "expected WHAT, found TOKEN" at the token. Returns -1. */
 int dbc_diag_expected(struct dbc_diag_list *d, const struct dbc_tok *t, const char *what);
 /* How a token is named in a message: 'text' (cut at 40 bytes), string "...", end of file... */
-void dbc_diag_tok_desc(struct dbc_sbuf *b, const struct dbc_tok *t);
+void dbc_diag_tok_desc(struct strbuf *b, const struct dbc_tok *t);
 /* Frees the warnings still held (those not handed to a report). */
 void dbc_diag_free(struct dbc_diag_list *d);
 

@@ -1,13 +1,14 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * dbc_internal.h: what the files of the DBC engine share and nobody else sees: the arena, the
- * growable arrays, the string hash, the lexer, the diagnostic builder and the database
- * struct. Pure: no I/O, no logging. Not installed, not included outside daemon/dbc/.
+ * growable arrays, the string hash, the lexer and the database struct (diagnostic texts are
+ * built with util/strbuf.h). Pure: no I/O, no logging. Not installed, not included outside daemon/dbc/.
  */
 #ifndef SUSPD_DBC_INTERNAL_H
 #define SUSPD_DBC_INTERNAL_H
 
 #include "dbc/dbc.h"
+#include "util/strbuf.h"
 
 /*
  * Arena: blocks that never move, freed all at once. The first block is a pool sized from the
@@ -70,17 +71,6 @@ long dbc_htab_find(const struct dbc_htab *h, uint32_t hash,
 		   bool (*eq)(const void *ctx, uint32_t index), const void *ctx);
 int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index);
 void dbc_htab_free(struct dbc_htab *h);
-
-/* Text builder for diagnostics (no printf in the pure ring). Always NUL-terminated. */
-struct dbc_sbuf {
-	char *p;
-	size_t cap;
-	size_t n;
-};
-void dbc_sbuf_str(struct dbc_sbuf *b, const char *s);
-void dbc_sbuf_mem(struct dbc_sbuf *b, const char *s, size_t n);
-void dbc_sbuf_uint(struct dbc_sbuf *b, uint64_t v);
-void dbc_sbuf_hex(struct dbc_sbuf *b, uint64_t v);
 
 /* Numbers: exact decimal to double (Clinger fast path, strtod otherwise). */
 bool dbc_parse_double(const char *s, size_t n, double *ret);

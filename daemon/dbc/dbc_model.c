@@ -67,14 +67,14 @@ static struct dbc_signal *m_find_in(struct dbc_message *m, const char *name)
 static void m_warn_sig(struct dbc_pstate *ps, const struct dbc_signal *s, uint32_t col,
 		       enum dbc_warn code, const char *what)
 {
-	struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, s->line, col, code);
+	struct strbuf b = dbc_diag_warn_begin(&ps->diag, s->line, col, code);
 
-	dbc_sbuf_str(&b, "signal '");
-	dbc_sbuf_str(&b, s->name);
-	dbc_sbuf_str(&b, "' of message '");
-	dbc_sbuf_str(&b, s->message->name);
-	dbc_sbuf_str(&b, "' ");
-	dbc_sbuf_str(&b, what);
+	strbuf_str(&b, "signal '");
+	strbuf_str(&b, s->name);
+	strbuf_str(&b, "' of message '");
+	strbuf_str(&b, s->message->name);
+	strbuf_str(&b, "' ");
+	strbuf_str(&b, what);
 }
 
 /* Deepest cascade of switches accepted; deeper (or cyclic) chains are cut. */
@@ -265,11 +265,11 @@ static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
 	if (n < 2)
 		return 0;
 	if (n > DBC_OVERLAP_MAX_SIGNALS) {
-		struct dbc_sbuf sb = dbc_diag_warn_begin(&ps->diag, m->line, 1, DBC_WARN_OVERLAP);
+		struct strbuf sb = dbc_diag_warn_begin(&ps->diag, m->line, 1, DBC_WARN_OVERLAP);
 
-		dbc_sbuf_str(&sb, "message '");
-		dbc_sbuf_str(&sb, m->name);
-		dbc_sbuf_str(&sb, "' has too many signals to check them for overlaps");
+		strbuf_str(&sb, "message '");
+		strbuf_str(&sb, m->name);
+		strbuf_str(&sb, "' has too many signals to check them for overlaps");
 		return 0;
 	}
 	bits = malloc(n * sizeof(*bits));
@@ -286,16 +286,16 @@ static int m_overlaps(struct dbc_pstate *ps, const struct dbc_message *m)
 			if (!meet || m_exclusive(&m->signals[i], &m->signals[j]))
 				continue;
 			const struct dbc_signal *b = &m->signals[j];
-			struct dbc_sbuf sb =
+			struct strbuf sb =
 				dbc_diag_warn_begin(&ps->diag, b->line, 1, DBC_WARN_OVERLAP);
 
-			dbc_sbuf_str(&sb, "signals '");
-			dbc_sbuf_str(&sb, m->signals[i].name);
-			dbc_sbuf_str(&sb, "' and '");
-			dbc_sbuf_str(&sb, b->name);
-			dbc_sbuf_str(&sb, "' of message '");
-			dbc_sbuf_str(&sb, m->name);
-			dbc_sbuf_str(&sb, "' overlap");
+			strbuf_str(&sb, "signals '");
+			strbuf_str(&sb, m->signals[i].name);
+			strbuf_str(&sb, "' and '");
+			strbuf_str(&sb, b->name);
+			strbuf_str(&sb, "' of message '");
+			strbuf_str(&sb, m->name);
+			strbuf_str(&sb, "' overlap");
 		}
 	}
 	free(bits);
@@ -358,13 +358,13 @@ static int m_indices(struct dbc_pstate *ps)
 		if ((db->by_id[i] >> 32) != (db->by_id[i - 1] >> 32))
 			continue;
 		const struct dbc_message *m = &db->messages[(uint32_t)db->by_id[i]];
-		struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, m->line, 1, DBC_WARN_DUPLICATE);
+		struct strbuf b = dbc_diag_warn_begin(&ps->diag, m->line, 1, DBC_WARN_DUPLICATE);
 
-		dbc_sbuf_str(&b, "duplicate message id ");
-		dbc_sbuf_hex(&b, m->id);
-		dbc_sbuf_str(&b, " ('");
-		dbc_sbuf_str(&b, m->name);
-		dbc_sbuf_str(&b, "'): lookups find the first");
+		strbuf_str(&b, "duplicate message id ");
+		strbuf_hex(&b, m->id);
+		strbuf_str(&b, " ('");
+		strbuf_str(&b, m->name);
+		strbuf_str(&b, "'): lookups find the first");
 	}
 	return 0;
 }

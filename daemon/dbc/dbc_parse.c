@@ -87,12 +87,12 @@ static int p_bu(struct dbc_pstate *ps)
 		uint32_t h = dbc_hash(t.p, t.len, 1);
 
 		if (dbc_pstate_find_node(ps, t.p, t.len) >= 0) {
-			struct dbc_sbuf b =
+			struct strbuf b =
 				dbc_diag_warn_begin(&ps->diag, t.line, t.col, DBC_WARN_DUPLICATE);
 
-			dbc_sbuf_str(&b, "duplicate node '");
-			dbc_sbuf_mem(&b, t.p, t.len);
-			dbc_sbuf_str(&b, "'");
+			strbuf_str(&b, "duplicate node '");
+			strbuf_mem(&b, t.p, t.len);
+			strbuf_str(&b, "'");
 			continue;
 		}
 		const char **slot = dbc_vec_push(&ps->nodes, sizeof(*slot));
@@ -126,11 +126,11 @@ static int p_message(struct dbc_pstate *ps, const struct dbc_tok *kw)
 	DBC_TRY(dbc_pstate_punct(ps, ':', "':' after the message name"));
 	DBC_TRY(dbc_pstate_uint(ps, &tlen, UINT32_MAX, &len, "a message length"));
 	if (len > DBC_MAX_FRAME_BYTES) {
-		struct dbc_sbuf b = dbc_diag_error_begin(&ps->diag, tlen.line, tlen.col);
+		struct strbuf b = dbc_diag_error_begin(&ps->diag, tlen.line, tlen.col);
 
-		dbc_sbuf_str(&b, "message length ");
-		dbc_sbuf_uint(&b, len);
-		dbc_sbuf_str(&b, " is more than 64 bytes");
+		strbuf_str(&b, "message length ");
+		strbuf_uint(&b, len);
+		strbuf_str(&b, " is more than 64 bytes");
 		return -1;
 	}
 	/* The transmitter is optional; it is on the same line when present. */
@@ -148,34 +148,34 @@ static int p_message(struct dbc_pstate *ps, const struct dbc_tok *kw)
 	ext = raw_id & 0x80000000u;
 	id = (uint32_t)raw_id & 0x7fffffffu;
 	if (id > 0x1fffffffu) {
-		struct dbc_sbuf b = dbc_diag_error_begin(&ps->diag, tid.line, tid.col);
+		struct strbuf b = dbc_diag_error_begin(&ps->diag, tid.line, tid.col);
 
-		dbc_sbuf_str(&b, "message id ");
-		dbc_sbuf_hex(&b, id);
-		dbc_sbuf_str(&b, " of '");
-		dbc_sbuf_mem(&b, tname.p, tname.len);
-		dbc_sbuf_str(&b, "' is more than 29 bits");
+		strbuf_str(&b, "message id ");
+		strbuf_hex(&b, id);
+		strbuf_str(&b, " of '");
+		strbuf_mem(&b, tname.p, tname.len);
+		strbuf_str(&b, "' is more than 29 bits");
 		return -1;
 	}
 	if (!ext && id > 0x7ff) {
-		struct dbc_sbuf b =
+		struct strbuf b =
 			dbc_diag_warn_begin(&ps->diag, tid.line, tid.col, DBC_WARN_STANDARD_ID_29);
 
-		dbc_sbuf_str(&b, "standard id ");
-		dbc_sbuf_hex(&b, id);
-		dbc_sbuf_str(&b, " of '");
-		dbc_sbuf_mem(&b, tname.p, tname.len);
-		dbc_sbuf_str(&b, "' is more than 11 bits: taken as a 29-bit id");
+		strbuf_str(&b, "standard id ");
+		strbuf_hex(&b, id);
+		strbuf_str(&b, " of '");
+		strbuf_mem(&b, tname.p, tname.len);
+		strbuf_str(&b, "' is more than 11 bits: taken as a 29-bit id");
 		ext = true;
 	}
 	uint32_t nh = dbc_hash(tname.p, tname.len, 2);
 	if (dbc_pstate_find_message_name(ps, tname.p, tname.len, nh) >= 0) {
-		struct dbc_sbuf b =
+		struct strbuf b =
 			dbc_diag_warn_begin(&ps->diag, tname.line, tname.col, DBC_WARN_DUPLICATE);
 
-		dbc_sbuf_str(&b, "duplicate message name '");
-		dbc_sbuf_mem(&b, tname.p, tname.len);
-		dbc_sbuf_str(&b, "'");
+		strbuf_str(&b, "duplicate message name '");
+		strbuf_mem(&b, tname.p, tname.len);
+		strbuf_str(&b, "'");
 	}
 
 	struct dbc_message *m = dbc_vec_push(&ps->msgs, sizeof(*m));
@@ -225,10 +225,10 @@ static int p_mux_indicator(struct dbc_pstate *ps, const struct dbc_tok *t, struc
 		}
 	}
 	if (t->len == 1 && t->p[0] == 'm') {
-		struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_MUX);
+		struct strbuf b = dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_MUX);
 
-		dbc_sbuf_str(&b, "multiplexer indicator 'm' without a value: taken as a plain "
-				 "signal");
+		strbuf_str(&b, "multiplexer indicator 'm' without a value: taken as a plain "
+			       "signal");
 		return 0;
 	}
 	return dbc_diag_expected(&ps->diag, t, "a multiplexer indicator (M, mN or mNM) or ':'");
@@ -298,9 +298,9 @@ static int p_signal(struct dbc_pstate *ps, const struct dbc_tok *kw)
 	char sign;
 
 	if (ps->cur_msg == -1) {
-		struct dbc_sbuf b = dbc_diag_error_begin(&ps->diag, kw->line, kw->col);
+		struct strbuf b = dbc_diag_error_begin(&ps->diag, kw->line, kw->col);
 
-		dbc_sbuf_str(&b, "SG_ outside a message (no BO_ before it)");
+		strbuf_str(&b, "SG_ outside a message (no BO_ before it)");
 		return -1;
 	}
 	DBC_TRY(dbc_pstate_ident(ps, &tname, "a signal name"));
@@ -315,11 +315,11 @@ static int p_signal(struct dbc_pstate *ps, const struct dbc_tok *kw)
 	DBC_TRY(dbc_pstate_punct(ps, '|', "'|' after the start bit"));
 	DBC_TRY(dbc_pstate_uint(ps, &tlen, 255, &len, "a signal length"));
 	if (len < 1 || len > 64) {
-		struct dbc_sbuf b = dbc_diag_error_begin(&ps->diag, tlen.line, tlen.col);
+		struct strbuf b = dbc_diag_error_begin(&ps->diag, tlen.line, tlen.col);
 
-		dbc_sbuf_str(&b, "signal length ");
-		dbc_sbuf_uint(&b, len);
-		dbc_sbuf_str(&b, " is not in 1..64");
+		strbuf_str(&b, "signal length ");
+		strbuf_uint(&b, len);
+		strbuf_str(&b, " is not in 1..64");
 		return -1;
 	}
 	DBC_TRY(dbc_pstate_punct(ps, '@', "'@' after the signal length"));
@@ -363,14 +363,14 @@ static int p_signal(struct dbc_pstate *ps, const struct dbc_tok *kw)
 	DBC_TRY(p_receivers(ps, &tmp, unit_end_line));
 
 	if (dbc_pstate_find_signal(ps, tmpx.msg, tname.p, tname.len) >= 0) {
-		struct dbc_sbuf b =
+		struct strbuf b =
 			dbc_diag_warn_begin(&ps->diag, tname.line, tname.col, DBC_WARN_DUPLICATE);
 
-		dbc_sbuf_str(&b, "duplicate signal '");
-		dbc_sbuf_str(&b, tmp.name);
-		dbc_sbuf_str(&b, "' in message '");
-		dbc_sbuf_str(&b, ((struct dbc_message *)ps->msgs.data)[tmpx.msg].name);
-		dbc_sbuf_str(&b, "'");
+		strbuf_str(&b, "duplicate signal '");
+		strbuf_str(&b, tmp.name);
+		strbuf_str(&b, "' in message '");
+		strbuf_str(&b, ((struct dbc_message *)ps->msgs.data)[tmpx.msg].name);
+		strbuf_str(&b, "'");
 	}
 	s = dbc_vec_push(&ps->sigs, sizeof(*s));
 	x = dbc_vec_push(&ps->sigx, sizeof(*x));

@@ -129,11 +129,11 @@ int dbc_pstate_uint(struct dbc_pstate *ps, struct dbc_tok *ret_tok, uint64_t max
 		unsigned d = (unsigned char)t.p[i] - '0';
 
 		if (d > 9 || v > max / 10 || v * 10 + d > max) {
-			struct dbc_sbuf b = dbc_diag_error_begin(&ps->diag, t.line, t.col);
+			struct strbuf b = dbc_diag_error_begin(&ps->diag, t.line, t.col);
 
-			dbc_sbuf_str(&b, d > 9 ? "expected an integer for " : "too large: ");
-			dbc_sbuf_str(&b, what);
-			dbc_sbuf_str(&b, ", found ");
+			strbuf_str(&b, d > 9 ? "expected an integer for " : "too large: ");
+			strbuf_str(&b, what);
+			strbuf_str(&b, ", found ");
 			dbc_diag_tok_desc(&b, &t);
 			return -1;
 		}
@@ -182,10 +182,10 @@ bool dbc_pstate_missing_semicolon(struct dbc_pstate *ps)
 
 	if (pt->col != 1 || !dbc_lex_is_keyword(pt))
 		return false;
-	struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, pt->line, pt->col, DBC_WARN_SYNTAX);
-	dbc_sbuf_str(&b, "missing ';' before '");
-	dbc_sbuf_mem(&b, pt->p, pt->len);
-	dbc_sbuf_str(&b, "'");
+	struct strbuf b = dbc_diag_warn_begin(&ps->diag, pt->line, pt->col, DBC_WARN_SYNTAX);
+	strbuf_str(&b, "missing ';' before '");
+	strbuf_mem(&b, pt->p, pt->len);
+	strbuf_str(&b, "'");
 	return true;
 }
 

@@ -18,11 +18,10 @@ long dbc_ref_message(struct dbc_pstate *ps, const struct dbc_tok *t, uint64_t ra
 		return m;
 	if (ps->has_pseudo && raw_id == ps->pseudo_raw_id)
 		return -2;
-	struct dbc_sbuf b =
-		dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_UNKNOWN_OBJECT);
-	dbc_sbuf_str(&b, stmt);
-	dbc_sbuf_str(&b, " names unknown message id ");
-	dbc_sbuf_uint(&b, raw_id);
+	struct strbuf b = dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_UNKNOWN_OBJECT);
+	strbuf_str(&b, stmt);
+	strbuf_str(&b, " names unknown message id ");
+	strbuf_uint(&b, raw_id);
 	return -1;
 }
 
@@ -35,14 +34,13 @@ long dbc_ref_signal(struct dbc_pstate *ps, long msg, const struct dbc_tok *t, co
 	s = dbc_pstate_find_signal(ps, (uint32_t)msg, t->p, t->len);
 	if (s >= 0)
 		return s;
-	struct dbc_sbuf b =
-		dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_UNKNOWN_OBJECT);
-	dbc_sbuf_str(&b, stmt);
-	dbc_sbuf_str(&b, " names unknown signal '");
-	dbc_sbuf_mem(&b, t->p, t->len);
-	dbc_sbuf_str(&b, "' of message '");
-	dbc_sbuf_str(&b, ((struct dbc_message *)ps->msgs.data)[msg].name);
-	dbc_sbuf_str(&b, "'");
+	struct strbuf b = dbc_diag_warn_begin(&ps->diag, t->line, t->col, DBC_WARN_UNKNOWN_OBJECT);
+	strbuf_str(&b, stmt);
+	strbuf_str(&b, " names unknown signal '");
+	strbuf_mem(&b, t->p, t->len);
+	strbuf_str(&b, "' of message '");
+	strbuf_str(&b, ((struct dbc_message *)ps->msgs.data)[msg].name);
+	strbuf_str(&b, "'");
 	return -1;
 }
 
@@ -147,10 +145,10 @@ int dbc_ref_parse_comment(struct dbc_pstate *ps)
 	tsig = dbc_pstate_next(ps);
 	if (tsig.kind == DBC_TOK_STRING) {
 		/* "CM_ SG_ 304 "text";": real files have it; the comment belongs to nothing. */
-		struct dbc_sbuf b = dbc_diag_warn_begin(&ps->diag, tsig.line, tsig.col,
-							DBC_WARN_UNKNOWN_OBJECT);
+		struct strbuf b = dbc_diag_warn_begin(&ps->diag, tsig.line, tsig.col,
+						      DBC_WARN_UNKNOWN_OBJECT);
 
-		dbc_sbuf_str(&b, "signal comment without a signal name, ignored");
+		strbuf_str(&b, "signal comment without a signal name, ignored");
 		return dbc_pstate_semicolon(ps);
 	}
 	if (tsig.kind != DBC_TOK_IDENT)
@@ -212,18 +210,17 @@ int dbc_ref_parse_sig_valtype(struct dbc_pstate *ps)
 	struct dbc_signal *sig = &((struct dbc_signal *)ps->sigs.data)[s];
 	unsigned need = vt == 1 ? 32 : vt == 2 ? 64 : 0;
 	if (need && sig->length_bits != need) {
-		struct dbc_sbuf b =
-			dbc_diag_warn_begin(&ps->diag, tv.line, tv.col, DBC_WARN_VALTYPE);
+		struct strbuf b = dbc_diag_warn_begin(&ps->diag, tv.line, tv.col, DBC_WARN_VALTYPE);
 
-		dbc_sbuf_str(&b, "SIG_VALTYPE_ ");
-		dbc_sbuf_uint(&b, vt);
-		dbc_sbuf_str(&b, " needs a ");
-		dbc_sbuf_uint(&b, need);
-		dbc_sbuf_str(&b, "-bit signal, '");
-		dbc_sbuf_str(&b, sig->name);
-		dbc_sbuf_str(&b, "' has ");
-		dbc_sbuf_uint(&b, sig->length_bits);
-		dbc_sbuf_str(&b, ": ignored");
+		strbuf_str(&b, "SIG_VALTYPE_ ");
+		strbuf_uint(&b, vt);
+		strbuf_str(&b, " needs a ");
+		strbuf_uint(&b, need);
+		strbuf_str(&b, "-bit signal, '");
+		strbuf_str(&b, sig->name);
+		strbuf_str(&b, "' has ");
+		strbuf_uint(&b, sig->length_bits);
+		strbuf_str(&b, ": ignored");
 		return 0;
 	}
 	sig->value_type = vt == 1 ? DBC_VALUE_FLOAT : vt == 2 ? DBC_VALUE_DOUBLE : DBC_VALUE_INT;

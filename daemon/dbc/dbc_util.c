@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * dbc_util.c: the small containers of the DBC engine (arena, growable array, index hash),
- * the diagnostic text builder and exact decimal number conversion. Used only while parsing;
+ * dbc_util.c: the small containers of the DBC engine (arena, growable array, index hash)
+ * and exact decimal number conversion. Used only while parsing;
  * nothing here runs per frame. Pure: no I/O, no logging.
  */
 #include "dbc/dbc_internal.h"
@@ -245,51 +245,6 @@ void dbc_htab_free(struct dbc_htab *h)
 	if (!h->in_arena)
 		free(h->slots);
 	memset(h, 0, sizeof(*h));
-}
-
-void dbc_sbuf_mem(struct dbc_sbuf *b, const char *s, size_t n)
-{
-	if (!b->cap)
-		return;
-	for (size_t i = 0; i < n && b->n + 1 < b->cap; i++) {
-		unsigned char c = (unsigned char)s[i];
-
-		/* Keep diagnostics on one printable line. */
-		b->p[b->n++] = (c < 0x20 || c == 0x7f) ? ' ' : (char)c;
-	}
-	b->p[b->n] = '\0';
-}
-
-void dbc_sbuf_str(struct dbc_sbuf *b, const char *s)
-{
-	dbc_sbuf_mem(b, s, strlen(s));
-}
-
-void dbc_sbuf_uint(struct dbc_sbuf *b, uint64_t v)
-{
-	char tmp[24];
-	size_t i = sizeof(tmp);
-
-	do {
-		tmp[--i] = (char)('0' + v % 10);
-		v /= 10;
-	} while (v);
-	dbc_sbuf_mem(b, tmp + i, sizeof(tmp) - i);
-}
-
-void dbc_sbuf_hex(struct dbc_sbuf *b, uint64_t v)
-{
-	static const char digits[] = "0123456789abcdef";
-	char tmp[20];
-	size_t i = sizeof(tmp);
-
-	do {
-		tmp[--i] = digits[v & 15];
-		v >>= 4;
-	} while (v);
-	tmp[--i] = 'x';
-	tmp[--i] = '0';
-	dbc_sbuf_mem(b, tmp + i, sizeof(tmp) - i);
 }
 
 static const double dbc_pow10_exact[] = {

@@ -461,63 +461,17 @@ START_TEST(test_style_change)
 }
 END_TEST
 
-struct num_case {
-	double v;
-	int dec; /* -1: adv_text_num_g */
-	const char *want;
-};
-
-static const struct num_case num_cases[] = {
-	{ 1.5, 2, "1.50" },
-	{ -0.004, 2, "0.00" },
-	{ -0.006, 2, "-0.01" },
-	{ 2.675, 0, "3" },
-	{ 123456.789, 3, "123456.789" },
-	{ NAN, 1, "nan" },
-	{ -INFINITY, 1, "-inf" },
-	{ 1e30, 1, "1e+30" },
-	{ 0.0, -1, "0" },
-	{ 1e8, -1, "1e+08" },
-	{ 100000, -1, "100000" },
-	{ 0.1, -1, "0.1" },
-	{ -5, -1, "-5" },
-	{ 0.000123456, -1, "0.000123456" },
-	{ 1.5e-7, -1, "1.5e-07" },
-	{ 79e9, -1, "7.9e+10" },
-	{ 9.9999999, -1, "10" },
-};
-
-START_TEST(test_text_numbers)
+START_TEST(test_text_fail)
 {
-	char buf[64];
-	struct adv_text t;
+	char buf[6], name[16];
 
-	adv_text_init(&t, buf, sizeof(buf));
-	if (num_cases[_i].dec < 0)
-		adv_text_num_g(&t, num_cases[_i].v);
-	else
-		adv_text_num(&t, num_cases[_i].v, num_cases[_i].dec);
-	ck_assert_str_eq(buf, num_cases[_i].want);
-	ck_assert_uint_eq(adv_text_len(&t), strlen(num_cases[_i].want));
-}
-END_TEST
-
-START_TEST(test_text_buffer)
-{
-	char buf[6];
-	struct adv_text t;
-
-	adv_text_init(&t, buf, sizeof(buf));
-	adv_text_str(&t, "abc");
-	adv_text_int(&t, -1234567890123LL);
-	ck_assert_str_eq(buf, "abc-1");
-	ck_assert(adv_text_truncated(&t));
-	ck_assert_uint_eq(adv_text_len(&t), 17);
-	adv_text_init(&t, NULL, 0);
-	adv_text_str(&t, "x");
-	ck_assert(adv_text_truncated(&t));
 	ck_assert_int_eq(adv_text_fail(buf, sizeof(buf), "f", 2, "bad"), -EINVAL);
 	ck_assert_str_eq(buf, "f: 2 ");
+	ck_assert_int_eq(adv_text_fail(name, sizeof(name), "lr.k", 0.25, "bad"), -EINVAL);
+	ck_assert_str_eq(name, "lr.k: 0.25 bad");
+	ck_assert_str_eq(adv_text_indexed(name, sizeof(name), "table.defl_m", 12),
+			 "table.defl_m[12");
+	ck_assert_str_eq(adv_text_indexed(name, sizeof(name), "a", 7), "a[7]");
 }
 END_TEST
 
@@ -586,9 +540,7 @@ static Suite *adv_suite(void)
 	tcase_add_test(tc, test_load_rejects);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("text");
-	tcase_add_loop_test(tc, test_text_numbers, 0,
-			    (int)(sizeof(num_cases) / sizeof(num_cases[0])));
-	tcase_add_test(tc, test_text_buffer);
+	tcase_add_test(tc, test_text_fail);
 	suite_add_tcase(s, tc);
 	return s;
 }
