@@ -17,6 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "tests/unit/check_io.h"
+
 #define DATA_DIR "tests/data/dbc"
 
 static struct dbc_db *load_text(const char *text, bool strict, struct dbc_report *rep)
@@ -37,25 +39,6 @@ static struct dbc_db *load_ok(const char *text)
 		      rep.error.text);
 	dbc_report_free(&rep);
 	return db;
-}
-
-static char *read_file(const char *path, size_t *ret_len)
-{
-	FILE *f = fopen(path, "rb");
-	char *buf;
-	long n;
-
-	ck_assert_msg(f, "cannot open %s", path);
-	fseek(f, 0, SEEK_END);
-	n = ftell(f);
-	fseek(f, 0, SEEK_SET);
-	buf = malloc((size_t)n + 1);
-	ck_assert_ptr_nonnull(buf);
-	ck_assert_uint_eq(fread(buf, 1, (size_t)n, f), (size_t)n);
-	buf[n] = '\0';
-	fclose(f);
-	*ret_len = (size_t)n;
-	return buf;
 }
 
 /* Independent model: walks the bits as the DBC defines them. */
@@ -514,7 +497,7 @@ START_TEST(test_fixture_errors)
 		if (strncmp(e->d_name, "bad_", 4) != 0)
 			continue;
 		snprintf(path, sizeof(path), "%s/%s", DATA_DIR, e->d_name);
-		char *text = read_file(path, &len);
+		char *text = check_read_file(path, &len);
 		ck_assert_msg(sscanf(text, "// error: %255[^\n]", want) == 1, "%s: no expectation",
 			      path);
 		ck_assert_int_eq(dbc_parse(text, len, NULL, &db, &rep), -EINVAL);
@@ -551,7 +534,7 @@ START_TEST(test_fixture_warnings)
 		if (strncmp(e->d_name, "warn_", 5) != 0)
 			continue;
 		snprintf(path, sizeof(path), "%s/%s", DATA_DIR, e->d_name);
-		char *text = read_file(path, &len);
+		char *text = check_read_file(path, &len);
 		ck_assert_int_eq(dbc_parse(text, len, NULL, &db, &rep), 0);
 		ck_assert_ptr_nonnull(db);
 		for (const char *p = text; strncmp(p, "// warning: ", 12) == 0;
@@ -627,7 +610,7 @@ END_TEST
 START_TEST(test_grammar_fixture)
 {
 	size_t len;
-	char *text = read_file(DATA_DIR "/grammar.dbc", &len);
+	char *text = check_read_file(DATA_DIR "/grammar.dbc", &len);
 	struct dbc_parse_opts strict = { .strict = true };
 	struct dbc_report rep;
 	struct dbc_db *db = NULL;
@@ -726,7 +709,7 @@ static struct dbc_db *load_fixture_strict(const char *name)
 	struct dbc_db *db = NULL;
 
 	snprintf(path, sizeof(path), "%s/%s", DATA_DIR, name);
-	char *text = read_file(path, &len);
+	char *text = check_read_file(path, &len);
 	ck_assert_msg(dbc_parse(text, len, &strict, &db, &rep) == 0, "%s:%u:%u: %s", name,
 		      rep.error.line, rep.error.column, rep.error.text);
 	dbc_report_free(&rep);

@@ -4,11 +4,13 @@
  * interposes malloc/calloc/realloc (forwarding to glibc's __libc_* functions) and counts
  * calls around dbc_decode_frame, dbc_signal_decode, dbc_encode_signal, dbc_encode_raw and
  * dbc_message_find on a corpus-like DBC. Under AddressSanitizer, which owns malloc, the
- * counting test is skipped (the check-purity review and nm of dbc_codec.o cover it).
+ * counting test cannot run: it is left out of the suite and reported as a skip (a 'SKIP:'
+ * line that tests/run-unit counts), never as a pass.
  */
 #include "dbc/dbc.h"
 
 #include <check.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,9 +25,9 @@
 #define NOALLOC_COUNTING 1
 #endif
 
+#if NOALLOC_COUNTING
 static long noalloc_calls;
 
-#if NOALLOC_COUNTING
 void *__libc_malloc(size_t n);
 void *__libc_calloc(size_t a, size_t b);
 void *__libc_realloc(void *p, size_t n);
@@ -47,7 +49,6 @@ void *realloc(void *p, size_t n)
 	noalloc_calls++;
 	return __libc_realloc(p, n);
 }
-#endif
 
 static const char noalloc_dbc[] = "BO_ 1 A: 8 X\n"
 				  " SG_ a : 0|12@1- (0.1,-5) [0|0] \"\" X\n"
@@ -68,8 +69,6 @@ START_TEST(test_codec_allocates_nothing)
 	uint8_t data[64];
 	size_t n, misses = 0;
 
-	if (!NOALLOC_COUNTING)
-		return;
 	ck_assert_int_eq(dbc_parse(noalloc_dbc, sizeof(noalloc_dbc) - 1, NULL, &db, NULL), 0);
 	ck_assert_int_gt(noalloc_calls, 0); /* the counter works: parsing allocates */
 	noalloc_calls = 0;
@@ -96,6 +95,7 @@ START_TEST(test_codec_allocates_nothing)
 	dbc_free(db);
 }
 END_TEST
+#endif /* NOALLOC_COUNTING */
 
 int main(void)
 {
@@ -104,7 +104,12 @@ int main(void)
 	SRunner *sr;
 	int failed;
 
+#if NOALLOC_COUNTING
 	tcase_add_test(tc, test_codec_allocates_nothing);
+#else
+	printf("SKIP: check_dbc_noalloc: test_codec_allocates_nothing: AddressSanitizer "
+	       "replaces malloc, so this build cannot count the codec's allocations\n");
+#endif
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);
 	srunner_run_all(sr, CK_NORMAL);
