@@ -167,15 +167,15 @@ struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings,
 	return db;
 }
 
-static int dbc_tool_check(const char *path, bool strict)
+static int dbc_tool_check(const char *path, bool strict, FILE *out, FILE *err)
 {
 	size_t nw = 0;
-	struct dbc_db *db = dbc_tool_load(path, strict, true, stderr, &nw);
+	struct dbc_db *db = dbc_tool_load(path, strict, true, err, &nw);
 
 	if (!db)
 		return 1;
-	printf("%s: %zu messages, %zu signals, %zu nodes, %zu warnings\n", path,
-	       dbc_message_count(db), dbc_signal_count(db), dbc_node_count(db), nw);
+	fprintf(out, "%s: %zu messages, %zu signals, %zu nodes, %zu warnings\n", path,
+		dbc_message_count(db), dbc_signal_count(db), dbc_node_count(db), nw);
 	dbc_free(db);
 	return 0;
 }
@@ -201,19 +201,19 @@ static const char *dbc_tool_mux_text(const struct dbc_signal *s, char *buf, size
 	return "";
 }
 
-static int dbc_tool_list(const char *path, bool strict)
+static int dbc_tool_list(const char *path, bool strict, FILE *out, FILE *err)
 {
-	struct dbc_db *db = dbc_tool_load(path, strict, false, stderr, NULL);
+	struct dbc_db *db = dbc_tool_load(path, strict, false, err, NULL);
 
 	if (!db)
 		return 1;
 	for (size_t i = 0; i < dbc_message_count(db); i++) {
 		const struct dbc_message *m = dbc_message_at(db, i);
 
-		printf("%s 0x%0*x %s: %u bytes%s, cycle %u ms, from %s\n",
-		       m->extended ? "ext" : "std", m->extended ? 8 : 3, m->id, m->name, m->length,
-		       m->fd ? " FD" : "", m->cycle_time_ms,
-		       m->transmitter[0] ? m->transmitter : "-");
+		fprintf(out, "%s 0x%0*x %s: %u bytes%s, cycle %u ms, from %s\n",
+			m->extended ? "ext" : "std", m->extended ? 8 : 3, m->id, m->name, m->length,
+			m->fd ? " FD" : "", m->cycle_time_ms,
+			m->transmitter[0] ? m->transmitter : "-");
 		for (uint32_t j = 0; j < m->n_signals; j++) {
 			const struct dbc_signal *s = &m->signals[j];
 			char mux[160];
@@ -226,14 +226,14 @@ static int dbc_tool_list(const char *path, bool strict)
 			if (!unit)
 				continue;
 			unit[dbc_tool_json_str(unit, s->unit)] = '\0';
-			printf("  %-32s %u|%u@%d%c %s (%s, %s) [%s|%s] %s%s\n", s->name,
-			       s->start_bit, s->length_bits, s->byte_order == DBC_ORDER_INTEL,
-			       s->is_signed ? '-' : '+',
-			       s->value_type == DBC_VALUE_FLOAT	   ? "float"
-			       : s->value_type == DBC_VALUE_DOUBLE ? "double"
-								   : "int",
-			       num[0], num[1], num[2], num[3], unit,
-			       dbc_tool_mux_text(s, mux, sizeof(mux)));
+			fprintf(out, "  %-32s %u|%u@%d%c %s (%s, %s) [%s|%s] %s%s\n", s->name,
+				s->start_bit, s->length_bits, s->byte_order == DBC_ORDER_INTEL,
+				s->is_signed ? '-' : '+',
+				s->value_type == DBC_VALUE_FLOAT    ? "float"
+				: s->value_type == DBC_VALUE_DOUBLE ? "double"
+								    : "int",
+				num[0], num[1], num[2], num[3], unit,
+				dbc_tool_mux_text(s, mux, sizeof(mux)));
 			free(unit);
 		}
 	}
@@ -242,9 +242,9 @@ static int dbc_tool_list(const char *path, bool strict)
 }
 
 static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, int n_assign,
-			   char *const *assign)
+			   char *const *assign, FILE *out, FILE *err)
 {
-	struct dbc_db *db = dbc_tool_load(path, strict, false, stderr, NULL);
+	struct dbc_db *db = dbc_tool_load(path, strict, false, err, NULL);
 	uint8_t data[DBC_MAX_FRAME_BYTES] = { 0 };
 	const struct dbc_message *m;
 	int status = 1;
@@ -253,7 +253,7 @@ static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, 
 		return 1;
 	m = dbc_message_by_name(db, msg_name);
 	if (!m) {
-		fprintf(stderr, "suspd-dbc: no message '%s' in '%s'\n", msg_name, path);
+		fprintf(err, "suspd-dbc: no message '%s' in '%s'\n", msg_name, path);
 		goto out_free;
 	}
 	for (uint32_t j = 0; j < m->n_signals; j++) {
@@ -272,7 +272,7 @@ static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, 
 		double v;
 
 		if (!eq) {
-			fprintf(stderr, "suspd-dbc: '%s' is not SIGNAL=VALUE\n", assign[i]);
+			fprintf(err, "suspd-dbc: '%s' is not SIGNAL=VALUE\n", assign[i]);
 			goto out_free;
 		}
 		char name[256];
@@ -284,8 +284,7 @@ static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, 
 		name[nlen] = '\0';
 		s = dbc_signal_by_name(m, name);
 		if (!s) {
-			fprintf(stderr, "suspd-dbc: no signal '%s' in message '%s'\n", name,
-				m->name);
+			fprintf(err, "suspd-dbc: no signal '%s' in message '%s'\n", name, m->name);
 			goto out_free;
 		}
 		v = strtod(eq + 1, &end);
@@ -296,8 +295,7 @@ static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, 
 				if (strcmp(s->values[k].text, eq + 1) == 0)
 					d = &s->values[k];
 			if (!d) {
-				fprintf(stderr,
-					"suspd-dbc: '%s' is not a number or a value of '%s'\n",
+				fprintf(err, "suspd-dbc: '%s' is not a number or a value of '%s'\n",
 					eq + 1, s->name);
 				goto out_free;
 			}
@@ -306,75 +304,75 @@ static int dbc_tool_encode(const char *path, bool strict, const char *msg_name, 
 		}
 		int rc = dbc_encode_signal(s, v, data, m->length);
 		if (rc < 0) {
-			fprintf(stderr, "suspd-dbc: cannot encode %s=%s: %s\n", s->name, eq + 1,
+			fprintf(err, "suspd-dbc: cannot encode %s=%s: %s\n", s->name, eq + 1,
 				strerror(-rc));
 			goto out_free;
 		}
 		if (rc == DBC_ENCODE_CLAMPED)
-			fprintf(stderr, "suspd-dbc: %s=%s clamped to its range\n", s->name, eq + 1);
+			fprintf(err, "suspd-dbc: %s=%s clamped to its range\n", s->name, eq + 1);
 	}
 	struct timespec ts;
 	clock_gettime(CLOCK_REALTIME, &ts);
-	printf("(%lld.%06ld) vcan0 %0*X%s", (long long)ts.tv_sec, ts.tv_nsec / 1000,
-	       m->extended ? 8 : 3, m->id, m->fd ? "##0" : "#");
+	fprintf(out, "(%lld.%06ld) vcan0 %0*X%s", (long long)ts.tv_sec, ts.tv_nsec / 1000,
+		m->extended ? 8 : 3, m->id, m->fd ? "##0" : "#");
 	for (unsigned i = 0; i < m->length; i++)
-		printf("%02X", data[i]);
-	printf("\n");
+		fprintf(out, "%02X", data[i]);
+	fputc('\n', out);
 	status = 0;
 out_free:
 	dbc_free(db);
 	return status;
 }
 
-static int dbc_tool_decode(const char *path, bool strict, int argc, char **argv)
+static int dbc_tool_decode(const char *path, bool strict, int argc, char **argv, FILE *in,
+			   FILE *out, FILE *err)
 {
-	struct dbc_db *db = dbc_tool_load(path, strict, false, stderr, NULL);
+	struct dbc_db *db = dbc_tool_load(path, strict, false, err, NULL);
 	int status;
 
 	if (!db)
 		return 1;
 	if (argc >= 2 && strcmp(argv[0], "-i") == 0) {
-		status = dbc_tool_decode_live(db, argv[1], stdout);
+		status = dbc_tool_decode_live(db, argv[1], out, err);
 	} else if (argc == 0 || strcmp(argv[0], "-") == 0) {
-		status = dbc_tool_decode_stream(db, stdin, stdout);
+		status = dbc_tool_decode_stream(db, in, out, err);
 	} else {
 		FILE *f = fopen(argv[0], "rb");
 
 		if (!f) {
-			fprintf(stderr, "suspd-dbc: cannot read '%s': %s\n", argv[0],
-				strerror(errno));
+			fprintf(err, "suspd-dbc: cannot read '%s': %s\n", argv[0], strerror(errno));
 			dbc_free(db);
 			return 1;
 		}
-		status = dbc_tool_decode_stream(db, f, stdout);
+		status = dbc_tool_decode_stream(db, f, out, err);
 		fclose(f);
 	}
-	fflush(stdout);
+	fflush(out);
 	dbc_free(db);
 	return status;
 }
 
-int dbc_tool_main(int argc, char **argv)
+int dbc_tool_main(int argc, char **argv, FILE *in, FILE *out, FILE *err)
 {
 	bool strict = false;
 	const char *cmd;
 	int i = 2;
 
 	if (argc < 2) {
-		dbc_tool_usage(stderr);
+		dbc_tool_usage(err);
 		return 2;
 	}
 	cmd = argv[1];
 	if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0) {
-		dbc_tool_usage(stdout);
+		dbc_tool_usage(out);
 		return 0;
 	}
 	if (strcmp(cmd, "compare") == 0) {
 		if (argc != 4) {
-			dbc_tool_usage(stderr);
+			dbc_tool_usage(err);
 			return 2;
 		}
-		long bad = dbc_tool_compare_files(argv[2], argv[3], stdout);
+		long bad = dbc_tool_compare_files(argv[2], argv[3], out);
 		return bad == 0 ? 0 : 1;
 	}
 	if (i < argc && strcmp(argv[i], "--strict") == 0) {
@@ -382,18 +380,18 @@ int dbc_tool_main(int argc, char **argv)
 		i++;
 	}
 	if (i >= argc) {
-		dbc_tool_usage(stderr);
+		dbc_tool_usage(err);
 		return 2;
 	}
 	const char *file = argv[i++];
 	if (strcmp(cmd, "check") == 0 && i == argc)
-		return dbc_tool_check(file, strict);
+		return dbc_tool_check(file, strict, out, err);
 	if (strcmp(cmd, "list") == 0 && i == argc)
-		return dbc_tool_list(file, strict);
+		return dbc_tool_list(file, strict, out, err);
 	if (strcmp(cmd, "decode") == 0 && argc - i <= 2)
-		return dbc_tool_decode(file, strict, argc - i, argv + i);
+		return dbc_tool_decode(file, strict, argc - i, argv + i, in, out, err);
 	if (strcmp(cmd, "encode") == 0 && i < argc)
-		return dbc_tool_encode(file, strict, argv[i], argc - i - 1, argv + i + 1);
-	dbc_tool_usage(stderr);
+		return dbc_tool_encode(file, strict, argv[i], argc - i - 1, argv + i + 1, out, err);
+	dbc_tool_usage(err);
 	return 2;
 }

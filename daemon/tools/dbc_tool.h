@@ -14,8 +14,10 @@
 
 #include "dbc/dbc.h"
 
-/* Entry point of suspd-dbc: returns the exit status (0 ok, 1 error, 2 usage). */
-int dbc_tool_main(int argc, char **argv);
+/* Entry point of suspd-dbc: reads in (decode of '-' or no log), writes results to out and
+ * messages to err (main() passes stdin, stdout, stderr; tests pass their own streams).
+ * Returns the exit status (0 ok, 1 error, 2 usage). */
+int dbc_tool_main(int argc, char **argv, FILE *in, FILE *out, FILE *err);
 
 /* Reads a whole file (or stdin for "-") into a malloc'd buffer. 0 or -errno. */
 int dbc_tool_read_file(const char *path, char **ret_buf, size_t *ret_len);
@@ -85,9 +87,10 @@ void dbc_tool_names_free(struct dbc_tool_names *nm);
 void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
 			  const struct dbc_tool_frame *fr);
 
-/* decode FILE [LOG] (text lines) and decode FILE -i IFACE (live). Exit status. */
-int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out);
-int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out);
+/* decode FILE [LOG] (text lines) and decode FILE -i IFACE (live): JSON lines to out, messages
+ * to err. Exit status. */
+int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *err);
+int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out, FILE *err);
 
 /* compare EXPECTED ACTUAL: prints mismatches, returns their count (or -1 on read error). */
 long dbc_tool_compare_files(const char *expected, const char *actual, FILE *report);

@@ -299,7 +299,7 @@ void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *n
 	DBC_TOOL_PUTS(o, "}}\n");
 }
 
-int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
+int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *err)
 {
 	static struct dbc_tool_out o;
 	static char inbuf[1 << 16];
@@ -309,7 +309,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 	int status = 0;
 
 	if (dbc_tool_names_init(&nm, db) < 0) {
-		fprintf(stderr, "suspd-dbc: out of memory\n");
+		fprintf(err, "suspd-dbc: out of memory\n");
 		return 1;
 	}
 	o.f = out;
@@ -331,7 +331,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 				dbc_tool_decode_json(&o, &nm, &fr);
 			} else if (len) {
 				dbc_tool_out_flush(&o);
-				fprintf(stderr, "suspd-dbc: line %zu: not a candump -L frame\n",
+				fprintf(err, "suspd-dbc: line %zu: not a candump -L frame\n",
 					lineno);
 				status = 1;
 			}
@@ -342,7 +342,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 		memmove(inbuf, inbuf + start, total - start);
 		have = total - start;
 		if (have == sizeof(inbuf)) {
-			fprintf(stderr, "suspd-dbc: line %zu: line too long\n", lineno + 1);
+			fprintf(err, "suspd-dbc: line %zu: line too long\n", lineno + 1);
 			have = 0;
 			status = 1;
 		}
@@ -350,7 +350,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 	dbc_tool_out_flush(&o);
 	dbc_tool_names_free(&nm);
 	if (ferror(in)) {
-		fprintf(stderr, "suspd-dbc: read error: %s\n", strerror(errno));
+		fprintf(err, "suspd-dbc: read error: %s\n", strerror(errno));
 		status = 1;
 	}
 	return status;

@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * dbc_tool_live.c: suspd-dbc decode FILE -i IFACE: reads frames from a raw CAN socket
- * (classic and FD) and writes the same JSON lines as the log decoder, timestamped with the
- * kernel's receive time (SO_TIMESTAMP). Runs until SIGINT/SIGTERM (then exit status 0, every
- * line written) or a read error. SIGINT and SIGTERM are blocked and read from a signalfd
- * polled with the socket; they are reset to their default first, because a shell starts
- * background jobs with SIGINT ignored. Fails with a clear message when the kernel has no
- * AF_CAN. Test on a vcan bus (or tests/integration/090-suspd-dbc-live.sh):
+ * (classic and FD), opened and read through the shell's socket module (shell/cansock.h), and
+ * writes the same JSON lines as the log decoder, timestamped with the kernel's receive time
+ * (SO_TIMESTAMP). Runs until SIGINT/SIGTERM (then exit status 0, every line written) or a read
+ * error. SIGINT and SIGTERM are blocked and read from a signalfd polled with the socket; they
+ * are reset to their default first, because a shell starts background jobs with SIGINT
+ * ignored. Fails with a clear message when the kernel has no AF_CAN. Test on a vcan bus (or
+ * tests/integration/090-suspd-dbc-live.sh):
  *   ip link add dev vcan0 type vcan && ip link set vcan0 up
  *   suspd-dbc decode FILE.dbc -i vcan0 & cansend vcan0 123#0011223344556677
  */
@@ -14,58 +15,45 @@
 
 #include <errno.h>
 #include <linux/can.h>
-#include <linux/can/raw.h>
 #include <net/if.h>
 #include <poll.h>
 #include <signal.h>
-#include <stdlib.h>
 #include <string.h>
 #include <sys/signalfd.h>
-#include <sys/socket.h>
-#include <sys/time.h>
 #include <unistd.h>
 
-static int dbc_tool_live_open(const char *iface)
+#include "shell/cansock.h"
+
+/* The descriptor of a socket on iface that receives classic and FD frames; -1 after a
+ * message to err. */
+static int dbc_tool_live_open(const char *iface, FILE *err)
 {
-	struct sockaddr_can addr = { 0 };
-	int one = 1, fd;
+	struct cansock_opts opts = { .fd_frames = true };
+	int fd = -1, r;
 
 	if (strlen(iface) >= IFNAMSIZ) {
-		fprintf(stderr, "suspd-dbc: interface name '%s' is too long\n", iface);
+		fprintf(err, "suspd-dbc: interface name '%s' is too long\n", iface);
 		return -1;
 	}
-	fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-	if (fd < 0) {
-		int e = errno;
-
-		if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT)
-			fprintf(stderr, "suspd-dbc: this kernel has no CAN support (AF_CAN: %s)\n",
-				strerror(e));
-		else
-			fprintf(stderr, "suspd-dbc: cannot open a CAN socket: %s\n", strerror(e));
-		return -1;
+	r = cansock_open(iface, &opts, &fd);
+	if (r == -ENOPROTOOPT) {
+		/* FD frames are optional: a kernel without CAN FD still decodes classic frames. */
+		opts.fd_frames = false;
+		r = cansock_open(iface, &opts, &fd);
 	}
-	addr.can_family = AF_CAN;
-	addr.can_ifindex = (int)if_nametoindex(iface);
-	if (!addr.can_ifindex) {
-		fprintf(stderr, "suspd-dbc: no interface '%s': %s\n", iface, strerror(errno));
-		goto out_close;
-	}
-	/* FD frames are optional: a classic-only interface still works. */
-	setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof(one));
-	setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &one, sizeof(one));
-	if (bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
-		fprintf(stderr, "suspd-dbc: cannot bind to '%s': %s\n", iface, strerror(errno));
-		goto out_close;
-	}
-	return fd;
-out_close:
-	close(fd);
-	return -1;
+	if (r == -EAFNOSUPPORT || r == -EPROTONOSUPPORT)
+		fprintf(err, "suspd-dbc: this kernel has no CAN support (AF_CAN: %s)\n",
+			strerror(-r));
+	else if (r == -ENODEV || r == -EINVAL)
+		fprintf(err, "suspd-dbc: no interface '%s': %s\n", iface, strerror(ENODEV));
+	else if (r < 0)
+		fprintf(err, "suspd-dbc: cannot open a CAN socket on '%s': %s\n", iface,
+			strerror(-r));
+	return r < 0 ? -1 : fd;
 }
 
 /* SIGINT and SIGTERM as a descriptor; -1 after a message. */
-static int dbc_tool_live_signals(void)
+static int dbc_tool_live_signals(FILE *err)
 {
 	sigset_t mask;
 	int sfd;
@@ -77,22 +65,42 @@ static int dbc_tool_live_signals(void)
 	signal(SIGTERM, SIG_DFL);
 	if (sigprocmask(SIG_BLOCK, &mask, NULL) < 0 ||
 	    (sfd = signalfd(-1, &mask, SFD_CLOEXEC | SFD_NONBLOCK)) < 0) {
-		fprintf(stderr, "suspd-dbc: cannot set up signals: %s\n", strerror(errno));
+		fprintf(err, "suspd-dbc: cannot set up signals: %s\n", strerror(errno));
 		return -1;
 	}
 	return sfd;
 }
 
-int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
+/* One received frame as the decoder's frame, its time as "seconds.micros" in ts[40]. */
+static void dbc_tool_live_frame(const struct cansock_rx *rx, char *ts, struct dbc_tool_frame *fr)
+{
+	const struct canfd_frame *cf = &rx->frame;
+
+	memset(fr, 0, sizeof(*fr));
+	fr->ts_len =
+		(size_t)snprintf(ts, 40, "%llu.%06llu", (unsigned long long)(rx->ts_us / 1000000u),
+				 (unsigned long long)(rx->ts_us % 1000000u));
+	fr->ts = ts;
+	fr->extended = cf->can_id & CAN_EFF_FLAG;
+	fr->remote = cf->can_id & CAN_RTR_FLAG;
+	fr->error_frame = cf->can_id & CAN_ERR_FLAG;
+	fr->id = cf->can_id & (fr->extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+	fr->fd = rx->mtu == CANFD_MTU;
+	fr->len = cf->len > 64 ? 64 : cf->len;
+	memcpy(fr->data, cf->data, fr->len);
+}
+
+int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out, FILE *err)
 {
 	static struct dbc_tool_out o;
+	static struct cansock_rx rx[CANSOCK_BATCH_MAX];
 	struct dbc_tool_names nm;
 	int fd, sfd, status = 0;
 
-	sfd = dbc_tool_live_signals();
+	sfd = dbc_tool_live_signals(err);
 	if (sfd < 0)
 		return 1;
-	fd = dbc_tool_live_open(iface);
+	fd = dbc_tool_live_open(iface, err);
 	if (fd < 0) {
 		close(sfd);
 		return 1;
@@ -106,18 +114,14 @@ int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
 	for (;;) {
 		struct pollfd pfd[2] = { { .fd = fd, .events = POLLIN },
 					 { .fd = sfd, .events = POLLIN } };
-		struct canfd_frame cf;
-		char ctrl[CMSG_SPACE(sizeof(struct timeval))];
-		struct iovec iov = { &cf, sizeof(cf) };
-		struct msghdr mh = { .msg_iov = &iov, .msg_iovlen = 1 };
 		struct dbc_tool_frame fr;
-		struct timeval tv = { 0 };
 		char ts[40];
+		int n;
 
 		if (poll(pfd, 2, -1) < 0) {
 			if (errno == EINTR)
 				continue;
-			fprintf(stderr, "suspd-dbc: poll: %s\n", strerror(errno));
+			fprintf(err, "suspd-dbc: poll: %s\n", strerror(errno));
 			status = 1;
 			break;
 		}
@@ -129,33 +133,20 @@ int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out)
 		}
 		if (!(pfd[0].revents & (POLLIN | POLLERR | POLLHUP)))
 			continue;
-		mh.msg_control = ctrl;
-		mh.msg_controllen = sizeof(ctrl);
-		ssize_t n = recvmsg(fd, &mh, MSG_DONTWAIT);
+		n = cansock_recv_batch(fd, rx, CANSOCK_BATCH_MAX);
+		if (n == -EAGAIN || n == -EINTR)
+			continue;
 		if (n < 0) {
-			if (errno == EINTR || errno == EAGAIN)
-				continue;
-			fprintf(stderr, "suspd-dbc: read from '%s': %s\n", iface, strerror(errno));
+			fprintf(err, "suspd-dbc: read from '%s': %s\n", iface, strerror(-n));
 			status = 1;
 			break;
 		}
-		if (n != CAN_MTU && n != CANFD_MTU)
-			continue;
-		for (struct cmsghdr *c = CMSG_FIRSTHDR(&mh); c; c = CMSG_NXTHDR(&mh, c))
-			if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMP)
-				memcpy(&tv, CMSG_DATA(c), sizeof(tv));
-		memset(&fr, 0, sizeof(fr));
-		fr.ts_len = (size_t)snprintf(ts, sizeof(ts), "%lld.%06ld", (long long)tv.tv_sec,
-					     (long)tv.tv_usec);
-		fr.ts = ts;
-		fr.extended = cf.can_id & CAN_EFF_FLAG;
-		fr.remote = cf.can_id & CAN_RTR_FLAG;
-		fr.error_frame = cf.can_id & CAN_ERR_FLAG;
-		fr.id = cf.can_id & (fr.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
-		fr.fd = n == CANFD_MTU;
-		fr.len = cf.len > 64 ? 64 : cf.len;
-		memcpy(fr.data, cf.data, fr.len);
-		dbc_tool_decode_json(&o, &nm, &fr);
+		for (int i = 0; i < n; i++) {
+			if (!rx[i].mtu)
+				continue; /* not a whole frame */
+			dbc_tool_live_frame(&rx[i], ts, &fr);
+			dbc_tool_decode_json(&o, &nm, &fr);
+		}
 		dbc_tool_out_flush(&o);
 		fflush(out);
 	}

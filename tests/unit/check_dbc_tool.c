@@ -2,16 +2,22 @@
 /*
  * check_dbc_tool.c: unit tests of suspd-dbc's pieces (daemon/tools/dbc_tool*.c): shortest
  * round-trip number formatting, candump -L line parsing, the exact JSON line format of
- * dbc-expected/README.md, the comparator's rules, and the tool's exit statuses.
+ * dbc-expected/README.md, the comparator's rules, and the tool's commands as a user sees them:
+ * dbc_tool_main() runs with streams of the test's own, and the tests assert on its exit
+ * status and on the exact text it wrote to each (the JSON lines, the frames, the messages).
  */
 #include "tools/dbc_tool.h"
 
 #include <check.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#include "tests/unit/check_io.h"
 
 static const char *fmt(double v)
 {
@@ -275,31 +281,233 @@ START_TEST(test_compare_rules)
 }
 END_TEST
 
-START_TEST(test_main_status)
+/* What one dbc_tool_main() run gave: its status and the text of its two streams. */
+struct tool_run {
+	int status;
+	char *out;
+	char *err;
+};
+
+/* All that was written to f, which is closed. */
+static char *captured(FILE *f)
+{
+	size_t n;
+	char *text;
+
+	rewind(f);
+	text = check_read_stream(f, &n);
+	fclose(f);
+	return text;
+}
+
+static void run_free(struct tool_run *r)
+{
+	free(r->out);
+	free(r->err);
+	r->out = r->err = NULL;
+}
+
+/* Runs suspd-dbc's main on argv (NULL-terminated) with `input` as its stdin. */
+static void run_tool(struct tool_run *r, const char *input, char **argv)
+{
+	FILE *in = tmpfile(), *out = tmpfile(), *err = tmpfile();
+	int argc = 0;
+
+	ck_assert_ptr_nonnull(in);
+	ck_assert_ptr_nonnull(out);
+	ck_assert_ptr_nonnull(err);
+	fputs(input, in);
+	rewind(in);
+	while (argv[argc])
+		argc++;
+	run_free(r);
+	r->status = dbc_tool_main(argc, argv, in, out, err);
+	fclose(in);
+	r->out = captured(out);
+	r->err = captured(err);
+}
+
+static bool starts_with(const char *s, const char *prefix)
+{
+	return strncmp(s, prefix, strlen(prefix)) == 0;
+}
+
+START_TEST(test_main_usage)
 {
 	char *usage[] = { "suspd-dbc", NULL };
 	char *bad_cmd[] = { "suspd-dbc", "frobnicate", "x.dbc", NULL };
+	char *help[] = { "suspd-dbc", "--help", NULL };
+	struct tool_run r = { 0 };
+
+	run_tool(&r, "", usage);
+	ck_assert_int_eq(r.status, 2);
+	ck_assert_str_eq(r.out, "");
+	ck_assert(starts_with(r.err, "usage: suspd-dbc check [--strict] FILE\n"));
+	ck_assert_ptr_nonnull(strstr(r.err, "\n       suspd-dbc encode [--strict] FILE MESSAGE "
+					    "[SIGNAL=VALUE...]\n"));
+	run_tool(&r, "", bad_cmd);
+	ck_assert_int_eq(r.status, 2);
+	ck_assert_str_eq(r.out, "");
+	ck_assert(starts_with(r.err, "usage: suspd-dbc"));
+	run_tool(&r, "", help);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert(starts_with(r.out, "usage: suspd-dbc check [--strict] FILE\n"));
+	run_free(&r);
+}
+END_TEST
+
+START_TEST(test_main_check)
+{
 	char *missing[] = { "suspd-dbc", "check", "/nonexistent/x.dbc", NULL };
 	char *good[] = { "suspd-dbc", "check", "tests/data/dbc/grammar.dbc", NULL };
+	char *warn[] = { "suspd-dbc", "check", "tests/data/dbc/warn_overlap.dbc", NULL };
 	char *strict_bad[] = { "suspd-dbc", "check", "--strict", "tests/data/dbc/warn_overlap.dbc",
 			       NULL };
+	struct tool_run r = { 0 };
+
+	run_tool(&r, "", missing);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_str_eq(
+		r.err, "suspd-dbc: cannot read '/nonexistent/x.dbc': No such file or directory\n");
+	run_tool(&r, "", good);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert_str_eq(
+		r.out, "tests/data/dbc/grammar.dbc: 3 messages, 11 signals, 3 nodes, 0 warnings\n");
+	run_tool(&r, "", warn);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.err, "tests/data/dbc/warn_overlap.dbc:4:1: warning: signals 'a' and "
+				"'b' of message 'M' overlap\n");
+	ck_assert_str_eq(r.out, "tests/data/dbc/warn_overlap.dbc: 1 messages, 3 signals, 0 nodes, "
+				"1 warnings\n");
+	/* Strict: the warning is shown, then becomes the error; nothing on stdout. */
+	run_tool(&r, "", strict_bad);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_str_eq(r.err, "tests/data/dbc/warn_overlap.dbc:4:1: warning: signals 'a' and "
+				"'b' of message 'M' overlap\n"
+				"tests/data/dbc/warn_overlap.dbc:4:1: error: signals 'a' and 'b' "
+				"of message 'M' overlap\n");
+	run_free(&r);
+}
+END_TEST
+
+/* tool_dbc in a temporary file: its path in path[32]. */
+static void tool_dbc_file(char *path)
+{
+	int fd;
+
+	strcpy(path, "/tmp/check_dbc_tool_dXXXXXX");
+	fd = mkstemp(path);
+	ck_assert_int_ge(fd, 0);
+	close(fd);
+	write_file(path, tool_dbc);
+}
+
+START_TEST(test_main_decode)
+{
+	char path[32];
+	struct tool_run r = { 0 };
+
+	tool_dbc_file(path);
+	char *from_stdin[] = { "suspd-dbc", "decode", path, "-", NULL };
+	char *no_log[] = { "suspd-dbc", "decode", path, NULL };
+	char *missing_log[] = { "suspd-dbc", "decode", path, "/nonexistent/log", NULL };
+
+	run_tool(&r,
+		 "(1700000000.001000) vcan0 123#05FF\n"
+		 "not a frame\n"
+		 "(1.000000) vcan0 124#00\n",
+		 from_stdin);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "{\"t\": 1700000000.001000, \"id\": 291, \"ext\": false, \"msg\": "
+				"\"Msg\", \"signals\": {\"a\": 2.5, \"b\": -1}}\n"
+				"{\"t\": 1.000000, \"id\": 292, \"ext\": false, \"msg\": null, "
+				"\"signals\": null, \"error\": \"unknown id\"}\n");
+	ck_assert_str_eq(r.err, "suspd-dbc: line 2: not a candump -L frame\n");
+	run_tool(&r, "(2.5) can1 123#0A01\n", no_log);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert_str_eq(r.out, "{\"t\": 2.5, \"id\": 291, \"ext\": false, \"msg\": \"Msg\", "
+				"\"signals\": {\"a\": 5, \"b\": 1}}\n");
+	run_tool(&r, "", missing_log);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_str_eq(r.err,
+			 "suspd-dbc: cannot read '/nonexistent/log': No such file or directory\n");
+	unlink(path);
+	run_free(&r);
+}
+END_TEST
+
+START_TEST(test_main_encode)
+{
 	char *enc_unknown[] = { "suspd-dbc", "encode", "tests/data/dbc/grammar.dbc",
 				"Status",    "Nope=1", NULL };
-	FILE *keep = stderr;
+	char path[32], want[96];
+	struct tool_run r = { 0 };
+	const char *sp;
 
-	stderr = fopen("/dev/null", "w");
-	ck_assert_int_eq(dbc_tool_main(1, usage), 2);
-	ck_assert_int_eq(dbc_tool_main(3, bad_cmd), 2);
-	ck_assert_int_eq(dbc_tool_main(3, missing), 1);
-	ck_assert_int_eq(dbc_tool_main(4, strict_bad), 1);
-	ck_assert_int_eq(dbc_tool_main(5, enc_unknown), 1);
-	fclose(stderr);
-	stderr = keep;
-	FILE *keep_out = stdout;
-	stdout = fopen("/dev/null", "w");
-	ck_assert_int_eq(dbc_tool_main(3, good), 0);
-	fclose(stdout);
-	stdout = keep_out;
+	run_tool(&r, "", enc_unknown);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_str_eq(r.err, "suspd-dbc: no signal 'Nope' in message 'Status'\n");
+
+	tool_dbc_file(path);
+	char *enc[] = { "suspd-dbc", "encode", path, "Msg", "a=2.5", "b=-1", NULL };
+	char *enc_ext[] = { "suspd-dbc", "encode", path, "Big", "S=1", "c=7", NULL };
+	char *enc_bad[] = { "suspd-dbc", "encode", path, "Msg", "a", NULL };
+	char *enc_nomsg[] = { "suspd-dbc", "encode", path, "Nope", NULL };
+
+	/* "(SECONDS.MICROS) vcan0 ID#DATA": the time is the wall clock's. */
+	run_tool(&r, "", enc);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.err, "");
+	ck_assert(r.out[0] == '(');
+	sp = strchr(r.out, ' ');
+	ck_assert_ptr_nonnull(sp);
+	ck_assert_str_eq(sp, " vcan0 123#05FF\n");
+	run_tool(&r, "", enc_ext);
+	ck_assert_int_eq(r.status, 0);
+	sp = strchr(r.out, ' ');
+	ck_assert_ptr_nonnull(sp);
+	ck_assert_str_eq(sp, " vcan0 00000002#0107000000000000\n");
+	run_tool(&r, "", enc_bad);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_str_eq(r.err, "suspd-dbc: 'a' is not SIGNAL=VALUE\n");
+	run_tool(&r, "", enc_nomsg);
+	ck_assert_int_eq(r.status, 1);
+	snprintf(want, sizeof(want), "suspd-dbc: no message 'Nope' in '%s'\n", path);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_str_eq(r.err, want);
+	unlink(path);
+	run_free(&r);
+}
+END_TEST
+
+/* suspd-dbc's allocator for the parser: whole 2 MB pages, aligned, the size it gave. */
+START_TEST(test_alloc_huge)
+{
+	const size_t huge = 2u * 1024u * 1024u;
+	size_t size = 600 * 1024;
+	void *p = dbc_tool_alloc_huge(&size);
+
+	ck_assert_ptr_nonnull(p);
+	ck_assert_uint_eq(size, huge);
+	ck_assert_uint_eq((uintptr_t)p % huge, 0);
+	memset(p, 0xa5, size); /* all of it is usable */
+	free(p);
+	size = huge + 1;
+	p = dbc_tool_alloc_huge(&size);
+	ck_assert_ptr_nonnull(p);
+	ck_assert_uint_eq(size, 2 * huge);
+	free(p);
+	size = SIZE_MAX - 10;
+	ck_assert_ptr_null(dbc_tool_alloc_huge(&size));
+	ck_assert_uint_eq(size, SIZE_MAX - 10);
 }
 END_TEST
 
@@ -322,7 +530,11 @@ static Suite *dbc_tool_suite(void)
 	tcase_add_test(tc, test_compare_rules);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("main");
-	tcase_add_test(tc, test_main_status);
+	tcase_add_test(tc, test_main_usage);
+	tcase_add_test(tc, test_main_check);
+	tcase_add_test(tc, test_main_decode);
+	tcase_add_test(tc, test_main_encode);
+	tcase_add_test(tc, test_alloc_huge);
 	suite_add_tcase(s, tc);
 	return s;
 }
