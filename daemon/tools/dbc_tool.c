@@ -17,6 +17,12 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "tools/dbc_tool_compare.h"
+#include "tools/dbc_tool_decode.h"
+#include "tools/dbc_tool_fmt.h"
+#include "tools/dbc_tool_live.h"
+#include "tools/dbc_tool_read.h"
+
 static void dbc_tool_usage(FILE *f)
 {
 	fprintf(f,
@@ -26,49 +32,6 @@ static void dbc_tool_usage(FILE *f)
 		"stdin)\n"
 		"       suspd-dbc decode [--strict] FILE -i IFACE\n"
 		"       suspd-dbc encode [--strict] FILE MESSAGE [SIGNAL=VALUE...]\n");
-}
-
-int dbc_tool_read_file(const char *path, char **ret_buf, size_t *ret_len)
-{
-	FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
-	size_t cap = 1 << 16, n = 0;
-	char *buf;
-	int rc = 0;
-
-	if (!f)
-		return -errno;
-	buf = malloc(cap);
-	if (!buf) {
-		rc = -ENOMEM;
-		goto out_close;
-	}
-	for (;;) {
-		size_t got = fread(buf + n, 1, cap - n, f);
-
-		n += got;
-		if (n < cap) {
-			if (ferror(f))
-				rc = -EIO;
-			break;
-		}
-		char *p = realloc(buf, cap * 2);
-		if (!p) {
-			rc = -ENOMEM;
-			break;
-		}
-		buf = p;
-		cap *= 2;
-	}
-	if (rc) {
-		free(buf);
-		goto out_close;
-	}
-	*ret_buf = buf;
-	*ret_len = n;
-out_close:
-	if (f != stdin)
-		fclose(f);
-	return rc;
 }
 
 /*

@@ -6,11 +6,14 @@
  * expected error matched by any error, "unknown id" also by msg null). Reads only the flat
  * objects that decode writes; nothing else of JSON.
  */
-#include "tools/dbc_tool.h"
+#include "tools/dbc_tool_compare.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "tools/dbc_tool_read.h"
 
 #define CMP_MAX_SIGNALS 512
 

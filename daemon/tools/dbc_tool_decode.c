@@ -4,11 +4,13 @@
  * 29-bit ids), decodes each frame with the DBC engine and writes one JSON line per frame in
  * the format of dbc-expected/README.md. Buffered in and out; no allocation per frame.
  */
-#include "tools/dbc_tool.h"
+#include "tools/dbc_tool_decode.h"
 
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "tools/dbc_tool_fmt.h"
 
 /* Hex digit value + 1; 0 for anything else. */
 static const uint8_t dbc_tool_hexval[256] = {

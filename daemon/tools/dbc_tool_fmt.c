@@ -5,9 +5,10 @@
  * same double: a fast path finds short decimals (up to 9 fraction digits) with exact
  * arithmetic, the rest go through "%.15g"/"%.16g"/"%.17g" and strtod() verification.
  */
-#include "tools/dbc_tool.h"
+#include "tools/dbc_tool_fmt.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 

@@ -11,7 +11,7 @@
  *   ip link add dev vcan0 type vcan && ip link set vcan0 up
  *   suspd-dbc decode FILE.dbc -i vcan0 & cansend vcan0 123#0011223344556677
  */
-#include "tools/dbc_tool.h"
+#include "tools/dbc_tool_live.h"
 
 #include <errno.h>
 #include <linux/can.h>
@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "shell/cansock.h"
+#include "tools/dbc_tool_decode.h"
 
 /* The descriptor of a socket on iface that receives classic and FD frames; -1 after a
  * message to err. */

@@ -31,7 +31,8 @@
 #include "map/map.h"
 #include "shell/conf_load.h"
 #include "map/runner.h"
-#include "tools/dbc_tool.h"
+#include "tools/dbc_tool_decode.h"
+#include "tools/dbc_tool_read.h"
 #include "tools/suspctl_internal.h"
 
 #define RP_BASE_US    1000000ull /* monotonic time given to the log's first frame */

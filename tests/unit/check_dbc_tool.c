@@ -18,6 +18,9 @@
 #include <unistd.h>
 
 #include "tests/unit/check_io.h"
+#include "tools/dbc_tool_compare.h"
+#include "tools/dbc_tool_decode.h"
+#include "tools/dbc_tool_fmt.h"
 
 static const char *fmt(double v)
 {
