@@ -1,20 +1,22 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * dbc_internal.h: what the files of the DBC engine share and nobody else sees: the arena, the
- * growable arrays, the string hash, the lexer, the diagnostic builder and the database
- * struct. Pure: no I/O, no logging. Not installed, not included outside daemon/dbc/.
+ * growable arrays, the string hash, the lexer and the database struct (diagnostic texts are
+ * built with util/strbuf.h). Pure: no I/O, no logging. Not installed, not included outside daemon/dbc/.
  */
 #ifndef SUSPD_DBC_INTERNAL_H
 #define SUSPD_DBC_INTERNAL_H
 
 #include "dbc/dbc.h"
+#include "util/strbuf.h"
 
 /*
  * Arena: blocks that never move, freed all at once. The first block is a pool sized from the
  * text (dbc_arena_init_pool): one allocation holds the model's arrays, strings and parse-time
- * tables, so a load touches few pages, and when the caller asks for it (dbc_parse_opts
- * .huge_pages) a large pool is backed by transparent huge pages (a first touch of a 4 KB page
- * costs far more than parsing it). Further blocks are malloc'd when the pool runs out.
+ * tables, so a load touches few pages. A large pool comes from the caller's allocator when
+ * it gives one (dbc_parse_opts.alloc_large: a tool may back it with huge pages, as a first
+ * touch of a 4 KB page costs far more than parsing it). Further blocks are malloc'd when the
+ * pool runs out.
  */
 struct dbc_arena_block;
 struct dbc_arena {
@@ -26,11 +28,9 @@ struct dbc_arena {
 	size_t pool_cap;
 };
 
-/* At least *size bytes (updated) on huge pages where the kernel allows: free() them. */
-void *dbc_alloc_huge(size_t *size);
-/* One pool of about size bytes (not zeroed). 0 or -1 when out of memory. */
-/* The arena's first block of `size` bytes; huge: on huge pages when it is large. 0 or -1. */
-int dbc_arena_init_pool(struct dbc_arena *a, size_t size, bool huge);
+/* The arena's first block of about `size` bytes (not zeroed): from alloc_large when it is not
+ * NULL and the pool is large, else malloc. 0 or -1 when out of memory. */
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size, void *(*alloc_large)(size_t *size));
 /* 16-byte aligned. */
 void *dbc_arena_alloc(struct dbc_arena *a, size_t size);
 /* Strings are packed without alignment. */
@@ -71,17 +71,6 @@ long dbc_htab_find(const struct dbc_htab *h, uint32_t hash,
 		   bool (*eq)(const void *ctx, uint32_t index), const void *ctx);
 int dbc_htab_insert(struct dbc_htab *h, uint32_t hash, uint32_t index);
 void dbc_htab_free(struct dbc_htab *h);
-
-/* Text builder for diagnostics (no printf in the pure ring). Always NUL-terminated. */
-struct dbc_sbuf {
-	char *p;
-	size_t cap;
-	size_t n;
-};
-void dbc_sbuf_str(struct dbc_sbuf *b, const char *s);
-void dbc_sbuf_mem(struct dbc_sbuf *b, const char *s, size_t n);
-void dbc_sbuf_uint(struct dbc_sbuf *b, uint64_t v);
-void dbc_sbuf_hex(struct dbc_sbuf *b, uint64_t v);
 
 /* Numbers: exact decimal to double (Clinger fast path, strtod otherwise). */
 bool dbc_parse_double(const char *s, size_t n, double *ret);
@@ -149,6 +138,9 @@ static inline bool dbc_tok_punct(const struct dbc_tok *t, char c)
 	return t->kind == DBC_TOK_PUNCT && t->p[0] == c;
 }
 
+/* True for a DBC keyword (VERSION, NS_, BO_, SG_, CM_, BA_DEF_, ... every section name). */
+bool dbc_lex_is_keyword(const struct dbc_tok *t);
+
 /* Skips to just after the next ';' (or EOF). */
 void dbc_lex_skip_statement(struct dbc_lex *lx);
 
@@ -195,7 +187,10 @@ struct dbc_db {
 	bool signals_in_arena;
 };
 
-/* Codec layout of one signal, used by the parser's finalisation. */
-void dbc_codec_layout(struct dbc_signal *sig);
+/* The first id slot to probe for key (extended << 31 | id); db->id_mask + 1 slots. */
+static inline uint32_t dbc_id_slot(const struct dbc_db *db, uint32_t key)
+{
+	return ((key * 0x9e3779b1u) >> 7) & db->id_mask;
+}
 
 #endif /* SUSPD_DBC_INTERNAL_H */

@@ -1,14 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * dbc_util.c: the small containers of the DBC engine (arena, growable array, index hash),
- * the diagnostic text builder and exact decimal number conversion. Used only while parsing;
+ * dbc_util.c: the small containers of the DBC engine (arena, growable array, index hash)
+ * and exact decimal number conversion. Used only while parsing;
  * nothing here runs per frame. Pure: no I/O, no logging.
  */
 #include "dbc/dbc_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 
 struct dbc_arena_block {
 	struct dbc_arena_block *next;
@@ -16,33 +15,14 @@ struct dbc_arena_block {
 };
 
 #define DBC_ARENA_BLOCK (64u * 1024u)
-/* Pools from this size up are huge-page backed when asked: one fault instead of 512. */
-#define DBC_HUGE_PAGE	  (2u * 1024u * 1024u)
-#define DBC_POOL_HUGE_MIN (512u * 1024u)
+/* Pools from this size up come from dbc_parse_opts.alloc_large when the caller gives one. */
+#define DBC_POOL_LARGE_MIN (512u * 1024u)
 
-void *dbc_alloc_huge(size_t *size)
-{
-	size_t n = (*size + DBC_HUGE_PAGE - 1) & ~(size_t)(DBC_HUGE_PAGE - 1);
-	void *p;
-
-	if (n < *size)
-		return NULL;
-	p = aligned_alloc(DBC_HUGE_PAGE, n);
-	/*
-	 * A hint only (no effect on the results): where transparent huge pages are "madvise",
-	 * the kernel then maps and zeroes 2 MB at once on the first touch.
-	 */
-	if (p)
-		(void)madvise(p, n, MADV_HUGEPAGE);
-	*size = n;
-	return p;
-}
-
-int dbc_arena_init_pool(struct dbc_arena *a, size_t size, bool huge)
+int dbc_arena_init_pool(struct dbc_arena *a, size_t size, void *(*alloc_large)(size_t *size))
 {
 	size = (size + 15) & ~(size_t)15;
-	if (huge && size >= DBC_POOL_HUGE_MIN)
-		a->pool = dbc_alloc_huge(&size);
+	if (alloc_large && size >= DBC_POOL_LARGE_MIN)
+		a->pool = alloc_large(&size);
 	else
 		a->pool = malloc(size ? size : 16);
 	if (!a->pool)
@@ -265,51 +245,6 @@ void dbc_htab_free(struct dbc_htab *h)
 	if (!h->in_arena)
 		free(h->slots);
 	memset(h, 0, sizeof(*h));
-}
-
-void dbc_sbuf_mem(struct dbc_sbuf *b, const char *s, size_t n)
-{
-	if (!b->cap)
-		return;
-	for (size_t i = 0; i < n && b->n + 1 < b->cap; i++) {
-		unsigned char c = (unsigned char)s[i];
-
-		/* Keep diagnostics on one printable line. */
-		b->p[b->n++] = (c < 0x20 || c == 0x7f) ? ' ' : (char)c;
-	}
-	b->p[b->n] = '\0';
-}
-
-void dbc_sbuf_str(struct dbc_sbuf *b, const char *s)
-{
-	dbc_sbuf_mem(b, s, strlen(s));
-}
-
-void dbc_sbuf_uint(struct dbc_sbuf *b, uint64_t v)
-{
-	char tmp[24];
-	size_t i = sizeof(tmp);
-
-	do {
-		tmp[--i] = (char)('0' + v % 10);
-		v /= 10;
-	} while (v);
-	dbc_sbuf_mem(b, tmp + i, sizeof(tmp) - i);
-}
-
-void dbc_sbuf_hex(struct dbc_sbuf *b, uint64_t v)
-{
-	static const char digits[] = "0123456789abcdef";
-	char tmp[20];
-	size_t i = sizeof(tmp);
-
-	do {
-		tmp[--i] = digits[v & 15];
-		v >>= 4;
-	} while (v);
-	tmp[--i] = 'x';
-	tmp[--i] = '0';
-	dbc_sbuf_mem(b, tmp + i, sizeof(tmp) - i);
 }
 
 static const double dbc_pow10_exact[] = {

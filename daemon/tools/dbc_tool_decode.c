@@ -4,11 +4,13 @@
  * 29-bit ids), decodes each frame with the DBC engine and writes one JSON line per frame in
  * the format of dbc-expected/README.md. Buffered in and out; no allocation per frame.
  */
-#include "tools/dbc_tool.h"
+#include "tools/dbc_tool_decode.h"
 
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "tools/dbc_tool_fmt.h"
 
 /* Hex digit value + 1; 0 for anything else. */
 static const uint8_t dbc_tool_hexval[256] = {
@@ -299,7 +301,7 @@ void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *n
 	DBC_TOOL_PUTS(o, "}}\n");
 }
 
-int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
+int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *err)
 {
 	static struct dbc_tool_out o;
 	static char inbuf[1 << 16];
@@ -309,7 +311,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 	int status = 0;
 
 	if (dbc_tool_names_init(&nm, db) < 0) {
-		fprintf(stderr, "suspd-dbc: out of memory\n");
+		fprintf(err, "suspd-dbc: out of memory\n");
 		return 1;
 	}
 	o.f = out;
@@ -331,7 +333,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 				dbc_tool_decode_json(&o, &nm, &fr);
 			} else if (len) {
 				dbc_tool_out_flush(&o);
-				fprintf(stderr, "suspd-dbc: line %zu: not a candump -L frame\n",
+				fprintf(err, "suspd-dbc: line %zu: not a candump -L frame\n",
 					lineno);
 				status = 1;
 			}
@@ -342,7 +344,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 		memmove(inbuf, inbuf + start, total - start);
 		have = total - start;
 		if (have == sizeof(inbuf)) {
-			fprintf(stderr, "suspd-dbc: line %zu: line too long\n", lineno + 1);
+			fprintf(err, "suspd-dbc: line %zu: line too long\n", lineno + 1);
 			have = 0;
 			status = 1;
 		}
@@ -350,7 +352,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out)
 	dbc_tool_out_flush(&o);
 	dbc_tool_names_free(&nm);
 	if (ferror(in)) {
-		fprintf(stderr, "suspd-dbc: read error: %s\n", strerror(errno));
+		fprintf(err, "suspd-dbc: read error: %s\n", strerror(errno));
 		status = 1;
 	}
 	return status;
