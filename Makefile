@@ -220,7 +220,7 @@ deps:
 # Tests. Every suite prints one line 'SUITE: N passed, N failed[, N skipped]'; 'check' adds them
 # up and ends with the closing line 'N passed, N failed'.
 .PHONY: check check-unit check-integration check-corpus check-systemd check-valgrind \
-	check-purity format-check check-cross bench fuzz demo
+	check-purity check-layers format-check check-cross bench fuzz demo
 
 check: deps
 	@B='$(B)' MAKE='$(MAKE)' MAKEFLAGS='$(MAKEFLAGS)' tests/run-all
@@ -242,6 +242,10 @@ check-systemd:
 
 check-purity: $(PURE_LIBS)
 	@tests/check-purity $(PURE_LIBS)
+
+# The include rules of the rings and no include cycles between modules (tests/check-layers).
+check-layers:
+	@rc=0; tests/check-layers || rc=1; tests/check-layers-selftest || rc=1; exit $$rc
 
 format-check:
 	@files=$$(git ls-files '*.c' '*.h' 2>/dev/null || find daemon tests vcan-scripts -name '*.[ch]'); \
