@@ -5,7 +5,7 @@
  */
 #include "core/failsafe.h"
 
-#include "core/ctl.h"
+#include "core/ctl_states.h"
 
 void failsafe_init(struct failsafe *fs, uint64_t now_us)
 {

@@ -7,7 +7,7 @@
 
 #include <math.h>
 
-#include "core/ctl.h"
+#include "core/ctl_states.h"
 #include "core/e2e.h"
 
 void plaus_init(struct plaus *p, uint64_t now_us)
