@@ -370,8 +370,8 @@ struct ctl_output {
 };
 
 /*
- * Caller-owned core state. Opaque: the layout lives in ctl.c; never read or write it. It may be
- * copied with memcpy (e.g. to snapshot a simulation).
+ * Caller-owned core state. Opaque: the layout lives in ctl_internal.h; never read or write it.
+ * It may be copied with memcpy (e.g. to snapshot a simulation).
  */
 #define CTL_STATE_SIZE 8192
 struct ctl_state {
@@ -408,6 +408,12 @@ int ctl_step(struct ctl_state *st, const struct ctl_inputs *in, uint64_t now_us,
 
 /* The latest time at which ctl_step() must run next (timeouts, holds, dwells, command period). */
 uint64_t ctl_next_deadline_us(const struct ctl_state *st);
+
+/*
+ * The receive timeout of a signal, from its last intact sample: timeout_us, or 3 cycles when it
+ * is 0 (0 for an event-driven signal without a timeout).
+ */
+uint64_t ctl_timeout_us(const struct ctl_signal_params *sp);
 
 /* Clear every count of a ctl_inputs (cheaper than clearing the whole structure). */
 void ctl_inputs_clear(struct ctl_inputs *in);

@@ -1,8 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * ctl_internal: the layout behind the opaque struct ctl_state, shared by the ctl_*.c files of the
- * control core only. Not part of the API: callers and other modules must not include it (the
- * unit tests of the core may, to check internals).
+ * ctl_internal: the layout behind the opaque struct ctl_state and the functions the parts of the
+ * step share: ctl.c (init, modes, overlays, the step's order and the output), ctl_intake.c (the
+ * samples in, conditioning, plausibility, validity of each role), ctl_law.c (the control laws
+ * and the damper model) and ctl_setting.c (an axle's setting in the overlays' priority, clipped
+ * and quantised). Not part of the API: callers, other modules and the unit tests must not
+ * include it (they test through ctl.h).
  */
 #ifndef SUSPD_CTL_INTERNAL_H
 #define SUSPD_CTL_INTERNAL_H
@@ -82,7 +85,76 @@ struct ctl_core {
 _Static_assert(sizeof(struct ctl_core) <= CTL_STATE_SIZE, "CTL_STATE_SIZE too small");
 _Static_assert(_Alignof(struct ctl_core) <= _Alignof(max_align_t), "ctl_state alignment");
 
-/* 3 cycles when timeout_us is 0. */
-uint64_t ctl_timeout_us(const struct ctl_signal_params *sp);
+static inline double ctl_clampd(double v, double lo, double hi)
+{
+	return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* Role s is configured (and its axle exists). */
+static inline bool ctl_sig_present(const struct ctl_core *c, int s)
+{
+	return c->present[s];
+}
+
+/* The speed is fresh and plausible (the overlays and the road estimate need it). */
+static inline bool ctl_speed_valid(const struct ctl_core *c)
+{
+	return plaus_usable(&c->sig[CTL_SIG_SPEED]);
+}
+
+/* ctl_intake.c: the input side. */
+
+/* Set up every role's plausibility configuration and the conditioning filters from c->p. */
+void ctl_intake_init(struct ctl_core *c);
+
+/* First step at now_us: every role waits for its first sample (absent roles: absent). */
+void ctl_intake_start(struct ctl_core *c, uint64_t now_us);
+
+/*
+ * Take the samples of in, per role in receive-time order, through the role's plausibility
+ * machine; the accepted ones feed the filters, the road estimate and the bottom-out and top-out
+ * triggers. Samples later than now_us are dropped and counted in n_future.
+ */
+void ctl_intake_take(struct ctl_core *c, const struct ctl_inputs *in, uint64_t now_us);
+
+/* Advance every configured role's plausibility machine to now_us (timeouts, confirmation). */
+void ctl_intake_tick(struct ctl_core *c, uint64_t now_us);
+
+/* The road-class estimate that is reported and acts (the front's unless its stroke is lost). */
+const struct roadclass *ctl_intake_road_est(const struct ctl_core *c);
+
+/* The CTL_FAULT_* bits of the roles' states (without the bus's). */
+uint32_t ctl_intake_fault_bits(const struct ctl_core *c);
+
+/* An optional role (anything but the strokes) is faulted or a damper reports a fault. */
+bool ctl_intake_optional_fault(const struct ctl_core *c);
+
+/* Fill the conditioned values of out: per axle, the roles' states, speed, road, distance. */
+void ctl_intake_fill(const struct ctl_core *c, struct ctl_output *out);
+
+/* ctl_law.c: the control laws and the linear damper model. */
+
+/* Setting giving damping coefficient c (wheel-referred, linear model), not clipped. */
+double ctl_law_setting_of_c(const struct ctl_damper_params *d, double c);
+
+/* Damping coefficient (N s/m, wheel-referred) of setting s, the inverse of the above. */
+double ctl_law_c_of_setting(const struct ctl_damper_params *d, double s);
+
+/*
+ * Apply axle i's semi-active law to s: the channel of the current stroke direction (split laws:
+ * both). Returns false, leaving s as it was, when the axle has no law or its body acceleration
+ * is not usable.
+ */
+bool ctl_law_apply(const struct ctl_core *c, int i, struct ctl_setting *s);
+
+/* ctl_setting.c: an axle's setting. */
+
+/*
+ * Compose axle i's setting in s: the safe setting when safe, otherwise the base mode and the
+ * overlays of en (CTL_REASON_*) that are on, load_k (0..1) scaling anti-dive; then clipped and
+ * quantised. Returns the reason bits it contributes.
+ */
+uint32_t ctl_setting_compose(struct ctl_core *c, int i, uint32_t en, bool safe, double load_k,
+			     struct ctl_setting *s);
 
 #endif /* SUSPD_CTL_INTERNAL_H */

@@ -13,8 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/ctl_internal.h"
 #include "core/e2e.h"
+#include "core/roadclass.h"
 
 #define T0	  1000000ull /* first step; times are never 0 */
 #define STROKE_US 2000u

@@ -1,0 +1,356 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * ctl_intake: the control core's input side. Sets up the conditioning filters and the
+ * plausibility machine of every role, takes the samples of a step in (in time order, each
+ * through its role's plausibility machine, the accepted ones into the filters and the bottom-
+ * and top-out triggers), and reports the validity of each role: fault bits and the conditioned
+ * values of the output. Decides nothing about the dampers (ctl_law, ctl_setting) or the mode.
+ * Pure: no I/O, no clock, no logging, no allocation; everything lives in the caller's state.
+ */
+#include "core/ctl_internal.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+static void plaus_cfg_from(struct plaus_cfg *c, const struct ctl_signal_params *sp,
+			   const struct ctl_params *p)
+{
+	*c = (struct plaus_cfg){
+		.min = sp->min - sp->tolerance,
+		.max = sp->max + sp->tolerance,
+		.max_rate_per_s = sp->max_rate_per_s,
+		.stuck_us = sp->stuck_us,
+		.stuck_tolerance = sp->stuck_tolerance,
+		.timeout_us = sp->cycle_us ? ctl_timeout_us(sp) : sp->timeout_us,
+		.cycle_us = sp->cycle_us,
+		.confirm_us = p->ftt_us - p->reaction_us,
+		.recover_n = p->recover_n,
+		.recover_hold_us = p->recover_hold_us,
+	};
+}
+
+void ctl_intake_init(struct ctl_core *c)
+{
+	const struct ctl_params *p = &c->p;
+
+	for (int s = 0; s < CTL_SIG_COUNT; s++) {
+		bool second = s == CTL_SIG_STROKE1 || s == CTL_SIG_ACCEL1 || s == CTL_SIG_TEMP1 ||
+			      s == CTL_SIG_DAMPER1;
+
+		plaus_cfg_from(&c->pc[s], &p->sig[s], p);
+		c->present[s] = p->sig[s].present && (!second || p->n_axles > 1);
+	}
+
+	double stroke_hz = 1e6 / p->sig[CTL_SIG_STROKE0].cycle_us;
+	uint64_t gap = p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_STROKE0].timeout_us;
+
+	for (int i = 0; i < p->n_axles; i++) {
+		struct ctl_axle_rt *a = &c->ax[i];
+
+		cond_deriv_init(&a->deriv, p->deriv_cutoff_hz, stroke_hz, gap);
+		cond_bodyvel_init(&a->body, p->body_hp_hz,
+				  p->reset_gap_us ? p->reset_gap_us
+						  : c->pc[CTL_SIG_ACCEL0 + i].timeout_us);
+		a->temp_c = p->temp_ref_c;
+		a->temp_factor_c = p->temp_ref_c;
+		a->temp_factor = 1.0;
+		roadclass_init(&c->rc[i], &a->deriv, stroke_hz, p->rough_hp_hz, p->rough_lp_hz,
+			       p->rough_tau_s, p->rough_min_kph, gap);
+		/* ranges checked by ctl_params_check: cannot fail */
+		(void)roadclass_set_plant(&c->rc[i],
+					  &(struct roadclass_plant){
+						  .tyre_n_per_m = p->tyre_rate_n_per_mm[i] * 1e3,
+						  .wheel_n_per_m = p->wheel_rate_n_per_mm[i] * 1e3,
+						  .sprung_kg = p->sprung_mass_kg[i],
+						  .unsprung_kg = p->unsprung_mass_kg[i],
+						  .c_min_ns_m = p->axle[i].damper.c_min_ns_m,
+						  .c_max_ns_m = p->axle[i].damper.c_max_ns_m,
+					  });
+	}
+	cond_deriv_init(&c->accel, p->accel_cutoff_hz, 1e6 / p->sig[CTL_SIG_SPEED].cycle_us,
+			p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_SPEED].timeout_us);
+}
+
+void ctl_intake_start(struct ctl_core *c, uint64_t now_us)
+{
+	for (int s = 0; s < CTL_SIG_COUNT; s++) {
+		plaus_init(&c->sig[s], now_us);
+		if (!ctl_sig_present(c, s))
+			c->sig[s].state = CTL_SIG_ABSENT;
+	}
+}
+
+/* Sort the indices of n samples by receive time (insertion sort: batches are nearly sorted). */
+static void sort_idx(const struct ctl_sample *s, unsigned int n, uint8_t *idx)
+{
+	for (unsigned int i = 0; i < n; i++) {
+		unsigned int j = i;
+
+		while (j && s[idx[j - 1]].rx_us > s[i].rx_us) {
+			idx[j] = idx[j - 1];
+			j--;
+		}
+		idx[j] = (uint8_t)i;
+	}
+}
+
+/* Hand the samples of one role to its plausibility machine in time order; cb on each accepted. */
+typedef void (*ctl_take_fn)(struct ctl_core *c, int sig, double value, uint64_t rx_us,
+			    uint8_t flags);
+
+static void take_all(struct ctl_core *c, int sig, const struct ctl_sample *s, unsigned int n,
+		     unsigned int max, uint64_t now_us, bool moving, ctl_take_fn cb)
+{
+	uint8_t idx[CTL_IN_MAX_STROKE];
+
+	if (!ctl_sig_present(c, sig) || !n)
+		return;
+	if (n > max)
+		n = max;
+	sort_idx(s, n, idx);
+	for (unsigned int k = 0; k < n; k++) {
+		const struct ctl_sample *x = &s[idx[k]];
+
+		if (x->rx_us > now_us) {
+			c->n_future++;
+			continue;
+		}
+		if (plaus_sample(&c->sig[sig], &c->pc[sig], x->value, x->rx_us, x->e2e_status,
+				 x->flags & CTL_SAMPLE_INVALID, moving) == PLAUS_ACCEPT &&
+		    cb)
+			cb(c, sig, x->value, x->rx_us, x->flags);
+	}
+}
+
+static void on_speed(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+{
+	(void)sig;
+	(void)flags;
+	c->accel_m_s2 = cond_deriv_push(&c->accel, v, rx_us) / 3.6;
+	if (c->last_speed_us && rx_us > c->last_speed_us &&
+	    rx_us - c->last_speed_us < c->pc[CTL_SIG_SPEED].timeout_us) {
+		double dt = (double)(rx_us - c->last_speed_us) * 1e-6;
+
+		c->distance_m += (v + c->last_speed_kph) / 2.0 / 3.6 * dt;
+	}
+	c->last_speed_us = rx_us;
+	c->last_speed_kph = v;
+	c->speed_kph = v;
+}
+
+static void on_brake(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+{
+	(void)sig;
+	(void)rx_us;
+	(void)flags;
+	c->brake_value = v;
+}
+
+static void on_accel(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+{
+	(void)flags;
+	cond_bodyvel_push(&c->ax[sig - CTL_SIG_ACCEL0].body, v, rx_us);
+}
+
+static void on_temp(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+{
+	(void)rx_us;
+	(void)flags;
+	c->ax[sig - CTL_SIG_TEMP0].temp_c = v;
+}
+
+static void on_damper(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+{
+	(void)v;
+	(void)rx_us;
+	c->ax[sig - CTL_SIG_DAMPER0].damper_fault = flags & CTL_SAMPLE_FAULT;
+}
+
+static void on_mode_req(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+{
+	(void)sig;
+	(void)rx_us;
+	(void)flags;
+	double r = nearbyint(v);
+
+	if (r != v || !((r >= 0 && r < c->p.n_modes) || r == CTL_MODE_AUTO)) {
+		c->mode_req_bad = true;
+		return;
+	}
+	c->mode_req_bad = false;
+	c->mode_req = (uint8_t)r;
+}
+
+/*
+ * The estimate that is reported and acts: the front axle's, whose wheel hop (about 28 Hz on the
+ * e-scooter) lies well above the band, so its wheel follows the road there; the rear's hub-motor
+ * wheel hops at about 16 Hz, close above the band, where its travel is amplified. The rear's
+ * own estimate takes over only while the front stroke is unusable.
+ */
+const struct roadclass *ctl_intake_road_est(const struct ctl_core *c)
+{
+	if (c->p.n_axles > 1 && !plaus_usable(&c->sig[CTL_SIG_STROKE0]) &&
+	    plaus_usable(&c->sig[CTL_SIG_STROKE1]))
+		return &c->rc[1];
+	return &c->rc[0];
+}
+
+/*
+ * The wheel-referred damping acting on axle i for the roughness estimate: the last setting
+ * sent (the safe setting before the first), the mean of its compression and rebound valves,
+ * since the travel in the band reverses many times per body cycle and meets both.
+ */
+static double road_damping_ns_m(const struct ctl_core *c, int i)
+{
+	const struct ctl_axle_rt *a = &c->ax[i];
+	const struct ctl_setting *s = a->q_have ? &a->q : &c->p.axle[i].safe;
+
+	return ctl_law_c_of_setting(&c->p.axle[i].damper, (s->comp_ls + s->rebound) / 2.0);
+}
+
+static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+{
+	int i = sig - CTL_SIG_STROKE0;
+	const struct ctl_axle_params *ap = &c->p.axle[i];
+	struct ctl_axle_rt *a = &c->ax[i];
+	const struct ctl_params *p = &c->p;
+
+	(void)flags;
+	a->travel_mm = ap->stroke_kind == CTL_STROKE_SHOCK ? v * ap->leverage_ratio : v;
+	a->travel_pct = a->travel_mm / ap->travel_mm * 100.0;
+	a->wheel_vel_mm_s = cond_deriv_push(&a->deriv, a->travel_mm, rx_us);
+	a->shaft_vel_mm_s = a->wheel_vel_mm_s / ap->leverage_ratio;
+	a->have_stroke = true;
+	if (ctl_speed_valid(c)) {
+		roadclass_set_damping(&c->rc[i], road_damping_ns_m(c, i));
+		roadclass_push(&c->rc[i], a->wheel_vel_mm_s, c->speed_kph, rx_us);
+	}
+
+	/* The guards trigger on every sample so a hit between two steps is not missed. */
+	if (a->travel_pct >= p->bo_travel_pct ||
+	    (a->travel_pct >= p->bo_fast_travel_pct && a->wheel_vel_mm_s >= p->bo_fast_vel_mm_s)) {
+		a->bo_on = true;
+		a->bo_trig_us = rx_us;
+	}
+	if (-a->wheel_vel_mm_s >= p->to_vel_on_mm_s) {
+		a->to_on = true;
+		a->to_trig_us = rx_us;
+	}
+}
+
+void ctl_intake_take(struct ctl_core *c, const struct ctl_inputs *in, uint64_t now_us)
+{
+	bool moving;
+
+	take_all(c, CTL_SIG_SPEED, in->speed, in->n_speed, CTL_IN_MAX_OTHER, now_us, false,
+		 on_speed);
+	moving = ctl_speed_valid(c) && c->speed_kph >= c->p.moving_kph;
+	take_all(c, CTL_SIG_BRAKE, in->brake, in->n_brake, CTL_IN_MAX_OTHER, now_us, false,
+		 on_brake);
+	take_all(c, CTL_SIG_MODE_REQ, in->mode_req, in->n_mode_req, CTL_IN_MAX_OTHER, now_us, false,
+		 on_mode_req);
+	for (int i = 0; i < c->p.n_axles; i++) {
+		take_all(c, CTL_SIG_ACCEL0 + i, in->accel[i], in->n_accel[i], CTL_IN_MAX_OTHER,
+			 now_us, moving, on_accel);
+		take_all(c, CTL_SIG_TEMP0 + i, in->temp[i], in->n_temp[i], CTL_IN_MAX_OTHER, now_us,
+			 false, on_temp);
+		take_all(c, CTL_SIG_DAMPER0 + i, in->damper[i], in->n_damper[i], CTL_IN_MAX_OTHER,
+			 now_us, false, on_damper);
+		take_all(c, CTL_SIG_STROKE0 + i, in->stroke[i], in->n_stroke[i], CTL_IN_MAX_STROKE,
+			 now_us, moving, on_stroke);
+	}
+}
+
+void ctl_intake_tick(struct ctl_core *c, uint64_t now_us)
+{
+	for (int s = 0; s < CTL_SIG_COUNT; s++)
+		if (ctl_sig_present(c, s))
+			plaus_tick(&c->sig[s], &c->pc[s], now_us);
+}
+
+uint32_t ctl_intake_fault_bits(const struct ctl_core *c)
+{
+	static const uint32_t role_bit[CTL_SIG_COUNT] = {
+		[CTL_SIG_STROKE0] = CTL_FAULT_STROKE0,
+		[CTL_SIG_STROKE1] = CTL_FAULT_STROKE1,
+		[CTL_SIG_SPEED] = CTL_FAULT_SPEED,
+		[CTL_SIG_BRAKE] = CTL_FAULT_BRAKE,
+		[CTL_SIG_ACCEL0] = CTL_FAULT_ACCEL,
+		[CTL_SIG_ACCEL1] = CTL_FAULT_ACCEL,
+		[CTL_SIG_TEMP0] = CTL_FAULT_TEMP,
+		[CTL_SIG_TEMP1] = CTL_FAULT_TEMP,
+		[CTL_SIG_DAMPER0] = CTL_FAULT_DAMPER_STATUS,
+		[CTL_SIG_DAMPER1] = CTL_FAULT_DAMPER_STATUS,
+		[CTL_SIG_MODE_REQ] = CTL_FAULT_MODE_REQ,
+	};
+	uint32_t f = 0;
+
+	for (int s = 0; s < CTL_SIG_COUNT; s++) {
+		const struct plaus *pl = &c->sig[s];
+
+		if (!ctl_sig_present(c, s))
+			continue;
+		if (pl->state == CTL_SIG_FAULT || pl->state == CTL_SIG_RECOVERING)
+			f |= role_bit[s];
+		if (pl->state == CTL_SIG_PENDING)
+			f |= CTL_FAULT_PENDING;
+		if (pl->state != CTL_SIG_OK && pl->state != CTL_SIG_WAITING) {
+			if (pl->cause & PLAUS_CAUSE_TIMEOUT)
+				f |= CTL_FAULT_TIMEOUT;
+			if (pl->cause & PLAUS_CAUSE_RANGE)
+				f |= CTL_FAULT_RANGE;
+			if (pl->cause & PLAUS_CAUSE_STUCK)
+				f |= CTL_FAULT_STUCK;
+			if (pl->cause & PLAUS_CAUSE_E2E)
+				f |= CTL_FAULT_E2E;
+		}
+	}
+	for (int i = 0; i < c->p.n_axles; i++)
+		if (ctl_sig_present(c, CTL_SIG_DAMPER0 + i) && c->ax[i].damper_fault &&
+		    plaus_usable(&c->sig[CTL_SIG_DAMPER0 + i]))
+			f |= i ? CTL_FAULT_DAMPER1 : CTL_FAULT_DAMPER0;
+	if (c->mode_req_bad)
+		f |= CTL_FAULT_MODE_REQ;
+	return f;
+}
+
+bool ctl_intake_optional_fault(const struct ctl_core *c)
+{
+	for (int s = CTL_SIG_SPEED; s < CTL_SIG_COUNT; s++) {
+		uint8_t st = c->sig[s].state;
+
+		if (ctl_sig_present(c, s) && (st == CTL_SIG_FAULT || st == CTL_SIG_RECOVERING))
+			return true;
+	}
+	for (int i = 0; i < c->p.n_axles; i++)
+		if (c->ax[i].damper_fault && plaus_usable(&c->sig[CTL_SIG_DAMPER0 + i]))
+			return true;
+	return false;
+}
+
+void ctl_intake_fill(const struct ctl_core *c, struct ctl_output *out)
+{
+	for (int i = 0; i < c->p.n_axles; i++) {
+		const struct ctl_axle_rt *a = &c->ax[i];
+		struct ctl_axle_out *o = &out->axle[i];
+
+		o->valid = a->have_stroke && plaus_usable(&c->sig[CTL_SIG_STROKE0 + i]);
+		o->travel_mm = a->travel_mm;
+		o->travel_pct = a->travel_pct;
+		o->wheel_vel_mm_s = a->wheel_vel_mm_s;
+		o->shaft_vel_mm_s = a->shaft_vel_mm_s;
+		o->body_vel_m_s = plaus_usable(&c->sig[CTL_SIG_ACCEL0 + i]) ? a->body.vel : 0.0;
+		o->oil_temp_c = a->temp_c;
+		o->road_gd_m3 = c->rc[i].gd_m3;
+	}
+	for (int s = 0; s < CTL_SIG_COUNT; s++)
+		out->sig_state[s] = ctl_sig_present(c, s) ? c->sig[s].state : CTL_SIG_ABSENT;
+	out->n_axles = c->p.n_axles;
+	out->speed_valid = ctl_speed_valid(c);
+	out->speed_kph = out->speed_valid ? c->speed_kph : 0.0;
+	out->accel_m_s2 = out->speed_valid ? c->accel_m_s2 : 0.0;
+	out->road_class = ctl_intake_road_est(c)->cls;
+	out->road_gd_m3 = ctl_intake_road_est(c)->gd_m3;
+	out->distance_m = c->distance_m;
+}

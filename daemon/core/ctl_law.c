@@ -1,0 +1,130 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * ctl_law: the semi-active control laws of the core (enum ctl_law): skyhook, groundhook, ADD,
+ * split skyhook and the mixed skyhook-ADD split law, and the linear damper model (setting <->
+ * damping coefficient) they are written in. Reads the conditioned state of an axle and sets
+ * the channels of its setting; the overlays around it are ctl_setting's.
+ * Pure: no I/O, no clock, no logging, no allocation.
+ */
+#include "core/ctl_internal.h"
+
+#include <math.h>
+#include <stdbool.h>
+
+/* Setting giving damping coefficient c (wheel-referred, linear model), not clipped. */
+double ctl_law_setting_of_c(const struct ctl_damper_params *d, double c)
+{
+	return d->act_min +
+	       (c - d->c_min_ns_m) / (d->c_max_ns_m - d->c_min_ns_m) * (d->act_max - d->act_min);
+}
+
+double ctl_law_c_of_setting(const struct ctl_damper_params *d, double s)
+{
+	return d->c_min_ns_m +
+	       (s - d->act_min) / (d->act_max - d->act_min) * (d->c_max_ns_m - d->c_min_ns_m);
+}
+
+/*
+ * Both channels of a split law: the one that pulls the body down (rebound, when up is true)
+ * or pushes it up (compression) gets the coefficient giving force_n at the current stroke
+ * velocity (floored), the other act_min + sky_soft. Both are set, so when the stroke reverses
+ * between two commands (wheel hop is 15-30 Hz, the command 100 Hz plus the valve's lag) the
+ * valve already holds the right one.
+ */
+static void split_set(const struct ctl_axle_params *ap, bool up, double force_n, double v_rel,
+		      struct ctl_setting *s)
+{
+	const struct ctl_damper_params *d = &ap->damper;
+	double vr = fmax(fabs(v_rel), ap->sky_vrel_floor_m_s);
+	double firm = ctl_clampd(ctl_law_setting_of_c(d, force_n / vr), d->act_min, d->act_max);
+	double soft = d->act_min + ap->sky_soft;
+
+	if (up) {
+		s->rebound = firm;
+		s->comp_ls = soft;
+		s->comp_hs = soft;
+	} else {
+		s->rebound = soft;
+		s->comp_ls = firm;
+		s->comp_hs = firm;
+	}
+}
+
+/*
+ * Split skyhook (see enum ctl_law). A body moving up is pulled down by the damper only while
+ * the wheel extends, so the rebound valve takes the skyhook demand and the compression valve,
+ * which would push it further up, is soft; the reverse while it moves down.
+ */
+static void skyhook_split(const struct ctl_axle_params *ap, double v_body, double v_rel,
+			  struct ctl_setting *s)
+{
+	split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, s);
+}
+
+/*
+ * Mixed skyhook-ADD, split form (see enum ctl_law). Where the body acceleration dominates
+ * (|a_b| > alpha |v_b|) the body motion is above the crossover and the damper is set against
+ * the acceleration rather than the velocity, so the firm channel is chosen by the sign of a_b;
+ * the demand force c_sky |a_b| / alpha equals c_sky |v_b| on the switching surface.
+ */
+static void sh_add_split(const struct ctl_axle_params *ap, double v_body, double a_body,
+			 double v_rel, struct ctl_setting *s)
+{
+	double alpha = 2.0 * M_PI * ap->mix_cross_hz;
+
+	if (fabs(a_body) <= alpha * fabs(v_body))
+		split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, s);
+	else
+		split_set(ap, a_body > 0.0, ap->c_sky_ns_m * fabs(a_body) / alpha, v_rel, s);
+}
+
+/* Semi-active law: sets the channel of the current stroke direction (split laws: both). */
+bool ctl_law_apply(const struct ctl_core *c, int i, struct ctl_setting *s)
+{
+	const struct ctl_axle_params *ap = &c->p.axle[i];
+	const struct ctl_damper_params *d = &ap->damper;
+	const struct ctl_axle_rt *a = &c->ax[i];
+	double v_rel = a->wheel_vel_mm_s * 1e-3; /* compression positive */
+	double v_body = a->body.vel, v_wheel = v_body + v_rel;
+	double cd = d->c_min_ns_m;
+
+	if (ap->law == CTL_LAW_NONE || !plaus_usable(&c->sig[CTL_SIG_ACCEL0 + i]))
+		return false;
+	if (ap->law == CTL_LAW_SKYHOOK_SPLIT) {
+		skyhook_split(ap, v_body, v_rel, s);
+		return true;
+	}
+	if (ap->law == CTL_LAW_SH_ADD_SPLIT) {
+		sh_add_split(ap, v_body, a->body.accel_hp, v_rel, s);
+		return true;
+	}
+	switch ((enum ctl_law)ap->law) {
+	case CTL_LAW_SKYHOOK:
+		/* force on the body = c * v_rel; wanted -c_sky * v_body */
+		if (v_body * v_rel < 0.0)
+			cd = -ap->c_sky_ns_m * v_body / v_rel;
+		break;
+	case CTL_LAW_GROUNDHOOK:
+		/* force on the wheel = -c * v_rel; wanted -c_ground * v_wheel */
+		if (v_wheel * v_rel > 0.0)
+			cd = ap->c_ground_ns_m * v_wheel / v_rel;
+		break;
+	case CTL_LAW_ADD:
+		if (a->body.accel_hp * v_rel < 0.0)
+			cd = d->c_max_ns_m;
+		break;
+	case CTL_LAW_NONE:
+	case CTL_LAW_SKYHOOK_SPLIT: /* handled above: the split laws set both channels */
+	case CTL_LAW_SH_ADD_SPLIT:
+		return false;
+	}
+	double set = ctl_clampd(ctl_law_setting_of_c(d, cd), d->act_min, d->act_max);
+
+	if (v_rel >= 0.0) {
+		s->comp_ls = set;
+		s->comp_hs = set;
+	} else {
+		s->rebound = set;
+	}
+	return true;
+}
