@@ -190,86 +190,134 @@ out:
 	return rc;
 }
 
-static int check(FILE *f, bool ok, const char *what)
+int sim_validate_run(struct sim_validate_results *ret)
+{
+	static const double fr[SIM_VALIDATE_FREE_CASES][2] = { { 20e3, 200.0 },
+							       { 50e3, 300.0 },
+							       { 25e3, 800.0 } };
+	int rc;
+
+	memset(ret, 0, sizeof(*ret));
+	for (size_t i = 0; i < SIM_VALIDATE_FREE_CASES; i++) {
+		struct sim_validate_free_case *c = &ret->free[i];
+
+		c->k_n_per_m = fr[i][0];
+		c->c_ns_per_m = fr[i][1];
+		rc = sim_validate_free_response(c->k_n_per_m, c->c_ns_per_m, &c->r);
+		if (rc < 0)
+			return rc;
+	}
+	rc = energy_residual(&ret->energy_rel, &ret->energy_work_j);
+	if (rc < 0)
+		return rc;
+	for (int i = 0; i < SIM_VALIDATE_PSD_CASES; i++) {
+		struct sim_validate_psd_case *c = &ret->psd[i];
+		struct sim_road_profile p;
+
+		c->cls = SIM_VALIDATE_PSD_FIRST + i;
+		rc = sim_road_profile_make(&p, sim_road_class_gd0_m3(c->cls), 300.0, SIM_ROAD_DX_M,
+					   SIM_ROAD_N_MIN, SIM_ROAD_N_MAX, 100 + (uint64_t)c->cls);
+		if (rc < 0)
+			return rc;
+		rc = sim_validate_psd_ratio(&p, 37.3, 160.0, 0.02, 0.05, 5.0, &c->ratio);
+		sim_road_profile_free(&p);
+		if (rc < 0)
+			return rc;
+		c->est_cls = sim_road_class_of_gd0(c->ratio * sim_road_class_gd0_m3(c->cls));
+	}
+	for (int i = 0; i < SIM_VALIDATE_WK_POINTS; i++) {
+		double e = sim_wk_gain(sim_validate_wk_table[i][0]) /
+				   (sim_validate_wk_table[i][1] / 1000.0) -
+			   1.0;
+
+		if (fabs(e) > fabs(ret->wk_worst_rel)) {
+			ret->wk_worst_rel = e;
+			ret->wk_worst_hz = sim_validate_wk_table[i][0];
+		}
+	}
+	return 0;
+}
+
+bool sim_validate_free_ok(const struct sim_validate_free *r)
+{
+	return fabs(r->fn_meas_hz / r->fn_formula_hz - 1.0) < SIM_VALIDATE_FREE_TOL &&
+	       fabs(r->zeta_meas / r->zeta_formula - 1.0) < SIM_VALIDATE_FREE_TOL;
+}
+
+bool sim_validate_energy_ok(const struct sim_validate_results *r)
+{
+	return r->energy_rel < SIM_VALIDATE_ENERGY_TOL;
+}
+
+bool sim_validate_psd_ok(const struct sim_validate_psd_case *c)
+{
+	return fabs(c->ratio - 1.0) < SIM_VALIDATE_PSD_TOL;
+}
+
+bool sim_validate_wk_ok(const struct sim_validate_results *r)
+{
+	return fabs(r->wk_worst_rel) < SIM_VALIDATE_WK_TOL;
+}
+
+int sim_validate_failures(const struct sim_validate_results *r)
+{
+	int bad = 0;
+
+	for (size_t i = 0; i < SIM_VALIDATE_FREE_CASES; i++)
+		bad += !sim_validate_free_ok(&r->free[i].r);
+	bad += !sim_validate_energy_ok(r);
+	for (size_t i = 0; i < SIM_VALIDATE_PSD_CASES; i++)
+		bad += !sim_validate_psd_ok(&r->psd[i]);
+	bad += !sim_validate_wk_ok(r);
+	return bad;
+}
+
+static void check(FILE *f, bool ok, const char *what)
 {
 	fprintf(f, "  %s %s\n", ok ? "ok  " : "FAIL", what);
-	return ok ? 0 : 1;
 }
 
 int sim_validate_print(FILE *f)
 {
-	static const double fr[][2] = { { 20e3, 200.0 }, { 50e3, 300.0 }, { 25e3, 800.0 } };
+	struct sim_validate_results res;
 	char line[160];
-	int bad = 0, rc;
+	int rc;
 
+	rc = sim_validate_run(&res);
+	if (rc < 0)
+		return rc;
 	fprintf(f, "free response, 1-DOF linear (front axle, rigid wheel):\n");
-	for (size_t i = 0; i < sizeof(fr) / sizeof(fr[0]); i++) {
-		struct sim_validate_free r;
+	for (size_t i = 0; i < SIM_VALIDATE_FREE_CASES; i++) {
+		const struct sim_validate_free *r = &res.free[i].r;
 
-		rc = sim_validate_free_response(fr[i][0], fr[i][1], &r);
-		if (rc < 0)
-			return rc;
 		snprintf(line, sizeof(line),
 			 "k %.0f N/mm c %.0f N s/m m %.2f kg: f_n %.4f Hz (formula %.4f, %+.3f %%),"
 			 " zeta %.4f (formula %.4f, %+.3f %%)",
-			 fr[i][0] / 1e3, fr[i][1], r.mass_kg, r.fn_meas_hz, r.fn_formula_hz,
-			 100.0 * (r.fn_meas_hz / r.fn_formula_hz - 1.0), r.zeta_meas,
-			 r.zeta_formula, 100.0 * (r.zeta_meas / r.zeta_formula - 1.0));
-		bad += check(f,
-			     fabs(r.fn_meas_hz / r.fn_formula_hz - 1.0) < 0.01 &&
-				     fabs(r.zeta_meas / r.zeta_formula - 1.0) < 0.01,
-			     line);
+			 res.free[i].k_n_per_m / 1e3, res.free[i].c_ns_per_m, r->mass_kg,
+			 r->fn_meas_hz, r->fn_formula_hz,
+			 100.0 * (r->fn_meas_hz / r->fn_formula_hz - 1.0), r->zeta_meas,
+			 r->zeta_formula, 100.0 * (r->zeta_meas / r->zeta_formula - 1.0));
+		check(f, sim_validate_free_ok(r), line);
 	}
 
 	fprintf(f, "energy balance, escooter over a 0.1 m bump at 25 km/h:\n");
-	{
-		double rel, work;
-
-		rc = energy_residual(&rel, &work);
-		if (rc < 0)
-			return rc;
-		snprintf(line, sizeof(line), "road work up to %.1f J, residual %.2e of it", work,
-			 rel);
-		bad += check(f, rel < 2e-3, line);
-	}
+	snprintf(line, sizeof(line), "road work up to %.1f J, residual %.2e of it",
+		 res.energy_work_j, res.energy_rel);
+	check(f, sim_validate_energy_ok(&res), line);
 
 	fprintf(f, "ISO 8608 synthesis (periodogram 0.05-5 cycles/m over 160 m / class PSD):\n");
-	for (int cls = 1; cls <= 5; cls++) {
-		struct sim_road_profile p;
-		double ratio;
+	for (size_t i = 0; i < SIM_VALIDATE_PSD_CASES; i++) {
+		const struct sim_validate_psd_case *c = &res.psd[i];
 
-		rc = sim_road_profile_make(&p, sim_road_class_gd0_m3(cls), 300.0, SIM_ROAD_DX_M,
-					   SIM_ROAD_N_MIN, SIM_ROAD_N_MAX, 100 + (uint64_t)cls);
-		if (rc < 0)
-			return rc;
-		rc = sim_validate_psd_ratio(&p, 37.3, 160.0, 0.02, 0.05, 5.0, &ratio);
-		sim_road_profile_free(&p);
-		if (rc < 0)
-			return rc;
 		snprintf(line, sizeof(line), "class %c: ratio %.3f, estimated class %c",
-			 sim_road_class_letter(cls), ratio,
-			 sim_road_class_letter(
-				 sim_road_class_of_gd0(ratio * sim_road_class_gd0_m3(cls))));
-		bad += check(f, fabs(ratio - 1.0) < 0.15, line);
+			 sim_road_class_letter(c->cls), c->ratio,
+			 sim_road_class_letter(c->est_cls));
+		check(f, sim_validate_psd_ok(c), line);
 	}
 
 	fprintf(f, "ISO 2631-1 Wk (exact gain / table):\n");
-	{
-		double worst = 0.0, at = 0.0;
-
-		for (int i = 0; i < SIM_VALIDATE_WK_POINTS; i++) {
-			double e = sim_wk_gain(sim_validate_wk_table[i][0]) /
-					   (sim_validate_wk_table[i][1] / 1000.0) -
-				   1.0;
-
-			if (fabs(e) > fabs(worst)) {
-				worst = e;
-				at = sim_validate_wk_table[i][0];
-			}
-		}
-		snprintf(line, sizeof(line), "23 bands 0.5-80 Hz, worst %+.2f %% at %g Hz",
-			 100.0 * worst, at);
-		bad += check(f, fabs(worst) < 0.01, line);
-	}
-	return bad;
+	snprintf(line, sizeof(line), "%d bands 0.5-80 Hz, worst %+.2f %% at %g Hz",
+		 SIM_VALIDATE_WK_POINTS, 100.0 * res.wk_worst_rel, res.wk_worst_hz);
+	check(f, sim_validate_wk_ok(&res), line);
+	return sim_validate_failures(&res);
 }

@@ -12,6 +12,7 @@
 #ifndef SUSPD_SIM_VALIDATE_H
 #define SUSPD_SIM_VALIDATE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -50,6 +51,43 @@ int sim_validate_psd_ratio(const struct sim_road_profile *p, double x0_m, double
 /* ISO 2631-1 Table 3: Wk x 1000 at one-third-octave bands 0.5-80 Hz. */
 #define SIM_VALIDATE_WK_POINTS 23
 extern const double sim_validate_wk_table[SIM_VALIDATE_WK_POINTS][2];
+
+/* The tolerances of the checks (relative, except the PSD ratio's distance from 1). */
+#define SIM_VALIDATE_FREE_TOL	0.01 /* f_n and zeta against their formulas */
+#define SIM_VALIDATE_ENERGY_TOL 2e-3 /* energy residual / largest road work */
+#define SIM_VALIDATE_PSD_TOL	0.15 /* |periodogram / class PSD - 1| */
+#define SIM_VALIDATE_WK_TOL	0.01 /* |exact Wk gain / table - 1| at the worst band */
+
+#define SIM_VALIDATE_FREE_CASES 3
+#define SIM_VALIDATE_PSD_FIRST	1 /* classes B.. */
+#define SIM_VALIDATE_PSD_CASES	5 /* ..F */
+
+/* Every figure of the validation: what sim_validate_print reports and judges. */
+struct sim_validate_results {
+	struct sim_validate_free_case {
+		double k_n_per_m, c_ns_per_m;
+		struct sim_validate_free r;
+	} free[SIM_VALIDATE_FREE_CASES];
+	double energy_rel;    /* residual of the energy balance over the bump / largest work */
+	double energy_work_j; /* largest road work over the bump */
+	struct sim_validate_psd_case {
+		int cls;      /* ISO 8608 class synthesised, 0 = A */
+		double ratio; /* periodogram / class PSD, 1 = exact */
+		int est_cls;  /* class estimated from the ratio */
+	} psd[SIM_VALIDATE_PSD_CASES];
+	double wk_worst_rel; /* exact Wk gain / table - 1 at the worst band */
+	double wk_worst_hz;  /* that band */
+};
+
+/* Run every check into *ret. Returns 0, or -ENOMEM / -EINVAL (a check could not run). */
+int sim_validate_run(struct sim_validate_results *ret);
+
+/* Verdicts of each check by the tolerances above; sim_validate_failures counts the bad ones. */
+bool sim_validate_free_ok(const struct sim_validate_free *r);
+bool sim_validate_energy_ok(const struct sim_validate_results *r);
+bool sim_validate_psd_ok(const struct sim_validate_psd_case *c);
+bool sim_validate_wk_ok(const struct sim_validate_results *r);
+int sim_validate_failures(const struct sim_validate_results *r);
 
 /*
  * Run every check and print the figures (one line each) to f. Returns the number of checks
