@@ -14,8 +14,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "sim/sim_args.h"
 #include "sim/sim_bench.h"
-#include "sim/sim_cli.h"
 #include "sim/sim_road.h"
 
 #define MAX_SPEEDS 8
@@ -110,11 +110,11 @@ static int parse(int argc, char **argv, struct bench_args *a)
 			}
 			break;
 		case 'n':
-			if (sim_cli_parse_ll("--steps", optarg, 2, SIM_SWEEP_MAX, &a->steps) < 0)
+			if (sim_args_parse_ll("--steps", optarg, 2, SIM_SWEEP_MAX, &a->steps) < 0)
 				return -EINVAL;
 			break;
 		case 'S':
-			if (sim_cli_parse_ll("--seed", optarg, 0, LLONG_MAX, &a->seed) < 0)
+			if (sim_args_parse_ll("--seed", optarg, 0, LLONG_MAX, &a->seed) < 0)
 				return -EINVAL;
 			break;
 		case 'b':

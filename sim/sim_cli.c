@@ -14,6 +14,7 @@
 
 #include "core/ctl.h"
 #include "dbc/dbc.h"
+#include "sim/sim_args.h"
 #include "sim/sim_bench_cli.h"
 #include "sim/sim_bus.h"
 #include "sim/sim_kv.h"
@@ -60,22 +61,6 @@ static void usage(FILE *f)
 		"       scooter-sim ride-bench [--classes BCDE] [--speeds 10,20,30,45] [--steps "
 		"N]\n"
 		"                             [--seed N] [--dir DIR] [--brief]\n");
-}
-
-int sim_cli_parse_ll(const char *opt, const char *arg, long long lo, long long hi, long long *ret)
-{
-	char *end;
-	long long v;
-
-	errno = 0;
-	v = strtoll(arg, &end, 10);
-	if (end == arg || *end || errno || v < lo || v > hi) {
-		fprintf(stderr, "scooter-sim: %s '%s' must be a number %lld..%lld\n", opt, arg, lo,
-			hi);
-		return -EINVAL;
-	}
-	*ret = v;
-	return 0;
 }
 
 static int parse_args(int argc, char **argv, struct cli_args *a)
@@ -143,7 +128,7 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 			}
 			break;
 		case 'S':
-			if (sim_cli_parse_ll("--seed", optarg, 0, LLONG_MAX, &a->seed) < 0)
+			if (sim_args_parse_ll("--seed", optarg, 0, LLONG_MAX, &a->seed) < 0)
 				return -EINVAL;
 			break;
 		case 't':
@@ -156,7 +141,7 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 			a->dbc = optarg;
 			break;
 		case 'n':
-			if (sim_cli_parse_ll("--steps", optarg, 2, SIM_SWEEP_MAX, &ll) < 0)
+			if (sim_args_parse_ll("--steps", optarg, 2, SIM_SWEEP_MAX, &ll) < 0)
 				return -EINVAL;
 			a->steps = (long)ll;
 			break;

@@ -17,10 +17,4 @@ struct dbc_db;
  * error). */
 int sim_cli_load_dbc(const char *prog, const char *path, struct dbc_db **ret);
 
-/*
- * Parse option opt's argument arg as a decimal integer in [lo, hi] into *ret. Returns 0, or
- * -EINVAL after one line on stderr naming the option, the value and the range.
- */
-int sim_cli_parse_ll(const char *opt, const char *arg, long long lo, long long hi, long long *ret);
-
 #endif /* SUSPD_SIM_CLI_H */
