@@ -1,18 +1,19 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Line and token splitting for the simulator's text files. Knows no keys; the only I/O is
- * sim_kv_read_file. Never logs: errors go back in struct sim_err.
+ * sim_kv_read_file, through the shell's one whole-file reader (file_read_all). Never logs:
+ * errors go back in struct sim_err.
  */
 #include "sim/sim_kv.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
+
+#include "shell/file.h"
 
 void sim_kv_iter_init(struct sim_kv_iter *it, const char *text)
 {
@@ -125,54 +126,7 @@ int sim_kv_parse_double(const char *s, double lo, double hi, const char *what, i
 
 int sim_kv_read_file(const char *path, char **ret)
 {
-	enum { LIMIT = 1 << 20 };
-	size_t cap = 4096, len = 0;
-	char *buf, *nbuf;
-	int fd, rc;
+	size_t len;
 
-	fd = open(path, O_RDONLY | O_CLOEXEC);
-	if (fd < 0)
-		return -errno;
-	buf = malloc(cap);
-	if (!buf) {
-		rc = -ENOMEM;
-		goto out_fd;
-	}
-	for (;;) {
-		ssize_t n;
-
-		if (len + 1 >= cap) {
-			if (cap >= LIMIT) {
-				rc = -EFBIG;
-				goto out_buf;
-			}
-			nbuf = realloc(buf, cap * 2);
-			if (!nbuf) {
-				rc = -ENOMEM;
-				goto out_buf;
-			}
-			buf = nbuf;
-			cap *= 2;
-		}
-		n = read(fd, buf + len, cap - 1 - len);
-		if (n < 0) {
-			if (errno == EINTR)
-				continue;
-			rc = -errno;
-			goto out_buf;
-		}
-		if (n == 0)
-			break;
-		len += (size_t)n;
-	}
-	buf[len] = '\0';
-	*ret = buf;
-	close(fd);
-	return 0;
-
-out_buf:
-	free(buf);
-out_fd:
-	close(fd);
-	return rc;
+	return file_read_all(path, SIM_KV_FILE_MAX, ret, &len);
 }

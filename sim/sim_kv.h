@@ -4,7 +4,8 @@
  * '#' starts a comment, tokens are separated by blanks, and "key = value" is a setting.
  * This module splits a text into lines and tokens and converts numbers with range checks;
  * it knows no keys (sim_vehicle and sim_scenario do) and does no I/O except
- * sim_kv_read_file, which loads a whole file into memory the caller frees.
+ * sim_kv_read_file, which loads a whole file (through file_read_all) into memory the caller
+ * frees.
  */
 #ifndef SUSPD_SIM_KV_H
 #define SUSPD_SIM_KV_H
@@ -58,9 +59,13 @@ int sim_kv_parse_double(const char *s, double lo, double hi, const char *what, i
 int sim_kv_fail(struct sim_err *err, int lineno, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 
+/* Largest vehicle, scenario or DBC file the simulator reads. */
+#define SIM_KV_FILE_MAX (1u << 20)
+
 /*
- * Read a whole file into a NUL-terminated malloc'd buffer (*ret, freed by the caller).
- * Returns 0, -errno from open/read, -EFBIG above 1 MiB, -ENOMEM.
+ * Read the whole regular file at path into a NUL-terminated malloc'd buffer (*ret, freed by
+ * the caller). Returns 0, -errno from open/read, -EISDIR for a directory, -EINVAL for another
+ * non-regular file, -EFBIG above SIM_KV_FILE_MAX bytes, -ENOMEM.
  */
 int sim_kv_read_file(const char *path, char **ret);
 
