@@ -12,8 +12,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "shell/clock.h"
 #include "sim/sim_args.h"
 #include "sim/sim_bench.h"
 #include "sim/sim_road.h"
@@ -129,14 +129,6 @@ static int parse(int argc, char **argv, struct bench_args *a)
 		return -EINVAL;
 	}
 	return 0;
-}
-
-static double mono_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 static char class_letter(int cls)
@@ -296,7 +288,7 @@ int sim_bench_main(int argc, char **argv)
 	struct bench_args a;
 	struct ctl_params p;
 	size_t n = 0, max;
-	double t0 = mono_s();
+	uint64_t t0_us = clock_now_us();
 	char line[160];
 	int rc = 1;
 
@@ -358,8 +350,8 @@ int sim_bench_main(int argc, char **argv)
 	       curb.core.bottom_outs);
 	for (size_t j = 0; j < curb.n; j++)
 		printf(" %.3f:%u", curb.u[j], curb.fixed[j].bottom_outs);
-	printf("\nrun time %.1f s for %zu cells x %zu runs\n", mono_s() - t0, n + 1,
-	       (size_t)a.steps + 1);
+	printf("\nrun time %.1f s for %zu cells x %zu runs\n",
+	       (double)(clock_now_us() - t0_us) * 1e-6, n + 1, (size_t)a.steps + 1);
 	print_aim(&s, curb.core.bottom_outs);
 	sim_bench_last_line(line, sizeof(line), s.comfort_gain, s.grip_gain, curb.core.bottom_outs);
 	printf("%s\n", line);

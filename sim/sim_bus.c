@@ -1,24 +1,24 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Bus mode (see sim_bus.h): raw CAN socket set-up, wall-clock pacing, frame send and receive
- * around sim_offline_run. Never logs; errors go back as -errno and in struct sim_err.
+ * Bus mode (see sim_bus.h): wall-clock pacing, frame send and receive around sim_offline_run.
+ * The socket, its receive path and the clock are the shell's (cansock, clock); the send is one
+ * sendmmsg per tick. Never logs; errors go back as -errno and in struct sim_err.
  */
 #include "sim/sim_bus.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <linux/can.h>
-#include <linux/can/raw.h>
 #include <net/if.h>
 #include <signal.h>
 #include <string.h>
-#include <sys/ioctl.h>
 #include <sys/signalfd.h>
 #include <sys/socket.h>
 #include <sys/uio.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "shell/cansock.h"
+#include "shell/clock.h"
 #include "sim/sim_offline.h"
 #include "sim/sim_rng.h"
 
@@ -39,41 +39,15 @@ struct bus {
 	struct sim_bus_stats *st;
 };
 
-static uint64_t mono_us(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
-}
-
-static int open_can(const char *iface, uint32_t cmd_id)
+/* Commands only: the frames the simulated vehicle sends itself are not read back. */
+static int open_can(const char *iface, uint32_t cmd_id, int *ret_fd)
 {
 	struct can_filter filt = { .can_id = cmd_id, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG };
-	struct sockaddr_can addr = { .can_family = AF_CAN };
-	struct ifreq ifr;
-	int fd, rc;
+	struct cansock_opts opts = { .filters = &filt, .n_filters = 1 };
 
 	if (strlen(iface) >= IFNAMSIZ)
 		return -ENAMETOOLONG;
-	fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-	if (fd < 0)
-		return -errno;
-	memset(&ifr, 0, sizeof(ifr));
-	memcpy(ifr.ifr_name, iface, strlen(iface));
-	if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0)
-		goto out_errno;
-	addr.can_ifindex = ifr.ifr_ifindex;
-	if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filt, sizeof(filt)) < 0)
-		goto out_errno;
-	if (bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0)
-		goto out_errno;
-	return fd;
-
-out_errno:
-	rc = -errno;
-	close(fd);
-	return rc;
+	return cansock_open(iface, &opts, ret_fd);
 }
 
 static void noisy(struct bus *b, const struct sim_sensors *in, struct sim_sensors *out)
@@ -120,29 +94,42 @@ static void send_due(struct bus *b, const struct sim_sensors *s)
 	b->st->tx_drops += n - (unsigned int)sent;
 }
 
+static void receive_one(struct bus *b, const struct cansock_rx *rx, uint64_t now_us)
+{
+	struct sim_damper_setting set[SIM_AXLES];
+	int mode;
+
+	b->st->rx_frames++;
+	if (rx->mtu != CAN_MTU) {
+		b->st->rx_bad_size++;
+		return;
+	}
+	if (sim_frames_rx(&b->fr, rx->frame.can_id & CAN_EFF_MASK, rx->frame.data, rx->frame.len,
+			  now_us, set, &mode) == 1) {
+		memcpy(b->cmd, set, sizeof(set));
+		b->mode = mode;
+		if (!b->st->first_cmd_us)
+			b->st->first_cmd_us = now_us ? now_us : 1;
+	}
+}
+
+/* At most RX_BUDGET frames per tick, in batches, until the queue is empty. */
 static void receive(struct bus *b, uint64_t now_us)
 {
-	struct can_frame cf;
+	struct cansock_rx rx[CANSOCK_BATCH_MAX];
+	unsigned int left = RX_BUDGET;
 
-	for (int n = 0; n < RX_BUDGET; n++) {
-		ssize_t got = read(b->fd, &cf, sizeof(cf));
-		struct sim_damper_setting set[SIM_AXLES];
-		int mode;
+	while (left) {
+		unsigned int want = left < CANSOCK_BATCH_MAX ? left : CANSOCK_BATCH_MAX;
+		int got = cansock_recv_batch(b->fd, rx, want);
 
-		if (got < 0)
+		if (got <= 0)
 			return;
-		b->st->rx_frames++;
-		if (got != CAN_MTU) {
-			b->st->rx_bad_size++;
-			continue;
-		}
-		if (sim_frames_rx(&b->fr, cf.can_id & CAN_EFF_MASK, cf.data, cf.can_dlc, now_us,
-				  set, &mode) == 1) {
-			memcpy(b->cmd, set, sizeof(set));
-			b->mode = mode;
-			if (!b->st->first_cmd_us)
-				b->st->first_cmd_us = now_us ? now_us : 1;
-		}
+		for (int k = 0; k < got; k++)
+			receive_one(b, &rx[k], now_us);
+		if ((unsigned int)got < want)
+			return;
+		left -= (unsigned int)got;
 	}
 }
 
@@ -152,11 +139,11 @@ static int bus_tick(void *ctx, const struct sim_sensors *s,
 	struct bus *b = ctx;
 	struct signalfd_siginfo si;
 	struct sim_sensors ns;
-	uint64_t target = b->t0_us + (uint64_t)((double)s->now_us / b->factor), now = mono_us();
+	uint64_t target = b->t0_us + (uint64_t)((double)s->now_us / b->factor);
+	uint64_t now = clock_now_us();
 
 	if (now < target) {
-		struct timespec ts = { .tv_sec = (time_t)(target / 1000000u),
-				       .tv_nsec = (long)(target % 1000000u) * 1000 };
+		struct timespec ts = clock_ts_from_us(target);
 
 		while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR)
 			;
@@ -200,9 +187,8 @@ int sim_bus_run(const struct sim_scenario *sc, const struct sim_vehicle_params *
 		rc = -errno;
 		goto out_mask;
 	}
-	b.fd = open_can(o->iface, b.fr.cmd->id);
-	if (b.fd < 0) {
-		rc = b.fd;
+	rc = open_can(o->iface, b.fr.cmd->id, &b.fd);
+	if (rc < 0) {
 		sim_kv_fail(err, 0, "interface '%s': %s", o->iface, strerror(-rc));
 		goto out_sfd;
 	}
@@ -211,7 +197,7 @@ int sim_bus_run(const struct sim_scenario *sc, const struct sim_vehicle_params *
 	oo.ctl = bus_tick;
 	oo.ctl_ctx = &b;
 	oo.ctl_period_us = TICK_US;
-	b.t0_us = mono_us();
+	b.t0_us = clock_now_us();
 	rc = sim_offline_run(sc, vp, &oo, ret);
 	st->cmd_ok = b.fr.n_cmd_ok;
 	st->cmd_bad = b.fr.n_cmd_bad;
