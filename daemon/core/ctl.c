@@ -242,9 +242,7 @@ int ctl_step(struct ctl_state *st, const struct ctl_inputs *in, uint64_t now_us,
 		start(c, now_us);
 	c->last_now_us = now_us;
 
-	if (in)
-		ctl_intake_take(c, in, now_us);
-	ctl_intake_tick(c, now_us);
+	ctl_intake_step(c, in, now_us);
 
 	update_mode(c, now_us, &reason);
 	update_overlays(c, now_us);
@@ -309,17 +307,10 @@ int ctl_step(struct ctl_state *st, const struct ctl_inputs *in, uint64_t now_us,
 	out->mode_sel = c->mode_sel;
 	out->fs_state = fs;
 	out->reason = reason;
-	out->fault = ctl_intake_fault_bits(c) | bus_fault_bits(bus);
+	out->fault |= bus_fault_bits(bus);
 	out->mode_switches = c->mode_switches;
 	out->mode_switches_per_km =
 		c->distance_m >= 100.0 ? c->mode_switches / (c->distance_m / 1000.0) : 0.0;
-	for (int s = 0; s < CTL_SIG_COUNT; s++) {
-		out->n_dup += c->sig[s].n_dup;
-		out->n_old += c->sig[s].n_old;
-		out->n_missing += c->sig[s].n_missing;
-		out->n_rejected += c->sig[s].n_rejected;
-	}
-	out->n_old += c->n_future;
 	c->deadline_us = compute_deadline(c, now_us);
 	out->next_deadline_us = c->deadline_us;
 	return 0;

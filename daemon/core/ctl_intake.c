@@ -206,7 +206,7 @@ static double road_damping_ns_m(const struct ctl_core *c, int i)
 	const struct ctl_axle_rt *a = &c->ax[i];
 	const struct ctl_setting *s = a->q_have ? &a->q : &c->p.axle[i].safe;
 
-	return ctl_law_c_of_setting(&c->p.axle[i].damper, (s->comp_ls + s->rebound) / 2.0);
+	return ctl_damper_c_of_setting(&c->p.axle[i].damper, (s->comp_ls + s->rebound) / 2.0);
 }
 
 static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
@@ -239,7 +239,7 @@ static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uin
 	}
 }
 
-void ctl_intake_take(struct ctl_core *c, const struct ctl_inputs *in, uint64_t now_us)
+static void take_inputs(struct ctl_core *c, const struct ctl_inputs *in, uint64_t now_us)
 {
 	bool moving;
 
@@ -262,14 +262,16 @@ void ctl_intake_take(struct ctl_core *c, const struct ctl_inputs *in, uint64_t n
 	}
 }
 
-void ctl_intake_tick(struct ctl_core *c, uint64_t now_us)
+void ctl_intake_step(struct ctl_core *c, const struct ctl_inputs *in, uint64_t now_us)
 {
+	if (in)
+		take_inputs(c, in, now_us);
 	for (int s = 0; s < CTL_SIG_COUNT; s++)
 		if (ctl_sig_present(c, s))
 			plaus_tick(&c->sig[s], &c->pc[s], now_us);
 }
 
-uint32_t ctl_intake_fault_bits(const struct ctl_core *c)
+static uint32_t fault_bits(const struct ctl_core *c)
 {
 	static const uint32_t role_bit[CTL_SIG_COUNT] = {
 		[CTL_SIG_STROKE0] = CTL_FAULT_STROKE0,
@@ -353,4 +355,12 @@ void ctl_intake_fill(const struct ctl_core *c, struct ctl_output *out)
 	out->road_class = ctl_intake_road_est(c)->cls;
 	out->road_gd_m3 = ctl_intake_road_est(c)->gd_m3;
 	out->distance_m = c->distance_m;
+	out->fault = fault_bits(c);
+	for (int s = 0; s < CTL_SIG_COUNT; s++) {
+		out->n_dup += c->sig[s].n_dup;
+		out->n_old += c->sig[s].n_old;
+		out->n_missing += c->sig[s].n_missing;
+		out->n_rejected += c->sig[s].n_rejected;
+	}
+	out->n_old += c->n_future;
 }

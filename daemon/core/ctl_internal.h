@@ -102,6 +102,23 @@ static inline bool ctl_speed_valid(const struct ctl_core *c)
 	return plaus_usable(&c->sig[CTL_SIG_SPEED]);
 }
 
+/*
+ * The linear damper model the laws, the temperature compensation and the road estimate use:
+ * the setting giving wheel-referred damping coefficient c (N s/m), not clipped, and its
+ * inverse. Inline: they run on every stroke sample and every channel of every command.
+ */
+static inline double ctl_damper_setting_of_c(const struct ctl_damper_params *d, double c)
+{
+	return d->act_min +
+	       (c - d->c_min_ns_m) / (d->c_max_ns_m - d->c_min_ns_m) * (d->act_max - d->act_min);
+}
+
+static inline double ctl_damper_c_of_setting(const struct ctl_damper_params *d, double s)
+{
+	return d->c_min_ns_m +
+	       (s - d->act_min) / (d->act_max - d->act_min) * (d->c_max_ns_m - d->c_min_ns_m);
+}
+
 /* ctl_intake.c: the input side. */
 
 /* Set up every role's plausibility configuration and the conditioning filters from c->p. */
@@ -111,34 +128,28 @@ void ctl_intake_init(struct ctl_core *c);
 void ctl_intake_start(struct ctl_core *c, uint64_t now_us);
 
 /*
- * Take the samples of in, per role in receive-time order, through the role's plausibility
- * machine; the accepted ones feed the filters, the road estimate and the bottom-out and top-out
- * triggers. Samples later than now_us are dropped and counted in n_future.
+ * Take the samples of in (NULL: none arrived), per role in receive-time order, through the
+ * role's plausibility machine; the accepted ones feed the filters, the road estimate and the
+ * bottom-out and top-out triggers. Samples later than now_us are dropped and counted in
+ * n_future. Then advance every configured role's plausibility machine to now_us (timeouts,
+ * confirmation).
  */
-void ctl_intake_take(struct ctl_core *c, const struct ctl_inputs *in, uint64_t now_us);
-
-/* Advance every configured role's plausibility machine to now_us (timeouts, confirmation). */
-void ctl_intake_tick(struct ctl_core *c, uint64_t now_us);
+void ctl_intake_step(struct ctl_core *c, const struct ctl_inputs *in, uint64_t now_us);
 
 /* The road-class estimate that is reported and acts (the front's unless its stroke is lost). */
 const struct roadclass *ctl_intake_road_est(const struct ctl_core *c);
 
-/* The CTL_FAULT_* bits of the roles' states (without the bus's). */
-uint32_t ctl_intake_fault_bits(const struct ctl_core *c);
-
 /* An optional role (anything but the strokes) is faulted or a damper reports a fault. */
 bool ctl_intake_optional_fault(const struct ctl_core *c);
 
-/* Fill the conditioned values of out: per axle, the roles' states, speed, road, distance. */
+/*
+ * Fill what out reports of the inputs: per axle the conditioned values, the roles' states, the
+ * speed, the road estimate, the distance, the CTL_FAULT_* bits of the roles (the caller adds
+ * the bus's) and the sample bookkeeping (n_dup, n_old, n_missing, n_rejected).
+ */
 void ctl_intake_fill(const struct ctl_core *c, struct ctl_output *out);
 
-/* ctl_law.c: the control laws and the linear damper model. */
-
-/* Setting giving damping coefficient c (wheel-referred, linear model), not clipped. */
-double ctl_law_setting_of_c(const struct ctl_damper_params *d, double c);
-
-/* Damping coefficient (N s/m, wheel-referred) of setting s, the inverse of the above. */
-double ctl_law_c_of_setting(const struct ctl_damper_params *d, double s);
+/* ctl_law.c: the control laws. */
 
 /*
  * Apply axle i's semi-active law to s: the channel of the current stroke direction (split laws:

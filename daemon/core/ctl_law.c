@@ -1,28 +1,16 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * ctl_law: the semi-active control laws of the core (enum ctl_law): skyhook, groundhook, ADD,
- * split skyhook and the mixed skyhook-ADD split law, and the linear damper model (setting <->
- * damping coefficient) they are written in. Reads the conditioned state of an axle and sets
- * the channels of its setting; the overlays around it are ctl_setting's.
+ * split skyhook and the mixed skyhook-ADD split law. Reads the conditioned state of an axle
+ * and sets the channels of its setting; the overlays around it are ctl_setting's. The linear
+ * damper model (ctl_damper_*) is inline in ctl_internal.h: the intake and the setting use it
+ * too.
  * Pure: no I/O, no clock, no logging, no allocation.
  */
 #include "core/ctl_internal.h"
 
 #include <math.h>
 #include <stdbool.h>
-
-/* Setting giving damping coefficient c (wheel-referred, linear model), not clipped. */
-double ctl_law_setting_of_c(const struct ctl_damper_params *d, double c)
-{
-	return d->act_min +
-	       (c - d->c_min_ns_m) / (d->c_max_ns_m - d->c_min_ns_m) * (d->act_max - d->act_min);
-}
-
-double ctl_law_c_of_setting(const struct ctl_damper_params *d, double s)
-{
-	return d->c_min_ns_m +
-	       (s - d->act_min) / (d->act_max - d->act_min) * (d->c_max_ns_m - d->c_min_ns_m);
-}
 
 /*
  * Both channels of a split law: the one that pulls the body down (rebound, when up is true)
@@ -36,7 +24,7 @@ static void split_set(const struct ctl_axle_params *ap, bool up, double force_n,
 {
 	const struct ctl_damper_params *d = &ap->damper;
 	double vr = fmax(fabs(v_rel), ap->sky_vrel_floor_m_s);
-	double firm = ctl_clampd(ctl_law_setting_of_c(d, force_n / vr), d->act_min, d->act_max);
+	double firm = ctl_clampd(ctl_damper_setting_of_c(d, force_n / vr), d->act_min, d->act_max);
 	double soft = d->act_min + ap->sky_soft;
 
 	if (up) {
@@ -118,7 +106,7 @@ bool ctl_law_apply(const struct ctl_core *c, int i, struct ctl_setting *s)
 	case CTL_LAW_SH_ADD_SPLIT:
 		return false;
 	}
-	double set = ctl_clampd(ctl_law_setting_of_c(d, cd), d->act_min, d->act_max);
+	double set = ctl_clampd(ctl_damper_setting_of_c(d, cd), d->act_min, d->act_max);
 
 	if (v_rel >= 0.0) {
 		s->comp_ls = set;

@@ -43,7 +43,7 @@ static void speed_map(const struct ctl_params *p, int axle, double kph, struct c
 
 static double temp_comp_one(const struct ctl_damper_params *d, double factor, double s)
 {
-	return ctl_law_setting_of_c(d, ctl_law_c_of_setting(d, s) / factor);
+	return ctl_damper_setting_of_c(d, ctl_damper_c_of_setting(d, s) / factor);
 }
 
 static void temp_comp(struct ctl_core *c, int i, struct ctl_setting *s)
