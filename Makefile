@@ -200,6 +200,14 @@ $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
 
+# The unit test of a control-core module (tests/unit/check_<module>.c for daemon/core/<module>.c)
+# links the core library alone, with Check: the link proves the core needs no ring above it.
+CORE_UNIT_PROGS := $(filter $(patsubst daemon/core/%.c,$(B)/tests/check_%,$(CORE_SRCS)), \
+	$(UNIT_PROGS))
+$(CORE_UNIT_PROGS): $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIB_CORE)
+	@mkdir -p $(@D)
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIB_CORE) $(CHECK_LIBS) -lm
+
 $(B)/bench/tools/%: $(B)/obj/tests/bench/tools/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
