@@ -209,6 +209,15 @@ $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
 
+# The unit test of a control-core module (tests/unit/check_<module>.c for daemon/core/<module>.c)
+# links the core library and the util ring below it alone, with Check: the link proves the core
+# needs no ring above it.
+CORE_UNIT_PROGS := $(filter $(patsubst daemon/core/%.c,$(B)/tests/check_%,$(CORE_SRCS)), \
+	$(UNIT_PROGS))
+$(CORE_UNIT_PROGS): $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIB_CORE) $(LIB_UTIL)
+	@mkdir -p $(@D)
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIB_CORE) $(LIB_UTIL) $(CHECK_LIBS) -lm
+
 $(B)/bench/tools/%: $(B)/obj/tests/bench/tools/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
@@ -229,7 +238,7 @@ deps:
 # Tests. Every suite prints one line 'SUITE: N passed, N failed[, N skipped]'; 'check' adds them
 # up and ends with the closing line 'N passed, N failed'.
 .PHONY: check check-unit check-integration check-corpus check-systemd check-valgrind \
-	check-purity format-check check-cross bench fuzz demo
+	check-purity check-layers format-check check-cross bench fuzz demo
 
 check: deps
 	@B='$(B)' MAKE='$(MAKE)' MAKEFLAGS='$(MAKEFLAGS)' tests/run-all
@@ -256,6 +265,10 @@ check-purity: $(PURE_LIBS)
 .PHONY: check-paths
 check-paths:
 	@tests/check-paths
+
+# The include rules of the rings and no include cycles between modules (tests/check-layers).
+check-layers:
+	@rc=0; tests/check-layers || rc=1; tests/check-layers-selftest || rc=1; exit $$rc
 
 format-check:
 	@files=$$(git ls-files '*.c' '*.h' 2>/dev/null || find daemon tests vcan-scripts -name '*.[ch]'); \
