@@ -928,7 +928,7 @@ START_TEST(test_replay_time)
 	ck_assert_ptr_nonnull(strstr(r.out, "181818181818\n(0000000100.010000)"));
 	/* the ticks at 10 and 20 ms step before the stroke frame at 25 ms does; the rear stroke
 	 * frame at 150 us and the front one held at its time share a wake, and each steps at once
-	 * (as suspd_on_can does), so 10 steps */
+	 * (as suspd_can_on_readable does), so 10 steps */
 	ck_assert_ptr_nonnull(strstr(r.out, "# 10 core steps; sent 8 command,"));
 	ck_assert_ptr_nonnull(strstr(r.out, "fail-safe safe"));
 	ck_assert_ptr_nonnull(strstr(r.out, ": 12 lines, 9 frames over 0.050 s: 5 applied, 3 "

@@ -1,0 +1,126 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * suspd_internal: the daemon's state, shared by its files (suspd.c the start-up and the loop,
+ * suspd_can.c the CAN socket, suspd_reload.c the configuration, suspd_state.c the state file).
+ * Not for use outside daemon/shell/suspd*.c.
+ */
+#ifndef SUSPD_SUSPD_INTERNAL_H
+#define SUSPD_SUSPD_INTERNAL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "adv/adv.h"
+#include "map/conf.h"
+#include "map/map.h"
+#include "map/runner.h"
+#include "shell/cansock.h"
+#include "shell/conf_load.h"
+
+enum suspd_src_kind {
+	SUSPD_SRC_CAN,
+	SUSPD_SRC_TICK,
+	SUSPD_SRC_DEADLINE,
+	SUSPD_SRC_REOPEN,
+	SUSPD_SRC_SIGNAL,
+};
+
+struct suspd_src {
+	enum suspd_src_kind kind;
+	int fd;
+};
+
+/* Everything a reload replaces. */
+struct suspd_cfg {
+	struct conf conf;
+	struct map map;
+};
+
+struct suspd {
+	struct suspd_cfg cfg[2];
+	unsigned int cur;
+	const char *conf_file;
+	const char *ifname_override;
+	int epfd;
+	struct suspd_src can, tick, deadline, reopen, sig;
+	bool can_up;
+	bool tx_blocked; /* last send found the queue full: logged once per transition */
+	uint32_t drops_last;
+	bool have_drops;
+	int64_t real_off_us; /* CLOCK_REALTIME - CLOCK_MONOTONIC, refreshed every tick */
+	uint64_t deadline_armed_us;
+
+	struct runner run; /* the core and the schedule */
+
+	/* Bus health as a level for the core. */
+	bool bus_off;
+	uint8_t err_level; /* CTL_BUS_OK, _ERROR_WARNING or _ERROR_PASSIVE */
+	uint64_t err_seen_us;
+	uint64_t restart_at_us;
+	bool restart_failed_logged;
+
+	struct adv_state adv;
+	bool adv_on;
+
+	uint64_t next_save_us;
+	uint64_t tick_overruns;
+
+	/* Persisted across restarts (plus what the core counted since its last init). */
+	double odo_base_m;
+	uint64_t starts;
+	uint64_t run_base_s;
+	uint64_t start_us;
+	uint8_t *adv_buf;
+	size_t adv_len;
+	uint8_t *file_buf;
+	size_t file_cap;
+
+	uint64_t watchdog_us;
+	uint64_t last_watchdog_us;
+	char status[256];
+	bool status_valid;
+	uint8_t st_mode, st_sel, st_fs;
+	uint32_t st_fault;
+	bool st_up;
+	bool stop;
+};
+
+static inline struct conf *suspd_conf(struct suspd *d)
+{
+	return &d->cfg[d->cur].conf;
+}
+
+static inline struct map *suspd_bind(struct suspd *d)
+{
+	return &d->cfg[d->cur].map;
+}
+
+/* suspd.c */
+int suspd_epoll_add(struct suspd *d, struct suspd_src *src);
+void suspd_set_status(struct suspd *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+int suspd_arm_abs(int fd, uint64_t first_us, uint64_t period_us);
+void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause);
+
+/* suspd_can.c */
+int suspd_can_open(struct suspd *d);
+void suspd_can_close(struct suspd *d);
+void suspd_can_lost(struct suspd *d, int err);
+void suspd_can_on_reopen(struct suspd *d);
+int suspd_can_send(void *ctx, enum conf_frame kind, const struct dbc_message *m,
+		   const uint8_t *data, int len, uint64_t now_us);
+uint8_t suspd_can_bus_level(const struct suspd *d);
+void suspd_can_housekeeping(struct suspd *d, uint64_t now);
+void suspd_can_on_readable(struct suspd *d, uint64_t now);
+
+/* suspd_reload.c */
+int suspd_reload_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors *errs);
+int suspd_reload_core_init(struct suspd *d, uint64_t now, bool reload);
+void suspd_reload(struct suspd *d);
+
+/* suspd_state.c */
+void suspd_state_save(struct suspd *d, uint64_t now);
+void suspd_state_load(struct suspd *d);
+int suspd_state_setup(struct suspd *d);
+
+#endif

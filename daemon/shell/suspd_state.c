@@ -1,0 +1,106 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * suspd_state: what the daemon keeps across restarts (odometer, counters, the advisory's
+ * learned state), loaded once at start-up and saved periodically and at SIGTERM through the
+ * shell's state file and the pure core/statefile format. Its buffers are the last allocations
+ * of the process.
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "adv/adv.h"
+#include "core/statefile.h"
+#include "shell/log.h"
+#include "map/runner.h"
+#include "shell/state.h"
+#include "shell/suspd_internal.h"
+
+void suspd_state_save(struct suspd *d, uint64_t now)
+{
+	struct statefile_data sd = {
+		.odometer_m = d->odo_base_m + (d->run.have_out ? d->run.out.distance_m : 0.0),
+		.mode_switches = runner_bind_counters(&d->run).mode_switches,
+		.starts = d->starts,
+		.run_time_s = d->run_base_s + (now - d->start_us) / 1000000u,
+		.rx_frames = d->run.cnt.rx_frames,
+		.rx_drops = d->run.cnt.rx_kernel_drops,
+		.tx_drops = d->run.cnt.tx_dropped,
+		.rx_ignored = d->run.cnt.rx_ignored,
+	};
+	int len, r;
+
+	if (d->adv_on && d->adv_buf) {
+		r = adv_state_save(&d->adv, d->adv_buf, d->adv_len);
+		if (r > 0) {
+			sd.adv = d->adv_buf;
+			sd.adv_len = (size_t)r;
+		}
+	}
+	len = statefile_encode(&sd, d->file_buf, d->file_cap);
+	if (len < 0) {
+		log_warn("cannot encode the state: %s", strerror(-len));
+		return;
+	}
+	r = state_write(suspd_conf(d)->state_dir, d->file_buf, (size_t)len);
+	if (r < 0)
+		log_warn("cannot save the state in '%s': %s", suspd_conf(d)->state_dir,
+			 strerror(-r));
+	else
+		log_debug("state saved (%d bytes, odometer %.0f m)", len, sd.odometer_m);
+}
+
+void suspd_state_load(struct suspd *d)
+{
+	const char *dir = suspd_conf(d)->state_dir;
+	struct statefile_data sd;
+	int len, r;
+
+	len = state_read(dir, d->file_buf, d->file_cap);
+	if (len == -ENOENT) {
+		log_info("no saved state in '%s': fresh start", dir);
+		return;
+	}
+	if (len < 0) {
+		log_warn("cannot read the saved state in '%s': %s; fresh start", dir,
+			 strerror(-len));
+		return;
+	}
+	r = statefile_decode(d->file_buf, (size_t)len, &sd);
+	if (r < 0) {
+		log_warn("saved state in '%s/%s' is %s; fresh start", dir, STATE_FILE_NAME,
+			 r == -EPROTO ? "of another version" : "corrupt");
+		return;
+	}
+	d->odo_base_m = sd.odometer_m;
+	d->run.switches_base = sd.mode_switches;
+	d->starts = sd.starts;
+	d->run_base_s = sd.run_time_s;
+	if (d->adv_on && sd.adv_len) {
+		r = adv_state_load(&d->adv, sd.adv, sd.adv_len);
+		if (r < 0)
+			log_warn("advisory state in the saved state not usable (%s); it starts "
+				 "fresh",
+				 strerror(-r));
+	}
+	log_info("state loaded: odometer %.0f m, %llu mode switches, start %llu", d->odo_base_m,
+		 (unsigned long long)d->run.switches_base, (unsigned long long)d->starts + 1);
+}
+
+/* The advisory and the state buffers: the last allocations of the process. */
+int suspd_state_setup(struct suspd *d)
+{
+	/* conf_load checked the advisory group (adv_params_check): this cannot fail. */
+	d->adv_on = adv_init(&d->adv, &suspd_conf(d)->adv) == 0;
+	if (!d->adv_on)
+		log_warn("advisory disabled: its parameters do not check");
+	d->adv_len = adv_state_bytes();
+	if (d->adv_len > STATEFILE_ADV_MAX)
+		d->adv_len = 0;
+	d->adv_buf = d->adv_len ? malloc(d->adv_len) : NULL;
+	d->file_cap = statefile_size(d->adv_len);
+	d->file_buf = malloc(d->file_cap);
+	if (!d->file_buf || (d->adv_len && !d->adv_buf))
+		return -ENOMEM;
+	return 0;
+}
