@@ -134,7 +134,7 @@ LIB_TOOLS := $(B)/lib/libsuspd_tools.a
 LIB_SIM := $(B)/lib/libsuspd_sim.a
 # Link order: users before what they use.
 LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC)
-PURE_LIBS := $(LIB_DBC) $(LIB_CORE) $(LIB_ADV)
+PURE_LIBS := $(LIB_DBC) $(LIB_CORE) $(LIB_ADV) $(LIB_MAP)
 
 bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))

@@ -3,11 +3,13 @@
  * conf: the daemon's configuration as plain data (what conf_load() in the shell fills from the
  * libconfig file): the bindings of the core's roles and of the output frames to DBC names, the
  * E2E entries, the core's and the advisory's parameters, and where in the file each group was
- * set. Owns the names of the inputs, outputs and groups as the file spells them, and the error
- * collector every loading step appends to. Pure: no I/O, no allocation.
+ * set. Owns the names of the inputs, outputs and groups as the file spells them, the error
+ * collector every loading step appends to, and the last loading step (conf_finish: the DBC
+ * cycle times and the core's cross-field check). Pure: no I/O, no allocation.
  */
 #include "map/conf.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -149,4 +151,68 @@ void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
 	else
 		errs->text[errs->len++] = '\n';
 	errs->text[errs->len] = '\0';
+}
+
+/* Where the core's field names live in the file, for the line of a cross-check error. */
+static const struct {
+	const char *prefix;
+	const char *path;
+} conf_ctl_paths[] = {
+	{ "stroke0", "inputs.stroke_front" },
+	{ "stroke1", "inputs.stroke_rear" },
+	{ "speed_map", "speed_map" },
+	{ "speed", "inputs.speed" },
+	{ "brake", "inputs.brake" },
+	{ "accel0", "inputs.accel_front" },
+	{ "accel1", "inputs.accel_rear" },
+	{ "accel_cutoff", "conditioning" },
+	{ "temp0", "inputs.temp_front" },
+	{ "temp1", "inputs.temp_rear" },
+	{ "temp_", "temperature" },
+	{ "damper0", "inputs.damper_front" },
+	{ "damper1", "inputs.damper_rear" },
+	{ "mode_req", "inputs.mode_request" },
+	{ "axle", "vehicle" },
+	{ "n_axles", "vehicle" },
+	{ "modes", "modes" },
+	{ "n_modes", "modes" },
+	{ "default_mode", "mode" },
+	{ "auto_base", "mode" },
+	{ "overlays", "mode" },
+	{ "ftt", "failsafe" },
+	{ "reaction", "failsafe" },
+	{ "recover", "failsafe" },
+	{ "cmd_period", "failsafe" },
+	{ "moving", "failsafe" },
+	{ "deriv", "conditioning" },
+	{ "body_hp", "conditioning" },
+	{ "quant", "conditioning" },
+	{ "bo_", "bottom_out" },
+	{ "ad_", "anti_dive" },
+	{ "to_", "top_out" },
+	{ "rough", "roughness" },
+	{ "sm_", "speed_map" },
+	{ "n_speed", "speed_map" },
+};
+
+int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct conf_errors *errs)
+{
+	char msg[256];
+	const char *path = NULL;
+
+	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++)
+		if (!c->in[i].cycle_set && cycle_us[i])
+			c->ctl.sig[i].cycle_us = cycle_us[i];
+	if (ctl_params_check(&c->ctl, msg, sizeof(msg)) == 0)
+		return 0;
+	for (size_t i = 0; i < sizeof(conf_ctl_paths) / sizeof(conf_ctl_paths[0]); i++) {
+		if (strncmp(msg, conf_ctl_paths[i].prefix, strlen(conf_ctl_paths[i].prefix)) == 0) {
+			path = conf_ctl_paths[i].path;
+			break;
+		}
+	}
+	conf_errors_add(errs, "%s:%u: %s%s%s%s(core parameter check; core units: us, mm)", c->file,
+			path ? conf_line_of(c, path) : 1u, msg, path ? " -- see '" : " ",
+			path ? path : "", path ? "' " : "");
+	return -EINVAL;
 }

@@ -1,12 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * conf: loads the daemon's libconfig file into a plain struct by walking schema tables. Owns
- * type checks (int and float both accepted for numbers), ranges with the value found, defaults
- * (the core's from ctl_params_default(), the shell's own), required keys and the rejection of
- * unknown keys. Every error is reported as "file:line: message". It reads names of DBC signals
- * but does not open the DBC: bind.c resolves and checks them, and the core's cross-field checks
- * (ctl_params_check) run there too, once the DBC cycle times are known. docs/configuration.md
- * documents every key.
+ * conf: the daemon's configuration as plain data. The shell's conf_load() fills it from the
+ * libconfig file (schema walk, types, ranges, defaults); map_load() resolves its DBC names
+ * without editing it; conf_finish() here completes it (the DBC cycle times, the core's
+ * cross-field check). conf_load_all() (shell/conf_load.h) runs that sequence, and after it
+ * the struct is read-only for everyone. docs/configuration.md documents every key.
  */
 #ifndef SUSPD_CONF_H
 #define SUSPD_CONF_H
@@ -185,5 +183,15 @@ struct conf_errors {
 /* printf-style append of one error line. */
 void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
 	__attribute__((format(printf, 2, 3)));
+
+/*
+ * The last step of loading, once the DBC is bound: every input role whose file did not set
+ * cycle_ms takes cycle_us[role] (the bound message's GenMsgCycleTime in µs, from
+ * map_load(); 0 keeps the file's or the default value), then the core's cross-field check
+ * ctl_params_check() runs. Returns 0, or -EINVAL with the problem appended to errs as
+ * "file:line: message (core parameter check; ...)", the line being that of the group the
+ * core's field belongs to. Only conf_load_all() calls it.
+ */
+int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct conf_errors *errs);
 
 #endif

@@ -1,70 +1,21 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * map: DBC file loading, binding resolution and checks, and the run-time payload translation
- * over the handles resolved here. Every check reports "file:line: message" with the line of the
+ * map: DBC parsing (from the bytes the shell read), binding resolution and checks, and the
+ * run-time payload translation over the handles resolved here. Every check reports "file:line: message" with the line of the
  * configuration setting that named the signal.
  */
 #include "map/map.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#define MAP_DBC_MAX_BYTES (16u * 1024u * 1024u)
 
 struct map_ctx {
-	struct conf *c;
+	const struct conf *c;
 	struct map *b;
 	struct conf_errors *errs;
 };
-
-static int map_read_file(const char *path, char **ret_buf, size_t *ret_len)
-{
-	struct stat st;
-	char *buf;
-	size_t off = 0;
-	int fd, r = 0;
-
-	fd = open(path, O_RDONLY | O_CLOEXEC);
-	if (fd < 0)
-		return -errno;
-	if (fstat(fd, &st) < 0) {
-		r = -errno;
-		goto out_close;
-	}
-	if (st.st_size < 0 || (uint64_t)st.st_size > MAP_DBC_MAX_BYTES) {
-		r = -EFBIG;
-		goto out_close;
-	}
-	buf = malloc((size_t)st.st_size + 1);
-	if (!buf) {
-		r = -ENOMEM;
-		goto out_close;
-	}
-	while (off < (size_t)st.st_size) {
-		ssize_t n = read(fd, buf + off, (size_t)st.st_size - off);
-
-		if (n < 0 && errno == EINTR)
-			continue;
-		if (n <= 0) {
-			r = n < 0 ? -errno : -EIO;
-			free(buf);
-			goto out_close;
-		}
-		off += (size_t)n;
-	}
-	buf[off] = '\0';
-	*ret_buf = buf;
-	*ret_len = off;
-out_close:
-	close(fd);
-	return r;
-}
 
 static bool map_sent_by(const struct dbc_message *m, const char *node)
 {
@@ -223,11 +174,11 @@ static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t ro
 
 static void map_inputs(struct map_ctx *x)
 {
-	struct conf *c = x->c;
+	const struct conf *c = x->c;
 
 	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++) {
 		const struct conf_input *ci = &c->in[i];
-		struct ctl_signal_params *sp = &c->ctl.sig[i];
+		const struct ctl_signal_params *sp = &c->ctl.sig[i];
 		const struct dbc_signal *s, *aux = NULL;
 		char path[80], apath[80];
 
@@ -267,8 +218,7 @@ static void map_inputs(struct map_ctx *x)
 					  "the configured min..max")) {
 			continue;
 		}
-		if (!ci->cycle_set && s->message->cycle_time_ms)
-			sp->cycle_us = s->message->cycle_time_ms * 1000u;
+		x->b->in_cycle_us[i] = s->message->cycle_time_ms * 1000u;
 		map_add_rx(x, s, (uint8_t)i, MAP_RX_VALUE, aux, &ci->signal, path);
 	}
 	if (c->svc_req_cmd.name[0]) {
@@ -556,86 +506,18 @@ static void map_e2e(struct map_ctx *x)
 	}
 }
 
-/* Where the core's field names live in the file, for the line of a cross-check error. */
-static const struct {
-	const char *prefix;
-	const char *path;
-} map_ctl_paths[] = {
-	{ "stroke0", "inputs.stroke_front" },
-	{ "stroke1", "inputs.stroke_rear" },
-	{ "speed_map", "speed_map" },
-	{ "speed", "inputs.speed" },
-	{ "brake", "inputs.brake" },
-	{ "accel0", "inputs.accel_front" },
-	{ "accel1", "inputs.accel_rear" },
-	{ "accel_cutoff", "conditioning" },
-	{ "temp0", "inputs.temp_front" },
-	{ "temp1", "inputs.temp_rear" },
-	{ "temp_", "temperature" },
-	{ "damper0", "inputs.damper_front" },
-	{ "damper1", "inputs.damper_rear" },
-	{ "mode_req", "inputs.mode_request" },
-	{ "axle", "vehicle" },
-	{ "n_axles", "vehicle" },
-	{ "modes", "modes" },
-	{ "n_modes", "modes" },
-	{ "default_mode", "mode" },
-	{ "auto_base", "mode" },
-	{ "overlays", "mode" },
-	{ "ftt", "failsafe" },
-	{ "reaction", "failsafe" },
-	{ "recover", "failsafe" },
-	{ "cmd_period", "failsafe" },
-	{ "moving", "failsafe" },
-	{ "deriv", "conditioning" },
-	{ "body_hp", "conditioning" },
-	{ "quant", "conditioning" },
-	{ "bo_", "bottom_out" },
-	{ "ad_", "anti_dive" },
-	{ "to_", "top_out" },
-	{ "rough", "roughness" },
-	{ "sm_", "speed_map" },
-	{ "n_speed", "speed_map" },
-};
-
-static void map_ctl_check(struct map_ctx *x)
-{
-	char msg[256];
-	const char *path = NULL;
-
-	if (ctl_params_check(&x->c->ctl, msg, sizeof(msg)) == 0)
-		return;
-	for (size_t i = 0; i < sizeof(map_ctl_paths) / sizeof(map_ctl_paths[0]); i++) {
-		if (strncmp(msg, map_ctl_paths[i].prefix, strlen(map_ctl_paths[i].prefix)) == 0) {
-			path = map_ctl_paths[i].path;
-			break;
-		}
-	}
-	conf_errors_add(x->errs, "%s:%u: %s%s%s%s(core parameter check; core units: us, mm)",
-			x->c->file, path ? conf_line_of(x->c, path) : 1u, msg,
-			path ? " -- see '" : " ", path ? path : "", path ? "' " : "");
-}
-
-int map_load(struct conf *c, struct map *ret, struct conf_errors *errs)
+int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
+	     struct conf_errors *errs)
 {
 	static struct map b; /* large; built once per load, copied out on success */
 	struct map_ctx x = { .c = c, .b = &b, .errs = errs };
 	struct dbc_report rep;
 	unsigned int before = errs->count;
-	char *text = NULL;
-	size_t len = 0;
 	int r;
 
 	memset(&b, 0, sizeof(b));
-	r = map_read_file(c->dbc_path, &text, &len);
-	if (r < 0) {
-		conf_errors_add(errs, "%s:%u: cannot read the DBC file %s: %s", c->file,
-				c->dbc_line, c->dbc_path, strerror(-r));
-		return r;
-	}
 	memset(&rep, 0, sizeof(rep));
-	r = dbc_parse(text, len, NULL, &b.db, &rep);
-	free(text);
+	r = dbc_parse(dbc_text, dbc_len, NULL, &b.db, &rep);
 	if (r < 0) {
 		if (rep.failed)
 			conf_errors_add(errs, "%s:%u:%u: %s", c->dbc_path, rep.error.line,
@@ -650,8 +532,6 @@ int map_load(struct conf *c, struct map *ret, struct conf_errors *errs)
 	map_inputs(&x);
 	map_outputs(&x);
 	map_e2e(&x);
-	if (errs->count == before)
-		map_ctl_check(&x);
 	if (errs->count != before) {
 		dbc_free(b.db);
 		b.db = NULL;

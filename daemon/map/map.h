@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * map: the configuration's "MESSAGE.SIGNAL" names resolved against the DBC, once, at load
- * time. Owns reading and parsing the DBC file, the binding checks (the signal exists, its
- * direction matches our node, it fits its message, its scaling can express the configured
- * range), the E2E set-up of bound messages, the DBC cycle times copied into the core
- * parameters, the core's cross-field check, and at run time the translation of a received
- * payload into ctl_inputs samples and of ctl_output into payloads. It does no socket I/O, never
- * looks a name up after map_load() and never allocates after it.
+ * time. Owns parsing the DBC text (the shell reads the file), the binding checks (the signal
+ * exists, its direction matches our node, it fits its message, its scaling can express the
+ * configured range), the E2E set-up of bound messages, the DBC cycle times of the bound inputs
+ * (for conf_finish(), which puts them into the core parameters), and at run time the
+ * translation of a received payload into ctl_inputs samples and of ctl_output into payloads.
+ * Pure: no I/O, it never edits the configuration, never looks a name up after map_load() and
+ * never allocates after it.
  */
 #ifndef SUSPD_MAP_H
 #define SUSPD_MAP_H
@@ -68,16 +69,20 @@ struct map {
 	bool need_fd;	   /* some bound message is CAN FD */
 	uint8_t adv_pages; /* bit p: some output of advice page p is bound (page 0 always) */
 	uint32_t adv_next; /* the advice page cycle's position (map_build_advice) */
+	uint32_t in_cycle_us[CTL_SIG_COUNT]; /* GenMsgCycleTime of each bound input's message,
+					      * µs (0: unbound or event only) */
 };
 
 /*
- * Reads c->dbc_path, parses it and resolves every binding of c. Copies GenMsgCycleTime of
- * each bound input into c->ctl.sig[].cycle_us where the file did not set cycle_ms, then runs
- * ctl_params_check(). Returns 0 with *ret filled, or -EINVAL (or -errno for the DBC file) with
- * every problem in errs as "file:line: message" (DBC errors name the DBC file). Nothing is
- * left allocated on failure. Release with map_free().
+ * Parses the DBC text (dbc_len bytes; c->dbc_path names it in messages) and resolves every
+ * binding of c, which it only reads; ret->in_cycle_us gets the bound inputs' cycle times for
+ * conf_finish(). Returns 0 with *ret filled, or -EINVAL (or the -errno of dbc_parse()) with
+ * every problem in errs as "file:line: message" (DBC syntax errors name the DBC file). Nothing
+ * is left allocated on failure. Release with map_free(). The shell's conf_load_all() is the one
+ * caller that reads the file and runs the whole load sequence.
  */
-int map_load(struct conf *c, struct map *ret, struct conf_errors *errs);
+int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
+	     struct conf_errors *errs);
 void map_free(struct map *b);
 
 /* The received message for (id, extended), or NULL when nothing of it is bound. */

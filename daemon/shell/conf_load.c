@@ -1,10 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * conf_load: the schema tables and their walker over a libconfig tree. libconfig's typed lookups
- * cannot tell a missing key from a wrongly typed one, so each setting's type is checked here.
- * Lists of groups (modes, speed map points, E2E entries) are walked element by element with
- * their own tables. Defaults are whatever the target holds before the walk: the core's from
- * ctl_params_default(), the shell's from conf_defaults().
+ * conf_load: the daemon's schema tables and the load sequence. conf_load() walks the tables over
+ * the libconfig tree with the walker of conf_schema.c; lists of groups (modes, speed map
+ * points, E2E entries) are walked element by element with their own tables. Defaults are
+ * whatever the target holds before the walk: the core's from ctl_params_default(), the shell's
+ * from conf_defaults(). conf_load_all() is the one sequence from a file name to a complete,
+ * checked configuration and its DBC binding.
  */
 #include "shell/conf_load.h"
 
@@ -21,6 +22,8 @@
 #include "map/conf.h"
 #include "shell/conf_adv.h"
 #include "shell/conf_schema.h"
+#include "shell/file.h"
+#include "map/map.h"
 
 static const char *const brake_kinds[] = { "absent", "switch", "pressure", NULL };
 static const char *const stroke_kinds[] = { "wheel", "shock", NULL };
@@ -28,16 +31,6 @@ static const char *const laws[] = { "none",	     "skyhook",	     "groundhook", "
 				    "skyhook_split", "sh_add_split", NULL };
 static const char *const road_classes[] = { "A", "B", "C", "D", "E", "F", "G", "H", NULL };
 static const char *const id_modes[] = { "both", "alternating", "low", NULL };
-
-static const struct {
-	const char *name;
-	uint32_t bit;
-} overlay_names[] = {
-	{ "bottom_out", CTL_REASON_BOTTOM_OUT }, { "anti_dive", CTL_REASON_ANTI_DIVE },
-	{ "top_out", CTL_REASON_TOP_OUT },	 { "roughness", CTL_REASON_ROUGH },
-	{ "speed_map", CTL_REASON_SPEED_MAP },	 { "law", CTL_REASON_LAW },
-	{ "temp_comp", CTL_REASON_TEMP_COMP },
-};
 
 /* One input role: the binding, an optional flag and its plausibility parameters. */
 #define IN_KEYS(grp, auxname, i)                                                                   \
@@ -231,337 +224,6 @@ static const struct conf_key e2e_schema[] = {
 	KU8(struct conf_e2e, "max_delta_counter", 1, E2E_P1_COUNTER_MAX, max_delta_counter),
 };
 
-static const char *conf_key_path(const struct conf_key *k, size_t schema_index)
-{
-	if (k->path)
-		return k->path;
-	/* Output keys: their index in the schema follows out_paths[]; find it by offset. */
-	for (size_t i = 0; i < CONF_OUT_COUNT; i++)
-		if (k->off == offsetof(struct conf, out[i]))
-			return conf_out_path((enum conf_out)i);
-	(void)schema_index;
-	return "?";
-}
-
-/* A number for messages: integers without a fraction, others with up to 6 digits. */
-void conf_fmt_num(char *buf, size_t len, double v)
-{
-	if (fabs(v) < 1e15 && v == floor(v))
-		snprintf(buf, len, "%.0f", v);
-	else
-		snprintf(buf, len, "%g", v);
-}
-
-static bool conf_known(const struct conf_key *schema, size_t n, const char *path)
-{
-	size_t len = strlen(path);
-
-	for (size_t i = 0; i < n; i++) {
-		const char *k = conf_key_path(&schema[i], i);
-
-		if (strcmp(k, path) == 0)
-			return true;
-		if (strncmp(k, path, len) == 0 && k[len] == '.')
-			return true;
-	}
-	return false;
-}
-
-static const struct conf_key *conf_find(const struct conf_key *schema, size_t n, const char *path)
-{
-	for (size_t i = 0; i < n; i++)
-		if (strcmp(conf_key_path(&schema[i], i), path) == 0)
-			return &schema[i];
-	return NULL;
-}
-
-/* Rejects settings of `group` that no key of the schema names. rel is group's path relative to
- * the walked root ("" for the root), shown is the prefix for messages ("modes[1]."). */
-static void conf_check_unknown(const struct conf_ctx *c, const config_setting_t *group,
-			       const char *rel, const char *shown, const struct conf_key *schema,
-			       size_t n)
-{
-	int len = config_setting_length(group);
-
-	for (int i = 0; i < len; i++) {
-		config_setting_t *s = config_setting_get_elem(group, (unsigned int)i);
-		const struct conf_key *k;
-		char path[256];
-
-		snprintf(path, sizeof(path), "%s%s%s", rel, *rel ? "." : "",
-			 config_setting_name(s) ? config_setting_name(s) : "?");
-		if (!conf_known(schema, n, path)) {
-			conf_errors_add(c->errs, "%s:%u: unknown setting '%s%s'", c->file,
-					config_setting_source_line(s), shown, path);
-			continue;
-		}
-		k = conf_find(schema, n, path);
-		if (config_setting_type(s) == CONFIG_TYPE_GROUP && !k)
-			conf_check_unknown(c, s, path, shown, schema, n);
-		else if (config_setting_type(s) == CONFIG_TYPE_GROUP && k->type != CONF_T_LIST)
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must not be a group", c->file,
-					config_setting_source_line(s), shown, path);
-	}
-}
-
-static bool conf_is_number(const config_setting_t *s)
-{
-	int t = config_setting_type(s);
-
-	return t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64 || t == CONFIG_TYPE_FLOAT;
-}
-
-static bool conf_is_int(const config_setting_t *s)
-{
-	int t = config_setting_type(s);
-
-	return t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64;
-}
-
-static double conf_number(const config_setting_t *s)
-{
-	if (config_setting_type(s) == CONFIG_TYPE_FLOAT)
-		return config_setting_get_float(s);
-	return (double)config_setting_get_int64(s);
-}
-
-static int conf_range(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
-		      const char *path, const struct conf_key *k, double v, const char *unit)
-{
-	char lo[32], hi[32], found[32];
-
-	if (v >= k->min && v <= k->max && isfinite(v))
-		return 0;
-	conf_fmt_num(lo, sizeof(lo), k->min);
-	conf_fmt_num(hi, sizeof(hi), k->max);
-	conf_fmt_num(found, sizeof(found), v);
-	conf_errors_add(c->errs, "%s:%u: '%s%s' must be in %s..%s%s, found %s", c->file,
-			config_setting_source_line(s), shown, path, lo, hi, unit, found);
-	return -EINVAL;
-}
-
-static int conf_overlays(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
-			 const char *path, uint32_t *ret)
-{
-	uint32_t bits = 0;
-	int n;
-
-	if (config_setting_type(s) != CONFIG_TYPE_ARRAY &&
-	    config_setting_type(s) != CONFIG_TYPE_LIST)
-		goto out_type;
-	n = config_setting_length(s);
-	for (int i = 0; i < n; i++) {
-		const config_setting_t *e = config_setting_get_elem(s, (unsigned int)i);
-		const char *v = config_setting_get_string(e);
-		bool found = false;
-
-		if (!v)
-			goto out_type;
-		for (size_t j = 0; j < N_OF(overlay_names); j++) {
-			if (strcmp(v, overlay_names[j].name) == 0) {
-				bits |= overlay_names[j].bit;
-				found = true;
-			}
-		}
-		if (!found) {
-			conf_errors_add(
-				c->errs,
-				"%s:%u: '%s%s' has an unknown overlay \"%s\" (known: "
-				"bottom_out, anti_dive, top_out, roughness, speed_map, law, "
-				"temp_comp)",
-				c->file, config_setting_source_line(s), shown, path, v);
-			return -EINVAL;
-		}
-	}
-	*ret = bits;
-	return 0;
-out_type:
-	conf_errors_add(c->errs, "%s:%u: '%s%s' must be an array of overlay names", c->file,
-			config_setting_source_line(s), shown, path);
-	return -EINVAL;
-}
-
-static int conf_enum(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
-		     const char *path, const struct conf_key *k, uint8_t *ret)
-{
-	const char *v = config_setting_get_string(s);
-	char known[160] = "";
-	size_t off = 0;
-
-	if (v) {
-		for (uint8_t i = 0; k->names[i]; i++) {
-			if (strcmp(v, k->names[i]) == 0) {
-				*ret = i;
-				return 0;
-			}
-		}
-	}
-	for (size_t i = 0; k->names[i] && off < sizeof(known); i++) {
-		int w = snprintf(known + off, sizeof(known) - off, "%s\"%s\"", i ? ", " : "",
-				 k->names[i]);
-
-		if (w < 0)
-			break;
-		off += (size_t)w;
-	}
-	if (!v)
-		conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string, one of %s", c->file,
-				config_setting_source_line(s), shown, path, known);
-	else
-		conf_errors_add(c->errs, "%s:%u: '%s%s' must be one of %s, found \"%s\"", c->file,
-				config_setting_source_line(s), shown, path, known, v);
-	return -EINVAL;
-}
-
-static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const char *shown,
-		      const struct conf_key *k, size_t idx, void *base)
-{
-	const char *path = conf_key_path(k, idx);
-	config_setting_t *s = config_setting_lookup(root, path);
-	char *field = (char *)base + k->off;
-	unsigned int line = s ? config_setting_source_line(s) : 0;
-	const char *str;
-	double v;
-
-	if (k->type == CONF_T_LIST)
-		return 0;
-	if (!s) {
-		if (!k->required)
-			return 0;
-		line = config_setting_source_line(root);
-		conf_errors_add(c->errs, "%s:%u: missing required setting '%s%s'", c->file,
-				line ? line : 1u, shown, path);
-		return -EINVAL;
-	}
-	if (config_setting_type(s) == CONFIG_TYPE_GROUP)
-		return 0; /* reported by conf_check_unknown() */
-	switch (k->type) {
-	case CONF_T_STR:
-	case CONF_T_BIND:
-		str = config_setting_get_string(s);
-		if (config_setting_type(s) != CONFIG_TYPE_STRING || !str) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string", c->file, line,
-					shown, path);
-			return -EINVAL;
-		}
-		if (k->type == CONF_T_BIND) {
-			struct conf_binding *b = (struct conf_binding *)(void *)field;
-
-			if (strlen(str) >= sizeof(b->name)) {
-				conf_errors_add(c->errs,
-						"%s:%u: '%s%s' is longer than %zu characters",
-						c->file, line, shown, path, sizeof(b->name) - 1);
-				return -EINVAL;
-			}
-			snprintf(b->name, sizeof(b->name), "%s", str);
-			b->line = line;
-			return 0;
-		}
-		if (strlen(str) >= k->size) {
-			conf_errors_add(c->errs,
-					"%s:%u: '%s%s' is longer than %zu characters: \"%s\"",
-					c->file, line, shown, path, k->size - 1, str);
-			return -EINVAL;
-		}
-		snprintf(field, k->size, "%s", str);
-		return 0;
-	case CONF_T_U8:
-	case CONF_T_U32:
-	case CONF_T_INT:
-		if (!conf_is_int(s)) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be an integer", c->file, line,
-					shown, path);
-			return -EINVAL;
-		}
-		v = (double)config_setting_get_int64(s);
-		if (conf_range(c, s, shown, path, k, v, ""))
-			return -EINVAL;
-		if (k->type == CONF_T_U8)
-			*(uint8_t *)(void *)field = (uint8_t)v;
-		else if (k->type == CONF_T_U32)
-			*(uint32_t *)(void *)field = (uint32_t)v;
-		else
-			*(int *)(void *)field = (int)v;
-		return 0;
-	case CONF_T_MS:
-	case CONF_T_DBL:
-		if (!conf_is_number(s)) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a number", c->file, line,
-					shown, path);
-			return -EINVAL;
-		}
-		v = conf_number(s);
-		if (conf_range(c, s, shown, path, k, v, k->type == CONF_T_MS ? " ms" : ""))
-			return -EINVAL;
-		/* llround: lround's long has 32 bits on armhf, and 3600000 ms is 3.6e9 µs. */
-		if (k->type == CONF_T_MS && k->size == sizeof(uint64_t))
-			*(uint64_t *)(void *)field = (uint64_t)llround(v * 1000.0);
-		else if (k->type == CONF_T_MS)
-			*(uint32_t *)(void *)field = (uint32_t)llround(v * 1000.0);
-		else
-			*(double *)(void *)field = k->scale != 0.0 ? v * k->scale : v;
-		return 0;
-	case CONF_T_BOOL:
-		if (config_setting_type(s) != CONFIG_TYPE_BOOL) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be true or false", c->file,
-					line, shown, path);
-			return -EINVAL;
-		}
-		*(bool *)(void *)field = config_setting_get_bool(s) != 0;
-		return 0;
-	case CONF_T_ENUM:
-		return conf_enum(c, s, shown, path, k, (uint8_t *)(void *)field);
-	case CONF_T_OVERLAYS:
-		return conf_overlays(c, s, shown, path, (uint32_t *)(void *)field);
-	case CONF_T_LIST:
-		break;
-	}
-	return 0;
-}
-
-void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
-	       const struct conf_key *schema, size_t n, void *base)
-{
-	conf_check_unknown(c, group, "", shown, schema, n);
-	for (size_t i = 0; i < n; i++)
-		(void)conf_apply(c, group, shown, &schema[i], i, base);
-}
-
-/* A list of groups at `path`: returns it (NULL when absent) and its length in *ret_n, after
- * checking the type and the element count. */
-config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root, const char *path,
-			    unsigned int max, unsigned int *ret_n)
-{
-	config_setting_t *s = config_setting_lookup(root, path);
-	int n;
-
-	*ret_n = 0;
-	if (!s)
-		return NULL;
-	if (config_setting_type(s) != CONFIG_TYPE_LIST) {
-		conf_errors_add(c->errs, "%s:%u: '%s' must be a list of groups: ( { ... }, ... )",
-				c->file, config_setting_source_line(s), path);
-		return NULL;
-	}
-	n = config_setting_length(s);
-	if (n < 1 || (unsigned int)n > max) {
-		conf_errors_add(c->errs, "%s:%u: '%s' must have 1..%u entries, found %d", c->file,
-				config_setting_source_line(s), path, max, n);
-		return NULL;
-	}
-	for (int i = 0; i < n; i++) {
-		config_setting_t *e = config_setting_get_elem(s, (unsigned int)i);
-
-		if (config_setting_type(e) != CONFIG_TYPE_GROUP) {
-			conf_errors_add(c->errs, "%s:%u: '%s[%d]' must be a group { ... }", c->file,
-					config_setting_source_line(e), path, i);
-			return NULL;
-		}
-	}
-	*ret_n = (unsigned int)n;
-	return s;
-}
-
 static void conf_load_modes(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
 {
 	unsigned int n;
@@ -700,7 +362,7 @@ static void conf_resolve_dbc(const struct conf_ctx *c, struct conf *out, const c
 		conf_errors_add(c->errs, "%s:%u: 'dbc' path too long", c->file, out->dbc_line);
 }
 
-static void conf_finish(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
+static void conf_resolve(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
 {
 	config_setting_t *s;
 	const char *env;
@@ -775,7 +437,7 @@ int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
 	conf_load_e2e(&c, config_root_setting(&cfg), &out);
 	out.adv_given = conf_adv_load(&c, config_root_setting(&cfg), &out.ctl, &out.adv);
 	if (errs->count == 0)
-		conf_finish(&c, config_root_setting(&cfg), &out);
+		conf_resolve(&c, config_root_setting(&cfg), &out);
 	if (errs->count)
 		r = -EINVAL;
 	else
@@ -784,4 +446,39 @@ out_cfg:
 	config_destroy(&cfg);
 	fclose(f);
 	return r;
+}
+
+/* The DBC file's size limit (the shipped one is 30 kB). */
+#define CONF_DBC_MAX_BYTES (16u * 1024u * 1024u)
+
+int conf_load_all(const char *file, const char *ifname_override, struct conf *ret_conf,
+		  struct map *ret_map, struct conf_errors *errs)
+{
+	static struct map m; /* large: kept off the stack; copied out on success only */
+	char *text = NULL;
+	size_t len = 0;
+	int r;
+
+	r = conf_load(file, ret_conf, errs);
+	if (r < 0)
+		return r;
+	if (ifname_override)
+		snprintf(ret_conf->interface, sizeof(ret_conf->interface), "%s", ifname_override);
+	r = file_read_all(ret_conf->dbc_path, CONF_DBC_MAX_BYTES, &text, &len);
+	if (r < 0) {
+		conf_errors_add(errs, "%s:%u: cannot read the DBC file %s: %s", ret_conf->file,
+				ret_conf->dbc_line, ret_conf->dbc_path, strerror(-r));
+		return r;
+	}
+	r = map_load(ret_conf, text, len, &m, errs);
+	free(text);
+	if (r < 0)
+		return r;
+	r = conf_finish(ret_conf, m.in_cycle_us, errs);
+	if (r < 0) {
+		map_free(&m);
+		return r;
+	}
+	*ret_map = m;
+	return 0;
 }

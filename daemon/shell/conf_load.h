@@ -3,17 +3,32 @@
  * conf_load: reads the daemon's libconfig file into a struct conf by walking schema tables.
  * Owns type checks (int and float both accepted for numbers), ranges with the value found,
  * defaults (the core's from ctl_params_default(), the shell's own), required keys and the
- * rejection of unknown keys. Every error is reported as "file:line: message". It reads names of
- * DBC signals but does not open the DBC: map_load() resolves and checks them.
+ * rejection of unknown keys. Every error is reported as "file:line: message". conf_load_all()
+ * is the whole load: the file, the DBC it names, the binding and the finishing step, giving one
+ * complete, checked configuration that nothing downstream edits.
  */
 #ifndef SUSPD_CONF_LOAD_H
 #define SUSPD_CONF_LOAD_H
 
 #include "map/conf.h"
+#include "map/map.h"
 
 /* Reads `file` into *ret. Returns 0, or -EINVAL with every problem appended to `errs` (one
  * "file:line: message" line each), or -errno when the file cannot be read. *ret is written
  * only on success. $STATE_DIRECTORY (first entry when several) replaces state_dir. */
 int conf_load(const char *file, struct conf *ret, struct conf_errors *errs);
+
+/*
+ * The one load sequence of the daemon, "suspd -n", suspctl and the benchmarks: conf_load(),
+ * then ifname_override (NULL: none) replaces the interface, then the DBC file of 'dbc =' is
+ * read (file_read_all(); a problem is reported as "file:line: cannot read the DBC file PATH:
+ * reason" with the line of the 'dbc' setting), bound with map_load() and the configuration
+ * completed with conf_finish() (DBC cycle times, the core's cross-field check; the advisory
+ * group was checked by conf_load()). Returns 0 with *ret_conf and *ret_map filled (release the
+ * map with map_free()), or -EINVAL / -errno with every problem in errs; nothing stays
+ * allocated on failure and *ret_conf is then meaningless. After success *ret_conf is final.
+ */
+int conf_load_all(const char *file, const char *ifname_override, struct conf *ret_conf,
+		  struct map *ret_map, struct conf_errors *errs);
 
 #endif

@@ -1,10 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * conf_schema: the schema-table walker of conf.c, shared with the loaders of other groups
- * (conf_adv.c). A schema is an array of struct conf_key, each naming a setting by its path
- * relative to the group walked, its type, its range in the file's unit and where it goes in
- * the target struct. conf_walk() rejects settings no key names, checks each setting's type and
- * range and stores it; every problem is one "file:line: message" line in the context's errors.
+ * conf_schema: the schema-table walker (conf_schema.c), shared by the loader of the daemon's
+ * tables (conf_load.c) and of the advisory group (conf_adv.c). A schema is an array of struct
+ * conf_key, each naming a setting by its path relative to the group walked, its type, its range
+ * in the file's unit and where it goes in the target struct. conf_walk() rejects settings no
+ * key names, checks each setting's type and range and stores it; every problem is one
+ * "file:line: message" line in the context's errors.
  * Keys of type CONF_T_LIST are only declared known: the caller reads them (lists of groups,
  * arrays, groups with their own schema). Shell-internal: only conf*.c include this.
  */

@@ -21,15 +21,9 @@
 int suspd_reload_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors *errs)
 {
 	struct suspd_cfg *c = &d->cfg[slot];
-	int r;
 
 	memset(c, 0, sizeof(*c));
-	r = conf_load(d->conf_file, &c->conf, errs);
-	if (r < 0)
-		return r;
-	if (d->ifname_override)
-		snprintf(c->conf.interface, sizeof(c->conf.interface), "%s", d->ifname_override);
-	return map_load(&c->conf, &c->map, errs);
+	return conf_load_all(d->conf_file, d->ifname_override, &c->conf, &c->map, errs);
 }
 
 /* The core and the schedule for the current configuration, first tick one period after now.

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * suspctl advise: the sag advice the daemon gives for a configuration and a measured sag.
- * Loads the configuration and its DBC the way suspd does (conf_load, map_load; errors
+ * Loads the configuration and its DBC the way suspd does (conf_load_all; errors
  * printed as the daemon prints them, exit 1), takes the advisory parameters the daemon runs
  * with (suspctl_adv_params) and prints adv/sag's sag_advise() for one axle with every number
  * behind it: sag against the band, sprung load, wheel rate and ride frequency against their
@@ -35,9 +35,7 @@ int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *re
 	int r;
 
 	memset(&errs, 0, sizeof(errs));
-	r = conf_load(file, ret_conf, &errs);
-	if (r == 0)
-		r = map_load(ret_conf, ret_bind, &errs);
+	r = conf_load_all(file, NULL, ret_conf, ret_bind, &errs);
 	if (r == 0)
 		return 0;
 	if (errs.len)

@@ -60,7 +60,7 @@ void suspctl_json_bool(FILE *f, const char *key, bool v, bool last);
 int suspctl_finish(struct suspctl_ctx *c);
 
 /*
- * Loads a configuration and its DBC as suspd does (conf_load, then map_load). Returns 0, or 1
+ * Loads a configuration and its DBC as suspd does (conf_load_all). Returns 0, or 1
  * after printing the errors as suspd prints them ("file:line: message" lines) and a count.
  * Release *ret_bind with map_free().
  */

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * bench_frames: the daemon's per-frame work in one process, without the bus. Loads the shipped
- * configuration and DBC exactly as suspd does (conf_load, map_load, ctl_init), builds 3 s of
+ * configuration and DBC exactly as suspd does (conf_load_all, ctl_init), builds 3 s of
  * the vehicle's frames in memory with the simulator's sim_frames (every message of
  * dbc/suspension.dbc at its GenMsgCycleTime, E2E-protected where configured; 3 s makes every
  * protected message a multiple of 15 frames, so the replay never breaks an E2E counter
@@ -163,10 +163,8 @@ static void replay(struct bench *b, unsigned long first, unsigned long n)
 
 static int setup(struct bench *b)
 {
-	int r = conf_load(CONF_PATH, &b->conf, &b->errs);
+	int r = conf_load_all(CONF_PATH, NULL, &b->conf, &b->map, &b->errs);
 
-	if (r == 0)
-		r = map_load(&b->conf, &b->map, &b->errs);
 	if (r < 0) {
 		fprintf(stderr, "bench_frames: %s: %s", CONF_PATH, b->errs.text);
 		return -1;

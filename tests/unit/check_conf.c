@@ -32,16 +32,11 @@ static void fixture(const char *name, char *path, size_t len)
 	snprintf(path, len, "%s/conf/%s", data_dir(), name);
 }
 
-/* conf_load then map_load, as "suspd -n" does. */
+/* The whole load, as "suspd -n" does. */
 static int load_all(const char *path, struct conf *c, struct map *b, struct conf_errors *e)
 {
-	int r;
-
 	memset(e, 0, sizeof(*e));
-	r = conf_load(path, c, e);
-	if (r < 0)
-		return r;
-	return map_load(c, b, e);
+	return conf_load_all(path, NULL, c, b, e);
 }
 
 START_TEST(test_shipped_config_loads)
@@ -446,7 +441,7 @@ START_TEST(test_bad_adv_files)
 	ck_assert_int_eq(strncmp(line, tag, strlen(tag)), 0);
 	line[strcspn(line, "\n")] = '\0';
 	snprintf(want, sizeof(want), "%s:%s", path, line + strlen(tag));
-	/* conf_load then map_load, as "suspd -n" does */
+	/* the whole load, as "suspd -n" does */
 	ck_assert_int_eq(load_all(path, &conf_buf, &map_buf, &e), -EINVAL);
 	ck_assert_msg(strstr(e.text, want) != NULL, "got '%s', want '%s'", e.text, want);
 	ck_assert_uint_eq(e.count, 1);

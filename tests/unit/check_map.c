@@ -24,8 +24,8 @@ static void setup(void)
 	struct conf_errors e;
 
 	memset(&e, 0, sizeof(e));
-	ck_assert_int_eq(conf_load("config/suspd.conf", &conf_buf, &e), 0);
-	ck_assert_msg(map_load(&conf_buf, &b, &e) == 0, "%s", e.text);
+	ck_assert_msg(conf_load_all("config/suspd.conf", NULL, &conf_buf, &b, &e) == 0, "%s",
+		      e.text);
 	ctl_inputs_clear(&in);
 }
 

@@ -51,8 +51,7 @@ static void load(const char *file)
 	struct conf_errors e;
 
 	memset(&e, 0, sizeof(e));
-	ck_assert_msg(conf_load(file, &conf_buf, &e) == 0, "%s", e.text);
-	ck_assert_msg(map_load(&conf_buf, &b, &e) == 0, "%s", e.text);
+	ck_assert_msg(conf_load_all(file, NULL, &conf_buf, &b, &e) == 0, "%s", e.text);
 }
 
 static void start(bool with_adv)
