@@ -88,16 +88,15 @@ static enum runner_rx stroke_f(double mm, uint8_t *counter, uint64_t t_us)
 	return runner_frame(&run, &f, t_us, t_us);
 }
 
-/* After a step at now_us, the deadline wanted is exactly the core's latest answer: none when
- * it has none or the next tick covers it (an earlier step's deadline is dropped), else its
- * time, or just after now when that is already past. */
+/* After a step at now_us: no deadline, or one after the step and before the next tick. */
 static void check_deadline(uint64_t now_us)
 {
-	uint64_t t = run.out.next_deadline_us, want = 0;
+	uint64_t dl = runner_deadline_us(&run);
 
-	if (t && t + RUNNER_DEADLINE_SLACK_US < runner_next_tick_us(&run))
-		want = t > now_us ? t : now_us + 1;
-	ck_assert_uint_eq(runner_deadline_us(&run), want);
+	if (dl) {
+		ck_assert_uint_gt(dl, now_us);
+		ck_assert_uint_lt(dl, runner_next_tick_us(&run));
+	}
 }
 
 /* n front stroke frames 2 ms apart from t_us, each stepping at once as suspd does, with the
@@ -196,25 +195,44 @@ START_TEST(test_stroke_command_every_step)
 }
 END_TEST
 
-/* The tick moves past now; the core asks for a deadline between ticks when the stroke stops
- * (its timeout), which the runner keeps until a deadline step clears it. */
+/* Literal times from the shipped files: the command period is 10 ms, so the first tick is at
+ * T0 + 10 000 µs; SUSP_STROKE_F has GenMsgCycleTime 2 ms and inputs.stroke_front sets no
+ * timeout, so the stroke times out 3 x 2 = 6 ms after its last frame. A stroke at T0 + 1000 µs
+ * asks for a deadline at exactly T0 + 7000 µs, which a deadline step clears; a late tick moves
+ * the next one past now on the 10 ms grid. */
 START_TEST(test_tick_and_deadline)
 {
-	uint64_t t = T0_US + 1000, tick, dl;
+	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + 10000);
+	ride(1, T0_US + 1000, 40.0);
+	ck_assert_uint_eq(runner_deadline_us(&run), T0_US + 7000);
+	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + 10000);
+	ck_assert_int_eq(runner_step(&run, T0_US + 7000, CTL_BUS_OK, RUNNER_CAUSE_DEADLINE), 0);
+	ck_assert_uint_eq(runner_deadline_us(&run), 0);
+	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + 10000);
+	/* a tick three periods late (T0 + 10 000 + 30 005 µs): the next one is at T0 + 50 000 */
+	ck_assert_int_eq(runner_step(&run, T0_US + 40005, CTL_BUS_OK, RUNNER_CAUSE_TICK), 0);
+	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + 50000);
+}
+END_TEST
 
-	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + conf_buf.ctl.cmd_period_us);
-	ride(1, t, 40.0);
-	dl = runner_deadline_us(&run);
-	ck_assert_uint_gt(dl, t);
-	ck_assert_uint_lt(dl + RUNNER_DEADLINE_SLACK_US, runner_next_tick_us(&run));
-	ck_assert_int_eq(runner_step(&run, dl, CTL_BUS_OK, RUNNER_CAUSE_DEADLINE), 0);
-	ck_assert_uint_ne(runner_deadline_us(&run), dl);
-	/* a late tick (three periods) moves the next tick past now, on the period grid */
-	tick = runner_next_tick_us(&run);
-	ck_assert_int_eq(runner_step(&run, tick + 3 * conf_buf.ctl.cmd_period_us + 5, CTL_BUS_OK,
-				     RUNNER_CAUSE_TICK),
-			 0);
-	ck_assert_uint_eq(runner_next_tick_us(&run), tick + 4 * conf_buf.ctl.cmd_period_us);
+/* The slack before a tick (500 µs): the stroke's 6 ms timeout from a frame at T0 + 3499 µs
+ * ends at T0 + 9499 µs, 501 µs before the tick at T0 + 10 000: armed. From a frame at T0 + 3500
+ * µs it ends 500 µs before the tick, which then covers it: no deadline. */
+static const struct {
+	uint64_t stroke_us, want_us; /* after T0; want 0 = none */
+} deadline_slack[] = {
+	{ 3499, 9499 },
+	{ 3500, 0 },
+	{ 5000, 0 },
+};
+
+START_TEST(test_deadline_slack)
+{
+	uint64_t want = deadline_slack[_i].want_us;
+
+	ride(1, T0_US + deadline_slack[_i].stroke_us, 40.0);
+	ck_assert_uint_eq(runner_deadline_us(&run), want ? T0_US + want : 0);
+	ck_assert_uint_eq(runner_next_tick_us(&run), T0_US + 10000);
 }
 END_TEST
 
@@ -342,6 +360,8 @@ static Suite *runner_suite(void)
 	tcase_add_test(tc, test_stroke_command_when_due);
 	tcase_add_test(tc, test_stroke_command_every_step);
 	tcase_add_test(tc, test_tick_and_deadline);
+	tcase_add_loop_test(tc, test_deadline_slack, 0,
+			    (int)(sizeof(deadline_slack) / sizeof(deadline_slack[0])));
 	tcase_add_test(tc, test_tx_drops);
 	tcase_add_test(tc, test_service);
 	tcase_add_test(tc, test_counters_restart);
