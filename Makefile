@@ -135,6 +135,13 @@ LIB_SIM := $(B)/lib/libsuspd_sim.a
 # Link order: users before what they use.
 LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC)
 PURE_LIBS := $(LIB_DBC) $(LIB_CORE) $(LIB_ADV) $(LIB_MAP)
+# The pure rings in link order, for the tests that must link nothing else.
+PURE_LINK := $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC)
+# Unit tests of the pure rings: compiled without the I/O libraries' include paths and linked
+# against PURE_LINK, libm and Check only, so the link proves the module needs no shell. A test
+# that needs a data file reads it itself with stdio. The others link every library.
+PURE_TESTS := check_adv check_cond check_ctl check_dbc check_dbc_noalloc check_dbc_pool \
+	check_diag check_e2e check_plaus check_roadclass check_sag check_spring check_statefile
 
 bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
@@ -195,6 +202,17 @@ $(foreach m,$(MAIN_SRCS),$(eval $(call make_prog,$(m))))
 $(B)/tests/check_sim_%: $(B)/obj/sim/tests/check_sim_%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
+
+define make_pure_test
+$(B)/obj/tests/unit/$(1).o: tests/unit/$(1).c
+	@mkdir -p $$(@D)
+	$$(call msg,CC,$$<)$$(CC) $$(PURE_CFLAGS) $$(CHECK_CFLAGS) -c -o $$@ $$<
+
+$(B)/tests/$(1): $(B)/obj/tests/unit/$(1).o $(PURE_LINK)
+	@mkdir -p $$(@D)
+	$$(call msg,LD,$$@)$$(CC) $$(ALL_LDFLAGS) -pthread -o $$@ $$< $(PURE_LINK) $$(CHECK_LIBS) -lm
+endef
+$(foreach t,$(PURE_TESTS),$(eval $(call make_pure_test,$(t))))
 
 $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
