@@ -8,6 +8,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -156,6 +157,30 @@ out_room:
 	return rm;
 }
 
+/* Where each role's samples go in struct ctl_inputs, and what its aux flag means: the one
+ * table of the receive path, copied into each bound signal at load. */
+#define MAP_IN(arr, n, capacity, fl)                                                               \
+	{                                                                                          \
+		.samples_off = offsetof(struct ctl_inputs, arr),                                   \
+		.count_off = offsetof(struct ctl_inputs, n), .cap = capacity, .flag = fl           \
+	}
+static const struct {
+	uint16_t samples_off, count_off;
+	uint8_t cap, flag;
+} map_in_slots[CTL_SIG_COUNT] = {
+	[CTL_SIG_STROKE0] = MAP_IN(stroke[0], n_stroke[0], CTL_IN_MAX_STROKE, CTL_SAMPLE_INVALID),
+	[CTL_SIG_STROKE1] = MAP_IN(stroke[1], n_stroke[1], CTL_IN_MAX_STROKE, CTL_SAMPLE_INVALID),
+	[CTL_SIG_SPEED] = MAP_IN(speed, n_speed, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_BRAKE] = MAP_IN(brake, n_brake, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_ACCEL0] = MAP_IN(accel[0], n_accel[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_ACCEL1] = MAP_IN(accel[1], n_accel[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_TEMP0] = MAP_IN(temp[0], n_temp[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_TEMP1] = MAP_IN(temp[1], n_temp[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_DAMPER0] = MAP_IN(damper[0], n_damper[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_FAULT),
+	[CTL_SIG_DAMPER1] = MAP_IN(damper[1], n_damper[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_FAULT),
+	[CTL_SIG_MODE_REQ] = MAP_IN(mode_req, n_mode_req, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+};
+
 static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t role, uint8_t kind,
 		       const struct dbc_signal *aux, const struct conf_binding *bd,
 		       const char *path)
@@ -164,8 +189,15 @@ static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t ro
 
 	if (!rm)
 		return;
-	rm->sig[rm->n_sig++] =
+	rm->sig[rm->n_sig] =
 		(struct map_rx_sig){ .sig = s, .role = role, .kind = kind, .aux = aux };
+	if (kind == MAP_RX_VALUE) {
+		rm->sig[rm->n_sig].samples_off = map_in_slots[role].samples_off;
+		rm->sig[rm->n_sig].count_off = map_in_slots[role].count_off;
+		rm->sig[rm->n_sig].cap = map_in_slots[role].cap;
+		rm->sig[rm->n_sig].flag = map_in_slots[role].flag;
+	}
+	rm->n_sig++;
 	if (kind == MAP_RX_VALUE && (role == CTL_SIG_STROKE0 || role == CTL_SIG_STROKE1))
 		rm->has_stroke = true;
 	if (s->message->fd)
@@ -571,49 +603,11 @@ struct map_rx_msg *map_rx_find(struct map *b, uint32_t id, bool extended)
 	return NULL;
 }
 
-static bool map_push(struct ctl_sample *arr, uint8_t *n, unsigned int cap,
-		     const struct ctl_sample *s)
-{
-	if (*n >= cap)
-		return false;
-	arr[(*n)++] = *s;
-	return true;
-}
-
-static bool map_push_role(struct ctl_inputs *in, unsigned int role, const struct ctl_sample *s)
-{
-	switch (role) {
-	case CTL_SIG_STROKE0:
-	case CTL_SIG_STROKE1:
-		return map_push(in->stroke[role - CTL_SIG_STROKE0],
-				&in->n_stroke[role - CTL_SIG_STROKE0], CTL_IN_MAX_STROKE, s);
-	case CTL_SIG_SPEED:
-		return map_push(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_BRAKE:
-		return map_push(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_ACCEL0:
-	case CTL_SIG_ACCEL1:
-		return map_push(in->accel[role - CTL_SIG_ACCEL0],
-				&in->n_accel[role - CTL_SIG_ACCEL0], CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_TEMP0:
-	case CTL_SIG_TEMP1:
-		return map_push(in->temp[role - CTL_SIG_TEMP0], &in->n_temp[role - CTL_SIG_TEMP0],
-				CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_DAMPER0:
-	case CTL_SIG_DAMPER1:
-		return map_push(in->damper[role - CTL_SIG_DAMPER0],
-				&in->n_damper[role - CTL_SIG_DAMPER0], CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_MODE_REQ:
-		return map_push(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, s);
-	default:
-		return false;
-	}
-}
-
 int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
 		 struct ctl_inputs *in, struct map_svc *svc, uint32_t *ret_overflow)
 {
 	uint8_t e2e = E2E_STATUS_NONE;
+	uint8_t *n;
 
 	if (len != rm->msg->length)
 		return -EMSGSIZE;
@@ -644,13 +638,14 @@ int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_
 			struct dbc_value f;
 
 			if (dbc_signal_decode(bs->aux, data, len, &f) == 0 && f.raw.u != 0)
-				smp.flags =
-					bs->role == CTL_SIG_DAMPER0 || bs->role == CTL_SIG_DAMPER1
-						? CTL_SAMPLE_FAULT
-						: CTL_SAMPLE_INVALID;
+				smp.flags = bs->flag;
 		}
-		if (!map_push_role(in, bs->role, &smp))
+		n = (uint8_t *)in + bs->count_off;
+		if (*n >= bs->cap) {
 			(*ret_overflow)++;
+			continue;
+		}
+		((struct ctl_sample *)(void *)((char *)in + bs->samples_off))[(*n)++] = smp;
 	}
 	return 0;
 }
@@ -672,24 +667,32 @@ static void map_put_raw(const struct dbc_signal *s, uint64_t v, uint8_t *data, s
 	(void)dbc_encode_raw(s, v & mask, data, len);
 }
 
-static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame f, uint8_t *data)
+/* The frame's header and its payload zeroed, once per frame; NULL when not configured. */
+static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame kind, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = &b->tx[f];
+	struct map_tx_msg *tx = &b->tx[kind];
+	const struct dbc_message *m = tx->msg;
 
-	if (!tx->msg)
+	f->len = 0;
+	if (!m)
 		return NULL;
-	memset(data, 0, tx->msg->length);
+	f->id = m->id;
+	f->flags = (uint8_t)((m->extended ? MAP_TX_EXTENDED : 0u) | (m->fd ? MAP_TX_FD : 0u));
+	f->len = (uint8_t)m->length;
+	memset(f->data, 0, f->len);
 	return tx;
 }
 
-static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *set, uint8_t *data)
+static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *set,
+		       struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COMMAND, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COMMAND, f);
+	uint8_t *data = f->data;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_CMD_MODE], mode, data, len);
 	map_put(b->out[CONF_OUT_CMD_COMP_LS_F], set[0].comp_ls, data, len);
 	map_put(b->out[CONF_OUT_CMD_COMP_HS_F], set[0].comp_hs, data, len);
@@ -701,31 +704,32 @@ static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *se
 	}
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return 0;
 }
 
-int map_build_command(struct map *b, const struct ctl_output *o, uint8_t *data)
+int map_build_command(struct map *b, const struct ctl_output *o, struct map_tx_frame *f)
 {
 	struct ctl_setting set[CTL_MAX_AXLES];
 
 	for (int i = 0; i < CTL_MAX_AXLES; i++)
 		set[i] = o->axle[i].cmd;
-	return map_command(b, o->mode_sel, set, data);
+	return map_command(b, o->mode_sel, set, f);
 }
 
-int map_build_safe_command(struct map *b, uint8_t mode, uint8_t *data)
+int map_build_safe_command(struct map *b, uint8_t mode, struct map_tx_frame *f)
 {
-	return map_command(b, mode, b->safe, data);
+	return map_command(b, mode, b->safe, f);
 }
 
-int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data)
+int map_build_status(struct map *b, const struct ctl_output *o, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_STATUS, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_STATUS, f);
+	uint8_t *data = f->data;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_ST_MODE], o->mode, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_MODE_SEL], o->mode_sel, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_FS_STATE], o->fs_state, data, len);
@@ -736,17 +740,18 @@ int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data)
 	map_put_raw(b->out[CONF_OUT_ST_ALIVE], tx->alive++, data, len);
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return 0;
 }
 
-int map_build_counters(struct map *b, const struct map_counters *cnt, uint8_t *data)
+int map_build_counters(struct map *b, const struct map_counters *cnt, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COUNTERS, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COUNTERS, f);
+	uint8_t *data = f->data;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_CNT_RX_FRAMES], cnt->rx_frames, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_RX_DROPS], cnt->rx_drops, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_TX_DROPS], cnt->tx_drops, data, len);
@@ -754,7 +759,7 @@ int map_build_counters(struct map *b, const struct map_counters *cnt, uint8_t *d
 	map_put_raw(b->out[CONF_OUT_CNT_RX_IGNORED], cnt->rx_ignored, data, len);
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return 0;
 }
 
 /* A figure that is not available: all ones, or the most negative raw value of a signed one. */
@@ -856,35 +861,36 @@ static void map_adv_diag(struct map *b, const struct adv_report *r, unsigned int
 }
 
 int map_build_advice_page(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-			  enum map_adv_page page, unsigned int idx, uint8_t *data)
+			  enum map_adv_page page, unsigned int idx, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_ADVICE, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_ADVICE, f);
+	uint8_t *data = f->data;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	switch (page) {
 	case MAP_ADV_SUMMARY:
 		map_adv_summary(b, r, data, len);
 		break;
 	case MAP_ADV_FINDING:
 		if (!r || idx >= r->n_findings)
-			return -EINVAL;
+			goto out_inval;
 		map_adv_finding(b, &r->findings[idx], idx, data, len);
 		break;
 	case MAP_ADV_SAG:
 		if (!r || idx >= ADV_AXLES || !r->have_advice[idx])
-			return -EINVAL;
+			goto out_inval;
 		map_adv_sag(b, &r->advice[idx], idx, data, len);
 		break;
 	case MAP_ADV_DIAG:
 		if (!r || idx >= ADV_AXLES || idx >= b->n_axles)
-			return -EINVAL;
+			goto out_inval;
 		map_adv_diag(b, r, idx, data, len);
 		break;
 	default:
-		return -EINVAL;
+		goto out_inval;
 	}
 	map_put_raw(b->out[CONF_OUT_ADV_PAGE], page, data, len);
 	/* the road class rides on the summary page, or on every page when not multiplexed */
@@ -895,7 +901,10 @@ int map_build_advice_page(struct map *b, const struct ctl_output *o, const struc
 			    o->road_class > 7 ? 15u : o->road_class, data, len);
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return 0;
+out_inval:
+	f->len = 0;
+	return -EINVAL;
 }
 
 /* A walk over the advice cycle's slots: the summary, then per page its items, each page only
@@ -936,7 +945,7 @@ static void map_adv_walk(struct map_adv_walk *w, const struct map *b, const stru
 }
 
 int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-		     uint8_t *data)
+		     struct map_tx_frame *f)
 {
 	struct map_adv_walk w = { .k = 0 };
 
@@ -946,20 +955,21 @@ int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv
 	w.k = b->adv_next % w.n;
 	map_adv_walk(&w, b, r);
 	b->adv_next = w.k + 1;
-	return map_build_advice_page(b, o, r, w.page, w.idx, data);
+	return map_build_advice_page(b, o, r, w.page, w.idx, f);
 }
 
 int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
-		      unsigned int axle, uint8_t *data)
+		      unsigned int axle, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_SERVICE, data);
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_SERVICE, f);
 	bool done = r && code == SAG_RESP_DONE && r->proc_state == SAG_PROC_DONE &&
 		    axle < ADV_AXLES && axle < b->n_axles;
+	uint8_t *data = f->data;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_SVC_CODE], code, data, len);
 	map_put_raw(b->out[CONF_OUT_SVC_SEQ], seq, data, len);
 	map_put_raw(b->out[CONF_OUT_SVC_AXLE], done ? axle : 3u, data, len);
@@ -984,5 +994,5 @@ int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv
 	}
 	if (tx->has_e2e)
 		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return 0;
 }

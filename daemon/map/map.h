@@ -36,6 +36,10 @@ struct map_rx_sig {
 	const struct dbc_signal *sig;
 	uint8_t role;		      /* enum ctl_sig */
 	uint8_t kind;		      /* enum map_rx_kind */
+	uint8_t flag;		      /* for VALUE: what a set aux flag means (CTL_SAMPLE_*) */
+	uint8_t cap;		      /* for VALUE: the role's sample array length */
+	uint16_t samples_off;	      /* for VALUE: the role's samples in struct ctl_inputs */
+	uint16_t count_off;	      /* for VALUE: the role's count in struct ctl_inputs */
 	const struct dbc_signal *aux; /* for VALUE: the flag of the same role, or NULL */
 };
 
@@ -97,9 +101,11 @@ struct map_svc {
 /*
  * Turns one payload of rm (exactly rm->msg->length bytes) received at rx_us into samples in
  * *in, after the E2E check when the message is protected (the sample then carries the
- * status; the core decides what a bad one means). A role whose sample array is full drops the
- * sample and counts it in *ret_overflow. Returns 0, or -EMSGSIZE when len differs from the
- * message length (nothing applied).
+ * status; the core decides what a bad one means). Each bound value goes straight into its
+ * role's sample array (where, was resolved at load: one table by role, no per-role code). A
+ * role whose sample array is full drops the sample and counts it in *ret_overflow. A service
+ * request sets *svc (seen, cmd, seq); answering it is the caller's, after the step. Returns 0,
+ * or -EMSGSIZE when len differs from the message length (nothing applied).
  */
 int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
 		 struct ctl_inputs *in, struct map_svc *svc, uint32_t *ret_overflow);
@@ -110,15 +116,31 @@ struct map_counters {
 	uint32_t mode_switches;
 };
 
+/* Flags of a transmit frame. */
+#define MAP_TX_EXTENDED 0x01u /* 29-bit identifier */
+#define MAP_TX_FD	0x02u /* a CAN FD frame */
+
 /*
- * Payload builders: each fills data[0..tx->msg->length) (zeroed first) and returns the length,
- * or -ENOENT when the frame is not configured. The command frame gets its E2E counter and CRC
- * (the counter advances); the status frame's alive value advances.
+ * One frame to send, as the builders leave it: the shell puts it on the bus as it is (the one
+ * conversion to struct canfd_frame is the shell's). Bytes of data beyond len are not defined.
  */
-int map_build_command(struct map *b, const struct ctl_output *o, uint8_t *data);
-int map_build_safe_command(struct map *b, uint8_t mode, uint8_t *data);
-int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data);
-int map_build_counters(struct map *b, const struct map_counters *cnt, uint8_t *data);
+struct map_tx_frame {
+	uint32_t id;   /* without flag bits */
+	uint8_t flags; /* MAP_TX_* */
+	uint8_t len;   /* payload bytes: the message's DBC length */
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+};
+
+/*
+ * Frame builders: each fills *f (id, flags, len and data[0..len), zeroed once, then each
+ * bound signal encoded) and returns 0, or -ENOENT when the frame is not configured (then
+ * f->len is 0). The command frame gets its E2E counter and CRC (the counter advances); the
+ * status frame's alive value advances. Errors and lengths never share the return value.
+ */
+int map_build_command(struct map *b, const struct ctl_output *o, struct map_tx_frame *f);
+int map_build_safe_command(struct map *b, uint8_t mode, struct map_tx_frame *f);
+int map_build_status(struct map *b, const struct ctl_output *o, struct map_tx_frame *f);
+int map_build_counters(struct map *b, const struct map_counters *cnt, struct map_tx_frame *f);
 
 /* The pages of the advice frame (SUSP_ADVICE's multiplexor value, docs/can-matrix.md). */
 enum map_adv_page {
@@ -134,11 +156,11 @@ enum map_adv_page {
  * 2 and 3; ignored on page 0), from the advisory report r (NULL when the advisory is off: then
  * only page 0, without sag figures). A figure that is not available (no estimate yet, no
  * distance ridden) is sent as all ones (unsigned) or the most negative raw value (signed).
- * Returns the length, -ENOENT when the frame is not configured, or -EINVAL for a page or item
- * that r does not have (data then zeroed).
+ * Returns 0, -ENOENT when the frame is not configured, or -EINVAL for a page or item that r
+ * does not have (f->len is 0 on either error).
  */
 int map_build_advice_page(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-			  enum map_adv_page page, unsigned int idx, uint8_t *data);
+			  enum map_adv_page page, unsigned int idx, struct map_tx_frame *f);
 
 /*
  * The next advice frame of the cycle, one page per call: the summary, each finding written to
@@ -146,7 +168,7 @@ int map_build_advice_page(struct map *b, const struct ctl_output *o, const struc
  * the summary again. Pages none of whose outputs are bound are skipped. Returns as above.
  */
 int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-		     uint8_t *data);
+		     struct map_tx_frame *f);
 
 /*
  * A service response: code and seq; with the report r of a completed guided procedure (code
@@ -155,6 +177,6 @@ int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv
  * is 3 and the result signals are not available. r may be NULL.
  */
 int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
-		      unsigned int axle, uint8_t *data);
+		      unsigned int axle, struct map_tx_frame *f);
 
 #endif

@@ -40,15 +40,12 @@ int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64
 	return ctl_init(&r->ctl, &c->ctl);
 }
 
-static void runner_send(struct runner *r, enum conf_frame kind, const uint8_t *data, int len,
+/* One built frame to the caller's socket, counted. */
+static void runner_send(struct runner *r, enum conf_frame kind, const struct map_tx_frame *f,
 			uint64_t now_us)
 {
-	const struct dbc_message *m = r->map->tx[kind].msg;
-	int e;
+	int e = r->send(r->send_ctx, kind, f, now_us);
 
-	if (!m || len < 0)
-		return;
-	e = r->send(r->send_ctx, kind, m, data, len, now_us);
 	if (e == 0) {
 		r->cnt.tx_frames++;
 		r->cnt.tx[kind]++;
@@ -59,7 +56,7 @@ static void runner_send(struct runner *r, enum conf_frame kind, const uint8_t *d
 
 static void runner_service(struct runner *r, const struct map_svc *svc, uint64_t now_us)
 {
-	uint8_t data[DBC_MAX_FRAME_BYTES];
+	struct map_tx_frame f;
 	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
 	unsigned int n = 1;
 
@@ -71,10 +68,17 @@ static void runner_service(struct runner *r, const struct map_svc *svc, uint64_t
 	if (resp == SAG_RESP_DONE)
 		n = r->map->n_axles;
 	for (unsigned int axle = 0; axle < n; axle++)
-		runner_send(r, CONF_FRAME_SERVICE, data,
-			    map_build_service(r->map, (uint8_t)resp, svc->seq,
-					      r->adv ? &r->rep : NULL, axle, data),
-			    now_us);
+		if (map_build_service(r->map, (uint8_t)resp, svc->seq, r->adv ? &r->rep : NULL,
+				      axle, &f) == 0)
+			runner_send(r, CONF_FRAME_SERVICE, &f, now_us);
+}
+
+void runner_answer_pending(struct runner *r, uint64_t now_us)
+{
+	/* n_svc_pending is read each time: an answer never queues another request */
+	for (unsigned int i = 0; i < r->n_svc_pending; i++)
+		runner_service(r, &r->svc_pending[i], now_us);
+	r->n_svc_pending = 0;
 }
 
 enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint64_t rx_us,
@@ -96,8 +100,11 @@ enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint
 	}
 	r->cnt.rx_frames++;
 	r->cnt.rx_overflow += overflow;
-	if (svc.seen)
-		runner_service(r, &svc, now_us);
+	if (svc.seen) {
+		if (r->n_svc_pending == RUNNER_SVC_PENDING_MAX)
+			runner_answer_pending(r, now_us);
+		r->svc_pending[r->n_svc_pending++] = svc;
+	}
 	return rm->has_stroke ? RUNNER_RX_STROKE : RUNNER_RX_APPLIED;
 }
 
@@ -153,29 +160,29 @@ static bool runner_cycle_due(const struct runner *r, enum conf_frame kind, uint6
 /* The advisory frame, kept apart from the status and counters frames. */
 static void runner_send_advice(struct runner *r, uint64_t now_us)
 {
-	uint8_t data[DBC_MAX_FRAME_BYTES];
+	struct map_tx_frame f;
 
 	if (!runner_cycle_due(r, CONF_FRAME_ADVICE, &r->next_advice_us, now_us))
 		return;
 	if (r->adv)
 		adv_report(r->adv, &r->rep);
 	/* one page per period, in turn (map_build_advice) */
-	runner_send(r, CONF_FRAME_ADVICE, data,
-		    map_build_advice(r->map, &r->out, r->adv ? &r->rep : NULL, data), now_us);
+	if (map_build_advice(r->map, &r->out, r->adv ? &r->rep : NULL, &f) == 0)
+		runner_send(r, CONF_FRAME_ADVICE, &f, now_us);
 }
 
 static void runner_send_periodic(struct runner *r, uint64_t now_us)
 {
-	uint8_t data[DBC_MAX_FRAME_BYTES];
+	struct map_tx_frame f;
 
-	if (runner_cycle_due(r, CONF_FRAME_STATUS, &r->next_status_us, now_us))
-		runner_send(r, CONF_FRAME_STATUS, data, map_build_status(r->map, &r->out, data),
-			    now_us);
+	if (runner_cycle_due(r, CONF_FRAME_STATUS, &r->next_status_us, now_us) &&
+	    map_build_status(r->map, &r->out, &f) == 0)
+		runner_send(r, CONF_FRAME_STATUS, &f, now_us);
 	if (runner_cycle_due(r, CONF_FRAME_COUNTERS, &r->next_counters_us, now_us)) {
 		struct map_counters c = runner_bind_counters(r);
 
-		runner_send(r, CONF_FRAME_COUNTERS, data, map_build_counters(r->map, &c, data),
-			    now_us);
+		if (map_build_counters(r->map, &c, &f) == 0)
+			runner_send(r, CONF_FRAME_COUNTERS, &f, now_us);
 	}
 	runner_send_advice(r, now_us);
 }
@@ -200,7 +207,7 @@ static void runner_want_deadline(struct runner *r, uint64_t now_us)
 
 int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runner_cause cause)
 {
-	uint8_t data[DBC_MAX_FRAME_BYTES];
+	struct map_tx_frame f;
 	int e;
 
 	if (cause == RUNNER_CAUSE_TICK) {
@@ -218,10 +225,13 @@ int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runne
 	ctl_inputs_clear(&r->in);
 	r->have_out = true;
 	r->cnt.steps++;
-	if (r->out.cmd_due || (cause == RUNNER_CAUSE_STROKE && r->conf->cmd_on_stroke))
-		runner_send(r, CONF_FRAME_COMMAND, data, map_build_command(r->map, &r->out, data),
-			    now_us);
+	if ((r->out.cmd_due || (cause == RUNNER_CAUSE_STROKE && r->conf->cmd_on_stroke)) &&
+	    map_build_command(r->map, &r->out, &f) == 0)
+		runner_send(r, CONF_FRAME_COMMAND, &f, now_us);
 	runner_send_periodic(r, now_us);
+	/* before the feed: the advisory sees the request before this step's sample, as when it
+	 * was answered on receipt; only its frames now follow the step's */
+	runner_answer_pending(r, now_us);
 	runner_feed_adv(r, now_us);
 	runner_want_deadline(r, now_us);
 	return 0;

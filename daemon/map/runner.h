@@ -5,8 +5,8 @@
  * frames sent: applying a frame to the core's inputs (map_rx_apply with its checks), when the
  * core steps (a stroke frame at once, the command tick, a deadline the core asks for between
  * ticks), which frames follow a step (the command when due, or after every stroke step when
- * configured; status, counters and advice at their cycles; service responses) and the feed of
- * the advisory. It reads no clock and touches no socket: time is passed in as monotonic µs,
+ * configured; status, counters and advice at their cycles; the answers to the service requests
+ * received before the step) and the feed of the advisory. It reads no clock and touches no socket: time is passed in as monotonic µs,
  * frames leave through the caller's send callback, and the caller owns the timers (it arms them
  * at runner_next_tick_us() and runner_deadline_us()). It never allocates and never logs; the
  * bus state (error frames, interface loss) is the caller's, passed in to each step.
@@ -27,12 +27,15 @@
 #define RUNNER_DEADLINE_SLACK_US 500u
 
 /*
- * Sends one frame of `kind` (message m, len payload bytes) at now_us. Returns 0 when it went
- * out, -EAGAIN or -ENOBUFS when the queue was full and it was dropped (counted as tx_dropped),
- * or another -errno (the caller handles the loss; counted as neither).
+ * Sends one frame of `kind` (built by map_build_*(), sent as it is) at now_us. Returns 0 when
+ * it went out, -EAGAIN or -ENOBUFS when the queue was full and it was dropped (counted as
+ * tx_dropped), or another -errno (the caller handles the loss; counted as neither).
  */
-typedef int (*runner_send_fn)(void *ctx, enum conf_frame kind, const struct dbc_message *m,
-			      const uint8_t *data, int len, uint64_t now_us);
+typedef int (*runner_send_fn)(void *ctx, enum conf_frame kind, const struct map_tx_frame *f,
+			      uint64_t now_us);
+
+/* Service requests received and not answered yet (a wake's batch holds at most a few). */
+#define RUNNER_SVC_PENDING_MAX 4
 
 struct runner_counters {
 	uint64_t rx_frames;	  /* data frames of bound messages applied */
@@ -89,6 +92,8 @@ struct runner {
 	uint64_t deadline_us; /* the one-shot deadline wanted, 0 for none */
 	uint64_t next_status_us, next_counters_us, next_advice_us;
 	uint64_t switches_base; /* mode switches before this core's init (saved state) */
+	struct map_svc svc_pending[RUNNER_SVC_PENDING_MAX]; /* in order of arrival */
+	uint8_t n_svc_pending;
 	struct runner_counters cnt;
 };
 
@@ -110,8 +115,10 @@ int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64
 /*
  * One received frame, at rx_us (its receive time) in the wake at now_us: error frames are
  * counted, unbound ids, remote frames, FD frames of classic messages and wrong lengths are
- * counted and ignored, the rest is applied to the inputs; a service request is answered at
- * once. Returns an enum runner_rx.
+ * counted and ignored, the rest is applied to the inputs; a service request is marked pending,
+ * to be answered after the next step (runner_step) or by runner_answer_pending(), whichever
+ * comes first (beyond RUNNER_SVC_PENDING_MAX pending, the oldest are answered first, at once).
+ * Returns an enum runner_rx.
  */
 enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint64_t rx_us,
 			    uint64_t now_us);
@@ -119,12 +126,21 @@ enum runner_rx runner_frame(struct runner *r, const struct runner_frame *f, uint
 /*
  * Steps the core at now_us with the bus level bus_state (enum ctl_bus_state) and sends what
  * follows: the command when the core says it is due, or after a stroke step when
- * conf->cmd_on_stroke; the periodic frames whose cycle has come; then the advisory feed; then
- * the deadline the core asks for before the next tick. A tick cause first moves next_tick_us
+ * conf->cmd_on_stroke; the periodic frames whose cycle has come; then the answers to the
+ * pending service requests; then the advisory feed; then the deadline the core asks for before
+ * the next tick. A tick cause first moves next_tick_us
  * past now_us; a deadline cause clears deadline_us. Returns 0, or the -errno of ctl_step()
  * (nothing sent).
  */
 int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runner_cause cause);
+
+/*
+ * Answers the pending service requests at now_us (the advisory's response, one service frame,
+ * or one per axle for a completed procedure). The caller runs it at the end of each batch of
+ * received frames, so a request that no step followed is answered in the same wake; it does
+ * nothing when none is pending.
+ */
+void runner_answer_pending(struct runner *r, uint64_t now_us);
 
 /* The next command tick (absolute, monotonic µs). */
 uint64_t runner_next_tick_us(const struct runner *r);

@@ -240,12 +240,11 @@ static int suspd_loop(struct suspd *d)
 /* SIGTERM: the damper gets the safe setting before we go. */
 static void suspd_send_safe(struct suspd *d)
 {
-	struct map *b = suspd_bind(d);
-	uint8_t data[DBC_MAX_FRAME_BYTES];
+	struct map_tx_frame f;
 	uint8_t mode = d->run.have_out ? d->run.out.mode_sel : suspd_conf(d)->ctl.default_mode;
 
-	if (suspd_can_send(d, CONF_FRAME_COMMAND, b->tx[CONF_FRAME_COMMAND].msg, data,
-			   map_build_safe_command(b, mode, data), clock_now_us()) == 0)
+	if (map_build_safe_command(suspd_bind(d), mode, &f) == 0 &&
+	    suspd_can_send(d, CONF_FRAME_COMMAND, &f, clock_now_us()) == 0)
 		d->run.cnt.tx_frames++;
 }
 

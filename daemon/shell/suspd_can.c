@@ -106,10 +106,10 @@ void suspd_can_on_reopen(struct suspd *d)
 	log_notice("interface '%s' is back", suspd_conf(d)->interface);
 }
 
-/* runner_send_fn: one frame on the bus, never blocking. A full queue drops the frame (logged
- * once per transition); any other error means the interface went away. */
-int suspd_can_send(void *ctx, enum conf_frame kind, const struct dbc_message *m,
-		   const uint8_t *data, int len, uint64_t now_us)
+/* runner_send_fn: one frame on the bus, never blocking; the one place a map_tx_frame becomes
+ * a canfd_frame. A full queue drops the frame (logged once per transition); any other error
+ * means the interface went away. */
+int suspd_can_send(void *ctx, enum conf_frame kind, const struct map_tx_frame *tx, uint64_t now_us)
 {
 	struct suspd *d = ctx;
 	struct canfd_frame f;
@@ -117,13 +117,13 @@ int suspd_can_send(void *ctx, enum conf_frame kind, const struct dbc_message *m,
 
 	(void)kind;
 	(void)now_us;
-	if (!d->can_up || len < 0)
+	if (!d->can_up)
 		return -ENETDOWN;
 	memset(&f, 0, sizeof(f));
-	f.can_id = m->id | (m->extended ? CAN_EFF_FLAG : 0u);
-	f.len = (uint8_t)len;
-	memcpy(f.data, data, (size_t)len);
-	r = cansock_send(d->can.fd, &f, m->fd);
+	f.can_id = tx->id | (tx->flags & MAP_TX_EXTENDED ? CAN_EFF_FLAG : 0u);
+	f.len = tx->len;
+	memcpy(f.data, tx->data, tx->len);
+	r = cansock_send(d->can.fd, &f, (tx->flags & MAP_TX_FD) != 0);
 	if (r == 0) {
 		if (d->tx_blocked)
 			log_notice("transmit queue on '%s' accepts frames again",
@@ -301,6 +301,8 @@ void suspd_can_on_readable(struct suspd *d, uint64_t now)
 		}
 		for (int i = 0; i < n && d->can_up; i++)
 			suspd_can_on_frame(d, &rx[i], now);
+		/* service requests no stroke step answered: after the batch, in this wake */
+		runner_answer_pending(&d->run, now);
 		if ((unsigned int)n < want)
 			return;
 		left -= (uint32_t)n;

@@ -107,8 +107,7 @@ int suspd_can_open(struct suspd *d);
 void suspd_can_close(struct suspd *d);
 void suspd_can_lost(struct suspd *d, int err);
 void suspd_can_on_reopen(struct suspd *d);
-int suspd_can_send(void *ctx, enum conf_frame kind, const struct dbc_message *m,
-		   const uint8_t *data, int len, uint64_t now_us);
+int suspd_can_send(void *ctx, enum conf_frame kind, const struct map_tx_frame *f, uint64_t now_us);
 uint8_t suspd_can_bus_level(const struct suspd *d);
 void suspd_can_housekeeping(struct suspd *d, uint64_t now);
 void suspd_can_on_readable(struct suspd *d, uint64_t now);

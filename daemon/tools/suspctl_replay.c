@@ -72,8 +72,7 @@ struct rp {
 /* ---- sending: what suspd_send would put on the bus, as a candump -L line ------------------- */
 
 /* runner_send_fn: never fails (replay models no transmit queue). */
-static int rp_emit(void *ctx, enum conf_frame kind, const struct dbc_message *m,
-		   const uint8_t *data, int len, uint64_t now)
+static int rp_emit(void *ctx, enum conf_frame kind, const struct map_tx_frame *tx, uint64_t now)
 {
 	struct rp *r = ctx;
 	uint64_t t = r->log0_us + (now - RP_BASE_US);
@@ -82,9 +81,10 @@ static int rp_emit(void *ctx, enum conf_frame kind, const struct dbc_message *m,
 	if (!r->print_frames || (kind != CONF_FRAME_COMMAND && !r->all_frames))
 		return 0;
 	fprintf(f, "(%010" PRIu64 ".%06" PRIu64 ") %s %0*" PRIX32 "#%s", t / 1000000u, t % 1000000u,
-		r->ifname, m->extended ? 8 : 3, m->id, m->fd ? "#0" : "");
-	for (int i = 0; i < len; i++)
-		fprintf(f, "%02X", data[i]);
+		r->ifname, tx->flags & MAP_TX_EXTENDED ? 8 : 3, tx->id,
+		tx->flags & MAP_TX_FD ? "#0" : "");
+	for (unsigned int i = 0; i < tx->len; i++)
+		fprintf(f, "%02X", tx->data[i]);
 	fputc('\n', f);
 	return 0;
 }
@@ -112,6 +112,7 @@ static void rp_end_wake(struct rp *r)
 {
 	if (!r->in_wake)
 		return;
+	runner_answer_pending(&r->run, r->wake_us); /* as suspd after each received batch */
 	rp_run_timers(r, r->wake_us, true);
 	r->in_wake = false;
 	r->wake_frames = 0;

@@ -117,14 +117,12 @@ static int record(struct bench *b)
 }
 
 /* runner_send_fn: counts (the payload is built; nothing goes to a socket). */
-static int count_sent(void *ctx, enum conf_frame kind, const struct dbc_message *m,
-		      const uint8_t *data, int len, uint64_t now_us)
+static int count_sent(void *ctx, enum conf_frame kind, const struct map_tx_frame *f,
+		      uint64_t now_us)
 {
 	struct bench *b = ctx;
 
-	(void)m;
-	(void)data;
-	(void)len;
+	(void)f;
 	(void)now_us;
 	b->sent++;
 	b->cmds += kind == CONF_FRAME_COMMAND;
@@ -158,6 +156,7 @@ static void replay(struct bench *b, unsigned long first, unsigned long n)
 		timers(b, t);
 		if (runner_frame(&b->run, &rf, t, t) == RUNNER_RX_STROKE)
 			(void)runner_step(&b->run, t, CTL_BUS_OK, RUNNER_CAUSE_STROKE);
+		runner_answer_pending(&b->run, t); /* one frame a wake, as suspd after a batch */
 	}
 }
 

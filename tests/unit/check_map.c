@@ -159,11 +159,27 @@ START_TEST(test_rx_service_request)
 }
 END_TEST
 
+/* A builder's success: 0, and the frame carries the DBC's 8 bytes (errors and lengths never
+ * share the return value). */
+static void built(int rc, const struct map_tx_frame *f)
+{
+	ck_assert_int_eq(rc, 0);
+	ck_assert_uint_eq(f->len, 8);
+}
+
+/* A builder's refusal: its error, and no frame (len 0). */
+static int refused(int rc, const struct map_tx_frame *f)
+{
+	ck_assert_uint_eq(f->len, 0);
+	return rc;
+}
+
 START_TEST(test_tx_command)
 {
 	struct ctl_output o;
 	struct e2e_p1_rx rx;
-	uint8_t p[8];
+	struct map_tx_frame f;
+	uint8_t *p = f.data;
 
 	memset(&o, 0, sizeof(o));
 	o.mode_sel = CTL_MODE_AUTO;
@@ -171,7 +187,9 @@ START_TEST(test_tx_command)
 	o.axle[1].cmd = (struct ctl_setting){ 20.0, 19.5, 0.0 };
 	e2e_p1_rx_init(&rx);
 	for (int i = 0; i < 20; i++) {
-		ck_assert_int_eq(map_build_command(&b, &o, p), 8);
+		built(map_build_command(&b, &o, &f), &f);
+		ck_assert_uint_eq(f.id, 0x200); /* DAMPER_CMD, classic, 11-bit */
+		ck_assert_uint_eq(f.flags, 0);
 		ck_assert_uint_eq(p[1] & 0x0F, (unsigned)(i % 15));
 		ck_assert_uint_eq(p[1] >> 4, CTL_MODE_AUTO);
 		ck_assert_uint_eq(
@@ -184,7 +202,7 @@ START_TEST(test_tx_command)
 	ck_assert_uint_eq(p[5], 40);
 	ck_assert_uint_eq(p[6], 39);
 	ck_assert_uint_eq(p[7], 0);
-	ck_assert_int_eq(map_build_safe_command(&b, 2, p), 8);
+	built(map_build_safe_command(&b, 2, &f), &f);
 	for (int i = 2; i < 8; i++)
 		ck_assert_uint_eq(p[i], 24); /* 12 clicks */
 	ck_assert_uint_eq(p[1] >> 4, 2);
@@ -194,7 +212,8 @@ END_TEST
 START_TEST(test_tx_status_layout)
 {
 	struct ctl_output o;
-	uint8_t p[8];
+	struct map_tx_frame f;
+	uint8_t *p = f.data;
 
 	memset(&o, 0, sizeof(o));
 	o.mode = 1;
@@ -203,13 +222,13 @@ START_TEST(test_tx_status_layout)
 	o.road_class = 255;
 	o.reason = CTL_REASON_FAILSAFE | CTL_REASON_AUTO;
 	o.fault = CTL_FAULT_STROKE0 | CTL_FAULT_E2E;
-	ck_assert_int_eq(map_build_status(&b, &o, p), 8);
+	built(map_build_status(&b, &o, &f), &f);
 	ck_assert_uint_eq(p[0], 0x1F);		     /* mode 1, selected 15 */
 	ck_assert_uint_eq(p[1], (3u << 5) | 15u);    /* safe, road class unknown */
 	ck_assert_uint_eq(p[2] << 8 | p[3], 0x0101); /* reason, big-endian */
 	ck_assert_uint_eq(p[4] << 16 | p[5] << 8 | p[6], 0x010001);
 	ck_assert_uint_eq(p[7], 0);
-	ck_assert_int_eq(map_build_status(&b, &o, p), 8);
+	built(map_build_status(&b, &o, &f), &f);
 	ck_assert_uint_eq(p[7], 1); /* alive */
 }
 END_TEST
@@ -221,10 +240,11 @@ START_TEST(test_tx_counters_wrap)
 				  .tx_drops = 4096,
 				  .rx_ignored = 3,
 				  .mode_switches = 4097 };
-	uint8_t p[8];
+	struct map_tx_frame f;
+	uint8_t *p = f.data;
 	uint64_t v = 0;
 
-	ck_assert_int_eq(map_build_counters(&b, &c, p), 8);
+	built(map_build_counters(&b, &c, &f), &f);
 	for (int i = 7; i >= 0; i--)
 		v = v << 8 | p[i];
 	ck_assert_uint_eq(v & 0xFFFF, 1);
@@ -314,13 +334,14 @@ START_TEST(test_tx_advice_pages)
 {
 	static struct adv_report r;
 	struct ctl_output o;
-	uint8_t p[8];
+	struct map_tx_frame f;
+	uint8_t *p = f.data;
 
 	memset(&o, 0, sizeof(o));
 	o.road_class = 2;
 	fill_report(&r);
 	/* page 0: 20 of 70 mm, 17.5 of 70 mm, the weaker confidence, all that fired */
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SUMMARY, 0, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_SUMMARY, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 28.6, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagR_pct"), 25.0, 1e-9);
@@ -328,7 +349,7 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_FindingCount"), 3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_RoadClass"), 2, 1e-9);
 	/* page 1: the second finding */
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 1, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 1, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 1, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Code"), ADV_CODE_BOTTOM_OUT, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Axle"), 1, 1e-9);
@@ -338,12 +359,12 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Suggest"), 2, 1e-9);
 	/* the road class is a page-0 signal: its bits are Adv_Value's here */
 	ck_assert(!decoded(b.tx[CONF_FRAME_ADVICE].msg, p, "Adv_RoadClass", &(double){ 0 }));
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 0, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Code"), ADV_CODE_WALLOW, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Value"), 46.0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Suggest"), 3, 1e-9);
 	/* page 2: front preload +2.75 mm, present rate */
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 0, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagAxle"), 0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Sag_mm"), 22.0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), 2.75, 1e-9);
@@ -352,14 +373,14 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_RideFreq_Hz"), 3.2, 1e-9); /* 0.05 Hz steps */
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagVerdict"), SAG_VERDICT_ADD_PRELOAD, 1e-9);
 	/* rear: a swap, so the rate needed; the pressure change in kPa */
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 1, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 1, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagAxle"), 1, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), 25.0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_AdjUnit"), SPRING_ADJ_PRESSURE_PA, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SpringRate_N_mm"), 132.5, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagVerdict"), SAG_VERDICT_SPRING_TOO_SOFT, 1e-9);
 	/* page 3: 3 bottom-outs and 1 top-out in 2 km */
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_DIAG, 0, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_DIAG, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_DiagAxle"), 0, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_BottomOuts_per_km"), 1.5, 1e-9);
@@ -368,11 +389,16 @@ START_TEST(test_tx_advice_pages)
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_TravelP95_pct"), 80, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Distance_km"), 2.0, 1e-9);
 	/* what the report does not have */
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 2, p), -EINVAL);
+	ck_assert_int_eq(refused(map_build_advice_page(&b, &o, &r, MAP_ADV_FINDING, 2, &f), &f),
+			 -EINVAL);
 	r.have_advice[1] = false;
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 1, p), -EINVAL);
-	ck_assert_int_eq(map_build_advice_page(&b, &o, NULL, MAP_ADV_DIAG, 0, p), -EINVAL);
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, (enum map_adv_page)4, 0, p), -EINVAL);
+	ck_assert_int_eq(refused(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 1, &f), &f),
+			 -EINVAL);
+	ck_assert_int_eq(refused(map_build_advice_page(&b, &o, NULL, MAP_ADV_DIAG, 0, &f), &f),
+			 -EINVAL);
+	ck_assert_int_eq(
+		refused(map_build_advice_page(&b, &o, &r, (enum map_adv_page)4, 0, &f), &f),
+		-EINVAL);
 }
 END_TEST
 
@@ -381,26 +407,27 @@ START_TEST(test_tx_advice_not_available)
 {
 	static struct adv_report r;
 	struct ctl_output o;
-	uint8_t p[8];
+	struct map_tx_frame f;
+	uint8_t *p = f.data;
 
 	memset(&o, 0, sizeof(o));
 	o.road_class = 255;
 	fill_report(&r);
 	r.rider[1].valid = false;
 	r.distance_km = 0.0;
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SUMMARY, 0, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_SUMMARY, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 28.6, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagR_pct"), 102.3, 1e-9); /* raw all ones */
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagConfidence"), 90, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_RoadClass"), 15, 1e-9);
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_DIAG, 0, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_DIAG, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_BottomOuts_per_km"), 40.95, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_TopOuts_per_km"), 25.5, 1e-9);
 	r.advice[0].adj_delta = NAN;
-	ck_assert_int_eq(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 0, p), 8);
+	built(map_build_advice_page(&b, &o, &r, MAP_ADV_SAG, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_PreloadChange_mm"), -327.68,
 				1e-9); /* most negative */
-	ck_assert_int_eq(map_build_advice_page(&b, &o, NULL, MAP_ADV_SUMMARY, 0, p), 8);
+	built(map_build_advice_page(&b, &o, NULL, MAP_ADV_SUMMARY, 0, &f), &f);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagF_pct"), 102.3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_SagConfidence"), 127, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_FindingCount"), 255, 1e-9);
@@ -414,12 +441,13 @@ START_TEST(test_tx_advice_cycle)
 				       { 3, 0 }, { 3, 1 }, { 0, 0 }, { 1, 0 } };
 	static struct adv_report r;
 	struct ctl_output o;
-	uint8_t p[8];
+	struct map_tx_frame f;
+	uint8_t *p = f.data;
 
 	memset(&o, 0, sizeof(o));
 	fill_report(&r);
 	for (size_t k = 0; k < sizeof(want) / sizeof(want[0]); k++) {
-		ck_assert_int_eq(map_build_advice(&b, &o, &r, p), 8);
+		built(map_build_advice(&b, &o, &r, &f), &f);
 		ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), want[k][0], 1e-9);
 		if (want[k][0] == 1)
 			ck_assert_double_eq_tol(adv_sig(p, "Adv_Index"), want[k][1], 1e-9);
@@ -431,12 +459,12 @@ START_TEST(test_tx_advice_cycle)
 	/* the report shrinks (one finding, no sag advice): the cycle follows it */
 	r.n_findings = 1;
 	r.have_advice[0] = r.have_advice[1] = false;
-	ck_assert_int_eq(map_build_advice(&b, &o, &r, p), 8); /* slot 2 of 4: diag front */
+	built(map_build_advice(&b, &o, &r, &f), &f); /* slot 2 of 4: diag front */
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 3, 1e-9);
 	ck_assert_double_eq_tol(adv_sig(p, "Adv_DiagAxle"), 0, 1e-9);
 	/* the advisory off: the summary only */
 	for (int k = 0; k < 3; k++) {
-		ck_assert_int_eq(map_build_advice(&b, &o, NULL, p), 8);
+		built(map_build_advice(&b, &o, NULL, &f), &f);
 		ck_assert_double_eq_tol(adv_sig(p, "Adv_Page"), 0, 1e-9);
 	}
 }
@@ -445,7 +473,8 @@ END_TEST
 START_TEST(test_tx_service_result)
 {
 	static struct adv_report r;
-	uint8_t p[8];
+	struct map_tx_frame f;
+	uint8_t *p = f.data;
 
 	fill_report(&r);
 	r.proc_state = SAG_PROC_DONE;
@@ -455,7 +484,7 @@ START_TEST(test_tx_service_result)
 	r.proc_result.hysteresis_m[1] = -0.002;
 	r.have_proc_advice[0] = true;
 	r.proc_advice[0].verdict = SAG_VERDICT_IN_BAND;
-	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DONE, 7, &r, 0, p), 8);
+	built(map_build_service(&b, SAG_RESP_DONE, 7, &r, 0, &f), &f);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_DONE, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Seq"), 7, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 0, 1e-9);
@@ -463,23 +492,23 @@ START_TEST(test_tx_service_result)
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_pct"), 28.6, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Verdict"), SAG_VERDICT_IN_BAND, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Hyst_mm"), 4.0, 1e-9);
-	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DONE, 7, &r, 1, p), 8);
+	built(map_build_service(&b, SAG_RESP_DONE, 7, &r, 1, &f), &f);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 1, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_mm"), 19.6, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_pct"), 28.0, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Verdict"), 15, 1e-9); /* no advice */
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Hyst_mm"), 2.0, 1e-9);
 	/* a step prompt or an abort: no axle, no result */
-	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DO_L2, 8, &r, 0, p), 8);
+	built(map_build_service(&b, SAG_RESP_DO_L2, 8, &r, 0, &f), &f);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_DO_L2, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Sag_mm"), 655.35, 1e-9);
-	ck_assert_int_eq(map_build_service(&b, SAG_RESP_ABORT_MOVING, 9, NULL, 0, p), 8);
+	built(map_build_service(&b, SAG_RESP_ABORT_MOVING, 9, NULL, 0, &f), &f);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Code"), SAG_RESP_ABORT_MOVING, 1e-9);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
 	/* DONE in the code but the report's procedure is no longer done (restarted) */
 	r.proc_state = SAG_PROC_L1;
-	ck_assert_int_eq(map_build_service(&b, SAG_RESP_DONE, 9, &r, 0, p), 8);
+	built(map_build_service(&b, SAG_RESP_DONE, 9, &r, 0, &f), &f);
 	ck_assert_double_eq_tol(svc_sig(p, "SvcResp_Axle"), 3, 1e-9);
 }
 END_TEST

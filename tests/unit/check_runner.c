@@ -24,7 +24,9 @@ struct sent {
 	unsigned int n[CONF_FRAME_COUNT];
 	uint64_t last_us[CONF_FRAME_COUNT];
 	uint8_t last[CONF_FRAME_COUNT][DBC_MAX_FRAME_BYTES];
-	int ret; /* what the send callback returns */
+	int ret;		   /* what the send callback returns */
+	enum conf_frame order[64]; /* kinds in the order sent (the first 64) */
+	unsigned int n_order;
 };
 
 static struct conf conf_buf;
@@ -33,16 +35,21 @@ static struct runner run;
 static struct sent sent;
 static struct adv_state adv;
 
-static int record(void *ctx, enum conf_frame kind, const struct dbc_message *m, const uint8_t *data,
-		  int len, uint64_t now_us)
+static int record(void *ctx, enum conf_frame kind, const struct map_tx_frame *f, uint64_t now_us)
 {
+	const struct dbc_message *m = b.tx[kind].msg;
 	struct sent *s = ctx;
 
-	ck_assert_ptr_eq(m, b.tx[kind].msg);
-	ck_assert_int_eq(len, (int)m->length);
+	ck_assert_ptr_nonnull(m);
+	ck_assert_uint_eq(f->id, m->id);
+	ck_assert_uint_eq(f->flags,
+			  (m->extended ? MAP_TX_EXTENDED : 0u) | (m->fd ? MAP_TX_FD : 0u));
+	ck_assert_uint_eq(f->len, m->length);
 	s->n[kind]++;
+	if (s->n_order < sizeof(s->order) / sizeof(s->order[0]))
+		s->order[s->n_order++] = kind;
 	s->last_us[kind] = now_us;
-	memcpy(s->last[kind], data, (size_t)len);
+	memcpy(s->last[kind], f->data, f->len);
 	return s->ret;
 }
 
@@ -266,18 +273,53 @@ static void service_req(uint8_t cmd, uint8_t seq)
 	ck_assert_int_eq(runner_frame(&run, &f, T0_US + 5, T0_US + 7), RUNNER_RX_APPLIED);
 }
 
+/* A request no step followed: marked pending on receipt, answered at the end of the batch. */
+static void service_req_answered(uint8_t cmd, uint8_t seq)
+{
+	unsigned int before = sent.n[CONF_FRAME_SERVICE];
+
+	service_req(cmd, seq);
+	ck_assert_uint_eq(sent.n[CONF_FRAME_SERVICE], before); /* nothing built on receipt */
+	runner_answer_pending(&run, T0_US + 7);
+	runner_answer_pending(&run, T0_US + 8); /* answered once */
+}
+
 START_TEST(test_service)
 {
 	uint8_t with_adv[DBC_MAX_FRAME_BYTES];
 
-	service_req(4, 0x5a); /* status */
+	service_req_answered(4, 0x5a); /* status */
 	ck_assert_uint_eq(sent.n[CONF_FRAME_SERVICE], 1);
 	ck_assert_uint_eq(sent.last_us[CONF_FRAME_SERVICE], T0_US + 7);
 	memcpy(with_adv, sent.last[CONF_FRAME_SERVICE], sizeof(with_adv));
 	start(false);
-	service_req(4, 0x5a);
+	service_req_answered(4, 0x5a);
 	ck_assert_uint_eq(sent.n[CONF_FRAME_SERVICE], 1);
 	ck_assert_int_ne(memcmp(with_adv, sent.last[CONF_FRAME_SERVICE], 8), 0);
+}
+END_TEST
+
+/* A request in the same batch as a stroke frame behind it: the stroke's step sends its frames
+ * first, then the answer (the report is no longer built in the receive path). */
+START_TEST(test_service_after_step)
+{
+	uint8_t counter = 0;
+	unsigned int i;
+
+	service_req(4, 0x33);
+	ck_assert_uint_eq(sent.n_order, 0);
+	ck_assert_int_eq(stroke_f(40.0, &counter, T0_US + 7), RUNNER_RX_STROKE);
+	ck_assert_uint_eq(sent.n_order, 0);
+	ck_assert_int_eq(runner_step(&run, T0_US + 7, CTL_BUS_OK, RUNNER_CAUSE_STROKE), 0);
+	ck_assert_uint_ge(sent.n_order, 2);
+	ck_assert_uint_eq(sent.n[CONF_FRAME_COMMAND], 1); /* the first step's command */
+	ck_assert_uint_eq(sent.order[0], CONF_FRAME_COMMAND);
+	for (i = 0; i + 1 < sent.n_order; i++)
+		ck_assert_uint_ne(sent.order[i], CONF_FRAME_SERVICE);
+	ck_assert_uint_eq(sent.order[sent.n_order - 1], CONF_FRAME_SERVICE);
+	ck_assert_uint_eq(sent.last[CONF_FRAME_SERVICE][1], 0x33); /* its seq */
+	runner_answer_pending(&run, T0_US + 7);
+	ck_assert_uint_eq(sent.n[CONF_FRAME_SERVICE], 1);
 }
 END_TEST
 
@@ -364,6 +406,7 @@ static Suite *runner_suite(void)
 			    (int)(sizeof(deadline_slack) / sizeof(deadline_slack[0])));
 	tcase_add_test(tc, test_tx_drops);
 	tcase_add_test(tc, test_service);
+	tcase_add_test(tc, test_service_after_step);
 	tcase_add_test(tc, test_counters_restart);
 	tcase_add_test(tc, test_conf_key);
 	suite_add_tcase(s, tc);
