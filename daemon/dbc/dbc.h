@@ -265,4 +265,19 @@ int dbc_encode_signal(const struct dbc_signal *sig, double phys, uint8_t *data, 
 /* Writes raw bits (two's complement or IEEE pattern) as they are. 0 or -ERANGE. */
 int dbc_encode_raw(const struct dbc_signal *sig, uint64_t raw, uint8_t *data, size_t len);
 
+/*
+ * A whole frame encoded in place, for a transmitter that writes many signals of one frame:
+ * the payload (len bytes at bytes + DBC_FRAME_MARGIN) with the margins the codec's 64-bit
+ * windows need on both sides, cleared once per frame with dbc_frame_clear(), where
+ * dbc_encode_signal() pads a copy of the payload for every signal. dbc_frame_put() and
+ * dbc_frame_put_raw() return what dbc_encode_signal() and dbc_encode_raw() return.
+ */
+#define DBC_FRAME_MARGIN 8
+struct dbc_frame {
+	uint8_t bytes[DBC_FRAME_MARGIN + DBC_MAX_FRAME_BYTES + DBC_FRAME_MARGIN];
+};
+void dbc_frame_clear(struct dbc_frame *f, size_t len);
+int dbc_frame_put(struct dbc_frame *f, size_t len, const struct dbc_signal *sig, double phys);
+int dbc_frame_put_raw(struct dbc_frame *f, size_t len, const struct dbc_signal *sig, uint64_t raw);
+
 #endif /* SUSPD_DBC_H */

@@ -12,9 +12,10 @@
 #include <math.h>
 #include <string.h>
 
-/* The payload sits at PAD in an 8 + 64 + 8 byte buffer. */
-#define DBC_PAD 8
+/* The payload sits at PAD in an 8 + 64 + 8 byte buffer (struct dbc_frame has this layout). */
+#define DBC_PAD DBC_FRAME_MARGIN
 #define DBC_BUF (DBC_PAD + DBC_MAX_FRAME_BYTES + 8)
+_Static_assert(sizeof(struct dbc_frame) == DBC_BUF, "struct dbc_frame is the codec's buffer");
 
 static inline uint64_t dbc_load_le64(const uint8_t *p)
 {
@@ -230,17 +231,12 @@ int dbc_decode_frame(const struct dbc_message *msg, const uint8_t *data, size_t 
 	return rc;
 }
 
-int dbc_encode_raw(const struct dbc_signal *sig, uint64_t raw, uint8_t *data, size_t len)
+/* Inserts raw into the signal's bits of a padded buffer (payload at DBC_PAD), in place. */
+static void dbc_insert(const struct dbc_signal *sig, uint64_t raw, uint8_t *buf)
 {
-	uint8_t buf[DBC_BUF];
-	uint8_t *w;
 	uint64_t v = raw & sig->priv_mask, m = sig->priv_mask;
-	size_t n = sig->priv_end_byte;
+	uint8_t *w = buf + sig->priv_word_byte;
 
-	if (n > len || n > DBC_MAX_FRAME_BYTES)
-		return -ERANGE;
-	dbc_pad_copy(buf, data, n);
-	w = buf + sig->priv_word_byte;
 	if (sig->byte_order == DBC_ORDER_INTEL) {
 		uint64_t x = dbc_load_le64(w);
 
@@ -262,7 +258,33 @@ int dbc_encode_raw(const struct dbc_signal *sig, uint64_t raw, uint8_t *data, si
 			w[-1] = (uint8_t)((w[-1] & ~(m >> r)) | (v >> r));
 		}
 	}
+}
+
+int dbc_encode_raw(const struct dbc_signal *sig, uint64_t raw, uint8_t *data, size_t len)
+{
+	uint8_t buf[DBC_BUF];
+	size_t n = sig->priv_end_byte;
+
+	if (n > len || n > DBC_MAX_FRAME_BYTES)
+		return -ERANGE;
+	dbc_pad_copy(buf, data, n);
+	dbc_insert(sig, raw, buf);
 	memcpy(data, buf + DBC_PAD, n);
+	return 0;
+}
+
+void dbc_frame_clear(struct dbc_frame *f, size_t len)
+{
+	if (len > DBC_MAX_FRAME_BYTES)
+		len = DBC_MAX_FRAME_BYTES;
+	memset(f->bytes, 0, DBC_PAD + len + 8);
+}
+
+int dbc_frame_put_raw(struct dbc_frame *f, size_t len, const struct dbc_signal *sig, uint64_t raw)
+{
+	if (sig->priv_end_byte > len || sig->priv_end_byte > DBC_MAX_FRAME_BYTES)
+		return -ERANGE;
+	dbc_insert(sig, raw, f->bytes);
 	return 0;
 }
 
@@ -296,9 +318,10 @@ static uint64_t dbc_to_raw_int(const struct dbc_signal *sig, double x, int *clam
 	return (uint64_t)x;
 }
 
-int dbc_encode_signal(const struct dbc_signal *sig, double phys, uint8_t *data, size_t len)
+/* Physical value to the signal's raw bits: 0, DBC_ENCODE_CLAMPED or -EDOM (NaN). */
+static int dbc_phys_bits(const struct dbc_signal *sig, double phys, uint64_t *ret_bits)
 {
-	int clamped = 0, rc;
+	int clamped = 0;
 	uint64_t bits;
 	double x;
 
@@ -333,6 +356,29 @@ int dbc_encode_signal(const struct dbc_signal *sig, double phys, uint8_t *data, 
 		bits = dbc_to_raw_int(sig, x, &clamped);
 		break;
 	}
-	rc = dbc_encode_raw(sig, bits, data, len);
+	*ret_bits = bits;
+	return clamped;
+}
+
+/* Physical value to bits, then into data[0..len) through a padded copy, or in place into f. */
+static int dbc_put_phys(const struct dbc_signal *sig, double phys, uint8_t *data,
+			struct dbc_frame *f, size_t len)
+{
+	uint64_t bits;
+	int clamped = dbc_phys_bits(sig, phys, &bits), rc;
+
+	if (clamped < 0)
+		return clamped;
+	rc = f ? dbc_frame_put_raw(f, len, sig, bits) : dbc_encode_raw(sig, bits, data, len);
 	return rc < 0 ? rc : clamped;
+}
+
+int dbc_encode_signal(const struct dbc_signal *sig, double phys, uint8_t *data, size_t len)
+{
+	return dbc_put_phys(sig, phys, data, NULL, len);
+}
+
+int dbc_frame_put(struct dbc_frame *f, size_t len, const struct dbc_signal *sig, double phys)
+{
+	return dbc_put_phys(sig, phys, NULL, f, len);
 }

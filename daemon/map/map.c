@@ -650,25 +650,27 @@ int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_
 	return 0;
 }
 
-static void map_put(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+static void map_put(const struct dbc_signal *s, double phys, struct dbc_frame *data, size_t len)
 {
 	if (s)
-		(void)dbc_encode_signal(s, phys, data, len);
+		(void)dbc_frame_put(data, len, s, phys);
 }
 
 /* Counters and bit fields: the low bits of the value (counters wrap). */
-static void map_put_raw(const struct dbc_signal *s, uint64_t v, uint8_t *data, size_t len)
+static void map_put_raw(const struct dbc_signal *s, uint64_t v, struct dbc_frame *data, size_t len)
 {
 	uint64_t mask;
 
 	if (!s)
 		return;
 	mask = s->length_bits >= 64 ? ~0ull : (1ull << s->length_bits) - 1u;
-	(void)dbc_encode_raw(s, v & mask, data, len);
+	(void)dbc_frame_put_raw(data, len, s, v & mask);
 }
 
-/* The frame's header and its payload zeroed, once per frame; NULL when not configured. */
-static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame kind, struct map_tx_frame *f)
+/* The frame's header, and its payload (with the codec's margins) zeroed once per frame; NULL
+ * when the frame is not configured. */
+static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame kind, struct map_tx_frame *f,
+				       struct dbc_frame *p)
 {
 	struct map_tx_msg *tx = &b->tx[kind];
 	const struct dbc_message *m = tx->msg;
@@ -679,15 +681,27 @@ static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame kind, stru
 	f->id = m->id;
 	f->flags = (uint8_t)((m->extended ? MAP_TX_EXTENDED : 0u) | (m->fd ? MAP_TX_FD : 0u));
 	f->len = (uint8_t)m->length;
-	memset(f->data, 0, f->len);
+	dbc_frame_clear(p, f->len);
 	return tx;
+}
+
+/* The E2E counter and CRC when the frame is protected, then the payload into the frame. */
+static int map_tx_end(struct map_tx_msg *tx, struct map_tx_frame *f, struct dbc_frame *p)
+{
+	uint8_t *data = p->bytes + DBC_FRAME_MARGIN;
+
+	if (tx->has_e2e)
+		(void)e2e_p1_protect(&tx->e2e, data, f->len, &tx->counter);
+	memcpy(f->data, data, f->len);
+	return 0;
 }
 
 static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *set,
 		       struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COMMAND, f);
-	uint8_t *data = f->data;
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COMMAND, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
@@ -702,9 +716,7 @@ static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *se
 		map_put(b->out[CONF_OUT_CMD_COMP_HS_R], set[1].comp_hs, data, len);
 		map_put(b->out[CONF_OUT_CMD_REB_R], set[1].rebound, data, len);
 	}
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return 0;
+	return map_tx_end(tx, f, data);
 }
 
 int map_build_command(struct map *b, const struct ctl_output *o, struct map_tx_frame *f)
@@ -723,8 +735,9 @@ int map_build_safe_command(struct map *b, uint8_t mode, struct map_tx_frame *f)
 
 int map_build_status(struct map *b, const struct ctl_output *o, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_STATUS, f);
-	uint8_t *data = f->data;
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_STATUS, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
@@ -738,15 +751,14 @@ int map_build_status(struct map *b, const struct ctl_output *o, struct map_tx_fr
 	map_put_raw(b->out[CONF_OUT_ST_REASON], o->reason, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_FAULT], o->fault, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_ALIVE], tx->alive++, data, len);
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return 0;
+	return map_tx_end(tx, f, data);
 }
 
 int map_build_counters(struct map *b, const struct map_counters *cnt, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COUNTERS, f);
-	uint8_t *data = f->data;
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COUNTERS, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
@@ -757,13 +769,11 @@ int map_build_counters(struct map *b, const struct map_counters *cnt, struct map
 	map_put_raw(b->out[CONF_OUT_CNT_TX_DROPS], cnt->tx_drops, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_MODE_SWITCHES], cnt->mode_switches, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_RX_IGNORED], cnt->rx_ignored, data, len);
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return 0;
+	return map_tx_end(tx, f, data);
 }
 
 /* A figure that is not available: all ones, or the most negative raw value of a signed one. */
-static void map_put_na(const struct dbc_signal *s, uint8_t *data, size_t len)
+static void map_put_na(const struct dbc_signal *s, struct dbc_frame *data, size_t len)
 {
 	if (!s)
 		return;
@@ -773,7 +783,7 @@ static void map_put_na(const struct dbc_signal *s, uint8_t *data, size_t len)
 		map_put_raw(s, ~0ull, data, len);
 }
 
-static void map_put_opt(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+static void map_put_opt(const struct dbc_signal *s, double phys, struct dbc_frame *data, size_t len)
 {
 	if (isfinite(phys))
 		map_put(s, phys, data, len);
@@ -781,7 +791,8 @@ static void map_put_opt(const struct dbc_signal *s, double phys, uint8_t *data, 
 		map_put_na(s, data, len);
 }
 
-static void map_adv_summary(struct map *b, const struct adv_report *r, uint8_t *data, size_t len)
+static void map_adv_summary(struct map *b, const struct adv_report *r, struct dbc_frame *data,
+			    size_t len)
 {
 	static const enum conf_out sag[ADV_AXLES] = { CONF_OUT_ADV_SAG_F_PCT,
 						      CONF_OUT_ADV_SAG_R_PCT };
@@ -807,7 +818,7 @@ static void map_adv_summary(struct map *b, const struct adv_report *r, uint8_t *
 }
 
 static void map_adv_finding(struct map *b, const struct adv_finding *f, unsigned int idx,
-			    uint8_t *data, size_t len)
+			    struct dbc_frame *data, size_t len)
 {
 	map_put_raw(b->out[CONF_OUT_ADV_CODE], f->code, data, len);
 	map_put_raw(b->out[CONF_OUT_ADV_AXLE], f->axle, data, len);
@@ -830,8 +841,8 @@ static double map_adj_display(enum spring_adj_unit u, double v)
 	return NAN;
 }
 
-static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int axle, uint8_t *data,
-			size_t len)
+static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int axle,
+			struct dbc_frame *data, size_t len)
 {
 	bool swap = a->verdict == SAG_VERDICT_SPRING_TOO_SOFT ||
 		    a->verdict == SAG_VERDICT_SPRING_TOO_STIFF;
@@ -848,7 +859,7 @@ static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int 
 }
 
 static void map_adv_diag(struct map *b, const struct adv_report *r, unsigned int axle,
-			 uint8_t *data, size_t len)
+			 struct dbc_frame *data, size_t len)
 {
 	double km = r->distance_km > 0.0 ? r->distance_km : NAN;
 
@@ -863,8 +874,9 @@ static void map_adv_diag(struct map *b, const struct adv_report *r, unsigned int
 int map_build_advice_page(struct map *b, const struct ctl_output *o, const struct adv_report *r,
 			  enum map_adv_page page, unsigned int idx, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_ADVICE, f);
-	uint8_t *data = f->data;
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_ADVICE, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
@@ -899,9 +911,7 @@ int map_build_advice_page(struct map *b, const struct ctl_output *o, const struc
 	     map_mux_selects(b->out[CONF_OUT_ADV_ROAD_CLASS], page)))
 		map_put_raw(b->out[CONF_OUT_ADV_ROAD_CLASS],
 			    o->road_class > 7 ? 15u : o->road_class, data, len);
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return 0;
+	return map_tx_end(tx, f, data);
 out_inval:
 	f->len = 0;
 	return -EINVAL;
@@ -961,10 +971,11 @@ int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv
 int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
 		      unsigned int axle, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_SERVICE, f);
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_SERVICE, f, &pf);
 	bool done = r && code == SAG_RESP_DONE && r->proc_state == SAG_PROC_DONE &&
 		    axle < ADV_AXLES && axle < b->n_axles;
-	uint8_t *data = f->data;
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
@@ -992,7 +1003,5 @@ int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv
 		map_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
 		map_put_na(b->out[CONF_OUT_SVC_HYST], data, len);
 	}
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return 0;
+	return map_tx_end(tx, f, data);
 }

@@ -481,14 +481,35 @@ START_TEST(test_roundtrip_random)
 		ck_assert_int_eq(dbc_encode_raw(s, ref_extract(before, start, len, intel), d, 64),
 				 0);
 		ck_assert_mem_eq(d, before, 64);
+		/* In place on a cleared struct dbc_frame: the bytes of dbc_encode_raw on a zeroed
+		 * payload, and the margins stay zero. */
+		{
+			static const uint8_t zero[DBC_FRAME_MARGIN];
+			struct dbc_frame fr;
+			uint8_t ref[64] = { 0 };
+
+			memset(&fr, 0xa5, sizeof(fr));
+			dbc_frame_clear(&fr, 64);
+			ck_assert_int_eq(dbc_frame_put_raw(&fr, 64, s, raw), 0);
+			ck_assert_int_eq(dbc_encode_raw(s, raw, ref, 64), 0);
+			ck_assert_mem_eq(fr.bytes + DBC_FRAME_MARGIN, ref, 64);
+			ck_assert_mem_eq(fr.bytes, zero, DBC_FRAME_MARGIN);
+			ck_assert_mem_eq(fr.bytes + DBC_FRAME_MARGIN + 64, zero, DBC_FRAME_MARGIN);
+			ck_assert_int_eq(dbc_frame_put_raw(&fr, s->message->length - 1u, s, raw),
+					 s->priv_end_byte > s->message->length - 1u ? -ERANGE : 0);
+		}
 		/* Physical round trip with scaling 1: encode(decode(x)) == x. */
 		if (len <= 52) {
 			uint8_t e[64] = { 0 };
 			struct dbc_value w;
+			struct dbc_frame fr;
 
 			ck_assert_int_eq(dbc_encode_signal(s, v.phys, e, 64), 0);
 			ck_assert_int_eq(dbc_signal_decode(s, e, 64, &w), 0);
 			ck_assert_double_eq(w.phys, v.phys);
+			dbc_frame_clear(&fr, 64);
+			ck_assert_int_eq(dbc_frame_put(&fr, 64, s, v.phys), 0);
+			ck_assert_mem_eq(fr.bytes + DBC_FRAME_MARGIN, e, 64);
 		}
 		dbc_free(db);
 	}
