@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * map: DBC parsing (from the bytes the shell read), binding resolution and checks, and the
- * run-time payload translation over the handles resolved here. Every check reports "file:line: message" with the line of the
- * configuration setting that named the signal.
+ * run-time payload translation over the handles resolved here. Every check reports
+ * "file:line: message" with the line of the configuration setting that named the signal.
  */
 #include "map/map.h"
 

@@ -75,7 +75,6 @@ static void runner_service(struct runner *r, const struct map_svc *svc, uint64_t
 
 void runner_answer_pending(struct runner *r, uint64_t now_us)
 {
-	/* n_svc_pending is read each time: an answer never queues another request */
 	for (unsigned int i = 0; i < r->n_svc_pending; i++)
 		runner_service(r, &r->svc_pending[i], now_us);
 	r->n_svc_pending = 0;

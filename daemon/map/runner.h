@@ -5,10 +5,11 @@
  * frames sent: applying a frame to the core's inputs (map_rx_apply with its checks), when the
  * core steps (a stroke frame at once, the command tick, a deadline the core asks for between
  * ticks), which frames follow a step (the command when due, or after every stroke step when
- * configured; status, counters and advice at their cycles; the answers to the service requests
- * received before the step) and the feed of the advisory. It reads no clock and touches no socket: time is passed in as monotonic µs,
- * frames leave through the caller's send callback, and the caller owns the timers (it arms them
- * at runner_next_tick_us() and runner_deadline_us()). It never allocates and never logs; the
+ * configured; status, counters and advice at their cycles; the answers to the service
+ * requests received before the step) and the feed of the advisory. It reads no clock and
+ * touches no socket: time is passed in as monotonic µs, frames leave through the caller's
+ * send callback, and the caller owns the timers (it arms them at runner_next_tick_us() and
+ * runner_deadline_us()). It never allocates and never logs; the
  * bus state (error frames, interface loss) is the caller's, passed in to each step.
  */
 #ifndef SUSPD_RUNNER_H

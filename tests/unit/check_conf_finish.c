@@ -1,0 +1,88 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Unit tests of map/conf's conf_finish(), the last loading step, without libconfig or a file:
+ * the DBC cycle times go only into the roles whose file did not set cycle_ms (0 keeps the
+ * value), and a core cross-check failure is one error naming the file, the line of the group
+ * the core's field belongs to, and the group. Links only the pure rings.
+ */
+#include "map/conf.h"
+
+#include <check.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static struct conf c;
+static struct conf_errors errs;
+
+static void setup(void)
+{
+	memset(&c, 0, sizeof(c));
+	memset(&errs, 0, sizeof(errs));
+	snprintf(c.file, sizeof(c.file), "x.conf");
+	ctl_params_default(&c.ctl);
+}
+
+START_TEST(test_cycle_times)
+{
+	uint32_t cycle_us[CTL_SIG_COUNT] = { 0 };
+
+	cycle_us[CTL_SIG_STROKE0] = 2000; /* from the DBC, file silent: taken */
+	cycle_us[CTL_SIG_SPEED] = 20000;  /* from the DBC, but the file set cycle_ms: kept */
+	c.in[CTL_SIG_SPEED].cycle_set = true;
+	c.ctl.sig[CTL_SIG_SPEED].cycle_us = 25000;
+	c.ctl.sig[CTL_SIG_TEMP0].cycle_us = 777000; /* the DBC has none (0): kept */
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), 0);
+	ck_assert_uint_eq(errs.count, 0);
+	ck_assert_uint_eq(c.ctl.sig[CTL_SIG_STROKE0].cycle_us, 2000);
+	ck_assert_uint_eq(c.ctl.sig[CTL_SIG_SPEED].cycle_us, 25000);
+	ck_assert_uint_eq(c.ctl.sig[CTL_SIG_TEMP0].cycle_us, 777000);
+}
+END_TEST
+
+START_TEST(test_core_check_names_group)
+{
+	uint32_t cycle_us[CTL_SIG_COUNT] = { 0 };
+	char want[256];
+
+	c.in[CTL_SIG_STROKE0].group_line = 5;
+	c.ctl.sig[CTL_SIG_STROKE0].timeout_us = c.ctl.ftt_us; /* leaves no time to react */
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
+	ck_assert_uint_eq(errs.count, 1);
+	snprintf(want, sizeof(want), "x.conf:5: stroke0 = %u: ", c.ctl.ftt_us);
+	ck_assert_msg(strncmp(errs.text, want, strlen(want)) == 0, "got '%s'", errs.text);
+	ck_assert_ptr_nonnull(strstr(errs.text, " -- see 'inputs.stroke_front' (core parameter "
+						"check; core units: us, mm)\n"));
+}
+END_TEST
+
+START_TEST(test_core_check_unknown_line)
+{
+	uint32_t cycle_us[CTL_SIG_COUNT] = { 0 };
+
+	/* the group was not in the file (a default failed): line 1 */
+	c.ctl.sig[CTL_SIG_STROKE0].timeout_us = c.ctl.ftt_us;
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
+	ck_assert_int_eq(strncmp(errs.text, "x.conf:1: stroke0 = ", 20), 0);
+}
+END_TEST
+
+int main(void)
+{
+	Suite *s = suite_create("conf_finish");
+	TCase *tc = tcase_create("finish");
+	SRunner *sr;
+	int failed;
+
+	tcase_add_checked_fixture(tc, setup, NULL);
+	tcase_add_test(tc, test_cycle_times);
+	tcase_add_test(tc, test_core_check_names_group);
+	tcase_add_test(tc, test_core_check_unknown_line);
+	suite_add_tcase(s, tc);
+	sr = srunner_create(s);
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
