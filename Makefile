@@ -141,7 +141,8 @@ PURE_LINK := $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC)
 # against PURE_LINK, libm and Check only, so the link proves the module needs no shell. A test
 # that needs a data file reads it itself with stdio. The others link every library.
 PURE_TESTS := check_adv check_cond check_ctl check_dbc check_dbc_noalloc check_dbc_pool \
-	check_diag check_e2e check_plaus check_roadclass check_sag check_spring check_statefile
+	check_busstate check_diag check_e2e check_plaus check_roadclass check_sag check_sched \
+	check_spring check_statefile
 
 bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))

@@ -8,6 +8,8 @@
 #include <errno.h>
 #include <string.h>
 
+#include "map/sched.h"
+
 static void runner_schedule_reset(struct runner *r, uint64_t now_us)
 {
 	ctl_inputs_clear(&r->in);
@@ -187,22 +189,12 @@ static void runner_send_periodic(struct runner *r, uint64_t now_us)
 	runner_send_advice(r, now_us);
 }
 
-/* The one-shot deadline only where the core needs to run before the next tick (a timeout or
- * hold ending between ticks). Each step's answer replaces the last: a deadline wanted by an
- * earlier step that this one no longer asks for is dropped (it would only step the core again
- * for nothing). A deadline already past is wanted just after this step, as a timerfd armed in
- * the past fires at once: time only moves forward. */
+/* The deadline only where the core needs to run before the next tick (a timeout or hold ending
+ * between ticks): sched_deadline_us() has the rule. */
 static void runner_want_deadline(struct runner *r, uint64_t now_us)
 {
-	uint64_t t = r->out.next_deadline_us;
-
-	if (!t || t + RUNNER_DEADLINE_SLACK_US >= r->next_tick_us) {
-		r->deadline_us = 0;
-		return;
-	}
-	if (t == r->deadline_us)
-		return;
-	r->deadline_us = t > now_us ? t : now_us + 1;
+	r->deadline_us =
+		sched_deadline_us(r->deadline_us, r->out.next_deadline_us, r->next_tick_us, now_us);
 }
 
 int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runner_cause cause)
@@ -211,8 +203,7 @@ int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runne
 	int e;
 
 	if (cause == RUNNER_CAUSE_TICK) {
-		while (r->next_tick_us <= now_us)
-			r->next_tick_us += r->period_us;
+		r->next_tick_us = sched_next_tick_us(r->next_tick_us, r->period_us, now_us);
 	} else if (cause == RUNNER_CAUSE_DEADLINE) {
 		r->deadline_us = 0;
 	}

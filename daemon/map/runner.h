@@ -6,10 +6,12 @@
  * core steps (a stroke frame at once, the command tick, a deadline the core asks for between
  * ticks), which frames follow a step (the command when due, or after every stroke step when
  * configured; status, counters and advice at their cycles; the answers to the service requests
- * received before the step) and the feed of the advisory. It reads no clock and touches no socket: time is passed in as monotonic µs,
- * frames leave through the caller's send callback, and the caller owns the timers (it arms them
- * at runner_next_tick_us() and runner_deadline_us()). It never allocates and never logs; the
- * bus state (error frames, interface loss) is the caller's, passed in to each step.
+ * received before the step) and the feed of the advisory. It reads no clock and touches no
+ * socket: time is passed in as monotonic µs, frames leave through the caller's send callback,
+ * and the caller owns the timer (it wakes at the earliest of runner_next_tick_us(),
+ * runner_deadline_us() and its own times, map/sched). It never allocates and never logs; the
+ * bus state (error frames, interface loss, map/busstate) is the caller's, passed in to each
+ * step.
  */
 #ifndef SUSPD_RUNNER_H
 #define SUSPD_RUNNER_H
@@ -22,9 +24,6 @@
 #include "core/ctl.h"
 #include "map/map.h"
 #include "map/conf.h"
-
-/* A deadline this close before the next tick waits for the tick. */
-#define RUNNER_DEADLINE_SLACK_US 500u
 
 /*
  * Sends one frame of `kind` (built by map_build_*(), sent as it is) at now_us. Returns 0 when
@@ -142,11 +141,12 @@ int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runne
  */
 void runner_answer_pending(struct runner *r, uint64_t now_us);
 
-/* The next command tick (absolute, monotonic µs). */
+/* The next command tick (absolute, monotonic µs): t0 + k * period_us, t0 the first tick of
+ * runner_init() or runner_restart(). */
 uint64_t runner_next_tick_us(const struct runner *r);
 
-/* The one-shot deadline to arm (absolute monotonic µs, always after the step that asked for
- * it), or 0 when the tick covers it. */
+/* The core's deadline between ticks (absolute monotonic µs, as sched_deadline_us() keeps it
+ * after each step), or 0 when there is none or the tick covers it. */
 uint64_t runner_deadline_us(const struct runner *r);
 
 /* The counters frame's values: the runner's counts plus the mode switches of the saved state.
