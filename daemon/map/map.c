@@ -541,15 +541,14 @@ static void map_e2e(struct map_ctx *x)
 int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
 	     struct conf_errors *errs)
 {
-	static struct map b; /* large; built once per load, copied out on success */
-	struct map_ctx x = { .c = c, .b = &b, .errs = errs };
+	struct map_ctx x = { .c = c, .b = ret, .errs = errs };
 	struct dbc_report rep;
 	unsigned int before = errs->count;
 	int r;
 
-	memset(&b, 0, sizeof(b));
+	memset(ret, 0, sizeof(*ret));
 	memset(&rep, 0, sizeof(rep));
-	r = dbc_parse(dbc_text, dbc_len, NULL, &b.db, &rep);
+	r = dbc_parse(dbc_text, dbc_len, NULL, &ret->db, &rep);
 	if (r < 0) {
 		if (rep.failed)
 			conf_errors_add(errs, "%s:%u:%u: %s", c->dbc_path, rep.error.line,
@@ -565,11 +564,11 @@ int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct 
 	map_outputs(&x);
 	map_e2e(&x);
 	if (errs->count != before) {
-		dbc_free(b.db);
-		b.db = NULL;
+		dbc_free(ret->db);
+		ret->db = NULL;
 		return -EINVAL;
 	}
-	b.n_axles = c->ctl.n_axles;
+	ret->n_axles = c->ctl.n_axles;
 	for (int i = 0; i < c->ctl.n_axles; i++) {
 		const struct ctl_axle_params *a = &c->ctl.axle[i];
 		struct ctl_setting s = a->safe;
@@ -581,9 +580,8 @@ int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct 
 			s.comp_hs = k - s.comp_hs;
 			s.rebound = k - s.rebound;
 		}
-		b.safe[i] = s;
+		ret->safe[i] = s;
 	}
-	*ret = b;
 	return 0;
 }
 

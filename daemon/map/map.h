@@ -81,8 +81,9 @@ struct map {
  * Parses the DBC text (dbc_len bytes; c->dbc_path names it in messages) and resolves every
  * binding of c, which it only reads; ret->in_cycle_us gets the bound inputs' cycle times for
  * conf_finish(). Returns 0 with *ret filled, or -EINVAL (or the -errno of dbc_parse()) with
- * every problem in errs as "file:line: message" (DBC syntax errors name the DBC file). Nothing
- * is left allocated on failure. Release with map_free(). The shell's conf_load_all() is the one
+ * every problem in errs as "file:line: message" (DBC syntax errors name the DBC file). On
+ * failure nothing is left allocated and *ret is only scratch (conf_load_all() builds into its
+ * own and copies out on success). Release with map_free(). No hidden state: reentrant. The shell's conf_load_all() is the one
  * caller that reads the file and runs the whole load sequence.
  */
 int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
