@@ -3,11 +3,11 @@
 #
 # cpu.sh: what the daemon costs. Two parts:
 #  1. On the host, repeatable: build/host/bench/bench_frames --count N (the daemon's per-frame
-#     work in one process: bind_rx_apply, ctl_step on stroke frames and the 10 ms tick,
-#     bind_build_command; see tests/bench/bench_frames.c) under valgrind --tool=callgrind for
+#     work in one process: map_rx_apply, ctl_step on stroke frames and the 10 ms tick,
+#     map_build_command; see tests/bench/bench_frames.c) under valgrind --tool=callgrind for
 #     two N; the difference of the totals over the difference of N is the instruction count per
-#     received frame (set-up cancels out), and the inclusive counts of ctl_step, bind_rx_apply
-#     and bind_build_command over their call counts give the cost per control step, per decode
+#     received frame (set-up cancels out), and the inclusive counts of ctl_step, map_rx_apply
+#     and map_build_command over their call counts give the cost per control step, per decode
 #     and per encode. System calls are not in these counts (the event loop's epoll_wait, recvmsg
 #     and sendmsg cost about 41 us each inside User-Mode Linux, far more than the code).
 #  2. Inside one User-Mode Linux guest, the real daemon with the shipped configuration
@@ -83,11 +83,11 @@ steps = c2["steps"] - c1["steps"]
 cmds = c2["commands"] - c1["commands"]
 print(f"instructions per received frame (whole pipeline, incl. its share of steps and "
       f"encodes): {d('TOTAL') / frames:.0f}")
-print(f"  per bind_rx_apply (decode + E2E check): {d('bind_rx_apply') / frames:.0f}")
+print(f"  per map_rx_apply (decode + E2E check): {d('map_rx_apply') / frames:.0f}")
 print(f"  per ctl_step (control step, {steps / frames:.2f} steps per frame): "
       f"{d('ctl_step') / steps:.0f}")
-print(f"  per bind_build_command (encode + E2E, {cmds} commands): "
-      f"{d('bind_build_command') / cmds:.0f}")
+print(f"  per map_build_command (encode + E2E, {cmds} commands): "
+      f"{d('map_build_command') / cmds:.0f}")
 print(f"  (differences of two callgrind runs of {n1} and {n2} frames; set-up cancels out)")
 PY
 else
