@@ -138,7 +138,14 @@ LIB_SIM := $(B)/lib/libsuspd_sim.a
 # Link order: users before what they use.
 LIBS_ALL := $(LIB_TOOLS) $(LIB_SIM) $(LIB_SHELL) $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC) \
 	$(LIB_UTIL)
-PURE_LIBS := $(LIB_DBC) $(LIB_CORE) $(LIB_ADV) $(LIB_UTIL)
+PURE_LIBS := $(LIB_UTIL) $(LIB_DBC) $(LIB_CORE) $(LIB_ADV) $(LIB_MAP)
+# The pure rings in link order, for the tests that must link nothing else.
+PURE_LINK := $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC) $(LIB_UTIL)
+# Unit tests of the pure rings: compiled without the I/O libraries' include paths and linked
+# against PURE_LINK, libm and Check only, so the link proves the module needs no shell. A test
+# that needs a data file reads it itself with stdio. The others link every library.
+PURE_TESTS := check_adv check_busstate check_conf_finish check_dbc check_dbc_noalloc \
+	check_dbc_pool check_diag check_sag check_sched check_spring check_strbuf
 
 bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
@@ -205,18 +212,27 @@ $(B)/tests/check_sim_%: $(B)/obj/sim/tests/check_sim_%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
 
+# A pure-ring test ($(1)) is compiled without the I/O libraries' include paths and linked with
+# the libraries $(2) alone, Check and libm: the link proves the module needs nothing above them.
+define make_pure_test
+$(B)/obj/tests/unit/$(1).o: tests/unit/$(1).c
+	@mkdir -p $$(@D)
+	$$(call msg,CC,$$<)$$(CC) $$(PURE_CFLAGS) $$(CHECK_CFLAGS) -c -o $$@ $$<
+
+$(B)/tests/$(1): $(B)/obj/tests/unit/$(1).o $(2)
+	@mkdir -p $$(@D)
+	$$(call msg,LD,$$@)$$(CC) $$(ALL_LDFLAGS) -pthread -o $$@ $$< $(2) $$(CHECK_LIBS) -lm
+endef
+$(foreach t,$(PURE_TESTS),$(eval $(call make_pure_test,$(t),$(PURE_LINK))))
+# The unit test of a control-core module (tests/unit/check_<module>.c for daemon/core/<module>.c)
+# links the core library and the util ring below it alone.
+CORE_TESTS := $(filter $(patsubst daemon/core/%.c,check_%,$(CORE_SRCS)), \
+	$(basename $(notdir $(UNIT_SRCS))))
+$(foreach t,$(CORE_TESTS),$(eval $(call make_pure_test,$(t),$(LIB_CORE) $(LIB_UTIL))))
+
 $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
 	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) $(CHECK_LIBS) -lm
-
-# The unit test of a control-core module (tests/unit/check_<module>.c for daemon/core/<module>.c)
-# links the core library and the util ring below it alone, with Check: the link proves the core
-# needs no ring above it.
-CORE_UNIT_PROGS := $(filter $(patsubst daemon/core/%.c,$(B)/tests/check_%,$(CORE_SRCS)), \
-	$(UNIT_PROGS))
-$(CORE_UNIT_PROGS): $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIB_CORE) $(LIB_UTIL)
-	@mkdir -p $(@D)
-	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIB_CORE) $(LIB_UTIL) $(CHECK_LIBS) -lm
 
 $(B)/bench/tools/%: $(B)/obj/tests/bench/tools/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)

@@ -1,70 +1,22 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * map: DBC file loading, binding resolution and checks, and the run-time payload translation
- * over the handles resolved here. Every check reports "file:line: message" with the line of the
- * configuration setting that named the signal.
+ * map: DBC parsing (from the bytes the shell read), binding resolution and checks, and the
+ * run-time payload translation over the handles resolved here. Every check reports
+ * "file:line: message" with the line of the configuration setting that named the signal.
  */
 #include "map/map.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#define MAP_DBC_MAX_BYTES (16u * 1024u * 1024u)
 
 struct map_ctx {
-	struct conf *c;
+	const struct conf *c;
 	struct map *b;
 	struct conf_errors *errs;
 };
-
-static int map_read_file(const char *path, char **ret_buf, size_t *ret_len)
-{
-	struct stat st;
-	char *buf;
-	size_t off = 0;
-	int fd, r = 0;
-
-	fd = open(path, O_RDONLY | O_CLOEXEC);
-	if (fd < 0)
-		return -errno;
-	if (fstat(fd, &st) < 0) {
-		r = -errno;
-		goto out_close;
-	}
-	if (st.st_size < 0 || (uint64_t)st.st_size > MAP_DBC_MAX_BYTES) {
-		r = -EFBIG;
-		goto out_close;
-	}
-	buf = malloc((size_t)st.st_size + 1);
-	if (!buf) {
-		r = -ENOMEM;
-		goto out_close;
-	}
-	while (off < (size_t)st.st_size) {
-		ssize_t n = read(fd, buf + off, (size_t)st.st_size - off);
-
-		if (n < 0 && errno == EINTR)
-			continue;
-		if (n <= 0) {
-			r = n < 0 ? -errno : -EIO;
-			free(buf);
-			goto out_close;
-		}
-		off += (size_t)n;
-	}
-	buf[off] = '\0';
-	*ret_buf = buf;
-	*ret_len = off;
-out_close:
-	close(fd);
-	return r;
-}
 
 static bool map_sent_by(const struct dbc_message *m, const char *node)
 {
@@ -205,6 +157,30 @@ out_room:
 	return rm;
 }
 
+/* Where each role's samples go in struct ctl_inputs, and what its aux flag means: the one
+ * table of the receive path, copied into each bound signal at load. */
+#define MAP_IN(arr, n, capacity, fl)                                                               \
+	{                                                                                          \
+		.samples_off = offsetof(struct ctl_inputs, arr),                                   \
+		.count_off = offsetof(struct ctl_inputs, n), .cap = capacity, .flag = fl           \
+	}
+static const struct {
+	uint16_t samples_off, count_off;
+	uint8_t cap, flag;
+} map_in_slots[CTL_SIG_COUNT] = {
+	[CTL_SIG_STROKE0] = MAP_IN(stroke[0], n_stroke[0], CTL_IN_MAX_STROKE, CTL_SAMPLE_INVALID),
+	[CTL_SIG_STROKE1] = MAP_IN(stroke[1], n_stroke[1], CTL_IN_MAX_STROKE, CTL_SAMPLE_INVALID),
+	[CTL_SIG_SPEED] = MAP_IN(speed, n_speed, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_BRAKE] = MAP_IN(brake, n_brake, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_ACCEL0] = MAP_IN(accel[0], n_accel[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_ACCEL1] = MAP_IN(accel[1], n_accel[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_TEMP0] = MAP_IN(temp[0], n_temp[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_TEMP1] = MAP_IN(temp[1], n_temp[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+	[CTL_SIG_DAMPER0] = MAP_IN(damper[0], n_damper[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_FAULT),
+	[CTL_SIG_DAMPER1] = MAP_IN(damper[1], n_damper[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_FAULT),
+	[CTL_SIG_MODE_REQ] = MAP_IN(mode_req, n_mode_req, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
+};
+
 static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t role, uint8_t kind,
 		       const struct dbc_signal *aux, const struct conf_binding *bd,
 		       const char *path)
@@ -213,8 +189,15 @@ static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t ro
 
 	if (!rm)
 		return;
-	rm->sig[rm->n_sig++] =
+	rm->sig[rm->n_sig] =
 		(struct map_rx_sig){ .sig = s, .role = role, .kind = kind, .aux = aux };
+	if (kind == MAP_RX_VALUE) {
+		rm->sig[rm->n_sig].samples_off = map_in_slots[role].samples_off;
+		rm->sig[rm->n_sig].count_off = map_in_slots[role].count_off;
+		rm->sig[rm->n_sig].cap = map_in_slots[role].cap;
+		rm->sig[rm->n_sig].flag = map_in_slots[role].flag;
+	}
+	rm->n_sig++;
 	if (kind == MAP_RX_VALUE && (role == CTL_SIG_STROKE0 || role == CTL_SIG_STROKE1))
 		rm->has_stroke = true;
 	if (s->message->fd)
@@ -223,11 +206,11 @@ static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t ro
 
 static void map_inputs(struct map_ctx *x)
 {
-	struct conf *c = x->c;
+	const struct conf *c = x->c;
 
 	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++) {
 		const struct conf_input *ci = &c->in[i];
-		struct ctl_signal_params *sp = &c->ctl.sig[i];
+		const struct ctl_signal_params *sp = &c->ctl.sig[i];
 		const struct dbc_signal *s, *aux = NULL;
 		char path[80], apath[80];
 
@@ -267,8 +250,7 @@ static void map_inputs(struct map_ctx *x)
 					  "the configured min..max")) {
 			continue;
 		}
-		if (!ci->cycle_set && s->message->cycle_time_ms)
-			sp->cycle_us = s->message->cycle_time_ms * 1000u;
+		x->b->in_cycle_us[i] = s->message->cycle_time_ms * 1000u;
 		map_add_rx(x, s, (uint8_t)i, MAP_RX_VALUE, aux, &ci->signal, path);
 	}
 	if (c->svc_req_cmd.name[0]) {
@@ -556,86 +538,17 @@ static void map_e2e(struct map_ctx *x)
 	}
 }
 
-/* Where the core's field names live in the file, for the line of a cross-check error. */
-static const struct {
-	const char *prefix;
-	const char *path;
-} map_ctl_paths[] = {
-	{ "stroke0", "inputs.stroke_front" },
-	{ "stroke1", "inputs.stroke_rear" },
-	{ "speed_map", "speed_map" },
-	{ "speed", "inputs.speed" },
-	{ "brake", "inputs.brake" },
-	{ "accel0", "inputs.accel_front" },
-	{ "accel1", "inputs.accel_rear" },
-	{ "accel_cutoff", "conditioning" },
-	{ "temp0", "inputs.temp_front" },
-	{ "temp1", "inputs.temp_rear" },
-	{ "temp_", "temperature" },
-	{ "damper0", "inputs.damper_front" },
-	{ "damper1", "inputs.damper_rear" },
-	{ "mode_req", "inputs.mode_request" },
-	{ "axle", "vehicle" },
-	{ "n_axles", "vehicle" },
-	{ "modes", "modes" },
-	{ "n_modes", "modes" },
-	{ "default_mode", "mode" },
-	{ "auto_base", "mode" },
-	{ "overlays", "mode" },
-	{ "ftt", "failsafe" },
-	{ "reaction", "failsafe" },
-	{ "recover", "failsafe" },
-	{ "cmd_period", "failsafe" },
-	{ "moving", "failsafe" },
-	{ "deriv", "conditioning" },
-	{ "body_hp", "conditioning" },
-	{ "quant", "conditioning" },
-	{ "bo_", "bottom_out" },
-	{ "ad_", "anti_dive" },
-	{ "to_", "top_out" },
-	{ "rough", "roughness" },
-	{ "sm_", "speed_map" },
-	{ "n_speed", "speed_map" },
-};
-
-static void map_ctl_check(struct map_ctx *x)
+int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
+	     struct conf_errors *errs)
 {
-	char msg[256];
-	const char *path = NULL;
-
-	if (ctl_params_check(&x->c->ctl, msg, sizeof(msg)) == 0)
-		return;
-	for (size_t i = 0; i < sizeof(map_ctl_paths) / sizeof(map_ctl_paths[0]); i++) {
-		if (strncmp(msg, map_ctl_paths[i].prefix, strlen(map_ctl_paths[i].prefix)) == 0) {
-			path = map_ctl_paths[i].path;
-			break;
-		}
-	}
-	conf_errors_add(x->errs, "%s:%u: %s%s%s%s(core parameter check; core units: us, mm)",
-			x->c->file, path ? conf_line_of(x->c, path) : 1u, msg,
-			path ? " -- see '" : " ", path ? path : "", path ? "' " : "");
-}
-
-int map_load(struct conf *c, struct map *ret, struct conf_errors *errs)
-{
-	static struct map b; /* large; built once per load, copied out on success */
-	struct map_ctx x = { .c = c, .b = &b, .errs = errs };
+	struct map_ctx x = { .c = c, .b = ret, .errs = errs };
 	struct dbc_report rep;
 	unsigned int before = errs->count;
-	char *text = NULL;
-	size_t len = 0;
 	int r;
 
-	memset(&b, 0, sizeof(b));
-	r = map_read_file(c->dbc_path, &text, &len);
-	if (r < 0) {
-		conf_errors_add(errs, "%s:%u: cannot read the DBC file %s: %s", c->file,
-				c->dbc_line, c->dbc_path, strerror(-r));
-		return r;
-	}
+	memset(ret, 0, sizeof(*ret));
 	memset(&rep, 0, sizeof(rep));
-	r = dbc_parse(text, len, NULL, &b.db, &rep);
-	free(text);
+	r = dbc_parse(dbc_text, dbc_len, NULL, &ret->db, &rep);
 	if (r < 0) {
 		if (rep.failed)
 			conf_errors_add(errs, "%s:%u:%u: %s", c->dbc_path, rep.error.line,
@@ -650,14 +563,12 @@ int map_load(struct conf *c, struct map *ret, struct conf_errors *errs)
 	map_inputs(&x);
 	map_outputs(&x);
 	map_e2e(&x);
-	if (errs->count == before)
-		map_ctl_check(&x);
 	if (errs->count != before) {
-		dbc_free(b.db);
-		b.db = NULL;
+		dbc_free(ret->db);
+		ret->db = NULL;
 		return -EINVAL;
 	}
-	b.n_axles = c->ctl.n_axles;
+	ret->n_axles = c->ctl.n_axles;
 	for (int i = 0; i < c->ctl.n_axles; i++) {
 		const struct ctl_axle_params *a = &c->ctl.axle[i];
 		struct ctl_setting s = a->safe;
@@ -669,9 +580,8 @@ int map_load(struct conf *c, struct map *ret, struct conf_errors *errs)
 			s.comp_hs = k - s.comp_hs;
 			s.rebound = k - s.rebound;
 		}
-		b.safe[i] = s;
+		ret->safe[i] = s;
 	}
-	*ret = b;
 	return 0;
 }
 
@@ -691,49 +601,11 @@ struct map_rx_msg *map_rx_find(struct map *b, uint32_t id, bool extended)
 	return NULL;
 }
 
-static bool map_push(struct ctl_sample *arr, uint8_t *n, unsigned int cap,
-		     const struct ctl_sample *s)
-{
-	if (*n >= cap)
-		return false;
-	arr[(*n)++] = *s;
-	return true;
-}
-
-static bool map_push_role(struct ctl_inputs *in, unsigned int role, const struct ctl_sample *s)
-{
-	switch (role) {
-	case CTL_SIG_STROKE0:
-	case CTL_SIG_STROKE1:
-		return map_push(in->stroke[role - CTL_SIG_STROKE0],
-				&in->n_stroke[role - CTL_SIG_STROKE0], CTL_IN_MAX_STROKE, s);
-	case CTL_SIG_SPEED:
-		return map_push(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_BRAKE:
-		return map_push(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_ACCEL0:
-	case CTL_SIG_ACCEL1:
-		return map_push(in->accel[role - CTL_SIG_ACCEL0],
-				&in->n_accel[role - CTL_SIG_ACCEL0], CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_TEMP0:
-	case CTL_SIG_TEMP1:
-		return map_push(in->temp[role - CTL_SIG_TEMP0], &in->n_temp[role - CTL_SIG_TEMP0],
-				CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_DAMPER0:
-	case CTL_SIG_DAMPER1:
-		return map_push(in->damper[role - CTL_SIG_DAMPER0],
-				&in->n_damper[role - CTL_SIG_DAMPER0], CTL_IN_MAX_OTHER, s);
-	case CTL_SIG_MODE_REQ:
-		return map_push(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, s);
-	default:
-		return false;
-	}
-}
-
 int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
 		 struct ctl_inputs *in, struct map_svc *svc, uint32_t *ret_overflow)
 {
 	uint8_t e2e = E2E_STATUS_NONE;
+	uint8_t *n;
 
 	if (len != rm->msg->length)
 		return -EMSGSIZE;
@@ -764,52 +636,75 @@ int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_
 			struct dbc_value f;
 
 			if (dbc_signal_decode(bs->aux, data, len, &f) == 0 && f.raw.u != 0)
-				smp.flags =
-					bs->role == CTL_SIG_DAMPER0 || bs->role == CTL_SIG_DAMPER1
-						? CTL_SAMPLE_FAULT
-						: CTL_SAMPLE_INVALID;
+				smp.flags = bs->flag;
 		}
-		if (!map_push_role(in, bs->role, &smp))
+		n = (uint8_t *)in + bs->count_off;
+		if (*n >= bs->cap) {
 			(*ret_overflow)++;
+			continue;
+		}
+		((struct ctl_sample *)(void *)((char *)in + bs->samples_off))[(*n)++] = smp;
 	}
 	return 0;
 }
 
-static void map_put(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+static void map_put(const struct dbc_signal *s, double phys, struct dbc_frame *data, size_t len)
 {
 	if (s)
-		(void)dbc_encode_signal(s, phys, data, len);
+		(void)dbc_frame_put(data, len, s, phys);
 }
 
 /* Counters and bit fields: the low bits of the value (counters wrap). */
-static void map_put_raw(const struct dbc_signal *s, uint64_t v, uint8_t *data, size_t len)
+static void map_put_raw(const struct dbc_signal *s, uint64_t v, struct dbc_frame *data, size_t len)
 {
 	uint64_t mask;
 
 	if (!s)
 		return;
 	mask = s->length_bits >= 64 ? ~0ull : (1ull << s->length_bits) - 1u;
-	(void)dbc_encode_raw(s, v & mask, data, len);
+	(void)dbc_frame_put_raw(data, len, s, v & mask);
 }
 
-static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame f, uint8_t *data)
+/* The frame's header, and its payload (with the codec's margins) zeroed once per frame; NULL
+ * when the frame is not configured. */
+static struct map_tx_msg *map_tx_begin(struct map *b, enum conf_frame kind, struct map_tx_frame *f,
+				       struct dbc_frame *p)
 {
-	struct map_tx_msg *tx = &b->tx[f];
+	struct map_tx_msg *tx = &b->tx[kind];
+	const struct dbc_message *m = tx->msg;
 
-	if (!tx->msg)
+	f->len = 0;
+	if (!m)
 		return NULL;
-	memset(data, 0, tx->msg->length);
+	f->id = m->id;
+	f->flags = (uint8_t)((m->extended ? MAP_TX_EXTENDED : 0u) | (m->fd ? MAP_TX_FD : 0u));
+	f->len = (uint8_t)m->length;
+	dbc_frame_clear(p, f->len);
 	return tx;
 }
 
-static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *set, uint8_t *data)
+/* The E2E counter and CRC when the frame is protected, then the payload into the frame. */
+static int map_tx_end(struct map_tx_msg *tx, struct map_tx_frame *f, struct dbc_frame *p)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COMMAND, data);
+	uint8_t *data = p->bytes + DBC_FRAME_MARGIN;
+
+	if (tx->has_e2e)
+		(void)e2e_p1_protect(&tx->e2e, data, f->len, &tx->counter);
+	memcpy(f->data, data, f->len);
+	return 0;
+}
+
+static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *set,
+		       struct map_tx_frame *f)
+{
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COMMAND, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_CMD_MODE], mode, data, len);
 	map_put(b->out[CONF_OUT_CMD_COMP_LS_F], set[0].comp_ls, data, len);
 	map_put(b->out[CONF_OUT_CMD_COMP_HS_F], set[0].comp_hs, data, len);
@@ -819,33 +714,33 @@ static int map_command(struct map *b, uint8_t mode, const struct ctl_setting *se
 		map_put(b->out[CONF_OUT_CMD_COMP_HS_R], set[1].comp_hs, data, len);
 		map_put(b->out[CONF_OUT_CMD_REB_R], set[1].rebound, data, len);
 	}
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return map_tx_end(tx, f, data);
 }
 
-int map_build_command(struct map *b, const struct ctl_output *o, uint8_t *data)
+int map_build_command(struct map *b, const struct ctl_output *o, struct map_tx_frame *f)
 {
 	struct ctl_setting set[CTL_MAX_AXLES];
 
 	for (int i = 0; i < CTL_MAX_AXLES; i++)
 		set[i] = o->axle[i].cmd;
-	return map_command(b, o->mode_sel, set, data);
+	return map_command(b, o->mode_sel, set, f);
 }
 
-int map_build_safe_command(struct map *b, uint8_t mode, uint8_t *data)
+int map_build_safe_command(struct map *b, uint8_t mode, struct map_tx_frame *f)
 {
-	return map_command(b, mode, b->safe, data);
+	return map_command(b, mode, b->safe, f);
 }
 
-int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data)
+int map_build_status(struct map *b, const struct ctl_output *o, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_STATUS, data);
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_STATUS, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_ST_MODE], o->mode, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_MODE_SEL], o->mode_sel, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_FS_STATE], o->fs_state, data, len);
@@ -854,31 +749,29 @@ int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data)
 	map_put_raw(b->out[CONF_OUT_ST_REASON], o->reason, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_FAULT], o->fault, data, len);
 	map_put_raw(b->out[CONF_OUT_ST_ALIVE], tx->alive++, data, len);
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return map_tx_end(tx, f, data);
 }
 
-int map_build_counters(struct map *b, const struct map_counters *cnt, uint8_t *data)
+int map_build_counters(struct map *b, const struct map_counters *cnt, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COUNTERS, data);
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_COUNTERS, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_CNT_RX_FRAMES], cnt->rx_frames, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_RX_DROPS], cnt->rx_drops, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_TX_DROPS], cnt->tx_drops, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_MODE_SWITCHES], cnt->mode_switches, data, len);
 	map_put_raw(b->out[CONF_OUT_CNT_RX_IGNORED], cnt->rx_ignored, data, len);
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return map_tx_end(tx, f, data);
 }
 
 /* A figure that is not available: all ones, or the most negative raw value of a signed one. */
-static void map_put_na(const struct dbc_signal *s, uint8_t *data, size_t len)
+static void map_put_na(const struct dbc_signal *s, struct dbc_frame *data, size_t len)
 {
 	if (!s)
 		return;
@@ -888,7 +781,7 @@ static void map_put_na(const struct dbc_signal *s, uint8_t *data, size_t len)
 		map_put_raw(s, ~0ull, data, len);
 }
 
-static void map_put_opt(const struct dbc_signal *s, double phys, uint8_t *data, size_t len)
+static void map_put_opt(const struct dbc_signal *s, double phys, struct dbc_frame *data, size_t len)
 {
 	if (isfinite(phys))
 		map_put(s, phys, data, len);
@@ -896,7 +789,8 @@ static void map_put_opt(const struct dbc_signal *s, double phys, uint8_t *data, 
 		map_put_na(s, data, len);
 }
 
-static void map_adv_summary(struct map *b, const struct adv_report *r, uint8_t *data, size_t len)
+static void map_adv_summary(struct map *b, const struct adv_report *r, struct dbc_frame *data,
+			    size_t len)
 {
 	static const enum conf_out sag[ADV_AXLES] = { CONF_OUT_ADV_SAG_F_PCT,
 						      CONF_OUT_ADV_SAG_R_PCT };
@@ -922,7 +816,7 @@ static void map_adv_summary(struct map *b, const struct adv_report *r, uint8_t *
 }
 
 static void map_adv_finding(struct map *b, const struct adv_finding *f, unsigned int idx,
-			    uint8_t *data, size_t len)
+			    struct dbc_frame *data, size_t len)
 {
 	map_put_raw(b->out[CONF_OUT_ADV_CODE], f->code, data, len);
 	map_put_raw(b->out[CONF_OUT_ADV_AXLE], f->axle, data, len);
@@ -945,8 +839,8 @@ static double map_adj_display(enum spring_adj_unit u, double v)
 	return NAN;
 }
 
-static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int axle, uint8_t *data,
-			size_t len)
+static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int axle,
+			struct dbc_frame *data, size_t len)
 {
 	bool swap = a->verdict == SAG_VERDICT_SPRING_TOO_SOFT ||
 		    a->verdict == SAG_VERDICT_SPRING_TOO_STIFF;
@@ -963,7 +857,7 @@ static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int 
 }
 
 static void map_adv_diag(struct map *b, const struct adv_report *r, unsigned int axle,
-			 uint8_t *data, size_t len)
+			 struct dbc_frame *data, size_t len)
 {
 	double km = r->distance_km > 0.0 ? r->distance_km : NAN;
 
@@ -976,35 +870,37 @@ static void map_adv_diag(struct map *b, const struct adv_report *r, unsigned int
 }
 
 int map_build_advice_page(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-			  enum map_adv_page page, unsigned int idx, uint8_t *data)
+			  enum map_adv_page page, unsigned int idx, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_ADVICE, data);
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_ADVICE, f, &pf);
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	switch (page) {
 	case MAP_ADV_SUMMARY:
 		map_adv_summary(b, r, data, len);
 		break;
 	case MAP_ADV_FINDING:
 		if (!r || idx >= r->n_findings)
-			return -EINVAL;
+			goto out_inval;
 		map_adv_finding(b, &r->findings[idx], idx, data, len);
 		break;
 	case MAP_ADV_SAG:
 		if (!r || idx >= ADV_AXLES || !r->have_advice[idx])
-			return -EINVAL;
+			goto out_inval;
 		map_adv_sag(b, &r->advice[idx], idx, data, len);
 		break;
 	case MAP_ADV_DIAG:
 		if (!r || idx >= ADV_AXLES || idx >= b->n_axles)
-			return -EINVAL;
+			goto out_inval;
 		map_adv_diag(b, r, idx, data, len);
 		break;
 	default:
-		return -EINVAL;
+		goto out_inval;
 	}
 	map_put_raw(b->out[CONF_OUT_ADV_PAGE], page, data, len);
 	/* the road class rides on the summary page, or on every page when not multiplexed */
@@ -1013,9 +909,10 @@ int map_build_advice_page(struct map *b, const struct ctl_output *o, const struc
 	     map_mux_selects(b->out[CONF_OUT_ADV_ROAD_CLASS], page)))
 		map_put_raw(b->out[CONF_OUT_ADV_ROAD_CLASS],
 			    o->road_class > 7 ? 15u : o->road_class, data, len);
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return map_tx_end(tx, f, data);
+out_inval:
+	f->len = 0;
+	return -EINVAL;
 }
 
 /* A walk over the advice cycle's slots: the summary, then per page its items, each page only
@@ -1056,7 +953,7 @@ static void map_adv_walk(struct map_adv_walk *w, const struct map *b, const stru
 }
 
 int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-		     uint8_t *data)
+		     struct map_tx_frame *f)
 {
 	struct map_adv_walk w = { .k = 0 };
 
@@ -1066,20 +963,22 @@ int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv
 	w.k = b->adv_next % w.n;
 	map_adv_walk(&w, b, r);
 	b->adv_next = w.k + 1;
-	return map_build_advice_page(b, o, r, w.page, w.idx, data);
+	return map_build_advice_page(b, o, r, w.page, w.idx, f);
 }
 
 int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
-		      unsigned int axle, uint8_t *data)
+		      unsigned int axle, struct map_tx_frame *f)
 {
-	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_SERVICE, data);
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = map_tx_begin(b, CONF_FRAME_SERVICE, f, &pf);
 	bool done = r && code == SAG_RESP_DONE && r->proc_state == SAG_PROC_DONE &&
 		    axle < ADV_AXLES && axle < b->n_axles;
+	struct dbc_frame *data = &pf;
 	size_t len;
 
 	if (!tx)
 		return -ENOENT;
-	len = tx->msg->length;
+	len = f->len;
 	map_put_raw(b->out[CONF_OUT_SVC_CODE], code, data, len);
 	map_put_raw(b->out[CONF_OUT_SVC_SEQ], seq, data, len);
 	map_put_raw(b->out[CONF_OUT_SVC_AXLE], done ? axle : 3u, data, len);
@@ -1102,7 +1001,5 @@ int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv
 		map_put_na(b->out[CONF_OUT_SVC_VERDICT], data, len);
 		map_put_na(b->out[CONF_OUT_SVC_HYST], data, len);
 	}
-	if (tx->has_e2e)
-		(void)e2e_p1_protect(&tx->e2e, data, len, &tx->counter);
-	return (int)len;
+	return map_tx_end(tx, f, data);
 }

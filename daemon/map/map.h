@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * map: the configuration's "MESSAGE.SIGNAL" names resolved against the DBC, once, at load
- * time. Owns reading and parsing the DBC file, the binding checks (the signal exists, its
- * direction matches our node, it fits its message, its scaling can express the configured
- * range), the E2E set-up of bound messages, the DBC cycle times copied into the core
- * parameters, the core's cross-field check, and at run time the translation of a received
- * payload into ctl_inputs samples and of ctl_output into payloads. It does no socket I/O, never
- * looks a name up after map_load() and never allocates after it.
+ * time. Owns parsing the DBC text (the shell reads the file), the binding checks (the signal
+ * exists, its direction matches our node, it fits its message, its scaling can express the
+ * configured range), the E2E set-up of bound messages, the DBC cycle times of the bound inputs
+ * (for conf_finish(), which puts them into the core parameters), and at run time the
+ * translation of a received payload into ctl_inputs samples and of ctl_output into payloads.
+ * Pure: no I/O, it never edits the configuration, never looks a name up after map_load() and
+ * never allocates after it.
  */
 #ifndef SUSPD_MAP_H
 #define SUSPD_MAP_H
@@ -35,6 +36,10 @@ struct map_rx_sig {
 	const struct dbc_signal *sig;
 	uint8_t role;		      /* enum ctl_sig */
 	uint8_t kind;		      /* enum map_rx_kind */
+	uint8_t flag;		      /* for VALUE: what a set aux flag means (CTL_SAMPLE_*) */
+	uint8_t cap;		      /* for VALUE: the role's sample array length */
+	uint16_t samples_off;	      /* for VALUE: the role's samples in struct ctl_inputs */
+	uint16_t count_off;	      /* for VALUE: the role's count in struct ctl_inputs */
 	const struct dbc_signal *aux; /* for VALUE: the flag of the same role, or NULL */
 };
 
@@ -68,16 +73,21 @@ struct map {
 	bool need_fd;	   /* some bound message is CAN FD */
 	uint8_t adv_pages; /* bit p: some output of advice page p is bound (page 0 always) */
 	uint32_t adv_next; /* the advice page cycle's position (map_build_advice) */
+	uint32_t in_cycle_us[CTL_SIG_COUNT]; /* GenMsgCycleTime of each bound input's message,
+					      * µs (0: unbound or event only) */
 };
 
 /*
- * Reads c->dbc_path, parses it and resolves every binding of c. Copies GenMsgCycleTime of
- * each bound input into c->ctl.sig[].cycle_us where the file did not set cycle_ms, then runs
- * ctl_params_check(). Returns 0 with *ret filled, or -EINVAL (or -errno for the DBC file) with
- * every problem in errs as "file:line: message" (DBC errors name the DBC file). Nothing is
- * left allocated on failure. Release with map_free().
+ * Parses the DBC text (dbc_len bytes; c->dbc_path names it in messages) and resolves every
+ * binding of c, which it only reads; ret->in_cycle_us gets the bound inputs' cycle times for
+ * conf_finish(). Returns 0 with *ret filled, or -EINVAL (or the -errno of dbc_parse()) with
+ * every problem in errs as "file:line: message" (DBC syntax errors name the DBC file). On
+ * failure nothing is left allocated and *ret is only scratch (conf_load_all() builds into its
+ * own and copies out on success). Release with map_free(). No hidden state: reentrant. The shell's conf_load_all() is the one
+ * caller that reads the file and runs the whole load sequence.
  */
-int map_load(struct conf *c, struct map *ret, struct conf_errors *errs);
+int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
+	     struct conf_errors *errs);
 void map_free(struct map *b);
 
 /* The received message for (id, extended), or NULL when nothing of it is bound. */
@@ -92,9 +102,11 @@ struct map_svc {
 /*
  * Turns one payload of rm (exactly rm->msg->length bytes) received at rx_us into samples in
  * *in, after the E2E check when the message is protected (the sample then carries the
- * status; the core decides what a bad one means). A role whose sample array is full drops the
- * sample and counts it in *ret_overflow. Returns 0, or -EMSGSIZE when len differs from the
- * message length (nothing applied).
+ * status; the core decides what a bad one means). Each bound value goes straight into its
+ * role's sample array (where, was resolved at load: one table by role, no per-role code). A
+ * role whose sample array is full drops the sample and counts it in *ret_overflow. A service
+ * request sets *svc (seen, cmd, seq); answering it is the caller's, after the step. Returns 0,
+ * or -EMSGSIZE when len differs from the message length (nothing applied).
  */
 int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_t rx_us,
 		 struct ctl_inputs *in, struct map_svc *svc, uint32_t *ret_overflow);
@@ -105,15 +117,31 @@ struct map_counters {
 	uint32_t mode_switches;
 };
 
+/* Flags of a transmit frame. */
+#define MAP_TX_EXTENDED 0x01u /* 29-bit identifier */
+#define MAP_TX_FD	0x02u /* a CAN FD frame */
+
 /*
- * Payload builders: each fills data[0..tx->msg->length) (zeroed first) and returns the length,
- * or -ENOENT when the frame is not configured. The command frame gets its E2E counter and CRC
- * (the counter advances); the status frame's alive value advances.
+ * One frame to send, as the builders leave it: the shell puts it on the bus as it is (the one
+ * conversion to struct canfd_frame is the shell's). Bytes of data beyond len are not defined.
  */
-int map_build_command(struct map *b, const struct ctl_output *o, uint8_t *data);
-int map_build_safe_command(struct map *b, uint8_t mode, uint8_t *data);
-int map_build_status(struct map *b, const struct ctl_output *o, uint8_t *data);
-int map_build_counters(struct map *b, const struct map_counters *cnt, uint8_t *data);
+struct map_tx_frame {
+	uint32_t id;   /* without flag bits */
+	uint8_t flags; /* MAP_TX_* */
+	uint8_t len;   /* payload bytes: the message's DBC length */
+	uint8_t data[DBC_MAX_FRAME_BYTES];
+};
+
+/*
+ * Frame builders: each fills *f (id, flags, len and data[0..len), zeroed once, then each
+ * bound signal encoded) and returns 0, or -ENOENT when the frame is not configured (then
+ * f->len is 0). The command frame gets its E2E counter and CRC (the counter advances); the
+ * status frame's alive value advances. Errors and lengths never share the return value.
+ */
+int map_build_command(struct map *b, const struct ctl_output *o, struct map_tx_frame *f);
+int map_build_safe_command(struct map *b, uint8_t mode, struct map_tx_frame *f);
+int map_build_status(struct map *b, const struct ctl_output *o, struct map_tx_frame *f);
+int map_build_counters(struct map *b, const struct map_counters *cnt, struct map_tx_frame *f);
 
 /* The pages of the advice frame (SUSP_ADVICE's multiplexor value, docs/can-matrix.md). */
 enum map_adv_page {
@@ -129,11 +157,11 @@ enum map_adv_page {
  * 2 and 3; ignored on page 0), from the advisory report r (NULL when the advisory is off: then
  * only page 0, without sag figures). A figure that is not available (no estimate yet, no
  * distance ridden) is sent as all ones (unsigned) or the most negative raw value (signed).
- * Returns the length, -ENOENT when the frame is not configured, or -EINVAL for a page or item
- * that r does not have (data then zeroed).
+ * Returns 0, -ENOENT when the frame is not configured, or -EINVAL for a page or item that r
+ * does not have (f->len is 0 on either error).
  */
 int map_build_advice_page(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-			  enum map_adv_page page, unsigned int idx, uint8_t *data);
+			  enum map_adv_page page, unsigned int idx, struct map_tx_frame *f);
 
 /*
  * The next advice frame of the cycle, one page per call: the summary, each finding written to
@@ -141,7 +169,7 @@ int map_build_advice_page(struct map *b, const struct ctl_output *o, const struc
  * the summary again. Pages none of whose outputs are bound are skipped. Returns as above.
  */
 int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv_report *r,
-		     uint8_t *data);
+		     struct map_tx_frame *f);
 
 /*
  * A service response: code and seq; with the report r of a completed guided procedure (code
@@ -150,6 +178,6 @@ int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv
  * is 3 and the result signals are not available. r may be NULL.
  */
 int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
-		      unsigned int axle, uint8_t *data);
+		      unsigned int axle, struct map_tx_frame *f);
 
 #endif

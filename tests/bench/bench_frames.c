@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * bench_frames: the daemon's per-frame work in one process, without the bus. Loads the shipped
- * configuration and DBC exactly as suspd does (conf_load, map_load, ctl_init), builds 3 s of
+ * configuration and DBC exactly as suspd does (conf_load_all, ctl_init), builds 3 s of
  * the vehicle's frames in memory with the simulator's sim_frames (every message of
  * dbc/suspension.dbc at its GenMsgCycleTime, E2E-protected where configured; 3 s makes every
  * protected message a multiple of 15 frames, so the replay never breaks an E2E counter
@@ -117,14 +117,12 @@ static int record(struct bench *b)
 }
 
 /* runner_send_fn: counts (the payload is built; nothing goes to a socket). */
-static int count_sent(void *ctx, enum conf_frame kind, const struct dbc_message *m,
-		      const uint8_t *data, int len, uint64_t now_us)
+static int count_sent(void *ctx, enum conf_frame kind, const struct map_tx_frame *f,
+		      uint64_t now_us)
 {
 	struct bench *b = ctx;
 
-	(void)m;
-	(void)data;
-	(void)len;
+	(void)f;
 	(void)now_us;
 	b->sent++;
 	b->cmds += kind == CONF_FRAME_COMMAND;
@@ -158,15 +156,14 @@ static void replay(struct bench *b, unsigned long first, unsigned long n)
 		timers(b, t);
 		if (runner_frame(&b->run, &rf, t, t) == RUNNER_RX_STROKE)
 			(void)runner_step(&b->run, t, CTL_BUS_OK, RUNNER_CAUSE_STROKE);
+		runner_answer_pending(&b->run, t); /* one frame a wake, as suspd after a batch */
 	}
 }
 
 static int setup(struct bench *b)
 {
-	int r = conf_load(CONF_PATH, &b->conf, &b->errs);
+	int r = conf_load_all(CONF_PATH, NULL, &b->conf, &b->map, &b->errs);
 
-	if (r == 0)
-		r = map_load(&b->conf, &b->map, &b->errs);
 	if (r < 0) {
 		fprintf(stderr, "bench_frames: %s: %s", CONF_PATH, b->errs.text);
 		return -1;
