@@ -1,8 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * suspd: start-up order and the event loop. One thread; epoll over a CAN socket, the command
- * tick (an absolute periodic timerfd, so it does not drift), a one-shot deadline timer armed at
- * the core's ctl_next_deadline_us(), a reopen timer and a signalfd. Signals are blocked first
+ * suspd: start-up order and the event loop. One thread; epoll over a CAN socket, one timerfd
+ * and a signalfd. The timer is armed (TFD_TIMER_ABSTIME) at the earliest of everything that
+ * must happen (map/sched): the command tick on its grid t0 + k * period, so it does not drift,
+ * the core's deadline between ticks, the reopen of a lost interface and the bus-off restart; a
+ * timer wake runs what is due (deadline, tick, reopen, restart). Signals are blocked first
  * thing and read from the signalfd: no asynchronous handlers. In a wake: received frames are
  * applied to the inputs, the core steps (on a stroke frame, the tick or the deadline, whichever
  * comes first), frames are encoded and sent, the watchdog is pinged from the tick. The CAN
@@ -32,7 +34,9 @@
 #include "shell/conf_load.h"
 #include "shell/log.h"
 #include "shell/notify.h"
+#include "map/busstate.h"
 #include "map/runner.h"
+#include "map/sched.h"
 #include "shell/suspd_internal.h"
 
 static void suspd_usage(FILE *f)
@@ -67,15 +71,24 @@ void suspd_set_status(struct suspd *d, const char *fmt, ...)
 	(void)notify_status(d->status);
 }
 
-int suspd_arm_abs(int fd, uint64_t first_us, uint64_t period_us)
+/* The one timer, at the earliest time something is due; a system call only when that time
+ * changed (a stroke step seldom changes it). A time already past fires at once. */
+static int suspd_arm_wake(struct suspd *d)
 {
-	struct itimerspec its = {
-		.it_value = clock_ts_from_us(first_us),
-		.it_interval = clock_ts_from_us(period_us),
+	struct sched_wake w = {
+		.tick_us = runner_next_tick_us(&d->run),
+		.deadline_us = runner_deadline_us(&d->run),
+		.reopen_us = d->reopen_us,
+		.restart_us = busstate_next_us(&d->bus),
 	};
+	uint64_t t = sched_next_wake_us(&w);
+	struct itimerspec its = { .it_value = clock_ts_from_us(t) };
 
-	if (timerfd_settime(fd, TFD_TIMER_ABSTIME, &its, NULL) < 0)
+	if (t == d->wake_armed_us)
+		return 0;
+	if (timerfd_settime(d->timer.fd, TFD_TIMER_ABSTIME, &its, NULL) < 0)
 		return -errno;
+	d->wake_armed_us = t;
 	return 0;
 }
 
@@ -111,41 +124,26 @@ static void suspd_status_text(struct suspd *d)
 			 up ? "up" : "down");
 }
 
-/* The one-shot deadline timer, set only when the runner wants another time; disarmed (time 0)
- * when it no longer wants one, so a stale deadline does not wake the loop for nothing. */
-static void suspd_arm_deadline(struct suspd *d)
-{
-	uint64_t t = runner_deadline_us(&d->run);
-
-	if (t == d->deadline_armed_us)
-		return;
-	d->deadline_armed_us = t;
-	(void)suspd_arm_abs(d->deadline.fd, t, 0);
-}
-
-/* The step, then the deadline timer. The STATUS= text and the fail-safe log line follow from
- * the tick and deadline steps only: sd_notify() is a blocking sendmsg on a socket of its own
- * (three system calls) and the log a write to the journal, and neither belongs between one
- * stroke frame's command and the next stroke frame. They lag by at most one command period. */
+/* The step; the timer is armed at the end of the wake (suspd_arm_wake). The STATUS= text and
+ * the fail-safe log line follow from the tick and deadline steps only: sd_notify() is a
+ * blocking sendmsg on a socket of its own (three system calls) and the log a write to the
+ * journal, and neither belongs between one stroke frame's command and the next stroke frame.
+ * They lag by at most one command period. */
 void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause)
 {
 	if (runner_step(&d->run, now, suspd_can_bus_level(d), cause) < 0)
 		return;
 	if (cause != RUNNER_CAUSE_STROKE)
 		suspd_status_text(d);
-	suspd_arm_deadline(d);
 }
 
 /* ---- timers and signals ------------------------------------------------------------------- */
 
+/* The tick due at runner_next_tick_us(), run at now: a wake more than a period late counts the
+ * ticks it missed as overruns and steps once, with the real time. */
 static void suspd_on_tick(struct suspd *d, uint64_t now)
 {
-	uint64_t exp = 0;
-
-	if (read(d->tick.fd, &exp, sizeof(exp)) < 0)
-		return;
-	if (exp > 1)
-		d->tick_overruns += exp - 1;
+	d->tick_overruns += sched_overruns(runner_next_tick_us(&d->run), d->run.period_us, now);
 	d->real_off_us = (int64_t)clock_real_us() - (int64_t)now;
 	suspd_can_housekeeping(d, now);
 	suspd_step(d, now, RUNNER_CAUSE_TICK);
@@ -159,14 +157,25 @@ static void suspd_on_tick(struct suspd *d, uint64_t now)
 	}
 }
 
-static void suspd_on_deadline(struct suspd *d, uint64_t now)
+/* The timer expired: what is due runs, in a fixed order. The core's deadline is always before
+ * the tick (sched_deadline_us() drops one the tick covers), so a wake late enough for both runs
+ * them in time order, as the expirations of separate timers would come; suspctl replay models
+ * the same order. */
+static void suspd_on_timer(struct suspd *d, uint64_t now)
 {
 	uint64_t exp;
 
-	if (read(d->deadline.fd, &exp, sizeof(exp)) < 0)
+	if (read(d->timer.fd, &exp, sizeof(exp)) < 0)
 		return;
-	d->deadline_armed_us = 0;
-	suspd_step(d, now, RUNNER_CAUSE_DEADLINE);
+	d->wake_armed_us = 0; /* expired: armed again at the end of this wake */
+	if (sched_due(runner_deadline_us(&d->run), now))
+		suspd_step(d, now, RUNNER_CAUSE_DEADLINE);
+	if (sched_due(runner_next_tick_us(&d->run), now))
+		suspd_on_tick(d, now);
+	if (sched_due(d->reopen_us, now))
+		suspd_can_on_reopen(d, now);
+	if (sched_due(busstate_next_us(&d->bus), now))
+		suspd_can_on_restart(d, now);
 }
 
 static void suspd_on_signal(struct suspd *d)
@@ -219,20 +228,16 @@ static int suspd_loop(struct suspd *d)
 			switch (s->kind) {
 			case SUSPD_SRC_CAN:
 				break;
-			case SUSPD_SRC_TICK:
-				suspd_on_tick(d, now);
-				break;
-			case SUSPD_SRC_DEADLINE:
-				suspd_on_deadline(d, now);
-				break;
-			case SUSPD_SRC_REOPEN:
-				suspd_can_on_reopen(d);
+			case SUSPD_SRC_TIMER:
+				suspd_on_timer(d, now);
 				break;
 			case SUSPD_SRC_SIGNAL:
 				suspd_on_signal(d);
 				break;
 			}
 		}
+		/* steps, a lost interface and a reload all move the next wake */
+		(void)suspd_arm_wake(d);
 	}
 	return 0;
 }
@@ -308,23 +313,14 @@ static int suspd_setup_fds(struct suspd *d)
 	sigaddset(&mask, SIGHUP);
 	d->sig.kind = SUSPD_SRC_SIGNAL;
 	d->sig.fd = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
-	d->tick.kind = SUSPD_SRC_TICK;
-	d->tick.fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
-	d->deadline.kind = SUSPD_SRC_DEADLINE;
-	d->deadline.fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
-	d->reopen.kind = SUSPD_SRC_REOPEN;
-	d->reopen.fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+	d->timer.kind = SUSPD_SRC_TIMER;
+	d->timer.fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
 	d->epfd = epoll_create1(EPOLL_CLOEXEC);
-	if (d->sig.fd < 0 || d->tick.fd < 0 || d->deadline.fd < 0 || d->reopen.fd < 0 ||
-	    d->epfd < 0)
+	if (d->sig.fd < 0 || d->timer.fd < 0 || d->epfd < 0)
 		return -errno;
 	r = suspd_epoll_add(d, &d->sig);
 	if (r == 0)
-		r = suspd_epoll_add(d, &d->tick);
-	if (r == 0)
-		r = suspd_epoll_add(d, &d->deadline);
-	if (r == 0)
-		r = suspd_epoll_add(d, &d->reopen);
+		r = suspd_epoll_add(d, &d->timer);
 	return r;
 }
 
@@ -333,12 +329,8 @@ static void suspd_close_fds(struct suspd *d)
 	suspd_can_close(d);
 	if (d->epfd >= 0)
 		close(d->epfd);
-	if (d->reopen.fd >= 0)
-		close(d->reopen.fd);
-	if (d->deadline.fd >= 0)
-		close(d->deadline.fd);
-	if (d->tick.fd >= 0)
-		close(d->tick.fd);
+	if (d->timer.fd >= 0)
+		close(d->timer.fd);
 	if (d->sig.fd >= 0)
 		close(d->sig.fd);
 }
@@ -363,7 +355,7 @@ int suspd_main(int argc, char **argv)
 	/* d and errs are static, so already zero, and suspd_main() runs once per process: no
 	 * memset, which would make all of them resident (the reload slot cfg[1] and the error
 	 * text stay untouched until a reload or an error needs them). */
-	d.epfd = d.tick.fd = d.deadline.fd = d.reopen.fd = d.sig.fd = -1;
+	d.epfd = d.timer.fd = d.sig.fd = -1;
 	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose);
 	if (r > 0)
 		return 0;
@@ -390,6 +382,8 @@ int suspd_main(int argc, char **argv)
 		map_free(suspd_bind(&d));
 		return 0;
 	}
+	busstate_init(&d.bus, suspd_conf(&d)->can_restart_on_bus_off,
+		      suspd_conf(&d)->can_restart_delay_us);
 	r = suspd_state_setup(&d);
 	if (r < 0) {
 		log_err("cannot allocate the state buffers: %s", strerror(-r));
@@ -424,9 +418,9 @@ int suspd_main(int argc, char **argv)
 	d.start_us = now;
 	d.real_off_us = (int64_t)clock_real_us() - (int64_t)now;
 	d.next_save_us = now + suspd_conf(&d)->state_save_period_s * 1000000ull;
-	r = suspd_arm_abs(d.tick.fd, runner_next_tick_us(&d.run), d.run.period_us);
+	r = suspd_arm_wake(&d);
 	if (r < 0) {
-		log_err("cannot arm the tick timer: %s", strerror(-r));
+		log_err("cannot arm the timer: %s", strerror(-r));
 		goto out_fail;
 	}
 	d.watchdog_us = notify_init();

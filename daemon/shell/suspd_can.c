@@ -2,9 +2,11 @@
 /*
  * suspd_can: the daemon's CAN socket life cycle. Opens the socket with the DBC's receive
  * filters, drains it (a stroke frame steps the core at once), sends without blocking, and turns
- * error frames into the bus level the core is given. The socket may vanish at run time
- * (interface down or deleted): the core is told the bus is DOWN (fail-safe) and the socket is
- * reopened by name on a retry timer. Logged once per transition, never per frame.
+ * error frames into the bus level the core is given (map/busstate decides; this file logs and
+ * restarts the controller). The socket may vanish at run time (interface down or deleted): the
+ * core is told the bus is DOWN (fail-safe) and the socket is reopened by name every
+ * can_reopen_us, at a wake of the daemon's one timer. Logged once per transition, never per
+ * frame.
  */
 #include <errno.h>
 #include <libsocketcan.h>
@@ -12,18 +14,18 @@
 #include <string.h>
 #include <sys/epoll.h>
 #include <unistd.h>
-#include <linux/can/error.h>
 
 #include "core/ctl.h"
+#include "map/busstate.h"
 #include "map/map.h"
 #include "shell/cansock.h"
 #include "shell/clock.h"
 #include "shell/log.h"
 #include "map/runner.h"
+#include "map/sched.h"
 #include "shell/suspd_internal.h"
 
-#define SUSPD_PASSIVE_HOLD_US 1000000u /* error passive/warning clears after this long */
-#define SUSPD_TS_MAX_AGE_US   1000000u /* older kernel timestamps are clamped */
+#define SUSPD_TS_MAX_AGE_US 1000000u /* older kernel timestamps are clamped */
 
 int suspd_can_open(struct suspd *d)
 {
@@ -87,22 +89,22 @@ void suspd_can_lost(struct suspd *d, int err)
 	log_warn("interface '%s' lost (%s); fail-safe, reopening every %u ms",
 		 suspd_conf(d)->interface, strerror(-err), period / 1000u);
 	suspd_can_close(d);
-	(void)suspd_arm_abs(d->reopen.fd, clock_now_us() + period, period);
+	d->reopen_us = clock_now_us() + period;
 }
 
-void suspd_can_on_reopen(struct suspd *d)
+void suspd_can_on_reopen(struct suspd *d, uint64_t now)
 {
-	uint64_t exp;
-
-	if (read(d->reopen.fd, &exp, sizeof(exp)) < 0 && errno != EAGAIN)
+	if (d->can_up) {
+		d->reopen_us = 0;
 		return;
-	if (d->can_up)
+	}
+	if (suspd_can_open(d) < 0) {
+		/* the next attempt on the grid of the first, as a periodic timer would have it */
+		d->reopen_us = sched_next_tick_us(d->reopen_us, suspd_conf(d)->can_reopen_us, now);
 		return;
-	if (suspd_can_open(d) < 0)
-		return;
-	(void)suspd_arm_abs(d->reopen.fd, 0, 0);
-	d->bus_off = false;
-	d->err_level = CTL_BUS_OK;
+	}
+	d->reopen_us = 0;
+	busstate_reopened(&d->bus);
 	log_notice("interface '%s' is back", suspd_conf(d)->interface);
 }
 
@@ -146,71 +148,51 @@ uint8_t suspd_can_bus_level(const struct suspd *d)
 {
 	if (!d->can_up)
 		return CTL_BUS_DOWN;
-	if (d->bus_off)
-		return CTL_BUS_OFF;
-	return d->err_level;
+	return busstate_level(&d->bus);
 }
 
-static void suspd_can_on_error_frame(struct suspd *d, const struct canfd_frame *f, uint64_t now)
+/* One line for each change map/busstate reports, in the order it made them. */
+static void suspd_can_log_bus(struct suspd *d, unsigned int ev)
 {
-	canid_t e = f->can_id & CAN_ERR_MASK;
+	const char *ifname = suspd_conf(d)->interface;
 
-	if (e & CAN_ERR_BUSOFF) {
-		if (!d->bus_off) {
-			log_warn("bus-off on '%s': fail-safe%s", suspd_conf(d)->interface,
-				 suspd_conf(d)->can_restart_on_bus_off ? "; restart scheduled"
-								       : "; waiting for the bus");
-			if (suspd_conf(d)->can_restart_on_bus_off)
-				d->restart_at_us = now + suspd_conf(d)->can_restart_delay_us;
-		}
-		d->bus_off = true;
-	}
-	if (e & CAN_ERR_RESTARTED) {
-		if (d->bus_off)
-			log_notice("controller on '%s' restarted after bus-off",
-				   suspd_conf(d)->interface);
-		d->bus_off = false;
-		d->err_level = CTL_BUS_OK;
-	}
-	if ((e & CAN_ERR_CRTL) && f->len > 1) {
-		uint8_t c = f->data[1];
-
-		if (c & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) {
-			if (d->err_level != CTL_BUS_ERROR_PASSIVE)
-				log_warn("'%s' is error passive", suspd_conf(d)->interface);
-			d->err_level = CTL_BUS_ERROR_PASSIVE;
-			d->err_seen_us = now;
-		} else if (c & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) {
-			if (d->err_level == CTL_BUS_OK)
-				log_notice("'%s' reached the error warning level",
-					   suspd_conf(d)->interface);
-			if (d->err_level < CTL_BUS_ERROR_WARNING)
-				d->err_level = CTL_BUS_ERROR_WARNING;
-			d->err_seen_us = now;
-		}
-	}
+	if (ev & BUSSTATE_EV_BUS_OFF)
+		log_warn("bus-off on '%s': fail-safe%s", ifname,
+			 suspd_conf(d)->can_restart_on_bus_off ? "; restart scheduled"
+							       : "; waiting for the bus");
+	if (ev & BUSSTATE_EV_RESTARTED)
+		log_notice("controller on '%s' restarted after bus-off", ifname);
+	if (ev & BUSSTATE_EV_PASSIVE)
+		log_warn("'%s' is error passive", ifname);
+	if (ev & BUSSTATE_EV_WARNING)
+		log_notice("'%s' reached the error warning level", ifname);
+	if (ev & BUSSTATE_EV_ACTIVE)
+		log_notice("'%s' error counters back to active", ifname);
+	if (ev & BUSSTATE_EV_RECEIVES)
+		log_notice("'%s' receives again after bus-off", ifname);
 }
 
-/* Passive/warning levels decay when no error frame came for a while; bus-off clears on a
- * restart report or on any received data frame (a bus-off controller receives nothing). */
+/* At each tick: passive/warning levels decay when no error frame came for a while (bus-off
+ * clears on a restart report or on any received data frame). */
 void suspd_can_housekeeping(struct suspd *d, uint64_t now)
 {
-	if (d->err_level != CTL_BUS_OK && now - d->err_seen_us >= SUSPD_PASSIVE_HOLD_US) {
-		log_notice("'%s' error counters back to active", suspd_conf(d)->interface);
-		d->err_level = CTL_BUS_OK;
-	}
-	if (d->restart_at_us && now >= d->restart_at_us) {
-		d->restart_at_us = 0;
-		/* libsocketcan prints its own failure on a virtual interface: not fatal. */
-		if (can_do_restart(suspd_conf(d)->interface) < 0) {
-			if (!d->restart_failed_logged)
-				log_warn("bus-off restart of '%s' failed (no CAP_NET_ADMIN or a "
-					 "virtual interface); waiting for the bus",
-					 suspd_conf(d)->interface);
-			d->restart_failed_logged = true;
-		} else {
-			log_notice("bus-off restart of '%s' requested", suspd_conf(d)->interface);
-		}
+	suspd_can_log_bus(d, busstate_check_hold(&d->bus, now));
+}
+
+/* The bus-off restart, at its time. */
+void suspd_can_on_restart(struct suspd *d, uint64_t now)
+{
+	if (!busstate_restart_due(&d->bus, now))
+		return;
+	/* libsocketcan prints its own failure on a virtual interface: not fatal. */
+	if (can_do_restart(suspd_conf(d)->interface) < 0) {
+		if (!d->restart_failed_logged)
+			log_warn("bus-off restart of '%s' failed (no CAP_NET_ADMIN or a "
+				 "virtual interface); waiting for the bus",
+				 suspd_conf(d)->interface);
+		d->restart_failed_logged = true;
+	} else {
+		log_notice("bus-off restart of '%s' requested", suspd_conf(d)->interface);
 	}
 }
 
@@ -264,18 +246,16 @@ static void suspd_can_on_frame(struct suspd *d, const struct cansock_rx *rx, uin
 	if (k == RUNNER_RX_ERROR) {
 		uint8_t before = suspd_can_bus_level(d);
 
-		suspd_can_on_error_frame(d, &rx->frame, now);
+		suspd_can_log_bus(d, busstate_on_error_frame(&d->bus, rx->frame.can_id,
+							     rx->frame.data, rx->frame.len, now));
 		/* A data frame right behind a bus-off report ends it: step now, so the core goes
 		 * fail-safe on it even when no tick comes in between. */
 		if (suspd_can_bus_level(d) != before)
 			suspd_step(d, now, RUNNER_CAUSE_BUS);
 		return;
 	}
-	if (k != RUNNER_RX_IGNORED && d->bus_off) {
-		log_notice("'%s' receives again after bus-off", suspd_conf(d)->interface);
-		d->bus_off = false;
-		d->restart_at_us = 0;
-	}
+	if (k != RUNNER_RX_IGNORED)
+		suspd_can_log_bus(d, busstate_on_data_frame(&d->bus));
 	if (k == RUNNER_RX_STROKE)
 		suspd_step(d, now, RUNNER_CAUSE_STROKE);
 }

@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "adv/adv.h"
+#include "map/busstate.h"
 #include "map/conf.h"
 #include "map/map.h"
 #include "map/runner.h"
@@ -20,9 +21,7 @@
 
 enum suspd_src_kind {
 	SUSPD_SRC_CAN,
-	SUSPD_SRC_TICK,
-	SUSPD_SRC_DEADLINE,
-	SUSPD_SRC_REOPEN,
+	SUSPD_SRC_TIMER,
 	SUSPD_SRC_SIGNAL,
 };
 
@@ -43,21 +42,18 @@ struct suspd {
 	const char *conf_file;
 	const char *ifname_override;
 	int epfd;
-	struct suspd_src can, tick, deadline, reopen, sig;
+	struct suspd_src can, timer, sig; /* timer: the one wake-up, armed by suspd_arm_wake() */
 	bool can_up;
 	bool tx_blocked; /* last send found the queue full: logged once per transition */
 	uint32_t drops_last;
 	bool have_drops;
-	int64_t real_off_us; /* CLOCK_REALTIME - CLOCK_MONOTONIC, refreshed every tick */
-	uint64_t deadline_armed_us;
+	int64_t real_off_us;	/* CLOCK_REALTIME - CLOCK_MONOTONIC, refreshed every tick */
+	uint64_t wake_armed_us; /* the time the timer is armed at, 0 when it must be armed */
+	uint64_t reopen_us;	/* the next attempt to reopen a lost interface, 0 for none */
 
 	struct runner run; /* the core and the schedule */
 
-	/* Bus health as a level for the core. */
-	bool bus_off;
-	uint8_t err_level; /* CTL_BUS_OK, _ERROR_WARNING or _ERROR_PASSIVE */
-	uint64_t err_seen_us;
-	uint64_t restart_at_us;
+	struct busstate bus; /* bus health as a level for the core, and the restart time */
 	bool restart_failed_logged;
 
 	struct adv_state adv;
@@ -99,14 +95,14 @@ static inline struct map *suspd_bind(struct suspd *d)
 /* suspd.c */
 int suspd_epoll_add(struct suspd *d, struct suspd_src *src);
 void suspd_set_status(struct suspd *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-int suspd_arm_abs(int fd, uint64_t first_us, uint64_t period_us);
 void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause);
 
 /* suspd_can.c */
 int suspd_can_open(struct suspd *d);
 void suspd_can_close(struct suspd *d);
 void suspd_can_lost(struct suspd *d, int err);
-void suspd_can_on_reopen(struct suspd *d);
+void suspd_can_on_reopen(struct suspd *d, uint64_t now);
+void suspd_can_on_restart(struct suspd *d, uint64_t now);
 int suspd_can_send(void *ctx, enum conf_frame kind, const struct map_tx_frame *f, uint64_t now_us);
 uint8_t suspd_can_bus_level(const struct suspd *d);
 void suspd_can_housekeeping(struct suspd *d, uint64_t now);

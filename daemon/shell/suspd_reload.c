@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "adv/adv.h"
+#include "map/busstate.h"
 #include "map/map.h"
 #include "shell/clock.h"
 #include "shell/conf_load.h"
@@ -31,7 +32,6 @@ int suspd_reload_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors
 int suspd_reload_core_init(struct suspd *d, uint64_t now, bool reload)
 {
 	d->status_valid = false;
-	d->deadline_armed_us = 0;
 	if (reload)
 		return runner_restart(&d->run, suspd_conf(d), suspd_bind(d), now);
 	return runner_init(&d->run, suspd_conf(d), suspd_bind(d), d->adv_on ? &d->adv : NULL,
@@ -85,13 +85,14 @@ void suspd_reload(struct suspd *d)
 	d->cur = slot;
 	map_free(&d->cfg[old].map);
 	suspd_reload_adv(d);
+	busstate_set_restart(&d->bus, suspd_conf(d)->can_restart_on_bus_off,
+			     suspd_conf(d)->can_restart_delay_us);
 	suspd_can_close(d);
 	r = suspd_can_open(d);
 	if (r < 0)
 		suspd_can_lost(d, r);
 	now = clock_now_us();
 	(void)suspd_reload_core_init(d, now, true);
-	(void)suspd_arm_abs(d->tick.fd, runner_next_tick_us(&d->run), d->run.period_us);
 	log_info("configuration reloaded from '%s' (interface '%s', DBC '%s')", d->conf_file,
 		 suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
 	d->status[0] = '\0';

@@ -91,8 +91,8 @@ static int rp_emit(void *ctx, enum conf_frame kind, const struct map_tx_frame *t
 
 /* ---- suspd's event loop, modelled -------------------------------------------------------- */
 
-/* The timers (the absolute command tick, the one-shot deadline) that expire before `until`
- * (or at it, when inclusive), in time order; the deadline first on a tie. */
+/* The wakes of suspd's timer (the command tick, the core's deadline) that come before `until`
+ * (or at it, when inclusive), in time order; the deadline first, as suspd runs them. */
 static void rp_run_timers(struct rp *r, uint64_t until, bool inclusive)
 {
 	for (;;) {

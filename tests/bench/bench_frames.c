@@ -129,8 +129,8 @@ static int count_sent(void *ctx, enum conf_frame kind, const struct map_tx_frame
 	return 0;
 }
 
-/* The timers (deadline first on a tie) that expired before a frame at t, as suspd's timerfds
- * would; one expiring at t itself comes after the frame (as suspctl replay orders them). */
+/* The timer wakes (deadline first on a tie) that came before a frame at t, as suspd's timer
+ * would; one due at t itself comes after the frame (as suspctl replay orders them). */
 static void timers(struct bench *b, uint64_t t)
 {
 	for (;;) {
