@@ -33,9 +33,11 @@ void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double
 	*rc = (struct roadclass){
 		.deriv = *deriv,
 		.rate_hz = rate_hz,
+		.period_us = (uint64_t)llround(1e6 / rate_hz),
 		.gain_now = 1.0,
 		.tau_s = tau_s,
 		.min_m_s = min_kph / 3.6,
+		.block_s = ROADCLASS_BLOCK_FRAC * tau_s,
 		.cls = ROADCLASS_UNKNOWN,
 		.gap_us = gap_us,
 	};
@@ -153,32 +155,103 @@ double roadclass_upper_m3(uint8_t cls)
 	return cls >= 7 ? INFINITY : ROADCLASS_A_GEOMEAN * pow(4.0, cls) * 2.0;
 }
 
-void roadclass_push(struct roadclass *rc, double wheel_vel_mm_s, double speed_kph, uint64_t t_us)
+/*
+ * The mean of the blocks kept: those up to ROADCLASS_EVENT_RATIO x the median of all n, but for
+ * ring-downs; the median itself when none is kept.
+ */
+static double blocks_mean(struct roadclass *rc, uint32_t n)
 {
-	double v = wheel_vel_mm_s * 1e-3;
-	double y = cond_hp1_run(&rc->hp2, cond_hp1_run(&rc->hp, v));
+	double v[ROADCLASS_N_BLOCKS], med, lim, sum = 0.0;
+	uint32_t kept = 0;
 
-	if (rc->has_lp)
-		y = cond_biquad_run(&rc->lp, y);
-	double speed = speed_kph / 3.6;
-	uint64_t last = rc->last_us;
+	for (uint32_t i = 0; i < n; i++) {
+		uint32_t j = i;
 
-	rc->last_us = t_us;
-	if (!last || t_us <= last || t_us - last >= rc->gap_us || speed < rc->min_m_s)
+		for (; j > 0 && v[j - 1] > rc->blk[i]; j--)
+			v[j] = v[j - 1];
+		v[j] = rc->blk[i];
+	}
+	med = n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2.0;
+	lim = ROADCLASS_EVENT_RATIO * med;
+	for (uint32_t i = 0; i < n; i++) {
+		if (rc->blk[i] <= lim && !rc->blk_out[i]) {
+			sum += rc->blk[i];
+			kept++;
+		}
+	}
+	rc->in_event = rc->blk[(rc->n_blk - 1) % ROADCLASS_N_BLOCKS] > lim;
+	rc->n_events += rc->in_event;
+	return kept ? sum / kept : med;
+}
+
+/*
+ * A block completed: into the window; once it covers tau_s, the estimate and the class. The
+ * block after an event holds its ring-down (the body and the wheel settling): it counts for the
+ * median but is never averaged.
+ */
+static void block_done(struct roadclass *rc)
+{
+	double e = rc->blk_sum / rc->blk_t_s;
+	uint32_t n;
+
+	rc->blk_sum = 0.0;
+	rc->blk_t_s = 0.0;
+	rc->blk_out[rc->n_blk % ROADCLASS_N_BLOCKS] = rc->in_event;
+	rc->blk[rc->n_blk % ROADCLASS_N_BLOCKS] = e;
+	rc->n_blk++;
+	n = rc->n_blk < ROADCLASS_N_BLOCKS ? rc->n_blk : ROADCLASS_N_BLOCKS;
+	if (n < ROADCLASS_N_BLOCKS / 2)
 		return;
-	double dt = (double)(t_us - last) * 1e-6;
-
-	/* a plain mean until tau_s is covered (no start-up bias), then exponential */
-	rc->t_acc_s += dt;
-	double k = dt / (rc->t_acc_s < rc->tau_s ? rc->t_acc_s : rc->tau_s);
-
-	/* each sample is referred to the road at the damping acting while it was taken */
-	rc->q += (y * y / (speed * rc->gain_now) - rc->q) * k;
-	if (rc->t_acc_s < rc->tau_s)
-		return;
+	rc->q = blocks_mean(rc, n);
 	rc->gd_m3 = rc->q / (4.0 * M_PI * M_PI * ROADCLASS_N0 * ROADCLASS_N0 * rc->band_hz);
 	if (rc->cls == ROADCLASS_UNKNOWN ||
 	    rc->gd_m3 < roadclass_lower_m3(rc->cls) / ROADCLASS_HYST ||
 	    rc->gd_m3 > roadclass_upper_m3(rc->cls) * ROADCLASS_HYST)
 		rc->cls = roadclass_of(rc->gd_m3);
+}
+
+void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, double accel_m_s2,
+		    uint64_t t_us)
+{
+	uint64_t last = rc->last_us;
+
+	if (last && t_us <= last)
+		return;
+	bool gap = !last || t_us - last >= rc->gap_us;
+
+	rc->last_us = t_us;
+	/*
+	 * Consecutive samples are one period apart on the sample clock however they arrived; a
+	 * gap keeps its length there, so a derivative with a reset gap restarts.
+	 */
+	rc->clock_us += gap && last ? t_us - last : rc->period_us;
+	double v = cond_deriv_push(&rc->deriv, travel_mm, rc->clock_us) * 1e-3;
+	double y = cond_hp1_run(&rc->hp2, cond_hp1_run(&rc->hp, v));
+
+	if (rc->has_lp)
+		y = cond_biquad_run(&rc->lp, y);
+	double speed = speed_kph / 3.6;
+
+	if (gap || speed < rc->min_m_s)
+		return;
+	double dt = (double)rc->period_us * 1e-6;
+
+	if (fabs(accel_m_s2) > ROADCLASS_ACCEL_M_S2) {
+		/* the rate lags the speed: the block being filled already holds the onset */
+		if (rc->clock_us >= rc->hold_until_us) {
+			rc->blk_sum = 0.0;
+			rc->blk_t_s = 0.0;
+		}
+		rc->hold_until_us = rc->clock_us + (uint64_t)llround(ROADCLASS_HOLD_S * 1e6);
+	}
+	if (rc->clock_us < rc->hold_until_us) {
+		rc->held_s += dt;
+		return;
+	}
+
+	/* each sample is referred to the road at the damping acting while it was taken */
+	rc->blk_sum += y * y / (speed * rc->gain_now) * dt;
+	rc->blk_t_s += dt;
+	if (rc->blk_t_s >= rc->block_s - 0.5 * dt)
+		block_done(rc);
 }

@@ -11,8 +11,25 @@
  * |H|^2 at the damping c, both from the exact discrete filter responses. The band sits between the
  * body modes and the front wheel hop, clear of both resonances; there the damper's j w c is of
  * the order of the tyre and spring rates, so G(c) is taken at the damping the core commands
- * (roadclass_set_damping). The estimator averages v_travel^2 / (v G(c)) exponentially and
- * inverts.
+ * (roadclass_set_damping).
+ *
+ * Time: the estimator differentiates the travel itself on its own sample clock, one nominal
+ * period per sample, whatever the receive intervals: a sender that stalls and catches up (a
+ * burst of frames microseconds apart, as inside User-Mode Linux) still sends consecutive
+ * samples, and a derivative over the receive intervals would read the burst as a velocity
+ * hundreds of times too large. A receive interval of gap_us or more restarts the derivative.
+ *
+ * Averaging: v_travel^2 / (v G(c)) is averaged over blocks of ROADCLASS_BLOCK_FRAC x tau_s of
+ * riding; the estimate is the mean of the last ROADCLASS_N_BLOCKS blocks (2 tau_s) leaving out
+ * every block above ROADCLASS_EVENT_RATIO times their median. An ISO 8608 class describes
+ * random roughness: a bump, a pothole, a curb or a hard braking raises one to three blocks far
+ * above the others and is left out (counted in n_events) instead of read as a rougher road; a
+ * change of road raises (or lowers) every new block and takes over once it holds the median,
+ * after tau_s, fully after 2 tau_s. An event left out does not move the estimate; one that
+ * fills more than half the window is read as road, and has left it 2 tau_s after it ended.
+ * While the speed changes by more than ROADCLASS_ACCEL_M_S2 (braking, pulling away) and for
+ * ROADCLASS_HOLD_S after, nothing is averaged: the pitch and the brake's and the motor's steps
+ * reach the band, the road's roughness does not change.
  * Pure: caller-owned state, time as numbers; no I/O, no clock, no allocation.
  */
 #ifndef SUSPD_ROADCLASS_H
@@ -24,10 +41,15 @@
 
 #include "core/cond.h"
 
-#define ROADCLASS_N0	    0.1	  /* cycles/m */
-#define ROADCLASS_A_GEOMEAN 16e-6 /* m^3, class A geometric mean of G_d(n0) */
-#define ROADCLASS_UNKNOWN   255
-#define ROADCLASS_N_DAMP    9 /* points of the G(c) table, c_min..c_max */
+#define ROADCLASS_N0	      0.1   /* cycles/m */
+#define ROADCLASS_A_GEOMEAN   16e-6 /* m^3, class A geometric mean of G_d(n0) */
+#define ROADCLASS_UNKNOWN     255
+#define ROADCLASS_N_DAMP      9	   /* points of the G(c) table, c_min..c_max */
+#define ROADCLASS_N_BLOCKS    8	   /* blocks averaged: 2 tau_s */
+#define ROADCLASS_BLOCK_FRAC  0.25 /* block length / tau_s */
+#define ROADCLASS_EVENT_RATIO 4.0  /* a block this far above the median is an event */
+#define ROADCLASS_ACCEL_M_S2  1.0  /* |dv/dt| above this holds the averaging */
+#define ROADCLASS_HOLD_S      0.5  /* and for this long after */
 
 /*
  * One axle's quarter car, as the roughness estimate sees it (SI units). tyre_n_per_m and
@@ -48,27 +70,38 @@ struct roadclass {
 	struct cond_hp1 hp, hp2; /* the 2nd-order high-pass: two sections at hp_hz */
 	struct cond_biquad lp;	 /* upper band edge (below wheel hop); lp_hz 0 = none */
 	bool has_lp;
-	struct cond_deriv deriv; /* copy of the pushing filter, for its response only */
+	struct cond_deriv deriv; /* the travel's derivative, on the sample clock */
 	double rate_hz;
-	double band_hz; /* noise bandwidth B of derivative low-pass x high-pass */
+	uint64_t period_us; /* nominal sample period */
+	uint64_t clock_us;  /* sample clock: + period_us per consecutive sample */
+	double band_hz;	    /* noise bandwidth B of derivative low-pass x high-pass */
 	/* |H|^2 over the band, relative to B, at ROADCLASS_N_DAMP dampings (all 1: no plant) */
 	double gain[ROADCLASS_N_DAMP];
 	double c_min_ns_m, c_max_ns_m;
 	double gain_now; /* gain at the damping last set */
 	double tau_s;
 	double min_m_s;
-	double q;	/* running mean of v_travel^2 / (v G), m/s */
-	double t_acc_s; /* time accumulated (for the warm-up) */
-	double gd_m3;	/* current G_d(n0) estimate, 0 until warmed up */
-	uint8_t cls;	/* 0 = A .. 7 = H, ROADCLASS_UNKNOWN */
+	double block_s;			  /* ROADCLASS_BLOCK_FRAC x tau_s */
+	double blk_sum, blk_t_s;	  /* the block being filled: sum of q dt, time */
+	double blk[ROADCLASS_N_BLOCKS];	  /* the last blocks' mean v_travel^2 / (v G), m/s */
+	bool blk_out[ROADCLASS_N_BLOCKS]; /* the block after an event: never averaged */
+	uint32_t n_blk;			  /* blocks completed (the newest at (n_blk - 1) % N) */
+	uint32_t n_events;		  /* blocks left out as events when they completed */
+	bool in_event;			  /* the newest block is left out */
+	uint64_t hold_until_us;		  /* sample clock: no averaging before */
+	double held_s;			  /* riding time not averaged for a speed change */
+	double q;			  /* mean of the blocks kept, m/s */
+	double gd_m3;			  /* current G_d(n0) estimate, 0 until warmed up */
+	uint8_t cls;			  /* 0 = A .. 7 = H, ROADCLASS_UNKNOWN */
 	uint64_t last_us;
 	uint64_t gap_us; /* a longer gap is not averaged over */
 };
 
 /*
- * deriv: the derivative filter whose output is pushed (for its response), copied; rate_hz its
- * nominal rate; hp_hz and lp_hz the band edges (lp_hz 0: the derivative's own low-pass only);
- * tau_s the averaging time; min_kph the lowest speed used. No plant (G = 1) until
+ * deriv: the derivative filter to use on the travel (copied, as initialised: its cut-off and
+ * reset gap); rate_hz the travel's nominal sample rate; hp_hz and lp_hz the band edges (lp_hz 0:
+ * the derivative's own low-pass only); tau_s the averaging time (> 0); min_kph the lowest speed
+ * used; gap_us the receive interval that restarts (> 0). No plant (G = 1) until
  * roadclass_set_plant.
  */
 void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double rate_hz,
@@ -88,10 +121,13 @@ void roadclass_set_damping(struct roadclass *rc, double c_ns_m);
 double roadclass_plant_gain(const struct roadclass_plant *pl, double f_hz, double c_ns_m);
 
 /*
- * One wheel-travel velocity sample (mm/s, from the derivative filter) at t_us with speed in
- * km/h.
+ * One wheel-travel sample (mm) received at t_us, with the speed in km/h and its rate of change
+ * accel_m_s2. A sample at or before the previous one's t_us is ignored; one gap_us or more after
+ * it restarts the derivative; below min_kph, and while the speed changes (see above), the
+ * filters run but nothing is averaged.
  */
-void roadclass_push(struct roadclass *rc, double wheel_vel_mm_s, double speed_kph, uint64_t t_us);
+void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, double accel_m_s2,
+		    uint64_t t_us);
 
 /* Class of a G_d(n0) value in m^3: round(log4(G / 16e-6)) clamped to 0..7. */
 uint8_t roadclass_of(double gd_m3);

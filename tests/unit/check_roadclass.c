@@ -109,14 +109,14 @@ START_TEST(test_estimate_white_velocity)
 
 	for (int k = 0; k < 500 * 60; k++, t += 2000) {
 		z += sigma * uniform_unit(&seed) / fs * 1000.0; /* travel in mm */
-		roadclass_push(&rc, cond_deriv_push(&d, z, t), v * 3.6, t);
+		roadclass_push(&rc, z, v * 3.6, 0.0, t);
 	}
 	ck_assert_uint_eq(rc.cls, roadclass_of(g));
 	/* within 0.1 class (4^0.1 = 1.15): 60 s of a 7 Hz band leave a few % of scatter */
 	ck_assert_msg(fabs(0.5 * log2(rc.gd_m3 / g)) < 0.1, "%g m/s: %g for %g", v, rc.gd_m3, g);
 	/* below the minimum speed nothing changes */
 	double q = rc.q;
-	roadclass_push(&rc, 1000.0, 5.0, t);
+	roadclass_push(&rc, 1000.0, 5.0, 0.0, t);
 	ck_assert_double_eq(rc.q, q);
 }
 END_TEST
@@ -193,13 +193,12 @@ START_TEST(test_estimate_quarter_car)
 	const double g = 256e-6, fs = 500.0, dt = 1e-4;
 	double c = _i % 2 ? front.c_max_ns_m : front.c_min_ns_m, v = speed_m_s[_i / 2];
 	double zr = 0.0, zu = 0.0, vu = 0.0, zs = 0.0, vs = 0.0;
-	struct cond_deriv d, d0;
+	struct cond_deriv d;
 	struct roadclass rc, rc0;
 	uint32_t seed = 11u + (uint32_t)_i;
 	uint64_t t = 1000000;
 
 	cond_deriv_init(&d, 50.0, fs, 0);
-	d0 = d;
 	roadclass_init(&rc, &d, fs, 7.0, 14.0, 20.0, 8.0, 6000);
 	rc0 = rc;
 	ck_assert_int_eq(roadclass_set_plant(&rc, &front), 0);
@@ -219,8 +218,8 @@ START_TEST(test_estimate_quarter_car)
 			t += 2000;
 			double s_mm = (zu - zs) * 1000.0;
 
-			roadclass_push(&rc, cond_deriv_push(&d, s_mm, t), v * 3.6, t);
-			roadclass_push(&rc0, cond_deriv_push(&d0, s_mm, t), v * 3.6, t);
+			roadclass_push(&rc, s_mm, v * 3.6, 0.0, t);
+			roadclass_push(&rc0, s_mm, v * 3.6, 0.0, t);
 		}
 	}
 	double err = 0.5 * log2(rc.gd_m3 / g);
