@@ -237,6 +237,143 @@ START_TEST(test_estimate_quarter_car)
 }
 END_TEST
 
+/*
+ * A class B road's white travel velocity at 5.5 m/s, 500 Hz, tau_s 2: n samples into rc, the
+ * receive time of sample k from rx(k), the travel plus extra(k) mm, the speed's rate accel(k).
+ */
+struct ride {
+	double (*extra_mm)(int k);
+	double (*accel)(int k);
+	uint64_t (*rx_us)(int k);
+};
+
+static void ride_run(struct roadclass *rc, double g_m3, int n, const struct ride *r)
+{
+	const double fs = 500.0, v = 5.5;
+	double sigma = road_vel_sigma(g_m3, v, fs), z = 0.0;
+	uint32_t seed = 4711u;
+	struct cond_deriv d;
+
+	cond_deriv_init(&d, 50.0, fs, 40000);
+	roadclass_init(rc, &d, fs, 7.0, 14.0, 2.0, 8.0, 40000);
+	for (int k = 0; k < n; k++) {
+		z += sigma * uniform_unit(&seed) / fs * 1000.0;
+		roadclass_push(rc, z + (r && r->extra_mm ? r->extra_mm(k) : 0.0), v * 3.6,
+			       r && r->accel ? r->accel(k) : 0.0,
+			       r && r->rx_us ? r->rx_us(k) : 1000000 + 2000 * (uint64_t)k);
+	}
+}
+
+/* The sender stalls 30 ms (below the 40 ms gap), then sends its 15 samples 2 us apart. */
+static uint64_t rx_burst(int k)
+{
+	return 1000000 + 30000 * (uint64_t)(k / 15) + 2 * (uint64_t)(k % 15);
+}
+
+/*
+ * Bursts of consecutive samples after stalls read as the same road as the regular stream:
+ * the estimator counts samples, not receive intervals (a derivative over the 2 us intervals
+ * read class B as G and above).
+ */
+START_TEST(test_burst_timing)
+{
+	struct roadclass a, b;
+	const struct ride burst = { .rx_us = rx_burst };
+
+	ride_run(&a, 64e-6, 500 * 20, NULL);
+	ride_run(&b, 64e-6, 500 * 20, &burst);
+	ck_assert_uint_eq(a.cls, 1);
+	ck_assert_uint_eq(b.cls, 1);
+	ck_assert_double_eq_tol(b.gd_m3, a.gd_m3, 1e-9 * a.gd_m3);
+	/* a gap of gap_us restarts: nothing averaged across it, the estimate kept */
+	double q = b.q;
+
+	roadclass_push(&b, 500.0, 20.0, 0.0, b.last_us + 40000);
+	ck_assert_double_eq(b.q, q);
+}
+END_TEST
+
+/* A 60 mm bump, 0.1 s long, at 12 s; a 100 mm drop (a curb) at 16 s. */
+static double extra_events(int k)
+{
+	double t = k / 500.0;
+
+	if (t >= 12.0 && t < 12.1)
+		return 60.0 * sin(M_PI * (t - 12.0) / 0.1);
+	return t >= 16.0 ? -100.0 : 0.0;
+}
+
+/* The travel rings at 10 Hz, 20 mm, while the rider brakes (accel -4.9) from 10 to 13 s. */
+static double extra_braking(int k)
+{
+	double t = k / 500.0;
+
+	return t >= 10.0 && t < 13.0 ? 20.0 * sin(2.0 * M_PI * 10.0 * t) : 0.0;
+}
+
+static double accel_braking(int k)
+{
+	double t = k / 500.0;
+
+	return t >= 10.0 && t < 13.0 ? -4.9 : 0.0;
+}
+
+/*
+ * Discrete events do not raise the class: a bump and a curb are left out (counted), the
+ * estimate stays within a tenth of a class of the same road without them; a braking's travel
+ * is not averaged while the speed changes and for ROADCLASS_HOLD_S after.
+ */
+START_TEST(test_events_left_out)
+{
+	const struct ride ev = { .extra_mm = extra_events };
+	const struct ride br = { .extra_mm = extra_braking, .accel = accel_braking };
+	struct roadclass plain, a, b;
+
+	ride_run(&plain, 64e-6, 500 * 20, NULL);
+	ride_run(&a, 64e-6, 500 * 20, &ev);
+	ck_assert_uint_eq(a.cls, 1);
+	ck_assert_uint_ge(a.n_events, 2);
+	ck_assert_uint_eq(plain.n_events, 0);
+	ck_assert_msg(fabs(0.5 * log2(a.gd_m3 / plain.gd_m3)) < 0.1, "%g for %g", a.gd_m3,
+		      plain.gd_m3);
+	ride_run(&b, 64e-6, 500 * 20, &br);
+	ck_assert_uint_eq(b.cls, 1);
+	ck_assert_double_eq_tol(b.held_s, 3.0 + ROADCLASS_HOLD_S, 0.01);
+	ck_assert_msg(fabs(0.5 * log2(b.gd_m3 / plain.gd_m3)) < 0.15, "%g for %g", b.gd_m3,
+		      plain.gd_m3);
+}
+END_TEST
+
+/*
+ * A change of road is not an event: from class B to D and back to B, the estimate follows
+ * within 2 tau_s (the window) each way.
+ */
+START_TEST(test_road_change_followed)
+{
+	const double fs = 500.0, v = 5.5;
+	struct cond_deriv d;
+	struct roadclass rc;
+	uint32_t seed = 99u;
+	double z = 0.0;
+	uint64_t t = 1000000;
+
+	cond_deriv_init(&d, 50.0, fs, 40000);
+	roadclass_init(&rc, &d, fs, 7.0, 14.0, 2.0, 8.0, 40000);
+	for (int k = 0; k < 500 * 30; k++, t += 2000) {
+		double g = k >= 500 * 10 && k < 500 * 20 ? 1024e-6 : 64e-6;
+
+		z += road_vel_sigma(g, v, fs) * uniform_unit(&seed) / fs * 1000.0;
+		roadclass_push(&rc, z, v * 3.6, 0.0, t);
+		if (k == 500 * 10 - 1 || k == 500 * 20 - 1 || k == 500 * 30 - 1)
+			ck_assert_uint_eq(rc.cls, k < 500 * 15 || k > 500 * 25 ? 1 : 3);
+		if (k == 500 * 14 - 1)
+			ck_assert_uint_eq(rc.cls, 3);
+		if (k == 500 * 24 - 1)
+			ck_assert_uint_eq(rc.cls, 1);
+	}
+}
+END_TEST
+
 START_TEST(test_failsafe_paths)
 {
 	struct failsafe fs;
@@ -291,6 +428,9 @@ static Suite *roadclass_suite(void)
 	tcase_add_loop_test(tc, test_estimate_white_velocity, 0, 9);
 	tcase_add_test(tc, test_plant_gain);
 	tcase_add_loop_test(tc, test_estimate_quarter_car, 0, 4);
+	tcase_add_test(tc, test_burst_timing);
+	tcase_add_test(tc, test_events_left_out);
+	tcase_add_test(tc, test_road_change_followed);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("failsafe");
 	tcase_add_test(tc, test_failsafe_paths);
