@@ -265,7 +265,7 @@ static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uin
 	a->have_stroke = true;
 	if (speed_valid(c)) {
 		roadclass_set_damping(&c->rc[i], road_damping_ns_m(c, i));
-		roadclass_push(&c->rc[i], a->travel_mm, c->speed_kph, c->accel_m_s2, rx_us);
+		roadclass_push(&c->rc[i], a->travel_mm, c->speed_kph, rx_us);
 	}
 
 	/* The guards trigger on every sample so a hit between two steps is not missed. */

@@ -41,6 +41,7 @@ void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double
 		.cls = ROADCLASS_UNKNOWN,
 		.gap_us = gap_us,
 	};
+	cond_deriv_init(&rc->accel, ROADCLASS_ACCEL_HZ, rate_hz, gap_us);
 	cond_hp1_init(&rc->hp, hp_hz, rate_hz);
 	cond_hp1_init(&rc->hp2, hp_hz, rate_hz);
 	rc->has_lp = lp_hz > 0.0;
@@ -210,8 +211,7 @@ static void block_done(struct roadclass *rc)
 		rc->cls = roadclass_of(rc->gd_m3);
 }
 
-void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, double accel_m_s2,
-		    uint64_t t_us)
+void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, uint64_t t_us)
 {
 	uint64_t last = rc->last_us;
 
@@ -231,6 +231,7 @@ void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, do
 	if (rc->has_lp)
 		y = cond_biquad_run(&rc->lp, y);
 	double speed = speed_kph / 3.6;
+	double accel_m_s2 = cond_deriv_push(&rc->accel, speed, rc->clock_us);
 
 	if (gap || speed < rc->min_m_s)
 		return;

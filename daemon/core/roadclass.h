@@ -29,7 +29,9 @@
  * fills more than half the window is read as road, and has left it 2 tau_s after it ended.
  * While the speed changes by more than ROADCLASS_ACCEL_M_S2 (braking, pulling away) and for
  * ROADCLASS_HOLD_S after, nothing is averaged: the pitch and the brake's and the motor's steps
- * reach the band, the road's roughness does not change.
+ * reach the band, the road's roughness does not change. The rate of the speed is the estimator's
+ * own, on the same sample clock (a ROADCLASS_ACCEL_HZ derivative of the speeds pushed), so that
+ * speed frames in a burst do not read as a braking either.
  * Pure: caller-owned state, time as numbers; no I/O, no clock, no allocation.
  */
 #ifndef SUSPD_ROADCLASS_H
@@ -50,6 +52,7 @@
 #define ROADCLASS_EVENT_RATIO 4.0  /* a block this far above the median is an event */
 #define ROADCLASS_ACCEL_M_S2  1.0  /* |dv/dt| above this holds the averaging */
 #define ROADCLASS_HOLD_S      0.5  /* and for this long after */
+#define ROADCLASS_ACCEL_HZ    2.0  /* cut-off of the speed's rate */
 
 /*
  * One axle's quarter car, as the roughness estimate sees it (SI units). tyre_n_per_m and
@@ -71,6 +74,7 @@ struct roadclass {
 	struct cond_biquad lp;	 /* upper band edge (below wheel hop); lp_hz 0 = none */
 	bool has_lp;
 	struct cond_deriv deriv; /* the travel's derivative, on the sample clock */
+	struct cond_deriv accel; /* the speed's (m/s), on the sample clock */
 	double rate_hz;
 	uint64_t period_us; /* nominal sample period */
 	uint64_t clock_us;  /* sample clock: + period_us per consecutive sample */
@@ -121,13 +125,12 @@ void roadclass_set_damping(struct roadclass *rc, double c_ns_m);
 double roadclass_plant_gain(const struct roadclass_plant *pl, double f_hz, double c_ns_m);
 
 /*
- * One wheel-travel sample (mm) received at t_us, with the speed in km/h and its rate of change
- * accel_m_s2. A sample at or before the previous one's t_us is ignored; one gap_us or more after
- * it restarts the derivative; below min_kph, and while the speed changes (see above), the
- * filters run but nothing is averaged.
+ * One wheel-travel sample (mm) received at t_us, with the speed in km/h. A sample at or before
+ * the previous one's t_us is ignored; one gap_us or more after it restarts the derivatives;
+ * below min_kph, and while the speed changes (see above), the filters run but nothing is
+ * averaged.
  */
-void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, double accel_m_s2,
-		    uint64_t t_us);
+void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, uint64_t t_us);
 
 /* Class of a G_d(n0) value in m^3: round(log4(G / 16e-6)) clamped to 0..7. */
 uint8_t roadclass_of(double gd_m3);

@@ -109,14 +109,14 @@ START_TEST(test_estimate_white_velocity)
 
 	for (int k = 0; k < 500 * 60; k++, t += 2000) {
 		z += sigma * uniform_unit(&seed) / fs * 1000.0; /* travel in mm */
-		roadclass_push(&rc, z, v * 3.6, 0.0, t);
+		roadclass_push(&rc, z, v * 3.6, t);
 	}
 	ck_assert_uint_eq(rc.cls, roadclass_of(g));
 	/* within 0.1 class (4^0.1 = 1.15): 60 s of a 7 Hz band leave a few % of scatter */
 	ck_assert_msg(fabs(0.5 * log2(rc.gd_m3 / g)) < 0.1, "%g m/s: %g for %g", v, rc.gd_m3, g);
 	/* below the minimum speed nothing changes */
 	double q = rc.q;
-	roadclass_push(&rc, 1000.0, 5.0, 0.0, t);
+	roadclass_push(&rc, 1000.0, 5.0, t);
 	ck_assert_double_eq(rc.q, q);
 }
 END_TEST
@@ -218,8 +218,8 @@ START_TEST(test_estimate_quarter_car)
 			t += 2000;
 			double s_mm = (zu - zs) * 1000.0;
 
-			roadclass_push(&rc, s_mm, v * 3.6, 0.0, t);
-			roadclass_push(&rc0, s_mm, v * 3.6, 0.0, t);
+			roadclass_push(&rc, s_mm, v * 3.6, t);
+			roadclass_push(&rc0, s_mm, v * 3.6, t);
 		}
 	}
 	double err = 0.5 * log2(rc.gd_m3 / g);
@@ -238,28 +238,29 @@ START_TEST(test_estimate_quarter_car)
 END_TEST
 
 /*
- * A class B road's white travel velocity at 5.5 m/s, 500 Hz, tau_s 2: n samples into rc, the
- * receive time of sample k from rx(k), the travel plus extra(k) mm, the speed's rate accel(k).
+ * A road's white travel velocity at 5.5 m/s (or speed_kph(k)), 500 Hz, tau_s 2: n samples into
+ * rc, the receive time of sample k from rx_us(k), the travel plus extra_mm(k).
  */
 struct ride {
 	double (*extra_mm)(int k);
-	double (*accel)(int k);
+	double (*speed_kph)(int k);
 	uint64_t (*rx_us)(int k);
 };
 
 static void ride_run(struct roadclass *rc, double g_m3, int n, const struct ride *r)
 {
-	const double fs = 500.0, v = 5.5;
-	double sigma = road_vel_sigma(g_m3, v, fs), z = 0.0;
+	const double fs = 500.0;
+	double z = 0.0;
 	uint32_t seed = 4711u;
 	struct cond_deriv d;
 
 	cond_deriv_init(&d, 50.0, fs, 40000);
 	roadclass_init(rc, &d, fs, 7.0, 14.0, 2.0, 8.0, 40000);
 	for (int k = 0; k < n; k++) {
-		z += sigma * uniform_unit(&seed) / fs * 1000.0;
-		roadclass_push(rc, z + (r && r->extra_mm ? r->extra_mm(k) : 0.0), v * 3.6,
-			       r && r->accel ? r->accel(k) : 0.0,
+		double kph = r && r->speed_kph ? r->speed_kph(k) : 5.5 * 3.6;
+
+		z += road_vel_sigma(g_m3, kph / 3.6, fs) * uniform_unit(&seed) / fs * 1000.0;
+		roadclass_push(rc, z + (r && r->extra_mm ? r->extra_mm(k) : 0.0), kph,
 			       r && r->rx_us ? r->rx_us(k) : 1000000 + 2000 * (uint64_t)k);
 	}
 }
@@ -285,10 +286,11 @@ START_TEST(test_burst_timing)
 	ck_assert_uint_eq(a.cls, 1);
 	ck_assert_uint_eq(b.cls, 1);
 	ck_assert_double_eq_tol(b.gd_m3, a.gd_m3, 1e-9 * a.gd_m3);
+	ck_assert_double_eq(b.held_s, 0.0);
 	/* a gap of gap_us restarts: nothing averaged across it, the estimate kept */
 	double q = b.q;
 
-	roadclass_push(&b, 500.0, 20.0, 0.0, b.last_us + 40000);
+	roadclass_push(&b, 500.0, 20.0, b.last_us + 40000);
 	ck_assert_double_eq(b.q, q);
 }
 END_TEST
@@ -303,7 +305,7 @@ static double extra_events(int k)
 	return t >= 16.0 ? -100.0 : 0.0;
 }
 
-/* The travel rings at 10 Hz, 20 mm, while the rider brakes (accel -4.9) from 10 to 13 s. */
+/* The travel rings at 10 Hz, 20 mm, while the rider brakes from 10 to 13 s. */
 static double extra_braking(int k)
 {
 	double t = k / 500.0;
@@ -311,11 +313,18 @@ static double extra_braking(int k)
 	return t >= 10.0 && t < 13.0 ? 20.0 * sin(2.0 * M_PI * 10.0 * t) : 0.0;
 }
 
-static double accel_braking(int k)
+/* 5.5 m/s; from 10 s down at 3 m/s^2 to 2.5 m/s, held for 1 s, back up at 3 m/s^2 by 13 s. */
+static double speed_braking(int k)
 {
-	double t = k / 500.0;
+	double t = k / 500.0, v = 5.5;
 
-	return t >= 10.0 && t < 13.0 ? -4.9 : 0.0;
+	if (t >= 10.0 && t < 11.0)
+		v = 5.5 - 3.0 * (t - 10.0);
+	else if (t >= 11.0 && t < 12.0)
+		v = 2.5;
+	else if (t >= 12.0 && t < 13.0)
+		v = 2.5 + 3.0 * (t - 12.0);
+	return v * 3.6;
 }
 
 /*
@@ -326,7 +335,7 @@ static double accel_braking(int k)
 START_TEST(test_events_left_out)
 {
 	const struct ride ev = { .extra_mm = extra_events };
-	const struct ride br = { .extra_mm = extra_braking, .accel = accel_braking };
+	const struct ride br = { .extra_mm = extra_braking, .speed_kph = speed_braking };
 	struct roadclass plain, a, b;
 
 	ride_run(&plain, 64e-6, 500 * 20, NULL);
@@ -338,7 +347,11 @@ START_TEST(test_events_left_out)
 		      plain.gd_m3);
 	ride_run(&b, 64e-6, 500 * 20, &br);
 	ck_assert_uint_eq(b.cls, 1);
-	ck_assert_double_eq_tol(b.held_s, 3.0 + ROADCLASS_HOLD_S, 0.01);
+	/*
+	 * from the rate's crossing (its 2 Hz filter lags) to ROADCLASS_HOLD_S after it falls back,
+	 * less the middle of the second at a steady low speed
+	 */
+	ck_assert_msg(b.held_s > 2.8 && b.held_s < 3.0 + ROADCLASS_HOLD_S, "held %g s", b.held_s);
 	ck_assert_msg(fabs(0.5 * log2(b.gd_m3 / plain.gd_m3)) < 0.15, "%g for %g", b.gd_m3,
 		      plain.gd_m3);
 }
@@ -363,7 +376,7 @@ START_TEST(test_road_change_followed)
 		double g = k >= 500 * 10 && k < 500 * 20 ? 1024e-6 : 64e-6;
 
 		z += road_vel_sigma(g, v, fs) * uniform_unit(&seed) / fs * 1000.0;
-		roadclass_push(&rc, z, v * 3.6, 0.0, t);
+		roadclass_push(&rc, z, v * 3.6, t);
 		if (k == 500 * 10 - 1 || k == 500 * 20 - 1 || k == 500 * 30 - 1)
 			ck_assert_uint_eq(rc.cls, k < 500 * 15 || k > 500 * 25 ? 1 : 3);
 		if (k == 500 * 14 - 1)
