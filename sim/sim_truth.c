@@ -43,6 +43,84 @@ void sim_truth_ctl_params(const struct sim_vehicle_params *vp, struct ctl_params
 	}
 }
 
+static const char *const kind_names[SIM_TRUTH_KINDS] = {
+	"steady", "bump", "pothole", "curb", "braking", "speed change", "mixed",
+};
+
+const char *sim_truth_kind_name(enum sim_truth_kind k)
+{
+	return k < SIM_TRUTH_KINDS ? kind_names[k] : "?";
+}
+
+static void kind_add(enum sim_truth_kind *k, enum sim_truth_kind e)
+{
+	*k = *k == SIM_TRUTH_STEADY || *k == e ? e : SIM_TRUTH_MIXED;
+}
+
+static bool in_seg(double x_m, double start_m, double length_m)
+{
+	return x_m >= start_m && x_m < start_m + length_m;
+}
+
+enum sim_truth_kind sim_truth_kind_of(const struct sim_scenario *sc, double start_m,
+				      double length_m)
+{
+	enum sim_truth_kind k = SIM_TRUTH_STEADY;
+
+	for (size_t i = 0; i < sc->road.n; i++) {
+		const struct sim_road_seg *g = &sc->road.seg[i];
+
+		if (!in_seg(g->start_m, start_m, length_m))
+			continue;
+		if (g->kind == SIM_ROAD_BUMP)
+			kind_add(&k, SIM_TRUTH_BUMP);
+		else if (g->kind == SIM_ROAD_POTHOLE)
+			kind_add(&k, SIM_TRUTH_POTHOLE);
+		else if (g->kind == SIM_ROAD_CURB_DROP)
+			kind_add(&k, SIM_TRUTH_CURB);
+	}
+	for (size_t b = 0; b < sc->n_brake; b++)
+		if (in_seg(sc->brake[b].start_m, start_m, length_m))
+			kind_add(&k, SIM_TRUTH_BRAKING);
+	/* a change of speed; in a segment with a braking, its ramps and the way back up */
+	for (size_t i = 1; i < sc->n_speed && k != SIM_TRUTH_BRAKING; i++)
+		if (in_seg(sc->speed[i].at_m, start_m, length_m) &&
+		    fabs(sc->speed[i].speed_m_per_s - sc->speed[i - 1].speed_m_per_s) >= 0.1)
+			kind_add(&k, SIM_TRUTH_SPEED_CHANGE);
+	return k;
+}
+
+int sim_truth_set_speed(struct sim_scenario *sc, double kph)
+{
+	if (!(kph >= 1.0 && kph <= 200.0) || !sc->n_speed || !(sc->speed[0].speed_m_per_s > 0.0))
+		return -EINVAL;
+	if (sc->n_speed == 1 && !sc->n_brake)
+		return sim_scenario_set_speed(sc, kph);
+	double f = kph / 3.6 / sc->speed[0].speed_m_per_s;
+
+	for (size_t i = 0; i < sc->n_speed; i++)
+		sc->speed[i].speed_m_per_s *= f;
+	for (size_t b = 0; b < sc->n_brake; b++) {
+		struct sim_brake_event *e = &sc->brake[b];
+
+		e->to_m_per_s *= f;
+		/* the ramp: the point at the start, then the one where the target is reached */
+		for (size_t i = 0; i + 1 < sc->n_speed; i++) {
+			double v0 = sc->speed[i].speed_m_per_s;
+
+			if (fabs(sc->speed[i].at_m - e->start_m) > 1e-9)
+				continue;
+			sc->speed[i + 1].at_m =
+				e->start_m + (v0 * v0 - e->to_m_per_s * e->to_m_per_s) /
+						     (2.0 * e->decel_m_per_s2);
+			if (i + 2 < sc->n_speed && sc->speed[i + 1].at_m >= sc->speed[i + 2].at_m)
+				return -EINVAL;
+			break;
+		}
+	}
+	return 0;
+}
+
 /* The random segment under x_m (the last added, as sim_road_class_at), or -1. */
 static int seg_at(const struct sim_truth_result *res, double x_m)
 {
@@ -185,6 +263,7 @@ int sim_truth_ride(struct sim_truth_run *r, const struct sim_scenario *sc,
 		r->res.seg[r->res.n_seg++] = (struct sim_truth_seg){
 			.start_m = g->start_m,
 			.length_m = g->length_m,
+			.kind = sim_truth_kind_of(sc, g->start_m, g->length_m),
 			.true_class = g->cls,
 			.est_class = -1,
 		};
@@ -255,6 +334,11 @@ void sim_truth_verdict_add(struct sim_truth_verdict *v, const struct sim_truth_r
 		v->segs++;
 		v->exact += off == 0;
 		v->near += off <= 1;
+		if (g->kind < SIM_TRUTH_KINDS) {
+			v->kind_segs[g->kind]++;
+			v->kind_exact[g->kind] += off == 0;
+			v->kind_near[g->kind] += off <= 1;
+		}
 		if (off > v->worst_class_off)
 			v->worst_class_off = off;
 	}
@@ -296,16 +380,18 @@ void sim_truth_print(FILE *f, const char *label, const struct sim_truth_result *
 		int off = g->est_class < 0 ? 8 : abs(g->est_class - g->true_class);
 
 		if (g->judged_s < SIM_TRUTH_MIN_JUDGE_S) {
-			fprintf(f, "%-24s seg %5.0f-%-5.0f m true %c: judged %.1f s, skipped\n",
-				label, g->start_m, g->start_m + g->length_m,
+			fprintf(f,
+				"%-24s seg %5.0f-%-5.0f m %-12s true %c: judged %.1f s, skipped\n",
+				label, g->start_m, g->start_m + g->length_m, kind_names[g->kind],
 				class_letter(g->true_class), g->judged_s);
 			continue;
 		}
 		fprintf(f,
-			"%-24s seg %5.0f-%-5.0f m true %c est %c (%.0f %% of %.1f s; G_d %.3g "
+			"%-24s seg %5.0f-%-5.0f m %-12s true %c est %c (%.0f %% of %.1f s; G_d "
+			"%.3g "
 			"m^3 = %+.2f classes) %s\n",
-			label, g->start_m, g->start_m + g->length_m, class_letter(g->true_class),
-			class_letter(g->est_class),
+			label, g->start_m, g->start_m + g->length_m, kind_names[g->kind],
+			class_letter(g->true_class), class_letter(g->est_class),
 			g->est_class >= 0 ? 100.0 * g->class_s[g->est_class] / g->judged_s : 0.0,
 			g->judged_s, gd,
 			gd > 0.0 ? 0.5 * log2(gd / (16e-6 * pow(4.0, g->true_class))) : NAN,
@@ -317,6 +403,15 @@ void sim_truth_print(FILE *f, const char *label, const struct sim_truth_result *
 
 void sim_truth_print_verdict(FILE *f, const struct sim_truth_verdict *v)
 {
+	for (int k = 0; k < SIM_TRUTH_KINDS; k++)
+		if (v->kind_segs[k])
+			fprintf(f,
+				"truth: road class on %s segments: exact %u/%u (%.1f %%), within "
+				"one "
+				"%u/%u\n",
+				kind_names[k], v->kind_exact[k], v->kind_segs[k],
+				100.0 * v->kind_exact[k] / v->kind_segs[k], v->kind_near[k],
+				v->kind_segs[k]);
 	fprintf(f,
 		"truth: sag within %.1f mm %u/%u (worst %.2f mm); road class exact %u/%u "
 		"(%.1f %%, need %.0f %%), within one %u/%u, worst %d off, %u skipped; %s\n",
@@ -326,7 +421,8 @@ void sim_truth_print_verdict(FILE *f, const struct sim_truth_verdict *v)
 }
 
 /* The shipped matrix: scenario, speeds, seeds. */
-static const char *const truth_scenarios[] = { "truth-classes.scn", "truth-rough.scn" };
+static const char *const truth_scenarios[] = { "truth-classes.scn", "truth-rough.scn",
+					       "truth-events.scn" };
 static const double truth_speeds_kph[] = { 10.0, 20.0, 30.0, 45.0 };
 static const uint64_t truth_seeds[] = { 1, 2, 3 };
 
@@ -351,7 +447,7 @@ static int truth_one(const char *path, double kph, uint64_t seed, bool standstil
 		for (size_t i = 0; i < sc.road.n; i++)
 			sc.road.seg[i].seed = seed * 100 + i;
 	}
-	rc = kph > 0.0 ? sim_scenario_set_speed(&sc, kph) : 0;
+	rc = kph > 0.0 ? sim_truth_set_speed(&sc, kph) : 0;
 	if (rc == 0)
 		rc = sim_vehicle_params_load(sc.vehicle, &vp, &e);
 	if (rc == 0)

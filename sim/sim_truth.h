@@ -9,7 +9,8 @@
  *
  * Criteria (sim_truth_verdict): every run has a sag estimate on both axles within
  * SIM_TRUTH_SAG_TOL_MM of the truth; over all judged segments the class is exact in at least
- * SIM_TRUTH_EXACT_FRAC of them and never more than one class off.
+ * SIM_TRUTH_EXACT_FRAC of them and never more than one class off. The figures are also given per
+ * kind of segment (steady, or with a bump, pothole, curb, braking or speed change in it).
  *
  * A segment is judged over the part ridden after SIM_TRUTH_SETTLE_TAU averaging times of the
  * estimator (rough_tau_s of the core's parameters) from its start, up to its end; its estimate
@@ -42,9 +43,33 @@
 #define SIM_TRUTH_PUSH_MM	12.0
 #define SIM_TRUTH_CLASS_UNKNOWN 8 /* index of the "no estimate" bin */
 
+/*
+ * What a random road segment holds besides its roughness (sim_truth_kind_of): a bump, a pothole,
+ * a curb drop, a braking or a speed change starting in it, or nothing (steady); two or more
+ * different ones: mixed.
+ */
+enum sim_truth_kind {
+	SIM_TRUTH_STEADY = 0,
+	SIM_TRUTH_BUMP,
+	SIM_TRUTH_POTHOLE,
+	SIM_TRUTH_CURB,
+	SIM_TRUTH_BRAKING,
+	SIM_TRUTH_SPEED_CHANGE,
+	SIM_TRUTH_MIXED,
+	SIM_TRUTH_KINDS
+};
+
+/* The kind of the segment [start_m, start_m + length_m) of sc (loaded; built or not). */
+enum sim_truth_kind sim_truth_kind_of(const struct sim_scenario *sc, double start_m,
+				      double length_m);
+
+/* Its name: "steady", "bump", "pothole", "curb", "braking", "speed change", "mixed". */
+const char *sim_truth_kind_name(enum sim_truth_kind k);
+
 /* One random road segment's verdict. */
 struct sim_truth_seg {
 	double start_m, length_m;
+	enum sim_truth_kind kind;
 	int true_class;	 /* 0 = A */
 	int est_class;	 /* class held longest over the judged part; -1 none / not judged */
 	double judged_s; /* time judged */
@@ -100,6 +125,9 @@ struct sim_truth_verdict {
 	double sag_worst_mm; /* largest |estimate - truth| over runs and axles; +inf if missing */
 	uint32_t segs, exact, near, skipped;
 	int worst_class_off; /* largest |est - true| over judged segments */
+	/* the same per kind of segment */
+	uint32_t kind_segs[SIM_TRUTH_KINDS], kind_exact[SIM_TRUTH_KINDS],
+		kind_near[SIM_TRUTH_KINDS];
 	bool pass;
 };
 
@@ -114,11 +142,24 @@ bool sim_truth_verdict_finish(struct sim_truth_verdict *v);
 /* A result's rows (sag per axle, one per segment) prefixed by label. */
 void sim_truth_print(FILE *f, const char *label, const struct sim_truth_result *res);
 
-/* The final line: "truth: sag worst ... ; road class exact N/M (P %) ...; PASS|FAIL". */
+/*
+ * One line per kind of segment judged ("truth: road class on steady segments: exact N/M (P %),
+ * within one N/M"), then the final line: "truth: sag worst ... ; road class exact N/M (P %) ...;
+ * PASS|FAIL".
+ */
 void sim_truth_print_verdict(FILE *f, const struct sim_truth_verdict *v);
 
 /*
- * `scooter-sim truth [--dir SCENARIO_DIR] [--quick]`: the shipped truth matrix (truth-*.scn,
+ * The scenario ridden at kph instead of its own speeds: with a single speed point, one constant
+ * speed (sim_scenario_set_speed); with a profile, every point and every braking's target speed
+ * scaled by kph over the first point's speed, each braking's ramp recomputed at its
+ * deceleration (the scenario leaves room after it before its next point). Returns 0 or -EINVAL.
+ */
+int sim_truth_set_speed(struct sim_scenario *sc, double kph);
+
+/*
+ * `scooter-sim truth [--dir SCENARIO_DIR] [--quick]`: the shipped truth matrix (truth-*.scn:
+ * steady segments and segments with a bump, a pothole, a curb, a braking or a speed change;
  * speeds 10-45 km/h, seeds 1-3; --quick: seed 1 at 10 and 45 km/h) with rows on out and errors
  * on err. `scooter-sim truth --scenario FILE [--no-standstill]`: one ride of FILE as it is
  * (its speeds and seeds), the rows and the advisory's full report (adv_report_text).

@@ -7,6 +7,7 @@
  * command's usage errors.
  */
 #include <check.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -160,6 +161,59 @@ START_TEST(test_real_subset)
 }
 END_TEST
 
+/* The kind of each segment from what starts in it; the per-kind tally of the verdict. */
+START_TEST(test_kinds)
+{
+	static const char text[] =
+		"vehicle = escooter\nlength_m = 700\nspeed 0 20\n"
+		"road iso A 0 100\nroad iso B 100 100\nroad bump 150 0.06\n"
+		"road iso B 200 100\nroad pothole 250 0.08\n"
+		"road iso C 300 100\nroad curb_drop 350 0.1\n"
+		"road iso C 400 100\nbrake 440 4.9 8\nspeed 480 20\n"
+		"road iso B 500 100\nspeed 540 20\nspeed 560 10\n"
+		"road iso B 600 100\nroad bump 610 0.05\nroad pothole 620 0.05\n";
+	static const enum sim_truth_kind want[] = {
+		SIM_TRUTH_STEADY,  SIM_TRUTH_BUMP,	   SIM_TRUTH_POTHOLE, SIM_TRUTH_CURB,
+		SIM_TRUTH_BRAKING, SIM_TRUTH_SPEED_CHANGE, SIM_TRUTH_MIXED,
+	};
+	struct sim_err err = { 0 };
+	struct sim_scenario sc;
+	struct sim_truth_verdict v;
+	struct sim_truth_result r = result(0.0, 0.0);
+
+	ck_assert_msg(sim_scenario_parse(text, NULL, &sc, &err) == 0, "%d: %s", err.line, err.msg);
+	for (int k = 0; k < 7; k++)
+		ck_assert_msg(sim_truth_kind_of(&sc, 100.0 * k, 100.0) == want[k], "segment %d: %s",
+			      k, sim_truth_kind_name(sim_truth_kind_of(&sc, 100.0 * k, 100.0)));
+	ck_assert_str_eq(sim_truth_kind_name(SIM_TRUTH_SPEED_CHANGE), "speed change");
+	/* at 45 km/h every point scales by 2.25 and the braking's ramp is longer */
+	double end20 = sc.speed[2].at_m;
+
+	ck_assert_double_eq_tol(sc.speed[1].at_m, 440.0, 1e-9);
+	ck_assert_int_eq(sim_truth_set_speed(&sc, 45.0), 0);
+	ck_assert_double_eq_tol(sc.speed[0].speed_m_per_s, 12.5, 1e-9);
+	ck_assert_double_eq_tol(sc.speed[2].speed_m_per_s, 8.0 * 2.25 / 3.6, 1e-9);
+	ck_assert_double_eq_tol(sc.speed[2].at_m, 440.0 + (12.5 * 12.5 - 5.0 * 5.0) / (2.0 * 4.9),
+				1e-9);
+	ck_assert_double_gt(sc.speed[2].at_m, end20);
+	ck_assert_int_eq(sim_truth_set_speed(&sc, 0.5), -EINVAL);
+	sim_scenario_free(&sc);
+
+	add_seg(&r, 1, 1, 3.0);
+	r.seg[0].kind = SIM_TRUTH_BUMP;
+	add_seg(&r, 1, 2, 3.0);
+	r.seg[1].kind = SIM_TRUTH_BUMP;
+	add_seg(&r, 2, 2, 3.0);
+	sim_truth_verdict_init(&v);
+	sim_truth_verdict_add(&v, &r);
+	ck_assert_uint_eq(v.kind_segs[SIM_TRUTH_BUMP], 2);
+	ck_assert_uint_eq(v.kind_exact[SIM_TRUTH_BUMP], 1);
+	ck_assert_uint_eq(v.kind_near[SIM_TRUTH_BUMP], 2);
+	ck_assert_uint_eq(v.kind_segs[SIM_TRUTH_STEADY], 1);
+	ck_assert_uint_eq(v.kind_exact[SIM_TRUTH_STEADY], 1);
+}
+END_TEST
+
 START_TEST(test_usage)
 {
 	char a0[] = "truth", a1[] = "--nope", a2[] = "extra";
@@ -189,6 +243,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_verdict_sag);
 	tcase_add_test(tc, test_verdict_classes);
 	tcase_add_test(tc, test_usage);
+	tcase_add_test(tc, test_kinds);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("ride");
 	tcase_add_test(tc, test_real_subset);
