@@ -275,18 +275,22 @@ static struct adv_finding *push(struct adv_report *r, enum adv_code code, unsign
 	return f;
 }
 
-/* Adjuster change in its display unit: mm, kPa, kN. */
-static double adj_display(enum spring_adj_unit u, double v)
+const struct adv_adj_disp *adv_adj_disp(enum spring_adj_unit u)
 {
+	static const struct adv_adj_disp preload = { "mm", "mm", "preload", 1e3 };
+	static const struct adv_adj_disp pressure = { "kPa", "kpa", "pressure", 1e-3 };
+	static const struct adv_adj_disp hyd = { "kN", "kn", "hydraulic preload", 1e-3 };
+	static const struct adv_adj_disp unknown = { "", "", "", NAN };
+
 	switch (u) {
 	case SPRING_ADJ_PRELOAD_M:
-		return v * 1000.0;
+		return &preload;
 	case SPRING_ADJ_PRESSURE_PA:
-		return v / 1000.0;
+		return &pressure;
 	case SPRING_ADJ_HYD_PRELOAD_N:
-		return v / 1000.0;
+		return &hyd;
 	}
-	return v;
+	return &unknown;
 }
 
 static void sag_findings(struct adv_report *r, const struct adv_params *p, unsigned i,
@@ -307,7 +311,7 @@ static void sag_findings(struct adv_report *r, const struct adv_params *p, unsig
 			 a->verdict == SAG_VERDICT_ADD_PRELOAD ? a->band_pct.hi : a->band_pct.lo);
 		if (f) {
 			f->aux[0] = a->target_pct;
-			f->aux[1] = adj_display(a->adj_unit, a->adj_delta);
+			f->aux[1] = a->adj_delta * adv_adj_disp(a->adj_unit)->scale;
 			f->aux[2] = a->adj_unit == SPRING_ADJ_PRELOAD_M && a->turns != 0.0
 					    ? a->turns
 					    : NAN;
@@ -337,7 +341,7 @@ static void sag_findings(struct adv_report *r, const struct adv_params *p, unsig
 		f = push(r, ADV_CODE_SAG_OUT_OF_RANGE, i, a->sag_pct, a->target_pct);
 		if (f) {
 			f->aux[0] = a->target_pct;
-			f->aux[1] = adj_display(a->adj_unit, a->adj_new);
+			f->aux[1] = a->adj_new * adv_adj_disp(a->adj_unit)->scale;
 			f->adj_unit = (uint8_t)a->adj_unit;
 		}
 		break;
@@ -418,23 +422,21 @@ void adv_report(const struct adv_state *st, struct adv_report *ret)
 
 /* Text. */
 
-static const char *adj_unit_name(uint8_t u)
-{
-	switch ((enum spring_adj_unit)u) {
-	case SPRING_ADJ_PRELOAD_M:
-		return " mm";
-	case SPRING_ADJ_PRESSURE_PA:
-		return " kPa";
-	case SPRING_ADJ_HYD_PRELOAD_N:
-		return " kN";
-	}
-	return "";
-}
-
 static void num_unit(struct adv_text *t, double v, int dec, const char *unit)
 {
 	adv_text_num(t, v, dec);
 	adv_text_str(t, unit);
+}
+
+/* " mm", " kPa", " kN": the unit of a finding's adjuster value; nothing when unknown. */
+static void adj_unit_text(struct adv_text *t, uint8_t adj_unit)
+{
+	const char *unit = adv_adj_disp((enum spring_adj_unit)adj_unit)->unit;
+
+	if (*unit) {
+		adv_text_chr(t, ' ');
+		adv_text_str(t, unit);
+	}
 }
 
 /* "value unit rule limit unit" */
@@ -540,7 +542,7 @@ static void finding_body(struct adv_text *t, const struct adv_finding *f)
 		num_unit(t, f->aux[0], 1, " %: ");
 		adv_text_str(t, f->adj_unit == SPRING_ADJ_PRESSURE_PA ? "pressure " : "preload ");
 		signed_num(t, f->aux[1], 2);
-		adv_text_str(t, adj_unit_name(f->adj_unit));
+		adj_unit_text(t, f->adj_unit);
 		if (isfinite(f->aux[2])) {
 			adv_text_str(t, " (");
 			signed_num(t, f->aux[2], 1);
@@ -568,7 +570,8 @@ static void finding_body(struct adv_text *t, const struct adv_finding *f)
 		num_unit(t, f->value, 1, " %");
 		adv_text_str(t, "; to ");
 		num_unit(t, f->aux[0], 1, " % needs ");
-		num_unit(t, f->aux[1], 1, adj_unit_name(f->adj_unit));
+		adv_text_num(t, f->aux[1], 1);
+		adj_unit_text(t, f->adj_unit);
 		return;
 	case ADV_CODE_FREE_SAG_LOW:
 	case ADV_CODE_FREE_SAG_HIGH:

@@ -145,6 +145,21 @@ struct adv_report {
 void adv_report(const struct adv_state *st, struct adv_report *ret);
 
 /*
+ * How an adjuster setting or change is shown, wherever it is shown (the finding texts, the DBC
+ * advice page, suspctl): the adjuster of spring_adjuster_unit() in its display unit. Never
+ * NULL; an unknown unit gives empty strings and a NaN scale, so a value shown with it reads
+ * as not available.
+ */
+struct adv_adj_disp {
+	const char *unit; /* for text: "mm" of preload, "kPa" of air pressure, "kN" of hydraulic
+			   * preload */
+	const char *key;  /* the same in JSON keys: "mm", "kpa", "kn" */
+	const char *name; /* the adjuster: "preload", "pressure", "hydraulic preload" */
+	double scale;	  /* display value = SI value (m, Pa, N) * scale: 1e3, 1e-3, 1e-3 */
+};
+const struct adv_adj_disp *adv_adj_disp(enum spring_adj_unit u);
+
+/*
  * Text renderings into a caller buffer, always NUL-terminated when len > 0; each returns the
  * length the full text needs (like snprintf; >= len means truncated).
  * adv_finding_text: one finding, e.g. "front bottom-out: 1.5 /km > 0.5 /km (3 in 2.0 km, max

@@ -932,19 +932,6 @@ static void map_adv_finding(struct map *b, const struct adv_finding *f, unsigned
 	map_put(b->out[CONF_OUT_ADV_SUGGEST], f->clicks, data, len);
 }
 
-/* The adjuster change in the display unit of the DBC page: mm, kPa or kN. */
-static double map_adj_display(enum spring_adj_unit u, double v)
-{
-	switch (u) {
-	case SPRING_ADJ_PRELOAD_M:
-		return v * 1e3;
-	case SPRING_ADJ_PRESSURE_PA:
-	case SPRING_ADJ_HYD_PRELOAD_N:
-		return v * 1e-3;
-	}
-	return NAN;
-}
-
 static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int axle, uint8_t *data,
 			size_t len)
 {
@@ -953,8 +940,8 @@ static void map_adv_sag(struct map *b, const struct sag_advice *a, unsigned int 
 
 	map_put_raw(b->out[CONF_OUT_ADV_SAG_AXLE], axle, data, len);
 	map_put_opt(b->out[CONF_OUT_ADV_SAG_MM], a->sag_m * 1e3, data, len);
-	map_put_opt(b->out[CONF_OUT_ADV_ADJ_CHANGE], map_adj_display(a->adj_unit, a->adj_delta),
-		    data, len);
+	map_put_opt(b->out[CONF_OUT_ADV_ADJ_CHANGE],
+		    a->adj_delta * adv_adj_disp(a->adj_unit)->scale, data, len);
 	map_put_raw(b->out[CONF_OUT_ADV_ADJ_UNIT], a->adj_unit, data, len);
 	map_put_opt(b->out[CONF_OUT_ADV_SPRING_RATE],
 		    (swap ? a->rate_needed_n_per_m : a->rate_now_n_per_m) * 1e-3, data, len);

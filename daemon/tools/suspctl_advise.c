@@ -49,32 +49,6 @@ int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *re
 	return 1;
 }
 
-struct suspctl_adj_disp suspctl_adj_disp(enum spring_adj_unit u)
-{
-	switch (u) {
-	case SPRING_ADJ_PRELOAD_M:
-		break;
-	case SPRING_ADJ_PRESSURE_PA:
-		return (struct suspctl_adj_disp){ "kPa", "kpa", 1e-3 };
-	case SPRING_ADJ_HYD_PRELOAD_N:
-		return (struct suspctl_adj_disp){ "kN", "kn", 1e-3 };
-	}
-	return (struct suspctl_adj_disp){ "mm", "mm", 1e3 };
-}
-
-static const char *adj_name(enum spring_adj_unit u)
-{
-	switch (u) {
-	case SPRING_ADJ_PRELOAD_M:
-		break;
-	case SPRING_ADJ_PRESSURE_PA:
-		return "pressure";
-	case SPRING_ADJ_HYD_PRELOAD_N:
-		return "hydraulic preload";
-	}
-	return "preload";
-}
-
 static const char *kind_name(enum spring_kind k)
 {
 	switch (k) {
@@ -158,7 +132,7 @@ static void print_json(FILE *f, const struct sag_setup *s, const struct sag_targ
 		       const struct suspctl_advise_req *q)
 {
 	const struct spring_model *m = &s->model;
-	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
+	const struct adv_adj_disp *d = adv_adj_disp(a->adj_unit);
 	char key[48];
 	uint32_t i;
 
@@ -189,13 +163,13 @@ static void print_json(FILE *f, const struct sag_setup *s, const struct sag_targ
 	suspctl_json_bool(f, "f_n_in_band", a->freq_in_band, false);
 	suspctl_json_str(f, "verdict", sag_verdict_name(a->verdict), false);
 	suspctl_json_num(f, "verdict_code", (double)a->verdict, false);
-	suspctl_json_str(f, "adjuster", adj_name(a->adj_unit), false);
-#define ADJ_KEY(name) (snprintf(key, sizeof(key), "adjuster_%s_%s", name, d.key), key)
-	suspctl_json_num(f, ADJ_KEY("now"), a->adj_now * d.scale, false);
-	suspctl_json_num(f, ADJ_KEY("new"), a->adj_new * d.scale, false);
-	suspctl_json_num(f, ADJ_KEY("change"), a->adj_delta * d.scale, false);
-	suspctl_json_num(f, ADJ_KEY("min"), s->adj.min * d.scale, false);
-	suspctl_json_num(f, ADJ_KEY("max"), s->adj.max * d.scale, false);
+	suspctl_json_str(f, "adjuster", d->name, false);
+#define ADJ_KEY(name) (snprintf(key, sizeof(key), "adjuster_%s_%s", name, d->key), key)
+	suspctl_json_num(f, ADJ_KEY("now"), a->adj_now * d->scale, false);
+	suspctl_json_num(f, ADJ_KEY("new"), a->adj_new * d->scale, false);
+	suspctl_json_num(f, ADJ_KEY("change"), a->adj_delta * d->scale, false);
+	suspctl_json_num(f, ADJ_KEY("min"), s->adj.min * d->scale, false);
+	suspctl_json_num(f, ADJ_KEY("max"), s->adj.max * d->scale, false);
 #undef ADJ_KEY
 	suspctl_json_bool(f, "adjuster_in_range", a->adj_in_range, false);
 	suspctl_json_num(f, "turns",
@@ -211,8 +185,8 @@ static void print_json(FILE *f, const struct sag_setup *s, const struct sag_targ
 				 : NAN,
 			 false);
 	suspctl_json_num(f, "nearest_sag_pct", a->nearest_sag_pct, false);
-	snprintf(key, sizeof(key), "nearest_adjuster_%s", d.key);
-	suspctl_json_num(f, key, a->nearest_adj * d.scale, false);
+	snprintf(key, sizeof(key), "nearest_adjuster_%s", d->key);
+	suspctl_json_num(f, key, a->nearest_adj * d->scale, false);
 	fputs("\"springs_n_per_mm\":[", f);
 	for (i = 0; i < s->n_springs; i++)
 		fprintf(f, "%s%.10g", i ? "," : "", s->spring_rates_n_per_m[i] / 1e3);
@@ -222,15 +196,16 @@ static void print_json(FILE *f, const struct sag_setup *s, const struct sag_targ
 static void print_adjuster(FILE *f, const struct sag_setup *s, const struct sag_advice *a,
 			   bool swap)
 {
-	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
+	const struct adv_adj_disp *d = adv_adj_disp(a->adj_unit);
 
 	fprintf(f, "%-12s%s%.1f -> %.1f %s (%+.1f %s",
 		swap ? "preload:" : "change:", swap ? "alone would need " : "",
-		a->adj_now * d.scale, a->adj_new * d.scale, d.unit, a->adj_delta * d.scale, d.unit);
+		a->adj_now * d->scale, a->adj_new * d->scale, d->unit, a->adj_delta * d->scale,
+		d->unit);
 	if (a->adj_unit == SPRING_ADJ_PRELOAD_M && s->adj.per_turn_m > 0)
 		fprintf(f, " = %+.1f turns", a->turns);
 	fprintf(f, "), %s the adjuster's %.1f-%.1f %s\n", a->adj_in_range ? "within" : "outside",
-		s->adj.min * d.scale, s->adj.max * d.scale, d.unit);
+		s->adj.min * d->scale, s->adj.max * d->scale, d->unit);
 }
 
 static void print_verdict(FILE *f, const struct sag_targets *t, const struct sag_advice *a)
@@ -269,7 +244,7 @@ static void print_verdict(FILE *f, const struct sag_targets *t, const struct sag
 static void print_swap(FILE *f, const struct sag_setup *s, const struct sag_advice *a,
 		       const struct rates *r)
 {
-	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
+	const struct adv_adj_disp *d = adv_adj_disp(a->adj_unit);
 
 	fprintf(f,
 		"%-12s%.1f N/mm now (at the shock); %.1f N/mm for the middle %.1f %% "
@@ -285,8 +260,8 @@ static void print_swap(FILE *f, const struct sag_setup *s, const struct sag_advi
 	fprintf(f, "%-12s%.1f N/mm listed: %.1f %% at the present preload",
 		"nearest:", a->nearest_rate_n_per_m / 1e3, a->nearest_sag_pct);
 	if (isfinite(a->nearest_adj))
-		fprintf(f, ", then %s %.1f %s for %.1f %%\n", adj_name(a->adj_unit),
-			a->nearest_adj * d.scale, d.unit, a->target_pct);
+		fprintf(f, ", then %s %.1f %s for %.1f %%\n", d->name, a->nearest_adj * d->scale,
+			d->unit, a->target_pct);
 	else
 		fprintf(f, "; the adjuster cannot trim it to %.1f %%\n", a->target_pct);
 }

@@ -71,14 +71,6 @@ int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *re
  * from its advisory group, false for the built-in defaults (fitted to the vehicle's travels). */
 bool suspctl_adv_params(const struct conf *c, struct adv_params *ret);
 
-/* The adjuster in display units: mm of preload, kPa of pressure, kN of hydraulic preload. */
-struct suspctl_adj_disp {
-	const char *unit; /* for text: "mm", "kPa", "kN" */
-	const char *key;  /* for JSON keys: "mm", "kpa", "kn" */
-	double scale;	  /* display = SI * scale */
-};
-struct suspctl_adj_disp suspctl_adj_disp(enum spring_adj_unit u);
-
 /* The subcommands of suspctl_advise.c and suspctl_replay.c: exit status. */
 int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv);
 int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv);

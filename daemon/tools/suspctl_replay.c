@@ -326,7 +326,7 @@ static void rp_json_estimate(FILE *f, const char *key, const struct sag_estimate
 
 static void rp_json_advice(FILE *f, const struct sag_advice *a)
 {
-	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
+	const struct adv_adj_disp *d = adv_adj_disp(a->adj_unit);
 	char key[40];
 
 	fputs("\"advice\":{", f);
@@ -340,8 +340,8 @@ static void rp_json_advice(FILE *f, const struct sag_advice *a)
 	suspctl_json_num(f, "wheel_rate_n_per_mm", a->wheel_rate_n_per_m / 1e3, false);
 	suspctl_json_num(f, "f_n_hz", a->ride_freq_hz, false);
 	suspctl_json_bool(f, "f_n_in_band", a->freq_in_band, false);
-	snprintf(key, sizeof(key), "adjuster_change_%s", d.key);
-	suspctl_json_num(f, key, a->adj_delta * d.scale, false);
+	snprintf(key, sizeof(key), "adjuster_change_%s", d->key);
+	suspctl_json_num(f, key, a->adj_delta * d->scale, false);
 	suspctl_json_bool(f, "adjuster_in_range", a->adj_in_range, false);
 	suspctl_json_num(f, "rate_needed_n_per_mm", a->rate_needed_n_per_m / 1e3, false);
 	suspctl_json_num(f, "nearest_rate_n_per_mm",

@@ -564,6 +564,49 @@ START_TEST(test_garbage_samples)
 }
 END_TEST
 
+/* One display unit per adjuster, the same in the finding texts as for the DBC page and suspctl. */
+START_TEST(test_adj_disp)
+{
+	const struct adv_adj_disp *d = adv_adj_disp(SPRING_ADJ_PRELOAD_M);
+	struct adv_finding f;
+	char text[256];
+
+	ck_assert_str_eq(d->unit, "mm");
+	ck_assert_str_eq(d->key, "mm");
+	ck_assert_str_eq(d->name, "preload");
+	ck_assert_double_eq_tol(0.0064 * d->scale, 6.4, 1e-12);
+	d = adv_adj_disp(SPRING_ADJ_PRESSURE_PA);
+	ck_assert_str_eq(d->unit, "kPa");
+	ck_assert_str_eq(d->key, "kpa");
+	ck_assert_str_eq(d->name, "pressure");
+	ck_assert_double_eq_tol(12500.0 * d->scale, 12.5, 1e-12);
+	d = adv_adj_disp(SPRING_ADJ_HYD_PRELOAD_N);
+	ck_assert_str_eq(d->unit, "kN");
+	ck_assert_str_eq(d->key, "kn");
+	ck_assert_str_eq(d->name, "hydraulic preload");
+	ck_assert_double_eq_tol(1500.0 * d->scale, 1.5, 1e-12);
+	d = adv_adj_disp((enum spring_adj_unit)0);
+	ck_assert_str_eq(d->unit, "");
+	ck_assert_str_eq(d->key, "");
+	ck_assert_str_eq(d->name, "");
+	ck_assert(isnan(d->scale));
+
+	/* The finding text names the unit of its adjuster, and none for an unknown one. */
+	memset(&f, 0, sizeof(f));
+	f.code = ADV_CODE_SAG_OUT_OF_RANGE;
+	f.value = 40.0;
+	f.aux[0] = 27.5;
+	f.aux[1] = 1250.0;
+	f.aux[2] = NAN;
+	f.adj_unit = SPRING_ADJ_PRESSURE_PA;
+	adv_finding_text(&f, text, sizeof(text));
+	ck_assert_msg(strstr(text, "; to 27.5 % needs 1250.0 kPa") != NULL, "%s", text);
+	f.adj_unit = 0;
+	adv_finding_text(&f, text, sizeof(text));
+	ck_assert_msg(strstr(text, "; to 27.5 % needs 1250.0 ->") != NULL, "%s", text);
+}
+END_TEST
+
 static Suite *adv_suite(void)
 {
 	Suite *s = suite_create("adv");
@@ -589,6 +632,7 @@ static Suite *adv_suite(void)
 	tcase_add_loop_test(tc, test_text_numbers, 0,
 			    (int)(sizeof(num_cases) / sizeof(num_cases[0])));
 	tcase_add_test(tc, test_text_buffer);
+	tcase_add_test(tc, test_adj_disp);
 	suite_add_tcase(s, tc);
 	return s;
 }
