@@ -10,83 +10,25 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Hex digit value + 1; 0 for anything else. */
-static const uint8_t dbc_tool_hexval[256] = {
-	['0'] = 1,  ['1'] = 2,	['2'] = 3,  ['3'] = 4,	['4'] = 5,  ['5'] = 6,
-	['6'] = 7,  ['7'] = 8,	['8'] = 9,  ['9'] = 10, ['a'] = 11, ['b'] = 12,
-	['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16, ['A'] = 11, ['B'] = 12,
-	['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
-};
+#include "tools/candump.h"
 
-static inline int dbc_tool_hex(char c)
-{
-	return (int)dbc_tool_hexval[(unsigned char)c] - 1;
-}
-
+/* The shared parser (tools/candump.h) into the frame decode and live use. */
 int dbc_tool_parse_candump(const char *line, size_t n, struct dbc_tool_frame *ret)
 {
-	const char *p = line, *end = line + n, *q;
-	uint32_t id = 0;
-	size_t digits;
+	struct candump_frame c;
+	int r = candump_parse(line, n, &c, NULL);
 
-	memset(ret, 0, offsetof(struct dbc_tool_frame, data));
-	while (end > p && (end[-1] == '\r' || end[-1] == ' ' || end[-1] == '\t'))
-		end--;
-	if (p >= end || *p != '(')
-		return -EINVAL;
-	q = memchr(p, ')', (size_t)(end - p));
-	if (!q)
-		return -EINVAL;
-	ret->ts = p + 1;
-	ret->ts_len = (size_t)(q - p - 1);
-	p = q + 1;
-	while (p < end && *p == ' ')
-		p++;
-	while (p < end && *p != ' ') /* interface */
-		p++;
-	while (p < end && *p == ' ')
-		p++;
-	q = p;
-	while (p < end && *p != '#') {
-		int h = dbc_tool_hex(*p);
-
-		if (h < 0 || p - q >= 8)
-			return -EINVAL;
-		id = id << 4 | (uint32_t)h;
-		p++;
-	}
-	digits = (size_t)(p - q);
-	if (p >= end || (digits != 3 && digits != 8))
-		return -EINVAL;
-	ret->extended = digits == 8;
-	if (ret->extended && id > 0x1fffffffu) {
-		/* CAN_ERR_FLAG (0x20000000) marks an error frame. */
-		ret->error_frame = true;
-		id &= 0x1fffffffu;
-	}
-	ret->id = id;
-	p++;
-	if (p < end && *p == '#') {
-		ret->fd = true;
-		p++;
-		if (p >= end || dbc_tool_hex(*p) < 0)
-			return -EINVAL;
-		p++; /* flags nibble */
-	} else if (p < end && (*p == 'R' || *p == 'r')) {
-		ret->remote = true;
-		return 0;
-	}
-	size_t nbytes = 0;
-	for (; p + 1 < end && nbytes < 64; p += 2) {
-		int hi = dbc_tool_hex(p[0]), lo = dbc_tool_hex(p[1]);
-
-		if (hi < 0 || lo < 0)
-			return -EINVAL;
-		ret->data[nbytes++] = (uint8_t)(hi << 4 | lo);
-	}
-	if (p != end || (!ret->fd && nbytes > 8))
-		return -EINVAL;
-	ret->len = (uint8_t)nbytes;
+	if (r < 0)
+		return r;
+	ret->ts = c.ts;
+	ret->ts_len = c.ts_len;
+	ret->id = c.id;
+	ret->extended = c.extended;
+	ret->fd = c.fd;
+	ret->remote = c.remote;
+	ret->error_frame = c.error_frame;
+	ret->len = c.len;
+	memcpy(ret->data, c.data, c.len);
 	return 0;
 }
 

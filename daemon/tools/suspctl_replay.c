@@ -31,6 +31,7 @@
 #include "map/map.h"
 #include "shell/conf_load.h"
 #include "map/runner.h"
+#include "tools/candump.h"
 #include "tools/dbc_tool.h"
 #include "tools/suspctl_internal.h"
 
@@ -119,7 +120,7 @@ static void rp_end_wake(struct rp *r)
 
 /* One received frame at monotonic time t. Frames with the same time share a wake, up to the
  * rx_budget suspd drains per wake; a stroke frame steps at once, as in suspd_on_can. */
-static void rp_frame(struct rp *r, const struct dbc_tool_frame *fr, uint64_t t)
+static void rp_frame(struct rp *r, const struct candump_frame *fr, uint64_t t)
 {
 	struct runner_frame f = {
 		.id = fr->id,
@@ -144,30 +145,6 @@ static void rp_frame(struct rp *r, const struct dbc_tool_frame *fr, uint64_t t)
 		(void)runner_step(&r->run, t, CTL_BUS_OK, RUNNER_CAUSE_STROKE);
 }
 
-/* "SECONDS.FRACTION" of a candump -L line to microseconds (digits beyond the sixth dropped). */
-static int rp_parse_time(const char *ts, size_t n, uint64_t *ret_us)
-{
-	uint64_t sec = 0, frac = 0;
-	size_t i = 0, nf = 0;
-
-	for (; i < n && ts[i] >= '0' && ts[i] <= '9'; i++) {
-		if (i >= 12)
-			return -EINVAL;
-		sec = sec * 10u + (uint64_t)(ts[i] - '0');
-	}
-	if (i == 0 || i >= n || ts[i] != '.')
-		return -EINVAL;
-	for (i++; i < n && ts[i] >= '0' && ts[i] <= '9'; i++, nf++)
-		if (nf < 6)
-			frac = frac * 10u + (uint64_t)(ts[i] - '0');
-	if (i != n || nf == 0)
-		return -EINVAL;
-	for (; nf < 6; nf++)
-		frac *= 10u;
-	*ret_us = sec * 1000000u + frac;
-	return 0;
-}
-
 __attribute__((format(printf, 3, 4))) static int rp_log_error(struct rp *r, uint64_t lineno,
 							      const char *fmt, ...)
 {
@@ -181,30 +158,12 @@ __attribute__((format(printf, 3, 4))) static int rp_log_error(struct rp *r, uint
 	return 1;
 }
 
-/* The interface name of a candump -L line (the word after the time). */
-static void rp_ifname_of(const char *line, size_t n, const char **ret_p, size_t *ret_len)
-{
-	const char *p = memchr(line, ')', n), *end = line + n, *q;
-
-	*ret_p = line;
-	*ret_len = 0;
-	if (!p)
-		return;
-	for (p++; p < end && *p == ' '; p++)
-		;
-	for (q = p; q < end && *q != ' '; q++)
-		;
-	*ret_p = p;
-	*ret_len = (size_t)(q - p);
-}
-
 /* One line of the log: 0, or 1 after printing what is wrong with it. */
 static int rp_line(struct rp *r, const char *line, size_t n, uint64_t lineno)
 {
-	struct dbc_tool_frame fr;
-	const char *ifname;
+	struct candump_frame fr;
 	uint64_t log_us, t;
-	size_t k, iflen;
+	size_t k;
 
 	while (n && (line[n - 1] == '\n' || line[n - 1] == '\r'))
 		n--;
@@ -212,19 +171,19 @@ static int rp_line(struct rp *r, const char *line, size_t n, uint64_t lineno)
 		;
 	if (k == n || line[k] == '#') /* blank, or a comment (our own report lines) */
 		return 0;
-	if (n > RP_LINE_MAX || dbc_tool_parse_candump(line, n, &fr) < 0)
+	if (n > RP_LINE_MAX || candump_parse(line, n, &fr, NULL) < 0)
 		return rp_log_error(r, lineno, "not a candump -L frame: '%.*s'",
 				    (int)(n < 80 ? n : 80), line);
-	if (rp_parse_time(fr.ts, fr.ts_len, &log_us) < 0)
+	if (candump_time_us(fr.ts, fr.ts_len, &log_us) < 0)
 		return rp_log_error(r, lineno, "bad time '(%.*s)': want (SECONDS.MICROSECONDS)",
 				    (int)(fr.ts_len < 40 ? fr.ts_len : 40), fr.ts);
-	rp_ifname_of(line, n, &ifname, &iflen);
 	if (!r->started) {
 		r->started = true;
 		r->log0_us = log_us;
 		r->last_us = RP_BASE_US;
-		snprintf(r->ifname, sizeof(r->ifname), "%.*s", (int)iflen, ifname);
-	} else if (iflen != strlen(r->ifname) || memcmp(ifname, r->ifname, iflen) != 0) {
+		snprintf(r->ifname, sizeof(r->ifname), "%.*s", (int)fr.ifname_len, fr.ifname);
+	} else if (fr.ifname_len != strlen(r->ifname) ||
+		   memcmp(fr.ifname, r->ifname, fr.ifname_len) != 0) {
 		/* suspd listens on one interface: the first frame's (candump -L any logs) */
 		r->cnt.other_if++;
 		return 0;
