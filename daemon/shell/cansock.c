@@ -72,7 +72,8 @@ int cansock_open(const char *ifname, const struct cansock_opts *opts, int *ret_f
 
 	if (!cansock_ifname_valid(ifname))
 		return -EINVAL;
-	fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+	fd = socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC | (opts->blocking ? 0 : SOCK_NONBLOCK),
+		    CAN_RAW);
 	if (fd < 0)
 		return -errno;
 
@@ -160,7 +161,8 @@ int cansock_recv_batch(int fd, struct cansock_rx *rx, unsigned int n)
 		mm[i].msg_hdr.msg_control = ctrl[i];
 		mm[i].msg_hdr.msg_controllen = sizeof(ctrl[i]);
 	}
-	got = recvmmsg(fd, mm, n, MSG_DONTWAIT, NULL);
+	/* The socket's own O_NONBLOCK decides the wait for the first frame, never the rest. */
+	got = recvmmsg(fd, mm, n, MSG_WAITFORONE, NULL);
 	if (got < 0)
 		return errno == EWOULDBLOCK ? -EAGAIN : -errno;
 	if (got == 0)
@@ -179,4 +181,25 @@ int cansock_send(int fd, const struct canfd_frame *frame, bool fd_frame)
 	if (n < 0)
 		return errno == EWOULDBLOCK ? -EAGAIN : -errno;
 	return (size_t)n == len ? 0 : -EIO;
+}
+
+int cansock_send_batch(int fd, const struct canfd_frame *frames, unsigned int n, bool fd_frames)
+{
+	struct mmsghdr mm[CANSOCK_BATCH_MAX];
+	struct iovec iov[CANSOCK_BATCH_MAX];
+	int sent;
+
+	if (n == 0 || n > CANSOCK_BATCH_MAX)
+		return -EINVAL;
+	memset(mm, 0, n * sizeof(mm[0]));
+	for (unsigned int i = 0; i < n; i++) {
+		iov[i] = (struct iovec){ .iov_base = (void *)&frames[i],
+					 .iov_len = fd_frames ? CANFD_MTU : CAN_MTU };
+		mm[i].msg_hdr.msg_iov = &iov[i];
+		mm[i].msg_hdr.msg_iovlen = 1;
+	}
+	sent = sendmmsg(fd, mm, n, MSG_DONTWAIT);
+	if (sent < 0)
+		return errno == EWOULDBLOCK ? -EAGAIN : -errno;
+	return sent;
 }

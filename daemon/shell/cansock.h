@@ -18,13 +18,14 @@ struct cansock_opts {
 	size_t n_filters;		  /* 0 with filters != NULL: receive no data frames */
 	bool error_frames; /* CAN_RAW_ERR_FILTER for bus-off, controller, bus errors */
 	int rcvbuf_bytes;  /* SO_RCVBUF request; 0 keeps the kernel default */
+	bool blocking;	   /* reads wait for a frame (tools); sends never block either way */
 };
 
 /* Checks that `ifname` is a valid interface name (non-empty, shorter than IFNAMSIZ, no '/' or
  * white space). Returns true when it is. */
 bool cansock_ifname_valid(const char *ifname);
 
-/* Opens a non-blocking raw CAN socket bound to `ifname`. Returns 0 and the descriptor in
+/* Opens a raw CAN socket bound to `ifname`, non-blocking unless opts->blocking. Returns 0 and the descriptor in
  * *ret_fd, or -errno: -ENODEV when the interface does not exist, -EAFNOSUPPORT when the kernel
  * has no CAN, -EINVAL for a bad name. Nothing is left open on failure. */
 int cansock_open(const char *ifname, const struct cansock_opts *opts, int *ret_fd);
@@ -43,15 +44,22 @@ struct cansock_rx {
 /*
  * Reads up to n (at most CANSOCK_BATCH_MAX) queued frames in one system call (recvmmsg), into
  * rx[0..ret). Returns how many were read (1..n; fewer than n means the queue was empty then),
- * -EAGAIN when nothing is queued, or another -errno (-ENETDOWN, -ENODEV when the interface went
- * away). Entries whose read size was not CAN_MTU or CANFD_MTU have mtu 0 (the caller counts and
- * ignores them).
+ * -EAGAIN when nothing is queued (a blocking socket waits for the first frame instead), or
+ * another -errno (-ENETDOWN, -ENODEV when the interface went away, -EINTR when a blocking wait
+ * was interrupted). Entries whose read size was not CAN_MTU or CANFD_MTU have mtu 0 (the caller
+ * counts and ignores them).
  */
 int cansock_recv_batch(int fd, struct cansock_rx *rx, unsigned int n);
 
 /* Sends one frame (CANFD_MTU bytes when `fd_frame`, else CAN_MTU) without blocking. Returns 0,
  * -EAGAIN/-ENOBUFS when the queue is full (the frame is dropped), or another -errno. */
 int cansock_send(int fd, const struct canfd_frame *frame, bool fd_frame);
+
+/* Sends frames[0..n) (n at most CANSOCK_BATCH_MAX, each CANFD_MTU bytes when `fd_frames`, else
+ * CAN_MTU) in one system call (sendmmsg), in order, without blocking. Returns how many were
+ * queued (1..n; fewer when the queue filled up: the rest are dropped), -EAGAIN/-ENOBUFS when
+ * not even the first fitted, or another -errno. */
+int cansock_send_batch(int fd, const struct canfd_frame *frames, unsigned int n, bool fd_frames);
 
 /* Whether the interface that fd is bound to, `ifname`, is administratively up (IFF_UP).
  * Returns 1 up, 0 down, or -errno (-ENODEV when it is gone). */

@@ -11,63 +11,24 @@
  * frame. Speed is 20 km/h, the other sensors carry small variations (no stuck-at fault).
  * Measures nothing itself; prints what it sent on stderr. Not part of the daemon.
  */
-#include <errno.h>
 #include <linux/can.h>
-#include <linux/can/raw.h>
 #include <math.h>
-#include <net/if.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/ioctl.h>
-#include <sys/socket.h>
-#include <sys/uio.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "dbc/dbc.h"
+#include "shell/cansock.h"
+#include "shell/clock.h"
 #include "sim/sim_cli.h"
 #include "sim/sim_frames.h"
 #include "sim/sim_kv.h"
 
 #define WAKE_US	 2000u
-#define BATCH	 16
+#define BATCH	 CANSOCK_BATCH_MAX
 #define FRONT_ID 0x100u
-
-static uint64_t mono_us(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
-}
-
-static int open_can(const char *iface)
-{
-	struct sockaddr_can addr = { .can_family = AF_CAN };
-	struct ifreq ifr;
-	int fd;
-
-	if (strlen(iface) >= IFNAMSIZ)
-		return -ENAMETOOLONG;
-	fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-	if (fd < 0)
-		return -errno;
-	memset(&ifr, 0, sizeof(ifr));
-	memcpy(ifr.ifr_name, iface, strlen(iface));
-	/* Send only: receive nothing. */
-	if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0 ||
-	    setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, NULL, 0) < 0)
-		goto out_close;
-	addr.can_ifindex = ifr.ifr_ifindex;
-	if (bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0)
-		goto out_close;
-	return fd;
-
-out_close:
-	close(fd);
-	return -errno;
-}
 
 static void sensors_at(struct sim_sensors *s, uint64_t t_us, bool deep)
 {
@@ -91,9 +52,7 @@ static void sensors_at(struct sim_sensors *s, uint64_t t_us, bool deep)
 /* The frames due at t, the front stroke frame last. Returns how many were sent. */
 static unsigned int send_wake(int fd, struct sim_frames *fr, const struct sim_sensors *s)
 {
-	struct can_frame cf[BATCH];
-	struct mmsghdr msg[BATCH];
-	struct iovec iov[BATCH];
+	struct canfd_frame cf[BATCH];
 	uint8_t data[DBC_MAX_FRAME_BYTES];
 	unsigned int n = 0;
 	int front = -1;
@@ -104,25 +63,21 @@ static unsigned int send_wake(int fd, struct sim_frames *fr, const struct sim_se
 	while (n < BATCH && sim_frames_next(fr, s, s->now_us, data, &id, &len) >= 0) {
 		memset(&cf[n], 0, sizeof(cf[n]));
 		cf[n].can_id = id;
-		cf[n].can_dlc = (uint8_t)(len > CAN_MAX_DLEN ? CAN_MAX_DLEN : len);
-		memcpy(cf[n].data, data, cf[n].can_dlc);
+		cf[n].len = (uint8_t)(len > CAN_MAX_DLEN ? CAN_MAX_DLEN : len);
+		memcpy(cf[n].data, data, cf[n].len);
 		if (id == FRONT_ID)
 			front = (int)n;
 		n++;
 	}
 	if (front >= 0 && front != (int)n - 1) {
-		struct can_frame tmp = cf[front];
+		struct canfd_frame tmp = cf[front];
 
 		memmove(&cf[front], &cf[front + 1], (n - 1 - (unsigned int)front) * sizeof(cf[0]));
 		cf[n - 1] = tmp;
 	}
-	for (unsigned int i = 0; i < n; i++) {
-		iov[i] = (struct iovec){ .iov_base = &cf[i], .iov_len = CAN_MTU };
-		msg[i] = (struct mmsghdr){ .msg_hdr = { .msg_iov = &iov[i], .msg_iovlen = 1 } };
-	}
 	if (n == 0)
 		return 0;
-	sent = sendmmsg(fd, msg, n, 0);
+	sent = cansock_send_batch(fd, cf, n, false);
 	return sent < 0 ? 0 : (unsigned int)sent;
 }
 
@@ -131,6 +86,7 @@ int main(int argc, char **argv)
 	struct sim_frames fr;
 	struct sim_sensors s;
 	struct sim_err err;
+	struct can_filter none = { 0 };
 	struct dbc_db *db;
 	unsigned long toggle, wakes = 0, frames = 0, late = 0;
 	uint64_t t0, end, next;
@@ -153,13 +109,14 @@ int main(int argc, char **argv)
 		fprintf(stderr, "stroke_drive: %s\n", err.msg);
 		return 1;
 	}
-	fd = open_can(argv[1]);
-	if (fd < 0) {
-		fprintf(stderr, "stroke_drive: %s: %s\n", argv[1], strerror(-fd));
+	/* Send only: a filter list of none receives nothing. */
+	rc = cansock_open(argv[1], &(struct cansock_opts){ .filters = &none, .n_filters = 0 }, &fd);
+	if (rc < 0) {
+		fprintf(stderr, "stroke_drive: %s: %s\n", argv[1], strerror(-rc));
 		return 1;
 	}
 	memset(&s, 0, sizeof(s));
-	t0 = mono_us();
+	t0 = clock_now_us();
 	end = t0 + (uint64_t)(secs * 1e6);
 	for (next = t0; next < end; next += WAKE_US) {
 		struct timespec ts = { .tv_sec = (time_t)(next / 1000000u),
@@ -167,7 +124,7 @@ int main(int argc, char **argv)
 		uint64_t now;
 
 		clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL);
-		now = mono_us();
+		now = clock_now_us();
 		if (now > next + WAKE_US / 4) {
 			/* Late (a loaded guest): start again from now, never catch up in a burst
 			 * (two stroke frames close together would read as an implausible rate). */
