@@ -30,9 +30,9 @@
 #include "core/statefile.h"
 #include "map/map.h"
 #include "shell/conf_load.h"
+#include "shell/file.h"
 #include "map/runner.h"
 #include "tools/candump.h"
-#include "tools/dbc_tool.h"
 #include "tools/suspctl_internal.h"
 
 #define RP_BASE_US    1000000ull /* monotonic time given to the log's first frame */
@@ -416,7 +416,7 @@ static int rp_state_load(struct rp *r, const char *file)
 	struct statefile_data sd;
 	char *buf;
 	size_t len;
-	int e = dbc_tool_read_file(file, &buf, &len);
+	int e = file_read_all(file, statefile_size(STATEFILE_ADV_MAX), &buf, &len);
 
 	if (e < 0) {
 		fprintf(r->c->err, "suspctl: replay: cannot read the state '%s': %s\n", file,
