@@ -40,7 +40,8 @@ echo "figure: median gaps: command $gc ms, status $gs ms"
 grep -q 'STATUS=mode comfort (auto), init' "$T/notify.log" || fail "STATUS= without mode and state"
 
 # Every command frame carries a good E2E CRC and a counter that advances.
-"$PY" "$TOP/tests/integration/canio.py" decode "$T/dump.log" | grep '^t=.* name=cmd ' >"$T/cmds"
+"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" decode "$T/dump.log" |
+	grep '^t=.* name=cmd ' >"$T/cmds"
 grep -q 'crc_ok=False' "$T/cmds" && fail "a command frame with a bad CRC"
 [ "$(awk '{print $5}' "$T/cmds" | sort -u | wc -l)" -eq 15 ] || fail "counter does not run 0..14"
 

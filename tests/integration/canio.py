@@ -1,31 +1,216 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
-# canio: the integration tests' bus helper for the project's matrix (dbc/suspension.dbc).
-#   canio.py feed IFACE CTRL       send every input of the scooter periodically (raw CAN socket,
+# canio: the integration tests' bus helper. Every frame it builds or reads comes from the
+# DBC and the suspd configuration, read once at start: the configuration (--conf FILE, default
+# the shipped config/suspd.conf) names the DBC, the signal of each input and output role and
+# the E2E protection (data id, id mode, CRC and counter signals); the DBC gives each message's
+# id and length and each signal's bits, byte order, sign, factor and offset. A change of ids or
+# layout in the DBC (or of the bindings in the configuration) needs no edit here.
+#   canio.py [--conf FILE] feed IFACE CTRL
+#                                  send every input of the scooter periodically (raw CAN socket,
 #                                  E2E counter and CRC as suspd expects); CTRL is a key=value
 #                                  file re-read every 20 ms (keys below), so a test steers the
 #                                  ride while it runs. Runs until killed.
-#   canio.py decode DUMP           print each frame of a candump -L file that suspd sends,
-#                                  decoded: "TIME NAME key=value ..."
-#   canio.py wait DUMP EXPR SECS [AFTER]
+#   canio.py [--conf FILE] decode DUMP
+#                                  print each frame of a candump -L file that suspd sends,
+#                                  decoded: "t=TIME id=ID name=NAME key=value ..."
+#   canio.py [--conf FILE] wait DUMP EXPR SECS [AFTER]
 #                                  wait until a decoded frame (sent after time AFTER, if given)
 #                                  satisfies the python expression EXPR over its fields
 #                                  (name, t, and each field); print its time; exit 1 on timeout.
-#   canio.py send IFACE KIND ...   one frame: "stroke_f MM [counter]" or "mode N [counter]"
+#   canio.py [--conf FILE] send IFACE KIND ...
+#                                  one frame: "stroke_f MM [counter]" or "mode N"
 # The feeder appends "KEY=VALUE TIME" to CTRL.events (wall clock, as candump stamps) whenever it
 # applies a change, so a test can measure from the first frame sent with it.
 # CTRL keys: stroke_f, stroke_r (mm), speed (km/h), brake (0/1), mode (0..15), rate (Hz of the
 # stroke/accel frames), decel (m/s^2: the speed sent falls at this rate from the moment it is set,
 # down to 0; 0 returns to "speed"), stop_stroke (1: no stroke frames), bad_crc (1: stroke frames with a
 # wrong CRC), freeze_counter (1: stroke counters stop), stop_all (1: send nothing).
+# Signals of a message that no role binds are sent as raw 0.
 import math
 import os
+import re
 import socket
 import struct
 import sys
 import time
 
+TOP = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CAN_EFF_FLAG = 0x80000000
+CAN_ERR_FLAG = 0x20000000
+
+# ---- the configuration: the subset of libconfig that suspd.conf uses ------------------------
+
+_CONF_TOKEN = re.compile(
+    r"""\s+|\#[^\n]*|//[^\n]*|/\*.*?\*/
+    |(?P<str>"(?:[^"\\]|\\.)*")
+    |(?P<num>[-+]?(?:0[xX][0-9a-fA-F]+|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)L{0,2})
+    |(?P<name>[A-Za-z*][-A-Za-z0-9_*]*)
+    |(?P<punct>[=:;,{}()\[\]])""",
+    re.S | re.X,
+)
+
+
+def _conf_tokens(text):
+    pos = 0
+    while pos < len(text):
+        m = _CONF_TOKEN.match(text, pos)
+        if not m:
+            raise ValueError(f"configuration: cannot read at offset {pos}: {text[pos:pos + 20]!r}")
+        pos = m.end()
+        kind = m.lastgroup
+        if kind:
+            yield kind, m.group(kind)
+
+
+def _conf_scalar(kind, tok):
+    if kind == "str":
+        return bytes(tok[1:-1], "utf-8").decode("unicode_escape")
+    if kind == "num":
+        tok = tok.rstrip("L")
+        if re.match(r"^[-+]?0[xX]", tok):
+            return int(tok, 16)
+        return float(tok) if re.search(r"[.eE]", tok) else int(tok)
+    if tok.lower() in ("true", "false"):
+        return tok.lower() == "true"
+    raise ValueError(f"configuration: unexpected {tok!r}")
+
+
+def conf_parse(text):
+    """The settings of a libconfig text as nested dicts (groups) and lists (lists, arrays)."""
+    toks = list(_conf_tokens(text))
+    pos = [0]
+
+    def peek():
+        return toks[pos[0]] if pos[0] < len(toks) else (None, None)
+
+    def take():
+        t = peek()
+        pos[0] += 1
+        return t
+
+    def value():
+        kind, tok = take()
+        if tok in ("{", "(", "["):
+            close = {"{": "}", "(": ")", "[": "]"}[tok]
+            if tok == "{":
+                return settings(close)
+            items = []
+            while peek()[1] != close:
+                items.append(value())
+                if peek()[1] == ",":
+                    take()
+            take()
+            return items
+        v = _conf_scalar(kind, tok)
+        while kind == "str" and peek()[0] == "str":  # adjacent strings concatenate
+            v += _conf_scalar(*take())
+        return v
+
+    def settings(close):
+        group = {}
+        while peek()[1] != close:
+            kind, name = take()
+            if kind != "name" or take()[1] not in ("=", ":"):
+                raise ValueError(f"configuration: expected a setting, found {name!r}")
+            group[name] = value()
+            if peek()[1] in (";", ","):
+                take()
+        take()
+        return group
+
+    return settings(None)
+
+
+# ---- the DBC: messages and signals ---------------------------------------------------------
+
+
+class Signal:
+    def __init__(self, name, mux, start, length, intel, signed, factor, offset):
+        self.name, self.mux, self.length, self.intel, self.signed = name, mux, length, intel, signed
+        self.factor, self.offset = factor, offset
+        self.mask = (1 << length) - 1
+        if intel:
+            self.shift = start  # in the frame as a little-endian integer
+            self.first_byte = start // 8
+        else:
+            msb = (start // 8) * 8 + (7 - start % 8)  # big-endian bit index of the MSB
+            self.shift_from_end = msb + length  # in the frame as a big-endian integer
+            self.first_byte = start // 8
+        self.integral = float(factor).is_integer() and float(offset).is_integer()
+
+    def put_raw(self, data, raw):
+        raw &= self.mask
+        n = len(data)
+        if self.intel:
+            v = int.from_bytes(data, "little")
+            v = (v & ~(self.mask << self.shift)) | (raw << self.shift)
+            data[:] = v.to_bytes(n, "little")
+        else:
+            shift = 8 * n - self.shift_from_end
+            v = int.from_bytes(data, "big")
+            v = (v & ~(self.mask << shift)) | (raw << shift)
+            data[:] = v.to_bytes(n, "big")
+
+    def put(self, data, value):
+        raw = round((value - self.offset) / self.factor)
+        lo, hi = (-(1 << (self.length - 1)), (1 << (self.length - 1)) - 1) if self.signed \
+            else (0, self.mask)
+        self.put_raw(data, max(lo, min(hi, raw)))
+
+    def get_raw(self, data):
+        n = len(data)
+        if self.intel:
+            raw = (int.from_bytes(data, "little") >> self.shift) & self.mask
+        else:
+            raw = (int.from_bytes(data, "big") >> (8 * n - self.shift_from_end)) & self.mask
+        if self.signed and raw >> (self.length - 1):
+            raw -= 1 << self.length
+        return raw
+
+    def get(self, data):
+        v = self.get_raw(data) * self.factor + self.offset
+        return int(v) if self.integral else v
+
+
+class Message:
+    def __init__(self, dbc_id, name, length):
+        self.dbc_id, self.name, self.length = dbc_id, name, length
+        self.signals = {}
+        self.e2e = None  # an E2E when the configuration protects it
+
+    @property
+    def can_id(self):
+        """SocketCAN's id: the DBC's bit 31 is CAN_EFF_FLAG."""
+        return self.dbc_id
+
+
+_BO = re.compile(r"^BO_\s+(\d+)\s+(\w+)\s*:\s*(\d+)")
+_SG = re.compile(
+    r"^\s*SG_\s+(\w+)\s*(M|m\d+M?)?\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*"
+    r"\(\s*([^,\s]+)\s*,\s*([^)\s]+)\s*\)"
+)
+
+
+def dbc_parse(text):
+    by_name, msg = {}, None
+    for line in text.splitlines():
+        m = _BO.match(line)
+        if m:
+            msg = Message(int(m.group(1)), m.group(2), int(m.group(3)))
+            by_name[msg.name] = msg
+            continue
+        m = _SG.match(line)
+        if m and msg is not None:
+            name, mux, start, length, order, sign, factor, offset = m.groups()
+            msg.signals[name] = Signal(name, mux, int(start), int(length), order == "1",
+                                       sign == "-", float(factor), float(offset))
+        elif not line.startswith((" ", "\t")):
+            msg = None
+    return by_name
+
+
+# ---- E2E: AUTOSAR profile 1 style, as daemon/core/e2e.c ------------------------------------
 
 
 def crc8_update(crc, data):
@@ -36,65 +221,138 @@ def crc8_update(crc, data):
     return crc
 
 
-def e2e_protect(data_id, payload, counter):
-    """Profile 1, id mode both, CRC in byte 0, counter in the low nibble of byte 1."""
-    payload[1] = (payload[1] & 0xF0) | (counter & 0x0F)
-    crc = crc8_update(0, [data_id & 0xFF, data_id >> 8])
-    crc = crc8_update(crc, payload[1:])
-    payload[0] = crc
-    return payload
+class E2E:
+    def __init__(self, msg, entry):
+        self.crc = msg.signals[entry["crc"]]
+        self.counter = msg.signals[entry["counter"]]
+        self.data_id = int(entry["data_id"])
+        self.id_mode = entry.get("id_mode", "both")
+        self.crc_byte = self.crc.first_byte
+
+    def crc_of(self, data):
+        lo, hi = self.data_id & 0xFF, self.data_id >> 8
+        if self.id_mode == "alt":
+            ids = [hi if self.counter.get_raw(data) & 1 else lo]
+        elif self.id_mode == "low":
+            ids = [lo]
+        else:
+            ids = [lo, hi]
+        crc = crc8_update(0, ids)
+        return crc8_update(crc, data[:self.crc_byte] + data[self.crc_byte + 1:])
+
+    def protect(self, data, counter, bad_crc=False):
+        self.counter.put_raw(data, counter & 0x0F)
+        crc = self.crc_of(data)
+        self.crc.put_raw(data, crc ^ 0x5A if bad_crc else crc)
+
+    def ok(self, data):
+        return self.crc.get_raw(data) == self.crc_of(data)
 
 
-def stroke_f(mm, counter, bad_crc=False, invalid=False):
-    raw = max(0, min(65535, int(round(mm / 0.01))))
-    p = bytearray([0, 0x10 if invalid else 0, raw & 0xFF, raw >> 8])
-    e2e_protect(0x0100, p, counter)
-    if bad_crc:
-        p[0] ^= 0x5A
-    return 0x100, bytes(p)
+# ---- the matrix as the tests see it: roles of the configuration -> DBC signals -------------
+
+# The feeder's inputs: (key of the frame builders, configuration path of the role).
+INPUTS = {
+    "stroke_f": "stroke_front", "stroke_r": "stroke_rear", "speed": "speed", "brake": "brake",
+    "accel_f": "accel_front", "accel_r": "accel_rear", "temp_f": "temp_front",
+    "temp_r": "temp_rear", "damper_f": "damper_front", "damper_r": "damper_rear",
+    "mode": "mode_request",
+}
+# What decode prints of suspd's frames: name, the outputs group, (field, role key) in order.
+OUTPUTS = [
+    ("cmd", "command", [("mode", "mode"), ("f_comp_ls", "comp_ls_front"),
+                        ("f_comp_hs", "comp_hs_front"), ("f_reb", "rebound_front"),
+                        ("r_comp_ls", "comp_ls_rear"), ("r_comp_hs", "comp_hs_rear"),
+                        ("r_reb", "rebound_rear")]),
+    ("status", "status", [("mode", "mode"), ("mode_sel", "mode_select"), ("fs", "fs_state"),
+                          ("road", "road_class"), ("reason", "reason"), ("fault", "fault"),
+                          ("alive", "alive")]),
+    ("counters", "counters", [("rx_frames", "rx_frames"), ("rx_drops", "rx_drops"),
+                              ("tx_drops", "tx_drops"), ("rx_ignored", "rx_ignored"),
+                              ("mode_switches", "mode_switches")]),
+    ("advice", "advice", [("page", "page")]),
+    ("service", "service_response", [("code", "code"), ("seq", "seq")]),
+]
 
 
-def stroke_r(mm, counter, bad_crc=False, invalid=False):
-    raw = max(0, min(65535, int(round(mm / 0.01))))
-    p = bytearray([0, 0x10 if invalid else 0, raw >> 8, raw & 0xFF])  # Motorola
-    e2e_protect(0x0101, p, counter)
-    if bad_crc:
-        p[0] ^= 0x5A
-    return 0x101, bytes(p)
+class Matrix:
+    def __init__(self, conf_path):
+        with open(conf_path) as fh:
+            conf = conf_parse(fh.read())
+        dbc_path = conf["dbc"]
+        if not os.path.isabs(dbc_path):  # as suspd: relative to the configuration's folder
+            dbc_path = os.path.join(os.path.dirname(os.path.abspath(conf_path)), dbc_path)
+        with open(dbc_path) as fh:
+            self.msgs = dbc_parse(fh.read())
+        for entry in conf.get("e2e", []):
+            msg = self.msgs[entry["message"]]
+            msg.e2e = E2E(msg, entry)
+        self.inputs = {}  # key -> (message, value signal, invalid or fault signal or None)
+        for key, role in INPUTS.items():
+            r = conf.get("inputs", {}).get(role)
+            if r and "signal" in r:
+                msg, sig = self.signal(r["signal"])
+                flag = r.get("invalid", r.get("fault"))
+                self.inputs[key] = (msg, sig, self.signal(flag)[1] if flag else None)
+        self.outputs = {}  # can_id -> (name, message, [(field, signal)])
+        for name, group, fields in OUTPUTS:
+            bound = conf.get("outputs", {}).get(group, {})
+            sigs = [(f, self.signal(bound[k])) for f, k in fields if k in bound]
+            if sigs:
+                msg = sigs[0][1][0]
+                self.outputs[msg.can_id] = (name, msg, [(f, s) for f, (_, s) in sigs])
+
+    def signal(self, ref):
+        """'MESSAGE.Signal' -> (message, signal)."""
+        m, s = ref.split(".", 1)
+        return self.msgs[m], self.msgs[m].signals[s]
+
+    def frames(self, values, counter=0, bad_crc=False, invalid=False):
+        """The frames that carry the inputs values {key: physical value}: one per message, in the
+        order of the keys, E2E-protected with this counter where the configuration says so."""
+        out = {}
+        for key, v in values.items():
+            if key not in self.inputs:
+                continue
+            msg, sig, flag = self.inputs[key]
+            data = out.setdefault(msg.name, (msg, bytearray(msg.length)))[1]
+            sig.put(data, v)
+            if flag is not None and invalid:
+                flag.put_raw(data, 1)
+        frames = []
+        for msg, data in out.values():
+            if msg.e2e:
+                msg.e2e.protect(data, counter, bad_crc)
+            frames.append((msg.can_id, bytes(data)))
+        return frames
+
+    def decode(self, can_id, data):
+        f = {"name": "other"}
+        o = self.outputs.get(can_id)
+        if o and len(data) == o[1].length:
+            name, msg, fields = o
+            f = {"name": name}
+            if msg.e2e:
+                f.update(crc=msg.e2e.crc.get(data), counter=msg.e2e.counter.get(data))
+            f.update((k, s.get(data)) for k, s in fields)
+            if msg.e2e:
+                f["crc_ok"] = msg.e2e.ok(data)
+        return f
 
 
-def speed(kph, counter):
-    raw = max(0, min(65535, int(round(kph / 0.01))))
-    p = bytearray([0, 0, raw & 0xFF, raw >> 8])
-    e2e_protect(0x0120, p, counter)
-    return 0x120, bytes(p)
+def default_conf():
+    return os.path.join(TOP, "config", "suspd.conf")
 
 
-def brake(on):
-    return 0x121, bytes([1 if on else 0, 0, 0])
-
-
-def accel(front, rear):
-    f = int(round(front / 0.001)) & 0xFFFF
-    r = int(round(rear / 0.001)) & 0xFFFF
-    return 0x130, struct.pack(">HH", f, r)
-
-
-def temps(tf, tr):
-    return 0x140, bytes([int(tf + 40), int(tr + 40)])
-
-
-def damper_status(comp_f, comp_r):
-    cf, cr = int(round(comp_f / 0.5)), int(round(comp_r / 0.5))
-    return 0x150, bytes([cf, cf, cr, cr, 0, 0, 0, 0])
-
-
-def mode_req(mode, counter):
-    return 0x160, bytes([mode & 0x0F, counter & 0x0F])
+# ---- the bus ---------------------------------------------------------------------------------
 
 
 def open_sock(iface):
     s = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+    try:
+        s.setsockopt(socket.SOL_CAN_RAW, socket.CAN_RAW_FD_FRAMES, 1)  # messages over 8 bytes
+    except OSError:
+        pass  # a kernel without CAN FD: classic frames still go
     s.bind((iface,))
     return s
 
@@ -102,12 +360,15 @@ def open_sock(iface):
 SEND_FAILED = [False]
 
 
-def send(s, frame):
-    can_id, data = frame
-    try:
-        s.send(struct.pack("=IB3x8s", can_id, len(data), data.ljust(8, b"\0")))
-    except OSError:
-        SEND_FAILED[0] = True  # interface down, gone or queue full: the test decides
+def send(s, frames):
+    for can_id, data in frames:
+        try:
+            if len(data) > 8:
+                s.send(struct.pack("=IBB2x64s", can_id, len(data), 0, data.ljust(64, b"\0")))
+            else:
+                s.send(struct.pack("=IB3x8s", can_id, len(data), data.ljust(8, b"\0")))
+        except OSError:
+            SEND_FAILED[0] = True  # interface down, gone or queue full: the test decides
 
 
 def read_ctrl(path, ctrl):
@@ -122,7 +383,7 @@ def read_ctrl(path, ctrl):
         pass
 
 
-def feed(iface, ctrl_path):
+def feed(mx, iface, ctrl_path):
     s = open_sock(iface)
     ctrl = {"stroke_f": 20.0, "stroke_r": 8.0, "speed": 20.0, "brake": 0, "mode": 15,
             "rate": 25, "decel": 0, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0}
@@ -153,25 +414,26 @@ def feed(iface, ctrl_path):
             wob = 0.3 * math.sin(2 * math.pi * 1.5 * t)
             if not ctrl["stop_stroke"]:
                 bad = bool(ctrl["bad_crc"])
-                send(s, stroke_f(ctrl["stroke_f"] + wob, cnt["f"], bad))
-                send(s, stroke_r(ctrl["stroke_r"] + wob / 2, cnt["r"], bad))
+                send(s, mx.frames({"stroke_f": ctrl["stroke_f"] + wob}, cnt["f"], bad))
+                send(s, mx.frames({"stroke_r": ctrl["stroke_r"] + wob / 2}, cnt["r"], bad))
                 if not ctrl["freeze_counter"]:
                     cnt["f"] = (cnt["f"] + 1) % 15
                     cnt["r"] = (cnt["r"] + 1) % 15
-            send(s, accel(0.2 * math.sin(2 * math.pi * 2 * t), 0.2 * math.cos(2 * math.pi * 2 * t)))
+            send(s, mx.frames({"accel_f": 0.2 * math.sin(2 * math.pi * 2 * t),
+                               "accel_r": 0.2 * math.cos(2 * math.pi * 2 * t)}))
             if n % 2 == 0:
                 v = ctrl["speed"]
                 if decel_t0 is not None:
                     v = max(0.0, v - ctrl["decel"] * 3.6 * (now - decel_t0))
-                send(s, speed(v, cnt["v"]))
+                send(s, mx.frames({"speed": v}, cnt["v"]))
                 cnt["v"] = (cnt["v"] + 1) % 15
-                send(s, brake(ctrl["brake"]))
-                send(s, damper_status(10, 10))
+                send(s, mx.frames({"brake": 1 if ctrl["brake"] else 0}))
+                send(s, mx.frames({"damper_f": 10, "damper_r": 10}))
             if n % 3 == 0:
-                send(s, mode_req(int(ctrl["mode"]), cnt["m"]))
+                send(s, mx.frames({"mode": int(ctrl["mode"]) & 0x0F}, cnt["m"]))
                 cnt["m"] = (cnt["m"] + 1) % 15
             if n % 25 == 0:
-                send(s, temps(30, 30))
+                send(s, mx.frames({"temp_f": 30, "temp_r": 30}))
         n += 1
         if SEND_FAILED[0] and n % 25 == 0:
             try:
@@ -188,14 +450,7 @@ def feed(iface, ctrl_path):
             t0 = time.monotonic() - n * period  # fell far behind: do not burst
 
 
-def be(data, start, nbytes):
-    v = 0
-    for i in range(nbytes):
-        v = v << 8 | data[start + i]
-    return v
-
-
-def decode_line(line):
+def decode_line(mx, line):
     # "(1712345678.123456) vcan0 200#0011223344556677"
     parts = line.split()
     if len(parts) < 3 or "#" not in parts[2]:
@@ -205,52 +460,36 @@ def decode_line(line):
     if payload.startswith("R") or payload.startswith("#"):
         return None
     can_id = int(ident, 16)
-    data = bytes.fromhex(payload)
+    key = can_id | CAN_EFF_FLAG if len(ident) == 8 else can_id
     f = {"t": t, "id": can_id}
-    if can_id == 0x200 and len(data) == 8:
-        f.update(name="cmd", crc=data[0], counter=data[1] & 0x0F, mode=data[1] >> 4,
-                 f_comp_ls=data[2] * 0.5, f_comp_hs=data[3] * 0.5, f_reb=data[4] * 0.5,
-                 r_comp_ls=data[5] * 0.5, r_comp_hs=data[6] * 0.5, r_reb=data[7] * 0.5)
-        crc = crc8_update(0, [0x00, 0x02])
-        crc = crc8_update(crc, data[1:])
-        f["crc_ok"] = crc == data[0]
-    elif can_id == 0x210 and len(data) == 8:
-        f.update(name="status", mode=data[0] >> 4, mode_sel=data[0] & 0x0F,
-                 fs=data[1] >> 5, road=data[1] & 0x0F, reason=be(data, 2, 2),
-                 fault=be(data, 4, 3), alive=data[7])
-    elif can_id == 0x211 and len(data) == 8:
-        v = int.from_bytes(data, "little")
-        f.update(name="counters", rx_frames=v & 0xFFFF, rx_drops=(v >> 16) & 0xFFF,
-                 tx_drops=(v >> 28) & 0xFFF, rx_ignored=(v >> 40) & 0xFFF,
-                 mode_switches=(v >> 52) & 0xFFF)
-    elif can_id == 0x220:
-        f.update(name="advice", page=data[0] & 0x0F)
-    elif can_id == 0x230:
-        f.update(name="service", code=data[0], seq=data[1])
-    else:
-        f.update(name="other")
+    f.update(mx.decode(None if can_id & CAN_ERR_FLAG else key, bytes.fromhex(payload)))
     return f
 
 
-def frames(path):
+def frames(mx, path):
     with open(path) as fh:
         for line in fh:
-            d = decode_line(line)
+            d = decode_line(mx, line)
             if d:
                 yield d
 
 
 def main():
-    cmd = sys.argv[1]
+    args = sys.argv[1:]
+    conf = default_conf()
+    if args[:1] == ["--conf"]:
+        conf, args = args[1], args[2:]
+    mx = Matrix(conf)
+    cmd = args[0]
     if cmd == "feed":
-        feed(sys.argv[2], sys.argv[3])
+        feed(mx, args[1], args[2])
     elif cmd == "decode":
-        for f in frames(sys.argv[2]):
+        for f in frames(mx, args[1]):
             if f["name"] != "other":
                 print(" ".join(f"{k}={v}" for k, v in f.items()))
     elif cmd == "wait":
-        path, expr, secs = sys.argv[2], sys.argv[3], float(sys.argv[4])
-        after = float(sys.argv[5]) if len(sys.argv) > 5 else 0.0
+        path, expr, secs = args[1], args[2], float(args[3])
+        after = float(args[4]) if len(args) > 4 else 0.0
         code = compile(expr, "<expr>", "eval")
         deadline = time.monotonic() + secs
         with open(path) as fh:
@@ -266,7 +505,7 @@ def main():
                 lines = buf.split("\n")
                 buf = lines.pop()
                 for line in lines:
-                    f = decode_line(line)
+                    f = decode_line(mx, line)
                     if not f or f["t"] <= after or f["name"] == "other":
                         continue
                     try:
@@ -281,12 +520,12 @@ def main():
                 if not chunk:
                     time.sleep(0.05)
     elif cmd == "send":
-        s = open_sock(sys.argv[2])
-        kind, args = sys.argv[3], sys.argv[4:]
+        s = open_sock(args[1])
+        kind, rest = args[2], args[3:]
         if kind == "stroke_f":
-            send(s, stroke_f(float(args[0]), int(args[1]) if len(args) > 1 else 0))
+            send(s, mx.frames({"stroke_f": float(rest[0])}, int(rest[1]) if len(rest) > 1 else 0))
         elif kind == "mode":
-            send(s, mode_req(int(args[0]), int(args[1]) if len(args) > 1 else 0))
+            send(s, mx.frames({"mode": int(rest[0]) & 0x0F}))
     return 0
 
 

@@ -178,11 +178,12 @@ conf_for_bus_test()
 	"$BIN/suspd" -n -c "$T/suspd.conf" >"$T/check.out" 2>&1 || fail "test configuration: $(cat "$T/check.out")"
 }
 
-# feed_start: starts the input feeder (canio.py feed) steered by $T/ctrl (ctrl KEY=VALUE...).
+# feed_start: starts the input feeder (canio.py feed) steered by $T/ctrl (ctrl KEY=VALUE...),
+# its frames built from the DBC and the bindings of this test's configuration $T/suspd.conf.
 feed_start()
 {
 	: >>"$T/ctrl"
-	bg "$PY" "$TOP/tests/integration/canio.py" feed "$IFACE" "$T/ctrl"
+	bg "$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" feed "$IFACE" "$T/ctrl"
 }
 
 # ctrl KEY=VALUE...: changes the feeder's inputs (merged into $T/ctrl).
@@ -200,7 +201,7 @@ ctrl()
 # canio.py); prints its candump time.
 bus_wait()
 {
-	"$PY" "$TOP/tests/integration/canio.py" wait "$T/dump.log" "$@"
+	"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" wait "$T/dump.log" "$@"
 }
 
 # now_s: the time candump stamps frames with (seconds, wall clock).
