@@ -20,6 +20,10 @@
 #                                  (name, t, and each field); print its time; exit 1 on timeout.
 #   canio.py [--conf FILE] send IFACE KIND ...
 #                                  one frame: "stroke_f MM [counter]" or "mode N"
+#   canio.py [--conf FILE] check-dbc SUSPD_DBC
+#                                  random values of every message of the DBC encoded by this
+#                                  file and by SUSPD_DBC encode must give the same bytes, and
+#                                  read back here the same values (exit 1 otherwise)
 # The feeder appends "KEY=VALUE TIME" to CTRL.events (wall clock, as candump stamps) whenever it
 # applies a change, so a test can measure from the first frame sent with it.
 # CTRL keys: stroke_f, stroke_r (mm), speed (km/h), brake (0/1), mode (0..15), rate (Hz of the
@@ -126,9 +130,9 @@ def conf_parse(text):
 
 
 class Signal:
-    def __init__(self, name, mux, start, length, intel, signed, factor, offset):
+    def __init__(self, name, mux, start, length, intel, signed, factor, offset, lo, hi):
         self.name, self.mux, self.length, self.intel, self.signed = name, mux, length, intel, signed
-        self.factor, self.offset = factor, offset
+        self.factor, self.offset, self.lo, self.hi = factor, offset, lo, hi
         self.mask = (1 << length) - 1
         if intel:
             self.shift = start  # in the frame as a little-endian integer
@@ -188,7 +192,7 @@ class Message:
 _BO = re.compile(r"^BO_\s+(\d+)\s+(\w+)\s*:\s*(\d+)")
 _SG = re.compile(
     r"^\s*SG_\s+(\w+)\s*(M|m\d+M?)?\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*"
-    r"\(\s*([^,\s]+)\s*,\s*([^)\s]+)\s*\)"
+    r"\(\s*([^,\s]+)\s*,\s*([^)\s]+)\s*\)\s*\[\s*([^|\s]+)\s*\|\s*([^\]\s]+)\s*\]"
 )
 
 
@@ -202,9 +206,10 @@ def dbc_parse(text):
             continue
         m = _SG.match(line)
         if m and msg is not None:
-            name, mux, start, length, order, sign, factor, offset = m.groups()
+            name, mux, start, length, order, sign, factor, offset, lo, hi = m.groups()
             msg.signals[name] = Signal(name, mux, int(start), int(length), order == "1",
-                                       sign == "-", float(factor), float(offset))
+                                       sign == "-", float(factor), float(offset), float(lo),
+                                       float(hi))
         elif not line.startswith((" ", "\t")):
             msg = None
     return by_name
@@ -282,6 +287,7 @@ class Matrix:
         dbc_path = conf["dbc"]
         if not os.path.isabs(dbc_path):  # as suspd: relative to the configuration's folder
             dbc_path = os.path.join(os.path.dirname(os.path.abspath(conf_path)), dbc_path)
+        self.dbc_path = dbc_path
         with open(dbc_path) as fh:
             self.msgs = dbc_parse(fh.read())
         for entry in conf.get("e2e", []):
@@ -338,6 +344,53 @@ class Matrix:
             if msg.e2e:
                 f["crc_ok"] = msg.e2e.ok(data)
         return f
+
+
+def check_dbc(mx, tool, trials=4):
+    """Encodes random values of every message with suspd-dbc encode (the C DBC engine) and with
+    this file's reader; prints each disagreement. Returns the number of frames compared, or -1."""
+    import random
+    import subprocess
+
+    rnd = random.Random(12)
+    compared, bad = 0, 0
+    for msg in mx.msgs.values():
+        pages = sorted({int(s.mux[1:].rstrip("M")) for s in msg.signals.values()
+                        if s.mux and s.mux != "M"}) or [None]
+        for trial in range(trials):
+            page = pages[trial % len(pages)]
+            data, assign, want = bytearray(msg.length), [], []
+            for sig in msg.signals.values():
+                if sig.mux and sig.mux != "M" and sig.mux.rstrip("M") != f"m{page}":
+                    continue
+                lo, hi = (-(1 << (sig.length - 1)), (1 << (sig.length - 1)) - 1) if sig.signed \
+                    else (0, sig.mask)
+                if sig.lo < sig.hi:  # within the DBC's range, which suspd-dbc clamps to
+                    lo = max(lo, math.ceil((min(sig.lo, sig.hi) - sig.offset) / sig.factor))
+                    hi = min(hi, math.floor((max(sig.lo, sig.hi) - sig.offset) / sig.factor))
+                raw = page if sig.mux == "M" else rnd.randint(lo, hi)
+                v = raw * sig.factor + sig.offset
+                sig.put(data, v)
+                assign.append(f"{sig.name}={v!r}")
+                want.append((sig, v))
+            out = subprocess.run([tool, "encode", mx.dbc_path, msg.name] + assign,
+                                 capture_output=True, text=True)
+            m = re.match(r"^\(\S+\) \S+ ([0-9A-F]+)#(?:#[0-9A-F])?([0-9A-F]*)$", out.stdout.strip())
+            if out.returncode != 0 or not m:
+                print(f"{msg.name}: suspd-dbc encode {' '.join(assign)}: {out.stdout}{out.stderr}")
+                return -1
+            ident = int(m.group(1), 16) | (CAN_EFF_FLAG if len(m.group(1)) == 8 else 0)
+            theirs = bytes.fromhex(m.group(2))
+            compared += 1
+            if ident != msg.can_id or theirs != bytes(data):
+                bad += 1
+                print(f"{msg.name} {' '.join(assign)}: suspd-dbc {ident:#x} {theirs.hex()}, "
+                      f"canio {msg.can_id:#x} {bytes(data).hex()}")
+            for sig, v in want:
+                if abs(sig.get(theirs) - v) > abs(sig.factor) / 2:
+                    bad += 1
+                    print(f"{msg.name}.{sig.name}: canio reads {sig.get(theirs)}, not {v}")
+    return -1 if bad else compared
 
 
 def default_conf():
@@ -519,6 +572,11 @@ def main():
                     return 1
                 if not chunk:
                     time.sleep(0.05)
+    elif cmd == "check-dbc":
+        n = check_dbc(mx, args[1])
+        if n < 0:
+            return 1
+        print(f"canio and suspd-dbc agree on {n} frames of {len(mx.msgs)} messages")
     elif cmd == "send":
         s = open_sock(args[1])
         kind, rest = args[2], args[3:]
