@@ -4,7 +4,7 @@
  * single setting by mean normalised score, the sums and signed gains, the class filter), the
  * cell preparation, and the exact format of the benchmark's last line.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -163,12 +163,10 @@ START_TEST(test_prepare)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_bench_suite(void)
 {
 	Suite *s = suite_create("sim_bench");
 	TCase *tc = tcase_create("aggregate");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_best_single);
 	tcase_add_test(tc, test_gain_sign);
@@ -176,9 +174,7 @@ int main(void)
 	tcase_add_test(tc, test_last_line);
 	tcase_add_test(tc, test_prepare);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_bench_suite)

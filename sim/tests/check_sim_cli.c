@@ -3,7 +3,7 @@
  * sim_cli: exit status 2 for usage errors, 1 for unreadable or invalid files, 0 for a run,
  * passive and with the control core; the metrics go to stdout.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -120,12 +120,10 @@ START_TEST(test_ride_bench)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_cli_suite(void)
 {
 	Suite *s = suite_create("sim_cli");
 	TCase *tc = tcase_create("cli");
-	SRunner *sr;
-	int failed;
 
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_usage);
@@ -133,10 +131,7 @@ int main(void)
 	tcase_add_test(tc, test_runs);
 	tcase_add_test(tc, test_ride_bench);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_set_fork_status(sr, CK_FORK);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN_FORKED(sim_cli_suite)

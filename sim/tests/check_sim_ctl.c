@@ -5,7 +5,7 @@
  * real control core: it stays out of fail-safe on a sound ride, its commands reach the
  * dampers, and the anti-dive overlay shows up in a braking event.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -157,12 +157,10 @@ START_TEST(test_anti_dive_seen)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_ctl_suite(void)
 {
 	Suite *s = suite_create("sim_ctl");
 	TCase *tc = tcase_create("ctl");
-	SRunner *sr;
-	int failed;
 
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_units);
@@ -171,9 +169,7 @@ int main(void)
 	tcase_add_test(tc, test_anti_dive_seen);
 	tcase_add_test(tc, test_stroke_dropout_fails_safe);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_ctl_suite)

@@ -4,7 +4,7 @@
  * interpolation, the compounded viscosity loss (physics.md: 25 -> 65 deg C leaves 0.985^40 =
  * 55 %), the first-order actuator lag and clamping.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -127,12 +127,10 @@ START_TEST(test_clamp_and_check)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_damper_suite(void)
 {
 	Suite *s = suite_create("sim_damper");
 	TCase *tc = tcase_create("damper");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_force_law);
 	tcase_add_test(tc, test_independent_adjusters);
@@ -140,9 +138,7 @@ int main(void)
 	tcase_add_test(tc, test_actuator_lag);
 	tcase_add_test(tc, test_clamp_and_check);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_damper_suite)

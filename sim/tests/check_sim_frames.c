@@ -6,7 +6,7 @@
  * suspd builds it is decoded into damper fractions and the mode, a corrupted or replayed one
  * is refused, other ids are ignored.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -218,12 +218,10 @@ START_TEST(test_missing_signal)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_frames_suite(void)
 {
 	Suite *s = suite_create("sim_frames");
 	TCase *tc = tcase_create("frames");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_checked_fixture(tc, setup, teardown);
 	tcase_add_test(tc, test_cycles_and_values);
@@ -231,9 +229,7 @@ int main(void)
 	tcase_add_test(tc, test_dropout_silences);
 	tcase_add_test(tc, test_missing_signal);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_frames_suite)

@@ -3,7 +3,7 @@
  * sim_kv: line splitting, comments, "key=value" tokens, line numbers, limits and number
  * parsing with ranges.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -95,21 +95,17 @@ START_TEST(test_read_file)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_kv_suite(void)
 {
 	Suite *s = suite_create("sim_kv");
 	TCase *tc = tcase_create("kv");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_lines_and_tokens);
 	tcase_add_test(tc, test_limits);
 	tcase_add_test(tc, test_numbers);
 	tcase_add_test(tc, test_read_file);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_kv_suite)

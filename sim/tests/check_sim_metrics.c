@@ -4,7 +4,7 @@
  * of a sinusoid, grip and lift-off fractions of known tyre-force waves, bottom-out counting
  * with hysteresis, travel used, true sag, road class and mode switches per km.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -165,12 +165,10 @@ START_TEST(test_class_and_modes)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_metrics_suite(void)
 {
 	Suite *s = suite_create("sim_metrics");
 	TCase *tc = tcase_create("metrics");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_comfort_of_sine);
 	tcase_add_test(tc, test_kurtosis_of_spikes);
@@ -178,9 +176,7 @@ int main(void)
 	tcase_add_test(tc, test_bottom_outs_travel_sag);
 	tcase_add_test(tc, test_class_and_modes);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_metrics_suite)

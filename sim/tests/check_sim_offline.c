@@ -6,7 +6,7 @@
  * braking event to a stop ends the run; lift-off happens over the curb drop and never on a
  * smooth flat road.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -159,12 +159,10 @@ START_TEST(test_liftoff_only_when_due)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_offline_suite(void)
 {
 	Suite *s = suite_create("sim_offline");
 	TCase *tc = tcase_create("offline");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_checked_fixture(tc, NULL, teardown);
 	tcase_set_timeout(tc, 30);
@@ -174,9 +172,7 @@ int main(void)
 	tcase_add_test(tc, test_brake_to_stop_ends);
 	tcase_add_test(tc, test_liftoff_only_when_due);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_offline_suite)

@@ -4,7 +4,7 @@
  * published sequence; the xoshiro256** vector is from an independent implementation of the
  * reference algorithm), reproducibility, and the moments of the uniform and normal outputs.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <math.h>
 #include <stdlib.h>
 
@@ -79,21 +79,17 @@ START_TEST(test_moments)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_rng_suite(void)
 {
 	Suite *s = suite_create("sim_rng");
 	TCase *tc = tcase_create("rng");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_splitmix64_known);
 	tcase_add_test(tc, test_xoshiro_known);
 	tcase_add_test(tc, test_reproducible);
 	tcase_add_test(tc, test_moments);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_rng_suite)

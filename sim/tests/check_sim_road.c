@@ -5,7 +5,7 @@
  * period), against the class value; reproducibility from the seed; the 5th-degree bump and
  * pothole shapes; the curb drop; segment composition and validation.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <complex.h>
 #include <errno.h>
 #include <math.h>
@@ -201,12 +201,10 @@ START_TEST(test_segment_validation)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_road_suite(void)
 {
 	Suite *s = suite_create("sim_road");
 	TCase *tc = tcase_create("iso8608");
-	SRunner *sr;
-	int failed;
 
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_class_levels);
@@ -218,9 +216,7 @@ int main(void)
 	tcase_add_test(tc, test_segments);
 	tcase_add_test(tc, test_segment_validation);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_road_suite)

@@ -4,7 +4,7 @@
  * speed profile with constant deceleration while braking; overrides; error lines; and every
  * shipped scenario parses and builds.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -145,12 +145,10 @@ START_TEST(test_shipped_scenarios)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_scenario_suite(void)
 {
 	Suite *s = suite_create("sim_scenario");
 	TCase *tc = tcase_create("scenario");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_parse_and_profile);
 	tcase_add_test(tc, test_errors);
@@ -158,9 +156,7 @@ int main(void)
 	tcase_add_test(tc, test_dropouts);
 	tcase_add_test(tc, test_shipped_scenarios);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_scenario_suite)

@@ -3,7 +3,7 @@
  * sim_sweep: the grid of fixed settings, the best-setting choice (argmin of comfort and of
  * grip), the core run and the signed gains against the best fixed setting.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -73,20 +73,16 @@ START_TEST(test_sweep_cell)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_sweep_suite(void)
 {
 	Suite *s = suite_create("sim_sweep");
 	TCase *tc = tcase_create("sweep");
-	SRunner *sr;
-	int failed;
 
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_gain);
 	tcase_add_test(tc, test_sweep_cell);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_sweep_suite)

@@ -6,7 +6,7 @@
  * 20 km/h, advisory and core fed as the daemon feeds them, within the criteria; the truth
  * command's usage errors.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -197,13 +197,4 @@ static Suite *suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *r = srunner_create(suite());
-	int failed;
-
-	srunner_run_all(r, CK_NORMAL);
-	failed = srunner_ntests_failed(r);
-	srunner_free(r);
-	return failed ? 1 : 0;
-}
+CHECK_MAIN(suite)

@@ -4,7 +4,7 @@
  * analytic damped cosine, refuses signals that do not oscillate, and the full validation
  * report passes every check.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -61,20 +61,16 @@ START_TEST(test_report_passes)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_validate_suite(void)
 {
 	Suite *s = suite_create("sim_validate");
 	TCase *tc = tcase_create("validate");
-	SRunner *sr;
-	int failed;
 
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_decay_analytic);
 	tcase_add_test(tc, test_report_passes);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_validate_suite)

@@ -5,7 +5,7 @@
  * balance with and without damping and with a moving road, and tyre lift-off exactly where the
  * linear frequency response says the dynamic tyre force exceeds the static one.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <complex.h>
 #include <errno.h>
 #include <math.h>
@@ -423,13 +423,4 @@ static Suite *suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(suite)

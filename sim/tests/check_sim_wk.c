@@ -4,7 +4,7 @@
  * realised weighting including band limits) and the discrete filter's steady-state gain on
  * sinusoids against the exact gain.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -74,20 +74,16 @@ START_TEST(test_bad_rate)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_wk_suite(void)
 {
 	Suite *s = suite_create("sim_wk");
 	TCase *tc = tcase_create("wk");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_gain_table);
 	tcase_add_test(tc, test_discrete_gain);
 	tcase_add_test(tc, test_bad_rate);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_wk_suite)

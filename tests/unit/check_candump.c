@@ -6,7 +6,7 @@
  */
 #include "tools/candump.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -188,13 +188,4 @@ static Suite *candump_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(candump_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(candump_suite)

@@ -7,7 +7,7 @@
  */
 #include "core/cond.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <math.h>
 #include <stdlib.h>
 
@@ -248,13 +248,4 @@ static Suite *cond_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(cond_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(cond_suite)

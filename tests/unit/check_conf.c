@@ -6,7 +6,7 @@
  * naming the setting and the value (one fixture per error class; each names its expected error
  * in its first line).
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -453,14 +453,12 @@ START_TEST(test_bad_adv_files)
 }
 END_TEST
 
-int main(void)
+static Suite *conf_suite(void)
 {
 	Suite *s = suite_create("conf");
 	TCase *tc_good = tcase_create("good");
 	TCase *tc_bad = tcase_create("bad");
 	TCase *tc_adv = tcase_create("advisory");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc_good, test_shipped_config_loads);
 	tcase_add_test(tc_good, test_minimal_defaults);
@@ -479,9 +477,7 @@ int main(void)
 	suite_add_tcase(s, tc_adv);
 	suite_add_tcase(s, tc_good);
 	suite_add_tcase(s, tc_bad);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(conf_suite)

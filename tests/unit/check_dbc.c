@@ -9,7 +9,7 @@
  */
 #include "dbc/dbc.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <dirent.h>
 #include <errno.h>
 #include <math.h>
@@ -888,13 +888,4 @@ static Suite *dbc_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(dbc_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(dbc_suite)

@@ -8,7 +8,7 @@
  */
 #include "dbc/dbc.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -97,18 +97,14 @@ START_TEST(test_codec_allocates_nothing)
 }
 END_TEST
 
-int main(void)
+static Suite *dbc_noalloc_suite(void)
 {
 	Suite *s = suite_create("dbc_noalloc");
 	TCase *tc = tcase_create("codec");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc, test_codec_allocates_nothing);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(dbc_noalloc_suite)

@@ -5,7 +5,7 @@
  * caller asks for them (suspd-dbc does; the daemon, which keeps its database for its lifetime,
  * does not, and neither does NULL opts); a small file never does; the model is the same.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,13 +92,4 @@ static Suite *dbc_pool_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(dbc_pool_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(dbc_pool_suite)

@@ -6,7 +6,7 @@
 #include "adv/diag.h"
 #include "adv/spring.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -762,13 +762,4 @@ static Suite *diag_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(diag_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(diag_suite)

@@ -5,7 +5,7 @@
  */
 #include "core/e2e.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -231,13 +231,4 @@ static Suite *e2e_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(e2e_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(e2e_suite)

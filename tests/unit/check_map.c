@@ -5,7 +5,7 @@
  * and ctl_output becomes the command, status and counters payloads with the layout of
  * dbc/suspension.dbc (E2E counter and CRC on the command, the safe command, wrapping counters).
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -484,13 +484,11 @@ START_TEST(test_tx_service_result)
 }
 END_TEST
 
-int main(void)
+static Suite *map_suite(void)
 {
 	Suite *s = suite_create("shell_bind");
 	TCase *rx = tcase_create("rx");
 	TCase *tx = tcase_create("tx");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_checked_fixture(rx, setup, teardown);
 	tcase_add_checked_fixture(tx, setup, teardown);
@@ -509,9 +507,7 @@ int main(void)
 	tcase_add_test(tx, test_tx_service_result);
 	suite_add_tcase(s, rx);
 	suite_add_tcase(s, tx);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(map_suite)

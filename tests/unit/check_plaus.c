@@ -4,7 +4,7 @@
  */
 #include "core/plaus.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <math.h>
 #include <stdlib.h>
 
@@ -227,13 +227,4 @@ static Suite *plaus_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(plaus_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(plaus_suite)

@@ -5,7 +5,7 @@
  * (truncation, trailing bytes, any flipped bit, another version, a wrong magic, impossible
  * values), with nothing written on failure.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -172,13 +172,11 @@ START_TEST(test_version_and_values)
 }
 END_TEST
 
-int main(void)
+static Suite *statefile_suite(void)
 {
 	Suite *s = suite_create("statefile");
 	TCase *tc_ok = tcase_create("roundtrip");
 	TCase *tc_bad = tcase_create("damage");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_test(tc_ok, test_crc32_check_value);
 	tcase_add_test(tc_ok, test_roundtrip_no_adv);
@@ -190,9 +188,7 @@ int main(void)
 	tcase_add_test(tc_bad, test_version_and_values);
 	suite_add_tcase(s, tc_ok);
 	suite_add_tcase(s, tc_bad);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(statefile_suite)

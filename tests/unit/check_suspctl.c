@@ -13,7 +13,7 @@
  */
 #include "tools/suspctl.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <fcntl.h>
 #include <inttypes.h>
 #include <math.h>
@@ -1147,13 +1147,4 @@ static Suite *suspctl_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(suspctl_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(suspctl_suite)
