@@ -30,9 +30,9 @@
 #include "core/statefile.h"
 #include "map/map.h"
 #include "shell/conf_load.h"
+#include "shell/file.h"
 #include "map/runner.h"
-#include "tools/dbc_tool_decode.h"
-#include "tools/dbc_tool_read.h"
+#include "tools/candump.h"
 #include "tools/suspctl_internal.h"
 
 #define RP_BASE_US    1000000ull /* monotonic time given to the log's first frame */
@@ -121,7 +121,7 @@ static void rp_end_wake(struct rp *r)
 
 /* One received frame at monotonic time t. Frames with the same time share a wake, up to the
  * rx_budget suspd drains per wake; a stroke frame steps at once, as in suspd_on_can. */
-static void rp_frame(struct rp *r, const struct dbc_tool_frame *fr, uint64_t t)
+static void rp_frame(struct rp *r, const struct candump_frame *fr, uint64_t t)
 {
 	struct runner_frame f = {
 		.id = fr->id,
@@ -146,30 +146,6 @@ static void rp_frame(struct rp *r, const struct dbc_tool_frame *fr, uint64_t t)
 		(void)runner_step(&r->run, t, CTL_BUS_OK, RUNNER_CAUSE_STROKE);
 }
 
-/* "SECONDS.FRACTION" of a candump -L line to microseconds (digits beyond the sixth dropped). */
-static int rp_parse_time(const char *ts, size_t n, uint64_t *ret_us)
-{
-	uint64_t sec = 0, frac = 0;
-	size_t i = 0, nf = 0;
-
-	for (; i < n && ts[i] >= '0' && ts[i] <= '9'; i++) {
-		if (i >= 12)
-			return -EINVAL;
-		sec = sec * 10u + (uint64_t)(ts[i] - '0');
-	}
-	if (i == 0 || i >= n || ts[i] != '.')
-		return -EINVAL;
-	for (i++; i < n && ts[i] >= '0' && ts[i] <= '9'; i++, nf++)
-		if (nf < 6)
-			frac = frac * 10u + (uint64_t)(ts[i] - '0');
-	if (i != n || nf == 0)
-		return -EINVAL;
-	for (; nf < 6; nf++)
-		frac *= 10u;
-	*ret_us = sec * 1000000u + frac;
-	return 0;
-}
-
 __attribute__((format(printf, 3, 4))) static int rp_log_error(struct rp *r, uint64_t lineno,
 							      const char *fmt, ...)
 {
@@ -183,30 +159,12 @@ __attribute__((format(printf, 3, 4))) static int rp_log_error(struct rp *r, uint
 	return 1;
 }
 
-/* The interface name of a candump -L line (the word after the time). */
-static void rp_ifname_of(const char *line, size_t n, const char **ret_p, size_t *ret_len)
-{
-	const char *p = memchr(line, ')', n), *end = line + n, *q;
-
-	*ret_p = line;
-	*ret_len = 0;
-	if (!p)
-		return;
-	for (p++; p < end && *p == ' '; p++)
-		;
-	for (q = p; q < end && *q != ' '; q++)
-		;
-	*ret_p = p;
-	*ret_len = (size_t)(q - p);
-}
-
 /* One line of the log: 0, or 1 after printing what is wrong with it. */
 static int rp_line(struct rp *r, const char *line, size_t n, uint64_t lineno)
 {
-	struct dbc_tool_frame fr;
-	const char *ifname;
+	struct candump_frame fr;
 	uint64_t log_us, t;
-	size_t k, iflen;
+	size_t k;
 
 	while (n && (line[n - 1] == '\n' || line[n - 1] == '\r'))
 		n--;
@@ -214,19 +172,19 @@ static int rp_line(struct rp *r, const char *line, size_t n, uint64_t lineno)
 		;
 	if (k == n || line[k] == '#') /* blank, or a comment (our own report lines) */
 		return 0;
-	if (n > RP_LINE_MAX || dbc_tool_parse_candump(line, n, &fr) < 0)
+	if (n > RP_LINE_MAX || candump_parse(line, n, &fr, NULL) < 0)
 		return rp_log_error(r, lineno, "not a candump -L frame: '%.*s'",
 				    (int)(n < 80 ? n : 80), line);
-	if (rp_parse_time(fr.ts, fr.ts_len, &log_us) < 0)
+	if (candump_time_us(fr.ts, fr.ts_len, &log_us) < 0)
 		return rp_log_error(r, lineno, "bad time '(%.*s)': want (SECONDS.MICROSECONDS)",
 				    (int)(fr.ts_len < 40 ? fr.ts_len : 40), fr.ts);
-	rp_ifname_of(line, n, &ifname, &iflen);
 	if (!r->started) {
 		r->started = true;
 		r->log0_us = log_us;
 		r->last_us = RP_BASE_US;
-		snprintf(r->ifname, sizeof(r->ifname), "%.*s", (int)iflen, ifname);
-	} else if (iflen != strlen(r->ifname) || memcmp(ifname, r->ifname, iflen) != 0) {
+		snprintf(r->ifname, sizeof(r->ifname), "%.*s", (int)fr.ifname_len, fr.ifname);
+	} else if (fr.ifname_len != strlen(r->ifname) ||
+		   memcmp(fr.ifname, r->ifname, fr.ifname_len) != 0) {
 		/* suspd listens on one interface: the first frame's (candump -L any logs) */
 		r->cnt.other_if++;
 		return 0;
@@ -328,7 +286,7 @@ static void rp_json_estimate(FILE *f, const char *key, const struct sag_estimate
 
 static void rp_json_advice(FILE *f, const struct sag_advice *a)
 {
-	struct suspctl_adj_disp d = suspctl_adj_disp(a->adj_unit);
+	const struct adv_adj_disp *d = adv_adj_disp(a->adj_unit);
 	char key[40];
 
 	fputs("\"advice\":{", f);
@@ -342,8 +300,8 @@ static void rp_json_advice(FILE *f, const struct sag_advice *a)
 	suspctl_json_num(f, "wheel_rate_n_per_mm", a->wheel_rate_n_per_m / 1e3, false);
 	suspctl_json_num(f, "f_n_hz", a->ride_freq_hz, false);
 	suspctl_json_bool(f, "f_n_in_band", a->freq_in_band, false);
-	snprintf(key, sizeof(key), "adjuster_change_%s", d.key);
-	suspctl_json_num(f, key, a->adj_delta * d.scale, false);
+	snprintf(key, sizeof(key), "adjuster_change_%s", d->key);
+	suspctl_json_num(f, key, a->adj_delta * d->scale, false);
 	suspctl_json_bool(f, "adjuster_in_range", a->adj_in_range, false);
 	suspctl_json_num(f, "rate_needed_n_per_mm", a->rate_needed_n_per_m / 1e3, false);
 	suspctl_json_num(f, "nearest_rate_n_per_mm",
@@ -459,7 +417,7 @@ static int rp_state_load(struct rp *r, const char *file)
 	struct statefile_data sd;
 	char *buf;
 	size_t len;
-	int e = dbc_tool_read_file(file, &buf, &len);
+	int e = file_read_all(file, statefile_size(STATEFILE_ADV_MAX), &buf, &len);
 
 	if (e < 0) {
 		fprintf(r->c->err, "suspctl: replay: cannot read the state '%s': %s\n", file,

@@ -6,7 +6,7 @@
  * the Wk gains) are each within their tolerance of the closed-form or standard value; and each
  * verdict fails on a figure outside it.
  */
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -119,12 +119,10 @@ START_TEST(test_results_verdicts)
 }
 END_TEST
 
-int main(void)
+static Suite *sim_validate_suite(void)
 {
 	Suite *s = suite_create("sim_validate");
 	TCase *tc = tcase_create("validate");
-	SRunner *sr;
-	int failed;
 
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_decay_analytic);
@@ -132,9 +130,7 @@ int main(void)
 	tcase_add_test(tc, test_results_energy_psd_wk);
 	tcase_add_test(tc, test_results_verdicts);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(sim_validate_suite)

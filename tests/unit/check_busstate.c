@@ -5,7 +5,7 @@
  */
 #include "map/busstate.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <stdint.h>
 #include <stdlib.h>
 #include <linux/can.h>
@@ -199,13 +199,4 @@ static Suite *busstate_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(busstate_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(busstate_suite)

@@ -7,7 +7,7 @@
  */
 #include "map/conf.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -68,21 +68,17 @@ START_TEST(test_core_check_unknown_line)
 }
 END_TEST
 
-int main(void)
+static Suite *conf_finish_suite(void)
 {
 	Suite *s = suite_create("conf_finish");
 	TCase *tc = tcase_create("finish");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_checked_fixture(tc, setup, NULL);
 	tcase_add_test(tc, test_cycle_times);
 	tcase_add_test(tc, test_core_check_names_group);
 	tcase_add_test(tc, test_core_check_unknown_line);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(conf_finish_suite)

@@ -9,8 +9,9 @@
  */
 #include "dbc/dbc.h"
 
-#include <check.h>
 #include <stdio.h>
+
+#include "tests/unit/check_main.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -97,12 +98,10 @@ START_TEST(test_codec_allocates_nothing)
 END_TEST
 #endif /* NOALLOC_COUNTING */
 
-int main(void)
+static Suite *dbc_noalloc_suite(void)
 {
 	Suite *s = suite_create("dbc_noalloc");
 	TCase *tc = tcase_create("codec");
-	SRunner *sr;
-	int failed;
 
 #if NOALLOC_COUNTING
 	tcase_add_test(tc, test_codec_allocates_nothing);
@@ -111,9 +110,7 @@ int main(void)
 	       "replaces malloc, so this build cannot count the codec's allocations\n");
 #endif
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(dbc_noalloc_suite)

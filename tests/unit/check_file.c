@@ -6,7 +6,7 @@
  */
 #include "shell/file.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -105,12 +105,10 @@ START_TEST(test_missing)
 }
 END_TEST
 
-int main(void)
+static Suite *file_suite(void)
 {
 	Suite *s = suite_create("file");
 	TCase *tc = tcase_create("read_all");
-	SRunner *sr;
-	int failed;
 
 	tcase_add_checked_fixture(tc, setup, teardown);
 	tcase_add_test(tc, test_regular_file);
@@ -119,9 +117,7 @@ int main(void)
 	tcase_add_test(tc, test_too_large);
 	tcase_add_test(tc, test_missing);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+	return s;
 }
+
+CHECK_MAIN(file_suite)

@@ -6,7 +6,7 @@
  */
 #include "map/sched.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <stdint.h>
 #include <stdlib.h>
 
@@ -141,13 +141,4 @@ static Suite *sched_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(sched_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(sched_suite)

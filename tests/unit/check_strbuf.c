@@ -7,7 +7,7 @@
  */
 #include "util/strbuf.h"
 
-#include <check.h>
+#include "tests/unit/check_main.h"
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -144,13 +144,4 @@ static Suite *strbuf_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(strbuf_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+CHECK_MAIN(strbuf_suite)
