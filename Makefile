@@ -220,7 +220,7 @@ deps:
 # Tests. Every suite prints one line 'SUITE: N passed, N failed[, N skipped]'; 'check' adds them
 # up and ends with the closing line 'N passed, N failed'.
 .PHONY: check check-unit check-integration check-corpus check-systemd check-valgrind \
-	check-purity format-check check-cross bench fuzz demo
+	check-purity format-check check-cross check-arm bench fuzz demo
 
 check: deps
 	@B='$(B)' MAKE='$(MAKE)' MAKEFLAGS='$(MAKEFLAGS)' tests/run-all
@@ -249,6 +249,11 @@ format-check:
 
 check-cross:
 	@tests/check-cross
+
+# The cross-built daemon on ARM kernels (arm64, armhf) under qemu-system: the integration
+# subset on vcan and the .deb under systemd (tests/arm/check-arm).
+check-arm:
+	@MAKE='$(MAKE)' tests/arm/check-arm
 
 # Debian packages for the host and the cross targets (see debian/).
 .PHONY: deb
