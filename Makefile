@@ -157,25 +157,13 @@ BENCH_TOOLS := $(patsubst tests/bench/tools/%.c,$(B)/bench/tools/%,$(BENCH_TOOL_
 all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS) $(BENCH_TOOLS)
 
 # Pure rings: compiled without the I/O libraries' include paths, so a stray include fails.
-$(B)/obj/daemon/util/%.o: daemon/util/%.c
-	@mkdir -p $(@D)
-	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
-
-$(B)/obj/daemon/dbc/%.o: daemon/dbc/%.c
-	@mkdir -p $(@D)
-	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
-
-$(B)/obj/daemon/core/%.o: daemon/core/%.c
-	@mkdir -p $(@D)
-	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
-
-$(B)/obj/daemon/adv/%.o: daemon/adv/%.c
-	@mkdir -p $(@D)
-	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
-
-$(B)/obj/daemon/map/%.o: daemon/map/%.c
-	@mkdir -p $(@D)
-	$(call msg,CC,$<)$(CC) $(PURE_CFLAGS) -c -o $@ $<
+PURE_RINGS := util dbc core adv map
+define make_pure_obj
+$(B)/obj/daemon/$(1)/%.o: daemon/$(1)/%.c
+	@mkdir -p $$(@D)
+	$$(call msg,CC,$$<)$$(CC) $$(PURE_CFLAGS) -c -o $$@ $$<
+endef
+$(foreach r,$(PURE_RINGS),$(eval $(call make_pure_obj,$(r))))
 
 $(B)/obj/%.o: %.c
 	@mkdir -p $(@D)
