@@ -91,10 +91,14 @@ CHECK_CFLAGS := $(shell $(PKG_CONFIG) --cflags check 2>/dev/null)
 CHECK_LIBS := $(shell $(PKG_CONFIG) --libs check 2>/dev/null)
 
 # Build output in the kernel's style ("  CC      daemon/core/ctl.c"); V=1 prints full commands.
+# make -s silences these lines too, as in the kernel's build.
 V ?= 0
 ifeq ($(V),1)
 Q :=
 msg =
+else ifneq ($(findstring s,$(firstword -$(MAKEFLAGS))),)
+Q := @
+msg = @
 else
 Q := @
 msg = @printf '  %-7s %s\n' '$(1)' '$(2)';
