@@ -13,26 +13,6 @@
 #include "tools/candump.h"
 #include "tools/dbc_tool_fmt.h"
 
-/* The shared parser (tools/candump.h) into the frame decode and live use. */
-int dbc_tool_parse_candump(const char *line, size_t n, struct dbc_tool_frame *ret)
-{
-	struct candump_frame c;
-	int r = candump_parse(line, n, &c, NULL);
-
-	if (r < 0)
-		return r;
-	ret->ts = c.ts;
-	ret->ts_len = c.ts_len;
-	ret->id = c.id;
-	ret->extended = c.extended;
-	ret->fd = c.fd;
-	ret->remote = c.remote;
-	ret->error_frame = c.error_frame;
-	ret->len = c.len;
-	memcpy(ret->data, c.data, c.len);
-	return 0;
-}
-
 void dbc_tool_out_flush(struct dbc_tool_out *o)
 {
 	if (o->n)
@@ -173,7 +153,7 @@ void dbc_tool_names_free(struct dbc_tool_names *nm)
 }
 
 static void dbc_tool_put_head(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
-			      const struct dbc_tool_frame *fr, size_t mi)
+			      const struct candump_frame *fr, size_t mi)
 {
 	char num[24];
 
@@ -199,7 +179,7 @@ static void dbc_tool_put_error(struct dbc_tool_out *o, const char *why)
 }
 
 void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
-			  const struct dbc_tool_frame *fr)
+			  const struct candump_frame *fr)
 {
 	const struct dbc_message *m = NULL;
 	size_t n = 0, mi = SIZE_MAX;
@@ -248,7 +228,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *e
 	static char inbuf[1 << 16];
 	size_t have = 0, lineno = 0;
 	struct dbc_tool_names nm;
-	struct dbc_tool_frame fr;
+	struct candump_frame fr;
 	int status = 0;
 
 	if (dbc_tool_names_init(&nm, db) < 0) {
@@ -270,7 +250,7 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *e
 				break;
 			len = nl ? (size_t)(nl - (inbuf + start)) : total - start;
 			lineno++;
-			if (len && dbc_tool_parse_candump(inbuf + start, len, &fr) == 0) {
+			if (len && candump_parse(inbuf + start, len, &fr, NULL) == 0) {
 				dbc_tool_decode_json(&o, &nm, &fr);
 			} else if (len) {
 				dbc_tool_out_flush(&o);

@@ -12,26 +12,11 @@
 #include <stdio.h>
 
 #include "dbc/dbc.h"
+#include "tools/candump.h"
 
 /* Writes s as a quoted JSON string to dst (room for 3 * strlen(s) + 2): escapes, and cp1252
  * bytes (not valid UTF-8) turned into UTF-8. Returns the length. */
 size_t dbc_tool_json_str(char *dst, const char *s);
-
-/* One candump -L line. */
-struct dbc_tool_frame {
-	const char *ts; /* points into the line: the text between '(' and ')' */
-	size_t ts_len;
-	uint32_t id;
-	bool extended;
-	bool fd;
-	bool remote;
-	bool error_frame;
-	uint8_t len;
-	uint8_t data[64];
-};
-
-/* Parses one candump -L line (no newline). 0, or -EINVAL when malformed. */
-int dbc_tool_parse_candump(const char *line, size_t n, struct dbc_tool_frame *ret);
 
 /* Output buffer flushed to a FILE. */
 struct dbc_tool_out {
@@ -57,7 +42,7 @@ void dbc_tool_names_free(struct dbc_tool_names *nm);
 
 /* Decodes one frame into one JSON line (README format of dbc-expected). */
 void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
-			  const struct dbc_tool_frame *fr);
+			  const struct candump_frame *fr);
 
 /* decode FILE [LOG] (text lines): JSON lines to out, messages to err. Exit status. */
 int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *err);

@@ -73,7 +73,7 @@ static int dbc_tool_live_signals(FILE *err)
 }
 
 /* One received frame as the decoder's frame, its time as "seconds.micros" in ts[40]. */
-static void dbc_tool_live_frame(const struct cansock_rx *rx, char *ts, struct dbc_tool_frame *fr)
+static void dbc_tool_live_frame(const struct cansock_rx *rx, char *ts, struct candump_frame *fr)
 {
 	const struct canfd_frame *cf = &rx->frame;
 
@@ -115,7 +115,7 @@ int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out, 
 	for (;;) {
 		struct pollfd pfd[2] = { { .fd = fd, .events = POLLIN },
 					 { .fd = sfd, .events = POLLIN } };
-		struct dbc_tool_frame fr;
+		struct candump_frame fr;
 		char ts[40];
 		int n;
 

@@ -98,34 +98,34 @@ END_TEST
 
 START_TEST(test_candump_lines)
 {
-	struct dbc_tool_frame fr;
+	struct candump_frame fr;
 	const char *l;
 
 	l = "(1700000000.000000) vcan0 123#0011223344556677";
-	ck_assert_int_eq(dbc_tool_parse_candump(l, strlen(l), &fr), 0);
+	ck_assert_int_eq(candump_parse(l, strlen(l), &fr, NULL), 0);
 	ck_assert_uint_eq(fr.id, 0x123);
 	ck_assert(!fr.extended && !fr.fd && !fr.remote);
 	ck_assert_uint_eq(fr.len, 8);
 	ck_assert_uint_eq(fr.data[7], 0x77);
 	ck_assert_uint_eq(fr.ts_len, 17);
 	l = "(1700000000.001000) vcan0 18FEF100#00112233\r";
-	ck_assert_int_eq(dbc_tool_parse_candump(l, strlen(l), &fr), 0);
+	ck_assert_int_eq(candump_parse(l, strlen(l), &fr, NULL), 0);
 	ck_assert(fr.extended);
 	ck_assert_uint_eq(fr.id, 0x18fef100);
 	ck_assert_uint_eq(fr.len, 4);
 	l = "(1.5) can1 1A0##10102030405060708090a0b0c";
-	ck_assert_int_eq(dbc_tool_parse_candump(l, strlen(l), &fr), 0);
+	ck_assert_int_eq(candump_parse(l, strlen(l), &fr, NULL), 0);
 	ck_assert(fr.fd);
 	ck_assert_uint_eq(fr.len, 12);
 	ck_assert_uint_eq(fr.data[11], 0x0c);
 	l = "(1.5) can1 123#R";
-	ck_assert_int_eq(dbc_tool_parse_candump(l, strlen(l), &fr), 0);
+	ck_assert_int_eq(candump_parse(l, strlen(l), &fr, NULL), 0);
 	ck_assert(fr.remote);
 	l = "(1.5) can1 20000080#0000000000000000";
-	ck_assert_int_eq(dbc_tool_parse_candump(l, strlen(l), &fr), 0);
+	ck_assert_int_eq(candump_parse(l, strlen(l), &fr, NULL), 0);
 	ck_assert(fr.error_frame);
 	l = "(1.5) can1 123#";
-	ck_assert_int_eq(dbc_tool_parse_candump(l, strlen(l), &fr), 0);
+	ck_assert_int_eq(candump_parse(l, strlen(l), &fr, NULL), 0);
 	ck_assert_uint_eq(fr.len, 0);
 
 	static const char *const bad[] = {
@@ -139,7 +139,7 @@ START_TEST(test_candump_lines)
 		"(1.0) vcan0 123#00 trailing",
 	};
 	for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++)
-		ck_assert_msg(dbc_tool_parse_candump(bad[i], strlen(bad[i]), &fr) == -EINVAL, "%s",
+		ck_assert_msg(candump_parse(bad[i], strlen(bad[i]), &fr, NULL) == -EINVAL, "%s",
 			      bad[i]);
 }
 END_TEST
@@ -156,7 +156,7 @@ static char *json_of(struct dbc_tool_names *nm, const char *line)
 {
 	static char out[1024];
 	struct dbc_tool_out *o = malloc(sizeof(*o));
-	struct dbc_tool_frame fr;
+	struct candump_frame fr;
 	FILE *f = tmpfile();
 	size_t n;
 
@@ -164,7 +164,7 @@ static char *json_of(struct dbc_tool_names *nm, const char *line)
 	ck_assert_ptr_nonnull(f);
 	o->f = f;
 	o->n = 0;
-	ck_assert_int_eq(dbc_tool_parse_candump(line, strlen(line), &fr), 0);
+	ck_assert_int_eq(candump_parse(line, strlen(line), &fr, NULL), 0);
 	dbc_tool_decode_json(o, nm, &fr);
 	dbc_tool_out_flush(o);
 	rewind(f);
