@@ -196,7 +196,7 @@ $(LIBS_ALL): $(B)/obj/empty.o
 define make_prog
 $(B)/bin/$(call bin_name,$(1)): $(call objs,$(1)) $(LIBS_ALL)
 	@mkdir -p $$(@D)
-	$$(call msg,LD,$$@)$$(CC) $$(ALL_LDFLAGS) -o $$@ $$< $(LIBS_ALL) $$(PKG_LIBS) -lm
+	$$(call msg,LD,$$@)$$(CC) $$(ALL_LDFLAGS) -pthread -o $$@ $$< $(LIBS_ALL) $$(PKG_LIBS) -lm
 endef
 $(foreach m,$(MAIN_SRCS),$(eval $(call make_prog,$(m))))
 
@@ -228,11 +228,11 @@ $(B)/tests/%: $(B)/obj/tests/unit/%.o $(LIBS_ALL)
 
 $(B)/bench/tools/%: $(B)/obj/tests/bench/tools/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
-	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
 
 $(B)/bench/%: $(B)/obj/tests/bench/%.o $(LIBS_ALL)
 	@mkdir -p $(@D)
-	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
 
 -include $(shell find $(B)/obj -name '*.d' 2>/dev/null)
 

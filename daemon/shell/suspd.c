@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * suspd: start-up order and the event loop. One thread; epoll over a CAN socket, one timerfd
- * and a signalfd. The timer is armed (TFD_TIMER_ABSTIME) at the earliest of everything that
+ * suspd: start-up order and the event loop. One loop thread; epoll over a CAN socket, one
+ * timerfd, a signalfd and the eventfd of a reload's worker (suspd_reload.c: the only other
+ * thread, which parses a new configuration into the spare slot and touches nothing else). The timer is armed (TFD_TIMER_ABSTIME) at the earliest of everything that
  * must happen (map/sched): the command tick on its grid t0 + k * period, so it does not drift,
  * the core's deadline between ticks, the reopen of a lost interface and the bus-off restart; a
  * timer wake runs what is due (deadline, tick, reopen, restart). Signals are blocked first
@@ -234,6 +235,9 @@ static int suspd_loop(struct suspd *d)
 			case SUSPD_SRC_SIGNAL:
 				suspd_on_signal(d);
 				break;
+			case SUSPD_SRC_RELOAD:
+				suspd_reload_on_done(d);
+				break;
 			}
 		}
 		/* steps, a lost interface and a reload all move the next wake */
@@ -321,11 +325,14 @@ static int suspd_setup_fds(struct suspd *d)
 	r = suspd_epoll_add(d, &d->sig);
 	if (r == 0)
 		r = suspd_epoll_add(d, &d->timer);
+	if (r == 0)
+		r = suspd_reload_setup(d);
 	return r;
 }
 
 static void suspd_close_fds(struct suspd *d)
 {
+	suspd_reload_finish(d);
 	suspd_can_close(d);
 	if (d->epfd >= 0)
 		close(d->epfd);
@@ -355,7 +362,7 @@ int suspd_main(int argc, char **argv)
 	/* d and errs are static, so already zero, and suspd_main() runs once per process: no
 	 * memset, which would make all of them resident (the reload slot cfg[1] and the error
 	 * text stay untouched until a reload or an error needs them). */
-	d.epfd = d.timer.fd = d.sig.fd = -1;
+	d.epfd = d.timer.fd = d.sig.fd = d.reload.src.fd = -1;
 	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose);
 	if (r > 0)
 		return 0;

@@ -7,6 +7,7 @@
 #ifndef SUSPD_SUSPD_INTERNAL_H
 #define SUSPD_SUSPD_INTERNAL_H
 
+#include <pthread.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -23,6 +24,7 @@ enum suspd_src_kind {
 	SUSPD_SRC_CAN,
 	SUSPD_SRC_TIMER,
 	SUSPD_SRC_SIGNAL,
+	SUSPD_SRC_RELOAD,
 };
 
 struct suspd_src {
@@ -34,6 +36,19 @@ struct suspd_src {
 struct suspd_cfg {
 	struct conf conf;
 	struct map map;
+};
+
+/* A reload in progress (suspd_reload.c): the worker fills cfg[slot] and errs, sets result and
+ * end_us, then writes src.fd; the loop reads none of them before it has joined the worker. */
+struct suspd_reload_job {
+	struct suspd_src src; /* an eventfd: readable when the worker is done */
+	pthread_t thread;
+	bool running;
+	bool again;	   /* SIGHUP during the load: load once more after it */
+	unsigned int slot; /* the spare slot being filled */
+	int result;	   /* suspd_reload_cfg_load()'s */
+	uint64_t start_us, end_us;
+	struct conf_errors errs;
 };
 
 struct suspd {
@@ -52,6 +67,7 @@ struct suspd {
 	uint64_t reopen_us;	/* the next attempt to reopen a lost interface, 0 for none */
 
 	struct runner run; /* the core and the schedule */
+	struct suspd_reload_job reload;
 
 	struct busstate bus; /* bus health as a level for the core, and the restart time */
 	bool restart_failed_logged;
@@ -111,7 +127,14 @@ void suspd_can_on_readable(struct suspd *d, uint64_t now);
 /* suspd_reload.c */
 int suspd_reload_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors *errs);
 int suspd_reload_core_init(struct suspd *d, uint64_t now, bool reload);
+/* SIGHUP: starts a load on a worker thread, or marks one more after the load in progress. */
 void suspd_reload(struct suspd *d);
+/* The eventfd for the worker's end; 0 or -errno. */
+int suspd_reload_setup(struct suspd *d);
+/* The worker is done: joins it and swaps in the new configuration or logs why not. */
+void suspd_reload_on_done(struct suspd *d);
+/* At exit: waits for a load in progress and frees what it built; closes the eventfd. */
+void suspd_reload_finish(struct suspd *d);
 
 /* suspd_state.c */
 void suspd_state_save(struct suspd *d, uint64_t now);

@@ -4,10 +4,22 @@
  * and the schedule on them and, on SIGHUP, builds a complete new pair in the other slot and
  * swaps only when every check passes; otherwise the previous configuration keeps running and
  * the reasons are logged and put in STATUS=.
+ *
+ * The reload's load runs on a worker thread, so the loop goes on stepping, sending and pinging
+ * the watchdog on the running configuration while the files are parsed: parsing is the slow
+ * part (13 M instructions for the shipped files, about 10 ms on a Pi, over a second under
+ * emulation), and a loop blocked that long sends no commands and, past WatchdogSec=, is killed
+ * by systemd. The worker touches only the spare slot and the job's error text; the loop does
+ * not touch either until it has joined the worker (woken by the job's eventfd). Signals arriving
+ * during a load are coalesced into one more load of the file as it is when the first one ends.
  */
+#include <errno.h>
+#include <pthread.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 
 #include "adv/adv.h"
 #include "map/busstate.h"
@@ -50,32 +62,55 @@ static void suspd_reload_adv(struct suspd *d)
 		log_warn("advisory disabled: its parameters do not check");
 }
 
-void suspd_reload(struct suspd *d)
+/* The worker: the load alone, into the spare slot; then it wakes the loop. */
+static void *suspd_reload_worker(void *arg)
 {
-	static struct conf_errors errs;
-	unsigned int slot = d->cur ^ 1u, old = d->cur;
+	struct suspd *d = arg;
+	struct suspd_reload_job *j = &d->reload;
+	uint64_t one = 1;
+
+	j->result = suspd_reload_cfg_load(d, j->slot, &j->errs);
+	j->end_us = clock_now_us();
+	while (write(j->src.fd, &one, sizeof(one)) < 0 && errno == EINTR)
+		;
+	return NULL;
+}
+
+int suspd_reload_setup(struct suspd *d)
+{
+	d->reload.src.kind = SUSPD_SRC_RELOAD;
+	d->reload.src.fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+	if (d->reload.src.fd < 0)
+		return -errno;
+	return suspd_epoll_add(d, &d->reload.src);
+}
+
+/* What the loop does with a finished load: swap in the new slot or keep the old one. */
+static void suspd_reload_apply(struct suspd *d)
+{
+	struct suspd_reload_job *j = &d->reload;
+	struct conf_errors *errs = &j->errs;
+	unsigned int slot = j->slot, old = d->cur;
+	unsigned int took_ms = (unsigned int)((j->end_us - j->start_us + 500) / 1000);
 	uint64_t now;
 	int r;
 
-	(void)notify_reloading();
-	memset(&errs, 0, sizeof(errs));
-	r = suspd_reload_cfg_load(d, slot, &errs);
-	if (r < 0) {
+	if (j->result < 0) {
 		char first[160];
-		size_t n = strcspn(errs.text, "\n");
+		size_t n = strcspn(errs->text, "\n");
 
-		for (char *line = errs.text; *line;) {
+		for (char *line = errs->text; *line;) {
 			size_t len = strcspn(line, "\n");
 
 			log_err("reload refused: %.*s", (int)len, line);
 			line += len + (line[len] == '\n');
 		}
-		snprintf(first, sizeof(first), "%.*s", (int)(n < 150 ? n : 150), errs.text);
+		snprintf(first, sizeof(first), "%.*s", (int)(n < 150 ? n : 150), errs->text);
 		map_free(&d->cfg[slot].map);
 		d->status[0] = '\0';
 		suspd_set_status(d,
 				 "reload refused (%u error%s, the previous configuration runs): %s",
-				 errs.count, errs.count == 1 ? "" : "s", first);
+				 errs->count, errs->count == 1 ? "" : "s", first);
 		(void)notify_ready();
 		return;
 	}
@@ -93,10 +128,75 @@ void suspd_reload(struct suspd *d)
 		suspd_can_lost(d, r);
 	now = clock_now_us();
 	(void)suspd_reload_core_init(d, now, true);
-	log_info("configuration reloaded from '%s' (interface '%s', DBC '%s')", d->conf_file,
-		 suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
+	log_info("configuration reloaded from '%s' in %u ms (interface '%s', DBC '%s')",
+		 d->conf_file, took_ms, suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
 	d->status[0] = '\0';
 	suspd_set_status(d, "configuration reloaded; %s %s", suspd_conf(d)->interface,
 			 d->can_up ? "up" : "down");
 	(void)notify_ready();
+}
+
+/* Starts a load of the file as it is now into the spare slot. Without a thread (EAGAIN: the
+ * task limit) it loads in the loop instead: late commands for the length of one load, but
+ * nothing refused that would have been accepted. */
+static void suspd_reload_start(struct suspd *d)
+{
+	struct suspd_reload_job *j = &d->reload;
+	int r;
+
+	(void)notify_reloading();
+	j->slot = d->cur ^ 1u;
+	j->again = false;
+	memset(&j->errs, 0, sizeof(j->errs));
+	j->start_us = clock_now_us();
+	r = pthread_create(&j->thread, NULL, suspd_reload_worker, d);
+	if (r == 0) {
+		j->running = true;
+		return;
+	}
+	log_warn("reload: no worker thread (%s): loading in the control loop", strerror(r));
+	j->result = suspd_reload_cfg_load(d, j->slot, &j->errs);
+	j->end_us = clock_now_us();
+	suspd_reload_apply(d);
+}
+
+void suspd_reload(struct suspd *d)
+{
+	if (d->reload.running) {
+		if (!d->reload.again)
+			log_info("reload already in progress: the file is loaded once more after "
+				 "it");
+		d->reload.again = true;
+		return;
+	}
+	suspd_reload_start(d);
+}
+
+void suspd_reload_on_done(struct suspd *d)
+{
+	struct suspd_reload_job *j = &d->reload;
+	uint64_t n;
+
+	if (read(j->src.fd, &n, sizeof(n)) < 0 || !j->running)
+		return;
+	(void)pthread_join(j->thread, NULL);
+	j->running = false;
+	suspd_reload_apply(d);
+	if (j->again)
+		suspd_reload_start(d);
+}
+
+void suspd_reload_finish(struct suspd *d)
+{
+	struct suspd_reload_job *j = &d->reload;
+
+	if (j->running) {
+		(void)pthread_join(j->thread, NULL);
+		j->running = false;
+		if (j->result == 0)
+			map_free(&d->cfg[j->slot].map);
+	}
+	if (j->src.fd >= 0)
+		close(j->src.fd);
+	j->src.fd = -1;
 }

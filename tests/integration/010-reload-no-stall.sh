@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# A reload does not stall the control loop: the new configuration is parsed on a worker thread
+# while the running one goes on stepping, sending commands and pinging the watchdog. The DBC is
+# the shipped one plus 8,000 filler messages, so one load takes over 300 ms in the guest (about
+# 50 ms natively); the largest gap in the 10 ms command stream across the reload must stay
+# within the guest's own stall, measured by an independent 10 ms sender (cangen) on the same
+# bus, plus 50 ms (five ticks of the guest's non-preemptive kernel, shared with the worker) plus
+# a quarter of the load's length (a loaded host starves the guest's threads unevenly). A
+# blocking load shows as a gap at least as long as the whole load. Then a burst of SIGHUPs during a load is
+# coalesced: the load in progress and one more, of the file as it is at the end.
+. "$(dirname "$0")/lib.sh"
+
+vcan_up
+conf_for_bus_test
+awk -v n=8000 '
+	/^CM_/ && !done {
+		for (i = 0; i < n; i++) {
+			printf "BO_ %u FILLER_%d: 8 Vector__XXX\n", 2147483648 + 1048576 + i, i
+			printf " SG_ F%d_A : 0|16@1+ (0.1,0) [0|6553.5] \"mm\" Vector__XXX\n", i
+			printf " SG_ F%d_B : 16|16@1- (1,0) [-32768|32767] \"\" Vector__XXX\n", i
+			printf " SG_ F%d_C : 32|8@1+ (1,0) [0|255] \"\" Vector__XXX\n\n", i
+		}
+		done = 1
+	}
+	{ print }' "$TOP/dbc/suspension.dbc" >"$T/big.dbc" || fail "cannot write the large DBC"
+grep -q FILLER_7999 "$T/big.dbc" || fail "the large DBC has no filler messages"
+conf_set "dbc=\"$T/big.dbc\""
+"$BIN/suspd" -n -c "$T/suspd.conf" >"$T/check.out" 2>&1 || fail "large DBC: $(cat "$T/check.out")"
+
+candump_start "$T/dump.log" 200:700,7F0:7FF
+ctrl stroke_f=20 stroke_r=8 speed=20
+feed_start
+daemon_start -c "$T/suspd.conf"
+wait_ready 60
+# The stall witness: an independent sender every 10 ms, id 0x7F0, fixed payload.
+cangen -g 10 -I 7F0 -L 8 -D 0011223344556677 "$IFACE" &
+BG_PIDS+=($!)
+sleep 1
+
+for k in 1 2; do
+	n=$(count_lines "$T/daemon.log" 'configuration reloaded')
+	t0=$(now_s)
+	kill -HUP "$DAEMON_PID"
+	wait_ready 60 $((k + 1))
+	sleep 0.3
+	t1=$(now_s)
+	line=$(grep 'configuration reloaded' "$T/daemon.log" | sed -n "$((n + 1))p")
+	[ -n "$line" ] || fail "reload $k not logged"
+	took=$(echo "$line" | sed -n 's/.* in \([0-9]*\) ms .*/\1/p')
+	[ -n "$took" ] || fail "reload $k: no duration in '$line'"
+	gap=$(max_gap_ms 200 "$t0" "$t1")
+	stall=$(max_gap_ms 7F0 "$t0" "$t1")
+	echo "figure: reload $k: load took $took ms; largest command gap $gap ms, witness gap $stall ms"
+	[ "$took" -ge 300 ] || fail "reload $k took $took ms: too short to show a stall (need >= 300)"
+	[ "$gap" -le $((stall + 50 + took / 4)) ] ||
+		fail "reload $k: command gap $gap ms > witness $stall ms + 50 ms + a quarter of the load ($took ms)"
+	kill -0 "$DAEMON_PID" || fail "daemon died in reload $k"
+done
+
+# A burst during a load, with the file changed under it (the DBC path): the SIGHUP in progress
+# loads the old file, the burst becomes one more load, of the file as it is at the end.
+cp "$T/big.dbc" "$T/big2.dbc" && sed "s|$T/big.dbc|$T/big2.dbc|" "$T/suspd.conf" >"$T/next.conf" ||
+	fail "cannot prepare the changed configuration"
+n=$(count_lines "$T/daemon.log" 'configuration reloaded')
+r=$(count_lines "$T/notify.log" ' READY=1$')
+q=$(count_lines "$T/notify.log" ' RELOADING=1$')
+kill -HUP "$DAEMON_PID"
+for ((i = 0; i < 400; i++)); do
+	[ "$(count_lines "$T/notify.log" ' RELOADING=1$')" -gt "$q" ] && break
+	sleep 0.01
+done
+mv "$T/next.conf" "$T/suspd.conf"
+for i in $(seq 1 20); do kill -HUP "$DAEMON_PID"; done
+wait_ready 60 $((r + 2))
+sleep 1
+m=$(($(count_lines "$T/daemon.log" 'configuration reloaded') - n))
+last=$(grep 'configuration reloaded' "$T/daemon.log" | tail -n 1)
+echo "figure: a SIGHUP, then 20 in a burst during its load: $m loads"
+grep -q 'reload already in progress' "$T/daemon.log" ||
+	fail "the burst did not arrive during the load (no coalescing logged)"
+[ "$m" -eq 2 ] || fail "a SIGHUP and a burst of 20 during its load gave $m loads (want 2)"
+[[ $last == *"$T/big2.dbc"* ]] || fail "the last load did not read the changed file: $last"
+daemon_stop TERM || fail "exit status $? after SIGTERM"
+echo "ok: $TEST_NAME"
