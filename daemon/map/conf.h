@@ -132,6 +132,7 @@ struct conf {
 	bool can_restart_on_bus_off;   /* can_do_restart() through libsocketcan */
 	uint32_t can_restart_delay_us; /* wait after bus-off before the restart */
 	uint32_t can_reopen_us;	       /* retry period for a lost interface */
+	bool can_wait_at_start;	       /* absent or down at start: wait (true) or exit 1 */
 	int can_rcvbuf_bytes;	       /* SO_RCVBUF, 0 = kernel default */
 	uint32_t rx_budget;	       /* frames drained per wake */
 	bool cmd_on_stroke;	       /* a command frame after every stroke-caused step */

@@ -83,6 +83,7 @@ static const struct conf_key conf_schema[] = {
 	KBOOL(struct conf, "can.restart_on_bus_off", can_restart_on_bus_off),
 	KMS(struct conf, "can.restart_delay_ms", 0, 60000, can_restart_delay_us),
 	KMS(struct conf, "can.reopen_ms", 10, 60000, can_reopen_us),
+	KBOOL(struct conf, "can.wait_at_start", can_wait_at_start),
 	KINT(struct conf, "can.rcvbuf_bytes", 0, 64 * 1024 * 1024, can_rcvbuf_bytes),
 	KU32(struct conf, "can.rx_budget", 1, 4096, rx_budget),
 
@@ -335,6 +336,7 @@ static void conf_defaults(struct conf *c)
 	c->state_save_period_s = 60;
 	c->can_restart_delay_us = 100000;
 	c->can_reopen_us = 500000;
+	c->can_wait_at_start = true;
 	c->rx_budget = 64;
 	ctl_params_default(&c->ctl);
 	for (int i = 0; i < CTL_SIG_COUNT; i++)

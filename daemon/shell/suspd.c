@@ -118,11 +118,11 @@ static void suspd_status_text(struct suspd *d)
 	d->st_fs = o->fs_state;
 	d->st_fault = o->fault;
 	d->st_up = up;
-	suspd_set_status(d, "mode %s%s, %s, faults 0x%05x, %s %s",
+	suspd_set_status(d, "mode %s%s, %s, faults 0x%05x, %s%s%s",
 			 o->mode < p->n_modes ? p->modes[o->mode].name : "?",
 			 o->mode_sel == CTL_MODE_AUTO ? " (auto)" : "",
-			 ctl_fs_state_name(o->fs_state), o->fault, suspd_conf(d)->interface,
-			 up ? "up" : "down");
+			 ctl_fs_state_name(o->fs_state), o->fault, up ? "" : "waiting for ",
+			 suspd_conf(d)->interface, up ? " up" : "");
 }
 
 /* The step; the timer is armed at the end of the wake (suspd_arm_wake). The STATUS= text and
@@ -403,8 +403,21 @@ int suspd_main(int argc, char **argv)
 		goto out_fail;
 	}
 	r = suspd_can_open(&d);
-	if (r == -ENODEV) {
-		log_err("CAN interface '%s' does not exist", suspd_conf(&d)->interface);
+	if ((r == -ENODEV || r == -ENETDOWN) && suspd_conf(&d)->can_wait_at_start) {
+		/* As when it goes away at run time: fail-safe, READY, reopened on the retry grid;
+		 * the safe setting goes out as soon as it is up. */
+		log_warn("CAN interface '%s' %s at start: fail-safe, waiting for it (retry every "
+			 "%u ms)",
+			 suspd_conf(&d)->interface, r == -ENODEV ? "does not exist" : "is down",
+			 suspd_conf(&d)->can_reopen_us / 1000u);
+		d.reopen_us = clock_now_us() + suspd_conf(&d)->can_reopen_us;
+	} else if (r == -ENODEV) {
+		log_err("CAN interface '%s' does not exist (can.wait_at_start = false)",
+			suspd_conf(&d)->interface);
+		goto out_fail;
+	} else if (r == -ENETDOWN) {
+		log_err("CAN interface '%s' is down (can.wait_at_start = false)",
+			suspd_conf(&d)->interface);
 		goto out_fail;
 	} else if (r == -EAFNOSUPPORT) {
 		log_err("this kernel has no SocketCAN support (interface '%s')",
@@ -436,7 +449,8 @@ int suspd_main(int argc, char **argv)
 		 suspd_conf(&d)->interface, suspd_bind(&d)->n_rx, (unsigned)d.run.period_us,
 		 suspd_conf(&d)->dbc_path);
 	(void)notify_ready();
-	suspd_set_status(&d, "starting on %s", suspd_conf(&d)->interface);
+	suspd_set_status(&d, "%s %s", d.can_up ? "starting on" : "waiting for",
+			 suspd_conf(&d)->interface);
 
 	r = suspd_loop(&d);
 	suspd_send_safe(&d);
