@@ -26,7 +26,7 @@ void busstate_set_restart(struct busstate *st, bool restart_on_bus_off, uint32_t
 /* The controller's report in data[1]: passive outranks warning; both renew the hold. */
 static unsigned int busstate_on_controller(struct busstate *st, uint8_t c, uint64_t now_us)
 {
-	unsigned int ev = 0;
+	unsigned int ev = (c & CAN_ERR_CRTL_RX_OVERFLOW) ? BUSSTATE_EV_RX_OVERFLOW : 0u;
 
 	if (c & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) {
 		if (st->err_level != CTL_BUS_ERROR_PASSIVE)

@@ -28,6 +28,7 @@ enum busstate_event {
 	BUSSTATE_EV_WARNING = 1u << 3,	 /* the level went from OK to error warning */
 	BUSSTATE_EV_ACTIVE = 1u << 4,	 /* warning or passive ended after the hold */
 	BUSSTATE_EV_RECEIVES = 1u << 5,	 /* a data frame ended bus-off */
+	BUSSTATE_EV_RX_OVERFLOW = 1u << 6, /* the controller lost received frames (a report) */
 };
 
 struct busstate {
@@ -51,8 +52,10 @@ void busstate_set_restart(struct busstate *st, bool restart_on_bus_off, uint32_t
  * CAN_ERR_BUSOFF starts bus-off (and schedules the restart once, when it begins);
  * CAN_ERR_RESTARTED ends it and the error level; a controller report (CAN_ERR_CRTL, data[1])
  * of RX/TX passive makes the level error passive, of RX/TX warning at least error warning, and
- * either renews the hold. Other reports (RX/TX overflow, bus and protocol errors) change
- * nothing. Returns the enum busstate_event bits of what changed, 0 for nothing.
+ * either renews the hold; of an RX overflow (frames lost in the controller, before the kernel
+ * saw them) it returns BUSSTATE_EV_RX_OVERFLOW, each time, for the caller to count as a
+ * receive loss, and changes no level. Other reports (TX overflow, bus and protocol errors)
+ * change nothing. Returns the enum busstate_event bits of what changed, 0 for nothing.
  */
 unsigned int busstate_on_error_frame(struct busstate *st, uint32_t can_id, const uint8_t *data,
 				     size_t len, uint64_t now_us);

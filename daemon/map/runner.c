@@ -113,7 +113,9 @@ struct map_counters runner_bind_counters(const struct runner *r)
 {
 	return (struct map_counters){
 		.rx_frames = r->cnt.rx_frames,
-		.rx_drops = r->cnt.rx_kernel_drops,
+		/* both are frames lost before suspd saw them (a controller report stands for at
+		 * least one) */
+		.rx_drops = r->cnt.rx_kernel_drops + r->cnt.rx_ctrl_overflows,
 		.tx_drops = r->cnt.tx_dropped,
 		.rx_ignored = r->cnt.rx_ignored,
 		.mode_switches =

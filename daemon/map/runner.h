@@ -37,11 +37,12 @@ typedef int (*runner_send_fn)(void *ctx, enum conf_frame kind, const struct map_
 #define RUNNER_SVC_PENDING_MAX 4
 
 struct runner_counters {
-	uint64_t rx_frames;	  /* data frames of bound messages applied */
-	uint64_t rx_ignored;	  /* wrong length, remote, FD on classic, unbound id */
-	uint64_t rx_error_frames; /* counted here; their meaning is the caller's */
-	uint64_t rx_kernel_drops; /* the caller adds SO_RXQ_OVFL increments here */
-	uint64_t rx_overflow;	  /* samples beyond a role's array */
+	uint64_t rx_frames;	    /* data frames of bound messages applied */
+	uint64_t rx_ignored;	    /* wrong length, remote, FD on classic, unbound id */
+	uint64_t rx_error_frames;   /* counted here; their meaning is the caller's */
+	uint64_t rx_kernel_drops;   /* the caller adds SO_RXQ_OVFL increments here */
+	uint64_t rx_ctrl_overflows; /* the caller counts controller RX-overflow reports here */
+	uint64_t rx_overflow;	    /* samples beyond a role's array */
 	uint64_t steps;
 	uint64_t tx_frames;
 	uint64_t tx_dropped;

@@ -456,10 +456,11 @@ int suspd_main(int argc, char **argv)
 	suspd_send_safe(&d);
 	(void)notify_stopping();
 	suspd_state_save(&d, clock_now_us());
-	log_info("stopped: rx %llu frames, ignored %llu, kernel drops %llu, tx %llu, tx dropped "
-		 "%llu, steps %llu, tick overruns %llu",
+	log_info("stopped: rx %llu frames, ignored %llu, kernel drops %llu, controller overflows "
+		 "%llu, tx %llu, tx dropped %llu, steps %llu, tick overruns %llu",
 		 (unsigned long long)d.run.cnt.rx_frames, (unsigned long long)d.run.cnt.rx_ignored,
 		 (unsigned long long)d.run.cnt.rx_kernel_drops,
+		 (unsigned long long)d.run.cnt.rx_ctrl_overflows,
 		 (unsigned long long)d.run.cnt.tx_frames, (unsigned long long)d.run.cnt.tx_dropped,
 		 (unsigned long long)d.run.cnt.steps, (unsigned long long)d.tick_overruns);
 	suspd_close_fds(&d);

@@ -198,6 +198,24 @@ void suspd_can_on_restart(struct suspd *d, uint64_t now)
 
 /* ---- receive ------------------------------------------------------------------------------ */
 
+#define SUSPD_OVERFLOW_LOG_US 10000000u /* at most one overflow line per 10 s */
+
+/* A controller RX-overflow report: a receive loss, counted with the kernel's queue drops in the
+ * counters frame; the first one is logged, then at most one line per 10 s with the count. */
+static void suspd_can_on_overflow(struct suspd *d, uint64_t now)
+{
+	uint64_t n = ++d->run.cnt.rx_ctrl_overflows;
+
+	if (n != 1 && now - d->ovf_logged_us < SUSPD_OVERFLOW_LOG_US)
+		return;
+	log_warn("controller on '%s' reports a receive overflow: frames lost (%llu report%s, "
+		 "%llu since the last line)",
+		 suspd_conf(d)->interface, (unsigned long long)n, n == 1 ? "" : "s",
+		 (unsigned long long)(n - d->ovf_logged_n));
+	d->ovf_logged_us = now;
+	d->ovf_logged_n = n;
+}
+
 static uint64_t suspd_can_rx_time(const struct suspd *d, const struct cansock_rx *rx, uint64_t now)
 {
 	int64_t t;
@@ -245,9 +263,12 @@ static void suspd_can_on_frame(struct suspd *d, const struct cansock_rx *rx, uin
 	k = runner_frame(&d->run, &f, suspd_can_rx_time(d, rx, now), now);
 	if (k == RUNNER_RX_ERROR) {
 		uint8_t before = suspd_can_bus_level(d);
+		unsigned int ev = busstate_on_error_frame(&d->bus, rx->frame.can_id, rx->frame.data,
+							  rx->frame.len, now);
 
-		suspd_can_log_bus(d, busstate_on_error_frame(&d->bus, rx->frame.can_id,
-							     rx->frame.data, rx->frame.len, now));
+		if (ev & BUSSTATE_EV_RX_OVERFLOW)
+			suspd_can_on_overflow(d, now);
+		suspd_can_log_bus(d, ev);
 		/* A data frame right behind a bus-off report ends it: step now, so the core goes
 		 * fail-safe on it even when no tick comes in between. */
 		if (suspd_can_bus_level(d) != before)

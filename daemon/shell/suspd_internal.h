@@ -62,6 +62,7 @@ struct suspd {
 	bool tx_blocked; /* last send found the queue full: logged once per transition */
 	uint32_t drops_last;
 	bool have_drops;
+	uint64_t ovf_logged_us, ovf_logged_n; /* the last controller-overflow log line */
 	int64_t real_off_us;	/* CLOCK_REALTIME - CLOCK_MONOTONIC, refreshed every tick */
 	uint64_t wake_armed_us; /* the time the timer is armed at, 0 when it must be armed */
 	uint64_t reopen_us;	/* the next attempt to reopen a lost interface, 0 for none */

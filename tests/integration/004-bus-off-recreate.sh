@@ -45,6 +45,19 @@ kill -0 "$DAEMON_PID" || fail "daemon died on a failed restart"
 ctrl stop_all=0
 wait_frame_after '210#..[23]' "$t" 10 >/dev/null || fail "no recovery after the second bus-off"
 
+# A controller RX-overflow report (CAN_ERR_CRTL, data[1] = CAN_ERR_CRTL_RX_OVERFLOW) is a receive
+# loss: logged and counted in the counters frame's Cnt_RxDrops (bits 16..27 of 0x211), no
+# fail-safe. Two reports: one line (the second within 10 s is only counted).
+t=$(now_s)
+cansend "$IFACE" 20000004#0001000000000000 || fail "cansend of an overflow error frame failed"
+cansend "$IFACE" 20000004#0001000000000000 || fail "cansend of an overflow error frame failed"
+wait_for_file_line "$T/daemon.log" "controller on '$IFACE' reports a receive overflow" 5 ||
+	fail "controller RX overflow not logged"
+wait_bytes_after 211 'b[2] + (b[3] % 16) * 256 >= 2' "$t" 5 >/dev/null ||
+	fail "controller RX overflows not in Cnt_RxDrops: $(grep ' 211#' "$T/dump.log" | tail -n 1)"
+[ "$(count_lines "$T/daemon.log" 'reports a receive overflow')" -eq 1 ] ||
+	fail "overflow logged more than once within 10 s"
+
 # Delete and re-create the interface: everything bound to the old one goes (candump, feeder).
 ip link del dev "$IFACE" || fail "cannot delete $IFACE"
 wait_for_file_line "$T/daemon.log" "interface '$IFACE' lost" 5 || fail "loss not noticed"

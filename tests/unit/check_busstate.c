@@ -149,18 +149,25 @@ START_TEST(test_bus_off_and_passive_in_one_frame)
 }
 END_TEST
 
-/* Controller RX/TX overflow, bus and protocol errors change nothing, and do not renew the hold;
- * a controller report without its data byte is ignored. */
+/* An RX overflow is reported (every time: each is a receive loss) but changes no level and does
+ * not renew the hold; TX overflow, bus and protocol errors change nothing; a controller report
+ * without its data byte is ignored. */
 START_TEST(test_rx_overflow_and_others)
 {
-	static const uint8_t one[1] = { 0 };
+	static const uint8_t one[1] = { CAN_ERR_CRTL_RX_OVERFLOW };
 
-	ck_assert_uint_eq(err(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW, 1000000), 0);
+	ck_assert_uint_eq(err(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW, 1000000),
+			  BUSSTATE_EV_RX_OVERFLOW);
+	ck_assert_uint_eq(err(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW, 1000001),
+			  BUSSTATE_EV_RX_OVERFLOW);
 	ck_assert_uint_eq(err(CAN_ERR_CRTL, CAN_ERR_CRTL_TX_OVERFLOW, 1000000), 0);
 	ck_assert_uint_eq(err(CAN_ERR_PROT | CAN_ERR_BUSERROR | CAN_ERR_ACK, 0, 1000000), 0);
 	ck_assert_uint_eq(busstate_level(&st), CTL_BUS_OK);
-	err(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE, 2000000);
-	ck_assert_uint_eq(err(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW, 2900000), 0);
+	ck_assert_uint_eq(
+		err(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_RX_PASSIVE, 2000000),
+		BUSSTATE_EV_RX_OVERFLOW | BUSSTATE_EV_PASSIVE);
+	ck_assert_uint_eq(err(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW, 2900000),
+			  BUSSTATE_EV_RX_OVERFLOW);
 	ck_assert_uint_eq(busstate_level(&st), CTL_BUS_ERROR_PASSIVE);
 	ck_assert_uint_eq(busstate_check_hold(&st, 3000000), BUSSTATE_EV_ACTIVE);
 	ck_assert_uint_eq(

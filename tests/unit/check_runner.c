@@ -333,6 +333,11 @@ START_TEST(test_counters_restart)
 	run.switches_base = 7;
 	c = runner_bind_counters(&run);
 	ck_assert_uint_eq(c.mode_switches, 7);
+	/* frames lost before suspd saw them: the kernel's queue drops and the controller's
+	 * overflow reports, in one figure */
+	run.cnt.rx_kernel_drops = 3;
+	run.cnt.rx_ctrl_overflows = 2;
+	ck_assert_uint_eq(runner_bind_counters(&run).rx_drops, 5);
 	ride(20, T0_US + 1000, 40.0);
 	ck_assert(run.have_out);
 	run.out.mode_switches = 3; /* as if the core had switched three times */
