@@ -149,16 +149,22 @@ PURE_LINK := $(LIB_MAP) $(LIB_ADV) $(LIB_CORE) $(LIB_DBC) $(LIB_UTIL)
 # against PURE_LINK, libm and Check only, so the link proves the module needs no shell. A test
 # that needs a data file reads it itself with stdio. The others link every library.
 PURE_TESTS := check_adv check_busstate check_conf_finish check_dbc check_dbc_noalloc \
-	check_dbc_pool check_diag check_sag check_sched check_spring check_strbuf
+	check_dbc_pool check_diag check_map check_runner check_sag check_sched check_spring \
+	check_strbuf
 
 bin_name = $(subst _,-,$(patsubst %_main,%,$(basename $(notdir $(1)))))
 PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
 UNIT_PROGS := $(foreach u,$(UNIT_SRCS),$(B)/tests/$(basename $(notdir $(u))))
+# The shipped configuration as the daemon's loader reads it, for the pure tests of the mapping
+# ring (tests/unit/fixture/conf_fixture.h): the tool is built with the tests, the fixture made
+# by check-unit (tests/check-cross makes it under the target's emulator).
+CONF_FIXTURE_TOOL := $(B)/tests/fixture/conf-fixture
+CONF_FIXTURE := $(B)/tests/suspd-conf.fixture
 BENCH_PROGS := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
 BENCH_TOOLS := $(patsubst tests/bench/tools/%.c,$(B)/bench/tools/%,$(BENCH_TOOL_SRCS))
 
 .PHONY: all
-all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS) $(BENCH_TOOLS)
+all: $(PROGS) $(UNIT_PROGS) $(CONF_FIXTURE_TOOL) $(BENCH_PROGS) $(BENCH_TOOLS)
 
 # Pure rings: compiled without the I/O libraries' include paths, so a stray include fails.
 PURE_RINGS := util dbc core adv map
@@ -251,8 +257,15 @@ deps:
 check: deps
 	@B='$(B)' MAKE='$(MAKE)' MAKEFLAGS='$(MAKEFLAGS)' tests/run-all
 
-check-unit: $(UNIT_PROGS)
+check-unit: $(UNIT_PROGS) $(CONF_FIXTURE)
 	@tests/run-unit $(UNIT_PROGS)
+
+$(CONF_FIXTURE_TOOL): $(B)/obj/tests/unit/fixture/conf_fixture_main.o $(LIBS_ALL)
+	@mkdir -p $(@D)
+	$(call msg,LD,$@)$(CC) $(ALL_LDFLAGS) -pthread -o $@ $< $(LIBS_ALL) $(PKG_LIBS) -lm
+
+$(CONF_FIXTURE): $(CONF_FIXTURE_TOOL) config/suspd.conf
+	$(call msg,GEN,$@)$(CONF_FIXTURE_TOOL) config/suspd.conf $@
 
 check-integration: $(PROGS)
 	@B='$(B)' vcan-scripts/run-integration

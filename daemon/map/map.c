@@ -585,6 +585,19 @@ int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct 
 	return 0;
 }
 
+int map_load_conf(struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
+		  struct conf_errors *errs)
+{
+	int r = map_load(c, dbc_text, dbc_len, ret, errs);
+
+	if (r < 0)
+		return r;
+	r = conf_finish(c, ret->in_cycle_us, errs);
+	if (r < 0)
+		map_free(ret);
+	return r;
+}
+
 void map_free(struct map *b)
 {
 	if (!b)

@@ -83,11 +83,19 @@ struct map {
  * conf_finish(). Returns 0 with *ret filled, or -EINVAL (or the -errno of dbc_parse()) with
  * every problem in errs as "file:line: message" (DBC syntax errors name the DBC file). On
  * failure nothing is left allocated and *ret is only scratch (conf_load_all() builds into its
- * own and copies out on success). Release with map_free(). No hidden state: reentrant. The shell's conf_load_all() is the one
- * caller that reads the file and runs the whole load sequence.
+ * own and copies out on success). Release with map_free(). No hidden state: reentrant.
  */
 int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
 	     struct conf_errors *errs);
+
+/*
+ * The pure part of the load sequence: map_load(), then conf_finish() with the DBC's cycle
+ * times, so that *c is the one complete, checked parameter set. Returns 0, or the first
+ * failure's -errno with the reasons in errs (then nothing is left allocated in *ret). The
+ * shell's conf_load_all() (file reading, libconfig) and the unit tests' fixture call it.
+ */
+int map_load_conf(struct conf *c, const char *dbc_text, size_t dbc_len, struct map *ret,
+		  struct conf_errors *errs);
 void map_free(struct map *b);
 
 /* The received message for (id, extended), or NULL when nothing of it is bound. */

@@ -472,15 +472,10 @@ int conf_load_all(const char *file, const char *ifname_override, struct conf *re
 				ret_conf->dbc_line, ret_conf->dbc_path, strerror(-r));
 		return r;
 	}
-	r = map_load(ret_conf, text, len, &m, errs);
+	r = map_load_conf(ret_conf, text, len, &m, errs);
 	free(text);
 	if (r < 0)
 		return r;
-	r = conf_finish(ret_conf, m.in_cycle_us, errs);
-	if (r < 0) {
-		map_free(&m);
-		return r;
-	}
 	*ret_map = m;
 	return 0;
 }

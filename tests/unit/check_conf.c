@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "adv/adv.h"
 #include "map/map.h"
@@ -448,6 +449,51 @@ START_TEST(test_bad_adv_files)
 }
 END_TEST
 
+/* The shipped configuration with `failsafe.command_on_stroke = VALUE;` in place of the shipped
+ * line, written next to it (the DBC path is relative to the file). Returns conf_load's result. */
+static int load_key(const char *value, struct conf_errors *e)
+{
+	char path[] = "config/.check_conf.XXXXXX", line[512];
+	FILE *in = fopen("config/suspd.conf", "r"), *out;
+	int fd = mkstemp(path), r, found = 0;
+
+	ck_assert_ptr_nonnull(in);
+	ck_assert_int_ge(fd, 0);
+	out = fdopen(fd, "w");
+	ck_assert_ptr_nonnull(out);
+	while (fgets(line, sizeof(line), in)) {
+		if (strstr(line, "command_on_stroke = ")) {
+			fprintf(out, "\tcommand_on_stroke = %s;\n", value);
+			found++;
+		} else {
+			fputs(line, out);
+		}
+	}
+	fclose(in);
+	fclose(out);
+	ck_assert_int_eq(found, 1);
+	memset(e, 0, sizeof(*e));
+	r = conf_load(path, &conf_buf, e);
+	unlink(path);
+	return r;
+}
+
+START_TEST(test_conf_key)
+{
+	struct conf_errors e;
+
+	ck_assert_int_eq(load_all("config/suspd.conf", &conf_buf, &map_buf, &e), 0);
+	map_free(&map_buf);
+	ck_assert(!conf_buf.cmd_on_stroke); /* shipped: off */
+	ck_assert_int_eq(load_key("true", &e), 0);
+	ck_assert(conf_buf.cmd_on_stroke);
+	ck_assert_int_eq(load_key("false", &e), 0);
+	ck_assert(!conf_buf.cmd_on_stroke);
+	ck_assert_int_eq(load_key("1", &e), -EINVAL);
+	ck_assert_msg(strstr(e.text, "'failsafe.command_on_stroke'") != NULL, "%s", e.text);
+}
+END_TEST
+
 static Suite *conf_suite(void)
 {
 	Suite *s = suite_create("conf");
@@ -469,6 +515,7 @@ static Suite *conf_suite(void)
 	tcase_add_test(tc_adv, test_dual_rate_and_table);
 	tcase_add_loop_test(tc_adv, test_bad_adv_files, 0,
 			    sizeof(bad_adv_files) / sizeof(bad_adv_files[0]));
+	tcase_add_test(tc_good, test_conf_key);
 	suite_add_tcase(s, tc_adv);
 	suite_add_tcase(s, tc_good);
 	suite_add_tcase(s, tc_bad);

@@ -13,7 +13,7 @@
 
 #include "core/e2e.h"
 #include "map/map.h"
-#include "shell/conf_load.h"
+#include "tests/unit/check_fixture.h"
 
 static struct conf conf_buf;
 static struct map b;
@@ -21,11 +21,7 @@ static struct ctl_inputs in;
 
 static void setup(void)
 {
-	struct conf_errors e;
-
-	memset(&e, 0, sizeof(e));
-	ck_assert_msg(conf_load_all("config/suspd.conf", NULL, &conf_buf, &b, &e) == 0, "%s",
-		      e.text);
+	check_conf_fixture(&conf_buf, &b);
 	ctl_inputs_clear(&in);
 }
 

@@ -16,7 +16,7 @@
 
 #include "core/e2e.h"
 #include "map/runner.h"
-#include "shell/conf_load.h"
+#include "tests/unit/check_fixture.h"
 
 #define T0_US 1000000ull
 
@@ -53,14 +53,6 @@ static int record(void *ctx, enum conf_frame kind, const struct map_tx_frame *f,
 	return s->ret;
 }
 
-static void load(const char *file)
-{
-	struct conf_errors e;
-
-	memset(&e, 0, sizeof(e));
-	ck_assert_msg(conf_load_all(file, NULL, &conf_buf, &b, &e) == 0, "%s", e.text);
-}
-
 static void start(bool with_adv)
 {
 	struct adv_params ap = adv_params_default();
@@ -73,7 +65,7 @@ static void start(bool with_adv)
 
 static void setup(void)
 {
-	load("config/suspd.conf");
+	check_conf_fixture(&conf_buf, &b);
 	start(true);
 }
 
@@ -354,49 +346,6 @@ START_TEST(test_counters_restart)
 }
 END_TEST
 
-/* The shipped configuration with `failsafe.command_on_stroke = VALUE;` in place of the shipped
- * line, written next to it (the DBC path is relative to the file). Returns conf_load's result. */
-static int load_key(const char *value, struct conf_errors *e)
-{
-	char path[] = "config/.check_runner.XXXXXX", line[512];
-	FILE *in = fopen("config/suspd.conf", "r"), *out;
-	int fd = mkstemp(path), r, found = 0;
-
-	ck_assert_ptr_nonnull(in);
-	ck_assert_int_ge(fd, 0);
-	out = fdopen(fd, "w");
-	ck_assert_ptr_nonnull(out);
-	while (fgets(line, sizeof(line), in)) {
-		if (strstr(line, "command_on_stroke = ")) {
-			fprintf(out, "\tcommand_on_stroke = %s;\n", value);
-			found++;
-		} else {
-			fputs(line, out);
-		}
-	}
-	fclose(in);
-	fclose(out);
-	ck_assert_int_eq(found, 1);
-	memset(e, 0, sizeof(*e));
-	r = conf_load(path, &conf_buf, e);
-	unlink(path);
-	return r;
-}
-
-START_TEST(test_conf_key)
-{
-	struct conf_errors e;
-
-	ck_assert(!conf_buf.cmd_on_stroke); /* shipped: off */
-	ck_assert_int_eq(load_key("true", &e), 0);
-	ck_assert(conf_buf.cmd_on_stroke);
-	ck_assert_int_eq(load_key("false", &e), 0);
-	ck_assert(!conf_buf.cmd_on_stroke);
-	ck_assert_int_eq(load_key("1", &e), -EINVAL);
-	ck_assert_msg(strstr(e.text, "'failsafe.command_on_stroke'") != NULL, "%s", e.text);
-}
-END_TEST
-
 static Suite *runner_suite(void)
 {
 	Suite *s = suite_create("runner");
@@ -413,7 +362,6 @@ static Suite *runner_suite(void)
 	tcase_add_test(tc, test_service);
 	tcase_add_test(tc, test_service_after_step);
 	tcase_add_test(tc, test_counters_restart);
-	tcase_add_test(tc, test_conf_key);
 	suite_add_tcase(s, tc);
 	return s;
 }
