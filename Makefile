@@ -104,7 +104,9 @@ Q := @
 msg = @printf '  %-7s %s\n' '$(1)' '$(2)';
 endif
 
-INCLUDES := -Idaemon -I.
+# Generated headers (the version) live in $(B)/gen, under the ring that includes them.
+GEN := $(B)/gen
+INCLUDES := -Idaemon -I$(GEN) -I.
 BASE_CFLAGS := -std=c17 -D_DEFAULT_SOURCE -D_GNU_SOURCE $(OPT) $(WARN) $(HARDEN_CFLAGS) \
 	$(SAN_FLAGS) $(INCLUDES) -MMD -MP
 # The user's CFLAGS and LDFLAGS come last so they can override ours.
@@ -156,6 +158,18 @@ PROGS := $(foreach m,$(MAIN_SRCS),$(B)/bin/$(call bin_name,$(m)))
 UNIT_PROGS := $(foreach u,$(UNIT_SRCS),$(B)/tests/$(basename $(notdir $(u))))
 BENCH_PROGS := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
 BENCH_TOOLS := $(patsubst tests/bench/tools/%.c,$(B)/bench/tools/%,$(BENCH_TOOL_SRCS))
+
+# The one version string: the top entry of debian/changelog without its Debian revision
+# ("0.1.0-1" -> "0.1.0"). The header is rewritten only when the text changes.
+VERSION := $(shell sed -n '1s/^[^(]*(\([^)]*\)).*/\1/p' debian/changelog | sed 's/-[^-]*$$//')
+ifeq ($(VERSION),)
+$(error cannot read the version from debian/changelog)
+endif
+$(GEN)/util/version_gen.h: debian/changelog Makefile
+	@mkdir -p $(@D)
+	$(call msg,GEN,$@)printf '/* Generated from debian/changelog by the Makefile. */\n#define SUSPD_VERSION "%s"\n' \
+		'$(VERSION)' >$@.tmp && { cmp -s $@.tmp $@ && rm -f $@.tmp || mv -f $@.tmp $@; }
+$(B)/obj/daemon/util/version.o: $(GEN)/util/version_gen.h
 
 .PHONY: all
 all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS) $(BENCH_TOOLS)

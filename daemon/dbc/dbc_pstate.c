@@ -72,6 +72,8 @@ int dbc_pstate_token_list(struct dbc_pstate *ps, enum dbc_tok_kind kind, const c
 	int rc = -1;
 
 	for (;;) {
+		if (dbc_pstate_peek(ps)->kind == DBC_TOK_EOF && dbc_pstate_missing_semicolon(ps))
+			break;
 		struct dbc_tok t = dbc_pstate_next(ps);
 
 		if (dbc_tok_punct(&t, ';'))
@@ -175,11 +177,21 @@ int dbc_pstate_int64(struct dbc_pstate *ps, int64_t *ret, const char *what)
 	return 0;
 }
 
-/* Real files drop the ';' of a statement followed by a new one on the next line. */
+/*
+ * Real files drop the ';' of a statement followed by a new one on the next line, and the ';'
+ * of the last statement of the file (cantools loads both).
+ */
 bool dbc_pstate_missing_semicolon(struct dbc_pstate *ps)
 {
 	const struct dbc_tok *pt = dbc_pstate_peek(ps);
 
+	if (pt->kind == DBC_TOK_EOF) {
+		struct strbuf e =
+			dbc_diag_warn_begin(&ps->diag, pt->line, pt->col, DBC_WARN_SYNTAX);
+
+		strbuf_str(&e, "missing ';' at the end of the file");
+		return true;
+	}
 	if (pt->col != 1 || !dbc_lex_is_keyword(pt))
 		return false;
 	struct strbuf b = dbc_diag_warn_begin(&ps->diag, pt->line, pt->col, DBC_WARN_SYNTAX);

@@ -122,8 +122,10 @@ int dbc_pstate_uint(struct dbc_pstate *ps, struct dbc_tok *ret_tok, uint64_t max
 		    const char *what);
 /* A signed 64-bit integer (VAL_ entries, mux ranges); "1.0" is accepted when integral. */
 int dbc_pstate_int64(struct dbc_pstate *ps, int64_t *ret, const char *what);
-/* True (after a warning) when the next token is a keyword that starts a line: real files
- * drop the ';' of a statement followed by a new one on the next line. */
+/* True (after a warning) when the next token is a keyword that starts a line, or the end of
+ * the text: real files drop the ';' of a statement followed by a new one on the next line, and
+ * that of the file's last statement (cantools loads both). In strict mode the warning is the
+ * error, with the line and column of the end. */
 bool dbc_pstate_missing_semicolon(struct dbc_pstate *ps);
 /* The ';' that ends a statement, or the warning for a missing one. */
 int dbc_pstate_semicolon(struct dbc_pstate *ps);

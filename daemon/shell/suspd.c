@@ -38,14 +38,18 @@
 #include "map/runner.h"
 #include "map/sched.h"
 #include "shell/suspd_internal.h"
+#include "util/version.h"
 
 static void suspd_usage(FILE *f)
 {
 	fprintf(f, "usage: suspd -c FILE [-i IFACE] [-n] [-v]\n"
-		   "  -c FILE   configuration file (libconfig)\n"
-		   "  -i IFACE  CAN interface, overrides the configuration\n"
-		   "  -n        check the configuration and the DBC, then exit (0 when valid)\n"
-		   "  -v        verbose (debug) logging\n");
+		   "  -c, --config FILE     configuration file (libconfig)\n"
+		   "  -i, --interface IFACE CAN interface, overrides the configuration\n"
+		   "  -n, --check           check the configuration and the DBC, then exit (0 when "
+		   "valid)\n"
+		   "  -v, --verbose         verbose (debug) logging\n"
+		   "  -h, --help            this help, then exit\n"
+		   "      --version         the version, then exit\n");
 }
 
 int suspd_epoll_add(struct suspd *d, struct suspd_src *src)
@@ -117,11 +121,11 @@ static void suspd_status_text(struct suspd *d)
 	d->st_fs = o->fs_state;
 	d->st_fault = o->fault;
 	d->st_up = up;
-	suspd_set_status(d, "mode %s%s, %s, faults 0x%05x, %s %s",
+	suspd_set_status(d, "mode %s%s, %s, faults 0x%05x, %s %s (suspd %s)",
 			 o->mode < p->n_modes ? p->modes[o->mode].name : "?",
 			 o->mode_sel == CTL_MODE_AUTO ? " (auto)" : "",
 			 ctl_fs_state_name(o->fs_state), o->fault, suspd_conf(d)->interface,
-			 up ? "up" : "down");
+			 up ? "up" : "down", version_string());
 }
 
 /* The step; the timer is armed at the end of the wake (suspd_arm_wake). The STATUS= text and
@@ -258,11 +262,20 @@ static void suspd_send_safe(struct suspd *d)
 static int suspd_parse_args(int argc, char **argv, const char **ret_conf, const char **ret_if,
 			    bool *ret_check, bool *ret_verbose)
 {
+	static const struct option longopts[] = {
+		{ "config", required_argument, NULL, 'c' },
+		{ "interface", required_argument, NULL, 'i' },
+		{ "check", no_argument, NULL, 'n' },
+		{ "verbose", no_argument, NULL, 'v' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, 'V' },
+		{ NULL, 0, NULL, 0 },
+	};
 	int c;
 
 	opterr = 0;
 	optind = 1;
-	while ((c = getopt(argc, argv, ":c:i:nvh")) != -1) {
+	while ((c = getopt_long(argc, argv, ":c:i:nvh", longopts, NULL)) != -1) {
 		switch (c) {
 		case 'c':
 			*ret_conf = optarg;
@@ -279,24 +292,28 @@ static int suspd_parse_args(int argc, char **argv, const char **ret_conf, const 
 		case 'h':
 			suspd_usage(stdout);
 			return 1;
+		case 'V':
+			printf("suspd %s\n", version_string());
+			return 1;
 		case ':':
-			fprintf(stderr, "suspd: option -%c needs an argument\n", optopt);
-			suspd_usage(stderr);
+			fprintf(stderr,
+				"suspd: option '%s' needs an argument\n(see 'suspd --help')\n",
+				argv[optind - 1]);
 			return -EINVAL;
 		default:
-			fprintf(stderr, "suspd: unknown option -%c\n", optopt);
-			suspd_usage(stderr);
+			fprintf(stderr, "suspd: unknown option '%s'\n(see 'suspd --help')\n",
+				argv[optind - 1]);
 			return -EINVAL;
 		}
 	}
 	if (optind < argc) {
-		fprintf(stderr, "suspd: unexpected argument '%s'\n", argv[optind]);
-		suspd_usage(stderr);
+		fprintf(stderr, "suspd: unexpected argument '%s'\n(see 'suspd --help')\n",
+			argv[optind]);
 		return -EINVAL;
 	}
 	if (!*ret_conf) {
-		fprintf(stderr, "suspd: a configuration file is required (-c FILE)\n");
-		suspd_usage(stderr);
+		fprintf(stderr, "suspd: a configuration file is required (-c FILE)\n"
+				"(see 'suspd --help')\n");
 		return -EINVAL;
 	}
 	return 0;
@@ -425,11 +442,12 @@ int suspd_main(int argc, char **argv)
 	}
 	d.watchdog_us = notify_init();
 	d.last_watchdog_us = now;
-	log_info("running on '%s': %u input messages, command every %u us, DBC '%s'",
-		 suspd_conf(&d)->interface, suspd_bind(&d)->n_rx, (unsigned)d.run.period_us,
-		 suspd_conf(&d)->dbc_path);
+	log_info("suspd %s running on '%s': %u input messages, command every %u us, DBC '%s'",
+		 version_string(), suspd_conf(&d)->interface, suspd_bind(&d)->n_rx,
+		 (unsigned)d.run.period_us, suspd_conf(&d)->dbc_path);
 	(void)notify_ready();
-	suspd_set_status(&d, "starting on %s", suspd_conf(&d)->interface);
+	suspd_set_status(&d, "suspd %s starting on %s", version_string(),
+			 suspd_conf(&d)->interface);
 
 	r = suspd_loop(&d);
 	suspd_send_safe(&d);

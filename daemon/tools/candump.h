@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * candump: the one parser of candump -L log lines, shared by suspd-dbc decode and suspctl
- * replay. A line is "(SECONDS.FRACTION) IFACE ID#DATA": classic frames "123#DEADBEEF" (at most
- * 8 bytes), CAN FD frames "123##1DEADBEEF" (a flags nibble after "##", at most 64 bytes),
- * 11-bit ids as 3 hex digits and 29-bit ids as 8, remote frames "123#R" (what follows the R is
- * not read), error frames as an 8-digit id with CAN_ERR_FLAG (0x20000000) set. Pure: no I/O,
+ * candump: the one parser of candump log lines, shared by suspd-dbc decode and suspctl
+ * replay (which reads -L logs only). A candump -L line is "(SECONDS.FRACTION) IFACE ID#DATA":
+ * classic frames "123#DEADBEEF" (at most 8 bytes), CAN FD frames "123##1DEADBEEF" (a flags
+ * nibble after "##", at most 64 bytes), 11-bit ids as 3 hex digits and 29-bit ids as 8, remote
+ * frames "123#R" (what follows the R is not read), error frames as an 8-digit id with CAN_ERR_FLAG (0x20000000) set. Pure: no I/O,
  * no allocation; the frame points into the line.
  */
 #ifndef SUSPD_CANDUMP_H
@@ -35,6 +35,24 @@ struct candump_frame {
  * wrong ("no ')' after the time", "8 data bytes at most in a classic frame", ...).
  */
 int candump_parse(const char *line, size_t n, struct candump_frame *ret, const char **ret_reason);
+
+/*
+ * Parses one line of plain candump output ("  vcan0  123   [8]  11 22 33 ..."), as candump
+ * writes it without -L, with or without a time in parentheses before the interface (-ta
+ * absolute, -td delta, -tz zero-based: the text is kept as written in ret->ts, ts_len 0 when
+ * the line has none). The length in brackets has one digit for a classic frame and two for a
+ * CAN FD frame ("[12]", "[08]"), as candump writes them; "remote request" marks a remote frame,
+ * an 8-digit id with CAN_ERR_FLAG an error frame; candump's ASCII column ('...', -a) and the
+ * ERRORFRAME text of -e after the data are ignored. Returns 0 and fills *ret, or -EINVAL with
+ * *ret_reason as for candump_parse().
+ */
+int candump_parse_plain(const char *line, size_t n, struct candump_frame *ret,
+			const char **ret_reason);
+
+/* Either form, told apart per line: a candump -L line has a '#' between id and data, a plain
+ * line never has one. Returns what candump_parse() or candump_parse_plain() returns. */
+int candump_parse_any(const char *line, size_t n, struct candump_frame *ret,
+		      const char **ret_reason);
 
 /*
  * The time of a line, "SECONDS.FRACTION" as candump_frame.ts holds it (at most 12 digits of

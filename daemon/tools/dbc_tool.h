@@ -14,20 +14,11 @@
 #include <stdio.h>
 
 #include "dbc/dbc.h"
+#include "tools/dbc_tool_load.h"
 
 /* Entry point of suspd-dbc: reads in (decode of '-' or no log), writes results to out and
  * messages to err (main() passes stdin, stdout, stderr; tests pass their own streams).
  * Returns the exit status (0 ok, 1 error, 2 usage). */
 int dbc_tool_main(int argc, char **argv, FILE *in, FILE *out, FILE *err);
-
-/* The allocator suspd-dbc gives the parser (dbc_parse_opts.alloc_large): *size rounded up to
- * whole 2 MB pages (updated), 2 MB aligned, with a transparent-huge-page hint; free() it.
- * NULL when out of memory (*size then unchanged). */
-void *dbc_tool_alloc_huge(size_t *size);
-
-/* Loads a DBC file, printing "file:line:column: error|warning: text" to err (warnings only
- * when print_warnings). Returns the database or NULL. */
-struct dbc_db *dbc_tool_load(const char *path, bool strict, bool print_warnings, FILE *err,
-			     size_t *ret_n_warnings);
 
 #endif /* SUSPD_DBC_TOOL_H */

@@ -1,8 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * dbc_tool_decode.c: suspd-dbc decode: reads candump -L lines (classic and FD, 11- and
- * 29-bit ids), decodes each frame with the DBC engine and writes one JSON line per frame in
- * the format of dbc-expected/README.md. Buffered in and out; no allocation per frame.
+ * dbc_tool_decode.c: suspd-dbc decode: reads candump -L or plain candump lines (classic and
+ * FD, 11- and 29-bit ids), keeps the frames the id:mask filters and message names let
+ * through, decodes each with the DBC engine and writes one JSON line per frame in the format
+ * of dbc-expected/README.md (value names as strings with --choices) or one human line with
+ * value names and units. Buffered in and out; no allocation per frame.
  */
 #include "tools/dbc_tool_decode.h"
 
@@ -171,6 +173,20 @@ static void dbc_tool_put_head(struct dbc_tool_out *o, const struct dbc_tool_name
 		DBC_TOOL_PUTS(o, "null");
 }
 
+/* s as a quoted JSON string. */
+static void dbc_tool_put_json_str(struct dbc_tool_out *o, const char *s)
+{
+	size_t n = strlen(s);
+
+	if (3 * n + 2 > sizeof(o->buf)) {
+		DBC_TOOL_PUTS(o, "\"\"");
+		return;
+	}
+	if (o->n + 3 * n + 2 > sizeof(o->buf))
+		dbc_tool_out_flush(o);
+	o->n += dbc_tool_json_str(o->buf + o->n, s);
+}
+
 static void dbc_tool_put_error(struct dbc_tool_out *o, const char *why)
 {
 	DBC_TOOL_PUTS(o, ", \"signals\": null, \"error\": \"");
@@ -178,57 +194,212 @@ static void dbc_tool_put_error(struct dbc_tool_out *o, const char *why)
 	DBC_TOOL_PUTS(o, "\"}\n");
 }
 
-void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
-			  const struct candump_frame *fr)
+/* The message of a frame that can carry one; *ret_mi its index, SIZE_MAX when none. */
+static const struct dbc_message *dbc_tool_frame_msg(const struct dbc_tool_names *nm,
+						    const struct candump_frame *fr, size_t *ret_mi)
 {
 	const struct dbc_message *m = NULL;
-	size_t n = 0, mi = SIZE_MAX;
-	int rc;
 
 	if (!fr->remote && !fr->error_frame)
 		m = dbc_message_find(nm->db, fr->id, fr->extended);
-	if (m)
-		mi = (size_t)(m - dbc_message_at(nm->db, 0));
-	dbc_tool_put_head(o, nm, fr, mi);
+	*ret_mi = m ? (size_t)(m - dbc_message_at(nm->db, 0)) : SIZE_MAX;
+	return m;
+}
+
+/* Why a frame does not decode (NULL: it decodes; *ret_n values in nm->vals). */
+static const char *dbc_tool_decode_why(const struct dbc_tool_names *nm,
+				       const struct candump_frame *fr, const struct dbc_message *m,
+				       size_t *ret_n)
+{
+	*ret_n = 0;
 	if (fr->error_frame)
-		return dbc_tool_put_error(o, "error frame");
+		return "error frame";
 	if (fr->remote)
-		return dbc_tool_put_error(o, "remote frame");
+		return "remote frame";
 	if (!m)
-		return dbc_tool_put_error(o, "unknown id");
-	rc = dbc_decode_frame(m, fr->data, fr->len, nm->vals, nm->cap, &n);
-	switch (rc) {
+		return "unknown id";
+	switch (dbc_decode_frame(m, fr->data, fr->len, nm->vals, nm->cap, ret_n)) {
 	case 0:
-		break;
+		return NULL;
 	case -EMSGSIZE:
-		return dbc_tool_put_error(o, "frame shorter than the message length");
+		return "frame shorter than the message length";
 	case -ERANGE:
-		return dbc_tool_put_error(o, "signals lie outside the message length");
+		return "signals lie outside the message length";
 	case -ENOENT:
-		return dbc_tool_put_error(o, "multiplexer value selects no signal");
+		return "multiplexer value selects no signal";
 	default:
-		return dbc_tool_put_error(o, "decode failed");
+		return "decode failed";
 	}
+}
+
+/* The VAL_ name of a decoded integer value, NULL when it has none. */
+static const char *dbc_tool_choice(const struct dbc_value *v)
+{
+	const struct dbc_signal *s = v->signal;
+
+	if (!s->n_values || s->value_type != DBC_VALUE_INT)
+		return NULL;
+	return dbc_value_text(s, v->raw.s);
+}
+
+static void dbc_tool_json_frame(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+				const struct candump_frame *fr, bool choices)
+{
+	size_t n = 0, mi;
+	const struct dbc_message *m = dbc_tool_frame_msg(nm, fr, &mi);
+	const char *why;
+
+	dbc_tool_put_head(o, nm, fr, mi);
+	why = dbc_tool_decode_why(nm, fr, m, &n);
+	if (why)
+		return dbc_tool_put_error(o, why);
 	DBC_TOOL_PUTS(o, ", \"signals\": {");
 	for (size_t i = 0; i < n; i++) {
 		size_t g = nm->first_sig[mi] + nm->vals[i].signal->index;
+		const char *name = choices ? dbc_tool_choice(&nm->vals[i]) : NULL;
 		char num[40];
 
 		if (i)
 			DBC_TOOL_PUTS(o, ", ");
 		dbc_tool_put(o, nm->text + nm->sig_off[g], nm->sig_off[g + 1] - nm->sig_off[g]);
-		dbc_tool_put(o, num, dbc_tool_fmt_value(num, &nm->vals[i]));
+		if (name)
+			dbc_tool_put_json_str(o, name);
+		else
+			dbc_tool_put(o, num, dbc_tool_fmt_value(num, &nm->vals[i]));
 	}
 	DBC_TOOL_PUTS(o, "}}\n");
 }
 
-int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *err)
+void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+			  const struct candump_frame *fr)
+{
+	dbc_tool_json_frame(o, nm, fr, false);
+}
+
+/* "(TIME) IFACE ID [LEN] MSG: Sig=1.5 km/h, State=safe" (no time when the line had none). */
+static void dbc_tool_text_frame(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+				const struct candump_frame *fr)
+{
+	size_t n = 0, mi;
+	const struct dbc_message *m = dbc_tool_frame_msg(nm, fr, &mi);
+	const char *why = dbc_tool_decode_why(nm, fr, m, &n);
+	char buf[64];
+
+	if (fr->ts_len) {
+		DBC_TOOL_PUTS(o, "(");
+		dbc_tool_put(o, fr->ts, fr->ts_len);
+		DBC_TOOL_PUTS(o, ") ");
+	}
+	if (fr->ifname_len) {
+		dbc_tool_put(o, fr->ifname, fr->ifname_len);
+		DBC_TOOL_PUTS(o, " ");
+	}
+	dbc_tool_put(o, buf,
+		     (size_t)snprintf(buf, sizeof(buf), "%0*X [%u] ", fr->extended ? 8 : 3, fr->id,
+				      fr->len));
+	if (m)
+		dbc_tool_put(o, m->name, strlen(m->name));
+	if (why) {
+		if (m)
+			DBC_TOOL_PUTS(o, ": ");
+		dbc_tool_put(o, why, strlen(why));
+		DBC_TOOL_PUTS(o, "\n");
+		return;
+	}
+	DBC_TOOL_PUTS(o, ":");
+	for (size_t i = 0; i < n; i++) {
+		const struct dbc_value *v = &nm->vals[i];
+		const char *name = dbc_tool_choice(v);
+
+		if (i)
+			DBC_TOOL_PUTS(o, ", ");
+		else
+			DBC_TOOL_PUTS(o, " ");
+		dbc_tool_put(o, v->signal->name, strlen(v->signal->name));
+		DBC_TOOL_PUTS(o, "=");
+		if (name) {
+			dbc_tool_put(o, name, strlen(name));
+			continue;
+		}
+		size_t k = dbc_tool_fmt_value(buf, v);
+		/* the special values are quoted for JSON; not here */
+		if (buf[0] == '"')
+			dbc_tool_put(o, buf + 1, k - 2);
+		else
+			dbc_tool_put(o, buf, k);
+		if (v->signal->unit[0]) {
+			DBC_TOOL_PUTS(o, " ");
+			dbc_tool_put(o, v->signal->unit, strlen(v->signal->unit));
+		}
+	}
+	DBC_TOOL_PUTS(o, "\n");
+}
+
+int dbc_tool_filter_parse(const char *text, struct dbc_tool_filter *ret)
+{
+	const char *sep = strpbrk(text, ":~");
+	char *end;
+	unsigned long id, mask;
+
+	if (!sep || sep == text || !sep[1])
+		return -EINVAL;
+	errno = 0;
+	id = strtoul(text, &end, 16);
+	if (end != sep || errno || id > 0x1fffffffu)
+		return -EINVAL;
+	mask = strtoul(sep + 1, &end, 16);
+	if (*end || errno || mask > 0xffffffffu || sep[1] == '-' || text[0] == '-')
+		return -EINVAL;
+	ret->id = (uint32_t)id | (sep - text == 8 ? 0x80000000u : 0);
+	/* candump drops CAN_ERR_FLAG from the mask: error frames are not filtered by id */
+	ret->mask = (uint32_t)mask & ~0x20000000u;
+	ret->invert = *sep == '~';
+	return 0;
+}
+
+bool dbc_tool_decode_wanted(const struct dbc_tool_decode_opts *opts, const struct candump_frame *fr,
+			    const struct dbc_message *m)
+{
+	uint32_t key = fr->id | (fr->extended ? 0x80000000u : 0);
+	bool pass = opts->n_filters == 0;
+
+	for (size_t i = 0; i < opts->n_filters && !pass; i++) {
+		const struct dbc_tool_filter *f = &opts->filter[i];
+		bool match = ((key ^ f->id) & f->mask) == 0;
+
+		pass = match != f->invert;
+	}
+	if (!pass || opts->n_msgs == 0)
+		return pass;
+	for (size_t i = 0; i < opts->n_msgs; i++)
+		if (opts->msg[i] == m && m)
+			return true;
+	return false;
+}
+
+void dbc_tool_decode_one(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+			 const struct dbc_tool_decode_opts *opts, const struct candump_frame *fr)
+{
+	size_t mi;
+	const struct dbc_message *m = dbc_tool_frame_msg(nm, fr, &mi);
+
+	if (!dbc_tool_decode_wanted(opts, fr, m))
+		return;
+	if (opts->format == DBC_TOOL_FORMAT_TEXT)
+		dbc_tool_text_frame(o, nm, fr);
+	else
+		dbc_tool_json_frame(o, nm, fr, opts->choices);
+}
+
+int dbc_tool_decode_stream(const struct dbc_db *db, const struct dbc_tool_decode_opts *opts,
+			   FILE *in, FILE *out, FILE *err)
 {
 	static struct dbc_tool_out o;
 	static char inbuf[1 << 16];
 	size_t have = 0, lineno = 0;
 	struct dbc_tool_names nm;
 	struct candump_frame fr;
+	const char *why = "";
 	int status = 0;
 
 	if (dbc_tool_names_init(&nm, db) < 0) {
@@ -250,12 +421,12 @@ int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *e
 				break;
 			len = nl ? (size_t)(nl - (inbuf + start)) : total - start;
 			lineno++;
-			if (len && candump_parse(inbuf + start, len, &fr, NULL) == 0) {
-				dbc_tool_decode_json(&o, &nm, &fr);
+			if (len && candump_parse_any(inbuf + start, len, &fr, &why) == 0) {
+				dbc_tool_decode_one(&o, &nm, opts, &fr);
 			} else if (len) {
 				dbc_tool_out_flush(&o);
-				fprintf(err, "suspd-dbc: line %zu: not a candump -L frame\n",
-					lineno);
+				fprintf(err, "suspd-dbc: line %zu: not a candump frame: %s\n",
+					lineno, why);
 				status = 1;
 			}
 			start += len + (nl ? 1 : 0);

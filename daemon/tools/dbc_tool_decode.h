@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * dbc_tool_decode.h: suspd-dbc decode: candump -L lines in, one JSON line a frame out (the format
- * of dbc-expected/README.md).
+ * dbc_tool_decode.h: suspd-dbc decode: candump lines in (-L or plain), one JSON line a frame
+ * out (the format of dbc-expected/README.md, value names with --choices) or one human line.
  */
 #ifndef SUSPD_DBC_TOOL_DECODE_H
 #define SUSPD_DBC_TOOL_DECODE_H
@@ -44,7 +44,48 @@ void dbc_tool_names_free(struct dbc_tool_names *nm);
 void dbc_tool_decode_json(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
 			  const struct candump_frame *fr);
 
-/* decode FILE [LOG] (text lines): JSON lines to out, messages to err. Exit status. */
-int dbc_tool_decode_stream(const struct dbc_db *db, FILE *in, FILE *out, FILE *err);
+enum dbc_tool_format {
+	DBC_TOOL_FORMAT_JSON = 0, /* one JSON line a frame (dbc-expected/README.md) */
+	DBC_TOOL_FORMAT_TEXT,	  /* one human line a frame: value names and units */
+};
+
+/* One candump filter "ID:MASK" (pass when received & mask == id & mask) or "ID~MASK" (pass
+ * when it does not). As in candump, an id of 8 hex digits carries CAN_EFF_FLAG (bit 31), and a
+ * frame's key is its id with that flag for a 29-bit frame. */
+struct dbc_tool_filter {
+	uint32_t id;
+	uint32_t mask;
+	bool invert;
+};
+
+#define DBC_TOOL_FILTERS_MAX 32
+
+/* How decode writes and what it keeps. No filter and no message: every frame. */
+struct dbc_tool_decode_opts {
+	enum dbc_tool_format format;
+	bool choices; /* JSON: a value with a VAL_ entry as its name, a string (cantools'
+			 decode_choices); text always writes names */
+	struct dbc_tool_filter filter[DBC_TOOL_FILTERS_MAX]; /* a frame passes any one */
+	size_t n_filters;
+	const struct dbc_message *msg[DBC_TOOL_FILTERS_MAX]; /* a frame is one of them */
+	size_t n_msgs;
+};
+
+/* Parses "ID:MASK" or "ID~MASK" (hex, as candump takes them). 0, or -EINVAL. */
+int dbc_tool_filter_parse(const char *text, struct dbc_tool_filter *ret);
+
+/* True when fr (of message m, NULL if unknown) passes the filters of opts. */
+bool dbc_tool_decode_wanted(const struct dbc_tool_decode_opts *opts, const struct candump_frame *fr,
+			    const struct dbc_message *m);
+
+/* Decodes one frame as opts asks (nothing when the filters drop it). */
+void dbc_tool_decode_one(struct dbc_tool_out *o, const struct dbc_tool_names *nm,
+			 const struct dbc_tool_decode_opts *opts, const struct candump_frame *fr);
+
+/* decode FILE [LOG]: candump -L or plain candump lines (either, told apart per line), decoded
+ * to out as opts asks, messages to err. Exit status: 0, or 1 when a line was not a frame or
+ * reading failed (the other lines are still decoded). */
+int dbc_tool_decode_stream(const struct dbc_db *db, const struct dbc_tool_decode_opts *opts,
+			   FILE *in, FILE *out, FILE *err);
 
 #endif /* SUSPD_DBC_TOOL_DECODE_H */

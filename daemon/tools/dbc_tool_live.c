@@ -2,7 +2,7 @@
 /*
  * dbc_tool_live.c: suspd-dbc decode FILE -i IFACE: reads frames from a raw CAN socket
  * (classic and FD), opened and read through the shell's socket module (shell/cansock.h), and
- * writes the same JSON lines as the log decoder, timestamped with the kernel's receive time
+ * writes the same lines as the log decoder (JSON or text, after the same filters), timestamped with the kernel's receive time
  * (SO_TIMESTAMP). Runs until SIGINT/SIGTERM (then exit status 0, every line written) or a read
  * error. SIGINT and SIGTERM are blocked and read from a signalfd polled with the socket; they
  * are reset to their default first, because a shell starts background jobs with SIGINT
@@ -91,7 +91,8 @@ static void dbc_tool_live_frame(const struct cansock_rx *rx, char *ts, struct ca
 	memcpy(fr->data, cf->data, fr->len);
 }
 
-int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out, FILE *err)
+int dbc_tool_decode_live(const struct dbc_db *db, const struct dbc_tool_decode_opts *opts,
+			 const char *iface, FILE *out, FILE *err)
 {
 	static struct dbc_tool_out o;
 	static struct cansock_rx rx[CANSOCK_BATCH_MAX];
@@ -146,7 +147,9 @@ int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out, 
 			if (!rx[i].mtu)
 				continue; /* not a whole frame */
 			dbc_tool_live_frame(&rx[i], ts, &fr);
-			dbc_tool_decode_json(&o, &nm, &fr);
+			fr.ifname = iface;
+			fr.ifname_len = strlen(iface);
+			dbc_tool_decode_one(&o, &nm, opts, &fr);
 		}
 		dbc_tool_out_flush(&o);
 		fflush(out);

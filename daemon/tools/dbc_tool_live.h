@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * dbc_tool_live.h: suspd-dbc decode FILE -i IFACE: the JSON lines of frames received on a CAN
- * interface.
+ * dbc_tool_live.h: suspd-dbc decode -i IFACE: the decode of frames received on a CAN
+ * interface, as dbc_tool_decode_stream() writes it.
  */
 #ifndef SUSPD_DBC_TOOL_LIVE_H
 #define SUSPD_DBC_TOOL_LIVE_H
@@ -9,9 +9,11 @@
 #include <stdio.h>
 
 #include "dbc/dbc.h"
+#include "tools/dbc_tool_decode.h"
 
-/* decode FILE -i IFACE (live): JSON lines to out, messages to err, until SIGINT or SIGTERM
+/* decode -i IFACE (live): lines as opts asks to out, messages to err, until SIGINT or SIGTERM
  * (0) or a read error (1). Exit status. */
-int dbc_tool_decode_live(const struct dbc_db *db, const char *iface, FILE *out, FILE *err);
+int dbc_tool_decode_live(const struct dbc_db *db, const struct dbc_tool_decode_opts *opts,
+			 const char *iface, FILE *out, FILE *err);
 
 #endif /* SUSPD_DBC_TOOL_LIVE_H */

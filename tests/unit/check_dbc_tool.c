@@ -342,16 +342,16 @@ START_TEST(test_main_usage)
 	char *help[] = { "suspd-dbc", "--help", NULL };
 	struct tool_run r = { 0 };
 
+	/* Issue 18: a usage error is one line naming the problem and a pointer to --help. */
 	run_tool(&r, "", usage);
 	ck_assert_int_eq(r.status, 2);
 	ck_assert_str_eq(r.out, "");
-	ck_assert(starts_with(r.err, "usage: suspd-dbc check [--strict] FILE\n"));
-	ck_assert_ptr_nonnull(strstr(r.err, "\n       suspd-dbc encode [--strict] FILE MESSAGE "
-					    "[SIGNAL=VALUE...]\n"));
+	ck_assert_str_eq(r.err, "suspd-dbc: a command is required\n(see 'suspd-dbc --help')\n");
 	run_tool(&r, "", bad_cmd);
 	ck_assert_int_eq(r.status, 2);
 	ck_assert_str_eq(r.out, "");
-	ck_assert(starts_with(r.err, "usage: suspd-dbc"));
+	ck_assert_str_eq(r.err,
+			 "suspd-dbc: unknown command 'frobnicate'\n(see 'suspd-dbc --help')\n");
 	run_tool(&r, "", help);
 	ck_assert_int_eq(r.status, 0);
 	ck_assert_str_eq(r.err, "");
@@ -385,13 +385,12 @@ START_TEST(test_main_check)
 				"'b' of message 'M' overlap\n");
 	ck_assert_str_eq(r.out, "tests/data/dbc/warn_overlap.dbc: 1 messages, 3 signals, 0 nodes, "
 				"1 warnings\n");
-	/* Strict: the warning is shown, then becomes the error; nothing on stdout. */
+	/* Strict: the warning becomes the error and is said once, as the error (issue 18: it
+	 * was printed twice, as a warning and as an error); nothing on stdout. */
 	run_tool(&r, "", strict_bad);
 	ck_assert_int_eq(r.status, 1);
 	ck_assert_str_eq(r.out, "");
-	ck_assert_str_eq(r.err, "tests/data/dbc/warn_overlap.dbc:4:1: warning: signals 'a' and "
-				"'b' of message 'M' overlap\n"
-				"tests/data/dbc/warn_overlap.dbc:4:1: error: signals 'a' and 'b' "
+	ck_assert_str_eq(r.err, "tests/data/dbc/warn_overlap.dbc:4:1: error: signals 'a' and 'b' "
 				"of message 'M' overlap\n");
 	run_free(&r);
 }
@@ -429,7 +428,9 @@ START_TEST(test_main_decode)
 				"\"Msg\", \"signals\": {\"a\": 2.5, \"b\": -1}}\n"
 				"{\"t\": 1.000000, \"id\": 292, \"ext\": false, \"msg\": null, "
 				"\"signals\": null, \"error\": \"unknown id\"}\n");
-	ck_assert_str_eq(r.err, "suspd-dbc: line 2: not a candump -L frame\n");
+	/* plain candump lines are read too (issue 18), so the message names both forms */
+	ck_assert_str_eq(r.err,
+			 "suspd-dbc: line 2: not a candump frame: no '[length]' after the id\n");
 	run_tool(&r, "(2.5) can1 123#0A01\n", no_log);
 	ck_assert_int_eq(r.status, 0);
 	ck_assert_str_eq(r.err, "");
@@ -464,19 +465,17 @@ START_TEST(test_main_encode)
 	char *enc_bad[] = { "suspd-dbc", "encode", path, "Msg", "a", NULL };
 	char *enc_nomsg[] = { "suspd-dbc", "encode", path, "Nope", NULL };
 
-	/* "(SECONDS.MICROS) vcan0 ID#DATA": the time is the wall clock's. */
+	/* "(SECONDS.MICROS) IFACE ID#DATA": issue 18 made the interface can0 by default (was
+	 * vcan0) and the time 0 unless --time says otherwise (was the wall clock's). */
 	run_tool(&r, "", enc);
 	ck_assert_int_eq(r.status, 0);
 	ck_assert_str_eq(r.err, "");
-	ck_assert(r.out[0] == '(');
-	sp = strchr(r.out, ' ');
-	ck_assert_ptr_nonnull(sp);
-	ck_assert_str_eq(sp, " vcan0 123#05FF\n");
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#05FF\n");
 	run_tool(&r, "", enc_ext);
 	ck_assert_int_eq(r.status, 0);
 	sp = strchr(r.out, ' ');
 	ck_assert_ptr_nonnull(sp);
-	ck_assert_str_eq(sp, " vcan0 00000002#0107000000000000\n");
+	ck_assert_str_eq(sp, " can0 00000002#0107000000000000\n");
 	run_tool(&r, "", enc_bad);
 	ck_assert_int_eq(r.status, 1);
 	ck_assert_str_eq(r.out, "");
