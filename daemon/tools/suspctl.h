@@ -31,6 +31,7 @@ int suspctl_main(int argc, char **argv, FILE *out, FILE *err);
 struct suspctl_advise_req {
 	const struct adv_params *params;
 	bool from_conf;	       /* the parameters came from the configuration (else defaults) */
+	bool from_inline;      /* the axle's vehicle came from the command line */
 	unsigned int axle;     /* 0 front, 1 rear */
 	enum sag_style style;  /* the band */
 	double sag_mm;	       /* measured rider sag, wheel travel */

@@ -137,7 +137,11 @@ static void print_json(FILE *f, const struct sag_setup *s, const struct sag_targ
 	fputc('{', f);
 	suspctl_json_str(f, "axle", q->axle ? "rear" : "front", false);
 	suspctl_json_str(f, "style", sag_style_name(q->style), false);
-	suspctl_json_str(f, "params_source", q->from_conf ? "configuration" : "defaults", false);
+	suspctl_json_str(f, "params_source",
+			 q->from_inline ? "inline"
+			 : q->from_conf ? "configuration"
+					: "defaults",
+			 false);
 	suspctl_json_num(f, "config_travel_mm", q->conf_travel_mm, false);
 	suspctl_json_str(f, "spring_kind", kind_name(m->kind), false);
 	suspctl_json_num(f, "spring_rate_n_per_mm", a->rate_now_n_per_m / 1e3, false);
@@ -275,9 +279,10 @@ static void print_text(FILE *f, const struct sag_setup *s, const struct sag_targ
 
 	fprintf(f, "%-12s%s axle, %s style (advisory parameters: %s)\n",
 		"advice:", q->axle ? "rear" : "front", sag_style_name(style),
-		q->from_conf ? "the configuration"
-			     : "built-in defaults fitted to the vehicle's travels, as the daemon "
-			       "uses them");
+		q->from_inline ? "the command line, the rest the built-in defaults"
+		: q->from_conf ? "the configuration"
+			       : "built-in defaults fitted to the vehicle's travels, as the daemon "
+				 "uses them");
 	fprintf(f, "%-12s", "spring:");
 	print_model(f, m);
 	fprintf(f, "%-12s", "springs:");
@@ -347,21 +352,77 @@ int suspctl_advise_print(const struct suspctl_advise_req *q, bool json, FILE *ou
 	return 0;
 }
 
+/* The vehicle given inline: a coil spring on the axle of the built-in example, the other
+ * axle left as it is. 0, or EXIT_USAGE after a message. */
+struct advise_inline {
+	double travel_mm, rate_n_per_mm, preload_mm, lr;
+	const char *springs;
+};
+
+static int advise_inline_params(struct suspctl_ctx *c, const struct advise_inline *v,
+				unsigned int axle, struct adv_params *p)
+{
+	struct sag_setup *s = &p->setup[axle];
+	const char *q = v->springs;
+
+	*p = adv_params_default();
+	s->model.kind = SPRING_KIND_COIL;
+	s->model.coil.rate_n_per_m = v->rate_n_per_mm * 1000.0;
+	s->model.coil.preload_m = v->preload_mm / 1000.0;
+	s->model.lr.kind = SPRING_LR_CONST;
+	s->model.lr.ratio = v->lr;
+	s->model.wheel_travel_m = v->travel_mm / 1000.0;
+	/* the example's spring list is not this vehicle's */
+	s->n_springs = 0;
+	if (!q)
+		return 0;
+	while (*q) {
+		char *end;
+		double k;
+
+		errno = 0;
+		k = strtod(q, &end);
+		if (end == q || errno || !(k > 0 && k <= 100000.0) || (*end && *end != ','))
+			return suspctl_usage_error(c, "--springs: '%s' is not a list of N/mm rates",
+						   v->springs);
+		if (s->n_springs == SAG_SPRINGS_MAX)
+			return suspctl_usage_error(c, "--springs: %d rates at most",
+						   SAG_SPRINGS_MAX);
+		s->spring_rates_n_per_m[s->n_springs++] = k * 1000.0;
+		q = *end ? end + 1 : end;
+	}
+	return 0;
+}
+
 int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv)
 {
 	static struct conf conf;
 	static struct map map;
 	const char *file = NULL, *axle_name = "front", *style_name = NULL;
-	double sag_mm = 0;
+	struct advise_inline v = { 0, 0, 0, 1.0, NULL };
+	double sag_mm = 0, mass_kg = 0;
 	struct suspctl_opt opts[] = {
-		{ "config", NULL, &file, true, 0, 0 },
-		{ "sag-mm", &sag_mm, NULL, true, 0.0, 1000.0 },
-		{ "axle", NULL, &axle_name, false, 0, 0 },
-		{ "style", NULL, &style_name, false, 0, 0 },
+		{ "config", NULL, &file, false, 0, 0, .help = "suspd's configuration" },
+		{ "sag-mm", &sag_mm, NULL, false, 0.0, 1000.0, .help = "measured rider sag, mm" },
+		{ "mass", &mass_kg, NULL, false, 0.0, 10000.0,
+		  .help = "kg sprung on the wheel: the sag it gives, instead of --sag-mm" },
+		{ "axle", NULL, &axle_name, false, 0, 0, .help = "front|rear (front)" },
+		{ "style", NULL, &style_name, false, 0, 0, .help = "street|race|heavy" },
+		{ "travel", &v.travel_mm, NULL, false, 0.0, 1000.0,
+		  .help = "inline vehicle: mm of wheel travel" },
+		{ "rate", &v.rate_n_per_mm, NULL, false, 0.0, 100000.0,
+		  .help = "inline vehicle: N/mm coil spring" },
+		{ "preload", &v.preload_mm, NULL, false, -1e-9, 100.0,
+		  .help = "inline vehicle: mm of spring preload (0)" },
+		{ "lr", &v.lr, NULL, false, 0.0, 20.0,
+		  .help = "inline vehicle: leverage ratio (1)" },
+		{ "springs", NULL, &v.springs, false, 0, 0,
+		  .help = "inline vehicle: the spring rates on offer, N/mm, comma-separated" },
 	};
 	struct adv_params p;
 	struct suspctl_advise_req q = { .params = &p };
 	enum sag_style style = SAG_STYLE_STREET;
+	bool inline_given;
 	unsigned int axle;
 	int r = suspctl_parse_opts(c, argc, argv, opts, sizeof(opts) / sizeof(opts[0]));
 
@@ -376,14 +437,47 @@ int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv)
 	if (style_name && sag_style_parse(style_name, &style))
 		return suspctl_usage_error(c, "--style: '%s' is not one of street, race, heavy",
 					   style_name);
-	if (suspctl_load_config(c, file, &conf, &map))
-		return 1;
-	map_free(&map);
-	q.from_conf = suspctl_adv_params(&conf, &p);
+	inline_given = opts[5].seen || opts[6].seen || opts[7].seen || opts[8].seen || v.springs;
+	if (file && inline_given)
+		return suspctl_usage_error(c, "--config and the inline vehicle (--travel, --rate, "
+					      "...) exclude each other");
+	if (!file && !inline_given)
+		return suspctl_usage_error(c, "--config is required (or the vehicle inline: "
+					      "--travel and --rate)");
+	if (!file && !(opts[5].seen && opts[6].seen))
+		return suspctl_usage_error(c, "%s is required for an inline vehicle",
+					   opts[5].seen ? "--rate" : "--travel");
+	if (opts[1].seen == opts[2].seen)
+		return suspctl_usage_error(c, opts[1].seen
+						      ? "--sag-mm and --mass exclude each other"
+						      : "--sag-mm (or --mass) is required");
+	if (file) {
+		if (suspctl_load_config(c, file, &conf, &map))
+			return 1;
+		map_free(&map);
+		q.from_conf = suspctl_adv_params(&conf, &p);
+		q.conf_travel_mm = axle < conf.ctl.n_axles ? conf.ctl.axle[axle].travel_mm : NAN;
+	} else {
+		r = advise_inline_params(c, &v, axle, &p);
+		if (r)
+			return r;
+		q.from_inline = true;
+		q.conf_travel_mm = NAN;
+	}
+	if (opts[2].seen) {
+		char msg[160];
+
+		if (sag_setup_check(&p.setup[axle], msg, sizeof(msg)) < 0) {
+			fprintf(c->err, "suspctl: advise: %s\n", msg);
+			return 1;
+		}
+		/* the wheel load of the mass, where the spring holds it */
+		sag_mm = 1000.0 * spring_travel_at_force_m(&p.setup[axle].model,
+							   mass_kg * SPRING_G_M_PER_S2);
+	}
 	q.axle = axle;
 	q.style = style_name ? style : p.style;
 	q.sag_mm = sag_mm;
-	q.conf_travel_mm = axle < conf.ctl.n_axles ? conf.ctl.axle[axle].travel_mm : NAN;
 	r = suspctl_advise_print(&q, c->json, c->out, c->err);
 	return r ? r : suspctl_finish(c);
 }

@@ -16,12 +16,17 @@
 #include "shell/conf_load.h"
 
 #define EXIT_USAGE 2
+/* What suspctl_parse_opts() returns after it printed the help or the version: the command
+ * returns it at once and suspctl_main() makes it exit status 0. */
+#define SUSPCTL_SHOWN (-1)
 
 struct suspctl_ctx {
 	FILE *out;
 	FILE *err;
 	bool json;
 	const char *cmd;
+	const char *cmd_args; /* the command's synopsis and help line, for --help */
+	const char *cmd_help;
 };
 
 /*
@@ -36,7 +41,8 @@ struct suspctl_opt {
 	bool required;
 	double lo, hi; /* numbers: accepted range, lo exclusive */
 	bool seen;
-	bool *flag; /* switch: set to true when given */
+	bool *flag;	  /* switch: set to true when given */
+	const char *help; /* --help: what it is, units; NULL: the name and range alone */
 };
 
 /* Prints "suspctl: CMD: message" and the help hint to c->err; returns EXIT_USAGE. */
@@ -45,7 +51,9 @@ int suspctl_usage_error(struct suspctl_ctx *c, const char *fmt, ...)
 
 /*
  * Parses argv[1..argc-1] against opts ("--name VALUE", "--name=VALUE", switches, the
- * positional, "--json" anywhere). Returns 0, or EXIT_USAGE after printing why.
+ * positional, "--json" anywhere). "-h"/"--help" prints the command's usage (every option of
+ * opts with its value and range) to c->out and "--version" the version; both return
+ * SUSPCTL_SHOWN. Returns 0, or EXIT_USAGE after printing why.
  */
 int suspctl_parse_opts(struct suspctl_ctx *c, int argc, char **argv, struct suspctl_opt *opts,
 		       size_t n);

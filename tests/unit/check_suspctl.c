@@ -171,14 +171,31 @@ END_TEST
 #define CONF "tests/data/replay/replay.conf"
 
 struct bad_usage {
-	const char *args[12];
+	const char *args[14];
 	const char *msg;
 };
 
 static const struct bad_usage bad[] = {
-	{ { NULL }, "usage: suspctl" },
+	/* issue 18: one line naming the problem and a pointer to --help (was the whole usage) */
+	{ { NULL }, "suspctl: a command is required\n(see 'suspctl --help')\n" },
 	{ { "frobnicate" }, "suspctl: unknown command 'frobnicate'" },
-	{ { "advise", "--sag-mm", "20" }, "advise: --config is required" },
+	{ { "advise", "--sag-mm", "20" }, "advise: --config is required (or the vehicle inline" },
+	{ { "advise", "--config", CONF, "--travel", "80", "--sag-mm", "20" },
+	  "--config and the inline vehicle (--travel, --rate, ...) exclude each other" },
+	{ { "advise", "--travel", "80", "--sag-mm", "20" },
+	  "--rate is required for an inline vehicle" },
+	{ { "advise", "--travel", "80", "--rate", "20" }, "--sag-mm (or --mass) is required" },
+	{ { "advise", "--travel", "80", "--rate", "20", "--mass", "60", "--sag-mm", "20" },
+	  "--sag-mm and --mass exclude each other" },
+	{ { "advise", "--travel", "80", "--rate", "20", "--mass", "60", "--springs", "15,x" },
+	  "--springs: '15,x' is not a list of N/mm rates" },
+	{ { "sag", "--l1", "510", "--l2", "488", "--l3", "492", "--travel", "80", "--stiction-max",
+	    "4", "--config", CONF },
+	  "--stiction-max and --config exclude each other" },
+	{ { "spring", "--rate", "20", "--mass", "100", "--travel", "80", "--style", "x" },
+	  "--style: 'x' is not one of street, race, heavy" },
+	{ { "sag", "--frobnicate" },
+	  "sag: unknown option '--frobnicate'\n(see 'suspctl sag --help')" },
 	{ { "advise", "--config", CONF, "--sag-mm", "20", "--axle", "middle" },
 	  "--axle: 'middle' is not one of front, rear" },
 	{ { "advise", "--config", CONF, "--sag-mm", "20", "--style", "comfy" },
@@ -572,9 +589,133 @@ START_TEST(test_help)
 
 	ck_assert_int_eq(r.rc, 0);
 	ck_assert_ptr_nonnull(strstr(r.out, "wheel-rate --spring N_PER_MM --lr RATIO"));
-	ck_assert_ptr_nonnull(strstr(r.out, "advise --config FILE --sag-mm MM"));
+	/* issue 18: advise takes the vehicle inline too, so its synopsis changed */
+	ck_assert_ptr_nonnull(strstr(r.out, "advise (--config FILE | --travel MM --rate N_PER_MM"));
 	ck_assert_ptr_nonnull(strstr(r.out, "replay --config FILE"));
 	run_free(&r);
+}
+END_TEST
+
+/* Issue 18: every command answers --help (usage on stdout listing its options, exit 0) and
+ * --version. */
+START_TEST(test_cmd_help_version)
+{
+	static char *cmds[] = { "sag", "spring", "wheel-rate", "advise", "replay" };
+
+	for (size_t i = 0; i < sizeof(cmds) / sizeof(cmds[0]); i++) {
+		char want[64];
+		struct run r = RUN(cmds[i], "--help");
+
+		ck_assert_int_eq(r.rc, 0);
+		ck_assert_str_eq(r.err, "");
+		snprintf(want, sizeof(want), "usage: suspctl [--json] %s ", cmds[i]);
+		ck_assert_msg(strncmp(r.out, want, strlen(want)) == 0, "%s", r.out);
+		ck_assert_ptr_nonnull(strstr(r.out, "--version"));
+		run_free(&r);
+		r = RUN(cmds[i], "--version");
+		ck_assert_int_eq(r.rc, 0);
+		ck_assert_ptr_nonnull(strstr(r.out, "suspctl 0."));
+		run_free(&r);
+	}
+}
+END_TEST
+
+/* spring --travel: the static deflection as % of travel and what it says (issue 18's
+ * example: 20 N/mm and 100 kg deflect 49 mm, 61 % of 80 mm). */
+START_TEST(test_spring_travel)
+{
+	struct run r = RUN("spring", "--json", "--rate", "20", "--mass", "100", "--travel", "80");
+	double defl = json_get(r.out, "static_deflection_mm");
+
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_double_eq_tol(defl, 100 * 9.80665 / 20.0, 0.05);
+	ck_assert_double_eq_tol(json_get(r.out, "static_deflection_pct"), 100 * defl / 80, 1e-6);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"travel_verdict\":\"far too soft"));
+	run_free(&r);
+	r = RUN("spring", "--rate", "20", "--mass", "100", "--travel", "80");
+	ck_assert_ptr_nonnull(strstr(r.out, "61 % of 80.0 mm: far too soft"));
+	run_free(&r);
+	/* 30 N/mm, 40 kg: 13 mm = 16 % of 80 mm, below the band even without preload */
+	r = RUN("spring", "--rate", "30", "--mass", "40", "--travel", "80");
+	ck_assert_ptr_nonnull(strstr(r.out, "too stiff"));
+	run_free(&r);
+	/* 20 N/mm, 45 kg: 22 mm = 27.6 % */
+	r = RUN("spring", "--rate", "20", "--mass", "45", "--travel", "80");
+	ck_assert_ptr_nonnull(strstr(r.out, "in the band without preload"));
+	run_free(&r);
+}
+END_TEST
+
+/* sag: implausible readings are said and never called in band. */
+START_TEST(test_sag_implausible)
+{
+	/* L2 and L3 swapped: the sag (20 mm, 25 %) alone would be in band */
+	struct run r = RUN("sag", "--l1", "510", "--l2", "492", "--l3", "488", "--travel", "80");
+
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "warning:  negative stiction"));
+	ck_assert_ptr_null(strstr(r.out, "in the band"));
+	run_free(&r);
+	/* 10 mm of stiction against the default 5 mm limit */
+	r = RUN("sag", "--json", "--l1", "510", "--l2", "485", "--l3", "495", "--travel", "80");
+	ck_assert_ptr_nonnull(strstr(r.out, "\"plausible\":false"));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"verdict\":\"implausible\""));
+	ck_assert_ptr_nonnull(strstr(r.out, "stiction above the limit"));
+	run_free(&r);
+	/* the same 10 mm under a 12 mm limit is plausible and in band */
+	r = RUN("sag", "--l1", "510", "--l2", "485", "--l3", "495", "--travel", "80",
+		"--stiction-max", "12");
+	ck_assert_ptr_null(strstr(r.out, "warning:"));
+	ck_assert_ptr_nonnull(strstr(r.out, "verdict:  sag is in the band"));
+	run_free(&r);
+	/* the configuration's limit (the replay configuration keeps the default 5 mm) */
+	r = RUN("sag", "--l1", "510", "--l2", "485", "--l3", "495", "--travel", "80", "--config",
+		CONF);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "limit 5.0 mm"));
+	ck_assert_ptr_nonnull(strstr(r.out, "verdict:  implausible"));
+	run_free(&r);
+}
+END_TEST
+
+/* advise with the vehicle inline gives what the same parameters give in-process. */
+START_TEST(test_advise_inline)
+{
+	struct adv_params p = adv_params_default();
+	struct sag_setup *s = &p.setup[0];
+	struct suspctl_advise_req q = { .params = &p,
+					.from_inline = true,
+					.axle = 0,
+					.style = SAG_STYLE_STREET,
+					.sag_mm = 25.0,
+					.conf_travel_mm = NAN };
+	struct run r = RUN("advise", "--json", "--travel", "90", "--rate", "22", "--preload", "3",
+			   "--lr", "1.2", "--springs", "18,22,26", "--sag-mm", "25");
+	struct run d;
+
+	s->model.kind = SPRING_KIND_COIL;
+	s->model.coil.rate_n_per_m = 22e3;
+	s->model.coil.preload_m = 0.003;
+	s->model.lr.kind = SPRING_LR_CONST;
+	s->model.lr.ratio = 1.2;
+	s->model.wheel_travel_m = 0.090;
+	s->n_springs = 3;
+	s->spring_rates_n_per_m[0] = 18e3;
+	s->spring_rates_n_per_m[1] = 22e3;
+	s->spring_rates_n_per_m[2] = 26e3;
+	d = advise_direct(&q, true);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_int_eq(d.rc, 0);
+	ck_assert_str_eq(r.out, d.out);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"params_source\":\"inline\""));
+	run_free(&r);
+	/* --mass: the sag where the spring carries the mass's weight at the wheel */
+	r = RUN("advise", "--json", "--travel", "90", "--rate", "22", "--lr", "1.2", "--mass",
+		"50");
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_double_eq_tol(json_get(r.out, "mass_kg"), 50.0, 1e-3);
+	run_free(&r);
+	run_free(&d);
 }
 END_TEST
 
@@ -1121,6 +1262,10 @@ static Suite *suspctl_suite(void)
 	tcase_add_test(tc, test_spring);
 	tcase_add_test(tc, test_wheel_rate);
 	tcase_add_test(tc, test_help);
+	tcase_add_test(tc, test_cmd_help_version);
+	tcase_add_test(tc, test_spring_travel);
+	tcase_add_test(tc, test_sag_implausible);
+	tcase_add_test(tc, test_advise_inline);
 	tcase_add_test(tc, test_advise_swap);
 	tcase_add_test(tc, test_advise_config);
 	tcase_add_test(tc, test_advise_shipped);
