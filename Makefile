@@ -165,11 +165,14 @@ VERSION := $(shell sed -n '1s/^[^(]*(\([^)]*\)).*/\1/p' debian/changelog | sed '
 ifeq ($(VERSION),)
 $(error cannot read the version from debian/changelog)
 endif
-$(GEN)/util/version_gen.h: debian/changelog Makefile
-	@mkdir -p $(@D)
-	$(call msg,GEN,$@)printf '/* Generated from debian/changelog by the Makefile. */\n#define SUSPD_VERSION "%s"\n' \
-		'$(VERSION)' >$@.tmp && { cmp -s $@.tmp $@ && rm -f $@.tmp || mv -f $@.tmp $@; }
-$(B)/obj/daemon/util/version.o: $(GEN)/util/version_gen.h
+# Written when the Makefile is read (not by a rule): a rule whose output keeps its old date
+# when the text is unchanged would run on every make.
+VERSION_H := $(GEN)/util/version_gen.h
+$(shell mkdir -p $(GEN)/util && \
+	printf '/* Generated from debian/changelog by the Makefile. */\n#define SUSPD_VERSION "%s"\n' \
+	'$(VERSION)' >$(VERSION_H).tmp && \
+	{ cmp -s $(VERSION_H).tmp $(VERSION_H) && rm -f $(VERSION_H).tmp || mv -f $(VERSION_H).tmp $(VERSION_H); })
+$(B)/obj/daemon/util/version.o: $(VERSION_H)
 
 .PHONY: all
 all: $(PROGS) $(UNIT_PROGS) $(BENCH_PROGS) $(BENCH_TOOLS)
@@ -276,6 +279,12 @@ check-valgrind: $(PROGS)
 
 check-corpus: $(PROGS)
 	@B='$(B)' tests/corpus/run
+
+# The command-line conventions (issue 18): --help/--version of every program and subcommand,
+# the man pages against the help, decode --choices and plain candump on the DBC corpus.
+.PHONY: check-tools
+check-tools: $(PROGS)
+	@B='$(B)' tests/tools/run
 
 check-systemd:
 	@tests/systemd/check-units

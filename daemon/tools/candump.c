@@ -251,8 +251,22 @@ int candump_parse_plain(const char *line, size_t n, struct candump_frame *ret,
 int candump_parse_any(const char *line, size_t n, struct candump_frame *ret,
 		      const char **ret_reason)
 {
-	/* A -L line has "ID#" as its third word; a plain one never has a '#'. */
-	if (memchr(line, '#', n))
+	const char *p = line, *end = line + n, *q;
+
+	/* -L: "(TIME) IFACE ID#..."; the id of a plain line is followed by blanks and "[N]"
+	 * (its ASCII column may hold a '#': look at the character after the id only). */
+	p = candump_blanks(p, end);
+	if (p < end && *p == '(') {
+		q = memchr(p, ')', (size_t)(end - p));
+		p = q ? q + 1 : end;
+	}
+	p = candump_blanks(p, end);
+	while (p < end && *p != ' ' && *p != '\t' && *p != '#')
+		p++;
+	p = candump_blanks(p, end);
+	while (p < end && candump_hex(*p) >= 0)
+		p++;
+	if (p < end && *p == '#')
 		return candump_parse(line, n, ret, ret_reason);
 	return candump_parse_plain(line, n, ret, ret_reason);
 }

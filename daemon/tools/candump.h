@@ -49,8 +49,9 @@ int candump_parse(const char *line, size_t n, struct candump_frame *ret, const c
 int candump_parse_plain(const char *line, size_t n, struct candump_frame *ret,
 			const char **ret_reason);
 
-/* Either form, told apart per line: a candump -L line has a '#' between id and data, a plain
- * line never has one. Returns what candump_parse() or candump_parse_plain() returns. */
+/* Either form, told apart per line: in a candump -L line a '#' follows the id (the third
+ * word), in a plain line blanks and "[N]" do. Returns what candump_parse() or
+ * candump_parse_plain() returns. */
 int candump_parse_any(const char *line, size_t n, struct candump_frame *ret,
 		      const char **ret_reason);
 

@@ -159,8 +159,32 @@ static void dbc_tool_put_head(struct dbc_tool_out *o, const struct dbc_tool_name
 {
 	char num[24];
 
+	const char *ts = fr->ts;
+	size_t n = fr->ts_len, digits = strspn(ts ? ts : "", "0123456789");
+
 	DBC_TOOL_PUTS(o, "{\"t\": ");
-	dbc_tool_put(o, fr->ts, fr->ts_len);
+	/* plain candump without -t has no time; -td/-tz times have leading zeros ("000.010"),
+	 * which JSON numbers may not; anything else (-tA dates) is kept as a string */
+	while (n > 1 && digits > 1 && ts[0] == '0') {
+		ts++;
+		n--;
+		digits--;
+	}
+	if (!n) {
+		DBC_TOOL_PUTS(o, "null");
+	} else if (digits &&
+		   (digits == n || (ts[digits] == '.' && digits + 1 < n &&
+				    strspn(ts + digits + 1, "0123456789") == n - digits - 1))) {
+		dbc_tool_put(o, ts, n);
+	} else {
+		char text[65], q[3 * 64 + 3];
+
+		if (n > 64)
+			n = 64;
+		memcpy(text, ts, n);
+		text[n] = '\0';
+		dbc_tool_put(o, q, dbc_tool_json_str(q, text));
+	}
 	DBC_TOOL_PUTS(o, ", \"id\": ");
 	dbc_tool_put(o, num, dbc_tool_fmt_uint(num, fr->id));
 	if (fr->extended)

@@ -446,6 +446,84 @@ START_TEST(test_main_decode)
 }
 END_TEST
 
+/* candump's filter syntax: ID:MASK passes (id & mask) == (ID & mask), ID~MASK the others; an
+ * 8-digit ID carries CAN_EFF_FLAG; any filter lets a frame through. */
+START_TEST(test_filters)
+{
+	struct dbc_tool_decode_opts o = { 0 };
+	struct candump_frame std = { .id = 0x123 }, ext = { .id = 0x123, .extended = true };
+	struct dbc_tool_filter f;
+
+	ck_assert_int_eq(dbc_tool_filter_parse("123:7FF", &f), 0);
+	ck_assert_uint_eq(f.id, 0x123);
+	ck_assert_uint_eq(f.mask, 0x7ff);
+	ck_assert(!f.invert);
+	ck_assert_int_eq(dbc_tool_filter_parse("00000123:9FFFFFFF", &f), 0);
+	ck_assert_uint_eq(f.id, 0x80000123u);
+	ck_assert_int_eq(dbc_tool_filter_parse("200~700", &f), 0);
+	ck_assert(f.invert);
+	ck_assert_int_eq(dbc_tool_filter_parse("123", &f), -EINVAL);
+	ck_assert_int_eq(dbc_tool_filter_parse(":7FF", &f), -EINVAL);
+	ck_assert_int_eq(dbc_tool_filter_parse("12G:7FF", &f), -EINVAL);
+	ck_assert_int_eq(dbc_tool_filter_parse("123:", &f), -EINVAL);
+
+	ck_assert(dbc_tool_decode_wanted(&o, &std, NULL)); /* no filter: everything */
+	ck_assert_int_eq(dbc_tool_filter_parse("120:7F0", &o.filter[o.n_filters++]), 0);
+	ck_assert(dbc_tool_decode_wanted(&o, &std, NULL));
+	ck_assert(dbc_tool_decode_wanted(&o, &ext, NULL)); /* the mask has no EFF bit */
+	std.id = 0x133;
+	ck_assert(!dbc_tool_decode_wanted(&o, &std, NULL));
+	ck_assert_int_eq(dbc_tool_filter_parse("130~7FF", &o.filter[o.n_filters++]), 0);
+	ck_assert(dbc_tool_decode_wanted(&o, &std, NULL)); /* 0x133 is not 0x130: passes */
+	std.id = 0x130;
+	ck_assert(!dbc_tool_decode_wanted(&o, &std, NULL));
+	/* 29-bit only: EFF flag in id and mask */
+	o.n_filters = 0;
+	ck_assert_int_eq(dbc_tool_filter_parse("00000123:9FFFFFFF", &o.filter[o.n_filters++]), 0);
+	ck_assert(dbc_tool_decode_wanted(&o, &ext, NULL));
+	std.id = 0x123;
+	ck_assert(!dbc_tool_decode_wanted(&o, &std, NULL));
+}
+END_TEST
+
+/* decode --format text, --choices, --filter and --message through the front end. */
+START_TEST(test_main_decode_options)
+{
+	char path[32];
+	struct tool_run r = { 0 };
+	const char *log = "(1.000000) vcan0 123#05FF\n(2.000000) vcan0 00000002#0107000000000000\n";
+
+	tool_dbc_file(path);
+	char *text[] = { "suspd-dbc", "decode", "--format", "text", path, NULL };
+	char *by_name[] = { "suspd-dbc", "decode", path, "--message", "Big", NULL };
+	char *by_id[] = { "suspd-dbc", "decode", "--filter=123:7FF", path, NULL };
+	char *no_msg[] = { "suspd-dbc", "decode", "--message", "Nope", path, NULL };
+	char *bad_fmt[] = { "suspd-dbc", "decode", "--format", "xml", path, NULL };
+
+	run_tool(&r, log, text);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(1.000000) vcan0 123 [2] Msg: a=2.5, b=-1\n"
+				"(2.000000) vcan0 00000002 [8] Big: S=1, c=7\n");
+	run_tool(&r, log, by_name);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_ptr_null(strstr(r.out, "\"Msg\""));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"Big\""));
+	run_tool(&r, log, by_id);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"Msg\""));
+	ck_assert_ptr_null(strstr(r.out, "\"Big\""));
+	run_tool(&r, log, no_msg);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "no message 'Nope'"));
+	run_tool(&r, log, bad_fmt);
+	ck_assert_int_eq(r.status, 2);
+	ck_assert_str_eq(r.err, "suspd-dbc: decode: --format: 'xml' is not json or text\n"
+				"(see 'suspd-dbc decode --help')\n");
+	unlink(path);
+	run_free(&r);
+}
+END_TEST
+
 START_TEST(test_main_encode)
 {
 	char *enc_unknown[] = { "suspd-dbc", "encode", "tests/data/dbc/grammar.dbc",
@@ -535,6 +613,8 @@ static Suite *dbc_tool_suite(void)
 	tcase_add_test(tc, test_main_usage);
 	tcase_add_test(tc, test_main_check);
 	tcase_add_test(tc, test_main_decode);
+	tcase_add_test(tc, test_filters);
+	tcase_add_test(tc, test_main_decode_options);
 	tcase_add_test(tc, test_main_encode);
 	tcase_add_test(tc, test_alloc_huge);
 	suite_add_tcase(s, tc);
