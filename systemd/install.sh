@@ -10,7 +10,7 @@
 # configuration that was changed since. It does not enable, start or reload units: that is the
 # administrator's (or the package's) business. DESTDIR is honoured throughout.
 #
-# Environment (from the Makefile): B DESTDIR PREFIX BINDIR SBINDIR DATADIR MANDIR SYSCONFDIR
+# Environment (from the Makefile): B DESTDIR PREFIX BINDIR SBINDIR DATADIR MANDIR COMPLETIONDIR SYSCONFDIR
 # SYSTEMDUNITDIR INSTALL. For tests only: SUSPD_INSTALL_CONF and SUSPD_INSTALL_DBC replace the
 # configuration and the DBC taken from the source tree.
 # Exit status: 0 done, 1 failure (message on stderr), 2 usage.
@@ -23,6 +23,7 @@ BINDIR=${BINDIR:-$PREFIX/bin}
 SBINDIR=${SBINDIR:-$PREFIX/sbin}
 DATADIR=${DATADIR:-$PREFIX/share}
 MANDIR=${MANDIR:-$DATADIR/man}
+COMPLETIONDIR=${COMPLETIONDIR:-$DATADIR/bash-completion/completions}
 if [ -z "${SYSCONFDIR:-}" ]; then
 	if [ "$PREFIX" = /usr ]; then SYSCONFDIR=/etc; else SYSCONFDIR=$PREFIX/etc; fi
 fi
@@ -46,7 +47,7 @@ die()
 	exit 1
 }
 
-for v in PREFIX BINDIR SBINDIR DATADIR MANDIR SYSCONFDIR SYSTEMDUNITDIR; do
+for v in PREFIX BINDIR SBINDIR DATADIR MANDIR COMPLETIONDIR SYSCONFDIR SYSTEMDUNITDIR; do
 	case ${!v} in
 	/*) ;;
 	*) die "$v must be an absolute path, not '${!v}'" ;;
@@ -120,6 +121,10 @@ do_install()
 		sec=${name##*.}
 		put 0644 "$f" "$MANDIR/man$sec/$name"
 	done
+	# One completion script, under each program's name (bash-completion loads by name).
+	for f in suspd suspd-dbc suspctl; do
+		put 0644 "$top/completion/suspd-tools.bash" "$COMPLETIONDIR/$f"
+	done
 
 	gen_conf "$tmp/suspd.conf" || die "cannot adapt $conf_src"
 	if [ -e "$DESTDIR$conf_dst" ]; then
@@ -149,7 +154,8 @@ do_install()
 guess_manifest()
 {
 	local f
-	for f in "$SBINDIR/suspd" "$BINDIR/suspd-dbc" "$BINDIR/suspctl" "$dbc_dst" "$dropin_dst"; do
+	for f in "$SBINDIR/suspd" "$BINDIR/suspd-dbc" "$BINDIR/suspctl" "$dbc_dst" "$dropin_dst" \
+		"$COMPLETIONDIR/suspd" "$COMPLETIONDIR/suspd-dbc" "$COMPLETIONDIR/suspctl"; do
 		[ -e "$DESTDIR$f" ] && printf '%s %s\n' - "$f"
 	done
 	for f in "${units[@]}"; do
