@@ -315,6 +315,10 @@ static int dbc_tool_cross_check(struct dbc_tool_args *a, FILE *err)
 		return dbc_tool_usage_error(cmd, err,
 					    "--counter needs --config (the E2E set-up "
 					    "is in the configuration)");
+	if (a->id == DBC_TOOL_CMD_ENCODE && a->config && a->strict)
+		return dbc_tool_usage_error(cmd, err,
+					    "--strict and --config exclude each other (the "
+					    "configuration's DBC loads as suspd loads it)");
 	if (a->id == DBC_TOOL_CMD_ENCODE && a->cansend && a->frames > 1)
 		return dbc_tool_usage_error(cmd, err,
 					    "--cansend writes one frame (cansend sends "

@@ -17,6 +17,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/e2e.h"
+#include "map/map.h"
+#include "shell/conf_load.h"
 #include "tests/unit/check_io.h"
 #include "tools/dbc_tool_compare.h"
 #include "tools/dbc_tool_decode.h"
@@ -568,6 +571,109 @@ START_TEST(test_main_encode)
 }
 END_TEST
 
+/* Issue 18: range errors unless --clamp, a message by frame id, --cansend, --iface and --time. */
+START_TEST(test_main_encode_options)
+{
+	char path[32];
+	struct tool_run r = { 0 };
+
+	tool_dbc_file(path);
+	char *over[] = { "suspd-dbc", "encode", path, "Msg", "b=200", NULL };
+	char *clamp[] = { "suspd-dbc", "encode", "--clamp", path, "Msg", "b=200", NULL };
+	char *by_id[] = { "suspd-dbc", "encode", path, "0x123", "a=2.5", "b=-1", NULL };
+	char *by_hex[] = { "suspd-dbc", "encode", path, "123", "a=2.5", "b=-1", NULL };
+	char *ext_id[] = { "suspd-dbc", "encode", path, "00000002", "S=1", "c=7", NULL };
+	char *cansend[] = { "suspd-dbc", "encode", "--cansend", path, "Msg", "a=2.5", NULL };
+	char *iface[] = { "suspd-dbc", "encode",   "--iface", "vcan3", "--time", "12.5", "--frames",
+			  "2",	       "--period", "0.25",    path,    "Msg",	 NULL };
+	char *counter[] = { "suspd-dbc", "encode", "--counter", "3", path, "Msg", NULL };
+
+	/* b is 8 bits signed: 200 does not fit (the DBC gives no range) */
+	run_tool(&r, "", over);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_ptr_nonnull(strstr(r.err, "b=200 is outside the range"));
+	run_tool(&r, "", clamp);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#007F\n");
+	ck_assert_ptr_nonnull(strstr(r.err, "clamped"));
+	run_tool(&r, "", by_id);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#05FF\n");
+	run_tool(&r, "", by_hex);
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#05FF\n");
+	run_tool(&r, "", ext_id);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(0.000000) can0 00000002#0107000000000000\n");
+	run_tool(&r, "", cansend);
+	ck_assert_str_eq(r.out, "123#0500\n");
+	run_tool(&r, "", iface);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(12.500000) vcan3 123#0000\n(12.750000) vcan3 123#0000\n");
+	run_tool(&r, "", counter);
+	ck_assert_int_eq(r.status, 2);
+	ck_assert_ptr_nonnull(strstr(r.err, "--counter needs --config"));
+	unlink(path);
+	run_free(&r);
+}
+END_TEST
+
+/* encode --config: every frame passes the daemon's own receiver check (e2e_p1_check with the
+ * E2E set-up conf_load_all gives), counters in sequence from --counter. */
+START_TEST(test_main_encode_e2e)
+{
+	static struct conf conf;
+	static struct map map;
+	static struct conf_errors errs;
+	char *enc[] = { "suspd-dbc",	     "encode",	  "--config",
+			"config/suspd.conf", "--counter", "13",
+			"--frames",	     "5",	  "SUSP_STROKE_R",
+			"StrokeR_Stroke=8",  NULL };
+	char *plain[] = { "suspd-dbc",
+			  "encode",
+			  "--config",
+			  "config/suspd.conf",
+			  "RIDER_MODE_REQ",
+			  "ModeReq=sport",
+			  "--counter",
+			  "1",
+			  NULL };
+	struct tool_run r = { 0 };
+	struct map_rx_msg *rm = NULL;
+	struct e2e_p1_rx rx;
+	const char *line;
+	int n = 0;
+
+	ck_assert_int_eq(conf_load_all("config/suspd.conf", NULL, &conf, &map, &errs), 0);
+	for (unsigned int i = 0; i < map.n_rx; i++)
+		if (strcmp(map.rx[i].msg->name, "SUSP_STROKE_R") == 0)
+			rm = &map.rx[i];
+	ck_assert_ptr_nonnull(rm);
+	ck_assert(rm->has_e2e);
+	run_tool(&r, "", enc);
+	ck_assert_int_eq(r.status, 0);
+	e2e_p1_rx_init(&rx);
+	for (line = r.out; *line; line = strchr(line, '\n') + 1, n++) {
+		struct candump_frame fr;
+		const char *nl = strchr(line, '\n');
+
+		ck_assert_int_eq(candump_parse(line, (size_t)(nl - line), &fr, NULL), 0);
+		ck_assert_uint_eq(fr.id, rm->msg->id);
+		ck_assert_int_eq(e2e_p1_check(&rm->e2e, &rx, fr.data, fr.len, 1000u * (n + 1)),
+				 E2E_STATUS_OK);
+		/* 13, 14, then 0: the counter nibble as the daemon reads it */
+		ck_assert_uint_eq(rx.last_counter, (13u + (unsigned)n) % 15u);
+	}
+	ck_assert_int_eq(n, 5);
+	/* the E2E set-up is the configuration's: a message without one takes no --counter */
+	run_tool(&r, "", plain);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "has no E2E protection"));
+	map_free(&map);
+	run_free(&r);
+}
+END_TEST
+
 /* suspd-dbc's allocator for the parser: whole 2 MB pages, aligned, the size it gave. */
 START_TEST(test_alloc_huge)
 {
@@ -614,6 +720,8 @@ static Suite *dbc_tool_suite(void)
 	tcase_add_test(tc, test_main_check);
 	tcase_add_test(tc, test_main_decode);
 	tcase_add_test(tc, test_filters);
+	tcase_add_test(tc, test_main_encode_options);
+	tcase_add_test(tc, test_main_encode_e2e);
 	tcase_add_test(tc, test_main_decode_options);
 	tcase_add_test(tc, test_main_encode);
 	tcase_add_test(tc, test_alloc_huge);
