@@ -100,8 +100,8 @@ static const struct dbc_tool_cmd dbc_tool_cmds[] = {
 	  "      --json            one JSON object instead of text\n" COMMON_HELP, list_opts, ":h",
 	  1, 1, false },
 	{ "decode", DBC_TOOL_CMD_DECODE,
-	  "[--strict] [--format json|text] [--choices] [--filter ID:MASK]... [--message NAME]...\n"
-	  "                        FILE [LOG|-] | FILE -i IFACE",
+	  "[--strict] [--format json|text] [--choices] [--filter ID:MASK]...\n"
+	  "                        [--message NAME]... FILE [LOG|-] | FILE -i IFACE",
 	  "decode candump -L or plain candump lines (-ta/-td/-tz times or none), or a live bus",
 	  "      --format json|text  one JSON line a frame (default) or one human line with\n"
 	  "                        value names and units\n"
@@ -348,6 +348,9 @@ int dbc_tool_args_parse(struct dbc_tool_args *a, int argc, char **argv, FILE *ou
 	for (size_t i = 0; i < DBC_TOOL_N_CMDS && !c; i++)
 		if (strcmp(argv[1], dbc_tool_cmds[i].name) == 0)
 			c = &dbc_tool_cmds[i];
+	if (!c && argv[1][0] == '-')
+		return dbc_tool_usage_error(
+			NULL, err, "unknown option '%s' (options follow the command)", argv[1]);
 	if (!c)
 		return dbc_tool_usage_error(NULL, err, "unknown command '%s'", argv[1]);
 	a->cmd = c;
