@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: MIT
 # suspd-dbc decode FILE -i IFACE on a real (FD-MTU) vcan bus: frames made by 'suspd-dbc encode'
 # and sent with cansend (classic and FD, 11- and 29-bit ids) come out as JSON lines with the
-# right id, ext flag, message and values; SIGINT and SIGTERM end it with status 0.
+# right id, ext flag, message and values; SIGINT and SIGTERM end it with status 0. With
+# --format text, --message and --filter the live decoder keeps only what they let through and
+# writes readable lines with value names and units (issue 18).
 . "$(dirname "$0")/lib.sh"
 
 command -v cansend >/dev/null 2>&1 || skip "no cansend (can-utils)"
@@ -41,14 +43,15 @@ enc()
 	echo "${line##* }"
 }
 
-# start_decoder: a live decoder writing to $T/out.N; sets DEC_PID and DEC_OUT once it receives.
+# start_decoder [OPTIONS...]: a live decoder writing to $T/out.N; sets DEC_PID and DEC_OUT once
+# it receives (the options must let the Probe message through).
 n_dec=0
 start_decoder()
 {
 	n_dec=$((n_dec + 1))
 	DEC_OUT="$T/out.$n_dec"
 	: >"$DEC_OUT"
-	bg "$BIN/suspd-dbc" decode "$T/live.dbc" -i "$IFACE" >"$DEC_OUT" 2>"$T/err.$n_dec"
+	bg "$BIN/suspd-dbc" decode "$@" "$T/live.dbc" -i "$IFACE" >"$DEC_OUT" 2>"$T/err.$n_dec"
 	DEC_PID=${BG_PIDS[${#BG_PIDS[@]} - 1]}
 	# The socket is bound once a probe frame comes out.
 	local probe i
@@ -56,7 +59,7 @@ start_decoder()
 	for ((i = 0; i < 100; i++)); do
 		kill -0 "$DEC_PID" 2>/dev/null || fail "decoder exited: $(cat "$T/err.$n_dec")"
 		cansend "$IFACE" "$probe" || fail "cansend $probe"
-		grep -q '"msg": "Probe"' "$DEC_OUT" && return 0
+		grep -q 'Probe' "$DEC_OUT" && return 0
 		sleep 0.1
 	done
 	fail "the live decoder printed nothing for 10 s: $(cat "$T/err.$n_dec")"
@@ -82,7 +85,7 @@ wait_lines()
 {
 	local i
 	for ((i = 0; i < 50; i++)); do
-		[ "$(grep -vc '"msg": "Probe"' "$1")" -ge "$2" ] && return 0
+		[ "$(grep -vc 'Probe' "$1")" -ge "$2" ] && return 0
 		sleep 0.1
 	done
 	fail "expected $2 decoded lines, got: $(cat "$1")"
@@ -137,4 +140,19 @@ wait_lines "$DEC_OUT" 2
 stop_decoder TERM
 grep -q '"msg": "Std", "signals": {"Speed": 1, "Temp": 0}' "$DEC_OUT" ||
 	fail "second decoder: $(cat "$DEC_OUT")"
+# Text lines of the frames that a filter lets through and that are of a message named: Std
+# passes both; Ext is named but its id (0x18FEF100 & 0x7FF) passes no filter; FdStd passes
+# neither; FdExt is not named. The Std frame is sent last, so when it is out the rest was
+# dropped.
+start_decoder --format text --message Std --message Probe --message Ext --filter 123:7FF \
+	--filter 007:7FF
+for f in "${frames[1]}" "${frames[2]}" "${frames[3]}" "${frames[0]}"; do
+	cansend "$IFACE" "$f" || fail "cansend $f"
+done
+wait_lines "$DEC_OUT" 1
+stop_decoder INT
+got=$(grep -v Probe "$DEC_OUT")
+want="$IFACE 123 [8] Std: Speed=123.45 km/h, Temp=-3.5 C"
+[ "$(grep -c . <<<"$got")" -eq 1 ] && [[ $got == "("*") $want" ]] ||
+	fail "text decode with filters: '$got', expected one line '(TIME) $want'"
 echo "ok: $TEST_NAME"
