@@ -57,16 +57,18 @@ static void suspctl_cmd_usage(struct suspctl_ctx *c, const struct suspctl_opt *o
 		char left[64];
 
 		if (!o->name[0])
-			snprintf(left, sizeof(left), "%s", o->str ? "FILE" : "ARG");
+			snprintf(left, sizeof(left), "%s", o->value ? o->value : "FILE");
+		else if (o->flag)
+			snprintf(left, sizeof(left), "--%s", o->name);
 		else
-			snprintf(left, sizeof(left), "--%s%s", o->name,
-				 o->flag  ? ""
-				 : o->num ? " NUMBER"
-					  : " TEXT");
+			snprintf(left, sizeof(left), "--%s %s", o->name,
+				 o->value ? o->value
+				 : o->num ? "NUMBER"
+					  : "TEXT");
 		fprintf(f, "  %-22s%s%s", left, o->help ? o->help : "",
 			o->required ? " (required)" : "");
 		if (o->num)
-			fprintf(f, " (> %g, <= %g)", o->lo, o->hi);
+			fprintf(f, " (%s %g, <= %g)", o->lo_incl ? ">=" : ">", o->lo, o->hi);
 		fputc('\n', f);
 	}
 	fputs("  --json                one JSON object; keys name their units\n"
@@ -85,9 +87,9 @@ static int parse_number(struct suspctl_ctx *c, struct suspctl_opt *o, const char
 	v = strtod(text, &end);
 	if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v))
 		return suspctl_usage_error(c, "--%s: '%s' is not a number", o->name, text);
-	if (!(v > o->lo && v <= o->hi))
-		return suspctl_usage_error(c, "--%s: %s must be > %g and <= %g", o->name, text,
-					   o->lo, o->hi);
+	if (!((v > o->lo || (o->lo_incl && v == o->lo)) && v <= o->hi))
+		return suspctl_usage_error(c, "--%s: %s must be %s %g and <= %g", o->name, text,
+					   o->lo_incl ? ">=" : ">", o->lo, o->hi);
 	*o->num = v;
 	return 0;
 }
@@ -275,17 +277,20 @@ static int cmd_sag(struct suspctl_ctx *c, int argc, char **argv)
 	double l1 = 0, l2 = 0, l3 = 0, travel = 0, stiction_max = 0;
 	const char *style_name = "street", *conf_file = NULL;
 	struct suspctl_opt opts[] = {
-		{ "l1", &l1, NULL, true, 0.0, 10000.0, .help = "mm, fully extended, unloaded" },
-		{ "l2", &l2, NULL, true, 0.0, 10000.0,
-		  .help = "mm, rider on, pushed down and let rise" },
-		{ "l3", &l3, NULL, true, 0.0, 10000.0,
-		  .help = "mm, rider on, lifted and let settle" },
-		{ "travel", &travel, NULL, true, 0.0, 1000.0, .help = "mm of wheel travel" },
-		{ "style", NULL, &style_name, false, 0, 0, .help = "street|race|heavy" },
+		{ "l1", &l1, NULL, true, 0.0, 10000.0, .help = "fully extended, unloaded",
+		  .value = "MM" },
+		{ "l2", &l2, NULL, true, 0.0, 10000.0, .help = "rider on, pushed down and let rise",
+		  .value = "MM" },
+		{ "l3", &l3, NULL, true, 0.0, 10000.0, .help = "rider on, lifted and let settle",
+		  .value = "MM" },
+		{ "travel", &travel, NULL, true, 0.0, 1000.0, .help = "wheel travel",
+		  .value = "MM" },
+		{ "style", NULL, &style_name, false, 0, 0, .help = "the band (street)",
+		  .value = "street|race|heavy" },
 		{ "stiction-max", &stiction_max, NULL, false, 0.0, 50.0,
-		  .help = "mm of L3 - L2 above which the reading is not trusted (default 5)" },
+		  .help = "L3 - L2 above which the readings are not trusted (5)", .value = "MM" },
 		{ "config", NULL, &conf_file, false, 0, 0,
-		  .help = "take the stiction limit from suspd's configuration" },
+		  .help = "the stiction limit of suspd's configuration", .value = "FILE" },
 	};
 	struct sag_targets t = sag_targets_default();
 	const char *warn[SAG_WARN_MAX];
@@ -393,13 +398,17 @@ static int cmd_spring(struct suspctl_ctx *c, int argc, char **argv)
 	double rate = 0, mass = 0, lr = 1.0, travel = 0;
 	const char *style_name = "street";
 	struct suspctl_opt opts[] = {
-		{ "rate", &rate, NULL, true, 0.0, 100000.0, .help = "N/mm, the spring" },
-		{ "mass", &mass, NULL, true, 0.0, 10000.0, .help = "kg sprung on this wheel" },
-		{ "lr", &lr, NULL, false, 0.0, 20.0, .help = "leverage ratio, wheel/shock (1)" },
+		{ "rate", &rate, NULL, true, 0.0, 100000.0, .help = "the spring",
+		  .value = "N_PER_MM" },
+		{ "mass", &mass, NULL, true, 0.0, 10000.0, .help = "sprung on this wheel",
+		  .value = "KG" },
+		{ "lr", &lr, NULL, false, 0.0, 20.0, .help = "leverage ratio, wheel/shock (1)",
+		  .value = "RATIO" },
 		{ "travel", &travel, NULL, false, 0.0, 1000.0,
-		  .help = "mm of wheel travel: the deflection as % of it, with a verdict" },
-		{ "style", NULL, &style_name, false, 0, 0,
-		  .help = "street|race|heavy: the sag band of --travel" },
+		  .help = "wheel travel: the deflection as % of it, with a verdict",
+		  .value = "MM" },
+		{ "style", NULL, &style_name, false, 0, 0, .help = "the sag band of --travel",
+		  .value = "street|race|heavy" },
 	};
 	struct sag_targets t = sag_targets_default();
 	double kw, f, defl_m, lo_m, hi_m, pct = NAN;
@@ -465,8 +474,10 @@ static int cmd_wheel_rate(struct suspctl_ctx *c, int argc, char **argv)
 {
 	double rate = 0, lr = 0;
 	struct suspctl_opt opts[] = {
-		{ "spring", &rate, NULL, true, 0.0, 100000.0, .help = "N/mm, the spring" },
-		{ "lr", &lr, NULL, true, 0.0, 20.0, .help = "leverage ratio, wheel/shock" },
+		{ "spring", &rate, NULL, true, 0.0, 100000.0, .help = "the spring rate",
+		  .value = "N_PER_MM" },
+		{ "lr", &lr, NULL, true, 0.0, 20.0, .help = "leverage ratio, wheel/shock",
+		  .value = "RATIO" },
 	};
 	double kw;
 	int err = suspctl_parse_opts(c, argc, argv, opts, sizeof(opts) / sizeof(opts[0]));
@@ -496,14 +507,15 @@ static const struct suspctl_cmd commands[] = {
 	  cmd_spring },
 	{ "wheel-rate", "--spring N_PER_MM --lr RATIO", "spring rate / LR^2", cmd_wheel_rate },
 	{ "advise",
-	  "(--config FILE | --travel MM --rate N_PER_MM [--preload MM] [--lr RATIO]\n"
-	  "      [--springs N_PER_MM,...]) (--sag-mm MM | --mass KG) [--axle front|rear]\n"
-	  "      [--style street|race|heavy]",
+	  "(--config FILE | --travel MM --rate N_PER_MM [--preload MM]\n"
+	  "      [--lr RATIO] [--springs N_PER_MM,...]) (--sag-mm MM | --mass KG)\n"
+	  "      [--axle front|rear] [--style street|race|heavy]",
 	  "the sag advice the daemon gives for a configuration (or a vehicle given inline)\n"
 	  "      and a measured sag (or the sag a sprung mass gives)",
 	  suspctl_cmd_advise },
 	{ "replay",
-	  "--config FILE [--all-frames|--no-frames] [--state FILE] [--save-state FILE] LOG|-",
+	  "--config FILE [--all-frames|--no-frames] [--state FILE]\n"
+	  "      [--save-state FILE] LOG|-",
 	  "a candump -L ride log through the daemon's decode, core and encode, offline: the\n"
 	  "      frames it would send (candump -L) and the advisory report at the end; --state\n"
 	  "      starts from suspd's state file, --save-state writes the one it would save",

@@ -41,8 +41,10 @@ struct suspctl_opt {
 	bool required;
 	double lo, hi; /* numbers: accepted range, lo exclusive */
 	bool seen;
-	bool *flag;	  /* switch: set to true when given */
-	const char *help; /* --help: what it is, units; NULL: the name and range alone */
+	bool *flag;	   /* switch: set to true when given */
+	const char *help;  /* --help: what it is, units; NULL: the name and range alone */
+	const char *value; /* --help: the value's name ("FILE"); NULL: NUMBER or TEXT */
+	bool lo_incl;	   /* numbers: lo itself is accepted too */
 };
 
 /* Prints "suspctl: CMD: message" and the help hint to c->err; returns EXIT_USAGE. */

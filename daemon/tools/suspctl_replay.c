@@ -536,12 +536,18 @@ int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv)
 	const char *config = NULL, *log = NULL, *state = NULL, *save = NULL;
 	bool all = false, no_frames = false;
 	struct suspctl_opt opts[] = {
-		{ "config", NULL, &config, true, 0, 0 },
-		{ "state", NULL, &state, false, 0, 0 },
-		{ "save-state", NULL, &save, false, 0, 0 },
-		{ "", NULL, &log, true, 0, 0 },
-		{ "all-frames", NULL, NULL, false, 0, 0, false, &all },
-		{ "no-frames", NULL, NULL, false, 0, 0, false, &no_frames },
+		{ "config", NULL, &config, true, 0, 0, .help = "suspd's configuration",
+		  .value = "FILE" },
+		{ "state", NULL, &state, false, 0, 0, .help = "start from this state file of suspd",
+		  .value = "FILE" },
+		{ "save-state", NULL, &save, false, 0, 0,
+		  .help = "write the state file suspd would save at the end", .value = "FILE" },
+		{ "", NULL, &log, true, 0, 0, .help = "the candump -L log ('-': standard input)",
+		  .value = "LOG" },
+		{ "all-frames", NULL, NULL, false, 0, 0, false, &all,
+		  .help = "every frame suspd would send, not only the commands" },
+		{ "no-frames", NULL, NULL, false, 0, 0, false, &no_frames,
+		  .help = "no frames, only the advisory report" },
 	};
 	struct adv_report *rep = NULL;
 	struct rp *r = NULL;

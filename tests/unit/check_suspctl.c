@@ -185,6 +185,8 @@ static const struct bad_usage bad[] = {
 	{ { "advise", "--travel", "80", "--sag-mm", "20" },
 	  "--rate is required for an inline vehicle" },
 	{ { "advise", "--travel", "80", "--rate", "20" }, "--sag-mm (or --mass) is required" },
+	{ { "advise", "--travel", "80", "--rate", "20", "--preload", "-1", "--sag-mm", "20" },
+	  "--preload: -1 must be >= 0 and <= 100" },
 	{ { "advise", "--travel", "80", "--rate", "20", "--mass", "60", "--sag-mm", "20" },
 	  "--sag-mm and --mass exclude each other" },
 	{ { "advise", "--travel", "80", "--rate", "20", "--mass", "60", "--springs", "15,x" },
@@ -710,8 +712,8 @@ START_TEST(test_advise_inline)
 	ck_assert_ptr_nonnull(strstr(r.out, "\"params_source\":\"inline\""));
 	run_free(&r);
 	/* --mass: the sag where the spring carries the mass's weight at the wheel */
-	r = RUN("advise", "--json", "--travel", "90", "--rate", "22", "--lr", "1.2", "--mass",
-		"50");
+	r = RUN("advise", "--json", "--travel", "90", "--rate", "22", "--preload", "0", "--lr",
+		"1.2", "--mass", "50");
 	ck_assert_int_eq(r.rc, 0);
 	ck_assert_double_eq_tol(json_get(r.out, "mass_kg"), 50.0, 1e-3);
 	run_free(&r);
