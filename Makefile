@@ -27,6 +27,7 @@ BINDIR ?= $(PREFIX)/bin
 SBINDIR ?= $(PREFIX)/sbin
 DATADIR ?= $(PREFIX)/share
 MANDIR ?= $(DATADIR)/man
+COMPLETIONDIR ?= $(DATADIR)/bash-completion/completions
 SYSCONFDIR ?= $(if $(filter /usr,$(PREFIX)),/etc,$(PREFIX)/etc)
 DESTDIR ?=
 
@@ -104,7 +105,9 @@ Q := @
 msg = @printf '  %-7s %s\n' '$(1)' '$(2)';
 endif
 
-INCLUDES := -Idaemon -I.
+# Generated headers (the version) live in $(B)/gen, under the ring that includes them.
+GEN := $(B)/gen
+INCLUDES := -Idaemon -I$(GEN) -I.
 BASE_CFLAGS := -std=c17 -D_DEFAULT_SOURCE -D_GNU_SOURCE $(OPT) $(WARN) $(HARDEN_CFLAGS) \
 	$(SAN_FLAGS) $(INCLUDES) -MMD -MP
 # The user's CFLAGS and LDFLAGS come last so they can override ours.
@@ -162,6 +165,21 @@ CONF_FIXTURE_TOOL := $(B)/tests/fixture/conf-fixture
 CONF_FIXTURE := $(B)/tests/suspd-conf.fixture
 BENCH_PROGS := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
 BENCH_TOOLS := $(patsubst tests/bench/tools/%.c,$(B)/bench/tools/%,$(BENCH_TOOL_SRCS))
+
+# The one version string: the top entry of debian/changelog without its Debian revision
+# ("0.1.0-1" -> "0.1.0"). The header is rewritten only when the text changes.
+VERSION := $(shell sed -n '1s/^[^(]*(\([^)]*\)).*/\1/p' debian/changelog | sed 's/-[^-]*$$//')
+ifeq ($(VERSION),)
+$(error cannot read the version from debian/changelog)
+endif
+# Written when the Makefile is read (not by a rule): a rule whose output keeps its old date
+# when the text is unchanged would run on every make.
+VERSION_H := $(GEN)/util/version_gen.h
+$(shell mkdir -p $(GEN)/util && \
+	printf '/* Generated from debian/changelog by the Makefile. */\n#define SUSPD_VERSION "%s"\n' \
+	'$(VERSION)' >$(VERSION_H).tmp && \
+	{ cmp -s $(VERSION_H).tmp $(VERSION_H) && rm -f $(VERSION_H).tmp || mv -f $(VERSION_H).tmp $(VERSION_H); })
+$(B)/obj/daemon/util/version.o: $(VERSION_H)
 
 .PHONY: all
 all: $(PROGS) $(UNIT_PROGS) $(CONF_FIXTURE_TOOL) $(BENCH_PROGS) $(BENCH_TOOLS)
@@ -276,6 +294,12 @@ check-valgrind: $(PROGS)
 check-corpus: $(PROGS)
 	@B='$(B)' tests/corpus/run
 
+# The command-line conventions (issue 18): --help/--version of every program and subcommand,
+# the man pages against the help, decode --choices and plain candump on the DBC corpus.
+.PHONY: check-tools
+check-tools: $(PROGS)
+	@B='$(B)' tests/tools/run
+
 check-systemd:
 	@tests/systemd/check-units
 
@@ -344,13 +368,14 @@ INSTALL ?= install
 .PHONY: install uninstall clean
 install: $(PROGS)
 	@B='$(B)' DESTDIR='$(DESTDIR)' PREFIX='$(PREFIX)' BINDIR='$(BINDIR)' SBINDIR='$(SBINDIR)' \
-		DATADIR='$(DATADIR)' MANDIR='$(MANDIR)' SYSCONFDIR='$(SYSCONFDIR)' \
-		SYSTEMDUNITDIR='$(SYSTEMDUNITDIR)' INSTALL='$(INSTALL)' systemd/install.sh install
+		DATADIR='$(DATADIR)' MANDIR='$(MANDIR)' COMPLETIONDIR='$(COMPLETIONDIR)' \
+		SYSCONFDIR='$(SYSCONFDIR)' SYSTEMDUNITDIR='$(SYSTEMDUNITDIR)' INSTALL='$(INSTALL)' \
+		systemd/install.sh install
 
 uninstall:
 	@DESTDIR='$(DESTDIR)' PREFIX='$(PREFIX)' BINDIR='$(BINDIR)' SBINDIR='$(SBINDIR)' \
-		DATADIR='$(DATADIR)' MANDIR='$(MANDIR)' SYSCONFDIR='$(SYSCONFDIR)' \
-		SYSTEMDUNITDIR='$(SYSTEMDUNITDIR)' systemd/install.sh uninstall
+		DATADIR='$(DATADIR)' MANDIR='$(MANDIR)' COMPLETIONDIR='$(COMPLETIONDIR)' \
+		SYSCONFDIR='$(SYSCONFDIR)' SYSTEMDUNITDIR='$(SYSTEMDUNITDIR)' systemd/install.sh uninstall
 
 clean:
 	rm -rf $(BUILD_ROOT)

@@ -22,7 +22,7 @@ vcan_up
 candump_start "$T/dump.log" 200:700
 wait_for_file_line "$T/daemon.log" "interface '$IFACE' is back" 5 || fail "not opened once created"
 wait_frame '200#....181818181818$' 5 || fail "no safe setting once the interface is there"
-wait_for_file_line "$T/notify.log" "STATUS=.*, $IFACE up$" 5 ||
+wait_for_file_line "$T/notify.log" "STATUS=.*, $IFACE up " 5 ||
 	fail "STATUS= does not say up: $(grep STATUS= "$T/notify.log" | tail -n 1)"
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 

@@ -17,6 +17,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/e2e.h"
+#include "map/map.h"
+#include "shell/conf_load.h"
 #include "tests/unit/check_io.h"
 #include "tools/dbc_tool_compare.h"
 #include "tools/dbc_tool_decode.h"
@@ -342,16 +345,16 @@ START_TEST(test_main_usage)
 	char *help[] = { "suspd-dbc", "--help", NULL };
 	struct tool_run r = { 0 };
 
+	/* Issue 18: a usage error is one line naming the problem and a pointer to --help. */
 	run_tool(&r, "", usage);
 	ck_assert_int_eq(r.status, 2);
 	ck_assert_str_eq(r.out, "");
-	ck_assert(starts_with(r.err, "usage: suspd-dbc check [--strict] FILE\n"));
-	ck_assert_ptr_nonnull(strstr(r.err, "\n       suspd-dbc encode [--strict] FILE MESSAGE "
-					    "[SIGNAL=VALUE...]\n"));
+	ck_assert_str_eq(r.err, "suspd-dbc: a command is required\n(see 'suspd-dbc --help')\n");
 	run_tool(&r, "", bad_cmd);
 	ck_assert_int_eq(r.status, 2);
 	ck_assert_str_eq(r.out, "");
-	ck_assert(starts_with(r.err, "usage: suspd-dbc"));
+	ck_assert_str_eq(r.err,
+			 "suspd-dbc: unknown command 'frobnicate'\n(see 'suspd-dbc --help')\n");
 	run_tool(&r, "", help);
 	ck_assert_int_eq(r.status, 0);
 	ck_assert_str_eq(r.err, "");
@@ -385,13 +388,12 @@ START_TEST(test_main_check)
 				"'b' of message 'M' overlap\n");
 	ck_assert_str_eq(r.out, "tests/data/dbc/warn_overlap.dbc: 1 messages, 3 signals, 0 nodes, "
 				"1 warnings\n");
-	/* Strict: the warning is shown, then becomes the error; nothing on stdout. */
+	/* Strict: the warning becomes the error and is said once, as the error (issue 18: it
+	 * was printed twice, as a warning and as an error); nothing on stdout. */
 	run_tool(&r, "", strict_bad);
 	ck_assert_int_eq(r.status, 1);
 	ck_assert_str_eq(r.out, "");
-	ck_assert_str_eq(r.err, "tests/data/dbc/warn_overlap.dbc:4:1: warning: signals 'a' and "
-				"'b' of message 'M' overlap\n"
-				"tests/data/dbc/warn_overlap.dbc:4:1: error: signals 'a' and 'b' "
+	ck_assert_str_eq(r.err, "tests/data/dbc/warn_overlap.dbc:4:1: error: signals 'a' and 'b' "
 				"of message 'M' overlap\n");
 	run_free(&r);
 }
@@ -429,7 +431,9 @@ START_TEST(test_main_decode)
 				"\"Msg\", \"signals\": {\"a\": 2.5, \"b\": -1}}\n"
 				"{\"t\": 1.000000, \"id\": 292, \"ext\": false, \"msg\": null, "
 				"\"signals\": null, \"error\": \"unknown id\"}\n");
-	ck_assert_str_eq(r.err, "suspd-dbc: line 2: not a candump -L frame\n");
+	/* plain candump lines are read too (issue 18), so the message names both forms */
+	ck_assert_str_eq(r.err,
+			 "suspd-dbc: line 2: not a candump frame: no '[length]' after the id\n");
 	run_tool(&r, "(2.5) can1 123#0A01\n", no_log);
 	ck_assert_int_eq(r.status, 0);
 	ck_assert_str_eq(r.err, "");
@@ -440,6 +444,84 @@ START_TEST(test_main_decode)
 	ck_assert_str_eq(r.out, "");
 	ck_assert_str_eq(r.err,
 			 "suspd-dbc: cannot read '/nonexistent/log': No such file or directory\n");
+	unlink(path);
+	run_free(&r);
+}
+END_TEST
+
+/* candump's filter syntax: ID:MASK passes (id & mask) == (ID & mask), ID~MASK the others; an
+ * 8-digit ID carries CAN_EFF_FLAG; any filter lets a frame through. */
+START_TEST(test_filters)
+{
+	struct dbc_tool_decode_opts o = { 0 };
+	struct candump_frame std = { .id = 0x123 }, ext = { .id = 0x123, .extended = true };
+	struct dbc_tool_filter f;
+
+	ck_assert_int_eq(dbc_tool_filter_parse("123:7FF", &f), 0);
+	ck_assert_uint_eq(f.id, 0x123);
+	ck_assert_uint_eq(f.mask, 0x7ff);
+	ck_assert(!f.invert);
+	ck_assert_int_eq(dbc_tool_filter_parse("00000123:9FFFFFFF", &f), 0);
+	ck_assert_uint_eq(f.id, 0x80000123u);
+	ck_assert_int_eq(dbc_tool_filter_parse("200~700", &f), 0);
+	ck_assert(f.invert);
+	ck_assert_int_eq(dbc_tool_filter_parse("123", &f), -EINVAL);
+	ck_assert_int_eq(dbc_tool_filter_parse(":7FF", &f), -EINVAL);
+	ck_assert_int_eq(dbc_tool_filter_parse("12G:7FF", &f), -EINVAL);
+	ck_assert_int_eq(dbc_tool_filter_parse("123:", &f), -EINVAL);
+
+	ck_assert(dbc_tool_decode_wanted(&o, &std, NULL)); /* no filter: everything */
+	ck_assert_int_eq(dbc_tool_filter_parse("120:7F0", &o.filter[o.n_filters++]), 0);
+	ck_assert(dbc_tool_decode_wanted(&o, &std, NULL));
+	ck_assert(dbc_tool_decode_wanted(&o, &ext, NULL)); /* the mask has no EFF bit */
+	std.id = 0x133;
+	ck_assert(!dbc_tool_decode_wanted(&o, &std, NULL));
+	ck_assert_int_eq(dbc_tool_filter_parse("130~7FF", &o.filter[o.n_filters++]), 0);
+	ck_assert(dbc_tool_decode_wanted(&o, &std, NULL)); /* 0x133 is not 0x130: passes */
+	std.id = 0x130;
+	ck_assert(!dbc_tool_decode_wanted(&o, &std, NULL));
+	/* 29-bit only: EFF flag in id and mask */
+	o.n_filters = 0;
+	ck_assert_int_eq(dbc_tool_filter_parse("00000123:9FFFFFFF", &o.filter[o.n_filters++]), 0);
+	ck_assert(dbc_tool_decode_wanted(&o, &ext, NULL));
+	std.id = 0x123;
+	ck_assert(!dbc_tool_decode_wanted(&o, &std, NULL));
+}
+END_TEST
+
+/* decode --format text, --choices, --filter and --message through the front end. */
+START_TEST(test_main_decode_options)
+{
+	char path[32];
+	struct tool_run r = { 0 };
+	const char *log = "(1.000000) vcan0 123#05FF\n(2.000000) vcan0 00000002#0107000000000000\n";
+
+	tool_dbc_file(path);
+	char *text[] = { "suspd-dbc", "decode", "--format", "text", path, NULL };
+	char *by_name[] = { "suspd-dbc", "decode", path, "--message", "Big", NULL };
+	char *by_id[] = { "suspd-dbc", "decode", "--filter=123:7FF", path, NULL };
+	char *no_msg[] = { "suspd-dbc", "decode", "--message", "Nope", path, NULL };
+	char *bad_fmt[] = { "suspd-dbc", "decode", "--format", "xml", path, NULL };
+
+	run_tool(&r, log, text);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(1.000000) vcan0 123 [2] Msg: a=2.5, b=-1\n"
+				"(2.000000) vcan0 00000002 [8] Big: S=1, c=7\n");
+	run_tool(&r, log, by_name);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_ptr_null(strstr(r.out, "\"Msg\""));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"Big\""));
+	run_tool(&r, log, by_id);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"Msg\""));
+	ck_assert_ptr_null(strstr(r.out, "\"Big\""));
+	run_tool(&r, log, no_msg);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "no message 'Nope'"));
+	run_tool(&r, log, bad_fmt);
+	ck_assert_int_eq(r.status, 2);
+	ck_assert_str_eq(r.err, "suspd-dbc: decode: --format: 'xml' is not json or text\n"
+				"(see 'suspd-dbc decode --help')\n");
 	unlink(path);
 	run_free(&r);
 }
@@ -464,19 +546,17 @@ START_TEST(test_main_encode)
 	char *enc_bad[] = { "suspd-dbc", "encode", path, "Msg", "a", NULL };
 	char *enc_nomsg[] = { "suspd-dbc", "encode", path, "Nope", NULL };
 
-	/* "(SECONDS.MICROS) vcan0 ID#DATA": the time is the wall clock's. */
+	/* "(SECONDS.MICROS) IFACE ID#DATA": issue 18 made the interface can0 by default (was
+	 * vcan0) and the time 0 unless --time says otherwise (was the wall clock's). */
 	run_tool(&r, "", enc);
 	ck_assert_int_eq(r.status, 0);
 	ck_assert_str_eq(r.err, "");
-	ck_assert(r.out[0] == '(');
-	sp = strchr(r.out, ' ');
-	ck_assert_ptr_nonnull(sp);
-	ck_assert_str_eq(sp, " vcan0 123#05FF\n");
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#05FF\n");
 	run_tool(&r, "", enc_ext);
 	ck_assert_int_eq(r.status, 0);
 	sp = strchr(r.out, ' ');
 	ck_assert_ptr_nonnull(sp);
-	ck_assert_str_eq(sp, " vcan0 00000002#0107000000000000\n");
+	ck_assert_str_eq(sp, " can0 00000002#0107000000000000\n");
 	run_tool(&r, "", enc_bad);
 	ck_assert_int_eq(r.status, 1);
 	ck_assert_str_eq(r.out, "");
@@ -487,6 +567,109 @@ START_TEST(test_main_encode)
 	ck_assert_str_eq(r.out, "");
 	ck_assert_str_eq(r.err, want);
 	unlink(path);
+	run_free(&r);
+}
+END_TEST
+
+/* Issue 18: range errors unless --clamp, a message by frame id, --cansend, --iface and --time. */
+START_TEST(test_main_encode_options)
+{
+	char path[32];
+	struct tool_run r = { 0 };
+
+	tool_dbc_file(path);
+	char *over[] = { "suspd-dbc", "encode", path, "Msg", "b=200", NULL };
+	char *clamp[] = { "suspd-dbc", "encode", "--clamp", path, "Msg", "b=200", NULL };
+	char *by_id[] = { "suspd-dbc", "encode", path, "0x123", "a=2.5", "b=-1", NULL };
+	char *by_hex[] = { "suspd-dbc", "encode", path, "123", "a=2.5", "b=-1", NULL };
+	char *ext_id[] = { "suspd-dbc", "encode", path, "00000002", "S=1", "c=7", NULL };
+	char *cansend[] = { "suspd-dbc", "encode", "--cansend", path, "Msg", "a=2.5", NULL };
+	char *iface[] = { "suspd-dbc", "encode",   "--iface", "vcan3", "--time", "12.5", "--frames",
+			  "2",	       "--period", "0.25",    path,    "Msg",	 NULL };
+	char *counter[] = { "suspd-dbc", "encode", "--counter", "3", path, "Msg", NULL };
+
+	/* b is 8 bits signed: 200 does not fit (the DBC gives no range) */
+	run_tool(&r, "", over);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_str_eq(r.out, "");
+	ck_assert_ptr_nonnull(strstr(r.err, "b=200 is outside the range"));
+	run_tool(&r, "", clamp);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#007F\n");
+	ck_assert_ptr_nonnull(strstr(r.err, "clamped"));
+	run_tool(&r, "", by_id);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#05FF\n");
+	run_tool(&r, "", by_hex);
+	ck_assert_str_eq(r.out, "(0.000000) can0 123#05FF\n");
+	run_tool(&r, "", ext_id);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(0.000000) can0 00000002#0107000000000000\n");
+	run_tool(&r, "", cansend);
+	ck_assert_str_eq(r.out, "123#0500\n");
+	run_tool(&r, "", iface);
+	ck_assert_int_eq(r.status, 0);
+	ck_assert_str_eq(r.out, "(12.500000) vcan3 123#0000\n(12.750000) vcan3 123#0000\n");
+	run_tool(&r, "", counter);
+	ck_assert_int_eq(r.status, 2);
+	ck_assert_ptr_nonnull(strstr(r.err, "--counter needs --config"));
+	unlink(path);
+	run_free(&r);
+}
+END_TEST
+
+/* encode --config: every frame passes the daemon's own receiver check (e2e_p1_check with the
+ * E2E set-up conf_load_all gives), counters in sequence from --counter. */
+START_TEST(test_main_encode_e2e)
+{
+	static struct conf conf;
+	static struct map map;
+	static struct conf_errors errs;
+	char *enc[] = { "suspd-dbc",	     "encode",	  "--config",
+			"config/suspd.conf", "--counter", "13",
+			"--frames",	     "5",	  "SUSP_STROKE_R",
+			"StrokeR_Stroke=8",  NULL };
+	char *plain[] = { "suspd-dbc",
+			  "encode",
+			  "--config",
+			  "config/suspd.conf",
+			  "RIDER_MODE_REQ",
+			  "ModeReq=sport",
+			  "--counter",
+			  "1",
+			  NULL };
+	struct tool_run r = { 0 };
+	struct map_rx_msg *rm = NULL;
+	struct e2e_p1_rx rx;
+	const char *line;
+	int n = 0;
+
+	ck_assert_int_eq(conf_load_all("config/suspd.conf", NULL, &conf, &map, &errs), 0);
+	for (unsigned int i = 0; i < map.n_rx; i++)
+		if (strcmp(map.rx[i].msg->name, "SUSP_STROKE_R") == 0)
+			rm = &map.rx[i];
+	ck_assert_ptr_nonnull(rm);
+	ck_assert(rm->has_e2e);
+	run_tool(&r, "", enc);
+	ck_assert_int_eq(r.status, 0);
+	e2e_p1_rx_init(&rx);
+	for (line = r.out; *line; line = strchr(line, '\n') + 1, n++) {
+		struct candump_frame fr;
+		const char *nl = strchr(line, '\n');
+
+		ck_assert_int_eq(candump_parse(line, (size_t)(nl - line), &fr, NULL), 0);
+		ck_assert_uint_eq(fr.id, rm->msg->id);
+		ck_assert_int_eq(e2e_p1_check(&rm->e2e, &rx, fr.data, fr.len, 1000u * (n + 1)),
+				 E2E_STATUS_OK);
+		/* 13, 14, then 0: the counter nibble as the daemon reads it */
+		ck_assert_uint_eq(rx.last_counter, (13u + (unsigned)n) % 15u);
+	}
+	ck_assert_int_eq(n, 5);
+	/* the E2E set-up is the configuration's: a message without one takes no --counter */
+	run_tool(&r, "", plain);
+	ck_assert_int_eq(r.status, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "has no E2E protection"));
+	map_free(&map);
 	run_free(&r);
 }
 END_TEST
@@ -536,6 +719,10 @@ static Suite *dbc_tool_suite(void)
 	tcase_add_test(tc, test_main_usage);
 	tcase_add_test(tc, test_main_check);
 	tcase_add_test(tc, test_main_decode);
+	tcase_add_test(tc, test_filters);
+	tcase_add_test(tc, test_main_encode_options);
+	tcase_add_test(tc, test_main_encode_e2e);
+	tcase_add_test(tc, test_main_decode_options);
 	tcase_add_test(tc, test_main_encode);
 	tcase_add_test(tc, test_alloc_huge);
 	suite_add_tcase(s, tc);
