@@ -203,6 +203,8 @@ int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct c
 	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++)
 		if (!c->in[i].cycle_set && cycle_us[i])
 			c->ctl.sig[i].cycle_us = cycle_us[i];
+	if (conf_check(c, errs) < 0)
+		return -EINVAL;
 	if (ctl_params_check(&c->ctl, msg, sizeof(msg)) == 0)
 		return 0;
 	for (size_t i = 0; i < sizeof(conf_ctl_paths) / sizeof(conf_ctl_paths[0]); i++) {
@@ -215,4 +217,149 @@ int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct c
 			path ? conf_line_of(c, path) : 1u, msg, path ? " -- see '" : " ",
 			path ? path : "", path ? "' " : "");
 	return -EINVAL;
+}
+
+static struct conf_origin *conf_origin_slot(struct conf *c, const char *key)
+{
+	for (unsigned int i = 0; i < c->n_origins; i++)
+		if (strcmp(c->origin[i].key, key) == 0)
+			return &c->origin[i];
+	if (c->n_origins >= CONF_MAX_ORIGINS || strlen(key) >= CONF_KEY_MAX) {
+		c->origins_full = true;
+		return NULL;
+	}
+	return &c->origin[c->n_origins++];
+}
+
+int conf_origin_set(struct conf *c, const char *key, unsigned int file, uint32_t line)
+{
+	struct conf_origin *o = conf_origin_slot(c, key);
+
+	if (!o)
+		return -ENOSPC;
+	snprintf(o->key, sizeof(o->key), "%s", key);
+	o->kind = CONF_ORIGIN_FILE;
+	o->file = (uint8_t)file;
+	o->line = line;
+	o->source = NULL;
+	return 0;
+}
+
+int conf_origin_derive(struct conf *c, const char *key, const char *source)
+{
+	struct conf_origin *o = conf_origin_slot(c, key);
+
+	if (!o)
+		return -ENOSPC;
+	snprintf(o->key, sizeof(o->key), "%s", key);
+	o->kind = CONF_ORIGIN_DERIVED;
+	o->file = 0;
+	o->line = 0;
+	o->source = source;
+	return 0;
+}
+
+const struct conf_origin *conf_origin_find(const struct conf *c, const char *key)
+{
+	for (unsigned int i = 0; i < c->n_origins; i++)
+		if (strcmp(c->origin[i].key, key) == 0)
+			return &c->origin[i];
+	return NULL;
+}
+
+bool conf_given(const struct conf *c, const char *key)
+{
+	const struct conf_origin *o = conf_origin_find(c, key);
+
+	return o && o->kind == CONF_ORIGIN_FILE;
+}
+
+static const char *conf_file_name(const struct conf *c, unsigned int i)
+{
+	if (i < c->n_files && c->files[i][0])
+		return c->files[i];
+	return c->file;
+}
+
+const char *conf_where(const struct conf *c, const char *key, char *buf, size_t len)
+{
+	const struct conf_origin *o = conf_origin_find(c, key);
+
+	if (!len)
+		return buf;
+	if (o && o->kind == CONF_ORIGIN_FILE)
+		snprintf(buf, len, "%s:%u", conf_file_name(c, o->file), o->line);
+	else if (o && o->kind == CONF_ORIGIN_DERIVED)
+		snprintf(buf, len, "derived from %s", o->source ? o->source : "?");
+	else
+		snprintf(buf, len, "default");
+	return buf;
+}
+
+void conf_locate(const struct conf *c, const char *key, const char *fallback, const char **ret_file,
+		 uint32_t *ret_line)
+{
+	const struct conf_origin *o = conf_origin_find(c, key);
+
+	if ((!o || o->kind != CONF_ORIGIN_FILE) && fallback)
+		o = conf_origin_find(c, fallback);
+	if (o && o->kind == CONF_ORIGIN_FILE) {
+		*ret_file = conf_file_name(c, o->file);
+		*ret_line = o->line ? o->line : 1;
+		return;
+	}
+	*ret_file = conf_file_name(c, 0);
+	*ret_line = fallback ? conf_line_of(c, fallback) : 1;
+}
+
+/* Optimal string alignment distance, capped: words are keys and DBC names (< 128 bytes). */
+static unsigned int conf_distance(const char *a, const char *b)
+{
+	enum { W = 128 };
+	unsigned int d[3][W + 1];
+	size_t la = strlen(a), lb = strlen(b);
+
+	if (la > W || lb > W)
+		return 1000;
+	for (size_t j = 0; j <= lb; j++)
+		d[0][j] = (unsigned int)j;
+	for (size_t i = 1; i <= la; i++) {
+		unsigned int *cur = d[i % 3], *prev = d[(i - 1) % 3], *prev2 = d[(i + 1) % 3];
+
+		cur[0] = (unsigned int)i;
+		for (size_t j = 1; j <= lb; j++) {
+			unsigned int cost = a[i - 1] == b[j - 1] ? 0u : 1u;
+			unsigned int v = prev[j] + 1;
+
+			if (cur[j - 1] + 1 < v)
+				v = cur[j - 1] + 1;
+			if (prev[j - 1] + cost < v)
+				v = prev[j - 1] + cost;
+			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+			    prev2[j - 2] + 1 < v)
+				v = prev2[j - 2] + 1;
+			cur[j] = v;
+		}
+	}
+	return d[la % 3][lb];
+}
+
+const char *conf_nearest(const char *word, const char *const *cands, size_t n)
+{
+	size_t len = strlen(word);
+	unsigned int best = 1000, limit = len / 3 > 2 ? (unsigned int)(len / 3) : 2u;
+	const char *pick = NULL;
+
+	for (size_t i = 0; i < n; i++) {
+		unsigned int d;
+
+		if (!cands[i] || strcmp(cands[i], word) == 0)
+			continue;
+		d = conf_distance(word, cands[i]);
+		if (d < best) {
+			best = d;
+			pick = cands[i];
+		}
+	}
+	return best <= limit ? pick : NULL;
 }

@@ -22,11 +22,32 @@
 #define CONF_MAX_E2E	  12
 #define CONF_MODE_REF_MAX 32
 #define CONF_GROUP_COUNT  13
+#define CONF_MAX_FILES	  16   /* the main file and its drop-ins */
+#define CONF_FILE_MAX	  512  /* one file name, as given or found in a drop-in folder */
+#define CONF_KEY_MAX	  64   /* "advisory.diagnostics.wallow_ls_share_pct" */
+#define CONF_MAX_ORIGINS  1024 /* settings given in files plus derived values */
 
 /* A "MESSAGE.SIGNAL" (or, in an e2e entry, a message or signal) name and where it was set. */
 struct conf_binding {
 	char name[CONF_NAME_MAX]; /* "" = not bound */
 	uint32_t line;		  /* line of the setting, 0 when it came from a default */
+};
+
+/*
+ * Where one effective value came from. Keys are full paths as the file spells them
+ * ("vehicle.front.travel_mm", "modes[1].front.comp_ls"). A key with no origin has its default.
+ */
+enum conf_origin_kind {
+	CONF_ORIGIN_FILE = 1,	 /* set in files[file] at line */
+	CONF_ORIGIN_DERIVED = 2, /* computed from the key `source` (and others it names) */
+};
+
+struct conf_origin {
+	char key[CONF_KEY_MAX];
+	uint8_t kind;	    /* enum conf_origin_kind */
+	uint8_t file;	    /* CONF_ORIGIN_FILE: index into conf.files */
+	uint32_t line;	    /* CONF_ORIGIN_FILE: line in that file */
+	const char *source; /* CONF_ORIGIN_DERIVED: a static string, the key it follows */
 };
 
 /* Input bindings: one per core role (index enum ctl_sig), plus the service request. */
@@ -125,6 +146,7 @@ struct conf {
 	char file[CONF_PATH_MAX];     /* the file that was read */
 	char dbc_path[CONF_PATH_MAX]; /* resolved: relative paths are from the file's directory */
 	uint32_t dbc_line;
+	bool dbc_relative;	       /* the file gave a relative path, resolved from its folder */
 	char state_dir[CONF_PATH_MAX]; /* $STATE_DIRECTORY overrides it when set */
 	uint32_t state_save_period_s;  /* 0 = only on exit */
 	char interface[CONF_IFNAME_MAX];
@@ -145,10 +167,18 @@ struct conf {
 	char default_mode[CONF_MODE_REF_MAX];	/* mode name or "auto" */
 	char auto_base_mode[CONF_MODE_REF_MAX]; /* mode name */
 
-	struct ctl_params ctl;		       /* ctl_params_default() overridden by the file */
-	struct adv_params adv;		       /* the advisory group (conf_adv.h), checked */
-	bool adv_given;			       /* the file has one (else defaults fitted) */
+	struct ctl_params ctl; /* ctl_params_default() overridden by the file */
+	struct adv_params adv; /* the advisory group (conf_adv.h), checked */
+	bool adv_given;	       /* the file has one (else defaults fitted) */
+	double front_load_pct; /* vehicle.front_load_pct: share of mass_kg on the front wheel */
 	uint32_t group_line[CONF_GROUP_COUNT]; /* line of each group of conf_group_path() */
+
+	/* The files read, in merge order: files[0] is the main file (or the folder's first). */
+	char files[CONF_MAX_FILES][CONF_FILE_MAX];
+	unsigned int n_files;
+	struct conf_origin origin[CONF_MAX_ORIGINS];
+	unsigned int n_origins;
+	bool origins_full; /* more settings than CONF_MAX_ORIGINS: the loader reports it */
 };
 
 /* The top-level groups, for the line of a message that concerns a whole group. */
@@ -183,6 +213,69 @@ struct conf_errors {
 /* printf-style append of one error line. */
 void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
 	__attribute__((format(printf, 2, 3)));
+
+/*
+ * Origins. conf_origin_set() records that `key` was set in files[file] at `line` (a later
+ * call for the same key replaces the record: a drop-in overrides); conf_origin_derive() that
+ * it was computed from `source` (a string that must outlive c). Both return 0, or -ENOSPC when
+ * CONF_MAX_ORIGINS records exist (origins_full is set). conf_origin_find() returns the record
+ * or NULL (the default). conf_given() is true when the key was set in a file.
+ */
+int conf_origin_set(struct conf *c, const char *key, unsigned int file, uint32_t line);
+int conf_origin_derive(struct conf *c, const char *key, const char *source);
+const struct conf_origin *conf_origin_find(const struct conf *c, const char *key);
+bool conf_given(const struct conf *c, const char *key);
+
+/*
+ * Where `key` came from, for messages and the effective view: "file:line" for a setting of a
+ * file, "derived from SOURCE" for a derived value, "default" otherwise. Writes at most len
+ * bytes (always terminated) into buf and returns buf.
+ */
+const char *conf_where(const struct conf *c, const char *key, char *buf, size_t len);
+
+/*
+ * The file and line to report a problem of `key` at: its own setting when it has one, else
+ * the setting of `fallback` (a group such as "vehicle"), else files[0] line 1. *ret_file points
+ * into c.
+ */
+void conf_locate(const struct conf *c, const char *key, const char *fallback, const char **ret_file,
+		 uint32_t *ret_line);
+
+/*
+ * The candidate nearest to `word` by edit distance (insertions, deletions, substitutions and
+ * swaps of neighbours), or NULL when none is within max(2, strlen(word) / 3) edits: the "did
+ * you mean" of unknown keys and names. cands[0..n-1] are compared; case matters.
+ */
+const char *conf_nearest(const char *word, const char *const *cands, size_t n);
+
+/*
+ * The derived values (docs/configuration.md, "Derived values"), computed from the stated keys
+ * wherever the file did not set the derived key itself (conf_given()); each computed one gets
+ * a CONF_ORIGIN_DERIVED origin. The shell calls it once the file is walked, before the DBC is
+ * bound, so the DBC range checks see the derived stroke and damper ranges:
+ * - inputs.stroke_front/rear.min/max: 0 .. the stroke the axle's travel allows at the sensor
+ *   (vehicle.X.travel_mm for stroke_kind "wheel", travel_mm / leverage_ratio for "shock");
+ * - inputs.damper_front/rear.min/max: vehicle.X.damper.act_min .. act_max;
+ * - anti_dive.full_n: the load transfer of a 1 g stop, mass_kg x g x cg_height_m / wheelbase_m;
+ * - vehicle.X.sprung_mass_kg: the axle's static load (vehicle.front_load_pct of mass_kg) less
+ *   vehicle.X.unsprung_mass_kg;
+ * - vehicle.X.wheel_rate_n_per_mm: the advisory spring's rate at the wheel (a linear or
+ *   dual-rate spring's first rate / leverage_ratio^2), when the file has an advisory group.
+ */
+void conf_derive(struct conf *c);
+
+/*
+ * The configuration's cross-field checks, in the file's terms: every message names the keys
+ * involved at their own file:line, in the file's units, with the limit computed. Covers
+ * overrides that contradict the key they derive from (a stroke or damper input range outside
+ * the travel or the damper's range, a wheel rate that is not the advisory spring's, sprung
+ * and unsprung masses that do not add up to mass_kg) and the cross-field limits of the control
+ * core (damper range, fault-tolerant and reaction time, filter cut-offs against the stroke
+ * sample rate, mode and safe settings inside the damper's range, hysteresis pairs). Every
+ * problem found is appended to errs. Returns 0 or -EINVAL. Runs in conf_finish() before the
+ * core's own check, which stays as the last line of defence.
+ */
+int conf_check(const struct conf *c, struct conf_errors *errs);
 
 /*
  * The last step of loading, once the DBC is bound: every input role whose file did not set

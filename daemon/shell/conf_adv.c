@@ -200,12 +200,12 @@ static int numbers(const struct conf_ctx *c, config_setting_t *group, const char
 	n = config_setting_length(s);
 	if (t != CONFIG_TYPE_ARRAY && t != CONFIG_TYPE_LIST) {
 		conf_errors_add(c->errs, "%s:%u: '%s%s' must be an array of numbers [ ... ]",
-				c->file, line_of(s), shown, path);
+				conf_src(c, s), line_of(s), shown, path);
 		return -EINVAL;
 	}
 	if (n < (int)n_min || n > (int)n_max) {
 		conf_errors_add(c->errs, "%s:%u: '%s%s' must have %u..%u entries, found %d",
-				c->file, line_of(s), shown, path, n_min, n_max, n);
+				conf_src(c, s), line_of(s), shown, path, n_min, n_max, n);
 		return -EINVAL;
 	}
 	for (int i = 0; i < n; i++) {
@@ -215,8 +215,8 @@ static int numbers(const struct conf_ctx *c, config_setting_t *group, const char
 		char a[32], b[32], f[32];
 
 		if (et != CONFIG_TYPE_INT && et != CONFIG_TYPE_INT64 && et != CONFIG_TYPE_FLOAT) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s[%d]' must be a number", c->file,
-					line_of(s), shown, path, i);
+			conf_errors_add(c->errs, "%s:%u: '%s%s[%d]' must be a number",
+					conf_src(c, s), line_of(s), shown, path, i);
 			return -EINVAL;
 		}
 		v = et == CONFIG_TYPE_FLOAT ? config_setting_get_float(e)
@@ -226,7 +226,7 @@ static int numbers(const struct conf_ctx *c, config_setting_t *group, const char
 			conf_fmt_num(b, sizeof(b), hi);
 			conf_fmt_num(f, sizeof(f), v);
 			conf_errors_add(c->errs, "%s:%u: '%s%s[%d]' must be in %s..%s, found %s",
-					c->file, line_of(s), shown, path, i, a, b, f);
+					conf_src(c, s), line_of(s), shown, path, i, a, b, f);
 			return -EINVAL;
 		}
 		out[i] = v * scale;
@@ -240,10 +240,11 @@ static void same_length(const struct conf_ctx *c, config_setting_t *group, const
 {
 	if (na > 0 && nb > 0 && na != nb)
 		conf_errors_add(c->errs, "%s:%u: '%s%s' has %d entries, '%s%s' %d: they must agree",
-				c->file, line_of(config_setting_lookup(group, b)), shown, a, na,
-				shown, b, nb);
+				conf_src(c, config_setting_lookup(group, b)),
+				line_of(config_setting_lookup(group, b)), shown, a, na, shown, b,
+				nb);
 	else if ((na > 0) != (nb > 0))
-		conf_errors_add(c->errs, "%s:%u: '%s%s' and '%s%s' go together", c->file,
+		conf_errors_add(c->errs, "%s:%u: '%s%s' and '%s%s' go together", conf_src(c, group),
 				line_of(group), shown, a, shown, b);
 }
 
@@ -260,14 +261,14 @@ static void preload_turns(const struct conf_ctx *c, config_setting_t *sp, const 
 		conf_errors_add(c->errs,
 				"%s:%u: '%spreload_max_turns' and '%spreload_max_mm' both given: "
 				"set one",
-				c->file, line_of(t), shown, shown);
+				conf_src(c, t), line_of(t), shown, shown);
 		return;
 	}
 	if (config_setting_type(t) != CONFIG_TYPE_INT &&
 	    config_setting_type(t) != CONFIG_TYPE_INT64 &&
 	    config_setting_type(t) != CONFIG_TYPE_FLOAT) {
-		conf_errors_add(c->errs, "%s:%u: '%spreload_max_turns' must be a number", c->file,
-				line_of(t), shown);
+		conf_errors_add(c->errs, "%s:%u: '%spreload_max_turns' must be a number",
+				conf_src(c, t), line_of(t), shown);
 		return;
 	}
 	turns = config_setting_type(t) == CONFIG_TYPE_FLOAT ? config_setting_get_float(t)
@@ -277,12 +278,12 @@ static void preload_turns(const struct conf_ctx *c, config_setting_t *sp, const 
 
 		conf_fmt_num(f, sizeof(f), turns);
 		conf_errors_add(c->errs, "%s:%u: '%spreload_max_turns' must be in 0..100, found %s",
-				c->file, line_of(t), shown, f);
+				conf_src(c, t), line_of(t), shown, f);
 		return;
 	}
 	if (!(s->adj.per_turn_m > 0.0)) {
 		conf_errors_add(c->errs, "%s:%u: '%spreload_max_turns' needs '%smm_per_turn' > 0",
-				c->file, line_of(t), shown, shown);
+				conf_src(c, t), line_of(t), shown, shown);
 		return;
 	}
 	s->adj.max = s->adj.min + turns * s->adj.per_turn_m;
@@ -298,7 +299,7 @@ static void load_spring(const struct conf_ctx *c, config_setting_t *sp, const ch
 	int nd, nf;
 
 	if (config_setting_type(sp) != CONFIG_TYPE_GROUP) {
-		conf_errors_add(c->errs, "%s:%u: '%s' must be a group { ... }", c->file,
+		conf_errors_add(c->errs, "%s:%u: '%s' must be a group { ... }", conf_src(c, sp),
 				line_of(sp), shown);
 		return;
 	}
@@ -309,8 +310,8 @@ static void load_spring(const struct conf_ctx *c, config_setting_t *sp, const ch
 		conf_errors_add(c->errs,
 				"%s:%u: '%stype' must be one of \"linear\", \"dual_rate\", "
 				"\"progressive\", \"air\", \"hydro_pneumatic\"%s%s%s",
-				c->file, line_of(type ? type : sp), shown, name ? ", found \"" : "",
-				name ? name : "", name ? "\"" : "");
+				conf_src(c, type ? type : sp), line_of(type ? type : sp), shown,
+				name ? ", found \"" : "", name ? name : "", name ? "\"" : "");
 		return;
 	}
 	/* A new spring starts from nothing but the defaults that make sense for every one. */
@@ -330,7 +331,7 @@ static void load_spring(const struct conf_ctx *c, config_setting_t *sp, const ch
 			conf_errors_add(c->errs,
 					"%s:%u: '%s' of type \"progressive\" needs 'table_mm' and "
 					"'table_n'",
-					c->file, line_of(sp), shown);
+					conf_src(c, sp), line_of(sp), shown);
 		else if (nd > 0 && nf > 0 && nd == nf) {
 			s->model.table.n = (uint32_t)nd;
 			memcpy(s->model.table.defl_m, defl, sizeof(defl[0]) * (size_t)nd);
@@ -353,7 +354,7 @@ static void load_leverage(const struct conf_ctx *c, config_setting_t *g, const c
 		conf_errors_add(c->errs,
 				"%s:%u: '%s' must be a group { travel_mm = [...]; ratio = "
 				"[...]; }",
-				c->file, line_of(g), shown);
+				conf_src(c, g), line_of(g), shown);
 		return;
 	}
 	conf_walk(c, g, shown, lr_schema, N_OF(lr_schema), lr);
@@ -365,7 +366,7 @@ static void load_leverage(const struct conf_ctx *c, config_setting_t *g, const c
 		same_length(c, g, shown, "travel_mm", nx, "ratio", nr);
 		if (nx == 0 && nr == 0)
 			conf_errors_add(c->errs, "%s:%u: '%s' needs 'travel_mm' and 'ratio'",
-					c->file, line_of(g), shown);
+					conf_src(c, g), line_of(g), shown);
 		return;
 	}
 	lr->kind = SPRING_LR_TABLE;
@@ -395,8 +396,8 @@ static void load_axle(const struct conf_ctx *c, config_setting_t *g, unsigned in
 
 	snprintf(shown, sizeof(shown), "advisory.%s.", axle_names[i]);
 	if (config_setting_type(g) != CONFIG_TYPE_GROUP) {
-		conf_errors_add(c->errs, "%s:%u: 'advisory.%s' must be a group { ... }", c->file,
-				line_of(g), axle_names[i]);
+		conf_errors_add(c->errs, "%s:%u: 'advisory.%s' must be a group { ... }",
+				conf_src(c, g), line_of(g), axle_names[i]);
 		return;
 	}
 	conf_walk(c, g, shown, axle_schema, N_OF(axle_schema), s);
@@ -410,8 +411,8 @@ static void load_axle(const struct conf_ctx *c, config_setting_t *g, unsigned in
 			c->errs,
 			"%s:%u: '%stravel_mm' is %s mm but 'vehicle.%s.travel_mm' is %s mm: "
 			"they must agree",
-			c->file, line_of(config_setting_lookup(g, "travel_mm")), shown, a,
-			axle_names[i], b);
+			conf_src(c, config_setting_lookup(g, "travel_mm")),
+			line_of(config_setting_lookup(g, "travel_mm")), shown, a, axle_names[i], b);
 	}
 	x = config_setting_lookup(g, "spring");
 	snprintf(sub, sizeof(sub), "%sspring.", shown);
@@ -439,7 +440,7 @@ static void load_style(const struct conf_ctx *c, config_setting_t *g, struct adv
 		conf_errors_add(c->errs,
 				"%s:%u: 'advisory.style' must be one of \"street\", \"race\", "
 				"\"heavy\"%s%s%s",
-				c->file, line_of(s), v ? ", found \"" : "", v ? v : "",
+				conf_src(c, s), line_of(s), v ? ", found \"" : "", v ? v : "",
 				v ? "\"" : "");
 }
 
@@ -457,8 +458,8 @@ bool conf_adv_load(const struct conf_ctx *c, config_setting_t *root, const struc
 	p.diag.h_cg_m = ctl->ad_cg_height_m;
 	p.diag.wheelbase_m = ctl->ad_wheelbase_m;
 	if (g && config_setting_type(g) != CONFIG_TYPE_GROUP) {
-		conf_errors_add(c->errs, "%s:%u: 'advisory' must be a group { ... }", c->file,
-				line_of(g));
+		conf_errors_add(c->errs, "%s:%u: 'advisory' must be a group { ... }",
+				conf_src(c, g), line_of(g));
 		return true;
 	}
 	if (g) {
@@ -474,7 +475,8 @@ bool conf_adv_load(const struct conf_ctx *c, config_setting_t *root, const struc
 	if (c->errs->count != errs_before)
 		return g != NULL;
 	if (adv_params_check(&p, msg, sizeof(msg)) < 0)
-		conf_errors_add(c->errs, "%s:%u: advisory: %s", c->file,
+		conf_errors_add(c->errs, "%s:%u: advisory: %s",
+				conf_src(c, g ? g : config_setting_lookup(root, "vehicle")),
 				line_of(g ? g : config_setting_lookup(root, "vehicle")), msg);
 	else
 		*ret = p;

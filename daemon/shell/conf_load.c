@@ -16,6 +16,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <sys/stat.h>
 
 #include "core/e2e.h"
 #include "shell/cansock.h"
@@ -24,6 +26,9 @@
 #include "shell/conf_schema.h"
 #include "shell/file.h"
 #include "map/map.h"
+
+/* The DBC file's size limit (the shipped one is 30 kB); also a configuration file's. */
+#define CONF_DBC_MAX_BYTES (16u * 1024u * 1024u)
 
 static const char *const brake_kinds[] = { "absent", "switch", "pressure", NULL };
 static const char *const stroke_kinds[] = { "wheel", "shock", NULL };
@@ -130,6 +135,7 @@ static const struct conf_key conf_schema[] = {
 	KDBL(struct conf, "vehicle.mass_kg", 1, 1000, ctl.ad_mass_kg),
 	KDBL(struct conf, "vehicle.cg_height_m", 0.05, 3, ctl.ad_cg_height_m),
 	KDBL(struct conf, "vehicle.wheelbase_m", 0.2, 5, ctl.ad_wheelbase_m),
+	KDBL(struct conf, "vehicle.front_load_pct", 1, 99, front_load_pct),
 	AXLE_KEYS("vehicle.front", 0), AXLE_KEYS("vehicle.rear", 1),
 	KDBL(struct conf, "vehicle.front.tyre_rate_n_per_mm", 0, 1e5, ctl.tyre_rate_n_per_mm[0]),
 	KDBL(struct conf, "vehicle.rear.tyre_rate_n_per_mm", 0, 1e5, ctl.tyre_rate_n_per_mm[1]),
@@ -255,7 +261,7 @@ static void conf_load_modes(const struct conf_ctx *c, config_setting_t *root, st
 			if (isnan(st->comp_ls) || isnan(st->rebound))
 				conf_errors_add(c->errs,
 						"%s:%u: 'modes[%u].%s' needs comp_ls and rebound",
-						c->file,
+						conf_src(c, config_setting_get_elem(list, i)),
 						config_setting_source_line(
 							config_setting_get_elem(list, i)),
 						i, a ? "rear" : "front");
@@ -320,7 +326,7 @@ static void conf_resolve_mode(const struct conf_ctx *c, config_setting_t *root, 
 			return;
 		}
 	}
-	conf_errors_add(c->errs, "%s:%u: '%s' names no entry of 'modes'%s: \"%s\"", c->file,
+	conf_errors_add(c->errs, "%s:%u: '%s' names no entry of 'modes'%s: \"%s\"", conf_src(c, s),
 			s ? config_setting_source_line(s) : 0u, path,
 			auto_ok ? " nor \"auto\"" : "", name);
 }
@@ -329,13 +335,13 @@ static void conf_resolve_mode(const struct conf_ctx *c, config_setting_t *root, 
 static void conf_defaults(struct conf *c)
 {
 	memset(c, 0, sizeof(*c));
-	snprintf(c->interface, sizeof(c->interface), "vcan0");
 	snprintf(c->node, sizeof(c->node), "SUSPD");
 	snprintf(c->state_dir, sizeof(c->state_dir), "/var/lib/suspd");
 	c->state_save_period_s = 60;
 	c->can_restart_delay_us = 100000;
 	c->can_reopen_us = 500000;
 	c->rx_budget = 64;
+	c->front_load_pct = 45.0;
 	ctl_params_default(&c->ctl);
 	for (int i = 0; i < CTL_SIG_COUNT; i++)
 		c->ctl.sig[i].present = false;
@@ -346,20 +352,26 @@ static void conf_defaults(struct conf *c)
 	snprintf(c->auto_base_mode, sizeof(c->auto_base_mode), "%s", c->ctl.modes[0].name);
 }
 
-/* dbc = "..." is relative to the configuration file's directory unless absolute. */
-static void conf_resolve_dbc(const struct conf_ctx *c, struct conf *out, const char *file)
+/* dbc = "..." is relative to the folder of the file that set it unless absolute. */
+static void conf_resolve_dbc(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
 {
-	char raw[CONF_PATH_MAX];
+	config_setting_t *s = config_setting_lookup(root, "dbc");
+	const char *file = conf_src(c, s);
 	const char *slash = strrchr(file, '/');
+	char raw[CONF_PATH_MAX];
 	int w;
 
-	if (!out->dbc_path[0] || out->dbc_path[0] == '/' || !slash)
+	if (!out->dbc_path[0] || out->dbc_path[0] == '/')
 		return;
+	out->dbc_relative = true;
 	snprintf(raw, sizeof(raw), "%s", out->dbc_path);
-	w = snprintf(out->dbc_path, sizeof(out->dbc_path), "%.*s/%s", (int)(slash - file), file,
-		     raw);
+	if (slash)
+		w = snprintf(out->dbc_path, sizeof(out->dbc_path), "%.*s/%s", (int)(slash - file),
+			     file, raw);
+	else
+		w = snprintf(out->dbc_path, sizeof(out->dbc_path), "./%s", raw);
 	if (w < 0 || (size_t)w >= sizeof(out->dbc_path))
-		conf_errors_add(c->errs, "%s:%u: 'dbc' path too long", c->file, out->dbc_line);
+		conf_errors_add(c->errs, "%s:%u: 'dbc' path too long", file, out->dbc_line);
 }
 
 static void conf_resolve(const struct conf_ctx *c, config_setting_t *root, struct conf *out)
@@ -369,7 +381,7 @@ static void conf_resolve(const struct conf_ctx *c, config_setting_t *root, struc
 
 	s = config_setting_lookup(root, "dbc");
 	out->dbc_line = s ? config_setting_source_line(s) : 0;
-	conf_resolve_dbc(c, out, c->file);
+	conf_resolve_dbc(c, root, out);
 	for (int i = 0; i < CTL_SIG_COUNT; i++) {
 		char path[64];
 
@@ -389,10 +401,11 @@ static void conf_resolve(const struct conf_ctx *c, config_setting_t *root, struc
 			  &out->ctl.default_mode);
 	conf_resolve_mode(c, root, "mode.auto_base", out->auto_base_mode, &out->ctl, false,
 			  &out->ctl.auto_base_mode);
-	if (!cansock_ifname_valid(out->interface)) {
+	if (out->interface[0] && !cansock_ifname_valid(out->interface)) {
 		s = config_setting_lookup(root, "interface");
 		conf_errors_add(c->errs, "%s:%u: 'interface' is not a valid interface name: \"%s\"",
-				c->file, s ? config_setting_source_line(s) : 0u, out->interface);
+				conf_src(c, s), s ? config_setting_source_line(s) : 0u,
+				out->interface);
 	}
 	/* systemd's StateDirectory= sets a colon-separated list; the first entry is ours. */
 	env = getenv("STATE_DIRECTORY");
@@ -404,52 +417,362 @@ static void conf_resolve(const struct conf_ctx *c, config_setting_t *root, struc
 	}
 }
 
-int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
+/* ---- reading and merging the files ------------------------------------------------------ */
+
+static int conf_name_cmp(const void *a, const void *b)
 {
-	static struct conf out; /* large: kept off the stack; loading is single-threaded */
-	struct conf_ctx c = { .file = file, .errs = errs };
-	config_t cfg;
-	FILE *f;
+	return strcmp((const char *)a, (const char *)b);
+}
+
+/* Appends the *.conf files of folder dir (lexical order) to out->files. A missing folder is
+ * fine when optional. */
+static int conf_scan_dir(const char *dir, bool optional, struct conf *out, struct conf_errors *errs)
+{
+	unsigned int first = out->n_files;
+	struct dirent *de;
+	DIR *d = opendir(dir);
 	int r = 0;
 
-	conf_defaults(&out);
-	if (strlen(file) >= sizeof(out.file)) {
-		conf_errors_add(errs, "%s: path too long", file);
+	if (!d) {
+		r = -errno;
+		if (optional && (r == -ENOENT || r == -ENOTDIR))
+			return 0;
+		conf_errors_add(errs, "%s: cannot open the folder: %s", dir, strerror(-r));
+		return r;
+	}
+	while ((de = readdir(d))) {
+		size_t n = strlen(de->d_name);
+		struct stat st;
+		int w;
+
+		if (de->d_name[0] == '.' || n < 6 || strcmp(de->d_name + n - 5, ".conf") != 0)
+			continue;
+		if (out->n_files >= CONF_MAX_FILES) {
+			conf_errors_add(errs, "%s: more than %d configuration files", dir,
+					CONF_MAX_FILES);
+			r = -E2BIG;
+			break;
+		}
+		w = snprintf(out->files[out->n_files], CONF_FILE_MAX, "%s/%s", dir, de->d_name);
+		if (w < 0 || w >= CONF_FILE_MAX) {
+			conf_errors_add(errs, "%s/%s: path too long", dir, de->d_name);
+			r = -ENAMETOOLONG;
+			break;
+		}
+		if (stat(out->files[out->n_files], &st) == 0 && !S_ISREG(st.st_mode))
+			continue;
+		out->n_files++;
+	}
+	closedir(d);
+	qsort(out->files[first], out->n_files - first, CONF_FILE_MAX, conf_name_cmp);
+	return r;
+}
+
+/* The files of `path`: a folder's *.conf, or the file and then the *.conf of "path.d/". */
+static int conf_find_files(const char *path, struct conf *out, struct conf_errors *errs)
+{
+	char dropins[CONF_FILE_MAX + 4];
+	struct stat st;
+	int r;
+
+	out->n_files = 0;
+	if (strlen(path) >= CONF_FILE_MAX - 8) {
+		conf_errors_add(errs, "%s: path too long", path);
 		return -ENAMETOOLONG;
 	}
+	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+		r = conf_scan_dir(path, false, out, errs);
+		if (r == 0 && out->n_files == 0) {
+			conf_errors_add(errs, "%s: the folder has no *.conf file", path);
+			r = -ENOENT;
+		}
+		return r;
+	}
+	snprintf(out->files[out->n_files++], CONF_FILE_MAX, "%s", path);
+	snprintf(dropins, sizeof(dropins), "%s.d", path);
+	return conf_scan_dir(dropins, true, out, errs);
+}
+
+/*
+ * libconfig reports a missing '}' at the end of the file. This finds where the group that is
+ * never closed was opened (and a closer that closes nothing), skipping strings and comments.
+ */
+static void conf_brace_hint(const char *file, const char *text, size_t len,
+			    struct conf_errors *errs)
+{
+	struct {
+		char ch;
+		unsigned int line;
+		char name[CONF_KEY_MAX];
+	} stack[64];
+	unsigned int depth = 0, line = 1;
+	char word[CONF_KEY_MAX] = "";
+	size_t wl = 0;
+
+	for (size_t i = 0; i < len; i++) {
+		char ch = text[i];
+
+		if (ch == '\n') {
+			line++;
+		} else if (ch == '#' || (ch == '/' && i + 1 < len && text[i + 1] == '/')) {
+			while (i + 1 < len && text[i + 1] != '\n')
+				i++;
+		} else if (ch == '/' && i + 1 < len && text[i + 1] == '*') {
+			for (i += 2; i + 1 < len && !(text[i] == '*' && text[i + 1] == '/'); i++)
+				line += text[i] == '\n';
+			i++;
+		} else if (ch == '"') {
+			for (i++; i < len && text[i] != '"'; i++) {
+				line += text[i] == '\n';
+				i += text[i] == '\\';
+			}
+		} else if (ch == '{' || ch == '(' || ch == '[') {
+			if (depth < N_OF(stack)) {
+				stack[depth].ch = ch;
+				stack[depth].line = line;
+				snprintf(stack[depth].name, sizeof(stack[depth].name), "%s", word);
+			}
+			depth++;
+			wl = 0;
+			word[0] = '\0';
+		} else if (ch == '}' || ch == ')' || ch == ']') {
+			char want = ch == '}' ? '{' : ch == ')' ? '(' : '[';
+
+			if (depth == 0) {
+				conf_errors_add(errs,
+						"%s:%u: '%c' closes nothing: a group was closed "
+						"twice or never opened",
+						file, line, ch);
+				return;
+			}
+			depth--;
+			if (depth < N_OF(stack) && stack[depth].ch != want) {
+				conf_errors_add(errs,
+						"%s:%u: '%c' closes the '%c' opened at line %u",
+						file, line, ch, stack[depth].ch, stack[depth].line);
+				return;
+			}
+		} else if ((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || ch == '_' ||
+			   (wl && ch >= '0' && ch <= '9')) {
+			if (wl + 1 < sizeof(word))
+				word[wl++] = ch;
+			word[wl] = '\0';
+		} else if (ch != ' ' && ch != '\t' && ch != '=' && ch != ':' && ch != '\r') {
+			wl = 0;
+			word[0] = '\0';
+		} else if (ch == ' ' || ch == '\t') {
+			/* "name = {": keep the name across the blanks and the '=' */
+		}
+	}
+	if (depth > 0 && depth <= N_OF(stack)) {
+		unsigned int d = 0;
+
+		/* The outermost group still open is the one whose closer is missing. */
+		conf_errors_add(errs,
+				"%s:%u: '%s%s%c' opened here is never closed (a '%c' is missing)",
+				file, stack[d].line, stack[d].name, stack[d].name[0] ? " = " : "",
+				stack[d].ch,
+				stack[d].ch == '{'   ? '}'
+				: stack[d].ch == '(' ? ')'
+						     : ']');
+	}
+}
+
+/* Reads one file into cfg (initialised here; destroy it also on failure). */
+static int conf_read_one(const char *file, config_t *cfg, struct conf_errors *errs)
+{
+	char dir[CONF_FILE_MAX];
+	const char *slash = strrchr(file, '/');
+	char *text = NULL;
+	size_t len = 0;
+	FILE *f;
+	int r;
+
+	config_init(cfg);
+	snprintf(dir, sizeof(dir), "%.*s", slash ? (int)(slash - file) : 1, slash ? file : ".");
+	config_set_include_dir(cfg, dir);
 	f = fopen(file, "r");
 	if (!f) {
 		r = -errno;
 		conf_errors_add(errs, "%s: cannot open: %s", file, strerror(-r));
 		return r;
 	}
-	config_init(&cfg);
-	if (config_read(&cfg, f) != CONFIG_TRUE) {
-		conf_errors_add(errs, "%s:%d: %s", file, config_error_line(&cfg),
-				config_error_text(&cfg));
-		r = -EINVAL;
-		goto out_cfg;
+	if (config_read(cfg, f) == CONFIG_TRUE) {
+		fclose(f);
+		return 0;
 	}
-	snprintf(out.file, sizeof(out.file), "%s", file);
-	conf_walk(&c, config_root_setting(&cfg), "", conf_schema, N_OF(conf_schema), &out);
-	conf_load_modes(&c, config_root_setting(&cfg), &out);
-	conf_load_points(&c, config_root_setting(&cfg), &out);
-	conf_load_e2e(&c, config_root_setting(&cfg), &out);
-	out.adv_given = conf_adv_load(&c, config_root_setting(&cfg), &out.ctl, &out.adv);
-	if (errs->count == 0)
-		conf_resolve(&c, config_root_setting(&cfg), &out);
-	if (errs->count)
-		r = -EINVAL;
-	else
-		*ret = out;
-out_cfg:
-	config_destroy(&cfg);
 	fclose(f);
+	conf_errors_add(errs, "%s:%d: %s", file, config_error_line(cfg), config_error_text(cfg));
+	if (file_read_all(file, CONF_DBC_MAX_BYTES, &text, &len) == 0) {
+		conf_brace_hint(file, text, len, errs);
+		free(text);
+	}
+	return -EINVAL;
+}
+
+static void conf_copy(config_setting_t *parent, const config_setting_t *src, const char *file);
+
+/* The value of scalar src into dst (of the same type). */
+static void conf_set_scalar(config_setting_t *dst, const config_setting_t *src)
+{
+	switch (config_setting_type(src)) {
+	case CONFIG_TYPE_INT:
+		config_setting_set_int(dst, config_setting_get_int(src));
+		break;
+	case CONFIG_TYPE_INT64:
+		config_setting_set_int64(dst, config_setting_get_int64(src));
+		break;
+	case CONFIG_TYPE_FLOAT:
+		config_setting_set_float(dst, config_setting_get_float(src));
+		break;
+	case CONFIG_TYPE_BOOL:
+		config_setting_set_bool(dst, config_setting_get_bool(src));
+		break;
+	case CONFIG_TYPE_STRING:
+		config_setting_set_string(dst, config_setting_get_string(src));
+		break;
+	default:
+		break;
+	}
+	config_setting_set_format(dst, config_setting_get_format(src));
+}
+
+static void conf_copy_children(config_setting_t *dst, const config_setting_t *src, const char *file)
+{
+	int n = config_setting_length(src);
+
+	for (int i = 0; i < n; i++)
+		conf_copy(dst, config_setting_get_elem(src, (unsigned int)i), file);
+}
+
+/* A deep copy of src as a new child of parent (a member of a group, an element otherwise). */
+static void conf_copy(config_setting_t *parent, const config_setting_t *src, const char *file)
+{
+	const char *name = config_setting_is_group(parent) ? config_setting_name(src) : NULL;
+	config_setting_t *dst = config_setting_add(parent, name, config_setting_type(src));
+
+	if (!dst)
+		return;
+	dst->line = config_setting_source_line(src);
+	dst->file = file;
+	if (config_setting_is_aggregate(src))
+		conf_copy_children(dst, src, file);
+	else
+		conf_set_scalar(dst, src);
+}
+
+/*
+ * Merges group src (of `file`) into dst key by key, as systemd drop-ins do: a group merges into
+ * the group of the same name; any other setting (a value, an array, a list) replaces the one
+ * of the same name in place, whole.
+ */
+static void conf_merge(config_setting_t *dst, const config_setting_t *src, const char *file)
+{
+	int n = config_setting_length(src);
+
+	for (int i = 0; i < n; i++) {
+		const config_setting_t *s = config_setting_get_elem(src, (unsigned int)i);
+		config_setting_t *d = config_setting_get_member(dst, config_setting_name(s));
+
+		if (d && config_setting_is_group(d) && config_setting_is_group(s)) {
+			d->line = config_setting_source_line(s);
+			d->file = file;
+			conf_merge(d, s, file);
+			continue;
+		}
+		if (d && config_setting_type(d) == config_setting_type(s)) {
+			d->line = config_setting_source_line(s);
+			d->file = file;
+			if (!config_setting_is_aggregate(s)) {
+				conf_set_scalar(d, s);
+				continue;
+			}
+			while (config_setting_length(d) > 0)
+				config_setting_remove_elem(d, 0);
+			conf_copy_children(d, s, file);
+			continue;
+		}
+		if (d)
+			config_setting_remove(dst, config_setting_name(s));
+		conf_copy(dst, s, file);
+	}
+}
+
+/* Reads every file of out->files and merges them in order into cfg (initialised here). */
+static int conf_read_merged(struct conf *out, config_t *cfg, struct conf_errors *errs)
+{
+	int r = 0;
+
+	config_init(cfg);
+	for (unsigned int i = 0; i < out->n_files; i++) {
+		config_t one;
+		int ri = conf_read_one(out->files[i], &one, errs);
+
+		if (ri == 0)
+			conf_merge(config_root_setting(cfg), config_root_setting(&one),
+				   out->files[i]);
+		else if (r == 0)
+			r = ri;
+		config_destroy(&one);
+	}
 	return r;
 }
 
-/* The DBC file's size limit (the shipped one is 30 kB). */
-#define CONF_DBC_MAX_BYTES (16u * 1024u * 1024u)
+static int conf_load_tree(const char *file, struct conf *out, config_t *cfg,
+			  struct conf_errors *errs)
+{
+	struct conf_ctx c = { .file = file, .errs = errs, .conf = out };
+	config_setting_t *root;
+	int r;
+
+	conf_defaults(out);
+	r = conf_find_files(file, out, errs);
+	if (r < 0) {
+		config_init(cfg);
+		return r;
+	}
+	c.file = out->files[0];
+	snprintf(out->file, sizeof(out->file), "%s", file);
+	r = conf_read_merged(out, cfg, errs);
+	if (r < 0)
+		return r;
+	root = config_root_setting(cfg);
+	conf_walk(&c, root, "", conf_schema, N_OF(conf_schema), out);
+	conf_load_modes(&c, root, out);
+	conf_load_points(&c, root, out);
+	conf_load_e2e(&c, root, out);
+	out->adv_given = conf_adv_load(&c, root, &out->ctl, &out->adv);
+	if (out->origins_full)
+		conf_errors_add(errs, "%s: more than %d settings", file, CONF_MAX_ORIGINS);
+	if (errs->count == 0) {
+		conf_derive(out);
+		conf_resolve(&c, root, out);
+	}
+	return errs->count ? -EINVAL : 0;
+}
+
+int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
+{
+	static struct conf out; /* large: kept off the stack; loading is single-threaded */
+	config_t cfg;
+	int r;
+
+	r = conf_load_tree(file, &out, &cfg, errs);
+	config_destroy(&cfg);
+	if (r == 0)
+		*ret = out;
+	return r;
+}
+
+int conf_load_effective(const char *file, struct conf *ret, config_t *ret_tree,
+			struct conf_errors *errs)
+{
+	int r = conf_load_tree(file, ret, ret_tree, errs);
+
+	if (r < 0)
+		config_destroy(ret_tree);
+	return r;
+}
 
 int conf_load_all(const char *file, const char *ifname_override, struct conf *ret_conf,
 		  struct map *ret_map, struct conf_errors *errs)
@@ -462,12 +785,21 @@ int conf_load_all(const char *file, const char *ifname_override, struct conf *re
 	r = conf_load(file, ret_conf, errs);
 	if (r < 0)
 		return r;
-	if (ifname_override)
+	if (ifname_override) {
 		snprintf(ret_conf->interface, sizeof(ret_conf->interface), "%s", ifname_override);
+		(void)conf_origin_derive(ret_conf, "interface", "the command line (-i)");
+	}
 	r = file_read_all(ret_conf->dbc_path, CONF_DBC_MAX_BYTES, &text, &len);
 	if (r < 0) {
-		conf_errors_add(errs, "%s:%u: cannot read the DBC file %s: %s", ret_conf->file,
-				ret_conf->dbc_line, ret_conf->dbc_path, strerror(-r));
+		const char *where;
+		uint32_t line;
+
+		conf_locate(ret_conf, "dbc", NULL, &where, &line);
+		conf_errors_add(errs, "%s:%u: cannot read the DBC file %s%s%s%s: %s", where, line,
+				ret_conf->dbc_path,
+				ret_conf->dbc_relative ? " (a relative 'dbc' is " : "",
+				ret_conf->dbc_relative ? "taken from the folder of its file" : "",
+				ret_conf->dbc_relative ? ")" : "", strerror(-r));
 		return r;
 	}
 	r = map_load(ret_conf, text, len, &m, errs);

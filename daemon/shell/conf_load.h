@@ -10,13 +10,28 @@
 #ifndef SUSPD_CONF_LOAD_H
 #define SUSPD_CONF_LOAD_H
 
+#include <libconfig.h>
+
 #include "map/conf.h"
 #include "map/map.h"
 
-/* Reads `file` into *ret. Returns 0, or -EINVAL with every problem appended to `errs` (one
+/*
+ * The files read: `file` itself and then every *.conf of the folder "FILE.d/" in lexical order
+ * (the drop-ins); or, when `file` is a folder, every *.conf in it in lexical order. A later
+ * file's setting replaces an earlier one's key by key: groups merge, any other setting (a value,
+ * an array, a list of groups such as 'modes') is replaced whole. Every message names the file
+ * and line of the setting concerned; every value's origin is in ret->origin (conf_where()).
+ *
+ * Reads `file` into *ret. Returns 0, or -EINVAL with every problem appended to `errs` (one
  * "file:line: message" line each), or -errno when the file cannot be read. *ret is written
  * only on success. $STATE_DIRECTORY (first entry when several) replaces state_dir. */
 int conf_load(const char *file, struct conf *ret, struct conf_errors *errs);
+
+/* conf_load() into *ret (written also on failure) that also hands out the merged libconfig tree
+ * of every file: on 0 the caller owns *ret_tree and releases it with config_destroy(); on
+ * failure nothing is kept. For the effective view (conf_print.h). */
+int conf_load_effective(const char *file, struct conf *ret, config_t *ret_tree,
+			struct conf_errors *errs);
 
 /*
  * The one load sequence of the daemon, "suspd -n", suspctl and the benchmarks: conf_load(),

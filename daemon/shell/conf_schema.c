@@ -48,6 +48,56 @@ void conf_fmt_num(char *buf, size_t len, double v)
 		snprintf(buf, len, "%g", v);
 }
 
+const char *conf_src(const struct conf_ctx *c, const config_setting_t *s)
+{
+	return s && s->file ? s->file : c->file;
+}
+
+void conf_note(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
+	       const char *path)
+{
+	char key[CONF_KEY_MAX];
+	unsigned int i;
+
+	if (!c->conf || !s)
+		return;
+	snprintf(key, sizeof(key), "%s%s", shown, path);
+	for (i = 0; i < c->conf->n_files; i++)
+		if (s->file == c->conf->files[i] ||
+		    (s->file && !strcmp(s->file, c->conf->files[i])))
+			break;
+	(void)conf_origin_set(c->conf, key, i < c->conf->n_files ? i : 0,
+			      config_setting_source_line(s));
+}
+
+/* The names a schema knows one level below rel ("" or "failsafe"), for "did you mean". */
+static const char *conf_suggest(const struct conf_key *schema, size_t n, const char *rel,
+				const char *name, char *buf, size_t len)
+{
+	const char *cands[512];
+	char store[512][CONF_KEY_MAX];
+	size_t rl = strlen(rel), m = 0;
+	const char *pick;
+
+	for (size_t i = 0; i < n && m < N_OF(cands); i++) {
+		const char *k = conf_key_path(&schema[i], i), *tail, *dot;
+
+		if (rl && (strncmp(k, rel, rl) != 0 || k[rl] != '.'))
+			continue;
+		tail = rl ? k + rl + 1 : k;
+		dot = strchr(tail, '.');
+		snprintf(store[m], sizeof(store[m]), "%.*s",
+			 dot ? (int)(dot - tail) : (int)strlen(tail), tail);
+		cands[m] = store[m];
+		m++;
+	}
+	pick = conf_nearest(name, cands, m);
+	if (!pick)
+		return "";
+	snprintf(buf, len, " (did you mean '%s%s%s'?)", rel, rl ? "." : "", pick);
+	return buf;
+}
+
 static bool conf_known(const struct conf_key *schema, size_t n, const char *path)
 {
 	size_t len = strlen(path);
@@ -87,16 +137,20 @@ static void conf_check_unknown(const struct conf_ctx *c, const config_setting_t 
 		snprintf(path, sizeof(path), "%s%s%s", rel, *rel ? "." : "",
 			 config_setting_name(s) ? config_setting_name(s) : "?");
 		if (!conf_known(schema, n, path)) {
-			conf_errors_add(c->errs, "%s:%u: unknown setting '%s%s'", c->file,
-					config_setting_source_line(s), shown, path);
+			char hint[CONF_KEY_MAX + 32];
+			const char *nm = config_setting_name(s) ? config_setting_name(s) : "?";
+
+			conf_errors_add(c->errs, "%s:%u: unknown setting '%s%s'%s", conf_src(c, s),
+					config_setting_source_line(s), shown, path,
+					conf_suggest(schema, n, rel, nm, hint, sizeof(hint)));
 			continue;
 		}
 		k = conf_find(schema, n, path);
 		if (config_setting_type(s) == CONFIG_TYPE_GROUP && !k)
 			conf_check_unknown(c, s, path, shown, schema, n);
 		else if (config_setting_type(s) == CONFIG_TYPE_GROUP && k->type != CONF_T_LIST)
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must not be a group", c->file,
-					config_setting_source_line(s), shown, path);
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must not be a group",
+					conf_src(c, s), config_setting_source_line(s), shown, path);
 	}
 }
 
@@ -131,7 +185,7 @@ static int conf_range(const struct conf_ctx *c, const config_setting_t *s, const
 	conf_fmt_num(lo, sizeof(lo), k->min);
 	conf_fmt_num(hi, sizeof(hi), k->max);
 	conf_fmt_num(found, sizeof(found), v);
-	conf_errors_add(c->errs, "%s:%u: '%s%s' must be in %s..%s%s, found %s", c->file,
+	conf_errors_add(c->errs, "%s:%u: '%s%s' must be in %s..%s%s, found %s", conf_src(c, s),
 			config_setting_source_line(s), shown, path, lo, hi, unit, found);
 	return -EINVAL;
 }
@@ -165,14 +219,14 @@ static int conf_overlays(const struct conf_ctx *c, const config_setting_t *s, co
 				"%s:%u: '%s%s' has an unknown overlay \"%s\" (known: "
 				"bottom_out, anti_dive, top_out, roughness, speed_map, law, "
 				"temp_comp)",
-				c->file, config_setting_source_line(s), shown, path, v);
+				conf_src(c, s), config_setting_source_line(s), shown, path, v);
 			return -EINVAL;
 		}
 	}
 	*ret = bits;
 	return 0;
 out_type:
-	conf_errors_add(c->errs, "%s:%u: '%s%s' must be an array of overlay names", c->file,
+	conf_errors_add(c->errs, "%s:%u: '%s%s' must be an array of overlay names", conf_src(c, s),
 			config_setting_source_line(s), shown, path);
 	return -EINVAL;
 }
@@ -201,11 +255,12 @@ static int conf_enum(const struct conf_ctx *c, const config_setting_t *s, const 
 		off += (size_t)w;
 	}
 	if (!v)
-		conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string, one of %s", c->file,
-				config_setting_source_line(s), shown, path, known);
+		conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string, one of %s",
+				conf_src(c, s), config_setting_source_line(s), shown, path, known);
 	else
-		conf_errors_add(c->errs, "%s:%u: '%s%s' must be one of %s, found \"%s\"", c->file,
-				config_setting_source_line(s), shown, path, known, v);
+		conf_errors_add(c->errs, "%s:%u: '%s%s' must be one of %s, found \"%s\"",
+				conf_src(c, s), config_setting_source_line(s), shown, path, known,
+				v);
 	return -EINVAL;
 }
 
@@ -225,8 +280,8 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 		if (!k->required)
 			return 0;
 		line = config_setting_source_line(root);
-		conf_errors_add(c->errs, "%s:%u: missing required setting '%s%s'", c->file,
-				line ? line : 1u, shown, path);
+		conf_errors_add(c->errs, "%s:%u: missing required setting '%s%s'",
+				conf_src(c, root), line ? line : 1u, shown, path);
 		return -EINVAL;
 	}
 	if (config_setting_type(s) == CONFIG_TYPE_GROUP)
@@ -236,17 +291,17 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 	case CONF_T_BIND:
 		str = config_setting_get_string(s);
 		if (config_setting_type(s) != CONFIG_TYPE_STRING || !str) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string", c->file, line,
-					shown, path);
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a string", conf_src(c, s),
+					line, shown, path);
 			return -EINVAL;
 		}
 		if (k->type == CONF_T_BIND) {
 			struct conf_binding *b = (struct conf_binding *)(void *)field;
 
 			if (strlen(str) >= sizeof(b->name)) {
-				conf_errors_add(c->errs,
-						"%s:%u: '%s%s' is longer than %zu characters",
-						c->file, line, shown, path, sizeof(b->name) - 1);
+				conf_errors_add(
+					c->errs, "%s:%u: '%s%s' is longer than %zu characters",
+					conf_src(c, s), line, shown, path, sizeof(b->name) - 1);
 				return -EINVAL;
 			}
 			snprintf(b->name, sizeof(b->name), "%s", str);
@@ -256,7 +311,7 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 		if (strlen(str) >= k->size) {
 			conf_errors_add(c->errs,
 					"%s:%u: '%s%s' is longer than %zu characters: \"%s\"",
-					c->file, line, shown, path, k->size - 1, str);
+					conf_src(c, s), line, shown, path, k->size - 1, str);
 			return -EINVAL;
 		}
 		snprintf(field, k->size, "%s", str);
@@ -265,8 +320,8 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 	case CONF_T_U32:
 	case CONF_T_INT:
 		if (!conf_is_int(s)) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be an integer", c->file, line,
-					shown, path);
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be an integer", conf_src(c, s),
+					line, shown, path);
 			return -EINVAL;
 		}
 		v = (double)config_setting_get_int64(s);
@@ -282,8 +337,8 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 	case CONF_T_MS:
 	case CONF_T_DBL:
 		if (!conf_is_number(s)) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a number", c->file, line,
-					shown, path);
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a number", conf_src(c, s),
+					line, shown, path);
 			return -EINVAL;
 		}
 		v = conf_number(s);
@@ -299,8 +354,8 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 		return 0;
 	case CONF_T_BOOL:
 		if (config_setting_type(s) != CONFIG_TYPE_BOOL) {
-			conf_errors_add(c->errs, "%s:%u: '%s%s' must be true or false", c->file,
-					line, shown, path);
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be true or false",
+					conf_src(c, s), line, shown, path);
 			return -EINVAL;
 		}
 		*(bool *)(void *)field = config_setting_get_bool(s) != 0;
@@ -319,8 +374,14 @@ void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *sh
 	       const struct conf_key *schema, size_t n, void *base)
 {
 	conf_check_unknown(c, group, "", shown, schema, n);
-	for (size_t i = 0; i < n; i++)
-		(void)conf_apply(c, group, shown, &schema[i], i, base);
+	for (size_t i = 0; i < n; i++) {
+		const char *path = conf_key_path(&schema[i], i);
+		config_setting_t *s = config_setting_lookup(group, path);
+
+		if (conf_apply(c, group, shown, &schema[i], i, base) == 0 && s &&
+		    schema[i].type != CONF_T_LIST && config_setting_type(s) != CONFIG_TYPE_GROUP)
+			conf_note(c, s, shown, path);
+	}
 }
 
 /* A list of groups at `path`: returns it (NULL when absent) and its length in *ret_n, after
@@ -336,21 +397,21 @@ config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root, co
 		return NULL;
 	if (config_setting_type(s) != CONFIG_TYPE_LIST) {
 		conf_errors_add(c->errs, "%s:%u: '%s' must be a list of groups: ( { ... }, ... )",
-				c->file, config_setting_source_line(s), path);
+				conf_src(c, s), config_setting_source_line(s), path);
 		return NULL;
 	}
 	n = config_setting_length(s);
 	if (n < 1 || (unsigned int)n > max) {
-		conf_errors_add(c->errs, "%s:%u: '%s' must have 1..%u entries, found %d", c->file,
-				config_setting_source_line(s), path, max, n);
+		conf_errors_add(c->errs, "%s:%u: '%s' must have 1..%u entries, found %d",
+				conf_src(c, s), config_setting_source_line(s), path, max, n);
 		return NULL;
 	}
 	for (int i = 0; i < n; i++) {
 		config_setting_t *e = config_setting_get_elem(s, (unsigned int)i);
 
 		if (config_setting_type(e) != CONFIG_TYPE_GROUP) {
-			conf_errors_add(c->errs, "%s:%u: '%s[%d]' must be a group { ... }", c->file,
-					config_setting_source_line(e), path, i);
+			conf_errors_add(c->errs, "%s:%u: '%s[%d]' must be a group { ... }",
+					conf_src(c, e), config_setting_source_line(e), path, i);
 			return NULL;
 		}
 	}

@@ -77,16 +77,26 @@ struct conf_key {
 
 #define N_OF(a) (sizeof(a) / sizeof((a)[0]))
 
-/* The walk's context: file name for messages and where errors go. */
+/* The walk's context: the main file's name (for settings without a file of their own), where
+ * errors go, and the configuration whose origins the walk records (NULL: none). */
 struct conf_ctx {
 	const char *file;
 	struct conf_errors *errs;
+	struct conf *conf;
 };
+
+/* The file a setting came from (a drop-in's settings carry their own), else c->file. */
+const char *conf_src(const struct conf_ctx *c, const config_setting_t *s);
+
+/* Records in c->conf that the setting `shown``path` was given at s's file and line. */
+void conf_note(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
+	       const char *path);
 
 /*
  * Walks `group` with `schema`: rejects unknown settings, checks and stores every known one into
  * base (defaults are what base holds before). shown is the prefix of paths in messages
- * ("modes[1]."). Problems are appended to c->errs.
+ * ("modes[1]."). Problems are appended to c->errs; an unknown setting gets the nearest known
+ * name of its group ("did you mean"). Every setting stored is recorded with conf_note().
  */
 void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
 	       const struct conf_key *schema, size_t n, void *base);

@@ -379,8 +379,19 @@ int suspd_main(int argc, char **argv)
 	}
 	if (check_only) {
 		printf("configuration OK\n");
+		if (!suspd_conf(&d)->interface[0])
+			fprintf(stderr, "note: no CAN interface is set: the daemon needs -i IFACE, "
+					"suspd@IFACE.service or 'interface' in a drop-in\n");
 		map_free(suspd_bind(&d));
 		return 0;
+	}
+	if (!suspd_conf(&d)->interface[0]) {
+		log_err("%s: no CAN interface: set 'interface = \"can0\";' in a drop-in "
+			"(%s.d/10-interface.conf), run suspd -i IFACE, or start "
+			"suspd@IFACE.service",
+			conf_file, conf_file);
+		map_free(suspd_bind(&d));
+		return 1;
 	}
 	busstate_init(&d.bus, suspd_conf(&d)->can_restart_on_bus_off,
 		      suspd_conf(&d)->can_restart_delay_us);

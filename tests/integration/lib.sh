@@ -145,10 +145,13 @@ candump_start()
 conf_for_test()
 {
 	mkdir -p "$T/state"
-	sed -e "s/^interface = .*/interface = \"$IFACE\";/" \
-		-e "s|^dbc = .*|dbc = \"$TOP/dbc/suspension.dbc\";|" \
-		-e "s|^state_dir = .*|state_dir = \"$T/state\";|" \
-		"$TOP/config/suspd.conf" >"$T/suspd.conf"
+	# The shipped file names no interface (docs/configuration.md): the test's goes first.
+	{
+		echo "interface = \"$IFACE\";"
+		sed -e "s|^dbc = .*|dbc = \"$TOP/dbc/suspension.dbc\";|" \
+			-e "s|^state_dir = .*|state_dir = \"$T/state\";|" \
+			"$TOP/config/suspd.conf"
+	} >"$T/suspd.conf"
 }
 
 # conf_set KEY=VALUE...: edits $T/suspd.conf (dotted paths; strings quoted, e.g. 'node="X"').

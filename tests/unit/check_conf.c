@@ -46,7 +46,8 @@ START_TEST(test_shipped_config_loads)
 	unsetenv("STATE_DIRECTORY");
 	ck_assert_int_eq(load_all("config/suspd.conf", &conf_buf, &map_buf, &e), 0);
 	ck_assert_msg(e.count == 0, "%s", e.text);
-	ck_assert_str_eq(conf_buf.interface, "vcan0");
+	/* issue 14: the shipped file names no bus; the unit instance or a drop-in does. */
+	ck_assert_str_eq(conf_buf.interface, "");
 	ck_assert_str_eq(conf_buf.dbc_path, "config/../dbc/suspension.dbc");
 	ck_assert_str_eq(conf_buf.state_dir, "/var/lib/suspd");
 	ck_assert_uint_eq(conf_buf.n_e2e, 4);
@@ -128,7 +129,8 @@ static const struct bad_case bad_cases[] = {
 	  "'outputs.status.fault': \"SUSP_STATUS.Status_Alive\" must be an unsigned integer "
 	  "(factor 1, offset 0) of at least 18 bits, found 8 bits" },
 	{ "bad-cross.conf", "bad-cross.conf:5: ",
-	  "stroke0 = 45000: timeout_us + reaction_us exceeds ftt_us -- see 'inputs.stroke_front'" },
+	  "'inputs.stroke_front.timeout_ms' = 45 ms plus 'failsafe.reaction_ms' = 10 ms exceeds "
+	  "'failsafe.ftt_ms' = 50 ms (default): the timeout may be at most 40 ms" },
 	{ "bad-dbc-missing-file.conf",
 	  "bad-dbc-missing-file.conf:2: ", "cannot read the DBC file" },
 	{ "bad-dbc-syntax.conf", "bad-syntax.dbc:4:23: ", "expected ':' after the message name" },

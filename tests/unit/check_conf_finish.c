@@ -2,8 +2,9 @@
 /*
  * Unit tests of map/conf's conf_finish(), the last loading step, without libconfig or a file:
  * the DBC cycle times go only into the roles whose file did not set cycle_ms (0 keeps the
- * value), and a core cross-check failure is one error naming the file, the line of the group
- * the core's field belongs to, and the group. Links only the pure rings.
+ * value), and a cross-check failure is one error in the file's terms (keys, ms, the limit)
+ * at the line of the key or, when the key has no line of its own, of its group. Links only the
+ * pure rings.
  */
 #include "map/conf.h"
 
@@ -50,10 +51,13 @@ START_TEST(test_core_check_names_group)
 	c.ctl.sig[CTL_SIG_STROKE0].timeout_us = c.ctl.ftt_us; /* leaves no time to react */
 	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
 	ck_assert_uint_eq(errs.count, 1);
-	snprintf(want, sizeof(want), "x.conf:5: stroke0 = %u: ", c.ctl.ftt_us);
-	ck_assert_msg(strncmp(errs.text, want, strlen(want)) == 0, "got '%s'", errs.text);
-	ck_assert_ptr_nonnull(strstr(errs.text, " -- see 'inputs.stroke_front' (core parameter "
-						"check; core units: us, mm)\n"));
+	snprintf(want, sizeof(want),
+		 "x.conf:5: 'inputs.stroke_front.timeout_ms' = %u ms plus 'failsafe.reaction_ms' = "
+		 "%u ms exceeds 'failsafe.ftt_ms' = %u ms (default): the timeout may be at most %u "
+		 "ms\n",
+		 c.ctl.ftt_us / 1000, c.ctl.reaction_us / 1000, c.ctl.ftt_us / 1000,
+		 (c.ctl.ftt_us - c.ctl.reaction_us) / 1000);
+	ck_assert_str_eq(errs.text, want);
 }
 END_TEST
 
@@ -64,7 +68,8 @@ START_TEST(test_core_check_unknown_line)
 	/* the group was not in the file (a default failed): line 1 */
 	c.ctl.sig[CTL_SIG_STROKE0].timeout_us = c.ctl.ftt_us;
 	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
-	ck_assert_int_eq(strncmp(errs.text, "x.conf:1: stroke0 = ", 20), 0);
+	ck_assert_int_eq(strncmp(errs.text, "x.conf:1: 'inputs.stroke_front.timeout_ms' = ", 45),
+			 0);
 }
 END_TEST
 
