@@ -200,9 +200,15 @@ int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct c
 	char msg[256];
 	const char *path = NULL;
 
-	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++)
-		if (!c->in[i].cycle_set && cycle_us[i])
-			c->ctl.sig[i].cycle_us = cycle_us[i];
+	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++) {
+		char key[CONF_KEY_MAX];
+
+		if (c->in[i].cycle_set || !cycle_us[i])
+			continue;
+		c->ctl.sig[i].cycle_us = cycle_us[i];
+		snprintf(key, sizeof(key), "%s.cycle_ms", in_paths[i]);
+		(void)conf_origin_derive(c, key, "the message's GenMsgCycleTime in the DBC");
+	}
 	if (conf_check(c, errs) < 0)
 		return -EINVAL;
 	if (ctl_params_check(&c->ctl, msg, sizeof(msg)) == 0)

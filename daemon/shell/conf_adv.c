@@ -401,6 +401,11 @@ static void load_axle(const struct conf_ctx *c, config_setting_t *g, unsigned in
 		return;
 	}
 	conf_walk(c, g, shown, axle_schema, N_OF(axle_schema), s);
+	if (c->conf && !config_setting_lookup(g, "travel_mm")) {
+		snprintf(sub, sizeof(sub), "%stravel_mm", shown);
+		(void)conf_origin_derive(c->conf, sub,
+					 i ? "vehicle.rear.travel_mm" : "vehicle.front.travel_mm");
+	}
 	if (fabs(s->model.wheel_travel_m - ctl->axle[i].travel_mm * MM) > 1e-9 &&
 	    i < ctl->n_axles) {
 		char a[32], b[32];
@@ -442,6 +447,43 @@ static void load_style(const struct conf_ctx *c, config_setting_t *g, struct adv
 				"\"heavy\"%s%s%s",
 				conf_src(c, s), line_of(s), v ? ", found \"" : "", v ? v : "",
 				v ? "\"" : "");
+}
+
+void conf_adv_fill(config_setting_t *root, const struct conf *c)
+{
+	config_setting_t *g = config_setting_lookup(root, "advisory");
+
+	if (!g)
+		g = config_setting_add(root, "advisory", CONFIG_TYPE_GROUP);
+	if (!g || !config_setting_is_group(g))
+		return;
+	conf_fill(g, adv_schema, N_OF(adv_schema), &c->adv);
+	if (!config_setting_lookup(g, "style"))
+		config_setting_set_string(config_setting_add(g, "style", CONFIG_TYPE_STRING),
+					  sag_style_name(c->adv.style));
+	for (unsigned int i = 0; i < ADV_AXLES && i < c->ctl.n_axles; i++) {
+		const struct sag_setup *s = &c->adv.setup[i];
+		config_setting_t *a = config_setting_lookup(g, axle_names[i]), *sp;
+
+		if (!a)
+			a = config_setting_add(g, axle_names[i], CONFIG_TYPE_GROUP);
+		if (!a || !config_setting_is_group(a))
+			continue;
+		conf_fill(a, axle_schema, N_OF(axle_schema), s);
+		sp = config_setting_lookup(a, "spring");
+		for (size_t t = 0; sp && config_setting_is_group(sp) && t < N_OF(spring_types);
+		     t++) {
+			/* preload_max_turns stands for preload_max_mm: never both */
+			bool turns = config_setting_lookup(sp, "preload_max_turns") != NULL;
+
+			if (spring_types[t].kind != s->model.kind)
+				continue;
+			for (size_t j = 0; j < spring_types[t].n; j++)
+				if (!turns || !spring_types[t].schema[j].path ||
+				    strcmp(spring_types[t].schema[j].path, "preload_max_mm") != 0)
+					conf_fill(sp, &spring_types[t].schema[j], 1, s);
+		}
+	}
 }
 
 bool conf_adv_load(const struct conf_ctx *c, config_setting_t *root, const struct ctl_params *ctl,

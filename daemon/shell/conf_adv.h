@@ -18,6 +18,7 @@
 #include "core/ctl.h"
 
 struct conf_ctx;
+struct conf;
 
 /*
  * Fills *ret from the "advisory" group of root (absent: adv_params_default() with each axle's
@@ -28,5 +29,8 @@ struct conf_ctx;
  */
 bool conf_adv_load(const struct conf_ctx *c, config_setting_t *root, const struct ctl_params *ctl,
 		   struct adv_params *ret);
+
+/* The effective view: adds the advisory keys root lacks with c->adv's values (conf_fill()). */
+void conf_adv_fill(config_setting_t *root, const struct conf *c);
 
 #endif

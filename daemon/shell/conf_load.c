@@ -764,6 +764,40 @@ int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
 	return r;
 }
 
+void conf_fill_effective(config_t *tree, const struct conf *c)
+{
+	config_setting_t *root = config_root_setting(tree);
+	config_setting_t *list;
+
+	for (size_t i = 0; i < N_OF(conf_schema); i++) {
+		const struct conf_key *k = &conf_schema[i];
+		bool role = false;
+
+		/* An absent input role stays absent: its defaults mean nothing. */
+		for (unsigned int r = 0; k->path && r < CTL_SIG_COUNT; r++) {
+			size_t n = strlen(conf_in_path(r));
+
+			if (strncmp(k->path, conf_in_path(r), n) == 0 && k->path[n] == '.')
+				role = !c->in[r].signal.name[0];
+		}
+		if (!role)
+			conf_fill(root, k, 1, c);
+	}
+	list = config_setting_lookup(root, "modes");
+	for (unsigned int i = 0; list && i < c->ctl.n_modes; i++)
+		conf_fill(config_setting_get_elem(list, i), mode_schema, N_OF(mode_schema),
+			  &c->ctl.modes[i]);
+	list = config_setting_lookup(root, "speed_map.points");
+	for (unsigned int i = 0; list && i < c->ctl.n_speed_points; i++)
+		conf_fill(config_setting_get_elem(list, i), point_schema, N_OF(point_schema),
+			  &c->ctl.speed_map[i]);
+	list = config_setting_lookup(root, "e2e");
+	for (unsigned int i = 0; list && i < c->n_e2e; i++)
+		conf_fill(config_setting_get_elem(list, i), e2e_schema, N_OF(e2e_schema),
+			  &c->e2e[i]);
+	conf_adv_fill(root, c);
+}
+
 int conf_load_effective(const char *file, struct conf *ret, config_t *ret_tree,
 			struct conf_errors *errs)
 {

@@ -33,6 +33,10 @@ int conf_load(const char *file, struct conf *ret, struct conf_errors *errs);
 int conf_load_effective(const char *file, struct conf *ret, config_t *ret_tree,
 			struct conf_errors *errs);
 
+/* Adds to the merged tree of conf_load_effective() every key it lacks with its effective value
+ * (a default or a derived value of c), so the tree is the complete configuration. */
+void conf_fill_effective(config_t *tree, const struct conf *c);
+
 /*
  * The one load sequence of the daemon, "suspd -n", suspctl and the benchmarks: conf_load(),
  * then ifname_override (NULL: none) replaces the interface, then the DBC file of 'dbc =' is

@@ -418,3 +418,117 @@ config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root, co
 	*ret_n = (unsigned int)n;
 	return s;
 }
+
+/* ---- the effective view: defaults and derived values written into the tree --------------- */
+
+static config_setting_t *conf_fill_parent(config_setting_t *group, const char *path,
+					  const char **ret_leaf)
+{
+	char part[CONF_KEY_MAX];
+	const char *p = path, *dot;
+
+	while ((dot = strchr(p, '.'))) {
+		config_setting_t *g;
+
+		snprintf(part, sizeof(part), "%.*s", (int)(dot - p), p);
+		g = config_setting_get_member(group, part);
+		if (!g)
+			g = config_setting_add(group, part, CONFIG_TYPE_GROUP);
+		if (!g || !config_setting_is_group(g))
+			return NULL;
+		group = g;
+		p = dot + 1;
+	}
+	*ret_leaf = p;
+	return group;
+}
+
+static void conf_fill_number(config_setting_t *g, const char *leaf, double v, bool integer)
+{
+	config_setting_t *s;
+
+	if (integer) {
+		s = config_setting_add(g, leaf, CONFIG_TYPE_INT64);
+		if (s)
+			config_setting_set_int64(s, (long long)llround(v));
+		return;
+	}
+	s = config_setting_add(g, leaf, CONFIG_TYPE_FLOAT);
+	if (s)
+		config_setting_set_float(s, v);
+}
+
+static void conf_fill_one(config_setting_t *group, const struct conf_key *k, size_t idx,
+			  const void *base)
+{
+	const char *path = conf_key_path(k, idx), *leaf;
+	const char *field = (const char *)base + k->off;
+	config_setting_t *g, *s;
+	double v;
+
+	if (k->type == CONF_T_LIST || config_setting_lookup(group, path))
+		return;
+	if (k->type == CONF_T_BIND && !((const struct conf_binding *)(const void *)field)->name[0])
+		return; /* an unbound role or output is absent, not defaulted */
+	g = conf_fill_parent(group, path, &leaf);
+	if (!g)
+		return;
+	switch (k->type) {
+	case CONF_T_STR:
+		s = config_setting_add(g, leaf, CONFIG_TYPE_STRING);
+		if (s)
+			config_setting_set_string(s, field);
+		break;
+	case CONF_T_BIND:
+		s = config_setting_add(g, leaf, CONFIG_TYPE_STRING);
+		if (s)
+			config_setting_set_string(
+				s, ((const struct conf_binding *)(const void *)field)->name);
+		break;
+	case CONF_T_U8:
+		conf_fill_number(g, leaf, *(const uint8_t *)(const void *)field, true);
+		break;
+	case CONF_T_U32:
+		conf_fill_number(g, leaf, *(const uint32_t *)(const void *)field, true);
+		break;
+	case CONF_T_INT:
+		conf_fill_number(g, leaf, *(const int *)(const void *)field, true);
+		break;
+	case CONF_T_MS:
+		v = k->size == sizeof(uint64_t) ? (double)*(const uint64_t *)(const void *)field
+						: (double)*(const uint32_t *)(const void *)field;
+		conf_fill_number(g, leaf, v / 1000.0, fmod(v, 1000.0) == 0.0);
+		break;
+	case CONF_T_DBL:
+		v = *(const double *)(const void *)field;
+		conf_fill_number(g, leaf, k->scale != 0.0 ? v / k->scale : v, false);
+		break;
+	case CONF_T_BOOL:
+		s = config_setting_add(g, leaf, CONFIG_TYPE_BOOL);
+		if (s)
+			config_setting_set_bool(s, *(const bool *)(const void *)field);
+		break;
+	case CONF_T_ENUM:
+		s = config_setting_add(g, leaf, CONFIG_TYPE_STRING);
+		if (s)
+			config_setting_set_string(s,
+						  k->names[*(const uint8_t *)(const void *)field]);
+		break;
+	case CONF_T_OVERLAYS:
+		s = config_setting_add(g, leaf, CONFIG_TYPE_ARRAY);
+		for (size_t j = 0; s && j < N_OF(overlay_names); j++)
+			if (*(const uint32_t *)(const void *)field & overlay_names[j].bit)
+				config_setting_set_string(
+					config_setting_add(s, NULL, CONFIG_TYPE_STRING),
+					overlay_names[j].name);
+		break;
+	case CONF_T_LIST:
+		break;
+	}
+}
+
+void conf_fill(config_setting_t *group, const struct conf_key *schema, size_t n, const void *base)
+{
+	for (size_t i = 0; i < n; i++)
+		conf_fill_one(group, &schema[i], i, base);
+}

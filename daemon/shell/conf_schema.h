@@ -101,6 +101,13 @@ void conf_note(const struct conf_ctx *c, const config_setting_t *s, const char *
 void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
 	       const struct conf_key *schema, size_t n, void *base);
 
+/*
+ * The effective view's half of a walk: adds to `group` every key of the schema that it lacks,
+ * with the value base holds (a default or a derived value), in the file's unit. Unbound
+ * bindings stay absent. The tree then loads again to the same configuration.
+ */
+void conf_fill(config_setting_t *group, const struct conf_key *schema, size_t n, const void *base);
+
 /* A list of groups at `path`: returns it (NULL when absent or wrong, then reported) and its
  * length in *ret_n, after checking the type and that it has 1..max elements. */
 config_setting_t *conf_list(const struct conf_ctx *c, config_setting_t *root, const char *path,

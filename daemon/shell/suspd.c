@@ -32,6 +32,7 @@
 #include "shell/cansock.h"
 #include "shell/clock.h"
 #include "shell/conf_load.h"
+#include "shell/conf_print.h"
 #include "shell/log.h"
 #include "shell/notify.h"
 #include "map/busstate.h"
@@ -41,7 +42,7 @@
 
 static void suspd_usage(FILE *f)
 {
-	fprintf(f, "usage: suspd -c FILE [-i IFACE] [-n] [-v]\n"
+	fprintf(f, "usage: suspd -c FILE|DIR [-i IFACE] [-n [--print]] [-v]\n"
 		   "  -c FILE   configuration file (libconfig)\n"
 		   "  -i IFACE  CAN interface, overrides the configuration\n"
 		   "  -n        check the configuration and the DBC, then exit (0 when valid)\n"
@@ -256,14 +257,21 @@ static void suspd_send_safe(struct suspd *d)
 /* ---- start-up ----------------------------------------------------------------------------- */
 
 static int suspd_parse_args(int argc, char **argv, const char **ret_conf, const char **ret_if,
-			    bool *ret_check, bool *ret_verbose)
+			    bool *ret_check, bool *ret_verbose, bool *ret_print)
 {
+	static const struct option longopts[] = {
+		{ "print", no_argument, NULL, 'p' },
+		{ NULL, 0, NULL, 0 },
+	};
 	int c;
 
 	opterr = 0;
 	optind = 1;
-	while ((c = getopt(argc, argv, ":c:i:nvh")) != -1) {
+	while ((c = getopt_long(argc, argv, ":c:i:nvhp", longopts, NULL)) != -1) {
 		switch (c) {
+		case 'p':
+			*ret_print = true;
+			break;
 		case 'c':
 			*ret_conf = optarg;
 			break;
@@ -340,7 +348,7 @@ int suspd_main(int argc, char **argv)
 	static struct suspd d;
 	static struct conf_errors errs;
 	const char *conf_file = NULL, *ifname = NULL;
-	bool check_only = false, verbose = false;
+	bool check_only = false, verbose = false, print = false;
 	sigset_t mask;
 	uint64_t now;
 	int r;
@@ -356,11 +364,24 @@ int suspd_main(int argc, char **argv)
 	 * memset, which would make all of them resident (the reload slot cfg[1] and the error
 	 * text stay untouched until a reload or an error needs them). */
 	d.epfd = d.timer.fd = d.sig.fd = -1;
-	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose);
+	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose, &print);
 	if (r > 0)
 		return 0;
-	if (r < 0)
+	if (r < 0 || (print && !check_only)) {
+		if (r == 0)
+			fprintf(stderr, "suspd: --print goes with -n\n");
 		return 2;
+	}
+	if (print) {
+		r = conf_print_file(stdout, conf_file, ifname, &errs);
+		if (r < 0) {
+			fputs(errs.text, stderr);
+			fprintf(stderr, "configuration has %u error%s\n", errs.count,
+				errs.count == 1 ? "" : "s");
+			return 1;
+		}
+		return fflush(stdout) == 0 ? 0 : 1;
+	}
 	log_init("suspd", verbose);
 	if (ifname && !cansock_ifname_valid(ifname)) {
 		log_err("invalid interface name '%s'", ifname);
