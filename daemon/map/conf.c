@@ -287,6 +287,11 @@ static const char *conf_file_name(const struct conf *c, unsigned int i)
 	return c->file;
 }
 
+const char *conf_binding_file(const struct conf *c, const struct conf_binding *b)
+{
+	return conf_file_name(c, b->file);
+}
+
 const char *conf_where(const struct conf *c, const char *key, char *buf, size_t len)
 {
 	const struct conf_origin *o = conf_origin_find(c, key);

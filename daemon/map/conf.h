@@ -31,7 +31,12 @@
 struct conf_binding {
 	char name[CONF_NAME_MAX]; /* "" = not bound */
 	uint32_t line;		  /* line of the setting, 0 when it came from a default */
+	uint8_t file;		  /* index into conf.files of the file that set it */
 };
+
+struct conf;
+/* The file a binding was set in (for messages): files[b->file], or c->file. */
+const char *conf_binding_file(const struct conf *c, const struct conf_binding *b);
 
 /*
  * Where one effective value came from. Keys are full paths as the file spells them

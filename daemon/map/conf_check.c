@@ -160,6 +160,18 @@ static void report(struct conf_chk *k, const char *key, const char *group, const
 	k->n++;
 }
 
+/* True when a's setting comes from a later file than b's (a drop-in that changed it). */
+static bool conf_later(const struct conf *c, const char *a, const char *b)
+{
+	const struct conf_origin *oa = conf_origin_find(c, a), *ob = conf_origin_find(c, b);
+
+	if (!oa || oa->kind != CONF_ORIGIN_FILE)
+		return false;
+	if (!ob || ob->kind != CONF_ORIGIN_FILE)
+		return true;
+	return oa->file > ob->file;
+}
+
 /* lo_key <= hi_key (both in unit), else report at hi_key. */
 static void need_order(struct conf_chk *k, const char *lo_key, double lo, const char *hi_key,
 		       double hi, const char *unit, bool strict, const char *group)
@@ -170,7 +182,7 @@ static void need_order(struct conf_chk *k, const char *lo_key, double lo, const 
 		return;
 	fmt(a, sizeof(a), hi);
 	fmt(b, sizeof(b), lo);
-	report(k, conf_given(k->c, hi_key) ? hi_key : lo_key, group,
+	report(k, conf_later(k->c, lo_key, hi_key) ? lo_key : hi_key, group,
 	       "'%s' = %s%s must be %s '%s' = %s%s (%s)", hi_key, a, unit,
 	       strict ? "above" : "at least", lo_key, b, unit, at(k->c, lo_key, w, sizeof(w)));
 }

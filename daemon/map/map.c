@@ -64,38 +64,40 @@ static const struct dbc_signal *map_signal(struct map_ctx *x, const struct conf_
 	struct dbc_value v;
 
 	if (!s) {
-		conf_errors_add(x->errs, "%s:%u: '%s': no signal \"%s\" in %s", x->c->file,
-				bd->line, path, bd->name, x->c->dbc_path);
+		conf_errors_add(x->errs, "%s:%u: '%s': no signal \"%s\" in %s",
+				conf_binding_file(x->c, bd), bd->line, path, bd->name,
+				x->c->dbc_path);
 		return NULL;
 	}
 	if (output && !map_sent_by(s->message, x->c->node)) {
 		conf_errors_add(x->errs,
 				"%s:%u: '%s': \"%s\" is an output but its message %s is sent by "
 				"\"%s\", not by our node \"%s\"",
-				x->c->file, bd->line, path, bd->name, s->message->name,
-				s->message->transmitter, x->c->node);
+				conf_binding_file(x->c, bd), bd->line, path, bd->name,
+				s->message->name, s->message->transmitter, x->c->node);
 		return NULL;
 	}
 	if (!output && map_sent_by(s->message, x->c->node)) {
 		conf_errors_add(x->errs,
 				"%s:%u: '%s': \"%s\" is an input but our node \"%s\" sends its "
 				"message %s",
-				x->c->file, bd->line, path, bd->name, x->c->node, s->message->name);
+				conf_binding_file(x->c, bd), bd->line, path, bd->name, x->c->node,
+				s->message->name);
 		return NULL;
 	}
 	if (dbc_signal_decode(s, zero, s->message->length, &v) < 0) {
 		conf_errors_add(x->errs,
 				"%s:%u: '%s': \"%s\" (bits %u..+%u) does not fit its %u-byte "
 				"message %s",
-				x->c->file, bd->line, path, bd->name, s->start_bit, s->length_bits,
-				s->message->length, s->message->name);
+				conf_binding_file(x->c, bd), bd->line, path, bd->name, s->start_bit,
+				s->length_bits, s->message->length, s->message->name);
 		return NULL;
 	}
 	if (s->mux_role == DBC_MUX_MULTIPLEXED || s->mux_role == DBC_MUX_MULTIPLEXED_SWITCH) {
 		if (!output || s->mux_ranges == NULL) {
 			conf_errors_add(x->errs,
 					"%s:%u: '%s': \"%s\" is multiplexed: not supported",
-					x->c->file, bd->line, path, bd->name);
+					conf_binding_file(x->c, bd), bd->line, path, bd->name);
 			return NULL;
 		}
 	}
@@ -112,8 +114,8 @@ static int map_need_range(struct map_ctx *x, const struct conf_binding *bd, cons
 	if (slo <= lo + eps && shi >= hi - eps)
 		return 0;
 	conf_errors_add(x->errs, "%s:%u: '%s': \"%s\" can express %g..%g%s%s, but %s needs %g..%g",
-			x->c->file, bd->line, path, bd->name, slo, shi, *s->unit ? " " : "",
-			s->unit, what, lo, hi);
+			conf_binding_file(x->c, bd), bd->line, path, bd->name, slo, shi,
+			*s->unit ? " " : "", s->unit, what, lo, hi);
 	return -EINVAL;
 }
 
@@ -126,8 +128,8 @@ static int map_need_bits(struct map_ctx *x, const struct conf_binding *bd, const
 	conf_errors_add(x->errs,
 			"%s:%u: '%s': \"%s\" must be an unsigned integer (factor 1, offset 0) of "
 			"at least %u bits, found %u bits, factor %g, offset %g",
-			x->c->file, bd->line, path, bd->name, bits, s->length_bits, s->factor,
-			s->offset);
+			conf_binding_file(x->c, bd), bd->line, path, bd->name, bits, s->length_bits,
+			s->factor, s->offset);
 	return -EINVAL;
 }
 
@@ -142,8 +144,8 @@ static struct map_rx_msg *map_rx_slot(struct map_ctx *x, const struct dbc_messag
 			goto out_room;
 	}
 	if (x->b->n_rx >= MAP_MAX_RX) {
-		conf_errors_add(x->errs, "%s:%u: '%s': more than %u input messages", x->c->file,
-				bd->line, path, MAP_MAX_RX);
+		conf_errors_add(x->errs, "%s:%u: '%s': more than %u input messages",
+				conf_binding_file(x->c, bd), bd->line, path, MAP_MAX_RX);
 		return NULL;
 	}
 	rm = &x->b->rx[x->b->n_rx++];
@@ -151,7 +153,8 @@ static struct map_rx_msg *map_rx_slot(struct map_ctx *x, const struct dbc_messag
 out_room:
 	if (rm->n_sig >= MAP_MAX_RX_SIGS) {
 		conf_errors_add(x->errs, "%s:%u: '%s': more than %u bound signals in message %s",
-				x->c->file, bd->line, path, MAP_MAX_RX_SIGS, m->name);
+				conf_binding_file(x->c, bd), bd->line, path, MAP_MAX_RX_SIGS,
+				m->name);
 		return NULL;
 	}
 	return rm;
@@ -220,7 +223,8 @@ static void map_inputs(struct map_ctx *x)
 		     i == CTL_SIG_DAMPER1) &&
 		    c->ctl.n_axles < 2) {
 			conf_errors_add(x->errs, "%s:%u: '%s' is bound but vehicle.axles is 1",
-					c->file, ci->signal.line, conf_in_path(i));
+					conf_binding_file(c, &ci->signal), ci->signal.line,
+					conf_in_path(i));
 			continue;
 		}
 		snprintf(path, sizeof(path), "%s.signal", conf_in_path(i));
@@ -238,8 +242,8 @@ static void map_inputs(struct map_ctx *x)
 				conf_errors_add(x->errs,
 						"%s:%u: '%s': \"%s\" must be in the message of the "
 						"value (%s)",
-						c->file, ci->aux.line, apath, ci->aux.name,
-						s->message->name);
+						conf_binding_file(c, &ci->aux), ci->aux.line, apath,
+						ci->aux.name, s->message->name);
 				continue;
 			}
 		}
@@ -306,7 +310,7 @@ static int map_adv_page_check(struct map_ctx *x, enum conf_out o, const struct d
 	conf_errors_add(x->errs,
 			"%s:%u: '%s': \"%s\" is not sent on advice page %d, the page of this "
 			"output",
-			x->c->file, bd->line, conf_out_path(o), bd->name, page);
+			conf_binding_file(x->c, bd), bd->line, conf_out_path(o), bd->name, page);
 	return -EINVAL;
 }
 
@@ -332,8 +336,8 @@ static int map_out_check(struct map_ctx *x, enum conf_out o, const struct dbc_si
 			conf_errors_add(x->errs,
 					"%s:%u: '%s': \"%s\" has a resolution of %g, coarser than "
 					"the damper's act_step %g",
-					x->c->file, bd->line, path, bd->name, fabs(s->factor),
-					d->act_step);
+					conf_binding_file(x->c, bd), bd->line, path, bd->name,
+					fabs(s->factor), d->act_step);
 			return -EINVAL;
 		}
 		return 0;
@@ -431,8 +435,8 @@ static void map_outputs(struct map_ctx *x)
 				x->errs,
 				"%s:%u: '%s': \"%s\" is not in %s, the message of the other "
 				"signals of this frame",
-				x->c->file, bd->line, conf_out_path((enum conf_out)o), bd->name,
-				tx->msg->name);
+				conf_binding_file(x->c, bd), bd->line,
+				conf_out_path((enum conf_out)o), bd->name, tx->msg->name);
 			continue;
 		}
 		tx->msg = s->message;
@@ -468,9 +472,10 @@ static void map_e2e(struct map_ctx *x)
 		bool done = false;
 
 		if (!m) {
-			conf_errors_add(
-				x->errs, "%s:%u: 'e2e[%u].message': no message \"%s\" in %s",
-				x->c->file, e->message.line, i, e->message.name, x->c->dbc_path);
+			conf_errors_add(x->errs,
+					"%s:%u: 'e2e[%u].message': no message \"%s\" in %s",
+					conf_binding_file(x->c, &e->message), e->message.line, i,
+					e->message.name, x->c->dbc_path);
 			continue;
 		}
 		crc = dbc_signal_by_name(m, e->crc.name);
@@ -479,8 +484,8 @@ static void map_e2e(struct map_ctx *x)
 			const struct conf_binding *bd = crc ? &e->counter : &e->crc;
 
 			conf_errors_add(x->errs, "%s:%u: 'e2e[%u].%s': no signal \"%s\" in %s",
-					x->c->file, bd->line, i, crc ? "counter" : "crc", bd->name,
-					m->name);
+					conf_binding_file(x->c, bd), bd->line, i,
+					crc ? "counter" : "crc", bd->name, m->name);
 			continue;
 		}
 		crc_pos = map_lsb_pos(crc);
@@ -490,7 +495,8 @@ static void map_e2e(struct map_ctx *x)
 				x->errs,
 				"%s:%u: 'e2e[%u].crc': \"%s\" must be one whole byte, found "
 				"%u bits at bit %u",
-				x->c->file, e->crc.line, i, e->crc.name, crc->length_bits, crc_pos);
+				conf_binding_file(x->c, &e->crc), e->crc.line, i, e->crc.name,
+				crc->length_bits, crc_pos);
 			continue;
 		}
 		if (ctr->length_bits != 4 || ctr_pos % 4) {
@@ -498,8 +504,8 @@ static void map_e2e(struct map_ctx *x)
 				x->errs,
 				"%s:%u: 'e2e[%u].counter': \"%s\" must be one nibble, found "
 				"%u bits at bit %u",
-				x->c->file, e->counter.line, i, e->counter.name, ctr->length_bits,
-				ctr_pos);
+				conf_binding_file(x->c, &e->counter), e->counter.line, i,
+				e->counter.name, ctr->length_bits, ctr_pos);
 			continue;
 		}
 		cfg = (struct e2e_p1_config){
@@ -512,7 +518,8 @@ static void map_e2e(struct map_ctx *x)
 		};
 		if (e2e_p1_config_check(&cfg) < 0) {
 			conf_errors_add(x->errs, "%s:%u: 'e2e[%u]': inconsistent layout in %s",
-					x->c->file, e->message.line, i, m->name);
+					conf_binding_file(x->c, &e->message), e->message.line, i,
+					m->name);
 			continue;
 		}
 		for (unsigned int r = 0; r < x->b->n_rx; r++) {
@@ -534,7 +541,8 @@ static void map_e2e(struct map_ctx *x)
 			conf_errors_add(x->errs,
 					"%s:%u: 'e2e[%u]': message %s carries no bound input or "
 					"output",
-					x->c->file, e->message.line, i, m->name);
+					conf_binding_file(x->c, &e->message), e->message.line, i,
+					m->name);
 	}
 }
 

@@ -408,16 +408,20 @@ static void load_axle(const struct conf_ctx *c, config_setting_t *g, unsigned in
 	}
 	if (fabs(s->model.wheel_travel_m - ctl->axle[i].travel_mm * MM) > 1e-9 &&
 	    i < ctl->n_axles) {
-		char a[32], b[32];
+		char a[32], b[32], key[CONF_KEY_MAX], w[CONF_FILE_MAX + 32] = "";
 
+		snprintf(key, sizeof(key), "vehicle.%s.travel_mm", axle_names[i]);
+		if (c->conf)
+			conf_where(c->conf, key, w, sizeof(w));
 		conf_fmt_num(a, sizeof(a), s->model.wheel_travel_m / MM);
 		conf_fmt_num(b, sizeof(b), ctl->axle[i].travel_mm);
 		conf_errors_add(
 			c->errs,
-			"%s:%u: '%stravel_mm' is %s mm but 'vehicle.%s.travel_mm' is %s mm: "
-			"they must agree",
+			"%s:%u: '%stravel_mm' is %s mm but 'vehicle.%s.travel_mm' is %s mm (%s): "
+			"they must agree; leave '%stravel_mm' out (it is derived)",
 			conf_src(c, config_setting_lookup(g, "travel_mm")),
-			line_of(config_setting_lookup(g, "travel_mm")), shown, a, axle_names[i], b);
+			line_of(config_setting_lookup(g, "travel_mm")), shown, a, axle_names[i], b,
+			w, shown);
 	}
 	x = config_setting_lookup(g, "spring");
 	snprintf(sub, sizeof(sub), "%sspring.", shown);

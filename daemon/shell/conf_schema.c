@@ -27,6 +27,8 @@ static const struct {
 	{ "temp_comp", CTL_REASON_TEMP_COMP },
 };
 
+static unsigned int conf_file_index(const struct conf_ctx *c, const config_setting_t *s);
+
 static const char *conf_key_path(const struct conf_key *k, size_t schema_index)
 {
 	if (k->path)
@@ -53,26 +55,29 @@ const char *conf_src(const struct conf_ctx *c, const config_setting_t *s)
 	return s && s->file ? s->file : c->file;
 }
 
+/* The index in c->conf->files of the file s came from (0 when unknown). */
+static unsigned int conf_file_index(const struct conf_ctx *c, const config_setting_t *s)
+{
+	for (unsigned int i = 0; c->conf && s->file && i < c->conf->n_files; i++)
+		if (s->file == c->conf->files[i] || !strcmp(s->file, c->conf->files[i]))
+			return i;
+	return 0;
+}
+
 void conf_note(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
 	       const char *path)
 {
 	char key[CONF_KEY_MAX];
-	unsigned int i;
 
 	if (!c->conf || !s)
 		return;
 	snprintf(key, sizeof(key), "%s%s", shown, path);
-	for (i = 0; i < c->conf->n_files; i++)
-		if (s->file == c->conf->files[i] ||
-		    (s->file && !strcmp(s->file, c->conf->files[i])))
-			break;
-	(void)conf_origin_set(c->conf, key, i < c->conf->n_files ? i : 0,
-			      config_setting_source_line(s));
+	(void)conf_origin_set(c->conf, key, conf_file_index(c, s), config_setting_source_line(s));
 }
 
 /* The names a schema knows one level below rel ("" or "failsafe"), for "did you mean". */
-static const char *conf_suggest(const struct conf_key *schema, size_t n, const char *rel,
-				const char *name, char *buf, size_t len)
+static const char *conf_suggest(const struct conf_key *schema, size_t n, const char *shown,
+				const char *rel, const char *name, char *buf, size_t len)
 {
 	const char *cands[512];
 	char store[512][CONF_KEY_MAX];
@@ -94,7 +99,7 @@ static const char *conf_suggest(const struct conf_key *schema, size_t n, const c
 	pick = conf_nearest(name, cands, m);
 	if (!pick)
 		return "";
-	snprintf(buf, len, " (did you mean '%s%s%s'?)", rel, rl ? "." : "", pick);
+	snprintf(buf, len, " (did you mean '%s%s%s%s'?)", shown, rel, rl ? "." : "", pick);
 	return buf;
 }
 
@@ -140,9 +145,10 @@ static void conf_check_unknown(const struct conf_ctx *c, const config_setting_t 
 			char hint[CONF_KEY_MAX + 32];
 			const char *nm = config_setting_name(s) ? config_setting_name(s) : "?";
 
-			conf_errors_add(c->errs, "%s:%u: unknown setting '%s%s'%s", conf_src(c, s),
-					config_setting_source_line(s), shown, path,
-					conf_suggest(schema, n, rel, nm, hint, sizeof(hint)));
+			conf_errors_add(
+				c->errs, "%s:%u: unknown setting '%s%s'%s", conf_src(c, s),
+				config_setting_source_line(s), shown, path,
+				conf_suggest(schema, n, shown, rel, nm, hint, sizeof(hint)));
 			continue;
 		}
 		k = conf_find(schema, n, path);
@@ -306,6 +312,7 @@ static int conf_apply(const struct conf_ctx *c, config_setting_t *root, const ch
 			}
 			snprintf(b->name, sizeof(b->name), "%s", str);
 			b->line = line;
+			b->file = (uint8_t)conf_file_index(c, s);
 			return 0;
 		}
 		if (strlen(str) >= k->size) {
