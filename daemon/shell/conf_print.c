@@ -19,6 +19,8 @@
 #include "map/map.h"
 #include "shell/conf_load.h"
 
+#define TABS "\t\t\t\t\t\t\t\t\t\t\t\t\t\t\t\t" /* indentation, one per level */
+
 static const struct {
 	const char *suffix;
 	const char *unit;
@@ -85,7 +87,12 @@ static void conf_value(const config_setting_t *s, char *buf, size_t len)
 		break;
 	case CONFIG_TYPE_FLOAT:
 		v = config_setting_get_float(s);
-		snprintf(buf, len, "%.10g", v);
+		/* the shortest text that reads back as the same double */
+		for (int prec = 6; prec <= 17; prec++) {
+			snprintf(buf, len, "%.*g", prec, v);
+			if (strtod(buf, NULL) == v)
+				break;
+		}
 		if (!strpbrk(buf, ".eEn"))
 			snprintf(buf + strlen(buf), len - strlen(buf), ".0");
 		break;
@@ -152,10 +159,10 @@ static void conf_put_array(struct conf_printer *o, const config_setting_t *s, co
 	if (o->emit)
 		o->emit(key, val, comment, o->arg);
 	else if (config_setting_name(s))
-		fprintf(o->f, "%*s%s = %s;  # %s\n", depth * 8, "", config_setting_name(s), val,
+		fprintf(o->f, "%.*s%s = %s;  # %s\n", depth, TABS, config_setting_name(s), val,
 			comment);
 	else
-		fprintf(o->f, "%*s%s%s  # %s\n", depth * 8, "", val, last ? "" : ",", comment);
+		fprintf(o->f, "%.*s%s%s  # %s\n", depth, TABS, val, last ? "" : ",", comment);
 }
 
 static void conf_put_children(struct conf_printer *o, const config_setting_t *s, const char *key,
@@ -186,14 +193,13 @@ static void conf_put(struct conf_printer *o, const config_setting_t *s, const ch
 
 	if (t == CONFIG_TYPE_GROUP || t == CONFIG_TYPE_LIST) {
 		if (o->f && named)
-			fprintf(o->f, "%*s%s = %s\n", depth * 8, "", name,
+			fprintf(o->f, "%.*s%s = %s\n", depth, TABS, name,
 				t == CONFIG_TYPE_GROUP ? "{" : "(");
 		else if (o->f)
-			fprintf(o->f, "%*s%s\n", depth * 8, "", t == CONFIG_TYPE_GROUP ? "{" : "(");
+			fprintf(o->f, "%.*s%s\n", depth, TABS, t == CONFIG_TYPE_GROUP ? "{" : "(");
 		conf_put_children(o, s, key, depth + 1, t == CONFIG_TYPE_LIST);
 		if (o->f)
-			fprintf(o->f, "%*s%s%s\n", depth * 8, "",
-				t == CONFIG_TYPE_GROUP ? "}" : ")",
+			fprintf(o->f, "%.*s%s%s\n", depth, TABS, t == CONFIG_TYPE_GROUP ? "}" : ")",
 				named ? ";" : (last ? "" : ","));
 		return;
 	}
@@ -206,9 +212,9 @@ static void conf_put(struct conf_printer *o, const config_setting_t *s, const ch
 	if (o->emit)
 		o->emit(key, val, comment, o->arg);
 	else if (named)
-		fprintf(o->f, "%*s%s = %s;  # %s\n", depth * 8, "", name, val, comment);
+		fprintf(o->f, "%.*s%s = %s;  # %s\n", depth, TABS, name, val, comment);
 	else
-		fprintf(o->f, "%*s%s%s  # %s\n", depth * 8, "", val, last ? "" : ",", comment);
+		fprintf(o->f, "%.*s%s%s  # %s\n", depth, TABS, val, last ? "" : ",", comment);
 }
 
 /* The dbc path as resolved (absolute), so the printed configuration loads from anywhere. */

@@ -18,6 +18,7 @@
 
 #include "map/map.h"
 #include "shell/conf_load.h"
+#include "shell/conf_print.h"
 
 static struct conf conf_buf;
 static struct map map_buf;
@@ -303,6 +304,80 @@ START_TEST(test_valid_dropin)
 }
 END_TEST
 
+/*
+ * The "new scooter" (issue 14): the shipped file plus config/examples/new-scooter.conf, which
+ * changes masses, geometry, travel, leverage, springs and the damper range. Every derived value
+ * follows (figures worked by hand in the comments) and says where it came from, and the
+ * effective view prints them.
+ */
+START_TEST(test_new_scooter)
+{
+	static char text[1 << 17];
+	struct conf_errors e;
+	char path[400], cmd[1200], where[600];
+	FILE *f;
+	size_t n;
+
+	snprintf(cmd, sizeof(cmd),
+		 "mkdir -p %s/new/suspd.conf.d && sed -e \"s|^dbc = .*|dbc = \\\"$(realpath "
+		 "dbc/suspension.dbc)\\\";|\" config/suspd.conf >%s/new/suspd.conf && cp "
+		 "config/examples/new-scooter.conf %s/new/suspd.conf.d/50-new-scooter.conf",
+		 dir, dir, dir);
+	ck_assert_int_eq(system(cmd), 0);
+	snprintf(path, sizeof(path), "%s/new/suspd.conf", dir);
+	memset(&e, 0, sizeof(e));
+	ck_assert_msg(conf_load_all(path, NULL, &conf_buf, &map_buf, &e) == 0, "%s", e.text);
+	map_free(&map_buf);
+	/* stroke inputs: the fork sees the wheel's 90 mm; the shock 80 mm / 2.5 = 32 mm */
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_STROKE0].max, 90.0, 1e-9);
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_STROKE1].max, 32.0, 1e-9);
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_DAMPER0].max, 24.0, 1e-9);
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_DAMPER1].max, 24.0, 1e-9);
+	/* 130 kg x 9.81 m/s^2 x 1.0 m / 1.1 m = 1159.36 N */
+	ck_assert_double_eq_tol(conf_buf.ctl.ad_full_n, 1159.3636, 1e-3);
+	/* 42 % of 130 kg = 54.6 kg less 3 kg; 58 % = 75.4 kg less 7 kg */
+	ck_assert_double_eq_tol(conf_buf.ctl.sprung_mass_kg[0], 51.6, 1e-9);
+	ck_assert_double_eq_tol(conf_buf.ctl.sprung_mass_kg[1], 68.4, 1e-9);
+	/* 30 N/mm at LR 1; 150 N/mm / 2.5^2 = 24 N/mm */
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[0], 30.0, 1e-9);
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[1], 24.0, 1e-9);
+	ck_assert_double_eq_tol(conf_buf.adv.setup[0].model.wheel_travel_m, 0.090, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.adv.setup[1].model.lr.ratio, 2.5, 1e-12);
+	ck_assert_str_eq(
+		conf_where(&conf_buf, "anti_dive.full_n", where, sizeof(where)),
+		"derived from vehicle.mass_kg, vehicle.cg_height_m and vehicle.wheelbase_m");
+	snprintf(cmd, sizeof(cmd), "%s/new/suspd.conf.d/50-new-scooter.conf:8", dir);
+	ck_assert_str_eq(conf_where(&conf_buf, "vehicle.mass_kg", where, sizeof(where)), cmd);
+
+	snprintf(cmd, sizeof(cmd), "%s/print.conf", dir);
+	f = fopen(cmd, "w+");
+	ck_assert_ptr_nonnull(f);
+	ck_assert_int_eq(conf_print_file(f, path, NULL, &e), 0);
+	rewind(f);
+	n = fread(text, 1, sizeof(text) - 1, f);
+	text[n] = '\0';
+	fclose(f);
+	ck_assert_ptr_nonnull(
+		strstr(text, "\t\tmax = 90.0;  # mm, derived from vehicle.front.travel_mm"));
+	ck_assert_ptr_nonnull(
+		strstr(text, "\t\tmax = 32.0;  # mm, derived from vehicle.rear.travel_mm"));
+	ck_assert_ptr_nonnull(strstr(text, "\tfull_n = 1159.3636363636363;  # N, derived from"));
+	ck_assert_ptr_nonnull(strstr(text, "\t\tsprung_mass_kg = 68.4;  # kg, derived from"));
+	ck_assert_ptr_nonnull(
+		strstr(text, "\t\twheel_rate_n_per_mm = 24.0;  # N/mm, derived from"));
+	/* the printed file loads again to the same core parameters */
+	{
+		static struct conf again;
+		struct ctl_params want = conf_buf.ctl;
+
+		memset(&e, 0, sizeof(e));
+		ck_assert_msg(conf_load_all(cmd, "vcan0", &again, &map_buf, &e) == 0, "%s", e.text);
+		map_free(&map_buf);
+		ck_assert_int_eq(memcmp(&again.ctl, &want, sizeof(want)), 0);
+	}
+}
+END_TEST
+
 static Suite *conf_table_suite(void)
 {
 	Suite *s = suite_create("conf_table");
@@ -311,6 +386,7 @@ static Suite *conf_table_suite(void)
 	tcase_add_checked_fixture(tc, setup, teardown);
 	tcase_add_loop_test(tc, test_wrong, 0, (int)(sizeof(cases) / sizeof(cases[0])));
 	tcase_add_test(tc, test_valid_dropin);
+	tcase_add_test(tc, test_new_scooter);
 	suite_add_tcase(s, tc);
 	return s;
 }
