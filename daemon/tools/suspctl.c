@@ -355,6 +355,10 @@ static const struct suspctl_cmd commands[] = {
 	  "      frames it would send (candump -L) and the advisory report at the end; --state\n"
 	  "      starts from suspd's state file, --save-state writes the one it would save",
 	  suspctl_cmd_replay },
+	{ "config", "diff A B",
+	  "what differs between two configurations (files with their drop-ins, or folders),\n"
+	  "      on the effective values of every key, with each side's origin",
+	  suspctl_cmd_config },
 };
 
 #define N_COMMANDS (sizeof(commands) / sizeof(commands[0]))

@@ -74,5 +74,7 @@ bool suspctl_adv_params(const struct conf *c, struct adv_params *ret);
 /* The subcommands of suspctl_advise.c and suspctl_replay.c: exit status. */
 int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv);
 int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv);
+/* "config diff A B" (suspctl_config.c). */
+int suspctl_cmd_config(struct suspctl_ctx *c, int argc, char **argv);
 
 #endif /* SUSPD_SUSPCTL_INTERNAL_H */

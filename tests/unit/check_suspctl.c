@@ -1112,6 +1112,44 @@ START_TEST(test_replay_program)
 }
 END_TEST
 
+/* config diff: a file against itself has no difference; the shipped file against it with the
+ * new-scooter drop-in shows the stated changes and the derived values they drag along, with
+ * each side's origin. */
+START_TEST(test_config_diff)
+{
+	char cmd[1400], conf[128];
+	struct run r;
+
+	snprintf(conf, sizeof(conf), "/tmp/suspd-check-suspctl-diff-%ld", (long)getpid());
+	snprintf(cmd, sizeof(cmd),
+		 "mkdir -p %s/suspd.conf.d && cp config/suspd.conf %s/ && sed -i "
+		 "\"s|^dbc = .*|dbc = \\\"$(realpath dbc/suspension.dbc)\\\";|\" %s/suspd.conf && "
+		 "cp config/examples/new-scooter.conf %s/suspd.conf.d/",
+		 conf, conf, conf, conf);
+	ck_assert_int_eq(system(cmd), 0);
+	r = RUN("config", "diff", "config/suspd.conf", "config/suspd.conf");
+	ck_assert_msg(r.rc == 0, "%s", r.err);
+	ck_assert_ptr_nonnull(strstr(r.out, "\n0 differences\n"));
+	run_free(&r);
+	snprintf(cmd, sizeof(cmd), "%s/suspd.conf", conf);
+	r = RUN("config", "diff", "config/suspd.conf", cmd);
+	ck_assert_msg(r.rc == 0, "%s", r.err);
+	ck_assert_ptr_nonnull(strstr(r.out, "~ vehicle.mass_kg = 100.0 -> 130.0\n"
+					    "    A: kg, config/suspd.conf:"));
+	ck_assert_ptr_nonnull(strstr(r.out, "~ inputs.stroke_front.max = 70.0 -> 90.0\n"));
+	ck_assert_ptr_nonnull(
+		strstr(r.out, "~ anti_dive.full_n = 931.9499999999999 -> 1159.3636363636363\n"));
+	ck_assert_ptr_nonnull(strstr(r.out, "~ vehicle.rear.wheel_rate_n_per_mm = 25.0 -> 24.0\n"));
+	ck_assert_ptr_null(strstr(r.out, "~ vehicle.rear.tyre_rate_n_per_mm"));
+	run_free(&r);
+	r = RUN("config", "diff", "config/suspd.conf");
+	ck_assert_int_eq(r.rc, 2);
+	run_free(&r);
+	snprintf(cmd, sizeof(cmd), "rm -rf %s", conf);
+	ck_assert_int_eq(system(cmd), 0);
+}
+END_TEST
+
 static Suite *suspctl_suite(void)
 {
 	Suite *s = suite_create("suspctl");
@@ -1127,6 +1165,7 @@ static Suite *suspctl_suite(void)
 	tcase_add_test(tc, test_shipped_matches_sim);
 	tcase_add_test(tc, test_advise_bad_config);
 	tcase_add_test(tc, test_program);
+	tcase_add_test(tc, test_config_diff);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("replay");
 	tcase_set_timeout(tc, 30);
