@@ -10,7 +10,7 @@
 # configuration that was changed since. It does not enable, start or reload units: that is the
 # administrator's (or the package's) business. DESTDIR is honoured throughout.
 #
-# Environment (from the Makefile): B DESTDIR PREFIX BINDIR SBINDIR DATADIR MANDIR SYSCONFDIR
+# Environment (from the Makefile): B DESTDIR PREFIX BINDIR SBINDIR DATADIR MANDIR DOCDIR SYSCONFDIR
 # SYSTEMDUNITDIR INSTALL. For tests only: SUSPD_INSTALL_CONF and SUSPD_INSTALL_DBC replace the
 # configuration and the DBC taken from the source tree.
 # Exit status: 0 done, 1 failure (message on stderr), 2 usage.
@@ -23,6 +23,7 @@ BINDIR=${BINDIR:-$PREFIX/bin}
 SBINDIR=${SBINDIR:-$PREFIX/sbin}
 DATADIR=${DATADIR:-$PREFIX/share}
 MANDIR=${MANDIR:-$DATADIR/man}
+DOCDIR=${DOCDIR:-$DATADIR/doc/suspd}
 if [ -z "${SYSCONFDIR:-}" ]; then
 	if [ "$PREFIX" = /usr ]; then SYSCONFDIR=/etc; else SYSCONFDIR=$PREFIX/etc; fi
 fi
@@ -46,7 +47,7 @@ die()
 	exit 1
 }
 
-for v in PREFIX BINDIR SBINDIR DATADIR MANDIR SYSCONFDIR SYSTEMDUNITDIR; do
+for v in PREFIX BINDIR SBINDIR DATADIR MANDIR DOCDIR SYSCONFDIR SYSTEMDUNITDIR; do
 	case ${!v} in
 	/*) ;;
 	*) die "$v must be an absolute path, not '${!v}'" ;;
@@ -120,6 +121,13 @@ do_install()
 		sec=${name##*.}
 		put 0644 "$f" "$MANDIR/man$sec/$name"
 	done
+	# The documentation suspd(8) and suspd.conf(5) point to, and the example drop-ins.
+	for f in "$top"/README.md "$top"/docs/*.md; do
+		[ -f "$f" ] && put 0644 "$f" "$DOCDIR/$(basename "$f")"
+	done
+	for f in "$top"/config/examples/*.conf; do
+		[ -f "$f" ] && put 0644 "$f" "$DOCDIR/examples/$(basename "$f")"
+	done
 
 	gen_conf "$tmp/suspd.conf" || die "cannot adapt $conf_src"
 	if [ -e "$DESTDIR$conf_dst" ]; then
@@ -159,6 +167,14 @@ guess_manifest()
 		[ -f "$f" ] || continue
 		f=$(basename "$f")
 		[ -e "$DESTDIR$MANDIR/man${f##*.}/$f" ] && printf '%s %s\n' - "$MANDIR/man${f##*.}/$f"
+	done
+	for f in "$top"/README.md "$top"/docs/*.md; do
+		f=$DOCDIR/$(basename "$f")
+		[ -e "$DESTDIR$f" ] && printf '%s %s\n' - "$f"
+	done
+	for f in "$top"/config/examples/*.conf; do
+		f=$DOCDIR/examples/$(basename "$f")
+		[ -e "$DESTDIR$f" ] && printf '%s %s\n' - "$f"
 	done
 	if [ -e "$DESTDIR$conf_dst" ] && [ -r "$conf_src" ] && gen_conf "$tmp/suspd.conf"; then
 		printf '%s %s\n' "$(sum "$tmp/suspd.conf")" "$conf_dst"

@@ -207,7 +207,7 @@ int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct c
 			continue;
 		c->ctl.sig[i].cycle_us = cycle_us[i];
 		snprintf(key, sizeof(key), "%s.cycle_ms", in_paths[i]);
-		(void)conf_origin_derive(c, key, "the message's GenMsgCycleTime in the DBC");
+		(void)conf_origin_derive(c, key, conf_derived_source(key));
 	}
 	if (conf_check(c, errs) < 0)
 		return -EINVAL;

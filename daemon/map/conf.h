@@ -269,6 +269,10 @@ const char *conf_nearest(const char *word, const char *const *cands, size_t n);
  */
 void conf_derive(struct conf *c);
 
+/* What the derived key `key` follows ("vehicle.mass_kg, vehicle.cg_height_m and ..."), or NULL
+ * for a key that is not derived. Keys of the advisory axles are written "advisory.AXLE.". */
+const char *conf_derived_source(const char *key);
+
 /*
  * The configuration's cross-field checks, in the file's terms: every message names the keys
  * involved at their own file:line, in the file's units, with the limit computed. Covers

@@ -28,23 +28,46 @@ static const char *const axle_names[CTL_MAX_AXLES] = { "front", "rear" };
 static const unsigned int stroke_sig[CTL_MAX_AXLES] = { CTL_SIG_STROKE0, CTL_SIG_STROKE1 };
 static const unsigned int damper_sig[CTL_MAX_AXLES] = { CTL_SIG_DAMPER0, CTL_SIG_DAMPER1 };
 
-/* The derived keys' sources, as static strings for conf_origin_derive(). */
-static const char *const src_travel[CTL_MAX_AXLES] = {
-	"vehicle.front.travel_mm, vehicle.front.stroke_kind and vehicle.front.leverage_ratio",
-	"vehicle.rear.travel_mm, vehicle.rear.stroke_kind and vehicle.rear.leverage_ratio",
+/* Every derived key and what it follows (also the reference documentation's "derived" column). */
+static const struct {
+	const char *key;
+	const char *source;
+} derived_keys[] = {
+	{ "inputs.stroke_front.min",
+	  "vehicle.front.travel_mm, vehicle.front.stroke_kind and vehicle.front.leverage_ratio" },
+	{ "inputs.stroke_front.max",
+	  "vehicle.front.travel_mm, vehicle.front.stroke_kind and vehicle.front.leverage_ratio" },
+	{ "inputs.stroke_rear.min",
+	  "vehicle.rear.travel_mm, vehicle.rear.stroke_kind and vehicle.rear.leverage_ratio" },
+	{ "inputs.stroke_rear.max",
+	  "vehicle.rear.travel_mm, vehicle.rear.stroke_kind and vehicle.rear.leverage_ratio" },
+	{ "inputs.damper_front.min", "vehicle.front.damper.act_min and act_max" },
+	{ "inputs.damper_front.max", "vehicle.front.damper.act_min and act_max" },
+	{ "inputs.damper_rear.min", "vehicle.rear.damper.act_min and act_max" },
+	{ "inputs.damper_rear.max", "vehicle.rear.damper.act_min and act_max" },
+	{ "vehicle.front.sprung_mass_kg",
+	  "vehicle.mass_kg, vehicle.front_load_pct and vehicle.front.unsprung_mass_kg" },
+	{ "vehicle.rear.sprung_mass_kg",
+	  "vehicle.mass_kg, vehicle.front_load_pct and vehicle.rear.unsprung_mass_kg" },
+	{ "vehicle.front.wheel_rate_n_per_mm",
+	  "advisory.front.spring and vehicle.front.leverage_ratio" },
+	{ "vehicle.rear.wheel_rate_n_per_mm",
+	  "advisory.rear.spring and vehicle.rear.leverage_ratio" },
+	{ "anti_dive.full_n", "vehicle.mass_kg, vehicle.cg_height_m and vehicle.wheelbase_m" },
+	{ "advisory.AXLE.travel_mm", "vehicle.AXLE.travel_mm" },
 };
-static const char *const src_damper[CTL_MAX_AXLES] = {
-	"vehicle.front.damper.act_min and act_max",
-	"vehicle.rear.damper.act_min and act_max",
-};
-static const char *const src_mass[CTL_MAX_AXLES] = {
-	"vehicle.mass_kg, vehicle.front_load_pct and vehicle.front.unsprung_mass_kg",
-	"vehicle.mass_kg, vehicle.front_load_pct and vehicle.rear.unsprung_mass_kg",
-};
-static const char *const src_rate[CTL_MAX_AXLES] = {
-	"advisory.front.spring and vehicle.front.leverage_ratio",
-	"advisory.rear.spring and vehicle.rear.leverage_ratio",
-};
+
+const char *conf_derived_source(const char *key)
+{
+	size_t n = strlen(key);
+
+	for (size_t i = 0; i < sizeof(derived_keys) / sizeof(derived_keys[0]); i++)
+		if (strcmp(derived_keys[i].key, key) == 0)
+			return derived_keys[i].source;
+	if (strncmp(key, "inputs.", 7) == 0 && n > 9 && strcmp(key + n - 9, ".cycle_ms") == 0)
+		return "the message's GenMsgCycleTime in the DBC";
+	return NULL;
+}
 
 static void fmt(char *buf, size_t len, double v)
 {
@@ -89,12 +112,12 @@ static double conf_adv_wheel_rate(const struct conf *c, unsigned int i, double *
 	return k / (m->lr.ratio * m->lr.ratio);
 }
 
-static void derive(struct conf *c, const char *key, double *field, double v, const char *src)
+static void derive(struct conf *c, const char *key, double *field, double v)
 {
 	if (conf_given(c, key))
 		return;
 	*field = v;
-	(void)conf_origin_derive(c, key, src);
+	(void)conf_origin_derive(c, key, conf_derived_source(key));
 }
 
 void conf_derive(struct conf *c)
@@ -109,23 +132,22 @@ void conf_derive(struct conf *c)
 		double spring = 0.0, rate = conf_adv_wheel_rate(c, i, &spring);
 
 		snprintf(key, sizeof(key), "%s.min", conf_in_path(stroke_sig[i]));
-		derive(c, key, &st->min, 0.0, src_travel[i]);
+		derive(c, key, &st->min, 0.0);
 		snprintf(key, sizeof(key), "%s.max", conf_in_path(stroke_sig[i]));
-		derive(c, key, &st->max, conf_stroke_span_mm(&p->axle[i]), src_travel[i]);
+		derive(c, key, &st->max, conf_stroke_span_mm(&p->axle[i]));
 		snprintf(key, sizeof(key), "%s.min", conf_in_path(damper_sig[i]));
-		derive(c, key, &dm->min, d->act_min, src_damper[i]);
+		derive(c, key, &dm->min, d->act_min);
 		snprintf(key, sizeof(key), "%s.max", conf_in_path(damper_sig[i]));
-		derive(c, key, &dm->max, d->act_max, src_damper[i]);
+		derive(c, key, &dm->max, d->act_max);
 		snprintf(key, sizeof(key), "vehicle.%s.sprung_mass_kg", axle_names[i]);
 		derive(c, key, &p->sprung_mass_kg[i],
-		       fmax(0.0, conf_axle_load_kg(c, i) - p->unsprung_mass_kg[i]), src_mass[i]);
+		       fmax(0.0, conf_axle_load_kg(c, i) - p->unsprung_mass_kg[i]));
 		snprintf(key, sizeof(key), "vehicle.%s.wheel_rate_n_per_mm", axle_names[i]);
 		if (isfinite(rate))
-			derive(c, key, &p->wheel_rate_n_per_mm[i], rate, src_rate[i]);
+			derive(c, key, &p->wheel_rate_n_per_mm[i], rate);
 	}
 	derive(c, "anti_dive.full_n", &p->ad_full_n,
-	       p->ad_mass_kg * SPRING_G_M_PER_S2 * p->ad_cg_height_m / p->ad_wheelbase_m,
-	       "vehicle.mass_kg, vehicle.cg_height_m and vehicle.wheelbase_m");
+	       p->ad_mass_kg * SPRING_G_M_PER_S2 * p->ad_cg_height_m / p->ad_wheelbase_m);
 }
 
 /* ---- checks ------------------------------------------------------------------------------ */

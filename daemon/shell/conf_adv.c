@@ -453,6 +453,34 @@ static void load_style(const struct conf_ctx *c, config_setting_t *g, struct adv
 				v ? "\"" : "");
 }
 
+size_t conf_adv_schema(struct conf_schema_part *parts, size_t max, const struct ctl_params *ctl)
+{
+	static struct adv_params d;
+	static const char *const notes[] = {
+		"the spring of type \"linear\"",	  "the spring of type \"dual_rate\"",
+		"the spring of type \"progressive\"",	  "the spring of type \"air\"",
+		"the spring of type \"hydro_pneumatic\"",
+	};
+	size_t n = 0;
+
+	d = adv_params_default();
+	for (unsigned int i = 0; i < ADV_AXLES; i++)
+		from_vehicle(&d.setup[i], &ctl->axle[i]);
+	if (n < max)
+		parts[n++] = (struct conf_schema_part){ "advisory.", adv_schema, N_OF(adv_schema),
+							&d, "the preload and sag advisory" };
+	if (n < max)
+		parts[n++] = (struct conf_schema_part){
+			"advisory.AXLE.", axle_schema, N_OF(axle_schema), &d.setup[0],
+			"AXLE is front or rear; travel_mm follows vehicle.AXLE.travel_mm"
+		};
+	for (size_t t = 0; t < N_OF(spring_types) && n < max; t++)
+		parts[n++] =
+			(struct conf_schema_part){ "advisory.AXLE.spring.", spring_types[t].schema,
+						   spring_types[t].n, NULL, notes[t] };
+	return n;
+}
+
 void conf_adv_fill(config_setting_t *root, const struct conf *c)
 {
 	config_setting_t *g = config_setting_lookup(root, "advisory");

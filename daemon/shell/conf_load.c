@@ -764,6 +764,30 @@ int conf_load(const char *file, struct conf *ret, struct conf_errors *errs)
 	return r;
 }
 
+size_t conf_load_schema(struct conf_schema_part *parts, size_t max)
+{
+	static struct conf d; /* the defaults, as conf_load() starts from them */
+	static struct conf_e2e e2e_d;
+	const struct conf_schema_part mine[] = {
+		{ "", conf_schema, N_OF(conf_schema), &d, NULL },
+		{ "modes[N].", mode_schema, N_OF(mode_schema), NULL,
+		  "one entry per mode, index N = the mode number on the bus; the rear defaults to "
+		  "the front, comp_hs to comp_ls" },
+		{ "speed_map.points[N].", point_schema, N_OF(point_schema), NULL,
+		  "offsets per speed, linear between points, ascending speed_kph" },
+		{ "e2e[N].", e2e_schema, N_OF(e2e_schema), &e2e_d,
+		  "one entry per E2E-protected message" },
+	};
+	size_t n = 0;
+
+	conf_defaults(&d);
+	e2e_d.id_mode = E2E_P1_ID_BOTH;
+	e2e_d.max_delta_counter = 2;
+	for (size_t i = 0; i < N_OF(mine) && n < max; i++)
+		parts[n++] = mine[i];
+	return n + conf_adv_schema(parts + n, max - n, &d.ctl);
+}
+
 void conf_fill_effective(config_t *tree, const struct conf *c)
 {
 	config_setting_t *root = config_root_setting(tree);

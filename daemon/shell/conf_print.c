@@ -33,16 +33,22 @@ static const struct {
 	{ "_m", "m" },		 { "_n", "N" },		{ "_turns", "turns" },
 };
 
-/* The unit of an input role's value, by the role's group name. */
+/* The unit of an input role's value and of its rate of change, by the role's group name. */
 static const struct {
 	const char *role;
 	const char *unit;
+	const char *rate;
 } role_units[] = {
-	{ "stroke_", "mm" }, { "speed", "km/h" },     { "accel_", "m/s^2" },
-	{ "temp_", "degC" }, { "damper_", "clicks" }, { "mode_request", "index" },
+	{ "stroke_", "mm", "mm/s" },
+	{ "speed", "km/h", "km/h/s" },
+	{ "accel_", "m/s^2", "m/s^3" },
+	{ "temp_", "degC", "degC/s" },
+	{ "damper_", "clicks", "clicks/s" },
+	{ "mode_request", "index", "1/s" },
+	{ "brake", "", "1/s" },
 };
 
-static const char *conf_unit(const char *key)
+const char *conf_print_unit(const char *key)
 {
 	const char *leaf = strrchr(key, '.');
 	size_t n;
@@ -51,10 +57,11 @@ static const char *conf_unit(const char *key)
 	n = strlen(leaf);
 	if (strncmp(key, "inputs.", 7) == 0 &&
 	    (!strcmp(leaf, "min") || !strcmp(leaf, "max") || !strcmp(leaf, "tolerance") ||
-	     !strcmp(leaf, "stuck_tolerance"))) {
+	     !strcmp(leaf, "stuck_tolerance") || !strcmp(leaf, "max_rate_per_s"))) {
 		for (size_t i = 0; i < sizeof(role_units) / sizeof(role_units[0]); i++)
 			if (strncmp(key + 7, role_units[i].role, strlen(role_units[i].role)) == 0)
-				return role_units[i].unit;
+				return strcmp(leaf, "max_rate_per_s") ? role_units[i].unit
+								      : role_units[i].rate;
 		return "";
 	}
 	if (!strcmp(leaf, "comp_ls") || !strcmp(leaf, "comp_hs") || !strcmp(leaf, "rebound") ||
@@ -134,7 +141,7 @@ static void conf_comment(const struct conf *c, const char *key, const config_set
 			 char *buf, size_t len)
 {
 	char where[CONF_PATH_MAX + 64];
-	const char *unit = conf_unit(key);
+	const char *unit = conf_print_unit(key);
 
 	conf_origin_text(c, key, s, where, sizeof(where));
 	snprintf(buf, len, "%s%s%s", unit, *unit ? ", " : "", where);

@@ -31,4 +31,8 @@ int conf_print_flat(const char *file,
 				 void *arg),
 		    void *arg, struct conf_errors *errs);
 
+/* The unit of a key as its name says it ("_mm" mm, "_n_per_mm" N/mm, damper settings clicks,
+ * an input role's min/max its role's unit), "" for none. */
+const char *conf_print_unit(const char *key);
+
 #endif

@@ -539,3 +539,68 @@ void conf_fill(config_setting_t *group, const struct conf_key *schema, size_t n,
 	for (size_t i = 0; i < n; i++)
 		conf_fill_one(group, &schema[i], i, base);
 }
+
+const char *conf_key_type_name(const struct conf_key *k)
+{
+	switch (k->type) {
+	case CONF_T_STR:
+		return "string";
+	case CONF_T_BIND:
+		return "signal name";
+	case CONF_T_U8:
+	case CONF_T_U32:
+	case CONF_T_INT:
+		return "integer";
+	case CONF_T_MS:
+	case CONF_T_DBL:
+		return "number";
+	case CONF_T_BOOL:
+		return "bool";
+	case CONF_T_ENUM:
+		return "string";
+	case CONF_T_OVERLAYS:
+		return "array of strings";
+	case CONF_T_LIST:
+		break;
+	}
+	return "list or group";
+}
+
+void conf_key_range(const struct conf_key *k, char *buf, size_t len)
+{
+	char lo[32], hi[32];
+	size_t off = 0;
+
+	buf[0] = '\0';
+	switch (k->type) {
+	case CONF_T_U8:
+	case CONF_T_U32:
+	case CONF_T_INT:
+	case CONF_T_MS:
+	case CONF_T_DBL:
+		conf_fmt_num(lo, sizeof(lo), k->min);
+		conf_fmt_num(hi, sizeof(hi), k->max);
+		snprintf(buf, len, "%s..%s", lo, hi);
+		break;
+	case CONF_T_ENUM:
+		for (size_t i = 0; k->names[i] && off < len; i++) {
+			int w = snprintf(buf + off, len - off, "%s\"%s\"", i ? " | " : "",
+					 k->names[i]);
+
+			if (w < 0)
+				break;
+			off += (size_t)w;
+		}
+		break;
+	case CONF_T_OVERLAYS:
+		snprintf(buf, len, "overlay names");
+		break;
+	case CONF_T_BIND:
+		snprintf(buf, len, "\"MESSAGE.SIGNAL\" of the DBC");
+		break;
+	case CONF_T_STR:
+	case CONF_T_BOOL:
+	case CONF_T_LIST:
+		break;
+	}
+}

@@ -77,6 +77,28 @@ struct conf_key {
 
 #define N_OF(a) (sizeof(a) / sizeof((a)[0]))
 
+/* One schema table as the reference documentation lists it (conf_doc.c): its keys' prefix in
+ * the file ("" for the top level, "modes[N]."), the table, the defaults its keys read from (a
+ * struct of the table's base type; NULL when every key is required or has no default), and a
+ * sentence on what the group is. */
+struct conf_schema_part {
+	const char *prefix;
+	const struct conf_key *keys;
+	size_t n;
+	const void *defaults;
+	const char *note;
+};
+
+/* The daemon's schema tables in file order (conf_load.c), the advisory's after them; fills at
+ * most max parts and returns the number. */
+size_t conf_load_schema(struct conf_schema_part *parts, size_t max);
+/* The advisory's tables (conf_adv.c); defaults from adv_params_default() fitted to ctl. */
+size_t conf_adv_schema(struct conf_schema_part *parts, size_t max, const struct ctl_params *ctl);
+
+/* Type, range and unit of a key as the documentation and the effective view write them. */
+const char *conf_key_type_name(const struct conf_key *k);
+void conf_key_range(const struct conf_key *k, char *buf, size_t len);
+
 /* The walk's context: the main file's name (for settings without a file of their own), where
  * errors go, and the configuration whose origins the walk records (NULL: none). */
 struct conf_ctx {
