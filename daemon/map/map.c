@@ -55,6 +55,53 @@ static void map_phys_range(const struct dbc_signal *s, double *ret_lo, double *r
 	}
 }
 
+/* The nearest signal name of message m to `name` (conf_nearest()), or NULL. */
+static const char *map_near_signal(const struct dbc_message *m, const char *name)
+{
+	const char *cands[256];
+	size_t n = 0;
+
+	for (uint32_t i = 0; i < m->n_signals && n < sizeof(cands) / sizeof(cands[0]); i++)
+		cands[n++] = m->signals[i].name;
+	return conf_nearest(name, cands, n);
+}
+
+/* The nearest message of the DBC to `name`, or NULL. */
+static const struct dbc_message *map_near_message(const struct dbc_db *db, const char *name)
+{
+	const char *cands[256];
+	size_t n = 0, count = dbc_message_count(db);
+	const char *pick;
+
+	for (size_t i = 0; i < count && n < sizeof(cands) / sizeof(cands[0]); i++)
+		cands[n++] = dbc_message_at(db, i)->name;
+	pick = conf_nearest(name, cands, n);
+	return pick ? dbc_message_by_name(db, pick) : NULL;
+}
+
+/* " (did you mean \"M.S\"?)" for an unknown "MESSAGE.SIGNAL" name, or "". */
+static const char *map_suggest(const struct dbc_db *db, const char *name, char *buf, size_t len)
+{
+	const char *dot = strchr(name, '.');
+	char msg[CONF_NAME_MAX];
+	const struct dbc_message *m;
+	const char *sig;
+
+	buf[0] = '\0';
+	if (!dot)
+		return buf;
+	snprintf(msg, sizeof(msg), "%.*s", (int)(dot - name), name);
+	m = dbc_message_by_name(db, msg);
+	if (!m)
+		m = map_near_message(db, msg);
+	if (!m)
+		return buf;
+	sig = dbc_signal_by_name(m, dot + 1) ? dot + 1 : map_near_signal(m, dot + 1);
+	if (sig)
+		snprintf(buf, len, " (did you mean \"%s.%s\"?)", m->name, sig);
+	return buf;
+}
+
 /* Looks "MESSAGE.SIGNAL" up and checks direction and fit. NULL after reporting. */
 static const struct dbc_signal *map_signal(struct map_ctx *x, const struct conf_binding *bd,
 					   const char *path, bool output)
@@ -64,9 +111,12 @@ static const struct dbc_signal *map_signal(struct map_ctx *x, const struct conf_
 	struct dbc_value v;
 
 	if (!s) {
-		conf_errors_add(x->errs, "%s:%u: '%s': no signal \"%s\" in %s",
+		char hint[2 * CONF_NAME_MAX + 32];
+
+		conf_errors_add(x->errs, "%s:%u: '%s': no signal \"%s\" in %s%s",
 				conf_binding_file(x->c, bd), bd->line, path, bd->name,
-				x->c->dbc_path);
+				x->c->dbc_path,
+				map_suggest(x->b->db, bd->name, hint, sizeof(hint)));
 		return NULL;
 	}
 	if (output && !map_sent_by(s->message, x->c->node)) {
@@ -472,20 +522,27 @@ static void map_e2e(struct map_ctx *x)
 		bool done = false;
 
 		if (!m) {
-			conf_errors_add(x->errs,
-					"%s:%u: 'e2e[%u].message': no message \"%s\" in %s",
-					conf_binding_file(x->c, &e->message), e->message.line, i,
-					e->message.name, x->c->dbc_path);
+			const struct dbc_message *near =
+				map_near_message(x->b->db, e->message.name);
+
+			conf_errors_add(
+				x->errs, "%s:%u: 'e2e[%u].message': no message \"%s\" in %s%s%s%s",
+				conf_binding_file(x->c, &e->message), e->message.line, i,
+				e->message.name, x->c->dbc_path, near ? " (did you mean \"" : "",
+				near ? near->name : "", near ? "\"?)" : "");
 			continue;
 		}
 		crc = dbc_signal_by_name(m, e->crc.name);
 		ctr = dbc_signal_by_name(m, e->counter.name);
 		if (!crc || !ctr) {
 			const struct conf_binding *bd = crc ? &e->counter : &e->crc;
+			const char *near = map_near_signal(m, bd->name);
 
-			conf_errors_add(x->errs, "%s:%u: 'e2e[%u].%s': no signal \"%s\" in %s",
-					conf_binding_file(x->c, bd), bd->line, i,
-					crc ? "counter" : "crc", bd->name, m->name);
+			conf_errors_add(
+				x->errs, "%s:%u: 'e2e[%u].%s': no signal \"%s\" in %s%s%s%s",
+				conf_binding_file(x->c, bd), bd->line, i, crc ? "counter" : "crc",
+				bd->name, m->name, near ? " (did you mean \"" : "",
+				near ? near : "", near ? "\"?)" : "");
 			continue;
 		}
 		crc_pos = map_lsb_pos(crc);

@@ -154,6 +154,10 @@ static void conf_check_unknown(const struct conf_ctx *c, const config_setting_t 
 		k = conf_find(schema, n, path);
 		if (config_setting_type(s) == CONFIG_TYPE_GROUP && !k)
 			conf_check_unknown(c, s, path, shown, schema, n);
+		else if (!k)
+			/* a group of the schema given as a value: its keys would go unread */
+			conf_errors_add(c->errs, "%s:%u: '%s%s' must be a group { ... }",
+					conf_src(c, s), config_setting_source_line(s), shown, path);
 		else if (config_setting_type(s) == CONFIG_TYPE_GROUP && k->type != CONF_T_LIST)
 			conf_errors_add(c->errs, "%s:%u: '%s%s' must not be a group",
 					conf_src(c, s), config_setting_source_line(s), shown, path);

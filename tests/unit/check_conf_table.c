@@ -54,6 +54,7 @@ static const struct table_case cases[] = {
 	{ "vehicle = { axles = 2.0; };", D "1: 'vehicle.axles' must be an integer" },
 	{ "node = 5;", D "1: 'node' must be a string" },
 	{ "vehicle = { mass_kg = { a = 1; }; };", D "1: 'vehicle.mass_kg' must not be a group" },
+	{ "vehicle = { front = 3; };", D "1: 'vehicle.front' must be a group { ... }" },
 	{ "modes = { a = 1; };", D "1: 'modes' must be a list of groups: ( { ... }, ... )" },
 	/* out of range */
 	{ "vehicle = { mass_kg = 5000.0; };",
@@ -173,7 +174,15 @@ static const struct table_case cases[] = {
 	/* names in the DBC and relative paths */
 	{ "e2e = ( { message = \"VEH_SPED\"; crc = \"VehSpeed_CRC\"; counter = "
 	  "\"VehSpeed_Counter\"; data_id = 0x0120; } );",
-	  D "1: 'e2e[0].message': no message \"VEH_SPED\" in %DBC%" },
+	  D "1: 'e2e[0].message': no message \"VEH_SPED\" in %DBC% (did you mean \"VEH_SPEED\"?)" },
+	{ "inputs = { speed = { signal = \"VEH_SPEED.VehSped\"; }; };",
+	  D "1: 'inputs.speed.signal': no signal \"VEH_SPEED.VehSped\" in %DBC% (did you mean "
+	    "\"VEH_SPEED.VehSpeed\"?)" },
+	{ "inputs = { speed = { signal = \"VEH_SPED.VehSpeed\"; }; };",
+	  D "1: 'inputs.speed.signal': no signal \"VEH_SPED.VehSpeed\" in %DBC% (did you mean "
+	    "\"VEH_SPEED.VehSpeed\"?)" },
+	{ "inputs = { speed = { signal = \"VEH_SPEED.Banana\"; }; };",
+	  D "1: 'inputs.speed.signal': no signal \"VEH_SPEED.Banana\" in %DBC%" },
 	{ "dbc = \"nowhere.dbc\";",
 	  D "1: cannot read the DBC file base.conf.d/nowhere.dbc (a relative 'dbc' is taken from "
 	    "the folder of its file): No such file or directory" },
@@ -378,6 +387,45 @@ START_TEST(test_new_scooter)
 }
 END_TEST
 
+/* -c DIR: every *.conf of the folder in lexical order, a later one overriding; errors name the
+ * file of the folder they are in. */
+START_TEST(test_folder)
+{
+	char path[400], cmd[2000];
+	struct conf_errors e;
+
+	snprintf(cmd, sizeof(cmd),
+		 "mkdir -p %s/folder && cp %s/base.conf %s/folder/10-base.conf && printf "
+		 "'vehicle = { mass_kg = 90.0; };\\n' >%s/folder/30-mass.conf && printf "
+		 "'vehicle = { mass_kg = 80.0; };\\n' >%s/folder/20-mass.conf && touch "
+		 "%s/folder/README",
+		 dir, dir, dir, dir, dir, dir);
+	ck_assert_int_eq(system(cmd), 0);
+	snprintf(path, sizeof(path), "%s/folder", dir);
+	memset(&e, 0, sizeof(e));
+	ck_assert_msg(conf_load_all(path, NULL, &conf_buf, &map_buf, &e) == 0, "%s", e.text);
+	map_free(&map_buf);
+	ck_assert_uint_eq(conf_buf.n_files, 3);
+	ck_assert_double_eq_tol(conf_buf.ctl.ad_mass_kg, 90.0, 1e-12);
+	snprintf(cmd, sizeof(cmd),
+		 "printf 'failsafe = {\\n\\tftt_sm = 1;\\n};\\n' >%s/folder/40-bad.conf", dir);
+	ck_assert_int_eq(system(cmd), 0);
+	memset(&e, 0, sizeof(e));
+	ck_assert_int_lt(conf_load_all(path, NULL, &conf_buf, &map_buf, &e), 0);
+	snprintf(cmd, sizeof(cmd),
+		 "%s/folder/40-bad.conf:2: unknown setting 'failsafe.ftt_sm' (did you mean "
+		 "'failsafe.ftt_ms'?)\n",
+		 dir);
+	ck_assert_str_eq(e.text, cmd);
+	snprintf(path, sizeof(path), "%s/folder/README", dir);
+	snprintf(cmd, sizeof(cmd), "%s/empty", dir);
+	ck_assert_int_eq(mkdir(cmd, 0700), 0);
+	memset(&e, 0, sizeof(e));
+	ck_assert_int_eq(conf_load_all(cmd, NULL, &conf_buf, &map_buf, &e), -ENOENT);
+	ck_assert_ptr_nonnull(strstr(e.text, "/empty: the folder has no *.conf file"));
+}
+END_TEST
+
 static Suite *conf_table_suite(void)
 {
 	Suite *s = suite_create("conf_table");
@@ -387,6 +435,7 @@ static Suite *conf_table_suite(void)
 	tcase_add_loop_test(tc, test_wrong, 0, (int)(sizeof(cases) / sizeof(cases[0])));
 	tcase_add_test(tc, test_valid_dropin);
 	tcase_add_test(tc, test_new_scooter);
+	tcase_add_test(tc, test_folder);
 	suite_add_tcase(s, tc);
 	return s;
 }
