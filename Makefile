@@ -274,6 +274,12 @@ check-purity: $(PURE_LIBS)
 check-paths:
 	@tests/check-paths
 
+# suspd.conf(5) and the key reference of docs/configuration.md from the schema tables (issue 14;
+# tests/unit/check_conf_doc.c fails until they are regenerated after a table changes).
+.PHONY: conf-doc
+conf-doc: $(B)/bin/suspd-conf-doc
+	@B='$(B)' tests/conf-doc-update
+
 # The include rules of the rings and no include cycles between modules (tests/check-layers).
 check-layers:
 	@rc=0; tests/check-layers || rc=1; tests/check-layers-selftest || rc=1; exit $$rc

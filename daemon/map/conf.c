@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const in_paths[CTL_SIG_COUNT] = {
@@ -153,52 +154,87 @@ void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
 	errs->text[errs->len] = '\0';
 }
 
-/* Where the core's field names live in the file, for the line of a cross-check error. */
+/* The control core's field names (ctl_params_check()'s messages) as the file's keys. A key
+ * ending in '.' takes the rest of the core name; AXLE and IDX take the index. */
 static const struct {
-	const char *prefix;
-	const char *path;
-} conf_ctl_paths[] = {
-	{ "stroke0", "inputs.stroke_front" },
-	{ "stroke1", "inputs.stroke_rear" },
-	{ "speed_map", "speed_map" },
-	{ "speed", "inputs.speed" },
-	{ "brake", "inputs.brake" },
-	{ "accel0", "inputs.accel_front" },
-	{ "accel1", "inputs.accel_rear" },
-	{ "accel_cutoff", "conditioning" },
-	{ "temp0", "inputs.temp_front" },
-	{ "temp1", "inputs.temp_rear" },
-	{ "temp_", "temperature" },
-	{ "damper0", "inputs.damper_front" },
-	{ "damper1", "inputs.damper_rear" },
-	{ "mode_req", "inputs.mode_request" },
-	{ "axle", "vehicle" },
-	{ "n_axles", "vehicle" },
-	{ "modes", "modes" },
+	const char *core;
+	const char *key;
+} core_keys[] = {
+	{ "n_axles", "vehicle.axles" },
+	{ "axle.pos", "vehicle.axles" },
+	{ "axle.", "vehicle.AXLE." },
+	{ "tyre_rate_n_per_mm", "vehicle.AXLE.tyre_rate_n_per_mm" },
+	{ "wheel_rate_n_per_mm", "vehicle.AXLE.wheel_rate_n_per_mm" },
+	{ "sprung_mass_kg", "vehicle.AXLE.sprung_mass_kg" },
+	{ "unsprung_mass_kg", "vehicle.AXLE.unsprung_mass_kg" },
+	{ "modes.axle", "modes[IDX]" },
 	{ "n_modes", "modes" },
-	{ "default_mode", "mode" },
-	{ "auto_base", "mode" },
-	{ "overlays", "mode" },
-	{ "ftt", "failsafe" },
-	{ "reaction", "failsafe" },
-	{ "recover", "failsafe" },
-	{ "cmd_period", "failsafe" },
-	{ "moving", "failsafe" },
-	{ "deriv", "conditioning" },
-	{ "body_hp", "conditioning" },
-	{ "quant", "conditioning" },
-	{ "bo_", "bottom_out" },
-	{ "ad_", "anti_dive" },
-	{ "to_", "top_out" },
-	{ "rough", "roughness" },
-	{ "sm_", "speed_map" },
-	{ "n_speed", "speed_map" },
+	{ "default_mode", "mode.default" },
+	{ "auto_base_mode", "mode.auto_base" },
+	{ "overlays_manual", "mode.overlays_manual" },
+	{ "overlays_auto", "mode.overlays_auto" },
+	{ "n_speed_points", "speed_map.points" },
+	{ "speed_map.speed_kph", "speed_map.points[IDX].speed_kph" },
+	{ "speed_map.offset", "speed_map.points[IDX]" },
+	{ "sm_off_kph", "speed_map.off_kph" },
+	{ "sm_on_kph", "speed_map.on_kph" },
+	{ "bo_", "bottom_out." },
+	{ "ad_mass_kg", "vehicle.mass_kg" },
+	{ "ad_cg_height_m", "vehicle.cg_height_m" },
+	{ "ad_wheelbase_m", "vehicle.wheelbase_m" },
+	{ "ad_", "anti_dive." },
+	{ "to_", "top_out." },
+	{ "rough_offset", "roughness.offset" },
+	{ "rough_", "roughness." },
+	{ "temp_", "temperature." },
+	{ "ftt_us", "failsafe.ftt_ms" },
+	{ "reaction_us", "failsafe.reaction_ms" },
+	{ "recover_n", "failsafe.recover_n" },
+	{ "cmd_period_us", "failsafe.command_period_ms" },
+	{ "moving_kph", "failsafe.moving_kph" },
+	{ "deriv_cutoff_hz", "conditioning.deriv_cutoff_hz" },
+	{ "accel_cutoff_hz", "conditioning.accel_cutoff_hz" },
+	{ "body_hp_hz", "conditioning.body_hp_hz" },
+	{ "quant_hyst", "conditioning.quant_hyst" },
+	{ "brake_kind", "inputs.brake.kind" },
+	{ "stroke1.cycle_us", "inputs.stroke_rear.cycle_ms" },
 };
+
+/* Writes the file's key for the core's field `field` (index idx, -1 for none) into buf. */
+static void conf_core_key(const char *field, long idx, char *buf, size_t len)
+{
+	for (unsigned int s = 0; s < CTL_SIG_COUNT; s++) {
+		if (strcmp(field, ctl_sig_name(s)) == 0) {
+			snprintf(buf, len, "%s", in_paths[s]);
+			return;
+		}
+	}
+	for (size_t i = 0; i < sizeof(core_keys) / sizeof(core_keys[0]); i++) {
+		size_t n = strlen(core_keys[i].core);
+		const char *k = core_keys[i].key, *mark;
+		char tmp[CONF_KEY_MAX];
+
+		if (strncmp(field, core_keys[i].core, n) != 0 ||
+		    (core_keys[i].core[n - 1] != '_' && core_keys[i].core[n - 1] != '.' &&
+		     field[n] != '\0'))
+			continue;
+		snprintf(tmp, sizeof(tmp), "%s%s", k, k[strlen(k) - 1] == '.' ? field + n : "");
+		if ((mark = strstr(tmp, "AXLE")))
+			snprintf(buf, len, "%.*s%s%s", (int)(mark - tmp), tmp,
+				 idx == 1 ? "rear" : "front", mark + 4);
+		else if ((mark = strstr(tmp, "IDX")))
+			snprintf(buf, len, "%.*s%ld%s", (int)(mark - tmp), tmp, idx < 0 ? 0 : idx,
+				 mark + 3);
+		else
+			snprintf(buf, len, "%s", tmp);
+		return;
+	}
+	snprintf(buf, len, "%s", field);
+}
 
 int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct conf_errors *errs)
 {
 	char msg[256];
-	const char *path = NULL;
 
 	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++) {
 		char key[CONF_KEY_MAX];
@@ -213,15 +249,32 @@ int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct c
 		return -EINVAL;
 	if (ctl_params_check(&c->ctl, msg, sizeof(msg)) == 0)
 		return 0;
-	for (size_t i = 0; i < sizeof(conf_ctl_paths) / sizeof(conf_ctl_paths[0]); i++) {
-		if (strncmp(msg, conf_ctl_paths[i].prefix, strlen(conf_ctl_paths[i].prefix)) == 0) {
-			path = conf_ctl_paths[i].path;
-			break;
+	/* "field[idx] = value: why": the same in the file's key */
+	{
+		char field[CONF_KEY_MAX], key[CONF_KEY_MAX];
+		const char *eq = strstr(msg, " = "), *br;
+		const char *file;
+		uint32_t line;
+		long idx = -1;
+		size_t n = eq ? (size_t)(eq - msg) : 0;
+
+		br = eq ? memchr(msg, '[', n) : NULL;
+		if (br) {
+			idx = strtol(br + 1, NULL, 10);
+			n = (size_t)(br - msg);
 		}
+		snprintf(field, sizeof(field), "%.*s", (int)n, msg);
+		conf_core_key(field, idx, key, sizeof(key));
+		conf_locate(c, key, NULL, &file, &line);
+		if (!conf_given(c, key)) {
+			char group[CONF_KEY_MAX];
+
+			snprintf(group, sizeof(group), "%.*s", (int)strcspn(key, ".["), key);
+			line = conf_line_of(c, group);
+		}
+		conf_errors_add(errs, "%s:%u: '%s'%s (the control core's check)", file, line, key,
+				eq ? eq : msg);
 	}
-	conf_errors_add(errs, "%s:%u: %s%s%s%s(core parameter check; core units: us, mm)", c->file,
-			path ? conf_line_of(c, path) : 1u, msg, path ? " -- see '" : " ",
-			path ? path : "", path ? "' " : "");
 	return -EINVAL;
 }
 

@@ -341,6 +341,102 @@ static void check_axle(struct conf_chk *k, unsigned int i)
 	}
 }
 
+/* An offset (speed map point, roughness) may move a setting by at most the damper's range. */
+static void check_offset(struct conf_chk *k, const char *prefix, const struct ctl_setting *s,
+			 double span, const char *group)
+{
+	const double v[3] = { s->comp_ls, s->comp_hs, s->rebound };
+	const char *names[3] = { "comp_ls", "comp_hs", "rebound" };
+	char key[CONF_KEY_MAX];
+
+	for (int j = 0; j < 3; j++) {
+		snprintf(key, sizeof(key), "%s.%s", prefix, names[j]);
+		need_within(k, key, v[j], -span, span, " clicks",
+			    "an offset of at most the damper's range act_max - act_min", group);
+	}
+}
+
+static void check_axle_more(struct conf_chk *k, unsigned int i)
+{
+	const struct conf *c = k->c;
+	const struct ctl_axle_params *a = &c->ctl.axle[i];
+	double span = a->damper.act_max - a->damper.act_min;
+	char key[CONF_KEY_MAX], acc[CONF_KEY_MAX];
+
+	if (!(span > 0.0))
+		return;
+	snprintf(key, sizeof(key), "vehicle.%s.sky_soft", axle_names[i]);
+	need_within(k, key, a->sky_soft, 0.0, span, " clicks", "the damper's range", "vehicle");
+	snprintf(key, sizeof(key), "vehicle.%s.law", axle_names[i]);
+	snprintf(acc, sizeof(acc), "%s.signal", conf_in_path(CTL_SIG_ACCEL0 + i));
+	if (a->law != CTL_LAW_NONE && !c->ctl.sig[CTL_SIG_ACCEL0 + i].present)
+		report(k, key, "vehicle",
+		       "'%s' needs the body acceleration of that axle: bind '%s' or set the law "
+		       "to \"none\"",
+		       key, acc);
+	for (unsigned int p = 0; p < c->ctl.n_speed_points; p++) {
+		snprintf(key, sizeof(key), "speed_map.points[%u].%s", p, axle_names[i]);
+		check_offset(k, key, &c->ctl.speed_map[p].offset[i], span, "speed_map");
+	}
+	if (i == 0)
+		check_offset(k, "roughness.offset", &c->ctl.rough_offset, span, "roughness");
+}
+
+/* Presence, ranges and timing of the input roles. */
+static void check_signals(struct conf_chk *k)
+{
+	const struct ctl_params *p = &k->c->ctl;
+	char key[CONF_KEY_MAX], lo[CONF_KEY_MAX], a[32], b[32];
+
+	for (unsigned int s = 0; s < CTL_SIG_COUNT; s++) {
+		const struct ctl_signal_params *sp = &p->sig[s];
+		bool rear = s == CTL_SIG_STROKE1 || s == CTL_SIG_ACCEL1 || s == CTL_SIG_TEMP1 ||
+			    s == CTL_SIG_DAMPER1;
+		bool needed = s == CTL_SIG_STROKE0 || s == CTL_SIG_STROKE1 || s == CTL_SIG_SPEED;
+		uint64_t to;
+
+		if (rear && p->n_axles < 2)
+			continue;
+		snprintf(key, sizeof(key), "%s.signal", conf_in_path(s));
+		if (needed && !sp->present)
+			report(k, key, "inputs", "'%s' is required: the core cannot run without %s",
+			       key, conf_in_path(s) + 7);
+		if (!sp->present)
+			continue;
+		snprintf(lo, sizeof(lo), "%s.min", conf_in_path(s));
+		snprintf(key, sizeof(key), "%s.max", conf_in_path(s));
+		need_order(k, lo, sp->min, key, sp->max, "", false, conf_in_path(s));
+		to = ctl_timeout_us(sp);
+		snprintf(key, sizeof(key), "%s.timeout_ms", conf_in_path(s));
+		if (sp->cycle_us && to <= sp->cycle_us) {
+			fmt(a, sizeof(a), (double)to / 1e3);
+			fmt(b, sizeof(b), sp->cycle_us / 1e3);
+			report(k, key, conf_in_path(s),
+			       "'%s' = %s ms must be longer than the cycle of %s ms ('%s.cycle_ms' "
+			       "or "
+			       "the message's GenMsgCycleTime)",
+			       key, a, b, conf_in_path(s));
+		}
+	}
+	if (p->n_axles > 1 && p->sig[CTL_SIG_STROKE0].present && p->sig[CTL_SIG_STROKE1].present &&
+	    p->sig[CTL_SIG_STROKE1].cycle_us != p->sig[CTL_SIG_STROKE0].cycle_us) {
+		fmt(a, sizeof(a), p->sig[CTL_SIG_STROKE1].cycle_us / 1e3);
+		fmt(b, sizeof(b), p->sig[CTL_SIG_STROKE0].cycle_us / 1e3);
+		report(k, "inputs.stroke_rear.cycle_ms", "inputs.stroke_rear",
+		       "'inputs.stroke_rear.cycle_ms' = %s ms must equal "
+		       "'inputs.stroke_front.cycle_ms' = %s ms (one sample clock for both strokes)",
+		       a, b);
+	}
+	if (p->sig[CTL_SIG_BRAKE].present && p->brake_kind == CTL_BRAKE_ABSENT)
+		report(k, "inputs.brake.kind", "inputs.brake",
+		       "'inputs.brake.kind' = \"absent\" but 'inputs.brake.signal' is bound: "
+		       "\"switch\" or \"pressure\"");
+	if (p->rough_class_off >= p->rough_class_on)
+		report(k, "roughness.class_off", "roughness",
+		       "'roughness.class_off' = \"%c\" must be below 'roughness.class_on' = \"%c\"",
+		       'A' + p->rough_class_off, 'A' + p->rough_class_on);
+}
+
 static void check_timing(struct conf_chk *k)
 {
 	const struct ctl_params *p = &k->c->ctl;
@@ -438,8 +534,11 @@ int conf_check(const struct conf *c, struct conf_errors *errs)
 {
 	struct conf_chk k = { .c = c, .errs = errs };
 
-	for (unsigned int i = 0; i < c->ctl.n_axles && i < CTL_MAX_AXLES; i++)
+	for (unsigned int i = 0; i < c->ctl.n_axles && i < CTL_MAX_AXLES; i++) {
 		check_axle(&k, i);
+		check_axle_more(&k, i);
+	}
+	check_signals(&k);
 	check_timing(&k);
 	check_filters(&k);
 	check_pairs(&k);

@@ -162,38 +162,38 @@ static const struct conf_key conf_schema[] = {
 
 	KDBL(struct conf, "conditioning.deriv_cutoff_hz", 0.1, 10000, ctl.deriv_cutoff_hz),
 	KDBL(struct conf, "conditioning.accel_cutoff_hz", 0.01, 1000, ctl.accel_cutoff_hz),
-	KDBL(struct conf, "conditioning.body_hp_hz", 0.001, 100, ctl.body_hp_hz),
+	KDBL(struct conf, "conditioning.body_hp_hz", 0.01, 5, ctl.body_hp_hz),
 	KMS(struct conf, "conditioning.reset_gap_ms", 0, 60000, ctl.reset_gap_us),
 	KDBL(struct conf, "conditioning.quant_hyst", 0, 1, ctl.quant_hyst),
 
-	KDBL(struct conf, "bottom_out.travel_pct", 0, 100, ctl.bo_travel_pct),
+	KDBL(struct conf, "bottom_out.travel_pct", 50, 100, ctl.bo_travel_pct),
 	KDBL(struct conf, "bottom_out.fast_travel_pct", 0, 100, ctl.bo_fast_travel_pct),
-	KDBL(struct conf, "bottom_out.fast_vel_mm_s", 0, 1e6, ctl.bo_fast_vel_mm_s),
+	KDBL(struct conf, "bottom_out.fast_vel_mm_s", 1, 1e6, ctl.bo_fast_vel_mm_s),
 	KDBL(struct conf, "bottom_out.exit_pct", 0, 100, ctl.bo_exit_pct),
 	KMS(struct conf, "bottom_out.hold_ms", 0, 60000, ctl.bo_hold_us),
 
-	KDBL(struct conf, "anti_dive.decel_on_m_s2", 0, 50, ctl.ad_decel_on_m_s2),
+	KDBL(struct conf, "anti_dive.decel_on_m_s2", 0.01, 50, ctl.ad_decel_on_m_s2),
 	KDBL(struct conf, "anti_dive.decel_off_m_s2", 0, 50, ctl.ad_decel_off_m_s2),
 	KDBL(struct conf, "anti_dive.pressure_on_bar", 0, 1000, ctl.ad_pressure_on_bar),
 	KDBL(struct conf, "anti_dive.pressure_off_bar", 0, 1000, ctl.ad_pressure_off_bar),
 	KDBL(struct conf, "anti_dive.switch_decel_m_s2", 0, 20, ctl.ad_switch_decel_m_s2),
 	KDBL(struct conf, "anti_dive.bar_decel_m_s2", 0, 20, ctl.ad_bar_decel_m_s2),
 	KDBL(struct conf, "anti_dive.min_kph", 0, 100, ctl.ad_min_kph),
-	KDBL(struct conf, "anti_dive.full_n", 0, 1e6, ctl.ad_full_n),
+	KDBL(struct conf, "anti_dive.full_n", 1, 1e6, ctl.ad_full_n),
 	KDBL(struct conf, "anti_dive.front_comp_add", -1000, 1000, ctl.ad_front_comp_add),
 	KDBL(struct conf, "anti_dive.rear_reb_add", -1000, 1000, ctl.ad_rear_reb_add),
 	KMS(struct conf, "anti_dive.min_on_ms", 0, 60000, ctl.ad_min_on_us),
 	KMS(struct conf, "anti_dive.min_off_ms", 0, 60000, ctl.ad_min_off_us),
 
-	KDBL(struct conf, "top_out.vel_on_mm_s", 0, 1e6, ctl.to_vel_on_mm_s),
+	KDBL(struct conf, "top_out.vel_on_mm_s", 1, 1e6, ctl.to_vel_on_mm_s),
 	KDBL(struct conf, "top_out.vel_off_mm_s", 0, 1e6, ctl.to_vel_off_mm_s),
 	KMS(struct conf, "top_out.hold_ms", 0, 60000, ctl.to_hold_us),
 	KDBL(struct conf, "top_out.reb_add", -1000, 1000, ctl.to_reb_add),
 
 	KDBL(struct conf, "roughness.hp_hz", 0.01, 1000, ctl.rough_hp_hz),
-	KDBL(struct conf, "roughness.tau_s", 0.01, 3600, ctl.rough_tau_s),
+	KDBL(struct conf, "roughness.tau_s", 0.05, 600, ctl.rough_tau_s),
 	KDBL(struct conf, "roughness.lp_hz", 0, 10000, ctl.rough_lp_hz),
-	KDBL(struct conf, "roughness.min_kph", 0, 400, ctl.rough_min_kph),
+	KDBL(struct conf, "roughness.min_kph", 1, 400, ctl.rough_min_kph),
 	KENUM(struct conf, "roughness.class_on", road_classes, ctl.rough_class_on),
 	KENUM(struct conf, "roughness.class_off", road_classes, ctl.rough_class_off),
 	KMS(struct conf, "roughness.dwell_ms", 0, 600000, ctl.rough_dwell_us),
@@ -202,9 +202,9 @@ static const struct conf_key conf_schema[] = {
 	KDBL(struct conf, "speed_map.on_kph", 0, 400, ctl.sm_on_kph),
 	KDBL(struct conf, "speed_map.off_kph", 0, 400, ctl.sm_off_kph), KLIST("speed_map.points"),
 
-	KDBL(struct conf, "temperature.ref_c", -50, 200, ctl.temp_ref_c),
-	KDBL(struct conf, "temperature.visc_per_c", 0.5, 1, ctl.temp_visc_per_c),
-	KDBL(struct conf, "temperature.deadband_c", 0, 100, ctl.temp_deadband_c),
+	KDBL(struct conf, "temperature.ref_c", -30, 150, ctl.temp_ref_c),
+	KDBL(struct conf, "temperature.visc_per_c", 0.9, 1, ctl.temp_visc_per_c),
+	KDBL(struct conf, "temperature.deadband_c", 0, 50, ctl.temp_deadband_c),
 
 	KLIST("advisory"), /* conf_adv.c */
 };
@@ -331,7 +331,9 @@ static void conf_resolve_mode(const struct conf_ctx *c, config_setting_t *root, 
 			auto_ok ? " nor \"auto\"" : "", name);
 }
 
-/* Shell defaults; the core's come from ctl_params_default(). */
+/* Shell defaults; the core's come from ctl_params_default(). The tables' ranges are the
+ * control core's own limits (ctl_params_check()) where it has one, so the walk reports them in
+ * the file's keys and units. */
 static void conf_defaults(struct conf *c)
 {
 	memset(c, 0, sizeof(*c));

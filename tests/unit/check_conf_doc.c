@@ -4,7 +4,7 @@
  * docs/man/suspd.conf.5 must be exactly what conf_doc_write() writes from them, and so must the
  * generated section of docs/configuration.md (between CONF_DOC_MD_BEGIN and _END). A key added
  * to a table, a changed range or default, fails here until the files are regenerated with
- * build/host/bin/suspd-conf-doc --man >docs/man/suspd.conf.5 (and --md into the document).
+ * "make conf-doc" (tests/conf-doc-update).
  * Also: every derived key and every key of the shipped file is in the reference.
  */
 #include "tests/unit/check_main.h"
@@ -97,7 +97,7 @@ START_TEST(test_reference_covers)
 		snprintf(row, sizeof(row), "| `%s` |", keys[i]);
 		ck_assert_msg(strstr(md, row) != NULL, "no row for %s", keys[i]);
 	}
-	ck_assert_ptr_nonnull(strstr(md, "| `anti_dive.full_n` | number | N | 0..1000000 | 735 | "
+	ck_assert_ptr_nonnull(strstr(md, "| `anti_dive.full_n` | number | N | 1..1000000 | 735 | "
 					 "vehicle.mass_kg, vehicle.cg_height_m and "
 					 "vehicle.wheelbase_m |"));
 	free(md);

@@ -73,6 +73,27 @@ START_TEST(test_core_check_unknown_line)
 }
 END_TEST
 
+/* A limit only the core checks (a value the file's tables would already refuse, set here
+ * directly) still comes out in the file's key, at its group's line. */
+START_TEST(test_core_check_in_file_terms)
+{
+	uint32_t cycle_us[CTL_SIG_COUNT] = { 0 };
+
+	c.group_line[CONF_GROUP_ROUGHNESS] = 40;
+	c.ctl.rough_tau_s = 0.01;
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
+	ck_assert_str_eq(errs.text, "x.conf:40: 'roughness.tau_s' = 0.01: must be within 0.05..600 "
+				    "s (the control core's check)\n");
+	memset(&errs, 0, sizeof(errs));
+	c.ctl.rough_tau_s = 2.0;
+	c.ctl.axle[1].damper.viscous_frac = 2.0;
+	c.group_line[CONF_GROUP_VEHICLE] = 7;
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
+	ck_assert_str_eq(errs.text, "x.conf:7: 'vehicle.rear.damper.viscous_frac' = 2: must be "
+				    "within 0..1 (the control core's check)\n");
+}
+END_TEST
+
 static Suite *conf_finish_suite(void)
 {
 	Suite *s = suite_create("conf_finish");
@@ -82,6 +103,7 @@ static Suite *conf_finish_suite(void)
 	tcase_add_test(tc, test_cycle_times);
 	tcase_add_test(tc, test_core_check_names_group);
 	tcase_add_test(tc, test_core_check_unknown_line);
+	tcase_add_test(tc, test_core_check_in_file_terms);
 	suite_add_tcase(s, tc);
 	return s;
 }

@@ -171,6 +171,30 @@ static const struct table_case cases[] = {
 	{ "speed_map = { points = (\n\t{ speed_kph = 10.0; },\n\t{ speed_kph = 5.0; }\n); };",
 	  D "3: 'speed_map.points[1].speed_kph' = 5 km/h must be above "
 	    "'speed_map.points[0].speed_kph' = 10 km/h (base.conf.d/50-case.conf:2)" },
+	{ "inputs = { accel_front = { signal = \"\"; }; };",
+	  B "214: 'vehicle.front.law' needs the body acceleration of that axle: bind "
+	    "'inputs.accel_front.signal' or set the law to \"none\"" },
+	{ "roughness = { class_off = \"E\"; };",
+	  D "1: 'roughness.class_off' = \"E\" must be below 'roughness.class_on' = \"D\"" },
+	{ "inputs = { speed = { min = 70.0; }; };",
+	  D "1: 'inputs.speed.max' = 60 must be at least 'inputs.speed.min' = 70 "
+	    "(base.conf.d/50-case.conf:1)" },
+	{ "inputs = { speed = { timeout_ms = 15; }; };",
+	  D "1: 'inputs.speed.timeout_ms' = 15 ms must be longer than the cycle of 20 ms "
+	    "('inputs.speed.cycle_ms' or the message's GenMsgCycleTime)" },
+	{ "roughness = { offset = { comp_ls = -25.0; }; };", D
+	  "1: 'roughness.offset.comp_ls' = -25 clicks must be within -20..20 clicks (an offset of "
+	  "at most the damper's range act_max - act_min)" },
+	{ "inputs = { brake = { kind = \"absent\"; }; };",
+	  D "1: 'inputs.brake.kind' = \"absent\" but 'inputs.brake.signal' is bound: \"switch\" or "
+	    "\"pressure\"" },
+	{ "e2e = ( { message = \"VEH_SPEED\"; crc = \"VehSpeed_CRC\"; counter = "
+	  "\"VehSpeed_Counter\"; data_id = 0x0120; } );\n"
+	  "inputs = { stroke_front = { signal = \"\"; }; };",
+	  D
+	  "2: 'inputs.stroke_front.signal' is required: the core cannot run without stroke_front" },
+	{ "roughness = { min_kph = 0.5; };",
+	  D "1: 'roughness.min_kph' must be in 1..400, found 0.5" },
 	/* names in the DBC and relative paths */
 	{ "e2e = ( { message = \"VEH_SPED\"; crc = \"VehSpeed_CRC\"; counter = "
 	  "\"VehSpeed_Counter\"; data_id = 0x0120; } );",
