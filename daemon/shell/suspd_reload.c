@@ -5,6 +5,7 @@
  * swaps only when every check passes; otherwise the previous configuration keeps running and
  * the reasons are logged and put in STATUS=.
  */
+#include <errno.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
@@ -60,6 +61,14 @@ void suspd_reload(struct suspd *d)
 	(void)notify_reloading();
 	memset(&errs, 0, sizeof(errs));
 	r = suspd_reload_cfg_load(d, slot, &errs);
+	if (r == 0 && !d->cfg[slot].conf.interface[0]) {
+		/* the new files name no bus (and no -i was given): keep the one running */
+		conf_errors_add(&errs,
+				"%s: no CAN interface: set 'interface' in a drop-in or run "
+				"suspd -i IFACE",
+				d->conf_file);
+		r = -EINVAL;
+	}
 	if (r < 0) {
 		char first[160];
 		size_t n = strcspn(errs.text, "\n");
