@@ -6,8 +6,17 @@
 # derived value following, with its origin; the daemon runs with it on the bus and a fork stroke
 # of 85 mm (beyond the shipped 70 mm and its 5 mm tolerance, inside the new 90 mm) is plausible:
 # the fail-safe state reaches ok. After removing the drop-in and a SIGHUP the same stroke is out
-# of the shipped range again: the state leaves ok.
+# of the shipped range again: the state leaves ok. The shipped file alone names no interface:
+# suspd refuses to start on it with one clear message, and a reload to files without one is
+# refused while the running bus is kept.
 . "$(dirname "$0")/lib.sh"
+
+# The shipped file names no bus: no start without -i, a drop-in or the unit instance.
+"$BIN/suspd" -c "$TOP/config/suspd.conf" >"$T/noif.out" 2>&1
+rc=$?
+[ "$rc" -eq 1 ] || fail "the shipped file without an interface: exit $rc, not 1"
+grep -q "no CAN interface: set 'interface = \"can0\";' in a drop-in" "$T/noif.out" ||
+	fail "no clear message for the missing interface: $(cat "$T/noif.out")"
 
 vcan_up
 conf_for_bus_test
@@ -42,6 +51,12 @@ kill -HUP "$DAEMON_PID"
 wait_ready 20 2
 wait_frame_after '210#..[^23]' "$t" 15 >/dev/null ||
 	fail "85 mm of fork stroke still plausible after going back to the shipped 70 mm"
+# Files that name no interface (the daemon was started without -i): the reload is refused.
+sed -i '/^interface = /d' "$T/suspd.conf"
+kill -HUP "$DAEMON_PID"
+wait_ready 20 3
+grep -q "reload refused: .*no CAN interface" "$T/daemon.log" || fail "a reload without an interface was not refused"
+wait_frame_after '210#' "$(now_s)" 5 >/dev/null || fail "no status frame after the refused reload"
 daemon_stop TERM
 rc=$?
 [ "$rc" -eq 0 ] || fail "exit status $rc after SIGTERM"
