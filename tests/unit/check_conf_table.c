@@ -411,6 +411,63 @@ START_TEST(test_new_scooter)
 }
 END_TEST
 
+/* The shipped vehicle: the derived values are the ones the file used to state by hand (stroke
+ * 0..70 and 0..35 mm, dampers 0..20, wheel rates 50 and 25 N/mm, sprung 42.5 and 49.5 kg;
+ * anti_dive.full_n was stated rounded, 932 N). */
+/* The line of path that starts with text (1-based), 0 when none does. */
+static unsigned int line_of_text(const char *path, const char *text)
+{
+	FILE *f = fopen(path, "r");
+	char line[512];
+	unsigned int n = 0;
+
+	ck_assert_ptr_nonnull(f);
+	while (fgets(line, sizeof(line), f)) {
+		n++;
+		if (strncmp(line, text, strlen(text)) == 0) {
+			fclose(f);
+			return n;
+		}
+	}
+	fclose(f);
+	return 0;
+}
+
+START_TEST(test_shipped_derived)
+{
+	struct conf_errors e;
+	char where[600], want[64];
+
+	memset(&e, 0, sizeof(e));
+	ck_assert_msg(conf_load_all("config/suspd.conf", "vcan0", &conf_buf, &map_buf, &e) == 0,
+		      "%s", e.text);
+	map_free(&map_buf);
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_STROKE0].max, 70.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_STROKE1].max, 35.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_STROKE1].min, 0.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.sig[CTL_SIG_DAMPER0].max, 20.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[0], 50.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.wheel_rate_n_per_mm[1], 25.0, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.sprung_mass_kg[0], 42.5, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.sprung_mass_kg[1], 49.5, 1e-12);
+	ck_assert_double_eq_tol(conf_buf.ctl.ad_full_n, 932.0, 0.06);
+	ck_assert_str_eq(conf_where(&conf_buf, "inputs.stroke_rear.max", where, sizeof(where)),
+			 "derived from vehicle.rear.travel_mm, vehicle.rear.stroke_kind and "
+			 "vehicle.rear.leverage_ratio");
+	ck_assert_str_eq(conf_where(&conf_buf, "interface", where, sizeof(where)),
+			 "derived from the command line (-i)");
+	snprintf(want, sizeof(want), "config/suspd.conf:%u",
+		 line_of_text("config/suspd.conf", "\tmoving_kph = "));
+	ck_assert_str_eq(conf_where(&conf_buf, "failsafe.moving_kph", where, sizeof(where)), want);
+	snprintf(want, sizeof(want), "config/suspd.conf:%u",
+		 line_of_text("config/suspd.conf", "\treset_gap_ms = "));
+	ck_assert_str_eq(conf_where(&conf_buf, "conditioning.reset_gap_ms", where, sizeof(where)),
+			 want);
+	ck_assert_str_eq(conf_where(&conf_buf, "inputs.speed.stuck_ms", where, sizeof(where)),
+			 "default");
+}
+END_TEST
+
 /* -c DIR: every *.conf of the folder in lexical order, a later one overriding; errors name the
  * file of the folder they are in. */
 START_TEST(test_folder)
@@ -460,6 +517,7 @@ static Suite *conf_table_suite(void)
 	tcase_add_test(tc, test_valid_dropin);
 	tcase_add_test(tc, test_new_scooter);
 	tcase_add_test(tc, test_folder);
+	tcase_add_test(tc, test_shipped_derived);
 	suite_add_tcase(s, tc);
 	return s;
 }
