@@ -251,7 +251,7 @@ int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct c
 		return 0;
 	/* "field[idx] = value: why": the same in the file's key */
 	{
-		char field[CONF_KEY_MAX], key[CONF_KEY_MAX];
+		char field[CONF_KEY_MAX], key[CONF_KEY_MAX], group[CONF_KEY_MAX];
 		const char *eq = strstr(msg, " = "), *br;
 		const char *file;
 		uint32_t line;
@@ -265,13 +265,8 @@ int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct c
 		}
 		snprintf(field, sizeof(field), "%.*s", (int)n, msg);
 		conf_core_key(field, idx, key, sizeof(key));
-		conf_locate(c, key, NULL, &file, &line);
-		if (!conf_given(c, key)) {
-			char group[CONF_KEY_MAX];
-
-			snprintf(group, sizeof(group), "%.*s", (int)strcspn(key, ".["), key);
-			line = conf_line_of(c, group);
-		}
+		snprintf(group, sizeof(group), "%.*s", (int)strcspn(key, ".["), key);
+		conf_locate(c, key, group, &file, &line);
 		conf_errors_add(errs, "%s:%u: '%s'%s (the control core's check)", file, line, key,
 				eq ? eq : msg);
 	}
@@ -372,6 +367,7 @@ void conf_locate(const struct conf *c, const char *key, const char *fallback, co
 		*ret_line = o->line ? o->line : 1;
 		return;
 	}
+	/* no record of the group's file (a conf built by hand): the main file */
 	*ret_file = conf_file_name(c, 0);
 	*ret_line = fallback ? conf_line_of(c, fallback) : 1;
 }

@@ -392,10 +392,13 @@ static void conf_resolve(const struct conf_ctx *c, config_setting_t *root, struc
 		out->in[i].cycle_set = config_setting_lookup(root, path) != NULL;
 		s = config_setting_lookup(root, conf_in_path((unsigned int)i));
 		out->in[i].group_line = s ? config_setting_source_line(s) : 0;
+		/* the group's file too, for messages that point at the group (conf_locate()) */
+		conf_note(c, s, "", conf_in_path((unsigned int)i));
 	}
 	for (unsigned int g = 0; g < CONF_GROUP_COUNT; g++) {
 		s = config_setting_lookup(root, conf_group_path(g));
 		out->group_line[g] = s ? config_setting_source_line(s) : 0;
+		conf_note(c, s, "", conf_group_path(g));
 	}
 	if (!out->ctl.sig[CTL_SIG_BRAKE].present)
 		out->ctl.brake_kind = CTL_BRAKE_ABSENT;

@@ -147,6 +147,10 @@ static const struct table_case cases[] = {
 	{ "inputs = { stroke_front = { timeout_ms = 45; }; };",
 	  D "1: 'inputs.stroke_front.timeout_ms' = 45 ms plus 'failsafe.reaction_ms' = 10 ms "
 	    "exceeds 'failsafe.ftt_ms' = 50 ms (base.conf:272): the timeout may be at most 40 ms" },
+	{ "inputs = {\n\tstroke_front = {\n\t\tcycle_ms = 20.0;\n\t};\n};", D
+	  "2: 'inputs.stroke_front.timeout_ms' = 60 ms (3 cycles) plus 'failsafe.reaction_ms' = "
+	  "10 ms exceeds 'failsafe.ftt_ms' = 50 ms (base.conf:272): the timeout may be at most 40 "
+	  "ms" },
 	{ "conditioning = { deriv_cutoff_hz = 400.0; };",
 	  D "1: 'conditioning.deriv_cutoff_hz' = 400 Hz must be within 1..225 Hz (0.45 x the 500 "
 	    "Hz sample rate of inputs.stroke_front)" },
