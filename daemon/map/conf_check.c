@@ -87,11 +87,12 @@ static double conf_stroke_span_mm(const struct ctl_axle_params *a)
 
 static double conf_axle_load_kg(const struct conf *c, unsigned int i)
 {
-	double share = c->front_load_pct / 100.0;
+	double pct = i == 0 ? c->front_load_pct : 100.0 - c->front_load_pct;
 
 	if (c->ctl.n_axles < 2)
 		return c->ctl.ad_mass_kg;
-	return c->ctl.ad_mass_kg * (i == 0 ? share : 1.0 - share);
+	/* mass x pct / 100, not x (1 - share): 100 kg x 55 / 100 is exactly 55 kg */
+	return c->ctl.ad_mass_kg * pct / 100.0;
 }
 
 /* The advisory spring's rate at the wheel, N/mm, or NAN when it is not one constant rate. */

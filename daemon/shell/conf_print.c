@@ -66,7 +66,7 @@ const char *conf_print_unit(const char *key)
 	}
 	if (!strcmp(leaf, "comp_ls") || !strcmp(leaf, "comp_hs") || !strcmp(leaf, "rebound") ||
 	    !strncmp(leaf, "act_", 4) || !strcmp(leaf, "front_comp_add") ||
-	    !strcmp(leaf, "rear_reb_add") || !strcmp(leaf, "reb_add"))
+	    !strcmp(leaf, "sky_soft") || !strcmp(leaf, "rear_reb_add") || !strcmp(leaf, "reb_add"))
 		return "clicks";
 	for (size_t i = 0; i < sizeof(unit_suffixes) / sizeof(unit_suffixes[0]); i++) {
 		size_t m = strlen(unit_suffixes[i].suffix);
@@ -141,7 +141,8 @@ static void conf_comment(const struct conf *c, const char *key, const config_set
 			 char *buf, size_t len)
 {
 	char where[CONF_PATH_MAX + 64];
-	const char *unit = conf_print_unit(key);
+	/* a string (a signal name, an enum) has no unit even when its key names one */
+	const char *unit = config_setting_type(s) == CONFIG_TYPE_STRING ? "" : conf_print_unit(key);
 
 	conf_origin_text(c, key, s, where, sizeof(where));
 	snprintf(buf, len, "%s%s%s", unit, *unit ? ", " : "", where);
