@@ -25,12 +25,20 @@ static const struct {
 	const char *suffix;
 	const char *unit;
 } unit_suffixes[] = {
-	{ "_n_per_mm", "N/mm" }, { "_ns_m", "N s/m" },	{ "_m_s2", "m/s^2" },  { "_mm_s", "mm/s" },
-	{ "_m_s", "m/s" },	 { "_per_km", "1/km" }, { "_per_s", "1/s" },   { "_mm2", "mm^2" },
-	{ "_mm", "mm" },	 { "_ms", "ms" },	{ "_kg", "kg" },       { "_kph", "km/h" },
-	{ "_hz", "Hz" },	 { "_pct", "%" },	{ "_bar", "bar" },     { "_kn", "kN" },
-	{ "_cc", "cm^3" },	 { "_bytes", "bytes" }, { "_c", "degC" },      { "_s", "s" },
-	{ "_m", "m" },		 { "_n", "N" },		{ "_turns", "turns" },
+	{ "_n_per_mm", "N/mm" }, { "mm_per_turn", "mm/turn" },
+	{ "_per_c", "1/degC" },	 { "recover_n", "samples" },
+	{ "_ns_m", "N s/m" },	 { "_m_s2", "m/s^2" },
+	{ "_mm_s", "mm/s" },	 { "_m_s", "m/s" },
+	{ "_per_km", "1/km" },	 { "_per_s", "1/s" },
+	{ "_mm2", "mm^2" },	 { "_mm", "mm" },
+	{ "_ms", "ms" },	 { "_kg", "kg" },
+	{ "_km", "km" },	 { "_kph", "km/h" },
+	{ "_hz", "Hz" },	 { "_pct", "%" },
+	{ "_bar", "bar" },	 { "_kn", "kN" },
+	{ "_cc", "cm^3" },	 { "_bytes", "bytes" },
+	{ "_c", "degC" },	 { "_s", "s" },
+	{ "_m", "m" },		 { "_n", "N" },
+	{ "_turns", "turns" },
 };
 
 /* The unit of an input role's value and of its rate of change, by the role's group name. */
@@ -71,7 +79,7 @@ const char *conf_print_unit(const char *key)
 	for (size_t i = 0; i < sizeof(unit_suffixes) / sizeof(unit_suffixes[0]); i++) {
 		size_t m = strlen(unit_suffixes[i].suffix);
 
-		if (n > m && strcmp(leaf + n - m, unit_suffixes[i].suffix) == 0)
+		if (n >= m && strcmp(leaf + n - m, unit_suffixes[i].suffix) == 0)
 			return unit_suffixes[i].unit;
 	}
 	return "";
