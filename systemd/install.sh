@@ -10,8 +10,8 @@
 # configuration that was changed since. It does not enable, start or reload units: that is the
 # administrator's (or the package's) business. DESTDIR is honoured throughout.
 #
-# Environment (from the Makefile): B DESTDIR PREFIX BINDIR SBINDIR DATADIR MANDIR COMPLETIONDIR SYSCONFDIR
-# SYSTEMDUNITDIR INSTALL. For tests only: SUSPD_INSTALL_CONF and SUSPD_INSTALL_DBC replace the
+# Environment (from the Makefile): B DESTDIR PREFIX BINDIR SBINDIR DATADIR MANDIR COMPLETIONDIR DOCDIR
+# SYSCONFDIR SYSTEMDUNITDIR INSTALL. For tests only: SUSPD_INSTALL_CONF and SUSPD_INSTALL_DBC replace the
 # configuration and the DBC taken from the source tree.
 # Exit status: 0 done, 1 failure (message on stderr), 2 usage.
 set -u
@@ -24,6 +24,7 @@ SBINDIR=${SBINDIR:-$PREFIX/sbin}
 DATADIR=${DATADIR:-$PREFIX/share}
 MANDIR=${MANDIR:-$DATADIR/man}
 COMPLETIONDIR=${COMPLETIONDIR:-$DATADIR/bash-completion/completions}
+DOCDIR=${DOCDIR:-$DATADIR/doc/suspd}
 if [ -z "${SYSCONFDIR:-}" ]; then
 	if [ "$PREFIX" = /usr ]; then SYSCONFDIR=/etc; else SYSCONFDIR=$PREFIX/etc; fi
 fi
@@ -47,7 +48,7 @@ die()
 	exit 1
 }
 
-for v in PREFIX BINDIR SBINDIR DATADIR MANDIR COMPLETIONDIR SYSCONFDIR SYSTEMDUNITDIR; do
+for v in PREFIX BINDIR SBINDIR DATADIR MANDIR COMPLETIONDIR DOCDIR SYSCONFDIR SYSTEMDUNITDIR; do
 	case ${!v} in
 	/*) ;;
 	*) die "$v must be an absolute path, not '${!v}'" ;;
@@ -125,6 +126,13 @@ do_install()
 	for f in suspd suspd-dbc suspctl; do
 		put 0644 "$top/completion/suspd-tools.bash" "$COMPLETIONDIR/$f"
 	done
+	# The documentation suspd(8) and suspd.conf(5) point to, and the example drop-ins.
+	for f in "$top"/README.md "$top"/docs/*.md; do
+		[ -f "$f" ] && put 0644 "$f" "$DOCDIR/$(basename "$f")"
+	done
+	for f in "$top"/config/examples/*.conf; do
+		[ -f "$f" ] && put 0644 "$f" "$DOCDIR/examples/$(basename "$f")"
+	done
 
 	gen_conf "$tmp/suspd.conf" || die "cannot adapt $conf_src"
 	if [ -e "$DESTDIR$conf_dst" ]; then
@@ -165,6 +173,14 @@ guess_manifest()
 		[ -f "$f" ] || continue
 		f=$(basename "$f")
 		[ -e "$DESTDIR$MANDIR/man${f##*.}/$f" ] && printf '%s %s\n' - "$MANDIR/man${f##*.}/$f"
+	done
+	for f in "$top"/README.md "$top"/docs/*.md; do
+		f=$DOCDIR/$(basename "$f")
+		[ -e "$DESTDIR$f" ] && printf '%s %s\n' - "$f"
+	done
+	for f in "$top"/config/examples/*.conf; do
+		f=$DOCDIR/examples/$(basename "$f")
+		[ -e "$DESTDIR$f" ] && printf '%s %s\n' - "$f"
 	done
 	if [ -e "$DESTDIR$conf_dst" ] && [ -r "$conf_src" ] && gen_conf "$tmp/suspd.conf"; then
 		printf '%s %s\n' "$(sum "$tmp/suspd.conf")" "$conf_dst"

@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const in_paths[CTL_SIG_COUNT] = {
@@ -153,66 +154,272 @@ void conf_errors_add(struct conf_errors *errs, const char *fmt, ...)
 	errs->text[errs->len] = '\0';
 }
 
-/* Where the core's field names live in the file, for the line of a cross-check error. */
+/* The control core's field names (ctl_params_check()'s messages) as the file's keys. A key
+ * ending in '.' takes the rest of the core name; AXLE and IDX take the index. */
 static const struct {
-	const char *prefix;
-	const char *path;
-} conf_ctl_paths[] = {
-	{ "stroke0", "inputs.stroke_front" },
-	{ "stroke1", "inputs.stroke_rear" },
-	{ "speed_map", "speed_map" },
-	{ "speed", "inputs.speed" },
-	{ "brake", "inputs.brake" },
-	{ "accel0", "inputs.accel_front" },
-	{ "accel1", "inputs.accel_rear" },
-	{ "accel_cutoff", "conditioning" },
-	{ "temp0", "inputs.temp_front" },
-	{ "temp1", "inputs.temp_rear" },
-	{ "temp_", "temperature" },
-	{ "damper0", "inputs.damper_front" },
-	{ "damper1", "inputs.damper_rear" },
-	{ "mode_req", "inputs.mode_request" },
-	{ "axle", "vehicle" },
-	{ "n_axles", "vehicle" },
-	{ "modes", "modes" },
+	const char *core;
+	const char *key;
+} core_keys[] = {
+	{ "n_axles", "vehicle.axles" },
+	{ "axle.pos", "vehicle.axles" },
+	{ "axle.", "vehicle.AXLE." },
+	{ "tyre_rate_n_per_mm", "vehicle.AXLE.tyre_rate_n_per_mm" },
+	{ "wheel_rate_n_per_mm", "vehicle.AXLE.wheel_rate_n_per_mm" },
+	{ "sprung_mass_kg", "vehicle.AXLE.sprung_mass_kg" },
+	{ "unsprung_mass_kg", "vehicle.AXLE.unsprung_mass_kg" },
+	{ "modes.axle", "modes[IDX]" },
 	{ "n_modes", "modes" },
-	{ "default_mode", "mode" },
-	{ "auto_base", "mode" },
-	{ "overlays", "mode" },
-	{ "ftt", "failsafe" },
-	{ "reaction", "failsafe" },
-	{ "recover", "failsafe" },
-	{ "cmd_period", "failsafe" },
-	{ "moving", "failsafe" },
-	{ "deriv", "conditioning" },
-	{ "body_hp", "conditioning" },
-	{ "quant", "conditioning" },
-	{ "bo_", "bottom_out" },
-	{ "ad_", "anti_dive" },
-	{ "to_", "top_out" },
-	{ "rough", "roughness" },
-	{ "sm_", "speed_map" },
-	{ "n_speed", "speed_map" },
+	{ "default_mode", "mode.default" },
+	{ "auto_base_mode", "mode.auto_base" },
+	{ "overlays_manual", "mode.overlays_manual" },
+	{ "overlays_auto", "mode.overlays_auto" },
+	{ "n_speed_points", "speed_map.points" },
+	{ "speed_map.speed_kph", "speed_map.points[IDX].speed_kph" },
+	{ "speed_map.offset", "speed_map.points[IDX]" },
+	{ "sm_off_kph", "speed_map.off_kph" },
+	{ "sm_on_kph", "speed_map.on_kph" },
+	{ "bo_", "bottom_out." },
+	{ "ad_mass_kg", "vehicle.mass_kg" },
+	{ "ad_cg_height_m", "vehicle.cg_height_m" },
+	{ "ad_wheelbase_m", "vehicle.wheelbase_m" },
+	{ "ad_", "anti_dive." },
+	{ "to_", "top_out." },
+	{ "rough_offset", "roughness.offset" },
+	{ "rough_", "roughness." },
+	{ "temp_", "temperature." },
+	{ "ftt_us", "failsafe.ftt_ms" },
+	{ "reaction_us", "failsafe.reaction_ms" },
+	{ "recover_n", "failsafe.recover_n" },
+	{ "cmd_period_us", "failsafe.command_period_ms" },
+	{ "moving_kph", "failsafe.moving_kph" },
+	{ "deriv_cutoff_hz", "conditioning.deriv_cutoff_hz" },
+	{ "accel_cutoff_hz", "conditioning.accel_cutoff_hz" },
+	{ "body_hp_hz", "conditioning.body_hp_hz" },
+	{ "quant_hyst", "conditioning.quant_hyst" },
+	{ "brake_kind", "inputs.brake.kind" },
+	{ "stroke1.cycle_us", "inputs.stroke_rear.cycle_ms" },
 };
+
+/* Writes the file's key for the core's field `field` (index idx, -1 for none) into buf. */
+static void conf_core_key(const char *field, long idx, char *buf, size_t len)
+{
+	for (unsigned int s = 0; s < CTL_SIG_COUNT; s++) {
+		if (strcmp(field, ctl_sig_name(s)) == 0) {
+			snprintf(buf, len, "%s", in_paths[s]);
+			return;
+		}
+	}
+	for (size_t i = 0; i < sizeof(core_keys) / sizeof(core_keys[0]); i++) {
+		size_t n = strlen(core_keys[i].core);
+		const char *k = core_keys[i].key, *mark;
+		char tmp[CONF_KEY_MAX];
+
+		if (strncmp(field, core_keys[i].core, n) != 0 ||
+		    (core_keys[i].core[n - 1] != '_' && core_keys[i].core[n - 1] != '.' &&
+		     field[n] != '\0'))
+			continue;
+		snprintf(tmp, sizeof(tmp), "%s%s", k, k[strlen(k) - 1] == '.' ? field + n : "");
+		if ((mark = strstr(tmp, "AXLE")))
+			snprintf(buf, len, "%.*s%s%s", (int)(mark - tmp), tmp,
+				 idx == 1 ? "rear" : "front", mark + 4);
+		else if ((mark = strstr(tmp, "IDX")))
+			snprintf(buf, len, "%.*s%ld%s", (int)(mark - tmp), tmp, idx < 0 ? 0 : idx,
+				 mark + 3);
+		else
+			snprintf(buf, len, "%s", tmp);
+		return;
+	}
+	snprintf(buf, len, "%s", field);
+}
 
 int conf_finish(struct conf *c, const uint32_t cycle_us[CTL_SIG_COUNT], struct conf_errors *errs)
 {
 	char msg[256];
-	const char *path = NULL;
 
-	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++)
-		if (!c->in[i].cycle_set && cycle_us[i])
-			c->ctl.sig[i].cycle_us = cycle_us[i];
+	for (unsigned int i = 0; i < CTL_SIG_COUNT; i++) {
+		char key[CONF_KEY_MAX];
+
+		if (c->in[i].cycle_set || !cycle_us[i])
+			continue;
+		c->ctl.sig[i].cycle_us = cycle_us[i];
+		snprintf(key, sizeof(key), "%s.cycle_ms", in_paths[i]);
+		(void)conf_origin_derive(c, key, conf_derived_source(key));
+	}
+	if (conf_check(c, errs) < 0)
+		return -EINVAL;
 	if (ctl_params_check(&c->ctl, msg, sizeof(msg)) == 0)
 		return 0;
-	for (size_t i = 0; i < sizeof(conf_ctl_paths) / sizeof(conf_ctl_paths[0]); i++) {
-		if (strncmp(msg, conf_ctl_paths[i].prefix, strlen(conf_ctl_paths[i].prefix)) == 0) {
-			path = conf_ctl_paths[i].path;
-			break;
+	/* "field[idx] = value: why": the same in the file's key */
+	{
+		char field[CONF_KEY_MAX], key[CONF_KEY_MAX], group[CONF_KEY_MAX];
+		const char *eq = strstr(msg, " = "), *br;
+		const char *file;
+		uint32_t line;
+		long idx = -1;
+		size_t n = eq ? (size_t)(eq - msg) : 0;
+
+		br = eq ? memchr(msg, '[', n) : NULL;
+		if (br) {
+			idx = strtol(br + 1, NULL, 10);
+			n = (size_t)(br - msg);
+		}
+		snprintf(field, sizeof(field), "%.*s", (int)n, msg);
+		conf_core_key(field, idx, key, sizeof(key));
+		snprintf(group, sizeof(group), "%.*s", (int)strcspn(key, ".["), key);
+		conf_locate(c, key, group, &file, &line);
+		conf_errors_add(errs, "%s:%u: '%s'%s (the control core's check)", file, line, key,
+				eq ? eq : msg);
+	}
+	return -EINVAL;
+}
+
+static struct conf_origin *conf_origin_slot(struct conf *c, const char *key)
+{
+	for (unsigned int i = 0; i < c->n_origins; i++)
+		if (strcmp(c->origin[i].key, key) == 0)
+			return &c->origin[i];
+	if (c->n_origins >= CONF_MAX_ORIGINS || strlen(key) >= CONF_KEY_MAX) {
+		c->origins_full = true;
+		return NULL;
+	}
+	return &c->origin[c->n_origins++];
+}
+
+int conf_origin_set(struct conf *c, const char *key, unsigned int file, uint32_t line)
+{
+	struct conf_origin *o = conf_origin_slot(c, key);
+
+	if (!o)
+		return -ENOSPC;
+	snprintf(o->key, sizeof(o->key), "%s", key);
+	o->kind = CONF_ORIGIN_FILE;
+	o->file = (uint8_t)file;
+	o->line = line;
+	o->source = NULL;
+	return 0;
+}
+
+int conf_origin_derive(struct conf *c, const char *key, const char *source)
+{
+	struct conf_origin *o = conf_origin_slot(c, key);
+
+	if (!o)
+		return -ENOSPC;
+	snprintf(o->key, sizeof(o->key), "%s", key);
+	o->kind = CONF_ORIGIN_DERIVED;
+	o->file = 0;
+	o->line = 0;
+	o->source = source;
+	return 0;
+}
+
+const struct conf_origin *conf_origin_find(const struct conf *c, const char *key)
+{
+	for (unsigned int i = 0; i < c->n_origins; i++)
+		if (strcmp(c->origin[i].key, key) == 0)
+			return &c->origin[i];
+	return NULL;
+}
+
+bool conf_given(const struct conf *c, const char *key)
+{
+	const struct conf_origin *o = conf_origin_find(c, key);
+
+	return o && o->kind == CONF_ORIGIN_FILE;
+}
+
+static const char *conf_file_name(const struct conf *c, unsigned int i)
+{
+	if (i < c->n_files && c->files[i][0])
+		return c->files[i];
+	return c->file;
+}
+
+const char *conf_binding_file(const struct conf *c, const struct conf_binding *b)
+{
+	return conf_file_name(c, b->file);
+}
+
+const char *conf_where(const struct conf *c, const char *key, char *buf, size_t len)
+{
+	const struct conf_origin *o = conf_origin_find(c, key);
+
+	if (!len)
+		return buf;
+	if (o && o->kind == CONF_ORIGIN_FILE)
+		snprintf(buf, len, "%s:%u", conf_file_name(c, o->file), o->line);
+	else if (o && o->kind == CONF_ORIGIN_DERIVED)
+		snprintf(buf, len, "derived from %s", o->source ? o->source : "?");
+	else
+		snprintf(buf, len, "default");
+	return buf;
+}
+
+void conf_locate(const struct conf *c, const char *key, const char *fallback, const char **ret_file,
+		 uint32_t *ret_line)
+{
+	const struct conf_origin *o = conf_origin_find(c, key);
+
+	if ((!o || o->kind != CONF_ORIGIN_FILE) && fallback)
+		o = conf_origin_find(c, fallback);
+	if (o && o->kind == CONF_ORIGIN_FILE) {
+		*ret_file = conf_file_name(c, o->file);
+		*ret_line = o->line ? o->line : 1;
+		return;
+	}
+	/* no record of the group's file (a conf built by hand): the main file */
+	*ret_file = conf_file_name(c, 0);
+	*ret_line = fallback ? conf_line_of(c, fallback) : 1;
+}
+
+/* Optimal string alignment distance, capped: words are keys and DBC names (< 128 bytes). */
+static unsigned int conf_distance(const char *a, const char *b)
+{
+	enum { W = 128 };
+	unsigned int d[3][W + 1];
+	size_t la = strlen(a), lb = strlen(b);
+
+	if (la > W || lb > W)
+		return 1000;
+	for (size_t j = 0; j <= lb; j++)
+		d[0][j] = (unsigned int)j;
+	for (size_t i = 1; i <= la; i++) {
+		unsigned int *cur = d[i % 3], *prev = d[(i - 1) % 3], *prev2 = d[(i + 1) % 3];
+
+		cur[0] = (unsigned int)i;
+		for (size_t j = 1; j <= lb; j++) {
+			unsigned int cost = a[i - 1] == b[j - 1] ? 0u : 1u;
+			unsigned int v = prev[j] + 1;
+
+			if (cur[j - 1] + 1 < v)
+				v = cur[j - 1] + 1;
+			if (prev[j - 1] + cost < v)
+				v = prev[j - 1] + cost;
+			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+			    prev2[j - 2] + 1 < v)
+				v = prev2[j - 2] + 1;
+			cur[j] = v;
 		}
 	}
-	conf_errors_add(errs, "%s:%u: %s%s%s%s(core parameter check; core units: us, mm)", c->file,
-			path ? conf_line_of(c, path) : 1u, msg, path ? " -- see '" : " ",
-			path ? path : "", path ? "' " : "");
-	return -EINVAL;
+	return d[la % 3][lb];
+}
+
+const char *conf_nearest(const char *word, const char *const *cands, size_t n)
+{
+	size_t len = strlen(word);
+	unsigned int best = 1000, limit = len / 3 > 2 ? (unsigned int)(len / 3) : 2u;
+	const char *pick = NULL;
+
+	for (size_t i = 0; i < n; i++) {
+		unsigned int d;
+
+		if (!cands[i] || strcmp(cands[i], word) == 0)
+			continue;
+		d = conf_distance(word, cands[i]);
+		if (d < best) {
+			best = d;
+			pick = cands[i];
+		}
+	}
+	return best <= limit ? pick : NULL;
 }

@@ -77,19 +77,58 @@ struct conf_key {
 
 #define N_OF(a) (sizeof(a) / sizeof((a)[0]))
 
-/* The walk's context: file name for messages and where errors go. */
+/* One schema table as the reference documentation lists it (conf_doc.c): its keys' prefix in
+ * the file ("" for the top level, "modes[N]."), the table, the defaults its keys read from (a
+ * struct of the table's base type; NULL when every key is required or has no default), and a
+ * sentence on what the group is. */
+struct conf_schema_part {
+	const char *prefix;
+	const struct conf_key *keys;
+	size_t n;
+	const void *defaults;
+	const char *note;
+};
+
+/* The daemon's schema tables in file order (conf_load.c), the advisory's after them; fills at
+ * most max parts and returns the number. */
+size_t conf_load_schema(struct conf_schema_part *parts, size_t max);
+/* The advisory's tables (conf_adv.c); defaults from adv_params_default() fitted to ctl. */
+size_t conf_adv_schema(struct conf_schema_part *parts, size_t max, const struct ctl_params *ctl);
+
+/* Type, range and unit of a key as the documentation and the effective view write them. */
+const char *conf_key_type_name(const struct conf_key *k);
+void conf_key_range(const struct conf_key *k, char *buf, size_t len);
+
+/* The walk's context: the main file's name (for settings without a file of their own), where
+ * errors go, and the configuration whose origins the walk records (NULL: none). */
 struct conf_ctx {
 	const char *file;
 	struct conf_errors *errs;
+	struct conf *conf;
 };
+
+/* The file a setting came from (a drop-in's settings carry their own), else c->file. */
+const char *conf_src(const struct conf_ctx *c, const config_setting_t *s);
+
+/* Records in c->conf that the setting `shown``path` was given at s's file and line. */
+void conf_note(const struct conf_ctx *c, const config_setting_t *s, const char *shown,
+	       const char *path);
 
 /*
  * Walks `group` with `schema`: rejects unknown settings, checks and stores every known one into
  * base (defaults are what base holds before). shown is the prefix of paths in messages
- * ("modes[1]."). Problems are appended to c->errs.
+ * ("modes[1]."). Problems are appended to c->errs; an unknown setting gets the nearest known
+ * name of its group ("did you mean"). Every setting stored is recorded with conf_note().
  */
 void conf_walk(const struct conf_ctx *c, config_setting_t *group, const char *shown,
 	       const struct conf_key *schema, size_t n, void *base);
+
+/*
+ * The effective view's half of a walk: adds to `group` every key of the schema that it lacks,
+ * with the value base holds (a default or a derived value), in the file's unit. Unbound
+ * bindings stay absent. The tree then loads again to the same configuration.
+ */
+void conf_fill(config_setting_t *group, const struct conf_key *schema, size_t n, const void *base);
 
 /* A list of groups at `path`: returns it (NULL when absent or wrong, then reported) and its
  * length in *ret_n, after checking the type and that it has 1..max elements. */

@@ -33,6 +33,7 @@
 #include "shell/cansock.h"
 #include "shell/clock.h"
 #include "shell/conf_load.h"
+#include "shell/conf_print.h"
 #include "shell/log.h"
 #include "shell/notify.h"
 #include "map/busstate.h"
@@ -43,14 +44,20 @@
 
 static void suspd_usage(FILE *f)
 {
-	fprintf(f, "usage: suspd -c FILE [-i IFACE] [-n] [-v]\n"
-		   "  -c, --config FILE     configuration file (libconfig)\n"
-		   "  -i, --interface IFACE CAN interface, overrides the configuration\n"
-		   "  -n, --check           check the configuration and the DBC, then exit (0 when "
-		   "valid)\n"
-		   "  -v, --verbose         verbose (debug) logging\n"
-		   "  -h, --help            this help, then exit\n"
-		   "      --version         the version, then exit\n");
+	fprintf(f,
+		"usage: suspd -c FILE|DIR [-i IFACE] [-n [--print]] [-v]\n"
+		"  -c, --config FILE|DIR configuration file (libconfig), with its drop-ins "
+		"FILE.d/*.conf;\n"
+		"                        or a folder whose *.conf are read in lexical order\n"
+		"  -i, --interface IFACE CAN interface, overrides the configuration\n"
+		"  -n, --check           check the configuration and the DBC, then exit (0 when "
+		"valid)\n"
+		"      --print           with -n: print the effective configuration (every key, "
+		"its\n"
+		"                        unit and origin), in libconfig syntax that loads again\n"
+		"  -v, --verbose         verbose (debug) logging\n"
+		"  -h, --help            this help, then exit\n"
+		"      --version         the version, then exit\n");
 }
 
 int suspd_epoll_add(struct suspd *d, struct suspd_src *src)
@@ -264,7 +271,7 @@ static void suspd_send_safe(struct suspd *d)
 /* ---- start-up ----------------------------------------------------------------------------- */
 
 static int suspd_parse_args(int argc, char **argv, const char **ret_conf, const char **ret_if,
-			    bool *ret_check, bool *ret_verbose)
+			    bool *ret_check, bool *ret_verbose, bool *ret_print)
 {
 	static const struct option longopts[] = {
 		{ "config", required_argument, NULL, 'c' },
@@ -273,14 +280,18 @@ static int suspd_parse_args(int argc, char **argv, const char **ret_conf, const 
 		{ "verbose", no_argument, NULL, 'v' },
 		{ "help", no_argument, NULL, 'h' },
 		{ "version", no_argument, NULL, 'V' },
+		{ "print", no_argument, NULL, 'p' },
 		{ NULL, 0, NULL, 0 },
 	};
 	int c;
 
 	opterr = 0;
 	optind = 1;
-	while ((c = getopt_long(argc, argv, ":c:i:nvh", longopts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, ":c:i:nvhp", longopts, NULL)) != -1) {
 		switch (c) {
+		case 'p':
+			*ret_print = true;
+			break;
 		case 'c':
 			*ret_conf = optarg;
 			break;
@@ -364,7 +375,7 @@ int suspd_main(int argc, char **argv)
 	static struct suspd d;
 	static struct conf_errors errs;
 	const char *conf_file = NULL, *ifname = NULL;
-	bool check_only = false, verbose = false;
+	bool check_only = false, verbose = false, print = false;
 	sigset_t mask;
 	uint64_t now;
 	int r;
@@ -380,11 +391,24 @@ int suspd_main(int argc, char **argv)
 	 * memset, which would make all of them resident (the reload slot cfg[1] and the error
 	 * text stay untouched until a reload or an error needs them). */
 	d.epfd = d.timer.fd = d.sig.fd = d.reload.src.fd = -1;
-	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose);
+	r = suspd_parse_args(argc, argv, &conf_file, &ifname, &check_only, &verbose, &print);
 	if (r > 0)
 		return 0;
-	if (r < 0)
+	if (r < 0 || (print && !check_only)) {
+		if (r == 0)
+			fprintf(stderr, "suspd: --print goes with -n\n(see 'suspd --help')\n");
 		return 2;
+	}
+	if (print) {
+		r = conf_print_file(stdout, conf_file, ifname, &errs);
+		if (r < 0) {
+			fputs(errs.text, stderr);
+			fprintf(stderr, "configuration has %u error%s\n", errs.count,
+				errs.count == 1 ? "" : "s");
+			return 1;
+		}
+		return fflush(stdout) == 0 ? 0 : 1;
+	}
 	log_init("suspd", verbose);
 	if (ifname && !cansock_ifname_valid(ifname)) {
 		log_err("invalid interface name '%s'", ifname);
@@ -403,8 +427,19 @@ int suspd_main(int argc, char **argv)
 	}
 	if (check_only) {
 		printf("configuration OK\n");
+		if (!suspd_conf(&d)->interface[0])
+			fprintf(stderr, "note: no CAN interface is set: the daemon needs -i IFACE, "
+					"suspd@IFACE.service or 'interface' in a drop-in\n");
 		map_free(suspd_bind(&d));
 		return 0;
+	}
+	if (!suspd_conf(&d)->interface[0]) {
+		log_err("%s: no CAN interface: set 'interface = \"can0\";' in a drop-in "
+			"(%s.d/10-interface.conf), run suspd -i IFACE, or start "
+			"suspd@IFACE.service",
+			conf_file, conf_file);
+		map_free(suspd_bind(&d));
+		return 1;
 	}
 	busstate_init(&d.bus, suspd_conf(&d)->can_restart_on_bus_off,
 		      suspd_conf(&d)->can_restart_delay_us);

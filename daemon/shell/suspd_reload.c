@@ -95,6 +95,14 @@ static void suspd_reload_apply(struct suspd *d)
 	uint64_t now;
 	int r;
 
+	if (j->result == 0 && !d->cfg[slot].conf.interface[0]) {
+		/* the new files name no bus (and no -i was given): keep the one running */
+		conf_errors_add(errs,
+				"%s: no CAN interface: set 'interface' in a drop-in or run "
+				"suspd -i IFACE",
+				d->conf_file);
+		j->result = -EINVAL;
+	}
 	if (j->result < 0) {
 		char first[160];
 		size_t n = strcspn(errs->text, "\n");

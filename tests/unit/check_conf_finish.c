@@ -2,8 +2,9 @@
 /*
  * Unit tests of map/conf's conf_finish(), the last loading step, without libconfig or a file:
  * the DBC cycle times go only into the roles whose file did not set cycle_ms (0 keeps the
- * value), and a core cross-check failure is one error naming the file, the line of the group
- * the core's field belongs to, and the group. Links only the pure rings.
+ * value), and a cross-check failure is one error in the file's terms (keys, ms, the limit)
+ * at the line of the key or, when the key has no line of its own, of its group. Links only the
+ * pure rings.
  */
 #include "map/conf.h"
 
@@ -50,10 +51,13 @@ START_TEST(test_core_check_names_group)
 	c.ctl.sig[CTL_SIG_STROKE0].timeout_us = c.ctl.ftt_us; /* leaves no time to react */
 	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
 	ck_assert_uint_eq(errs.count, 1);
-	snprintf(want, sizeof(want), "x.conf:5: stroke0 = %u: ", c.ctl.ftt_us);
-	ck_assert_msg(strncmp(errs.text, want, strlen(want)) == 0, "got '%s'", errs.text);
-	ck_assert_ptr_nonnull(strstr(errs.text, " -- see 'inputs.stroke_front' (core parameter "
-						"check; core units: us, mm)\n"));
+	snprintf(want, sizeof(want),
+		 "x.conf:5: 'inputs.stroke_front.timeout_ms' = %u ms plus 'failsafe.reaction_ms' = "
+		 "%u ms exceeds 'failsafe.ftt_ms' = %u ms (default): the timeout may be at most %u "
+		 "ms\n",
+		 c.ctl.ftt_us / 1000, c.ctl.reaction_us / 1000, c.ctl.ftt_us / 1000,
+		 (c.ctl.ftt_us - c.ctl.reaction_us) / 1000);
+	ck_assert_str_eq(errs.text, want);
 }
 END_TEST
 
@@ -64,7 +68,29 @@ START_TEST(test_core_check_unknown_line)
 	/* the group was not in the file (a default failed): line 1 */
 	c.ctl.sig[CTL_SIG_STROKE0].timeout_us = c.ctl.ftt_us;
 	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
-	ck_assert_int_eq(strncmp(errs.text, "x.conf:1: stroke0 = ", 20), 0);
+	ck_assert_int_eq(strncmp(errs.text, "x.conf:1: 'inputs.stroke_front.timeout_ms' = ", 45),
+			 0);
+}
+END_TEST
+
+/* A limit only the core checks (a value the file's tables would already refuse, set here
+ * directly) still comes out in the file's key, at its group's line. */
+START_TEST(test_core_check_in_file_terms)
+{
+	uint32_t cycle_us[CTL_SIG_COUNT] = { 0 };
+
+	c.group_line[CONF_GROUP_ROUGHNESS] = 40;
+	c.ctl.rough_tau_s = 0.01;
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
+	ck_assert_str_eq(errs.text, "x.conf:40: 'roughness.tau_s' = 0.01: must be within 0.05..600 "
+				    "s (the control core's check)\n");
+	memset(&errs, 0, sizeof(errs));
+	c.ctl.rough_tau_s = 2.0;
+	c.ctl.axle[1].damper.viscous_frac = 2.0;
+	c.group_line[CONF_GROUP_VEHICLE] = 7;
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
+	ck_assert_str_eq(errs.text, "x.conf:7: 'vehicle.rear.damper.viscous_frac' = 2: must be "
+				    "within 0..1 (the control core's check)\n");
 }
 END_TEST
 
@@ -77,6 +103,7 @@ static Suite *conf_finish_suite(void)
 	tcase_add_test(tc, test_cycle_times);
 	tcase_add_test(tc, test_core_check_names_group);
 	tcase_add_test(tc, test_core_check_unknown_line);
+	tcase_add_test(tc, test_core_check_in_file_terms);
 	suite_add_tcase(s, tc);
 	return s;
 }
