@@ -54,6 +54,19 @@ int ctl_init(struct ctl_state *st, const struct ctl_params *p)
 	return 0;
 }
 
+int ctl_set_mode_sel(struct ctl_state *st, uint8_t mode_sel)
+{
+	struct ctl_core *c = core(st);
+	const struct ctl_params *p = &c->p;
+
+	if (c->magic != CTL_MAGIC || (mode_sel != CTL_MODE_AUTO && mode_sel >= p->n_modes))
+		return -EINVAL;
+	c->mode_sel = mode_sel;
+	c->mode_req = mode_sel;
+	c->mode_base = mode_sel == CTL_MODE_AUTO ? p->auto_base_mode : mode_sel;
+	return 0;
+}
+
 /* Hysteresis is in want_on/want_off; the dwell blocks a change until it has lasted long enough. */
 static void ovl_update(struct ctl_ovl *o, bool want_on, bool want_off, uint64_t now_us,
 		       uint64_t min_on_us, uint64_t min_off_us)

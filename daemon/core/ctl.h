@@ -398,6 +398,15 @@ int ctl_params_check(const struct ctl_params *p, char *msg, size_t msg_len);
 int ctl_init(struct ctl_state *st, const struct ctl_params *p);
 
 /*
+ * The rider's selection carried over a restart of the core (a reload, or the daemon's restart
+ * from its state): mode_sel, an index below the params' n_modes or CTL_MODE_AUTO, becomes the
+ * selected mode as if it had been requested, without a dwell before the next request. Call it
+ * right after ctl_init(). Returns 0, or -EINVAL for a mode the params do not have (nothing
+ * changes then).
+ */
+int ctl_set_mode_sel(struct ctl_state *st, uint8_t mode_sel);
+
+/*
  * Run one step at now_us (monotonic, never earlier than the previous step's now_us) with the
  * samples in (NULL = none arrived). Samples with rx_us > now_us are dropped. Fills *out
  * completely. Returns 0, or -EINVAL when st was not initialised or now_us went backwards (out

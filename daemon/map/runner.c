@@ -6,6 +6,7 @@
 #include "map/runner.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "map/sched.h"
@@ -32,14 +33,41 @@ int runner_init(struct runner *r, const struct conf *c, struct map *b, struct ad
 	return ctl_init(&r->ctl, &c->ctl);
 }
 
+/* The index of the mode named like old's mode sel in c, CTL_MODE_AUTO for auto, -1 for none. */
+static int runner_mode_in(const struct ctl_params *old, uint8_t sel, const struct ctl_params *c)
+{
+	if (sel == CTL_MODE_AUTO)
+		return CTL_MODE_AUTO;
+	if (sel >= old->n_modes)
+		return -1;
+	for (int i = 0; i < c->n_modes; i++)
+		if (strcmp(c->modes[i].name, old->modes[sel].name) == 0)
+			return i;
+	return -1;
+}
+
 int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64_t now_us)
 {
+	bool chosen = r->have_out &&
+		      (r->out.mode_sel != r->conf->ctl.default_mode || r->out.mode_switches > 0);
+	int keep = chosen ? runner_mode_in(&r->conf->ctl, r->out.mode_sel, &c->ctl) : -1;
+	int e;
+
 	if (r->have_out)
 		r->switches_base += r->out.mode_switches;
+	r->mode_dropped = chosen && keep < 0;
+	if (r->mode_dropped)
+		snprintf(r->mode_dropped_name, sizeof(r->mode_dropped_name), "%s",
+			 r->out.mode_sel < r->conf->ctl.n_modes
+				 ? r->conf->ctl.modes[r->out.mode_sel].name
+				 : "?");
 	r->conf = c;
 	r->map = b;
 	runner_schedule_reset(r, now_us);
-	return ctl_init(&r->ctl, &c->ctl);
+	e = ctl_init(&r->ctl, &c->ctl);
+	if (e == 0 && keep >= 0)
+		e = ctl_set_mode_sel(&r->ctl, (uint8_t)keep);
+	return e;
 }
 
 /* One built frame to the caller's socket, counted. */

@@ -92,6 +92,8 @@ struct runner {
 	uint64_t deadline_us; /* the one-shot deadline wanted, 0 for none */
 	uint64_t next_status_us, next_counters_us, next_advice_us;
 	uint64_t switches_base; /* mode switches before this core's init (saved state) */
+	bool mode_dropped;	/* the last restart found the rider's mode gone: back to default */
+	char mode_dropped_name[CTL_MODE_NAME_LEN];	    /* which one, when mode_dropped */
 	struct map_svc svc_pending[RUNNER_SVC_PENDING_MAX]; /* in order of arrival */
 	uint8_t n_svc_pending;
 	struct runner_counters cnt;
@@ -107,8 +109,11 @@ int runner_init(struct runner *r, const struct conf *c, struct map *b, struct ad
 
 /*
  * Restarts the core and the schedule after a reload (new c and b, same advisory and counters),
- * first tick at now_us + the new period. The mode switches so far move to switches_base.
- * Returns 0 or the -errno of ctl_init().
+ * first tick at now_us + the new period. The mode switches so far move to switches_base. The
+ * rider's selected mode carries over, found by name in c (auto stays auto), when the rider
+ * chose one (it differs from the old default, or a switch happened); when c has no mode of that
+ * name the core starts on c's default and mode_dropped is set. The old configuration must still
+ * be valid during the call (its mode names are read). Returns 0 or the -errno of ctl_init().
  */
 int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64_t now_us);
 

@@ -136,6 +136,10 @@ static void suspd_reload_apply(struct suspd *d)
 		suspd_can_lost(d, r);
 	now = clock_now_us();
 	(void)suspd_reload_core_init(d, now, true);
+	if (d->run.mode_dropped)
+		log_notice("the selected mode '%s' is not in the new configuration: back to the "
+			   "default",
+			   d->run.mode_dropped_name);
 	log_info("configuration reloaded from '%s' in %u ms (interface '%s', DBC '%s')",
 		 d->conf_file, took_ms, suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
 	d->status[0] = '\0';

@@ -346,6 +346,43 @@ START_TEST(test_counters_restart)
 }
 END_TEST
 
+/* A reload keeps the rider's selected mode, found by name (the new file may order its modes
+ * differently), and starts on the default when the new file has no mode of that name. */
+START_TEST(test_restart_keeps_mode)
+{
+	static struct conf renamed, dropped;
+	uint8_t sport = 1;
+
+	ck_assert_str_eq(conf_buf.ctl.modes[sport].name, "sport");
+	ck_assert_uint_ne(conf_buf.ctl.default_mode, sport);
+	ride(5, T0_US + 1000, 40.0);
+	run.out.mode_sel = sport; /* as if the rider had chosen sport */
+	ck_assert_int_eq(runner_restart(&run, &conf_buf, &b, T0_US + 100000), 0);
+	ck_assert(!run.mode_dropped);
+	ride(5, T0_US + 101000, 40.0);
+	ck_assert_uint_eq(run.out.mode_sel, sport);
+
+	/* The same modes, sport first: still sport, at its new index. */
+	renamed = conf_buf;
+	renamed.ctl.modes[0] = conf_buf.ctl.modes[sport];
+	renamed.ctl.modes[sport] = conf_buf.ctl.modes[0];
+	renamed.ctl.auto_base_mode = sport;
+	ck_assert_int_eq(runner_restart(&run, &renamed, &b, T0_US + 200000), 0);
+	ride(5, T0_US + 201000, 40.0);
+	ck_assert_uint_eq(run.out.mode_sel, 0);
+	ck_assert_str_eq(renamed.ctl.modes[run.out.mode_sel].name, "sport");
+
+	/* No mode called sport any more: the default, and the runner says which was dropped. */
+	dropped = renamed;
+	snprintf(dropped.ctl.modes[0].name, sizeof(dropped.ctl.modes[0].name), "track");
+	ck_assert_int_eq(runner_restart(&run, &dropped, &b, T0_US + 300000), 0);
+	ck_assert(run.mode_dropped);
+	ck_assert_str_eq(run.mode_dropped_name, "sport");
+	ride(5, T0_US + 301000, 40.0);
+	ck_assert_uint_eq(run.out.mode_sel, dropped.ctl.default_mode);
+}
+END_TEST
+
 static Suite *runner_suite(void)
 {
 	Suite *s = suite_create("runner");
@@ -362,6 +399,7 @@ static Suite *runner_suite(void)
 	tcase_add_test(tc, test_service);
 	tcase_add_test(tc, test_service_after_step);
 	tcase_add_test(tc, test_counters_restart);
+	tcase_add_test(tc, test_restart_keeps_mode);
 	suite_add_tcase(s, tc);
 	return s;
 }
