@@ -133,6 +133,14 @@ enum ctl_sig {
 #define CTL_FAULT_E2E		(1u << 16) /* some signal failed its E2E check */
 #define CTL_FAULT_PENDING	(1u << 17) /* some fault is being confirmed */
 
+/* Fault causes of a signal (ctl_output.sig_cause[]): why it left CTL_SIG_OK, kept until it is OK
+ * again (several may be set). */
+#define CTL_CAUSE_TIMEOUT (1u << 0) /* no intact frame within the timeout */
+#define CTL_CAUSE_RANGE	  (1u << 1) /* out of range, not a number or marked invalid */
+#define CTL_CAUSE_STUCK	  (1u << 2) /* no change while moving */
+#define CTL_CAUSE_E2E	  (1u << 3) /* CRC or counter error */
+#define CTL_CAUSE_RATE	  (1u << 4) /* too fast a change */
+
 /* ctl_sample.flags */
 #define CTL_SAMPLE_INVALID (1u << 0) /* the frame marks the value invalid / not available */
 #define CTL_SAMPLE_FAULT   (1u << 1) /* damper status: the damper reports a fault */
@@ -354,6 +362,7 @@ struct ctl_output {
 	uint32_t reason;		  /* CTL_REASON_* */
 	uint32_t fault;			  /* CTL_FAULT_* */
 	uint8_t sig_state[CTL_SIG_COUNT]; /* enum ctl_sig_state */
+	uint8_t sig_cause[CTL_SIG_COUNT]; /* CTL_CAUSE_* while not OK, 0 when OK or absent */
 	bool send_now; /* mode, overlay set or fail-safe state changed: send at once */
 	bool cmd_due;  /* send_now or the command period has elapsed */
 	bool speed_valid;

@@ -271,6 +271,12 @@ void ctl_intake_step(struct ctl_core *c, const struct ctl_inputs *in, uint64_t n
 			plaus_tick(&c->sig[s], &c->pc[s], now_us);
 }
 
+/* ctl_output.sig_cause[] carries plaus.cause as it is. */
+_Static_assert(PLAUS_CAUSE_TIMEOUT == CTL_CAUSE_TIMEOUT && PLAUS_CAUSE_RANGE == CTL_CAUSE_RANGE &&
+		       PLAUS_CAUSE_STUCK == CTL_CAUSE_STUCK && PLAUS_CAUSE_E2E == CTL_CAUSE_E2E &&
+		       PLAUS_CAUSE_RATE == CTL_CAUSE_RATE,
+	       "plaus and ctl fault causes differ");
+
 static uint32_t fault_bits(const struct ctl_core *c)
 {
 	static const uint32_t role_bit[CTL_SIG_COUNT] = {
@@ -300,7 +306,7 @@ static uint32_t fault_bits(const struct ctl_core *c)
 		if (pl->state != CTL_SIG_OK && pl->state != CTL_SIG_WAITING) {
 			if (pl->cause & PLAUS_CAUSE_TIMEOUT)
 				f |= CTL_FAULT_TIMEOUT;
-			if (pl->cause & PLAUS_CAUSE_RANGE)
+			if (pl->cause & (PLAUS_CAUSE_RANGE | PLAUS_CAUSE_RATE))
 				f |= CTL_FAULT_RANGE;
 			if (pl->cause & PLAUS_CAUSE_STUCK)
 				f |= CTL_FAULT_STUCK;
@@ -346,8 +352,14 @@ void ctl_intake_fill(const struct ctl_core *c, struct ctl_output *out)
 		o->oil_temp_c = a->temp_c;
 		o->road_gd_m3 = c->rc[i].gd_m3;
 	}
-	for (int s = 0; s < CTL_SIG_COUNT; s++)
+	for (int s = 0; s < CTL_SIG_COUNT; s++) {
 		out->sig_state[s] = ctl_sig_present(c, s) ? c->sig[s].state : CTL_SIG_ABSENT;
+		out->sig_cause[s] = out->sig_state[s] == CTL_SIG_ABSENT ||
+						    out->sig_state[s] == CTL_SIG_OK ||
+						    out->sig_state[s] == CTL_SIG_WAITING
+					    ? 0
+					    : c->sig[s].cause;
+	}
 	out->n_axles = c->p.n_axles;
 	out->speed_valid = ctl_speed_valid(c);
 	out->speed_kph = out->speed_valid ? c->speed_kph : 0.0;

@@ -148,7 +148,7 @@ enum plaus_verdict plaus_sample(struct plaus *p, const struct plaus_cfg *c, doub
 		double rate = fabs(value - p->value) * 1e6 / (double)(rx_us - p->last_good_us);
 
 		if (rate > c->max_rate_per_s) {
-			on_bad(p, PLAUS_CAUSE_RANGE, rx_us);
+			on_bad(p, PLAUS_CAUSE_RATE, rx_us);
 			return PLAUS_REJECT;
 		}
 	}

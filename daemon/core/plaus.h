@@ -23,9 +23,10 @@
 
 /* Fault causes (plaus.cause, sticky until the signal is OK again) */
 #define PLAUS_CAUSE_TIMEOUT (1u << 0)
-#define PLAUS_CAUSE_RANGE   (1u << 1) /* range, rate of change or marked invalid */
+#define PLAUS_CAUSE_RANGE   (1u << 1) /* out of range or marked invalid */
 #define PLAUS_CAUSE_STUCK   (1u << 2)
 #define PLAUS_CAUSE_E2E	    (1u << 3)
+#define PLAUS_CAUSE_RATE    (1u << 4) /* too fast a change */
 
 enum plaus_verdict {
 	PLAUS_ACCEPT = 0, /* good sample: use it */

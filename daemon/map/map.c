@@ -204,6 +204,105 @@ static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t ro
 		x->b->need_fd = true;
 }
 
+static const char *const map_dtc_req_names[] = {
+	[MAP_RX_SVC_MASK] = "SvcReq_DtcMask",
+	[MAP_RX_SVC_INDEX] = "SvcReq_DtcIndex",
+	[MAP_RX_SVC_DTC] = "SvcReq_Dtc",
+};
+
+static const char *const map_dtc_names[MAP_DTC_RESP_COUNT_SIGS] = {
+	[MAP_DTC_RESP_KIND] = "SvcResp_Kind",
+	[MAP_DTC_RESP_MASK] = "SvcResp_DtcMask",
+	[MAP_DTC_RESP_COUNT] = "SvcResp_DtcCount",
+	[MAP_DTC_RESP_AVAIL] = "SvcResp_DtcAvail",
+	[MAP_DTC_RESP_INDEX] = "SvcResp_DtcIndex",
+	[MAP_DTC_RESP_DTC] = "SvcResp_Dtc",
+	[MAP_DTC_RESP_STATUS] = "SvcResp_DtcStatus",
+	[MAP_DTC_RESP_REC_STATUS] = "SvcResp_RecStatus",
+	[MAP_DTC_RESP_REC_OCCUR] = "SvcResp_RecOccur",
+	[MAP_DTC_RESP_REC_FAIL_CYCLES] = "SvcResp_RecFailCycles",
+	[MAP_DTC_RESP_REC_CLEAN_CYCLES] = "SvcResp_RecCleanCycles",
+	[MAP_DTC_RESP_REC_FF] = "SvcResp_RecFreeze",
+	[MAP_DTC_RESP_FIRST_CYCLE] = "SvcResp_FirstCycle",
+	[MAP_DTC_RESP_FIRST_TIME] = "SvcResp_FirstTime_s",
+	[MAP_DTC_RESP_LAST_CYCLE] = "SvcResp_LastCycle",
+	[MAP_DTC_RESP_LAST_TIME] = "SvcResp_LastTime_s",
+	[MAP_DTC_RESP_FF_SPEED] = "SvcResp_FfSpeed",
+	[MAP_DTC_RESP_FF_TRAVEL_F] = "SvcResp_FfTravelF",
+	[MAP_DTC_RESP_FF_TRAVEL_R] = "SvcResp_FfTravelR",
+	[MAP_DTC_RESP_FF_MODE] = "SvcResp_FfMode",
+	[MAP_DTC_RESP_FF_MODE_SEL] = "SvcResp_FfModeSel",
+	[MAP_DTC_RESP_FF_FS] = "SvcResp_FfFsState",
+	[MAP_DTC_RESP_FF_BUS] = "SvcResp_FfBus",
+	[MAP_DTC_RESP_FF_OIL_F] = "SvcResp_FfOilF",
+	[MAP_DTC_RESP_FF_OIL_R] = "SvcResp_FfOilR",
+};
+
+const char *map_dtc_sig_name(unsigned int sig)
+{
+	return sig < MAP_DTC_RESP_COUNT_SIGS ? map_dtc_names[sig] : "?";
+}
+
+const char *map_dtc_req_name(unsigned int kind)
+{
+	return kind >= MAP_RX_SVC_MASK && kind <= MAP_RX_SVC_DTC ? map_dtc_req_names[kind] : "?";
+}
+
+/* The fault memory's request arguments, by name in the service request's message. */
+static void map_dtc_inputs(struct map_ctx *x)
+{
+	const struct dbc_signal *cmd;
+
+	if (!x->c->svc_req_cmd.name[0])
+		return;
+	cmd = dbc_signal_lookup(x->b->db, x->c->svc_req_cmd.name);
+	if (!cmd)
+		return;
+	for (unsigned int k = MAP_RX_SVC_MASK; k <= MAP_RX_SVC_DTC; k++) {
+		const struct dbc_signal *s = dbc_signal_by_name(cmd->message, map_dtc_req_names[k]);
+
+		if (s)
+			map_add_rx(x, s, 0, (uint8_t)k, NULL, &x->c->svc_req_cmd,
+				   "inputs.service_request.command");
+	}
+}
+
+/* The fault memory's response signals, by name in the service response's message: all or
+ * none (then the service is not offered); a partial set is an error. */
+static void map_dtc_outputs(struct map_ctx *x)
+{
+	const struct dbc_message *m = x->b->tx[CONF_FRAME_SERVICE].msg;
+	const struct conf_binding *bd = &x->c->out[CONF_OUT_SVC_CODE];
+	unsigned int found = 0, req = 0;
+
+	if (!m)
+		return;
+	for (unsigned int i = 0; i < MAP_DTC_RESP_COUNT_SIGS; i++) {
+		x->b->dtc_out[i] = dbc_signal_by_name(m, map_dtc_names[i]);
+		found += x->b->dtc_out[i] != NULL;
+	}
+	for (unsigned int i = 0; i < x->b->n_rx; i++)
+		for (unsigned int j = 0; j < x->b->rx[i].n_sig; j++)
+			req += x->b->rx[i].sig[j].kind >= MAP_RX_SVC_MASK;
+	if (found == 0)
+		return;
+	for (unsigned int i = 0; i < MAP_DTC_RESP_COUNT_SIGS && found < MAP_DTC_RESP_COUNT_SIGS;
+	     i++)
+		if (!x->b->dtc_out[i])
+			conf_errors_add(x->errs,
+					"%s:%u: '%s': message %s has some of the fault memory's "
+					"signals but not \"%s\"",
+					x->c->file, bd->line, conf_out_path(CONF_OUT_SVC_CODE),
+					m->name, map_dtc_names[i]);
+	if (found == MAP_DTC_RESP_COUNT_SIGS && req != 3)
+		conf_errors_add(
+			x->errs,
+			"%s:%u: the service response carries the fault memory but the "
+			"service request lacks SvcReq_DtcMask, SvcReq_DtcIndex or SvcReq_Dtc",
+			x->c->file, bd->line);
+	x->b->dtc_svc = found == MAP_DTC_RESP_COUNT_SIGS && req == 3;
+}
+
 static void map_inputs(struct map_ctx *x)
 {
 	const struct conf *c = x->c;
@@ -270,6 +369,7 @@ static void map_inputs(struct map_ctx *x)
 			map_add_rx(x, s, 0, MAP_RX_SVC_SEQ, NULL, &c->svc_req_seq,
 				   "inputs.service_request.seq");
 	}
+	map_dtc_inputs(x);
 }
 
 /* What each output must be able to carry. */
@@ -562,6 +662,7 @@ int map_load(const struct conf *c, const char *dbc_text, size_t dbc_len, struct 
 
 	map_inputs(&x);
 	map_outputs(&x);
+	map_dtc_outputs(&x);
 	map_e2e(&x);
 	if (errs->count != before) {
 		dbc_free(ret->db);
@@ -629,6 +730,15 @@ int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_
 			continue;
 		case MAP_RX_SVC_SEQ:
 			svc->seq = (uint8_t)v.phys;
+			continue;
+		case MAP_RX_SVC_MASK:
+			svc->mask = (uint8_t)v.raw.u;
+			continue;
+		case MAP_RX_SVC_INDEX:
+			svc->index = (uint8_t)v.raw.u;
+			continue;
+		case MAP_RX_SVC_DTC:
+			svc->dtc = (uint32_t)v.raw.u;
 			continue;
 		}
 		smp.value = v.phys;
@@ -989,4 +1099,128 @@ int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv
 		map_put_na(b->out[CONF_OUT_SVC_HYST], data, len);
 	}
 	return map_tx_end(tx, f, data);
+}
+
+/* Record pages of a fault memory answer (kinds STATUS..STATE), from e. */
+static void map_dtc_record(struct map *b, uint8_t kind, const struct dtc_entry *e,
+			   struct dbc_frame *data, size_t len)
+{
+	const struct dtc_freeze *ff = &e->ff;
+	const struct dbc_signal *const *o = b->dtc_out;
+
+	switch ((enum map_svc_kind)kind) {
+	case MAP_SVC_DTC_STATUS:
+		map_put_raw(o[MAP_DTC_RESP_REC_STATUS], e->status, data, len);
+		map_put_raw(o[MAP_DTC_RESP_REC_OCCUR], e->occurrences, data, len);
+		map_put_raw(o[MAP_DTC_RESP_REC_FAIL_CYCLES], e->fail_cycles, data, len);
+		map_put_raw(o[MAP_DTC_RESP_REC_CLEAN_CYCLES], e->clean_cycles, data, len);
+		map_put_raw(o[MAP_DTC_RESP_REC_FF],
+			    (unsigned)ff->valid | (unsigned)ff->speed_valid << 1 |
+				    (unsigned)ff->travel_valid[0] << 2 |
+				    (unsigned)ff->travel_valid[1] << 3,
+			    data, len);
+		return;
+	case MAP_SVC_DTC_FIRST:
+	case MAP_SVC_DTC_LAST: {
+		bool first = kind == MAP_SVC_DTC_FIRST;
+		const struct dbc_signal *cyc =
+			o[first ? MAP_DTC_RESP_FIRST_CYCLE : MAP_DTC_RESP_LAST_CYCLE];
+		const struct dbc_signal *t =
+			o[first ? MAP_DTC_RESP_FIRST_TIME : MAP_DTC_RESP_LAST_TIME];
+
+		if (!e->occurrences) {
+			map_put_na(cyc, data, len);
+			map_put_na(t, data, len);
+			return;
+		}
+		map_put(cyc, first ? e->first_cycle : e->last_cycle, data, len);
+		map_put(t, first ? e->first_time_s : e->last_time_s, data, len);
+		return;
+	}
+	case MAP_SVC_DTC_MOTION:
+		map_put_opt(o[MAP_DTC_RESP_FF_SPEED], ff->speed_valid ? ff->speed_kph : NAN, data,
+			    len);
+		map_put_opt(o[MAP_DTC_RESP_FF_TRAVEL_F],
+			    ff->travel_valid[0] ? ff->travel_mm[0] : NAN, data, len);
+		map_put_opt(o[MAP_DTC_RESP_FF_TRAVEL_R],
+			    ff->travel_valid[1] && ff->n_axles > 1 ? ff->travel_mm[1] : NAN, data,
+			    len);
+		return;
+	case MAP_SVC_DTC_STATE:
+		if (!ff->valid) {
+			for (unsigned int i = MAP_DTC_RESP_FF_MODE; i <= MAP_DTC_RESP_FF_OIL_R; i++)
+				map_put_na(o[i], data, len);
+			return;
+		}
+		map_put_raw(o[MAP_DTC_RESP_FF_MODE], ff->mode, data, len);
+		map_put_raw(o[MAP_DTC_RESP_FF_MODE_SEL], ff->mode_sel, data, len);
+		map_put_raw(o[MAP_DTC_RESP_FF_FS], ff->fs_state, data, len);
+		map_put_raw(o[MAP_DTC_RESP_FF_BUS], ff->bus_state, data, len);
+		map_put_opt(o[MAP_DTC_RESP_FF_OIL_F], ff->oil_c[0], data, len);
+		map_put_opt(o[MAP_DTC_RESP_FF_OIL_R], ff->n_axles > 1 ? ff->oil_c[1] : NAN, data,
+			    len);
+		return;
+	case MAP_SVC_SAG:
+	case MAP_SVC_DTC_COUNT:
+	case MAP_SVC_DTC_ENTRY:
+	case MAP_SVC_DTC_CLEARED:
+		return;
+	}
+}
+
+int map_build_dtc(struct map *b, const struct map_dtc_answer *a, struct map_tx_frame *f)
+{
+	struct dbc_frame pf;
+	struct map_tx_msg *tx = b->dtc_svc ? map_tx_begin(b, CONF_FRAME_SERVICE, f, &pf) : NULL;
+	const struct dbc_signal *const *o = b->dtc_out;
+	bool ok = a->code == MAP_DTC_OK;
+	size_t len;
+
+	if (!tx) {
+		f->len = 0;
+		return -ENOENT;
+	}
+	len = f->len;
+	map_put_raw(b->out[CONF_OUT_SVC_CODE], a->code, &pf, len);
+	map_put_raw(b->out[CONF_OUT_SVC_SEQ], a->seq, &pf, len);
+	map_put_raw(o[MAP_DTC_RESP_KIND], a->kind, &pf, len);
+	switch ((enum map_svc_kind)a->kind) {
+	case MAP_SVC_DTC_COUNT:
+		map_put_raw(o[MAP_DTC_RESP_MASK], a->mask, &pf, len);
+		map_put_raw(o[MAP_DTC_RESP_AVAIL], DTC_ST_AVAIL, &pf, len);
+		if (ok)
+			map_put_raw(o[MAP_DTC_RESP_COUNT], a->count, &pf, len);
+		else
+			map_put_na(o[MAP_DTC_RESP_COUNT], &pf, len);
+		break;
+	case MAP_SVC_DTC_ENTRY:
+		map_put_raw(o[MAP_DTC_RESP_INDEX], a->index, &pf, len);
+		if (ok) {
+			map_put_raw(o[MAP_DTC_RESP_DTC], a->dtc, &pf, len);
+			map_put_raw(o[MAP_DTC_RESP_STATUS], a->status, &pf, len);
+		} else {
+			map_put_na(o[MAP_DTC_RESP_DTC], &pf, len);
+			map_put_na(o[MAP_DTC_RESP_STATUS], &pf, len);
+		}
+		break;
+	case MAP_SVC_DTC_STATUS:
+	case MAP_SVC_DTC_FIRST:
+	case MAP_SVC_DTC_LAST:
+	case MAP_SVC_DTC_MOTION:
+	case MAP_SVC_DTC_STATE:
+		if (ok && a->e) {
+			map_dtc_record(b, a->kind, a->e, &pf, len);
+		} else {
+			for (unsigned int i = MAP_DTC_RESP_REC_STATUS; i < MAP_DTC_RESP_COUNT_SIGS;
+			     i++)
+				if (o[i] && o[i]->mux_role == DBC_MUX_MULTIPLEXED &&
+				    map_mux_selects(o[i], a->kind))
+					map_put_na(o[i], &pf, len);
+		}
+		break;
+	case MAP_SVC_SAG:
+	case MAP_SVC_DTC_CLEARED:
+		break;
+	}
+	return map_tx_end(tx, f, &pf);
 }

@@ -18,6 +18,7 @@
 
 #include "adv/adv.h"
 #include "core/ctl.h"
+#include "core/dtc.h"
 #include "core/e2e.h"
 #include "dbc/dbc.h"
 #include "map/conf.h"
@@ -30,6 +31,80 @@ enum map_rx_kind {
 	MAP_RX_AUX,	  /* its invalid / fault flag */
 	MAP_RX_SVC_CMD,
 	MAP_RX_SVC_SEQ,
+	MAP_RX_SVC_MASK,  /* fault memory requests: status mask */
+	MAP_RX_SVC_INDEX, /* list index or record page */
+	MAP_RX_SVC_DTC,	  /* DTC code */
+};
+
+/*
+ * The fault memory's service protocol (docs/dtc.md, docs/can-matrix.md). Its signals are not
+ * configuration keys: map_load() finds them by these DBC names in the messages the
+ * configuration binds for the service request and response, and the service is offered only
+ * when all of them are there.
+ */
+enum map_dtc_sig {
+	MAP_DTC_RESP_KIND = 0, /* SvcResp_Kind: the multiplexor of SERVICE_RESP */
+	MAP_DTC_RESP_MASK,
+	MAP_DTC_RESP_COUNT,
+	MAP_DTC_RESP_AVAIL,
+	MAP_DTC_RESP_INDEX,
+	MAP_DTC_RESP_DTC,
+	MAP_DTC_RESP_STATUS,
+	MAP_DTC_RESP_REC_STATUS,
+	MAP_DTC_RESP_REC_OCCUR,
+	MAP_DTC_RESP_REC_FAIL_CYCLES,
+	MAP_DTC_RESP_REC_CLEAN_CYCLES,
+	MAP_DTC_RESP_REC_FF,
+	MAP_DTC_RESP_FIRST_CYCLE,
+	MAP_DTC_RESP_FIRST_TIME,
+	MAP_DTC_RESP_LAST_CYCLE,
+	MAP_DTC_RESP_LAST_TIME,
+	MAP_DTC_RESP_FF_SPEED,
+	MAP_DTC_RESP_FF_TRAVEL_F,
+	MAP_DTC_RESP_FF_TRAVEL_R,
+	MAP_DTC_RESP_FF_MODE,
+	MAP_DTC_RESP_FF_MODE_SEL,
+	MAP_DTC_RESP_FF_FS,
+	MAP_DTC_RESP_FF_BUS,
+	MAP_DTC_RESP_FF_OIL_F,
+	MAP_DTC_RESP_FF_OIL_R,
+	MAP_DTC_RESP_COUNT_SIGS,
+};
+
+/* DBC name of a fault memory signal (enum map_dtc_sig), or of a request argument
+ * (MAP_RX_SVC_MASK..MAP_RX_SVC_DTC); "?" otherwise. */
+const char *map_dtc_sig_name(unsigned int sig);
+const char *map_dtc_req_name(unsigned int kind);
+
+/* SvcReq_Cmd values of the fault memory. */
+enum map_dtc_req {
+	MAP_DTC_REQ_COUNT = 16,	 /* number of DTCs matching SvcReq_DtcMask */
+	MAP_DTC_REQ_LIST = 17,	 /* the SvcReq_DtcIndex-th DTC matching the mask */
+	MAP_DTC_REQ_RECORD = 18, /* page SvcReq_DtcIndex (0..4) of SvcReq_Dtc's record */
+	MAP_DTC_REQ_CLEAR = 20,	 /* clear SvcReq_Dtc, or all with 0xFFFFFF */
+};
+#define MAP_DTC_RECORD_PAGES 5
+
+/* SvcResp_Code values of the fault memory's answers. */
+enum map_dtc_code {
+	MAP_DTC_OK = 0x40,
+	MAP_DTC_REFUSED_MOVING = 0x41, /* clear refused: moving, or the speed is unknown */
+	MAP_DTC_OUT_OF_RANGE = 0x42,   /* list index or record page beyond the last */
+	MAP_DTC_UNKNOWN = 0x43,	       /* no such DTC code */
+	MAP_DTC_NO_MEMORY = 0x44,      /* this daemon keeps no fault memory */
+};
+
+/* SvcResp_Kind: what the rest of a service response carries. */
+enum map_svc_kind {
+	MAP_SVC_SAG = 0,	/* the guided sag procedure (axle, sag, verdict, hysteresis) */
+	MAP_SVC_DTC_COUNT = 1,	/* mask, count, availability mask */
+	MAP_SVC_DTC_ENTRY = 2,	/* list index, DTC, status */
+	MAP_SVC_DTC_STATUS = 3, /* record page 0: status, occurrences, cycles, freeze frame flags */
+	MAP_SVC_DTC_FIRST = 4,	/* page 1: first failure's cycle and operating time */
+	MAP_SVC_DTC_LAST = 5,	/* page 2: last failure's */
+	MAP_SVC_DTC_MOTION = 6, /* page 3: freeze frame speed and travels */
+	MAP_SVC_DTC_STATE = 7,	/* page 4: freeze frame mode, fail-safe, bus, oil temperatures */
+	MAP_SVC_DTC_CLEARED = 8, /* a clear request's answer */
 };
 
 struct map_rx_sig {
@@ -75,6 +150,8 @@ struct map {
 	uint32_t adv_next; /* the advice page cycle's position (map_build_advice) */
 	uint32_t in_cycle_us[CTL_SIG_COUNT]; /* GenMsgCycleTime of each bound input's message,
 					      * µs (0: unbound or event only) */
+	const struct dbc_signal *dtc_out[MAP_DTC_RESP_COUNT_SIGS];
+	bool dtc_svc; /* the fault memory's request and response signals are all there */
 };
 
 /*
@@ -97,6 +174,8 @@ struct map_rx_msg *map_rx_find(struct map *b, uint32_t id, bool extended);
 struct map_svc {
 	bool seen;
 	uint8_t cmd, seq;
+	uint8_t mask, index; /* fault memory requests: status mask, list index or record page */
+	uint32_t dtc;	     /* fault memory requests: DTC code (0xFFFFFF: all) */
 };
 
 /*
@@ -179,5 +258,25 @@ int map_build_advice(struct map *b, const struct ctl_output *o, const struct adv
  */
 int map_build_service(struct map *b, uint8_t code, uint8_t seq, const struct adv_report *r,
 		      unsigned int axle, struct map_tx_frame *f);
+
+/* What a fault memory answer carries (the fields of its kind; the rest are ignored). */
+struct map_dtc_answer {
+	uint8_t kind; /* enum map_svc_kind */
+	uint8_t code; /* enum map_dtc_code */
+	uint8_t seq;
+	uint8_t mask;		   /* COUNT: the mask asked */
+	unsigned int count;	   /* COUNT */
+	unsigned int index;	   /* ENTRY: the index asked */
+	uint32_t dtc;		   /* ENTRY */
+	uint8_t status;		   /* ENTRY */
+	const struct dtc_entry *e; /* record pages; NULL on an error code */
+};
+
+/*
+ * A fault memory answer on the service response frame (SvcResp_Kind a->kind). Figures of an
+ * error answer, and freeze-frame figures not available, are all ones. Returns 0, -ENOENT when
+ * the frame is not configured or b->dtc_svc is false (f->len is 0).
+ */
+int map_build_dtc(struct map *b, const struct map_dtc_answer *a, struct map_tx_frame *f);
 
 #endif

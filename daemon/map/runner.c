@@ -32,6 +32,11 @@ int runner_init(struct runner *r, const struct conf *c, struct map *b, struct ad
 	return ctl_init(&r->ctl, &c->ctl);
 }
 
+void runner_set_dtc(struct runner *r, struct dtc_state *dtc)
+{
+	r->dtc = dtc;
+}
+
 int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64_t now_us)
 {
 	if (r->have_out)
@@ -56,11 +61,80 @@ static void runner_send(struct runner *r, enum conf_frame kind, const struct map
 	}
 }
 
+/* A clear needs the vehicle at a standstill the sag procedure would accept; an unknown speed
+ * counts as moving. */
+static bool runner_standstill(const struct runner *r)
+{
+	return r->have_out && r->out.speed_valid &&
+	       r->out.speed_kph <= r->conf->adv.proc.standstill_kph;
+}
+
+/* One fault memory request's answer into *a. */
+static void runner_dtc_answer(struct runner *r, const struct map_svc *svc, struct map_dtc_answer *a)
+{
+	int idx;
+
+	switch (svc->cmd) {
+	case MAP_DTC_REQ_COUNT:
+		a->kind = MAP_SVC_DTC_COUNT;
+		a->mask = svc->mask;
+		if (r->dtc)
+			a->count = dtc_count(r->dtc, svc->mask);
+		break;
+	case MAP_DTC_REQ_LIST:
+		a->kind = MAP_SVC_DTC_ENTRY;
+		a->index = svc->index;
+		idx = r->dtc ? dtc_nth(r->dtc, svc->mask, svc->index) : -ENOENT;
+		if (r->dtc && idx < 0) {
+			a->code = MAP_DTC_OUT_OF_RANGE;
+		} else if (r->dtc) {
+			a->dtc = dtc_def((unsigned int)idx)->code;
+			a->status = r->dtc->e[idx].status;
+		}
+		break;
+	case MAP_DTC_REQ_RECORD:
+		a->kind = (uint8_t)(MAP_SVC_DTC_STATUS +
+				    (svc->index < MAP_DTC_RECORD_PAGES ? svc->index : 0));
+		idx = dtc_index(svc->dtc);
+		if (r->dtc && svc->index >= MAP_DTC_RECORD_PAGES)
+			a->code = MAP_DTC_OUT_OF_RANGE;
+		else if (r->dtc && idx < 0)
+			a->code = MAP_DTC_UNKNOWN;
+		else if (r->dtc)
+			a->e = &r->dtc->e[idx];
+		break;
+	default: /* MAP_DTC_REQ_CLEAR */
+		a->kind = MAP_SVC_DTC_CLEARED;
+		if (r->dtc && !runner_standstill(r))
+			a->code = MAP_DTC_REFUSED_MOVING;
+		else if (r->dtc && dtc_clear(r->dtc, svc->dtc) < 0)
+			a->code = MAP_DTC_UNKNOWN;
+		break;
+	}
+	if (!r->dtc)
+		a->code = MAP_DTC_NO_MEMORY;
+}
+
+static bool runner_is_dtc_req(uint8_t cmd)
+{
+	return cmd == MAP_DTC_REQ_COUNT || cmd == MAP_DTC_REQ_LIST || cmd == MAP_DTC_REQ_RECORD ||
+	       cmd == MAP_DTC_REQ_CLEAR;
+}
+
 static void runner_service(struct runner *r, const struct map_svc *svc, uint64_t now_us)
 {
 	struct map_tx_frame f;
 	enum sag_proc_resp resp = SAG_RESP_BAD_REQUEST;
 	unsigned int n = 1;
+
+	if (runner_is_dtc_req(svc->cmd) && r->map->dtc_svc) {
+		struct map_dtc_answer a = { .code = MAP_DTC_OK, .seq = svc->seq };
+
+		runner_dtc_answer(r, svc, &a);
+		if (map_build_dtc(r->map, &a, &f) == 0)
+			runner_send(r, CONF_FRAME_SERVICE, &f, now_us);
+		return;
+	}
 
 	if (r->adv && svc->cmd <= SAG_REQ_STATUS)
 		resp = adv_service_request(r->adv, now_us, (enum sag_proc_req)svc->cmd);
@@ -218,6 +292,9 @@ int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runne
 	if ((r->out.cmd_due || (cause == RUNNER_CAUSE_STROKE && r->conf->cmd_on_stroke)) &&
 	    map_build_command(r->map, &r->out, &f) == 0)
 		runner_send(r, CONF_FRAME_COMMAND, &f, now_us);
+	/* after the command: the fault memory's monitors never delay it */
+	if (r->dtc)
+		dtc_step(r->dtc, &r->out, now_us);
 	runner_send_periodic(r, now_us);
 	/* before the feed: the advisory sees the request before this step's sample, as when it
 	 * was answered on receipt; only its frames now follow the step's */

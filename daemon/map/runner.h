@@ -22,6 +22,7 @@
 
 #include "adv/adv.h"
 #include "core/ctl.h"
+#include "core/dtc.h"
 #include "map/map.h"
 #include "map/conf.h"
 
@@ -76,6 +77,7 @@ struct runner {
 	const struct conf *conf;
 	struct map *map;
 	struct adv_state *adv; /* NULL: no advisory */
+	struct dtc_state *dtc; /* NULL: no fault memory (runner_set_dtc) */
 	struct adv_report rep; /* scratch: the report behind service and advice frames */
 	runner_send_fn send;
 	void *send_ctx;
@@ -103,6 +105,13 @@ struct runner {
  */
 int runner_init(struct runner *r, const struct conf *c, struct map *b, struct adv_state *adv,
 		runner_send_fn send, void *send_ctx, uint64_t now_us);
+
+/*
+ * The fault memory the steps feed (dtc_step() after each step, once the command is sent) and
+ * the fault memory service requests read and clear; NULL for none (they are answered
+ * MAP_DTC_NO_MEMORY). It must outlive r; a restart keeps it.
+ */
+void runner_set_dtc(struct runner *r, struct dtc_state *dtc);
 
 /*
  * Restarts the core and the schedule after a reload (new c and b, same advisory and counters),
@@ -135,7 +144,9 @@ int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runne
 
 /*
  * Answers the pending service requests at now_us (the advisory's response, one service frame,
- * or one per axle for a completed procedure). The caller runs it at the end of each batch of
+ * or one per axle for a completed procedure; a fault memory request, one frame: docs/dtc.md;
+ * a clear is refused unless the speed is valid and at most the sag procedure's standstill
+ * speed). The caller runs it at the end of each batch of
  * received frames, so a request that no step followed is answered in the same wake; it does
  * nothing when none is pending.
  */

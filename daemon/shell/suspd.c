@@ -155,6 +155,8 @@ static void suspd_on_tick(struct suspd *d, uint64_t now)
 		d->next_save_us = now + suspd_conf(d)->state_save_period_s * 1000000ull;
 		suspd_state_save(d, now);
 	}
+	/* after the tick's command: the next one is a period away */
+	suspd_state_save_dtc(d, now);
 }
 
 /* The timer expired: what is due runs, in a fixed order. The core's deadline is always before
@@ -413,7 +415,7 @@ int suspd_main(int argc, char **argv)
 		log_err("control core refused the parameters");
 		goto out_fail;
 	}
-	suspd_state_load(&d);
+	suspd_state_load(&d, now);
 	d.starts++;
 	d.start_us = now;
 	d.real_off_us = (int64_t)clock_real_us() - (int64_t)now;

@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "adv/adv.h"
+#include "core/dtc.h"
 #include "map/busstate.h"
 #include "map/conf.h"
 #include "map/map.h"
@@ -72,6 +73,13 @@ struct suspd {
 	uint8_t *file_buf;
 	size_t file_cap;
 
+	/* The fault memory: saved with the state whenever it changed, at most once a second
+	 * (SUSPD_DTC_SAVE_US), besides the periodic and the final save. */
+	struct dtc_state dtc;
+	uint8_t *dtc_buf;
+	size_t dtc_len;
+	uint64_t dtc_save_after_us; /* no fault-memory save before this time */
+
 	uint64_t watchdog_us;
 	uint64_t last_watchdog_us;
 	char status[256];
@@ -114,8 +122,10 @@ int suspd_reload_core_init(struct suspd *d, uint64_t now, bool reload);
 void suspd_reload(struct suspd *d);
 
 /* suspd_state.c */
+#define SUSPD_DTC_SAVE_US 1000000u
 void suspd_state_save(struct suspd *d, uint64_t now);
-void suspd_state_load(struct suspd *d);
+void suspd_state_load(struct suspd *d, uint64_t now);
+void suspd_state_save_dtc(struct suspd *d, uint64_t now);
 int suspd_state_setup(struct suspd *d);
 
 #endif

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "adv/adv.h"
+#include "core/dtc.h"
 #include "map/busstate.h"
 #include "map/map.h"
 #include "shell/clock.h"
@@ -32,10 +33,14 @@ int suspd_reload_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors
 int suspd_reload_core_init(struct suspd *d, uint64_t now, bool reload)
 {
 	d->status_valid = false;
+	int r;
+
 	if (reload)
 		return runner_restart(&d->run, suspd_conf(d), suspd_bind(d), now);
-	return runner_init(&d->run, suspd_conf(d), suspd_bind(d), d->adv_on ? &d->adv : NULL,
-			   suspd_can_send, d, now);
+	r = runner_init(&d->run, suspd_conf(d), suspd_bind(d), d->adv_on ? &d->adv : NULL,
+			suspd_can_send, d, now);
+	runner_set_dtc(&d->run, &d->dtc);
+	return r;
 }
 
 /* New advisory parameters; what was learned stays unless a wheel travel changed. */
@@ -72,6 +77,8 @@ void suspd_reload(struct suspd *d)
 		}
 		snprintf(first, sizeof(first), "%.*s", (int)(n < 150 ? n : 150), errs.text);
 		map_free(&d->cfg[slot].map);
+		dtc_event(&d->dtc, DTC_EV_CONF_RELOAD, true, d->run.have_out ? &d->run.out : NULL,
+			  clock_now_us());
 		d->status[0] = '\0';
 		suspd_set_status(d,
 				 "reload refused (%u error%s, the previous configuration runs): %s",
@@ -93,6 +100,7 @@ void suspd_reload(struct suspd *d)
 		suspd_can_lost(d, r);
 	now = clock_now_us();
 	(void)suspd_reload_core_init(d, now, true);
+	dtc_event(&d->dtc, DTC_EV_CONF_RELOAD, false, NULL, now);
 	log_info("configuration reloaded from '%s' (interface '%s', DBC '%s')", d->conf_file,
 		 suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
 	d->status[0] = '\0';

@@ -2,14 +2,16 @@
 /*
  * suspd_state: what the daemon keeps across restarts (odometer, counters, the advisory's
  * learned state), loaded once at start-up and saved periodically and at SIGTERM through the
- * shell's state file and the pure core/statefile format. Its buffers are the last allocations
- * of the process.
+ * shell's state file and the pure core/statefile format; the fault memory (core/dtc) is a
+ * record of that file, saved also when it changed (suspd_state_save_dtc). Its buffers are the
+ * last allocations of the process.
  */
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "adv/adv.h"
+#include "core/dtc.h"
 #include "core/statefile.h"
 #include "shell/log.h"
 #include "map/runner.h"
@@ -37,6 +39,13 @@ void suspd_state_save(struct suspd *d, uint64_t now)
 			sd.adv_len = (size_t)r;
 		}
 	}
+	r = dtc_save(&d->dtc, now, d->dtc_buf, d->dtc_len);
+	if (r > 0) {
+		sd.rec[0] = (struct statefile_record){ STATEFILE_TAG_DTC, d->dtc_buf, (size_t)r };
+		sd.n_rec = 1;
+	}
+	(void)dtc_take_dirty(&d->dtc);
+	d->dtc_save_after_us = now + SUSPD_DTC_SAVE_US;
 	len = statefile_encode(&sd, d->file_buf, d->file_cap);
 	if (len < 0) {
 		log_warn("cannot encode the state: %s", strerror(-len));
@@ -50,7 +59,30 @@ void suspd_state_save(struct suspd *d, uint64_t now)
 		log_debug("state saved (%d bytes, odometer %.0f m)", len, sd.odometer_m);
 }
 
-void suspd_state_load(struct suspd *d)
+void suspd_state_save_dtc(struct suspd *d, uint64_t now)
+{
+	if (d->dtc.dirty && now >= d->dtc_save_after_us)
+		suspd_state_save(d, now);
+}
+
+/* The fault memory of a decoded state: false when its record is there but not usable. */
+static bool suspd_state_load_dtc(struct suspd *d, const struct statefile_data *sd)
+{
+	const struct statefile_record *rec = statefile_find(sd, STATEFILE_TAG_DTC);
+	int r;
+
+	if (!rec)
+		return true;
+	r = dtc_load(&d->dtc, rec->data, rec->len);
+	if (r == 0)
+		return true;
+	log_warn("fault memory in the saved state not usable (%s); it starts empty",
+		 r == -EPROTO ? "of a newer version" : "corrupt");
+	return r == -EPROTO;
+}
+
+/* Reads the saved state; returns whether the file was good (false: corrupt or unreadable). */
+static bool suspd_state_read(struct suspd *d)
 {
 	const char *dir = suspd_conf(d)->state_dir;
 	struct statefile_data sd;
@@ -59,18 +91,18 @@ void suspd_state_load(struct suspd *d)
 	len = state_read(dir, d->file_buf, d->file_cap);
 	if (len == -ENOENT) {
 		log_info("no saved state in '%s': fresh start", dir);
-		return;
+		return true;
 	}
 	if (len < 0) {
 		log_warn("cannot read the saved state in '%s': %s; fresh start", dir,
 			 strerror(-len));
-		return;
+		return false;
 	}
 	r = statefile_decode(d->file_buf, (size_t)len, &sd);
 	if (r < 0) {
 		log_warn("saved state in '%s/%s' is %s; fresh start", dir, STATE_FILE_NAME,
 			 r == -EPROTO ? "of another version" : "corrupt");
-		return;
+		return r == -EPROTO;
 	}
 	d->odo_base_m = sd.odometer_m;
 	d->run.switches_base = sd.mode_switches;
@@ -85,6 +117,19 @@ void suspd_state_load(struct suspd *d)
 	}
 	log_info("state loaded: odometer %.0f m, %llu mode switches, start %llu", d->odo_base_m,
 		 (unsigned long long)d->run.switches_base, (unsigned long long)d->starts + 1);
+	return suspd_state_load_dtc(d, &sd);
+}
+
+/* The saved state, then the fault memory's new operation cycle at now (docs/dtc.md). */
+void suspd_state_load(struct suspd *d, uint64_t now)
+{
+	bool good = suspd_state_read(d);
+
+	dtc_cycle_start(&d->dtc, now);
+	dtc_event(&d->dtc, DTC_EV_STATE_FILE, !good, NULL, now);
+	log_info("fault memory: operation cycle %u, %u DTCs stored, %u confirmed",
+		 (unsigned)d->dtc.cycle, dtc_count(&d->dtc, DTC_ST_TFSLC),
+		 dtc_count(&d->dtc, DTC_ST_CDTC));
 }
 
 /* The advisory and the state buffers: the last allocations of the process. */
@@ -98,9 +143,17 @@ int suspd_state_setup(struct suspd *d)
 	if (d->adv_len > STATEFILE_ADV_MAX)
 		d->adv_len = 0;
 	d->adv_buf = d->adv_len ? malloc(d->adv_len) : NULL;
-	d->file_cap = statefile_size(d->adv_len);
+	{
+		struct dtc_params p;
+
+		dtc_params_default(&p);
+		(void)dtc_init(&d->dtc, &p); /* the defaults check */
+	}
+	d->dtc_len = dtc_save_bytes();
+	d->dtc_buf = malloc(d->dtc_len);
+	d->file_cap = statefile_size(d->adv_len) + statefile_record_size(d->dtc_len);
 	d->file_buf = malloc(d->file_cap);
-	if (!d->file_buf || (d->adv_len && !d->adv_buf))
+	if (!d->file_buf || !d->dtc_buf || (d->adv_len && !d->adv_buf))
 		return -ENOMEM;
 	return 0;
 }

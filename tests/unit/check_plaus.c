@@ -61,7 +61,7 @@ START_TEST(test_range_rate_invalid)
 	ck_assert_int_eq(put(&p, 11.0, 4000), PLAUS_ACCEPT);  /* 500/s */
 	ck_assert_int_eq(put(&p, 13.01, 6000), PLAUS_REJECT); /* 1005/s */
 	ck_assert_uint_eq(p.state, CTL_SIG_PENDING);
-	ck_assert_uint_eq(p.cause, PLAUS_CAUSE_RANGE);
+	ck_assert_uint_eq(p.cause, PLAUS_CAUSE_RATE);
 	ck_assert(plaus_usable(&p));
 	ck_assert_double_eq(p.value, 11.0);
 	/* the rate is judged against the last good value and its time */
