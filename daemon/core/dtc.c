@@ -188,8 +188,9 @@ static void dtc_freeze(struct dtc_freeze *ff, const struct ctl_output *o)
 	ff->speed_kph = o->speed_valid ? o->speed_kph : 0.0;
 	ff->n_axles = o->n_axles > CTL_MAX_AXLES ? CTL_MAX_AXLES : o->n_axles;
 	for (unsigned int i = 0; i < ff->n_axles; i++) {
+		/* the last travel seen, also when the stroke is faulted (then not valid) */
 		ff->travel_valid[i] = o->axle[i].valid;
-		ff->travel_mm[i] = o->axle[i].valid ? o->axle[i].travel_mm : 0.0;
+		ff->travel_mm[i] = isfinite(o->axle[i].travel_mm) ? o->axle[i].travel_mm : 0.0;
 		ff->oil_c[i] = o->axle[i].oil_temp_c;
 	}
 	ff->mode = o->mode;

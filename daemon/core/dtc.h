@@ -65,8 +65,8 @@ struct dtc_freeze {
 	bool valid;	  /* a freeze frame was taken */
 	bool speed_valid; /* speed_kph is known */
 	double speed_kph;
-	bool travel_valid[CTL_MAX_AXLES];
-	double travel_mm[CTL_MAX_AXLES]; /* wheel travel */
+	bool travel_valid[CTL_MAX_AXLES]; /* the stroke was usable (not faulted) */
+	double travel_mm[CTL_MAX_AXLES];  /* wheel travel, the last one seen */
 	double oil_c[CTL_MAX_AXLES];
 	uint8_t n_axles;
 	uint8_t mode;	   /* active base mode index */

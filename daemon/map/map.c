@@ -1140,11 +1140,11 @@ static void map_dtc_record(struct map *b, uint8_t kind, const struct dtc_entry *
 	case MAP_SVC_DTC_MOTION:
 		map_put_opt(o[MAP_DTC_RESP_FF_SPEED], ff->speed_valid ? ff->speed_kph : NAN, data,
 			    len);
-		map_put_opt(o[MAP_DTC_RESP_FF_TRAVEL_F],
-			    ff->travel_valid[0] ? ff->travel_mm[0] : NAN, data, len);
-		map_put_opt(o[MAP_DTC_RESP_FF_TRAVEL_R],
-			    ff->travel_valid[1] && ff->n_axles > 1 ? ff->travel_mm[1] : NAN, data,
+		/* the last travels seen; SvcResp_RecFreeze tells whether they were valid */
+		map_put_opt(o[MAP_DTC_RESP_FF_TRAVEL_F], ff->valid ? ff->travel_mm[0] : NAN, data,
 			    len);
+		map_put_opt(o[MAP_DTC_RESP_FF_TRAVEL_R],
+			    ff->valid && ff->n_axles > 1 ? ff->travel_mm[1] : NAN, data, len);
 		return;
 	case MAP_SVC_DTC_STATE:
 		if (!ff->valid) {

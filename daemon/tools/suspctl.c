@@ -355,6 +355,10 @@ static const struct suspctl_cmd commands[] = {
 	  "      frames it would send (candump -L) and the advisory report at the end; --state\n"
 	  "      starts from suspd's state file, --save-state writes the one it would save",
 	  suspctl_cmd_replay },
+	{ "dtc",
+	  "read|show CODE|clear [CODE|all] -i IFACE [--config FILE] [--mask M] [--state FILE]",
+	  "suspd's fault memory over the bus, or from a state file (suspctl dtc --help)",
+	  suspctl_cmd_dtc },
 };
 
 #define N_COMMANDS (sizeof(commands) / sizeof(commands[0]))

@@ -71,8 +71,9 @@ int suspctl_load_config(struct suspctl_ctx *c, const char *file, struct conf *re
  * from its advisory group, false for the built-in defaults (fitted to the vehicle's travels). */
 bool suspctl_adv_params(const struct conf *c, struct adv_params *ret);
 
-/* The subcommands of suspctl_advise.c and suspctl_replay.c: exit status. */
+/* The subcommands of suspctl_advise.c, suspctl_replay.c and suspctl_dtc.c: exit status. */
 int suspctl_cmd_advise(struct suspctl_ctx *c, int argc, char **argv);
 int suspctl_cmd_replay(struct suspctl_ctx *c, int argc, char **argv);
+int suspctl_cmd_dtc(struct suspctl_ctx *c, int argc, char **argv);
 
 #endif /* SUSPD_SUSPCTL_INTERNAL_H */

@@ -29,7 +29,8 @@
 # CTRL keys: stroke_f, stroke_r (mm), speed (km/h), brake (0/1), mode (0..15), rate (Hz of the
 # stroke/accel frames), decel (m/s^2: the speed sent falls at this rate from the moment it is set,
 # down to 0; 0 returns to "speed"), stop_stroke (1: no stroke frames), bad_crc (1: stroke frames with a
-# wrong CRC), freeze_counter (1: stroke counters stop), stop_all (1: send nothing).
+# wrong CRC), freeze_counter (1: stroke counters stop), stop_all (1: send nothing), wobble (0: the
+# strokes without their small oscillation, frozen: stuck while moving).
 # Signals of a message that no role binds are sent as raw 0.
 import math
 import os
@@ -439,7 +440,8 @@ def read_ctrl(path, ctrl):
 def feed(mx, iface, ctrl_path):
     s = open_sock(iface)
     ctrl = {"stroke_f": 20.0, "stroke_r": 8.0, "speed": 20.0, "brake": 0, "mode": 15,
-            "rate": 25, "decel": 0, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0}
+            "rate": 25, "decel": 0, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0,
+            "wobble": 1}
     read_ctrl(ctrl_path, ctrl)
     cnt = {"f": 0, "r": 0, "v": 0, "m": 0}
     t0 = time.monotonic()
@@ -464,7 +466,7 @@ def feed(mx, iface, ctrl_path):
         t = now - t0
         if not ctrl["stop_all"]:
             # A small oscillation keeps the stuck-at detection quiet.
-            wob = 0.3 * math.sin(2 * math.pi * 1.5 * t)
+            wob = 0.3 * math.sin(2 * math.pi * 1.5 * t) if ctrl["wobble"] else 0.0
             if not ctrl["stop_stroke"]:
                 bad = bool(ctrl["bad_crc"])
                 send(s, mx.frames({"stroke_f": ctrl["stroke_f"] + wob}, cnt["f"], bad))

@@ -62,6 +62,7 @@ static void stroke_fault(uint8_t cause)
 {
 	out.sig_state[CTL_SIG_STROKE0] = CTL_SIG_FAULT;
 	out.sig_cause[CTL_SIG_STROKE0] = cause;
+	out.axle[0].valid = false;
 	out.fs_state = CTL_FS_SAFE;
 }
 
@@ -69,6 +70,7 @@ static void stroke_ok(void)
 {
 	out.sig_state[CTL_SIG_STROKE0] = CTL_SIG_OK;
 	out.sig_cause[CTL_SIG_STROKE0] = 0;
+	out.axle[0].valid = true;
 	out.fs_state = CTL_FS_OK;
 }
 
@@ -149,8 +151,11 @@ START_TEST(test_fail_then_heal_in_cycle)
 	ck_assert(st.e[i].ff.valid);
 	ck_assert(st.e[i].ff.speed_valid);
 	ck_assert_double_eq(st.e[i].ff.speed_kph, 23.5);
+	/* the faulted stroke's last travel, marked not valid */
 	ck_assert_double_eq(st.e[i].ff.travel_mm[0], 31.25);
+	ck_assert(!st.e[i].ff.travel_valid[0]);
 	ck_assert_double_eq(st.e[i].ff.travel_mm[1], 12.5);
+	ck_assert(st.e[i].ff.travel_valid[1]);
 	ck_assert_double_eq(st.e[i].ff.oil_c[0], 41.0);
 	ck_assert_uint_eq(st.e[i].ff.mode_sel, CTL_MODE_AUTO);
 	ck_assert_uint_eq(st.e[i].ff.fs_state, CTL_FS_SAFE);
