@@ -14,7 +14,10 @@
 #       it otherwise), so each sample is a command caused by its stroke frame;
 #   (b) tests/bench/tools/can_echo 100 -> 200, the floor: every front stroke frame is a sample;
 #   (c) the same floor reading every frame of the bus (can_echo MASK 0), as the daemon reads
-#       its whole receive set, still echoing only 0x100.
+#       its whole receive set, still echoing only 0x100;
+#   (a2) run (a) again while a workshop tester (tests/bench/tools/dtc_tester.py) reads the
+#       fault memory in a loop, LAT_DTC_RATE requests a second (count, list, record pages):
+#       its p99 against (a)'s shows what reading DTCs costs the commands.
 # Prints p50, p99, max of each and the ratios of the p99s. Settings that differ from the
 # shipped configuration, none of them on the path from frame to command (the same decode,
 # step and encode run):
@@ -29,7 +32,8 @@
 # Owns only its output directory (build/host/bench/out/latency). Prints figures, never fails
 # on speed; exit 1 when a run fails or yields no samples, 77 when User-Mode Linux is missing.
 #
-# Environment: LAT_SECONDS (suspd run, default 480), LAT_FLOOR_SECONDS (each floor, default
+# Environment: LAT_DTC_RATE (requests a second of run (a2), default 50; 0 leaves it out),
+# LAT_SECONDS (each suspd run, default 480), LAT_FLOOR_SECONDS (each floor, default
 # 45), LAT_TOGGLE (wakes of 2 ms between jumps, default 15 = 30 ms: far above the floor's p99
 # on this machine, so fewer than 1 % of the samples are censored and the p99 is a number; up
 # to 33 samples a second, about 21 with the sender's late wakes: 10,000 in 480 s). "latency.sh --report"
@@ -40,27 +44,46 @@ cd "$top" || exit 1
 B=${B:-build/host}
 out=$top/$B/bench/out/latency
 
-guest()
+# suspd_run NAME [TESTER_SECONDS]: one suspd run under the drive into $out/NAME.log; with
+# TESTER_SECONDS, a tester reads the fault memory in a loop meanwhile (dtc_tester.py).
+suspd_run()
 {
-	local pid_d pid_s pid_e pid_v
-	export STATE_DIRECTORY=/tmp/suspd-state
-	mkdir -p "$STATE_DIRECTORY"
-
-	candump -L vcan0,100:7FF,200:7FF,210:7FF >"$out/suspd.log" &
+	local name=$1 pid_d pid_s pid_v pid_t=
+	candump -L vcan0,100:7FF,200:7FF,210:7FF,230:7FF >"$out/$name.log" &
 	pid_d=$!
 	# The vehicle first, so no input of the daemon times out waiting for its first sample.
 	"$B/bench/tools/stroke_drive" vcan0 dbc/suspension.dbc "$LAT_SECONDS" "$LAT_TOGGLE" \
-		2>"$out/drive-suspd.err" &
+		2>"$out/drive-$name.err" &
 	pid_v=$!
 	sleep 0.3
-	"$B/bin/suspd" -c "$out/suspd.conf" -i vcan0 2>"$out/suspd.err" &
+	rm -rf "$STATE_DIRECTORY"/*
+	"$B/bin/suspd" -c "$out/suspd.conf" -i vcan0 2>"$out/$name.err" &
 	pid_s=$!
+	if [ -n "${2:-}" ]; then
+		sleep 1
+		/usr/bin/python3 tests/bench/tools/dtc_tester.py vcan0 "$2" "$LAT_DTC_RATE" \
+			2>"$out/$name-tester.err" &
+		pid_t=$!
+	fi
 	wait "$pid_v"
+	[ -n "$pid_t" ] && wait "$pid_t"
 	kill -TERM "$pid_s"
 	wait "$pid_s"
-	echo "suspd exit $?" >>"$out/suspd.err"
+	echo "suspd exit $?" >>"$out/$name.err"
 	kill -TERM "$pid_d"
 	wait "$pid_d" 2>/dev/null
+}
+
+guest()
+{
+	local pid_d pid_e
+	export STATE_DIRECTORY=/tmp/suspd-state
+	mkdir -p "$STATE_DIRECTORY"
+
+	suspd_run suspd
+	if [ "$LAT_DTC_RATE" != 0 ]; then
+		suspd_run suspd-dtc $((LAT_SECONDS - 2))
+	fi
 
 	candump -L vcan0,100:7FF,200:7FF >"$out/floor.log" &
 	pid_d=$!
@@ -92,7 +115,7 @@ if [ "${1:-}" = --guest ]; then
 fi
 
 export LAT_SECONDS=${LAT_SECONDS:-480} LAT_FLOOR_SECONDS=${LAT_FLOOR_SECONDS:-45}
-export LAT_TOGGLE=${LAT_TOGGLE:-15}
+export LAT_TOGGLE=${LAT_TOGGLE:-15} LAT_DTC_RATE=${LAT_DTC_RATE:-50}
 for p in "$B/bin/suspd" "$B/bench/tools/stroke_drive" "$B/bench/tools/can_echo"; do
 	if [ ! -x "$p" ]; then
 		echo "latency.sh: $p is missing (make bench builds it)" >&2
@@ -113,9 +136,9 @@ if [ "${1:-}" != --report ]; then
 		-e 's/^\tftt_ms = [0-9]*/\tftt_ms = 1000/' \
 		-e 's/^\tcommand_on_stroke = false;/\tcommand_on_stroke = true;/' \
 		config/suspd.conf >"$out/suspd.conf"
-	tmo=$((LAT_SECONDS + 2 * LAT_FLOOR_SECONDS + 120))
+	tmo=$((2 * LAT_SECONDS + 2 * LAT_FLOOR_SECONDS + 120))
 	echo "\$ LAT_SECONDS=$LAT_SECONDS LAT_FLOOR_SECONDS=$LAT_FLOOR_SECONDS" \
-		"LAT_TOGGLE=$LAT_TOGGLE UML_TIMEOUT=$tmo vcan-scripts/uml-run tests/bench/latency.sh --guest"
+		"LAT_TOGGLE=$LAT_TOGGLE LAT_DTC_RATE=$LAT_DTC_RATE UML_TIMEOUT=$tmo vcan-scripts/uml-run tests/bench/latency.sh --guest"
 	UML_TIMEOUT=$tmo vcan-scripts/uml-run tests/bench/latency.sh --guest
 	rc=$?
 	if [ $rc -ne 0 ]; then
@@ -125,6 +148,8 @@ if [ "${1:-}" != --report ]; then
 fi
 cat "$out/drive-suspd.err" "$out/drive-floor.err" "$out/drive-floor-all.err"
 grep -E "stopped|exit" "$out/suspd.err"
+[ -f "$out/suspd-dtc.err" ] && grep -E "stopped|exit" "$out/suspd-dtc.err" &&
+	cat "$out/suspd-dtc-tester.err"
 /usr/bin/python3 - "$out" <<'PY'
 import sys
 
@@ -141,12 +166,13 @@ def frames(path):
 def pct(v, q):
     return v[min(len(v) - 1, int(q * len(v)))]
 
-def stats(name, lat, extra):
+def stats(name, lat, extra):  # the p99 in us; p50 and p90 kept in stats.p50_p90
     lat.sort()
     us = [x * 1e6 for x in lat]
     if not us:
         print(f"{name}: no samples ({extra})")
         return None
+    stats.p50_p90[name] = (pct(us, .5), pct(us, .9))
     f = lambda v: f"{v:.0f} us" if v != float("inf") else "> spacing"
     over = sum(1 for v in us if v > 20000) / len(us)
     sp = int(__import__("os").environ.get("LAT_TOGGLE", "15")) * 2
@@ -168,43 +194,54 @@ def stats(name, lat, extra):
 # 100 ms) reports a state other than ok or degraded (init, safe, recovering: the guard is off)
 # are not counted. The first WARMUP seconds are left out: the core starts in its init state
 # and needs the recovery hold (1 s) before the guard acts.
+stats.p50_p90 = {}
 WARMUP = 3.0
-lat, trig, censored, prev, pending, t0, last = [], 0, 0, None, None, None, None
-active, skipped = False, 0
-for ts, cid, d in frames(f"{out}/suspd.log"):
-    t0 = ts if t0 is None else t0
-    if ts - t0 < WARMUP:
-        continue
-    if cid == 0x100:
-        deep = (d[2] | d[3] << 8) / 100.0 > 60.0
-        if prev is not None and deep != prev:
-            if pending:
-                censored += 1
-            pending = None
-            if active:
-                trig += 1
-                pending = (ts, deep)
-            else:
-                skipped += 1
-        prev = deep
-    elif cid == 0x210:
-        active = (d[1] >> 5) & 7 in (1, 2)
-        if not active and pending:
-            pending = None
-            trig -= 1
-            skipped += 1
-    elif cid == 0x200:
-        state = "deep" if d[2] == 40 else "safe" if d[2] == 24 else "normal"
-        if pending and state != last and state == ("deep" if pending[1] else "normal"):
-            lat.append(ts - pending[0])
-            pending = None
-        last = state
 spacing = int(__import__("os").environ.get("LAT_TOGGLE", "15")) * 2
-lat += [float("inf")] * censored
-a = stats("suspd (stroke frame -> caused DAMPER_CMD)", lat,
-          f"{trig} triggers after {WARMUP:.0f} s with the guard active, {censored} censored "
-          f"(no caused command within the {spacing} ms to the next trigger); {skipped} "
-          f"triggers while the core was not ok/degraded (see suspd.err)")
+
+def caused(log, name, err):
+    lat, trig, censored, prev, pending, t0, last = [], 0, 0, None, None, None, None
+    active, skipped = False, 0
+    for ts, cid, d in frames(log):
+        t0 = ts if t0 is None else t0
+        if ts - t0 < WARMUP:
+            continue
+        if cid == 0x100:
+            deep = (d[2] | d[3] << 8) / 100.0 > 60.0
+            if prev is not None and deep != prev:
+                if pending:
+                    censored += 1
+                pending = None
+                if active:
+                    trig += 1
+                    pending = (ts, deep)
+                else:
+                    skipped += 1
+            prev = deep
+        elif cid == 0x210:
+            active = (d[1] >> 5) & 7 in (1, 2)
+            if not active and pending:
+                pending = None
+                trig -= 1
+                skipped += 1
+        elif cid == 0x200:
+            state = "deep" if d[2] == 40 else "safe" if d[2] == 24 else "normal"
+            if pending and state != last and state == ("deep" if pending[1] else "normal"):
+                lat.append(ts - pending[0])
+                pending = None
+            last = state
+    lat += [float("inf")] * censored
+    return stats(name, lat,
+                 f"{trig} triggers after {WARMUP:.0f} s with the guard active, {censored} "
+                 f"censored (no caused command within the {spacing} ms to the next trigger); "
+                 f"{skipped} triggers while the core was not ok/degraded (see {err})")
+
+a = caused(f"{out}/suspd.log", "suspd (stroke frame -> caused DAMPER_CMD)", "suspd.err")
+import os
+ad = None
+if os.path.exists(f"{out}/suspd-dtc.log"):
+    ad = caused(f"{out}/suspd-dtc.log",
+                "suspd with a tester reading DTCs (stroke frame -> caused DAMPER_CMD)",
+                "suspd-dtc.err")
 
 # floor: each echo carries the data of its frame (E2E counter and CRC: unique among the
 # frames in flight), so an echo that comes after the next frame is still matched.
@@ -223,6 +260,11 @@ c = floor(f"{out}/floor-all.log", "floor reading every frame (can_echo 100 -> 20
 if a is None or b is None:
     sys.exit(1)
 print(f"ratio of p99 suspd / floor: {a / b:.2f} (aim: within 1.5)")
+if ad:
+    (p50a, p90a), (p50d, p90d) = list(stats.p50_p90.values())[:2]
+    print(f"suspd with the DTC tester / suspd alone: p50 {p50d / p50a:.2f}, p90 "
+          f"{p90d / p90a:.2f}, p99 {ad / a:.2f} (aim: 1 within the noise of two runs; nan or inf "
+          f"where a p99 is censored)")
 if c:
     print(f"ratio of p99 suspd / floor reading every frame: {a / c:.2f}")
 PY

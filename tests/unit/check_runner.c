@@ -4,8 +4,10 @@
  * configuration and DBC with time passed as numbers: what a received frame does (applied,
  * stroke, ignored for each reason, error), that a stroke step sends the command only when the
  * core says it is due unless failsafe.command_on_stroke is set (then after every stroke step),
- * the tick and the deadline between ticks, transmit drops, service requests, the counters
- * frame's mode switches across a restart, and the command_on_stroke key's type check.
+ * the tick and the deadline between ticks, transmit drops, service requests, the fault
+ * memory's requests (count, list, record, clear refused without a standstill, the answers
+ * decoded with the DBC), the counters frame's mode switches across a restart, and the
+ * command_on_stroke key's type check.
  */
 #include "tests/unit/check_main.h"
 #include <errno.h>
@@ -323,6 +325,87 @@ START_TEST(test_service_after_step)
 }
 END_TEST
 
+/* A fault memory request (SERVICE_REQ, docs/dtc.md) answered at the end of the batch; the
+ * answer's signal `name` decoded with the DBC. */
+static double dtc_ask(uint8_t cmd, uint8_t mask, uint8_t index, uint32_t dtc, const char *name)
+{
+	uint8_t p[8] = {
+		cmd, 0, 0x21, mask, index, (uint8_t)dtc, (uint8_t)(dtc >> 8), (uint8_t)(dtc >> 16)
+	};
+	struct runner_frame f = { .id = 0x170, .data = p, .len = sizeof(p) };
+	const struct dbc_signal *s = dbc_signal_by_name(b.tx[CONF_FRAME_SERVICE].msg, name);
+	unsigned int before = sent.n[CONF_FRAME_SERVICE];
+	struct dbc_value v;
+
+	ck_assert_ptr_nonnull(s);
+	ck_assert_int_eq(runner_frame(&run, &f, T0_US + 5, T0_US + 7), RUNNER_RX_APPLIED);
+	runner_answer_pending(&run, T0_US + 7);
+	ck_assert_uint_eq(sent.n[CONF_FRAME_SERVICE], before + 1);
+	ck_assert_uint_eq(sent.last[CONF_FRAME_SERVICE][1], 0x21);
+	ck_assert_int_eq(dbc_signal_decode(s, sent.last[CONF_FRAME_SERVICE], 8, &v), 0);
+	return v.phys;
+}
+
+START_TEST(test_dtc_service)
+{
+	static struct dtc_state st;
+	struct dtc_params p;
+	const uint8_t *a = sent.last[CONF_FRAME_SERVICE];
+
+	ck_assert(b.dtc_svc);
+	/* no fault memory: answered so */
+	dtc_ask(MAP_DTC_REQ_COUNT, 0xFF, 0, 0, "SvcResp_DtcCount");
+	ck_assert_uint_eq(a[0], MAP_DTC_NO_MEMORY);
+	dtc_params_default(&p);
+	ck_assert_int_eq(dtc_init(&st, &p), 0);
+	runner_set_dtc(&run, &st);
+	dtc_cycle_start(&st, T0_US);
+	/* one stroke frame, then none: the strokes time out, and the steps feed the memory */
+	ck_assert_int_eq(stroke_f(20.0, &(uint8_t){ 0 }, T0_US + 1000), RUNNER_RX_STROKE);
+	ck_assert_int_eq(runner_step(&run, T0_US + 1000, CTL_BUS_OK, RUNNER_CAUSE_STROKE), 0);
+	ck_assert_int_eq(runner_step(&run, T0_US + 2000000, CTL_BUS_OK, RUNNER_CAUSE_TICK), 0);
+	ck_assert_msg(st.e[dtc_index(0x510087u)].status & DTC_ST_TF, "state %u cause %u st %x",
+		      run.out.sig_state[0], run.out.sig_cause[0],
+		      st.e[dtc_index(0x510087u)].status);
+	ck_assert_double_eq(dtc_ask(MAP_DTC_REQ_COUNT, DTC_ST_TF, 0, 0, "SvcResp_DtcCount"),
+			    dtc_count(&st, DTC_ST_TF));
+	ck_assert_uint_eq(a[0], MAP_DTC_OK);
+	ck_assert_uint_eq(a[2] >> 2, MAP_SVC_DTC_COUNT);
+	ck_assert_uint_ge(dtc_count(&st, DTC_ST_TF), 2);
+	ck_assert_double_eq(dtc_ask(MAP_DTC_REQ_LIST, DTC_ST_TF, 0, 0, "SvcResp_Dtc"), 0x510087);
+	ck_assert_double_eq(dtc_ask(MAP_DTC_REQ_LIST, DTC_ST_TF, 0, 0, "SvcResp_DtcStatus"),
+			    st.e[dtc_index(0x510087u)].status);
+	dtc_ask(MAP_DTC_REQ_LIST, DTC_ST_TF, 200, 0, "SvcResp_DtcIndex");
+	ck_assert_uint_eq(a[0], MAP_DTC_OUT_OF_RANGE);
+	/* record pages */
+	ck_assert_double_eq(dtc_ask(MAP_DTC_REQ_RECORD, 0, 0, 0x510087, "SvcResp_RecOccur"), 1);
+	ck_assert_uint_eq(a[2] >> 2, MAP_SVC_DTC_STATUS);
+	ck_assert_double_eq(dtc_ask(MAP_DTC_REQ_RECORD, 0, 1, 0x510087, "SvcResp_FirstCycle"), 1);
+	ck_assert_double_eq(dtc_ask(MAP_DTC_REQ_RECORD, 0, 1, 0x510087, "SvcResp_FirstTime_s"), 2);
+	dtc_ask(MAP_DTC_REQ_RECORD, 0, 5, 0x510087, "SvcResp_Kind");
+	ck_assert_uint_eq(a[0], MAP_DTC_OUT_OF_RANGE);
+	dtc_ask(MAP_DTC_REQ_RECORD, 0, 0, 0x123456, "SvcResp_Kind");
+	ck_assert_uint_eq(a[0], MAP_DTC_UNKNOWN);
+	/* no valid speed: a clear is refused, nothing cleared */
+	ck_assert_double_eq(dtc_ask(MAP_DTC_REQ_CLEAR, 0, 0, DTC_ALL, "SvcResp_Kind"),
+			    MAP_SVC_DTC_CLEARED);
+	ck_assert_uint_eq(a[0], MAP_DTC_REFUSED_MOVING);
+	ck_assert(st.e[dtc_index(0x510087u)].status & DTC_ST_TFSLC);
+	/* at a standstill (a valid speed of 0 in the last step) it is done */
+	run.out.speed_valid = true;
+	run.out.speed_kph = 0.0;
+	dtc_ask(MAP_DTC_REQ_CLEAR, 0, 0, DTC_ALL, "SvcResp_Kind");
+	ck_assert_uint_eq(a[0], MAP_DTC_OK);
+	ck_assert_uint_eq(dtc_count(&st, DTC_ST_TFSLC), 0);
+	run.out.speed_kph = 1.5; /* above the sag procedure's 1 km/h standstill */
+	dtc_ask(MAP_DTC_REQ_CLEAR, 0, 0, DTC_ALL, "SvcResp_Kind");
+	ck_assert_uint_eq(a[0], MAP_DTC_REFUSED_MOVING);
+	/* the sag answers keep kind 0 */
+	service_req_answered(4, 0x5a);
+	ck_assert_uint_eq(a[2] >> 2, MAP_SVC_SAG);
+}
+END_TEST
+
 /* The counters frame carries the saved mode switches plus the core's; a restart moves the
  * core's into the base and keeps the counters. */
 START_TEST(test_counters_restart)
@@ -407,6 +490,7 @@ static Suite *runner_suite(void)
 	tcase_add_test(tc, test_tx_drops);
 	tcase_add_test(tc, test_service);
 	tcase_add_test(tc, test_service_after_step);
+	tcase_add_test(tc, test_dtc_service);
 	tcase_add_test(tc, test_counters_restart);
 	tcase_add_test(tc, test_conf_key);
 	suite_add_tcase(s, tc);
