@@ -59,6 +59,7 @@ struct rp {
 	struct adv_state adv;
 	bool adv_on;
 	struct statefile_data saved; /* what --state loaded (the bases), zero otherwise */
+	char *saved_buf;	     /* its file image: saved.rec[] point into it */
 
 	bool started;
 	uint64_t log0_us; /* log time of the first frame */
@@ -417,7 +418,7 @@ static int rp_state_load(struct rp *r, const char *file)
 	struct statefile_data sd;
 	char *buf;
 	size_t len;
-	int e = file_read_all(file, statefile_size(STATEFILE_ADV_MAX), &buf, &len);
+	int e = file_read_all(file, STATEFILE_MAX, &buf, &len);
 
 	if (e < 0) {
 		fprintf(r->c->err, "suspctl: replay: cannot read the state '%s': %s\n", file,
@@ -439,7 +440,8 @@ static int rp_state_load(struct rp *r, const char *file)
 	sd.adv_len = 0;
 	r->saved = sd;
 	r->run.switches_base = sd.mode_switches; /* as suspd_state_load */
-	free(buf);
+	/* kept: its records (the fault memory) go into --save-state unchanged */
+	r->saved_buf = buf;
 	return 0;
 }
 
@@ -458,14 +460,21 @@ static int rp_state_save(struct rp *r, const char *file)
 	};
 	FILE *f;
 	int len = -ENOMEM, rc = 1;
+	size_t cap;
 
 	if (adv_len && adv && adv_state_save(&r->adv, adv, adv_len) > 0) {
 		sd.adv = adv;
 		sd.adv_len = adv_len;
 	}
-	img = (adv || !adv_len) ? malloc(statefile_size(sd.adv_len)) : NULL;
+	/* the records of --state (the fault memory: replay runs none of its own) as they were */
+	memcpy(sd.rec, r->saved.rec, sizeof(sd.rec));
+	sd.n_rec = r->saved.n_rec;
+	cap = statefile_size(sd.adv_len);
+	for (unsigned int i = 0; i < sd.n_rec; i++)
+		cap += statefile_record_size(sd.rec[i].len);
+	img = (adv || !adv_len) ? malloc(cap) : NULL;
 	if (img)
-		len = statefile_encode(&sd, img, statefile_size(sd.adv_len));
+		len = statefile_encode(&sd, img, cap);
 	if (len < 0) {
 		fprintf(r->c->err, "suspctl: replay: cannot encode the state: %s\n",
 			strerror(-len));
@@ -593,6 +602,8 @@ out_close:
 		fclose(in);
 out_free:
 	free(rep);
+	if (r)
+		free(r->saved_buf);
 	free(r);
 	return rc;
 }

@@ -9,7 +9,9 @@
  * reason bits the core must choose, E2E-protected and at the command period; two runs are
  * byte-identical (text and JSON), and so is a run of the built program reading the log from
  * stdin; the time base, held backward time, ignored frames, comment lines and the timer order;
- * bad logs and configurations give a clear message with file and line.
+ * bad logs and configurations give a clear message with file and line. dtc: a state file with
+ * a fault memory read offline (read by mask, show with the freeze frame, text and JSON), the
+ * usage errors of the DTC codes, and replay --save-state keeping the fault memory of --state.
  */
 #include "tools/suspctl.h"
 
@@ -25,7 +27,9 @@
 
 #include "adv/adv.h"
 #include "core/ctl.h"
+#include "core/dtc.h"
 #include "core/e2e.h"
+#include "core/statefile.h"
 #include "adv/sag.h"
 #include "shell/conf_load.h"
 #include "sim/sim_truth.h"
@@ -1112,6 +1116,119 @@ START_TEST(test_replay_program)
 }
 END_TEST
 
+/* A state file whose fault memory has the front stroke timeout failed once (at 23.5 km/h). */
+static void write_dtc_state(char *path, size_t plen)
+{
+	static struct dtc_state st;
+	static uint8_t blob[8192], img[16384];
+	struct ctl_output o;
+	struct dtc_params p;
+	struct statefile_data sd = { .odometer_m = 100.0, .starts = 4 };
+	int n, len, fd;
+
+	memset(&o, 0, sizeof(o));
+	o.n_axles = 2;
+	for (int i = 0; i < CTL_SIG_COUNT; i++)
+		o.sig_state[i] = CTL_SIG_OK;
+	o.sig_state[CTL_SIG_STROKE0] = CTL_SIG_FAULT;
+	o.sig_cause[CTL_SIG_STROKE0] = CTL_CAUSE_TIMEOUT;
+	o.speed_valid = true;
+	o.speed_kph = 23.5;
+	o.axle[0].travel_mm = 31.0;
+	o.fs_state = CTL_FS_SAFE;
+	dtc_params_default(&p);
+	ck_assert_int_eq(dtc_init(&st, &p), 0);
+	dtc_cycle_start(&st, 1000000);
+	dtc_step(&st, &o, 3000000);
+	n = dtc_save(&st, 4000000, blob, sizeof(blob));
+	ck_assert_int_gt(n, 0);
+	sd.rec[0] = (struct statefile_record){ STATEFILE_TAG_DTC, blob, (size_t)n };
+	sd.n_rec = 1;
+	len = statefile_encode(&sd, img, sizeof(img));
+	ck_assert_int_gt(len, 0);
+	snprintf(path, plen, "/tmp/check_suspctl_dtc.XXXXXX");
+	fd = mkstemp(path);
+	ck_assert_int_ge(fd, 0);
+	ck_assert_int_eq(write(fd, img, (size_t)len), len);
+	close(fd);
+}
+
+START_TEST(test_dtc_state_file)
+{
+	char path[64], save[64];
+	struct run r;
+
+	write_dtc_state(path, sizeof(path));
+	r = RUN("dtc", "read", "--state", path);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(
+		strstr(r.out, "with status mask 0xFF (state file, operation cycle 1)"));
+	ck_assert_ptr_nonnull(strstr(r.out, "C1100-87  0x27 (TF TFTOC PDTC TFSLC)"));
+	run_free(&r);
+	r = RUN("--json", "dtc", "read", "--mask", "0x08", "--state", path);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_double_eq(json_get(r.out, "count"), 0); /* nothing confirmed yet */
+	run_free(&r);
+	r = RUN("dtc", "show", "C1100", "--json", "--state", path);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_double_eq(json_get(r.out, "occurrences"), 1);
+	ck_assert_double_eq(json_get(r.out, "first_time_s"), 2);
+	ck_assert_double_eq(json_get(r.out, "speed_kph"), 23.5);
+	ck_assert_double_eq(json_get(r.out, "travel_front_mm"), 31.0);
+	ck_assert_ptr_nonnull(strstr(r.out, "\"travel_front_valid\":false"));
+	ck_assert_ptr_nonnull(strstr(r.out, "\"fs_state\":\"safe\""));
+	run_free(&r);
+	/* replay with --state and --save-state keeps the fault memory */
+	write_tmp(save, sizeof(save), "");
+	r = RUN("--json", "replay", "--config", CONF, "--no-frames", "--state", path,
+		"--save-state", save, RIDE);
+	ck_assert_int_eq(r.rc, 0);
+	run_free(&r);
+	r = RUN("dtc", "show", "0x510087", "--state", save);
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "occurrences:  1"));
+	run_free(&r);
+	unlink(save);
+	/* not a state file */
+	write_tmp(save, sizeof(save), "not a state file");
+	r = RUN("dtc", "read", "--state", save);
+	ck_assert_int_eq(r.rc, 1);
+	ck_assert_ptr_nonnull(strstr(r.err, "not a valid state file"));
+	run_free(&r);
+	unlink(save);
+	unlink(path);
+}
+END_TEST
+
+START_TEST(test_dtc_usage)
+{
+	struct run r = RUN("dtc", "show", "--state", "/nonexistent");
+
+	ck_assert_int_eq(r.rc, 2);
+	ck_assert_ptr_nonnull(strstr(r.err, "a DTC code expected"));
+	run_free(&r);
+	r = RUN("dtc", "show", "C1109", "--state", "/x"); /* no such code */
+	ck_assert_int_eq(r.rc, 2);
+	run_free(&r);
+	r = RUN("dtc", "show", "C1100-8G", "--state", "/x");
+	ck_assert_int_eq(r.rc, 2);
+	run_free(&r);
+	r = RUN("dtc", "clear", "--state", "/x");
+	ck_assert_int_eq(r.rc, 2);
+	run_free(&r);
+	r = RUN("dtc", "read", "--mask", "256", "--state", "/x");
+	ck_assert_int_eq(r.rc, 2);
+	run_free(&r);
+	r = RUN("dtc", "erase");
+	ck_assert_int_eq(r.rc, 2);
+	run_free(&r);
+	r = RUN("dtc", "--help");
+	ck_assert_int_eq(r.rc, 0);
+	ck_assert_ptr_nonnull(strstr(r.out, "usage: suspctl dtc read"));
+	run_free(&r);
+}
+END_TEST
+
 static Suite *suspctl_suite(void)
 {
 	Suite *s = suite_create("suspctl");
@@ -1140,6 +1257,8 @@ static Suite *suspctl_suite(void)
 	tcase_add_loop_test(tc, test_replay_bad_log, 0,
 			    (int)(sizeof(bad_logs) / sizeof(bad_logs[0])));
 	tcase_add_test(tc, test_replay_bad_config);
+	tcase_add_test(tc, test_dtc_state_file);
+	tcase_add_test(tc, test_dtc_usage);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("usage");
 	tcase_add_loop_test(tc, test_bad_usage, 0, (int)(sizeof(bad) / sizeof(bad[0])));
