@@ -394,6 +394,13 @@ START_TEST(test_dtc_service)
 	/* at a standstill (a valid speed of 0 in the last step) it is done */
 	run.out.speed_valid = true;
 	run.out.speed_kph = 0.0;
+	/* one DTC: only it */
+	dtc_ask(MAP_DTC_REQ_CLEAR, 0, 0, 0x510087, "SvcResp_Kind");
+	ck_assert_uint_eq(a[0], MAP_DTC_OK);
+	ck_assert_uint_eq(st.e[dtc_index(0x510087u)].status, DTC_ST_TNCSLC | DTC_ST_TNCTOC);
+	ck_assert(st.e[dtc_index(0x511087u)].status & DTC_ST_TFSLC);
+	dtc_ask(MAP_DTC_REQ_CLEAR, 0, 0, 0x510088, "SvcResp_Kind");
+	ck_assert_uint_eq(a[0], MAP_DTC_UNKNOWN);
 	dtc_ask(MAP_DTC_REQ_CLEAR, 0, 0, DTC_ALL, "SvcResp_Kind");
 	ck_assert_uint_eq(a[0], MAP_DTC_OK);
 	ck_assert_uint_eq(dtc_count(&st, DTC_ST_TFSLC), 0);
