@@ -3,11 +3,14 @@
  * Unit tests of map/map at run time, over the shipped configuration and DBC: received
  * payloads become ctl_inputs samples (both byte orders, flags, E2E results, wrong lengths),
  * and ctl_output becomes the command, status and counters payloads with the layout of
- * dbc/suspension.dbc (E2E counter and CRC on the command, the safe command, wrapping counters).
+ * dbc/suspension.dbc (E2E counter and CRC on the command, the safe command, wrapping counters);
+ * the fault memory's service signals found by name (all, none, or an error naming the missing
+ * one).
  */
 #include "tests/unit/check_main.h"
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -513,6 +516,98 @@ START_TEST(test_tx_service_result)
 }
 END_TEST
 
+/* The shipped DBC with the lines for which drop(line) is true left out (and with unmux, the
+ * sag procedure's "m0" signals made plain), through map_load(): 1 loaded with the fault memory
+ * service, 0 loaded without, or the error. */
+static bool unmux;
+static int load_without(bool (*drop)(const char *line), struct conf_errors *e)
+{
+	static char text[65536], out[65536];
+	struct map m;
+	size_t n, o = 0;
+	FILE *f = fopen("dbc/suspension.dbc", "r");
+	int r;
+
+	ck_assert_ptr_nonnull(f);
+	n = fread(text, 1, sizeof(text) - 1, f);
+	fclose(f);
+	text[n] = '\0';
+	for (char *line = text; *line;) {
+		size_t len = strcspn(line, "\n") + 1;
+
+		char *m0 = strstr(line, " m0 : ");
+
+		if (unmux && m0 && m0 < line + len) {
+			memcpy(out + o, line, (size_t)(m0 - line));
+			o += (size_t)(m0 - line);
+			memcpy(out + o, line + (m0 - line) + 3, len - (size_t)(m0 - line) - 3);
+			o += len - (size_t)(m0 - line) - 3;
+		} else if (!drop(line)) {
+			memcpy(out + o, line, len);
+			o += len;
+		}
+		line += len;
+	}
+	memset(e, 0, sizeof(*e));
+	memset(&m, 0, sizeof(m));
+	r = map_load(&conf_buf, out, o, &m, e);
+	if (r == 0) {
+		r = m.dtc_svc ? 1 : 0;
+		map_free(&m);
+	}
+	return r;
+}
+
+static bool drop_nothing(const char *l)
+{
+	(void)l;
+	return false;
+}
+
+static bool drop_oil_r(const char *l)
+{
+	return strncmp(l, " SG_ SvcResp_FfOilR ", 20) == 0;
+}
+
+static bool drop_req_mask(const char *l)
+{
+	return strncmp(l, " SG_ SvcReq_DtcMask ", 20) == 0;
+}
+
+/* every response signal of the fault memory: multiplexed on kinds 1..8 */
+static bool drop_all_dtc(const char *l)
+{
+	return strncmp(l, " SG_ SvcResp_", 13) == 0 && strstr(l, " m") && !strstr(l, " m0 ") &&
+	       !strstr(l, " M ");
+}
+
+static bool drop_kind(const char *l)
+{
+	return drop_all_dtc(l) || strncmp(l, " SG_ SvcResp_Kind ", 18) == 0;
+}
+
+START_TEST(test_dtc_binding)
+{
+	struct conf_errors e;
+
+	ck_assert(b.dtc_svc);
+	for (unsigned int i = 0; i < MAP_DTC_RESP_COUNT_SIGS; i++)
+		ck_assert_ptr_nonnull(b.dtc_out[i]);
+	ck_assert_int_eq(load_without(drop_nothing, &e), 1); /* the harness itself */
+	ck_assert_int_eq(load_without(drop_oil_r, &e), -EINVAL);
+	ck_assert_ptr_nonnull(strstr(e.text, "not \"SvcResp_FfOilR\""));
+	ck_assert_int_eq(load_without(drop_req_mask, &e), -EINVAL);
+	ck_assert_ptr_nonnull(strstr(e.text, "lacks SvcReq_DtcMask"));
+	/* only the multiplexor left: still a partial set */
+	ck_assert_int_eq(load_without(drop_all_dtc, &e), -EINVAL);
+	/* none of them (SERVICE_RESP as before the fault memory): no service, no error */
+	unmux = true;
+	ck_assert_int_eq(load_without(drop_kind, &e), 0);
+	unmux = false;
+	ck_assert_uint_eq(e.count, 0);
+}
+END_TEST
+
 static Suite *map_suite(void)
 {
 	Suite *s = suite_create("shell_bind");
@@ -521,6 +616,7 @@ static Suite *map_suite(void)
 
 	tcase_add_checked_fixture(rx, setup, teardown);
 	tcase_add_checked_fixture(tx, setup, teardown);
+	tcase_add_test(tx, test_dtc_binding);
 	tcase_add_test(rx, test_rx_stroke_intel_e2e);
 	tcase_add_test(rx, test_rx_stroke_motorola);
 	tcase_add_test(rx, test_rx_wrong_length);
