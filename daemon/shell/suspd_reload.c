@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "adv/adv.h"
+#include "core/dtc.h"
 #include "map/busstate.h"
 #include "map/map.h"
 #include "shell/clock.h"
@@ -44,10 +45,14 @@ int suspd_reload_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors
 int suspd_reload_core_init(struct suspd *d, uint64_t now, bool reload)
 {
 	d->status_valid = false;
+	int r;
+
 	if (reload)
 		return runner_restart(&d->run, suspd_conf(d), suspd_bind(d), now);
-	return runner_init(&d->run, suspd_conf(d), suspd_bind(d), d->adv_on ? &d->adv : NULL,
-			   suspd_can_send, d, now);
+	r = runner_init(&d->run, suspd_conf(d), suspd_bind(d), d->adv_on ? &d->adv : NULL,
+			suspd_can_send, d, now);
+	runner_set_dtc(&d->run, &d->dtc);
+	return r;
 }
 
 /* New advisory parameters; what was learned stays unless a wheel travel changed. */
@@ -115,6 +120,8 @@ static void suspd_reload_apply(struct suspd *d)
 		}
 		snprintf(first, sizeof(first), "%.*s", (int)(n < 150 ? n : 150), errs->text);
 		map_free(&d->cfg[slot].map);
+		dtc_event(&d->dtc, DTC_EV_CONF_RELOAD, true, d->run.have_out ? &d->run.out : NULL,
+			  clock_now_us());
 		d->status[0] = '\0';
 		suspd_set_status(d,
 				 "reload refused (%u error%s, the previous configuration runs): %s",
@@ -140,6 +147,7 @@ static void suspd_reload_apply(struct suspd *d)
 		log_notice("the selected mode '%s' is not in the new configuration: back to the "
 			   "default",
 			   d->run.mode_dropped_name);
+	dtc_event(&d->dtc, DTC_EV_CONF_RELOAD, false, NULL, now);
 	log_info("configuration reloaded from '%s' in %u ms (interface '%s', DBC '%s')",
 		 d->conf_file, took_ms, suspd_conf(d)->interface, suspd_conf(d)->dbc_path);
 	d->status[0] = '\0';

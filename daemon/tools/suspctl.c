@@ -524,6 +524,10 @@ static const struct suspctl_cmd commands[] = {
 	  "what differs between two configurations (files with their drop-ins, or folders),\n"
 	  "      on the effective values of every key, with each side's origin",
 	  suspctl_cmd_config },
+	{ "dtc",
+	  "read|show CODE|clear [CODE|all] -i IFACE [--config FILE] [--mask M] [--state FILE]",
+	  "suspd's fault memory over the bus, or from a state file (suspctl dtc --help)",
+	  suspctl_cmd_dtc },
 };
 
 #define N_COMMANDS (sizeof(commands) / sizeof(commands[0]))
