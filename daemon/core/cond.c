@@ -101,6 +101,37 @@ double cond_deriv_rel_mag(const struct cond_deriv *d, double f_hz, double rate_h
 	return diff / w * cond_biquad_mag(&d->lp, f_hz, rate_hz);
 }
 
+void cond_clock_init(struct cond_clock *k, uint64_t period_us, uint64_t gap_us)
+{
+	*k = (struct cond_clock){ .period_us = period_us ? period_us : 1, .gap_us = gap_us };
+}
+
+uint64_t cond_clock_tick(struct cond_clock *k, uint64_t rx_us, bool lost, bool *ret_gap)
+{
+	uint64_t last = k->last_rx_us, dt = rx_us - last;
+	bool gap = !last || (k->gap_us && dt >= k->gap_us);
+
+	if (last && rx_us <= last)
+		return 0;
+	if (ret_gap)
+		*ret_gap = gap;
+	k->last_rx_us = rx_us;
+	if (gap && last)
+		k->n_gaps++;
+	if (!last) {
+		k->t_us += k->period_us;
+	} else if (gap) {
+		k->t_us += dt;
+	} else if (lost) {
+		uint64_t n = (dt + k->period_us / 2) / k->period_us;
+
+		k->t_us += (n < 2 ? 2 : n) * k->period_us;
+	} else {
+		k->t_us += k->period_us;
+	}
+	return k->t_us;
+}
+
 void cond_hp1_init(struct cond_hp1 *h, double corner_hz, double rate_hz)
 {
 	*h = (struct cond_hp1){ .a = 1.0 / (1.0 + 2.0 * M_PI * corner_hz / rate_hz) };

@@ -53,6 +53,33 @@ double cond_deriv_push(struct cond_deriv *d, double x, uint64_t t_us);
  */
 double cond_deriv_rel_mag(const struct cond_deriv *d, double f_hz, double rate_hz);
 
+/*
+ * The sender's sample clock of a periodic signal, for the derivatives: a sample counts one
+ * nominal period after the one before however it arrived, so that a sender that stalls and
+ * catches up (a burst of frames microseconds apart, as inside User-Mode Linux) still gives
+ * consecutive samples one period apart; a derivative over the receive intervals reads such a
+ * burst as a rate hundreds of times too large. When the sender says samples were lost (an E2E
+ * counter jump) the interval counts the periods the receive interval holds, two at least. The
+ * first sample, and one after a receive interval of gap_us or more, advance the clock by the
+ * receive interval itself, so that a derivative with a reset gap of gap_us restarts there.
+ */
+struct cond_clock {
+	uint64_t period_us;  /* nominal sample period, > 0 */
+	uint64_t gap_us;     /* a receive interval this long is a gap (0: none is) */
+	uint64_t last_rx_us; /* receive time of the last sample; 0 = none yet */
+	uint64_t t_us;	     /* the last sample's time on the clock */
+	uint32_t n_gaps;     /* gaps seen (after the first sample) */
+};
+
+void cond_clock_init(struct cond_clock *k, uint64_t period_us, uint64_t gap_us);
+/*
+ * A sample received at rx_us; lost: the sender's sequence says samples before it were lost.
+ * Returns its time on the clock (> 0), or 0 for a sample at or before the last rx_us (ignore
+ * it; the clock is unchanged). *ret_gap (may be NULL) is set when it is the first sample or
+ * follows a gap.
+ */
+uint64_t cond_clock_tick(struct cond_clock *k, uint64_t rx_us, bool lost, bool *ret_gap);
+
 /* One-pole high-pass y[n] = a*(y[n-1] + x[n] - x[n-1]), a = 1/(1 + 2*pi*fc/rate). */
 struct cond_hp1 {
 	double a;

@@ -8,6 +8,7 @@
  * Pure: no I/O, no clock, no logging, no allocation; everything lives in the caller's state.
  */
 #include "core/ctl_internal.h"
+#include "core/e2e.h"
 
 #include <math.h>
 #include <stdbool.h>
@@ -48,6 +49,7 @@ void ctl_intake_init(struct ctl_core *c)
 	for (int i = 0; i < p->n_axles; i++) {
 		struct ctl_axle_rt *a = &c->ax[i];
 
+		cond_clock_init(&a->clk, p->sig[CTL_SIG_STROKE0].cycle_us, gap);
 		cond_deriv_init(&a->deriv, p->deriv_cutoff_hz, stroke_hz, gap);
 		cond_bodyvel_init(&a->body, p->body_hp_hz,
 				  p->reset_gap_us ? p->reset_gap_us
@@ -68,8 +70,11 @@ void ctl_intake_init(struct ctl_core *c)
 						  .c_max_ns_m = p->axle[i].damper.c_max_ns_m,
 					  });
 	}
+	uint64_t speed_gap = p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_SPEED].timeout_us;
+
+	cond_clock_init(&c->speed_clk, p->sig[CTL_SIG_SPEED].cycle_us, speed_gap);
 	cond_deriv_init(&c->accel, p->accel_cutoff_hz, 1e6 / p->sig[CTL_SIG_SPEED].cycle_us,
-			p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_SPEED].timeout_us);
+			speed_gap);
 }
 
 void ctl_intake_start(struct ctl_core *c, uint64_t now_us)
@@ -96,8 +101,7 @@ static void sort_idx(const struct ctl_sample *s, unsigned int n, uint8_t *idx)
 }
 
 /* Hand the samples of one role to its plausibility machine in time order; cb on each accepted. */
-typedef void (*ctl_take_fn)(struct ctl_core *c, int sig, double value, uint64_t rx_us,
-			    uint8_t flags);
+typedef void (*ctl_take_fn)(struct ctl_core *c, int sig, const struct ctl_sample *x);
 
 static void take_all(struct ctl_core *c, int sig, const struct ctl_sample *s, unsigned int n,
 		     unsigned int max, uint64_t now_us, bool moving, ctl_take_fn cb)
@@ -119,15 +123,29 @@ static void take_all(struct ctl_core *c, int sig, const struct ctl_sample *s, un
 		if (plaus_sample(&c->sig[sig], &c->pc[sig], x->value, x->rx_us, x->e2e_status,
 				 x->flags & CTL_SAMPLE_INVALID, moving) == PLAUS_ACCEPT &&
 		    cb)
-			cb(c, sig, x->value, x->rx_us, x->flags);
+			cb(c, sig, x);
 	}
 }
 
-static void on_speed(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+/*
+ * A derivative's time for a sample of a periodic role: its sender's sample clock (the E2E
+ * status says when samples were lost), so that a burst after a stall is not read as a rate.
+ */
+static uint64_t sample_time_us(struct cond_clock *k, const struct ctl_sample *x)
 {
+	uint64_t t = cond_clock_tick(k, x->rx_us, x->e2e_status == E2E_STATUS_LOST, NULL);
+
+	/* plaus took it, so it is later than the last one; the clock has it too */
+	return t ? t : k->t_us;
+}
+
+static void on_speed(struct ctl_core *c, int sig, const struct ctl_sample *x)
+{
+	double v = x->value;
+	uint64_t rx_us = x->rx_us;
+
 	(void)sig;
-	(void)flags;
-	c->accel_m_s2 = cond_deriv_push(&c->accel, v, rx_us) / 3.6;
+	c->accel_m_s2 = cond_deriv_push(&c->accel, v, sample_time_us(&c->speed_clk, x)) / 3.6;
 	if (c->last_speed_us && rx_us > c->last_speed_us &&
 	    rx_us - c->last_speed_us < c->pc[CTL_SIG_SPEED].timeout_us) {
 		double dt = (double)(rx_us - c->last_speed_us) * 1e-6;
@@ -139,42 +157,33 @@ static void on_speed(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint
 	c->speed_kph = v;
 }
 
-static void on_brake(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+static void on_brake(struct ctl_core *c, int sig, const struct ctl_sample *x)
 {
 	(void)sig;
-	(void)rx_us;
-	(void)flags;
-	c->brake_value = v;
+	c->brake_value = x->value;
 }
 
-static void on_accel(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+static void on_accel(struct ctl_core *c, int sig, const struct ctl_sample *x)
 {
-	(void)flags;
-	cond_bodyvel_push(&c->ax[sig - CTL_SIG_ACCEL0].body, v, rx_us);
+	cond_bodyvel_push(&c->ax[sig - CTL_SIG_ACCEL0].body, x->value, x->rx_us);
 }
 
-static void on_temp(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+static void on_temp(struct ctl_core *c, int sig, const struct ctl_sample *x)
 {
-	(void)rx_us;
-	(void)flags;
-	c->ax[sig - CTL_SIG_TEMP0].temp_c = v;
+	c->ax[sig - CTL_SIG_TEMP0].temp_c = x->value;
 }
 
-static void on_damper(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+static void on_damper(struct ctl_core *c, int sig, const struct ctl_sample *x)
 {
-	(void)v;
-	(void)rx_us;
-	c->ax[sig - CTL_SIG_DAMPER0].damper_fault = flags & CTL_SAMPLE_FAULT;
+	c->ax[sig - CTL_SIG_DAMPER0].damper_fault = x->flags & CTL_SAMPLE_FAULT;
 }
 
-static void on_mode_req(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+static void on_mode_req(struct ctl_core *c, int sig, const struct ctl_sample *x)
 {
+	double r = nearbyint(x->value);
+
 	(void)sig;
-	(void)rx_us;
-	(void)flags;
-	double r = nearbyint(v);
-
-	if (r != v || !((r >= 0 && r < c->p.n_modes) || r == CTL_MODE_AUTO)) {
+	if (r != x->value || !((r >= 0 && r < c->p.n_modes) || r == CTL_MODE_AUTO)) {
 		c->mode_req_bad = true;
 		return;
 	}
@@ -209,20 +218,37 @@ static double road_damping_ns_m(const struct ctl_core *c, int i)
 	return ctl_damper_c_of_setting(&c->p.axle[i].damper, (s->comp_ls + s->rebound) / 2.0);
 }
 
-static void on_stroke(struct ctl_core *c, int sig, double v, uint64_t rx_us, uint8_t flags)
+/*
+ * The speed the roughness estimate refers a stroke sample at rx_us to: the last speed sample
+ * the plausibility check took, while it is within the speed's timeout of rx_us either way (a
+ * burst after a stall hands the newest speed in before the strokes of the same stall). Not
+ * plaus_usable(): after a timeout the speed is not used for control until it has recovered,
+ * but its samples are good, and the estimate would otherwise lose every stall's riding.
+ */
+static bool road_speed_ok(const struct ctl_core *c, uint64_t rx_us)
+{
+	uint64_t last = c->last_speed_us;
+	uint64_t age = rx_us > last ? rx_us - last : last - rx_us;
+
+	return last && c->sig[CTL_SIG_SPEED].state != CTL_SIG_FAULT &&
+	       age < c->pc[CTL_SIG_SPEED].timeout_us;
+}
+
+static void on_stroke(struct ctl_core *c, int sig, const struct ctl_sample *x)
 {
 	int i = sig - CTL_SIG_STROKE0;
 	const struct ctl_axle_params *ap = &c->p.axle[i];
 	struct ctl_axle_rt *a = &c->ax[i];
 	const struct ctl_params *p = &c->p;
+	double v = x->value;
+	uint64_t rx_us = x->rx_us;
 
-	(void)flags;
 	a->travel_mm = ap->stroke_kind == CTL_STROKE_SHOCK ? v * ap->leverage_ratio : v;
 	a->travel_pct = a->travel_mm / ap->travel_mm * 100.0;
-	a->wheel_vel_mm_s = cond_deriv_push(&a->deriv, a->travel_mm, rx_us);
+	a->wheel_vel_mm_s = cond_deriv_push(&a->deriv, a->travel_mm, sample_time_us(&a->clk, x));
 	a->shaft_vel_mm_s = a->wheel_vel_mm_s / ap->leverage_ratio;
 	a->have_stroke = true;
-	if (ctl_speed_valid(c)) {
+	if (road_speed_ok(c, rx_us)) {
 		roadclass_set_damping(&c->rc[i], road_damping_ns_m(c, i));
 		roadclass_push(&c->rc[i], a->travel_mm, c->speed_kph, rx_us);
 	}

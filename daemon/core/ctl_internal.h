@@ -29,6 +29,7 @@ struct ctl_ovl {
 };
 
 struct ctl_axle_rt {
+	struct cond_clock clk; /* the stroke's sample clock, for deriv */
 	struct cond_deriv deriv;
 	struct cond_bodyvel body;
 	bool have_stroke;
@@ -51,6 +52,7 @@ struct ctl_core {
 	struct plaus sig[CTL_SIG_COUNT];
 	bool present[CTL_SIG_COUNT]; /* role configured (and its axle exists) */
 	struct ctl_axle_rt ax[CTL_MAX_AXLES];
+	struct cond_clock speed_clk; /* the speed's sample clock, for accel */
 	struct cond_deriv accel;
 	/*
 	 * One estimator per axle: each filter state sees one stroke signal at its own sample rate

@@ -33,14 +33,13 @@ void roadclass_init(struct roadclass *rc, const struct cond_deriv *deriv, double
 	*rc = (struct roadclass){
 		.deriv = *deriv,
 		.rate_hz = rate_hz,
-		.period_us = (uint64_t)llround(1e6 / rate_hz),
 		.gain_now = 1.0,
 		.tau_s = tau_s,
 		.min_m_s = min_kph / 3.6,
 		.block_s = ROADCLASS_BLOCK_FRAC * tau_s,
 		.cls = ROADCLASS_UNKNOWN,
-		.gap_us = gap_us,
 	};
+	cond_clock_init(&rc->clk, (uint64_t)llround(1e6 / rate_hz), gap_us);
 	cond_deriv_init(&rc->accel, ROADCLASS_ACCEL_HZ, rate_hz, gap_us);
 	cond_hp1_init(&rc->hp, hp_hz, rate_hz);
 	cond_hp1_init(&rc->hp2, hp_hz, rate_hz);
@@ -156,54 +155,113 @@ double roadclass_upper_m3(uint8_t cls)
 	return cls >= 7 ? INFINITY : ROADCLASS_A_GEOMEAN * pow(4.0, cls) * 2.0;
 }
 
-/*
- * The mean of the blocks kept: those up to ROADCLASS_EVENT_RATIO x the median of all n, but for
- * ring-downs; the median itself when none is kept.
- */
-static double blocks_mean(struct roadclass *rc, uint32_t n)
+/* The median of the blocks among the n newest slots (slots of held riding hold none), *ret_m
+ * their number; 0 when there are none. */
+static double window_median(const struct roadclass *rc, uint32_t n, uint32_t *ret_m)
 {
-	double v[ROADCLASS_N_BLOCKS], med, lim, sum = 0.0;
-	uint32_t kept = 0;
+	double v[ROADCLASS_N_BLOCKS];
+	uint32_t m = 0;
 
 	for (uint32_t i = 0; i < n; i++) {
-		uint32_t j = i;
+		uint32_t j = m;
 
+		if (!rc->blk_have[i])
+			continue;
 		for (; j > 0 && v[j - 1] > rc->blk[i]; j--)
 			v[j] = v[j - 1];
 		v[j] = rc->blk[i];
+		m++;
 	}
-	med = n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2.0;
-	lim = ROADCLASS_EVENT_RATIO * med;
+	*ret_m = m;
+	if (!m)
+		return 0.0;
+	return m % 2 ? v[m / 2] : (v[m / 2 - 1] + v[m / 2]) / 2.0;
+}
+
+/* Slot of the k-th newest block (0 = the newest). */
+static uint32_t slot(const struct roadclass *rc, uint32_t k)
+{
+	return (rc->n_blk - 1 - k) % ROADCLASS_N_BLOCKS;
+}
+
+/*
+ * The mean of the blocks kept among the n newest slots, whose median med is of m blocks: those
+ * within ROADCLASS_EVENT_RATIO of the median either way, but for ring-downs; the median itself
+ * when none is kept. Blocks far above the median are events; blocks far below it are the
+ * smoother road before a change to a rougher one, so that the rougher road takes over as soon
+ * as it holds the median. Returns false, and leaves *ret_q alone, while fewer than
+ * ROADCLASS_N_BLOCKS / 2 of the slots hold blocks.
+ */
+static bool blocks_mean(const struct roadclass *rc, uint32_t n, double med, uint32_t m,
+			double *ret_q)
+{
+	double hi = ROADCLASS_EVENT_RATIO * med, lo = med / ROADCLASS_EVENT_RATIO, sum = 0.0;
+	uint32_t kept = 0;
+
+	if (m < ROADCLASS_N_BLOCKS / 2)
+		return false;
 	for (uint32_t i = 0; i < n; i++) {
-		if (rc->blk[i] <= lim && !rc->blk_out[i]) {
+		if (rc->blk_have[i] && !rc->blk_out[i] && rc->blk[i] <= hi && rc->blk[i] >= lo) {
 			sum += rc->blk[i];
 			kept++;
 		}
 	}
-	rc->in_event = rc->blk[(rc->n_blk - 1) % ROADCLASS_N_BLOCKS] > lim;
-	rc->n_events += rc->in_event;
-	return kept ? sum / kept : med;
+	*ret_q = kept ? sum / kept : med;
+	return true;
 }
 
 /*
- * A block completed: into the window; once it covers tau_s, the estimate and the class. The
- * block after an event holds its ring-down (the body and the wheel settling): it counts for the
- * median but is never averaged.
+ * A change to a smoother road: the ROADCLASS_SMOOTHER_N newest blocks that are neither events
+ * (above ROADCLASS_EVENT_RATIO x med) nor ring-downs all lie below med / ROADCLASS_EVENT_RATIO.
+ * Nothing but a smoother road lowers the travel's energy by a class (an event only raises it),
+ * so the blocks before them leave the window and the estimate is their mean (*ret_q) at once,
+ * instead of after the median's 2 tau_s. Returns whether it was.
+ */
+static bool smoother_road(struct roadclass *rc, uint32_t n, double med, double *ret_q)
+{
+	double hi = ROADCLASS_EVENT_RATIO * med, lo = med / ROADCLASS_EVENT_RATIO, sum = 0.0;
+	uint32_t found = 0, k = 0;
+
+	for (; k < n && found < ROADCLASS_SMOOTHER_N; k++) {
+		uint32_t j = slot(rc, k);
+
+		if (!rc->blk_have[j] || rc->blk_out[j] || rc->blk[j] > hi)
+			continue;
+		if (rc->blk[j] >= lo)
+			return false;
+		sum += rc->blk[j];
+		found++;
+	}
+	if (found < ROADCLASS_SMOOTHER_N)
+		return false;
+	for (; k < n; k++)
+		rc->blk_have[slot(rc, k)] = false;
+	*ret_q = sum / found;
+	return true;
+}
+
+/*
+ * A block completed: into the window; once half the window holds blocks (or a smoother road
+ * was found), the estimate and the class. The block after an event holds its ring-down (the
+ * body and the wheel settling): it counts for the median but is never averaged.
  */
 static void block_done(struct roadclass *rc)
 {
-	double e = rc->blk_sum / rc->blk_t_s;
-	uint32_t n;
+	double e = rc->blk_sum / rc->blk_t_s, med;
+	uint32_t k = rc->n_blk % ROADCLASS_N_BLOCKS, n, m;
 
 	rc->blk_sum = 0.0;
 	rc->blk_t_s = 0.0;
-	rc->blk_out[rc->n_blk % ROADCLASS_N_BLOCKS] = rc->in_event;
-	rc->blk[rc->n_blk % ROADCLASS_N_BLOCKS] = e;
+	rc->blk_out[k] = rc->in_event;
+	rc->blk_have[k] = true;
+	rc->blk[k] = e;
 	rc->n_blk++;
 	n = rc->n_blk < ROADCLASS_N_BLOCKS ? rc->n_blk : ROADCLASS_N_BLOCKS;
-	if (n < ROADCLASS_N_BLOCKS / 2)
+	med = window_median(rc, n, &m);
+	rc->in_event = e > ROADCLASS_EVENT_RATIO * med;
+	rc->n_events += rc->in_event;
+	if (!smoother_road(rc, n, med, &rc->q) && !blocks_mean(rc, n, med, m, &rc->q))
 		return;
-	rc->q = blocks_mean(rc, n);
 	rc->gd_m3 = rc->q / (4.0 * M_PI * M_PI * ROADCLASS_N0 * ROADCLASS_N0 * rc->band_hz);
 	if (rc->cls == ROADCLASS_UNKNOWN ||
 	    rc->gd_m3 < roadclass_lower_m3(rc->cls) / ROADCLASS_HYST ||
@@ -211,42 +269,55 @@ static void block_done(struct roadclass *rc)
 		rc->cls = roadclass_of(rc->gd_m3);
 }
 
+/*
+ * Riding time held (a speed change): a block's worth of it takes a slot of the window without a
+ * block, so that the window stays the last 2 tau_s of road ridden and a long hold leaves the
+ * blocks before it behind as riding on would.
+ */
+static void held_time(struct roadclass *rc, double dt)
+{
+	rc->held_s += dt;
+	rc->hold_t_s += dt;
+	if (rc->hold_t_s < rc->block_s - 0.5 * dt)
+		return;
+	rc->hold_t_s = 0.0;
+	rc->blk_have[rc->n_blk % ROADCLASS_N_BLOCKS] = false;
+	rc->blk_out[rc->n_blk % ROADCLASS_N_BLOCKS] = false;
+	rc->n_blk++;
+	rc->in_event = false;
+}
+
 void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, uint64_t t_us)
 {
-	uint64_t last = rc->last_us;
+	bool gap;
+	/* consecutive samples are one period apart on the sample clock however they arrived */
+	uint64_t clock_us = cond_clock_tick(&rc->clk, t_us, false, &gap);
 
-	if (last && t_us <= last)
+	if (!clock_us)
 		return;
-	bool gap = !last || t_us - last >= rc->gap_us;
-
-	rc->last_us = t_us;
-	/*
-	 * Consecutive samples are one period apart on the sample clock however they arrived; a
-	 * gap keeps its length there, so a derivative with a reset gap restarts.
-	 */
-	rc->clock_us += gap && last ? t_us - last : rc->period_us;
-	double v = cond_deriv_push(&rc->deriv, travel_mm, rc->clock_us) * 1e-3;
+	double v = cond_deriv_push(&rc->deriv, travel_mm, clock_us) * 1e-3;
 	double y = cond_hp1_run(&rc->hp2, cond_hp1_run(&rc->hp, v));
 
 	if (rc->has_lp)
 		y = cond_biquad_run(&rc->lp, y);
 	double speed = speed_kph / 3.6;
-	double accel_m_s2 = cond_deriv_push(&rc->accel, speed, rc->clock_us);
+	double accel_m_s2 = cond_deriv_push(&rc->accel, speed, clock_us);
 
 	if (gap || speed < rc->min_m_s)
 		return;
-	double dt = (double)rc->period_us * 1e-6;
+	double dt = (double)rc->clk.period_us * 1e-6;
 
 	if (fabs(accel_m_s2) > ROADCLASS_ACCEL_M_S2) {
 		/* the rate lags the speed: the block being filled already holds the onset */
-		if (rc->clock_us >= rc->hold_until_us) {
+		if (clock_us >= rc->hold_until_us) {
+			rc->hold_t_s = rc->blk_t_s;
 			rc->blk_sum = 0.0;
 			rc->blk_t_s = 0.0;
 		}
-		rc->hold_until_us = rc->clock_us + (uint64_t)llround(ROADCLASS_HOLD_S * 1e6);
+		rc->hold_until_us = clock_us + (uint64_t)llround(ROADCLASS_HOLD_S * 1e6);
 	}
-	if (rc->clock_us < rc->hold_until_us) {
-		rc->held_s += dt;
+	if (clock_us < rc->hold_until_us) {
+		held_time(rc, dt);
 		return;
 	}
 

@@ -13,25 +13,33 @@
  * the order of the tyre and spring rates, so G(c) is taken at the damping the core commands
  * (roadclass_set_damping).
  *
- * Time: the estimator differentiates the travel itself on its own sample clock, one nominal
- * period per sample, whatever the receive intervals: a sender that stalls and catches up (a
- * burst of frames microseconds apart, as inside User-Mode Linux) still sends consecutive
- * samples, and a derivative over the receive intervals would read the burst as a velocity
- * hundreds of times too large. A receive interval of gap_us or more restarts the derivative.
+ * Time: the estimator differentiates the travel itself on its own sample clock (struct
+ * cond_clock), one nominal period per sample, whatever the receive intervals: a sender that
+ * stalls and catches up (a burst of frames microseconds apart, as inside User-Mode Linux) still
+ * sends consecutive samples, and a derivative over the receive intervals would read the burst as
+ * a velocity hundreds of times too large. A receive interval of gap_us or more restarts the
+ * derivative.
  *
  * Averaging: v_travel^2 / (v G(c)) is averaged over blocks of ROADCLASS_BLOCK_FRAC x tau_s of
- * riding; the estimate is the mean of the last ROADCLASS_N_BLOCKS blocks (2 tau_s) leaving out
- * every block above ROADCLASS_EVENT_RATIO times their median. An ISO 8608 class describes
- * random roughness: a bump, a pothole, a curb or a hard braking raises one to three blocks far
- * above the others and is left out (counted in n_events) instead of read as a rougher road; a
- * change of road raises (or lowers) every new block and takes over once it holds the median,
- * after tau_s, fully after 2 tau_s. An event left out does not move the estimate; one that
- * fills more than half the window is read as road, and has left it 2 tau_s after it ended.
+ * riding; the window is the last ROADCLASS_N_BLOCKS slots (2 tau_s of riding), and the estimate
+ * the mean of its blocks within ROADCLASS_EVENT_RATIO of their median either way. An ISO 8608
+ * class describes random roughness: a bump, a pothole, a curb or a hard braking raises one to
+ * three blocks far above the others and is left out (counted in n_events), and so is the block
+ * after it (the ring-down), instead of read as a rougher road. A rougher road raises every new
+ * block and takes over once it holds the median, after tau_s (after 1.25 tau_s for two classes
+ * and more, whose first blocks read as events). A smoother road is believed at once: nothing
+ * else lowers the travel's energy by a class, so ROADCLASS_SMOOTHER_N clean blocks in a row
+ * below median / ROADCLASS_EVENT_RATIO push the blocks before them out of the window and give
+ * the estimate, tau_s / 2 after the change. An event left out does not move the estimate; one
+ * that fills more than half the window is read as road, and has left it 2 tau_s after it ended.
  * While the speed changes by more than ROADCLASS_ACCEL_M_S2 (braking, pulling away) and for
  * ROADCLASS_HOLD_S after, nothing is averaged: the pitch and the brake's and the motor's steps
- * reach the band, the road's roughness does not change. The rate of the speed is the estimator's
- * own, on the same sample clock (a ROADCLASS_ACCEL_HZ derivative of the speeds pushed), so that
- * speed frames in a burst do not read as a braking either.
+ * reach the band, the road's roughness does not change. The riding held takes its slots of the
+ * window without blocks, so that the window stays the last 2 tau_s of road and a long hold
+ * leaves the road before it behind; the estimate is kept until half the window holds blocks
+ * again. The rate of the speed is the estimator's own, on the same sample clock (a
+ * ROADCLASS_ACCEL_HZ derivative of the speeds pushed), so that speed frames in a burst do not
+ * read as a braking either.
  * Pure: caller-owned state, time as numbers; no I/O, no clock, no allocation.
  */
 #ifndef SUSPD_ROADCLASS_H
@@ -50,6 +58,7 @@
 #define ROADCLASS_N_BLOCKS    8	   /* blocks averaged: 2 tau_s */
 #define ROADCLASS_BLOCK_FRAC  0.25 /* block length / tau_s */
 #define ROADCLASS_EVENT_RATIO 4.0  /* a block this far above the median is an event */
+#define ROADCLASS_SMOOTHER_N  2	   /* blocks this far below it, in a row: a smoother road */
 #define ROADCLASS_ACCEL_M_S2  1.0  /* |dv/dt| above this holds the averaging */
 #define ROADCLASS_HOLD_S      0.5  /* and for this long after */
 #define ROADCLASS_ACCEL_HZ    2.0  /* cut-off of the speed's rate */
@@ -75,30 +84,29 @@ struct roadclass {
 	bool has_lp;
 	struct cond_deriv deriv; /* the travel's derivative, on the sample clock */
 	struct cond_deriv accel; /* the speed's (m/s), on the sample clock */
+	struct cond_clock clk;	 /* the sample clock: one period per consecutive sample */
 	double rate_hz;
-	uint64_t period_us; /* nominal sample period */
-	uint64_t clock_us;  /* sample clock: + period_us per consecutive sample */
-	double band_hz;	    /* noise bandwidth B of derivative low-pass x high-pass */
+	double band_hz; /* noise bandwidth B of derivative low-pass x high-pass */
 	/* |H|^2 over the band, relative to B, at ROADCLASS_N_DAMP dampings (all 1: no plant) */
 	double gain[ROADCLASS_N_DAMP];
 	double c_min_ns_m, c_max_ns_m;
 	double gain_now; /* gain at the damping last set */
 	double tau_s;
 	double min_m_s;
-	double block_s;			  /* ROADCLASS_BLOCK_FRAC x tau_s */
-	double blk_sum, blk_t_s;	  /* the block being filled: sum of q dt, time */
-	double blk[ROADCLASS_N_BLOCKS];	  /* the last blocks' mean v_travel^2 / (v G), m/s */
-	bool blk_out[ROADCLASS_N_BLOCKS]; /* the block after an event: never averaged */
-	uint32_t n_blk;			  /* blocks completed (the newest at (n_blk - 1) % N) */
-	uint32_t n_events;		  /* blocks left out as events when they completed */
-	bool in_event;			  /* the newest block is left out */
-	uint64_t hold_until_us;		  /* sample clock: no averaging before */
-	double held_s;			  /* riding time not averaged for a speed change */
-	double q;			  /* mean of the blocks kept, m/s */
-	double gd_m3;			  /* current G_d(n0) estimate, 0 until warmed up */
-	uint8_t cls;			  /* 0 = A .. 7 = H, ROADCLASS_UNKNOWN */
-	uint64_t last_us;
-	uint64_t gap_us; /* a longer gap is not averaged over */
+	double block_s;			   /* ROADCLASS_BLOCK_FRAC x tau_s */
+	double blk_sum, blk_t_s;	   /* the block being filled: sum of q dt, time */
+	double blk[ROADCLASS_N_BLOCKS];	   /* the last blocks' mean v_travel^2 / (v G), m/s */
+	bool blk_out[ROADCLASS_N_BLOCKS];  /* the block after an event: never averaged */
+	bool blk_have[ROADCLASS_N_BLOCKS]; /* false: a slot of held riding, no block */
+	double hold_t_s;		   /* held riding time towards the next empty slot */
+	uint32_t n_blk;			   /* blocks completed (the newest at (n_blk - 1) % N) */
+	uint32_t n_events;		   /* blocks left out as events when they completed */
+	bool in_event;			   /* the newest block is left out */
+	uint64_t hold_until_us;		   /* sample clock: no averaging before */
+	double held_s;			   /* riding time not averaged for a speed change */
+	double q;			   /* mean of the blocks kept, m/s */
+	double gd_m3;			   /* current G_d(n0) estimate, 0 until warmed up */
+	uint8_t cls;			   /* 0 = A .. 7 = H, ROADCLASS_UNKNOWN */
 };
 
 /*

@@ -228,6 +228,64 @@ START_TEST(test_bodyvel)
 }
 END_TEST
 
+/*
+ * The sample clock: one period per consecutive sample whatever the receive interval (jitter,
+ * a burst 2 us apart), the periods the interval holds (2 at least) after an E2E counter jump,
+ * the receive interval itself at the first sample and across a gap; an old sample is refused.
+ */
+START_TEST(test_clock)
+{
+	struct cond_clock k;
+	bool gap = false;
+
+	cond_clock_init(&k, 2000, 40000);
+	ck_assert_uint_eq(cond_clock_tick(&k, 1000000, false, &gap), 2000);
+	ck_assert(gap);
+	ck_assert_uint_eq(cond_clock_tick(&k, 1002100, false, &gap), 4000);
+	ck_assert(!gap);
+	ck_assert_uint_eq(cond_clock_tick(&k, 1002102, false, &gap), 6000);
+	ck_assert_uint_eq(cond_clock_tick(&k, 1032102, false, &gap), 8000);
+	ck_assert(!gap);
+	/* at or before the last receive time: refused, the clock unchanged */
+	ck_assert_uint_eq(cond_clock_tick(&k, 1032102, false, &gap), 0);
+	ck_assert_uint_eq(cond_clock_tick(&k, 1000000, false, NULL), 0);
+	ck_assert_uint_eq(k.t_us, 8000);
+	/* lost: 6.1 ms hold 3 periods; 0.5 ms after a jump still 2 */
+	ck_assert_uint_eq(cond_clock_tick(&k, 1038202, true, &gap), 14000);
+	ck_assert(!gap);
+	ck_assert_uint_eq(cond_clock_tick(&k, 1038702, true, NULL), 18000);
+	/* a gap: the receive interval, so that a derivative with the same reset gap restarts */
+	ck_assert_uint_eq(cond_clock_tick(&k, 1078702, false, &gap), 58000);
+	ck_assert(gap);
+	ck_assert_uint_eq(k.n_gaps, 1);
+	/* gap_us 0: no interval is a gap */
+	cond_clock_init(&k, 5000, 0);
+	ck_assert_uint_eq(cond_clock_tick(&k, 10, false, NULL), 5000);
+	ck_assert_uint_eq(cond_clock_tick(&k, 9000000, false, &gap), 10000);
+	ck_assert(!gap);
+}
+END_TEST
+
+/* A derivative on the sample clock reads a burst of consecutive samples at the sender's rate. */
+START_TEST(test_clock_deriv_burst)
+{
+	struct cond_clock k;
+	struct cond_deriv d;
+	double rate = 0.0;
+	uint64_t rx = 1000000;
+
+	cond_clock_init(&k, 2000, 40000);
+	cond_deriv_init(&d, 50.0, 500.0, 40000);
+	/* 1 mm per sample = 500 mm/s; every 10th sample after a 20 ms stall, the rest 2 us apart */
+	for (int n = 0; n < 500; n++) {
+		rx += n % 10 ? 2 : 20000;
+		rate = cond_deriv_push(&d, n * 1.0, cond_clock_tick(&k, rx, false, NULL));
+	}
+	ck_assert_double_eq_tol(rate, 500.0, 1.0);
+	ck_assert_uint_eq(d.n_resets, 0);
+}
+END_TEST
+
 static Suite *cond_suite(void)
 {
 	Suite *s = suite_create("cond");
@@ -239,6 +297,8 @@ static Suite *cond_suite(void)
 	tcase_add_test(tc, test_deriv_ramp_step);
 	tcase_add_test(tc, test_deriv_noise_rejection);
 	tcase_add_test(tc, test_deriv_jitter_and_gap);
+	tcase_add_test(tc, test_clock);
+	tcase_add_test(tc, test_clock_deriv_burst);
 	tcase_add_test(tc, test_accel_filter);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("other");

@@ -1653,7 +1653,10 @@ START_TEST(test_batch_many_samples)
 	struct rig *r = rig_ready();
 	uint64_t t = r->t;
 
-	/* 40 stroke samples in one step (a late shell): all taken, velocity right */
+	/*
+	 * 40 stroke samples in one step (a late shell, or a sender catching up after a stall):
+	 * all taken, the velocity right on the sender's sample clock
+	 */
 	ctl_inputs_clear(&r->in);
 	for (int k = 1; k <= 40; k++) {
 		add(r->in.stroke[0], &r->in.n_stroke[0], t + k * 250, 20.0 + k * 0.1, 0);
@@ -1661,8 +1664,11 @@ START_TEST(test_batch_many_samples)
 	}
 	ck_assert_int_eq(ctl_step(&r->st, &r->in, t + 40 * 250, &r->out), 0);
 	ck_assert_double_eq_tol(r->out.axle[0].travel_mm, 24.0, 1e-9);
-	/* 0.1 mm per 250 us = 400 mm/s; the filter (designed for 500 Hz) settles near it */
-	ck_assert_double_eq_tol(r->out.axle[0].wheel_vel_mm_s, 400.0, 40.0);
+	/*
+	 * 0.1 mm per sample of the 2 ms stroke cycle = 50 mm/s however close together they came
+	 * (over the 250 us receive intervals it would read 400 mm/s); the filter settles near it
+	 */
+	ck_assert_double_eq_tol(r->out.axle[0].wheel_vel_mm_s, 50.0, 5.0);
 	free(r);
 }
 END_TEST

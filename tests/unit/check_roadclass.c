@@ -290,7 +290,7 @@ START_TEST(test_burst_timing)
 	/* a gap of gap_us restarts: nothing averaged across it, the estimate kept */
 	double q = b.q;
 
-	roadclass_push(&b, 500.0, 20.0, b.last_us + 40000);
+	roadclass_push(&b, 500.0, 20.0, b.clk.last_rx_us + 40000);
 	ck_assert_double_eq(b.q, q);
 }
 END_TEST
@@ -387,6 +387,40 @@ START_TEST(test_road_change_followed)
 }
 END_TEST
 
+/*
+ * A smoother road is believed at once: from class D to B the estimate reads B from the second
+ * clean block of B (an event only raises the travel's energy, so two blocks a class below the
+ * median can only be road), where the median would need half the window (2 tau_s); a rougher
+ * road is not believed from two blocks (they could be an event) and takes over with the median.
+ */
+START_TEST(test_smoother_road_quick)
+{
+	const double fs = 500.0, v = 5.5;
+	struct cond_deriv d;
+	struct roadclass rc;
+	uint32_t seed = 1234u;
+	double z = 0.0;
+	uint64_t t = 1000000;
+
+	cond_deriv_init(&d, 50.0, fs, 40000);
+	roadclass_init(&rc, &d, fs, 7.0, 14.0, 2.0, 8.0, 40000);
+	for (int k = 0; k < 500 * 30; k++, t += 2000) {
+		double g = k >= 500 * 10 && k < 500 * 20 ? 1024e-6 : 64e-6;
+
+		z += road_vel_sigma(g, v, fs) * uniform_unit(&seed) / fs * 1000.0;
+		roadclass_push(&rc, z, v * 3.6, t);
+		/* two blocks (1 s) into the rougher road: still B */
+		if (k == 500 * 11 - 1)
+			ck_assert_uint_eq(rc.cls, 1);
+		if (k == 500 * 19 - 1)
+			ck_assert_uint_eq(rc.cls, 3);
+		/* 1.5 s into the smoother road: B, with D holding the window's median */
+		if (k == 500 * 21 + 250 - 1)
+			ck_assert_uint_eq(rc.cls, 1);
+	}
+}
+END_TEST
+
 START_TEST(test_failsafe_paths)
 {
 	struct failsafe fs;
@@ -444,6 +478,7 @@ static Suite *roadclass_suite(void)
 	tcase_add_test(tc, test_burst_timing);
 	tcase_add_test(tc, test_events_left_out);
 	tcase_add_test(tc, test_road_change_followed);
+	tcase_add_test(tc, test_smoother_road_quick);
 	suite_add_tcase(s, tc);
 	tc = tcase_create("failsafe");
 	tcase_add_test(tc, test_failsafe_paths);
