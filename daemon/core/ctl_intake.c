@@ -250,7 +250,8 @@ static void on_stroke(struct ctl_core *c, int sig, const struct ctl_sample *x)
 	a->have_stroke = true;
 	if (road_speed_ok(c, rx_us)) {
 		roadclass_set_damping(&c->rc[i], road_damping_ns_m(c, i));
-		roadclass_push(&c->rc[i], a->travel_mm, c->speed_kph, rx_us);
+		roadclass_push(&c->rc[i], a->travel_mm, c->speed_kph, rx_us,
+			       x->e2e_status == E2E_STATUS_LOST);
 	}
 
 	/* The guards trigger on every sample so a hit between two steps is not missed. */

@@ -287,11 +287,12 @@ static void held_time(struct roadclass *rc, double dt)
 	rc->in_event = false;
 }
 
-void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, uint64_t t_us)
+void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, uint64_t t_us,
+		    bool lost)
 {
 	bool gap;
 	/* consecutive samples are one period apart on the sample clock however they arrived */
-	uint64_t clock_us = cond_clock_tick(&rc->clk, t_us, false, &gap);
+	uint64_t clock_us = cond_clock_tick(&rc->clk, t_us, lost, &gap);
 
 	if (!clock_us)
 		return;

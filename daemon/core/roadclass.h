@@ -133,12 +133,14 @@ void roadclass_set_damping(struct roadclass *rc, double c_ns_m);
 double roadclass_plant_gain(const struct roadclass_plant *pl, double f_hz, double c_ns_m);
 
 /*
- * One wheel-travel sample (mm) received at t_us, with the speed in km/h. A sample at or before
- * the previous one's t_us is ignored; one gap_us or more after it restarts the derivatives;
- * below min_kph, and while the speed changes (see above), the filters run but nothing is
- * averaged.
+ * One wheel-travel sample (mm) received at t_us, with the speed in km/h; lost: the sender's
+ * sequence says samples before it were lost (an E2E counter jump: the interval counts the
+ * periods it holds, see cond_clock_tick). A sample at or before the previous one's t_us is
+ * ignored; one gap_us or more after it restarts the derivatives; below min_kph, and while the
+ * speed changes (see above), the filters run but nothing is averaged.
  */
-void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, uint64_t t_us);
+void roadclass_push(struct roadclass *rc, double travel_mm, double speed_kph, uint64_t t_us,
+		    bool lost);
 
 /* Class of a G_d(n0) value in m^3: round(log4(G / 16e-6)) clamped to 0..7. */
 uint8_t roadclass_of(double gd_m3);

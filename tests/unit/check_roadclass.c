@@ -109,14 +109,14 @@ START_TEST(test_estimate_white_velocity)
 
 	for (int k = 0; k < 500 * 60; k++, t += 2000) {
 		z += sigma * uniform_unit(&seed) / fs * 1000.0; /* travel in mm */
-		roadclass_push(&rc, z, v * 3.6, t);
+		roadclass_push(&rc, z, v * 3.6, t, false);
 	}
 	ck_assert_uint_eq(rc.cls, roadclass_of(g));
 	/* within 0.1 class (4^0.1 = 1.15): 60 s of a 7 Hz band leave a few % of scatter */
 	ck_assert_msg(fabs(0.5 * log2(rc.gd_m3 / g)) < 0.1, "%g m/s: %g for %g", v, rc.gd_m3, g);
 	/* below the minimum speed nothing changes */
 	double q = rc.q;
-	roadclass_push(&rc, 1000.0, 5.0, t);
+	roadclass_push(&rc, 1000.0, 5.0, t, false);
 	ck_assert_double_eq(rc.q, q);
 }
 END_TEST
@@ -218,8 +218,8 @@ START_TEST(test_estimate_quarter_car)
 			t += 2000;
 			double s_mm = (zu - zs) * 1000.0;
 
-			roadclass_push(&rc, s_mm, v * 3.6, t);
-			roadclass_push(&rc0, s_mm, v * 3.6, t);
+			roadclass_push(&rc, s_mm, v * 3.6, t, false);
+			roadclass_push(&rc0, s_mm, v * 3.6, t, false);
 		}
 	}
 	double err = 0.5 * log2(rc.gd_m3 / g);
@@ -245,6 +245,8 @@ struct ride {
 	double (*extra_mm)(int k);
 	double (*speed_kph)(int k);
 	uint64_t (*rx_us)(int k);
+	int lose_every; /* every lose_every-th sample is lost (0: none) */
+	bool tell_lost; /* and the next one says so (the E2E counter jumped) */
 };
 
 static void ride_run(struct roadclass *rc, double g_m3, int n, const struct ride *r)
@@ -260,8 +262,12 @@ static void ride_run(struct roadclass *rc, double g_m3, int n, const struct ride
 		double kph = r && r->speed_kph ? r->speed_kph(k) : 5.5 * 3.6;
 
 		z += road_vel_sigma(g_m3, kph / 3.6, fs) * uniform_unit(&seed) / fs * 1000.0;
+		if (r && r->lose_every && k % r->lose_every == r->lose_every - 1)
+			continue;
+		bool lost = r && r->lose_every && r->tell_lost && k && k % r->lose_every == 0;
+
 		roadclass_push(rc, z + (r && r->extra_mm ? r->extra_mm(k) : 0.0), kph,
-			       r && r->rx_us ? r->rx_us(k) : 1000000 + 2000 * (uint64_t)k);
+			       r && r->rx_us ? r->rx_us(k) : 1000000 + 2000 * (uint64_t)k, lost);
 	}
 }
 
@@ -290,8 +296,38 @@ START_TEST(test_burst_timing)
 	/* a gap of gap_us restarts: nothing averaged across it, the estimate kept */
 	double q = b.q;
 
-	roadclass_push(&b, 500.0, 20.0, b.clk.last_rx_us + 40000);
+	roadclass_push(&b, 500.0, 20.0, b.clk.last_rx_us + 40000, false);
 	ck_assert_double_eq(b.q, q);
+}
+END_TEST
+
+/* The travel at 10 Hz, in the band, 0.3 mm: about class C at 5.5 m/s. */
+static double extra_tone(int k)
+{
+	return 0.3 * sin(2.0 * M_PI * 10.0 * k / 500.0);
+}
+
+/*
+ * Lost samples the sender's counter reports count the periods their receive interval holds:
+ * with every 4th sample lost the estimate is the full stream's within a fifth of a class (the
+ * band filters run per sample); taken as consecutive, the steps over two periods read rougher.
+ */
+START_TEST(test_lost_samples)
+{
+	struct roadclass full, told, untold;
+	const struct ride r_full = { .extra_mm = extra_tone };
+	const struct ride r_told = { .extra_mm = extra_tone, .lose_every = 4, .tell_lost = true };
+	const struct ride r_untold = { .extra_mm = extra_tone, .lose_every = 4 };
+
+	ride_run(&full, 1e-12, 500 * 20, &r_full);
+	ride_run(&told, 1e-12, 500 * 20, &r_told);
+	ride_run(&untold, 1e-12, 500 * 20, &r_untold);
+	double e_told = 0.5 * log2(told.gd_m3 / full.gd_m3);
+	double e_untold = 0.5 * log2(untold.gd_m3 / full.gd_m3);
+
+	ck_assert_msg(fabs(e_told) < 0.2, "told %+.2f classes (%g)", e_told, full.gd_m3);
+	ck_assert_msg(e_untold > 0.3, "untold %+.2f classes", e_untold);
+	ck_assert_uint_eq(told.cls, full.cls);
 }
 END_TEST
 
@@ -357,32 +393,47 @@ START_TEST(test_events_left_out)
 }
 END_TEST
 
+#define CHANGE_N (500 * 30)
+
+/*
+ * Class B for 10 s, D for 10 s, B for 10 s at 5.5 m/s, 500 Hz, tau_s 2: the class after each
+ * sample into cls_at[CHANGE_N].
+ */
+static void change_ride(uint8_t *cls_at, uint32_t seed)
+{
+	const double fs = 500.0, v = 5.5;
+	struct cond_deriv d;
+	struct roadclass rc;
+	double z = 0.0;
+	uint64_t t = 1000000;
+
+	cond_deriv_init(&d, 50.0, fs, 40000);
+	roadclass_init(&rc, &d, fs, 7.0, 14.0, 2.0, 8.0, 40000);
+	for (int k = 0; k < CHANGE_N; k++, t += 2000) {
+		double g = k >= 500 * 10 && k < 500 * 20 ? 1024e-6 : 64e-6;
+
+		z += road_vel_sigma(g, v, fs) * uniform_unit(&seed) / fs * 1000.0;
+		roadclass_push(&rc, z, v * 3.6, t, false);
+		cls_at[k] = rc.cls;
+	}
+}
+
 /*
  * A change of road is not an event: from class B to D and back to B, the estimate follows
  * within 2 tau_s (the window) each way.
  */
 START_TEST(test_road_change_followed)
 {
-	const double fs = 500.0, v = 5.5;
-	struct cond_deriv d;
-	struct roadclass rc;
-	uint32_t seed = 99u;
-	double z = 0.0;
-	uint64_t t = 1000000;
+	static uint8_t cls[CHANGE_N];
 
-	cond_deriv_init(&d, 50.0, fs, 40000);
-	roadclass_init(&rc, &d, fs, 7.0, 14.0, 2.0, 8.0, 40000);
-	for (int k = 0; k < 500 * 30; k++, t += 2000) {
-		double g = k >= 500 * 10 && k < 500 * 20 ? 1024e-6 : 64e-6;
-
-		z += road_vel_sigma(g, v, fs) * uniform_unit(&seed) / fs * 1000.0;
-		roadclass_push(&rc, z, v * 3.6, t);
+	change_ride(cls, 99u);
+	for (int k = 0; k < CHANGE_N; k++) {
 		if (k == 500 * 10 - 1 || k == 500 * 20 - 1 || k == 500 * 30 - 1)
-			ck_assert_uint_eq(rc.cls, k < 500 * 15 || k > 500 * 25 ? 1 : 3);
+			ck_assert_uint_eq(cls[k], k < 500 * 15 || k > 500 * 25 ? 1 : 3);
 		if (k == 500 * 14 - 1)
-			ck_assert_uint_eq(rc.cls, 3);
+			ck_assert_uint_eq(cls[k], 3);
 		if (k == 500 * 24 - 1)
-			ck_assert_uint_eq(rc.cls, 1);
+			ck_assert_uint_eq(cls[k], 1);
 	}
 }
 END_TEST
@@ -395,29 +446,14 @@ END_TEST
  */
 START_TEST(test_smoother_road_quick)
 {
-	const double fs = 500.0, v = 5.5;
-	struct cond_deriv d;
-	struct roadclass rc;
-	uint32_t seed = 1234u;
-	double z = 0.0;
-	uint64_t t = 1000000;
+	static uint8_t cls[CHANGE_N];
 
-	cond_deriv_init(&d, 50.0, fs, 40000);
-	roadclass_init(&rc, &d, fs, 7.0, 14.0, 2.0, 8.0, 40000);
-	for (int k = 0; k < 500 * 30; k++, t += 2000) {
-		double g = k >= 500 * 10 && k < 500 * 20 ? 1024e-6 : 64e-6;
-
-		z += road_vel_sigma(g, v, fs) * uniform_unit(&seed) / fs * 1000.0;
-		roadclass_push(&rc, z, v * 3.6, t);
-		/* two blocks (1 s) into the rougher road: still B */
-		if (k == 500 * 11 - 1)
-			ck_assert_uint_eq(rc.cls, 1);
-		if (k == 500 * 19 - 1)
-			ck_assert_uint_eq(rc.cls, 3);
-		/* 1.5 s into the smoother road: B, with D holding the window's median */
-		if (k == 500 * 21 + 250 - 1)
-			ck_assert_uint_eq(rc.cls, 1);
-	}
+	change_ride(cls, 1234u);
+	/* two blocks (1 s) into the rougher road: still B */
+	ck_assert_uint_eq(cls[500 * 11 - 1], 1);
+	ck_assert_uint_eq(cls[500 * 19 - 1], 3);
+	/* 1.5 s into the smoother road: B, with D holding the window's median */
+	ck_assert_uint_eq(cls[500 * 21 + 250 - 1], 1);
 }
 END_TEST
 
@@ -476,6 +512,7 @@ static Suite *roadclass_suite(void)
 	tcase_add_test(tc, test_plant_gain);
 	tcase_add_loop_test(tc, test_estimate_quarter_car, 0, 4);
 	tcase_add_test(tc, test_burst_timing);
+	tcase_add_test(tc, test_lost_samples);
 	tcase_add_test(tc, test_events_left_out);
 	tcase_add_test(tc, test_road_change_followed);
 	tcase_add_test(tc, test_smoother_road_quick);
