@@ -319,7 +319,7 @@ FUZZ_SECONDS ?= 60
 fuzz:
 	@B='$(B)' FUZZ_SECONDS='$(FUZZ_SECONDS)' tests/fuzz/run $(FUZZ_SRCS)
 
-DEMO_SECONDS ?= 20
+DEMO_SECONDS ?= 30
 demo: deps
 	@$(MAKE) --no-print-directory all
 	@B='$(B)' DEMO_SECONDS='$(DEMO_SECONDS)' vcan-scripts/demo

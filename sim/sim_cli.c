@@ -31,6 +31,7 @@ struct cli_args {
 	const char *scenario, *vehicle, *trace, *iface, *dbc;
 	double fixed, speed_kph, realtime;
 	long steps;
+	long long cmd_delay_ms;
 	int cls;
 	long long seed;
 	bool use_ctl;
@@ -46,6 +47,8 @@ static void usage(FILE *f)
 		"  --fixed U   passive run, every adjuster at fraction U of its range (0..1,\n"
 		"              default 0.5)\n"
 		"  --ctl       the control core with ctl_params_default() sets the dampers\n"
+		"  --cmd-delay MS  with --ctl: the dampers get each command MS ms late\n"
+		"              (0..5000; a loaded bus, to reproduce offline)\n"
 		"       scooter-sim bus --scenario FILE [--iface vcan0] [--dbc FILE]\n"
 		"                      [--realtime X] [--fixed U] [--vehicle ...] [--speed KPH]\n"
 		"                      [--class A-H] [--seed N]\n"
@@ -78,6 +81,7 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 		{ "dbc", required_argument, NULL, 'd' },
 		{ "realtime", required_argument, NULL, 'r' },
 		{ "steps", required_argument, NULL, 'n' },
+		{ "cmd-delay", required_argument, NULL, 'D' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
@@ -145,6 +149,10 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 				return -EINVAL;
 			a->steps = (long)ll;
 			break;
+		case 'D':
+			if (sim_args_parse_ll("--cmd-delay", optarg, 0, 5000, &a->cmd_delay_ms) < 0)
+				return -EINVAL;
+			break;
 		case 'r':
 			a->realtime = strtod(optarg, &end);
 			if (*end || !(a->realtime >= 0.1 && a->realtime <= 100.0)) {
@@ -172,7 +180,8 @@ static struct sim_ctl ctl_storage;
 static struct sim_ctl *const ctl = &ctl_storage;
 
 static int run_ctl(const struct sim_scenario *sc, const struct sim_vehicle_params *vp,
-		   const struct sim_offline_opts *base, struct sim_metrics *m)
+		   const struct sim_offline_opts *base, uint64_t cmd_delay_us,
+		   struct sim_metrics *m)
 {
 	struct sim_offline_opts o;
 	struct ctl_params p;
@@ -190,6 +199,9 @@ static int run_ctl(const struct sim_scenario *sc, const struct sim_vehicle_param
 		fprintf(stderr, "scooter-sim: ctl_init: %s\n", strerror(-rc));
 		return rc;
 	}
+	rc = sim_ctl_set_cmd_delay(ctl, cmd_delay_us);
+	if (rc < 0)
+		return rc;
 	sim_ctl_opts(ctl, &o);
 	o.trace = base->trace;
 	o.trace_every = base->trace_every;
@@ -291,7 +303,7 @@ static int run_offline(const struct cli_args *a)
 		o.trace_every = 10;
 	}
 	if (a->use_ctl) {
-		rc = run_ctl(&sc, &vp, &o, &m);
+		rc = run_ctl(&sc, &vp, &o, (uint64_t)a->cmd_delay_ms * 1000, &m);
 		if (rc < 0)
 			goto out_trace;
 		printf("scenario %s\nvehicle %s\ncontrol suspd core (ctl_params_default)\n",

@@ -192,6 +192,38 @@ static void account(struct sim_ctl *c, uint64_t dt_us, int true_class)
 	}
 }
 
+int sim_ctl_set_cmd_delay(struct sim_ctl *c, uint64_t delay_us)
+{
+	uint64_t n = (delay_us + SIM_CTL_PERIOD_US / 2) / SIM_CTL_PERIOD_US;
+
+	if (n > SIM_CTL_DELAY_MAX)
+		return -EINVAL;
+	c->delay_steps = (uint32_t)n;
+	c->delay_n = 0;
+	return 0;
+}
+
+/* The settings the dampers get this step: the newest, or the one delay_steps steps old. */
+static void delay(struct sim_ctl *c, struct sim_damper_setting ret[SIM_AXLES])
+{
+	uint32_t k = c->delay_n % (c->delay_steps ? c->delay_steps : 1);
+
+	for (int i = 0; i < SIM_AXLES; i++) {
+		ret[i] = c->cmd[i];
+		if (!c->delay_steps)
+			continue;
+		/* the slot holds the setting of delay_steps steps ago, once filled */
+		struct sim_damper_setting old = c->delayed[k][i];
+
+		c->delayed[k][i] = c->cmd[i];
+		if (c->delay_n < c->delay_steps)
+			ret[i] = c->delayed[0][i];
+		else
+			ret[i] = old;
+	}
+	c->delay_n++;
+}
+
 int sim_ctl_callback(void *ctx, const struct sim_sensors *s,
 		     struct sim_damper_setting ret[SIM_AXLES], int *ret_mode)
 {
@@ -218,8 +250,7 @@ int sim_ctl_callback(void *ctx, const struct sim_sensors *s,
 			to_fractions(&c->p.axle[i].damper, &c->out.axle[i].cmd, &c->cmd[i]);
 		c->stats.cmds++;
 	}
-	for (int i = 0; i < SIM_AXLES; i++)
-		ret[i] = c->cmd[i];
+	delay(c, ret);
 	*ret_mode = (int)c->out.mode_switches;
 	return 0;
 }

@@ -22,6 +22,8 @@
 #include "sim/sim_rng.h"
 
 #define SIM_CTL_PERIOD_US 2000
+/* Longest command delay (sim_ctl_set_cmd_delay): 5 s of steps. */
+#define SIM_CTL_DELAY_MAX (5000000 / SIM_CTL_PERIOD_US)
 /* Simulated monotonic time at the start of a run (the core never sees time 0). */
 #define SIM_CTL_T0_US 1000000
 
@@ -50,6 +52,9 @@ struct sim_ctl {
 	struct sim_ctl_stats stats;
 	double mode_req; /* what the dashboard requests: a mode index or CTL_MODE_AUTO */
 	bool started;
+	/* the settings of the last delay_steps steps: the dampers get the oldest (0: none) */
+	uint32_t delay_steps, delay_n;
+	struct sim_damper_setting delayed[SIM_CTL_DELAY_MAX][SIM_AXLES];
 };
 
 /*
@@ -57,6 +62,14 @@ struct sim_ctl {
  * the core's safe setting. Returns 0 or the error of ctl_init (-EINVAL).
  */
 int sim_ctl_init(struct sim_ctl *c, const struct ctl_params *p, uint64_t seed);
+
+/*
+ * The dampers get every setting delay_us later (rounded to steps), as a bus that delivers the
+ * commands late would: a loaded host under User-Mode Linux, to reproduce offline. Until the
+ * first delayed setting they keep the one before. Returns 0, or -EINVAL above
+ * SIM_CTL_DELAY_MAX steps.
+ */
+int sim_ctl_set_cmd_delay(struct sim_ctl *c, uint64_t delay_us);
 
 /* Fraction 0..1 of the axle's actuator range for a setting in actuator units. */
 double sim_ctl_fraction(const struct ctl_damper_params *d, double act);

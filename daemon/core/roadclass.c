@@ -212,14 +212,16 @@ static bool blocks_mean(const struct roadclass *rc, uint32_t n, double med, uint
 
 /*
  * A change to a smoother road: the ROADCLASS_SMOOTHER_N newest blocks that are neither events
- * (above ROADCLASS_EVENT_RATIO x med) nor ring-downs all lie below med / ROADCLASS_EVENT_RATIO.
- * Nothing but a smoother road lowers the travel's energy by a class (an event only raises it),
- * so the blocks before them leave the window and the estimate is their mean (*ret_q) at once,
- * instead of after the median's 2 tau_s. Returns whether it was.
+ * (above ROADCLASS_EVENT_RATIO x med) nor ring-downs all lie below the estimate (the median
+ * before the first) / ROADCLASS_EVENT_RATIO. Nothing but a smoother road lowers the travel's
+ * energy by a class (an event only raises it), so the blocks before them leave the window and
+ * the estimate is their mean (*ret_q) at once, instead of after the median's tau_s, or after
+ * half a window of new blocks when a hold has emptied it. Returns whether it was.
  */
 static bool smoother_road(struct roadclass *rc, uint32_t n, double med, double *ret_q)
 {
-	double hi = ROADCLASS_EVENT_RATIO * med, lo = med / ROADCLASS_EVENT_RATIO, sum = 0.0;
+	double ref = rc->cls == ROADCLASS_UNKNOWN ? med : rc->q;
+	double hi = ROADCLASS_EVENT_RATIO * med, lo = ref / ROADCLASS_EVENT_RATIO, sum = 0.0;
 	uint32_t found = 0, k = 0;
 
 	for (; k < n && found < ROADCLASS_SMOOTHER_N; k++) {

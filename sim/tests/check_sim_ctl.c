@@ -6,6 +6,7 @@
  * dampers, and the anti-dive overlay shows up in a braking event.
  */
 #include "tests/unit/check_main.h"
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -80,7 +81,9 @@ START_TEST(test_schedule)
 }
 END_TEST
 
-static void run(const char *text, struct sim_metrics *m)
+/* Ride text with the core, its commands delay_us late, through fn (NULL: the core's own). */
+static void run_with(const char *text, uint64_t delay_us, sim_offline_ctl_fn fn,
+		     struct sim_metrics *m)
 {
 	struct sim_vehicle_params vp;
 	struct sim_offline_opts o;
@@ -93,10 +96,63 @@ static void run(const char *text, struct sim_metrics *m)
 	sim_vehicle_params_escooter(&vp);
 	ctl_params_default(&p);
 	ck_assert_int_eq(sim_ctl_init(&ctl, &p, 1), 0);
+	ck_assert_int_eq(sim_ctl_set_cmd_delay(&ctl, delay_us), 0);
 	sim_ctl_opts(&ctl, &o);
+	if (fn)
+		o.ctl = fn;
 	ck_assert_int_eq(sim_offline_run(&sc, &vp, &o, m), 0);
 	sim_scenario_free(&sc);
 }
+
+static void run(const char *text, struct sim_metrics *m)
+{
+	run_with(text, 0, NULL, m);
+}
+
+/* What the core commanded and what the dampers got, step by step (test_cmd_delay). */
+#define DELAY_STEPS 5
+static struct sim_damper_setting sent[8000], got[8000];
+static int n_steps;
+
+static int record(void *ctx, const struct sim_sensors *s, struct sim_damper_setting ret[SIM_AXLES],
+		  int *ret_mode)
+{
+	int rc = sim_ctl_callback(ctx, s, ret, ret_mode);
+
+	if (n_steps < 8000) {
+		sent[n_steps] = ctl.cmd[0];
+		got[n_steps] = ret[0];
+		n_steps++;
+	}
+	return rc;
+}
+
+/* --cmd-delay: the dampers get each step's setting delay_us later, the first until then. */
+START_TEST(test_cmd_delay)
+{
+	struct ctl_params p;
+	struct sim_metrics m;
+	int changes = 0;
+
+	ctl_params_default(&p);
+	ck_assert_int_eq(sim_ctl_init(&ctl, &p, 1), 0);
+	ck_assert_int_eq(sim_ctl_set_cmd_delay(&ctl, 5002000), -EINVAL);
+	n_steps = 0;
+	run_with("length_m = 40\nspeed 0 20\nroad iso C 0 40\n", DELAY_STEPS * SIM_CTL_PERIOD_US,
+		 record, &m);
+	ck_assert_int_gt(n_steps, 3000);
+	for (int k = 0; k < n_steps; k++) {
+		const struct sim_damper_setting *want =
+			&sent[k >= DELAY_STEPS ? k - DELAY_STEPS : 0];
+
+		ck_assert_double_eq(got[k].comp_low, want->comp_low);
+		ck_assert_double_eq(got[k].rebound, want->rebound);
+		changes += k && sent[k].rebound != sent[k - 1].rebound;
+	}
+	/* the law moved the setting, so the delay was seen */
+	ck_assert_int_gt(changes, 10);
+}
+END_TEST
 
 START_TEST(test_closed_loop)
 {
@@ -165,6 +221,7 @@ static Suite *sim_ctl_suite(void)
 	tcase_set_timeout(tc, 30);
 	tcase_add_test(tc, test_units);
 	tcase_add_test(tc, test_schedule);
+	tcase_add_test(tc, test_cmd_delay);
 	tcase_add_test(tc, test_closed_loop);
 	tcase_add_test(tc, test_anti_dive_seen);
 	tcase_add_test(tc, test_stroke_dropout_fails_safe);
