@@ -155,6 +155,9 @@ static void on_speed(struct ctl_core *c, int sig, const struct ctl_sample *x)
 	c->last_speed_us = rx_us;
 	c->last_speed_kph = v;
 	c->speed_kph = v;
+	c->speed_hist_us[c->n_speed_hist % CTL_IN_MAX_OTHER] = rx_us;
+	c->speed_hist_kph[c->n_speed_hist % CTL_IN_MAX_OTHER] = v;
+	c->n_speed_hist++;
 }
 
 static void on_brake(struct ctl_core *c, int sig, const struct ctl_sample *x)
@@ -219,19 +222,34 @@ static double road_damping_ns_m(const struct ctl_core *c, int i)
 }
 
 /*
- * The speed the roughness estimate refers a stroke sample at rx_us to: the last speed sample
- * the plausibility check took, while it is within the speed's timeout of rx_us either way (a
- * burst after a stall hands the newest speed in before the strokes of the same stall). Not
- * plaus_usable(): after a timeout the speed is not used for control until it has recovered,
+ * The speed the roughness estimate refers a stroke sample at rx_us to (*ret_kph): the last
+ * speed sample the plausibility check took at or before rx_us (the oldest one kept when all are
+ * later), while it is within the speed's timeout of rx_us. A step takes every speed sample of
+ * its batch before the strokes, and after a stall a batch spans a second or more: the newest
+ * speed would be too late for the first strokes, and the speed would step from batch to batch.
+ * Not plaus_usable(): after a timeout the speed is not used for control until it has recovered,
  * but its samples are good, and the estimate would otherwise lose every stall's riding.
  */
-static bool road_speed_ok(const struct ctl_core *c, uint64_t rx_us)
+static bool road_speed(const struct ctl_core *c, uint64_t rx_us, double *ret_kph)
 {
-	uint64_t last = c->last_speed_us;
-	uint64_t age = rx_us > last ? rx_us - last : last - rx_us;
+	uint32_t n = c->n_speed_hist < CTL_IN_MAX_OTHER ? c->n_speed_hist : CTL_IN_MAX_OTHER;
+	uint32_t k = 0, j = 0;
 
-	return last && c->sig[CTL_SIG_SPEED].state != CTL_SIG_FAULT &&
-	       age < c->pc[CTL_SIG_SPEED].timeout_us;
+	if (!n || c->sig[CTL_SIG_SPEED].state == CTL_SIG_FAULT)
+		return false;
+	/* newest first: stop at the first at or before rx_us */
+	for (; k < n; k++) {
+		j = (c->n_speed_hist - 1 - k) % CTL_IN_MAX_OTHER;
+		if (c->speed_hist_us[j] <= rx_us)
+			break;
+	}
+	uint64_t t = c->speed_hist_us[j];
+	uint64_t age = rx_us > t ? rx_us - t : t - rx_us;
+
+	if (age >= c->pc[CTL_SIG_SPEED].timeout_us)
+		return false;
+	*ret_kph = c->speed_hist_kph[j];
+	return true;
 }
 
 static void on_stroke(struct ctl_core *c, int sig, const struct ctl_sample *x)
@@ -248,9 +266,11 @@ static void on_stroke(struct ctl_core *c, int sig, const struct ctl_sample *x)
 	a->wheel_vel_mm_s = cond_deriv_push(&a->deriv, a->travel_mm, sample_time_us(&a->clk, x));
 	a->shaft_vel_mm_s = a->wheel_vel_mm_s / ap->leverage_ratio;
 	a->have_stroke = true;
-	if (road_speed_ok(c, rx_us)) {
+	double kph;
+
+	if (road_speed(c, rx_us, &kph)) {
 		roadclass_set_damping(&c->rc[i], road_damping_ns_m(c, i));
-		roadclass_push(&c->rc[i], a->travel_mm, c->speed_kph, rx_us,
+		roadclass_push(&c->rc[i], a->travel_mm, kph, rx_us,
 			       x->e2e_status == E2E_STATUS_LOST);
 	}
 

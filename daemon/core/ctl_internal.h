@@ -74,6 +74,11 @@ struct ctl_core {
 	double speed_kph, accel_m_s2;
 	uint64_t last_speed_us;
 	double last_speed_kph;
+	/* the last speed samples taken (a ring; n_speed_hist counts all), for the stroke samples
+	 * of the same batch: the road estimate refers each to the speed at its time */
+	uint64_t speed_hist_us[CTL_IN_MAX_OTHER];
+	double speed_hist_kph[CTL_IN_MAX_OTHER];
+	uint32_t n_speed_hist;
 	double brake_value;
 	double distance_m;
 	/* bookkeeping */

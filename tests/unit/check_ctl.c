@@ -88,13 +88,11 @@ static double stroke_value(const struct rig *r, int i, double travel)
 							    : travel;
 }
 
-/* Build the inputs due at r->t, step once. */
-static void rig_step(struct rig *r)
+/* Add the inputs due at r->t to r->in. */
+static void rig_collect(struct rig *r)
 {
 	uint64_t t = r->t;
 
-	ctl_inputs_clear(&r->in);
-	r->in.bus_state = r->bus;
 	for (int i = 0; i < r->p.n_axles; i++) {
 		if (r->feed_stroke[i]) {
 			double tr = r->road ? r->road(r, i) : r->travel_mm[i];
@@ -132,7 +130,15 @@ static void rig_step(struct rig *r)
 		if (r->feed_other)
 			add(r->in.brake, &r->in.n_brake, t, r->brake, 0);
 	}
-	ck_assert_int_eq(ctl_step(&r->st, &r->in, t, &r->out), 0);
+}
+
+/* Build the inputs due at r->t, step once. */
+static void rig_step(struct rig *r)
+{
+	ctl_inputs_clear(&r->in);
+	r->in.bus_state = r->bus;
+	rig_collect(r);
+	ck_assert_int_eq(ctl_step(&r->st, &r->in, r->t, &r->out), 0);
 }
 
 /* Step every 2 ms until (and including) t_end. */
@@ -1752,6 +1758,41 @@ START_TEST(test_road_class_estimate)
 }
 END_TEST
 
+/*
+ * Samples handed in in batches of 100 ms (a late shell, a stalled guest: the step takes every
+ * speed sample before the strokes): the road estimate is the one of the same ride step by
+ * step, within a tenth of a class. Referring every stroke to the batch's newest speed left the
+ * older strokes of each batch out (beyond the speed's timeout from it) and read -0.18 class.
+ */
+START_TEST(test_road_batches)
+{
+	struct rig *a = rig_road(256e-6, 777u, NULL);
+
+	a->feed_other = false;
+	rig_run(a, 8000000);
+
+	struct rig *b = rig_road(256e-6, 777u, NULL);
+
+	b->feed_other = false;
+	for (uint64_t end = b->t + 8000000; b->t + 50 * STROKE_US <= end;) {
+		ctl_inputs_clear(&b->in);
+		b->in.bus_state = b->bus;
+		for (int k = 0; k < 50; k++) {
+			b->t += STROKE_US;
+			rig_collect(b);
+		}
+		ck_assert_int_eq(ctl_step(&b->st, &b->in, b->t, &b->out), 0);
+	}
+	ck_assert_uint_eq(b->out.road_class, a->out.road_class);
+	double d = 0.5 * log2(b->out.road_gd_m3 / a->out.road_gd_m3);
+
+	ck_assert_msg(fabs(d) < 0.1, "batches %g, steps %g: %+.2f classes", b->out.road_gd_m3,
+		      a->out.road_gd_m3, d);
+	free(a);
+	free(b);
+}
+END_TEST
+
 /* The rear on a flat road (its sensor still dithers): only the front sees the profile. */
 static double road_front_only(struct rig *r, int axle)
 {
@@ -1950,6 +1991,7 @@ static Suite *ctl_suite(void)
 	tcase_add_loop_test(tc, test_road_class_estimate, 0, 5);
 	tcase_add_test(tc, test_road_rough_overlay_enter_leave);
 	tcase_add_test(tc, test_road_axles_independent);
+	tcase_add_test(tc, test_road_batches);
 	tcase_add_test(tc, test_distance_and_switch_rate);
 	suite_add_tcase(s, tc);
 	return s;
