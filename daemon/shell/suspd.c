@@ -139,12 +139,35 @@ void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause)
 
 /* ---- timers and signals ------------------------------------------------------------------- */
 
+/*
+ * CLOCK_REALTIME - CLOCK_MONOTONIC, to turn the kernel's receive timestamps into monotonic
+ * time: both clocks read back to back, so that the reading exceeds the true offset only by what
+ * passed between the two reads. A reading paired with a monotonic time taken earlier in the
+ * wake, or interrupted, is too large by up to tens of ms on a loaded guest, and an offset that
+ * jumps by more than a frame period makes frames arrive "before" the one ahead of them (dropped
+ * as old). So the smallest reading is kept, and a reading as it is once none smaller has come
+ * for SUSPD_REAL_OFF_REFRESH_US, to follow a step of the real-time clock.
+ */
+#define SUSPD_REAL_OFF_REFRESH_US 10000000u
+
+static void suspd_clock_offset(struct suspd *d)
+{
+	uint64_t mono = clock_now_us();
+	int64_t off = (int64_t)clock_real_us() - (int64_t)mono;
+
+	if (!d->real_off_at_us || off < d->real_off_us ||
+	    mono - d->real_off_at_us >= SUSPD_REAL_OFF_REFRESH_US) {
+		d->real_off_us = off;
+		d->real_off_at_us = mono;
+	}
+}
+
 /* The tick due at runner_next_tick_us(), run at now: a wake more than a period late counts the
  * ticks it missed as overruns and steps once, with the real time. */
 static void suspd_on_tick(struct suspd *d, uint64_t now)
 {
 	d->tick_overruns += sched_overruns(runner_next_tick_us(&d->run), d->run.period_us, now);
-	d->real_off_us = (int64_t)clock_real_us() - (int64_t)now;
+	suspd_clock_offset(d);
 	suspd_can_housekeeping(d, now);
 	suspd_step(d, now, RUNNER_CAUSE_TICK);
 	if (d->watchdog_us && now - d->last_watchdog_us >= d->watchdog_us / 4) {
@@ -220,7 +243,7 @@ static int suspd_loop(struct suspd *d)
 			struct suspd_src *s = evs[i].data.ptr;
 
 			if (s->kind == SUSPD_SRC_CAN && d->can_up)
-				suspd_can_on_readable(d, now);
+				suspd_can_on_readable(d, &now);
 		}
 		for (int i = 0; i < n; i++) {
 			struct suspd_src *s = evs[i].data.ptr;
@@ -416,7 +439,7 @@ int suspd_main(int argc, char **argv)
 	suspd_state_load(&d);
 	d.starts++;
 	d.start_us = now;
-	d.real_off_us = (int64_t)clock_real_us() - (int64_t)now;
+	suspd_clock_offset(&d);
 	d.next_save_us = now + suspd_conf(&d)->state_save_period_s * 1000000ull;
 	r = suspd_arm_wake(&d);
 	if (r < 0) {

@@ -263,8 +263,11 @@ static void suspd_can_on_frame(struct suspd *d, const struct cansock_rx *rx, uin
 /* Drains up to rx_budget frames, CANSOCK_BATCH_MAX per system call (each costs about as much
  * as the whole control step). A stroke frame steps the core at once, before the frames behind
  * it are applied, so its command does not wait for the backlog. A short batch means the queue
- * was empty: epoll wakes us again for what arrives after. */
-void suspd_can_on_readable(struct suspd *d, uint64_t now)
+ * was empty: epoll wakes us again for what arrives after. *now is read again after every
+ * batch: frames that arrived after the wake's clock read would otherwise have a receive time
+ * later than now, be clamped to it, share one receive time and be dropped as duplicates (21 %
+ * of the frames on a loaded User-Mode Linux guest, issue 21). The caller goes on with it. */
+void suspd_can_on_readable(struct suspd *d, uint64_t *now_io)
 {
 	static struct cansock_rx rx[CANSOCK_BATCH_MAX];
 	uint32_t left = suspd_conf(d)->rx_budget;
@@ -279,6 +282,11 @@ void suspd_can_on_readable(struct suspd *d, uint64_t now)
 			suspd_can_lost(d, n);
 			return;
 		}
+		uint64_t now = clock_now_us();
+
+		if (now < *now_io)
+			now = *now_io;
+		*now_io = now;
 		for (int i = 0; i < n && d->can_up; i++)
 			suspd_can_on_frame(d, &rx[i], now);
 		/* service requests no stroke step answered: after the batch, in this wake */

@@ -47,9 +47,10 @@ struct suspd {
 	bool tx_blocked; /* last send found the queue full: logged once per transition */
 	uint32_t drops_last;
 	bool have_drops;
-	int64_t real_off_us;	/* CLOCK_REALTIME - CLOCK_MONOTONIC, refreshed every tick */
-	uint64_t wake_armed_us; /* the time the timer is armed at, 0 when it must be armed */
-	uint64_t reopen_us;	/* the next attempt to reopen a lost interface, 0 for none */
+	int64_t real_off_us;	 /* CLOCK_REALTIME - CLOCK_MONOTONIC (suspd_clock_offset) */
+	uint64_t real_off_at_us; /* when real_off_us was last taken as it was read */
+	uint64_t wake_armed_us;	 /* the time the timer is armed at, 0 when it must be armed */
+	uint64_t reopen_us;	 /* the next attempt to reopen a lost interface, 0 for none */
 
 	struct runner run; /* the core and the schedule */
 
@@ -106,7 +107,7 @@ void suspd_can_on_restart(struct suspd *d, uint64_t now);
 int suspd_can_send(void *ctx, enum conf_frame kind, const struct map_tx_frame *f, uint64_t now_us);
 uint8_t suspd_can_bus_level(const struct suspd *d);
 void suspd_can_housekeeping(struct suspd *d, uint64_t now);
-void suspd_can_on_readable(struct suspd *d, uint64_t now);
+void suspd_can_on_readable(struct suspd *d, uint64_t *now_io);
 
 /* suspd_reload.c */
 int suspd_reload_cfg_load(struct suspd *d, unsigned int slot, struct conf_errors *errs);
