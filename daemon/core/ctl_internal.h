@@ -29,6 +29,7 @@ struct ctl_ovl {
 };
 
 struct ctl_axle_rt {
+	struct cond_clock clk; /* the stroke's sample clock, for deriv */
 	struct cond_deriv deriv;
 	struct cond_bodyvel body;
 	bool have_stroke;
@@ -51,6 +52,7 @@ struct ctl_core {
 	struct plaus sig[CTL_SIG_COUNT];
 	bool present[CTL_SIG_COUNT]; /* role configured (and its axle exists) */
 	struct ctl_axle_rt ax[CTL_MAX_AXLES];
+	struct cond_clock speed_clk; /* the speed's sample clock, for accel */
 	struct cond_deriv accel;
 	/*
 	 * One estimator per axle: each filter state sees one stroke signal at its own sample rate
@@ -72,6 +74,11 @@ struct ctl_core {
 	double speed_kph, accel_m_s2;
 	uint64_t last_speed_us;
 	double last_speed_kph;
+	/* the last speed samples taken (a ring; n_speed_hist counts all), for the stroke samples
+	 * of the same batch: the road estimate refers each to the speed at its time */
+	uint64_t speed_hist_us[CTL_IN_MAX_OTHER];
+	double speed_hist_kph[CTL_IN_MAX_OTHER];
+	uint32_t n_speed_hist;
 	double brake_value;
 	double distance_m;
 	/* bookkeeping */
