@@ -143,30 +143,36 @@ static void collect(struct sim_ctl *c, const struct sim_sensors *s, uint64_t now
 				      : ax->travel_mm;
 
 		if (due(c, CTL_SIG_STROKE0 + i, now, s->dropped))
-			put(in->stroke[i], &in->n_stroke[i], CTL_IN_MAX_STROKE, now,
+			put(in->sample[CTL_SIG_STROKE0 + i], &in->n_sample[CTL_SIG_STROKE0 + i],
+			    CTL_IN_MAX_STROKE, now,
 			    clamp(sim_sensor_read(&c->rng, v, nz->stroke_mm, nz->stroke_q_mm), 0.0,
 				  full));
 		if (due(c, CTL_SIG_ACCEL0 + i, now, s->dropped))
-			put(in->accel[i], &in->n_accel[i], CTL_IN_MAX_OTHER, now,
+			put(in->sample[CTL_SIG_ACCEL0 + i], &in->n_sample[CTL_SIG_ACCEL0 + i],
+			    CTL_IN_MAX_OTHER, now,
 			    sim_sensor_read(&c->rng, s->accel_vert_m_per_s2[i], nz->accel_m_s2,
 					    nz->accel_q_m_s2));
 		if (due(c, CTL_SIG_TEMP0 + i, now, s->dropped))
-			put(in->temp[i], &in->n_temp[i], CTL_IN_MAX_OTHER, now,
+			put(in->sample[CTL_SIG_TEMP0 + i], &in->n_sample[CTL_SIG_TEMP0 + i],
+			    CTL_IN_MAX_OTHER, now,
 			    sim_sensor_read(&c->rng, s->temp_c[i], 0.0, nz->temp_q_c));
 		if (due(c, CTL_SIG_DAMPER0 + i, now, s->dropped))
-			put(in->damper[i], &in->n_damper[i], CTL_IN_MAX_OTHER, now,
+			put(in->sample[CTL_SIG_DAMPER0 + i], &in->n_sample[CTL_SIG_DAMPER0 + i],
+			    CTL_IN_MAX_OTHER, now,
 			    sim_ctl_units(&ax->damper, ax->damper.invert
 							       ? 1.0 - s->damper_act[i].comp_low
 							       : s->damper_act[i].comp_low));
 	}
 	if (due(c, CTL_SIG_SPEED, now, s->dropped))
-		put(in->speed, &in->n_speed, CTL_IN_MAX_OTHER, now,
+		put(in->sample[CTL_SIG_SPEED], &in->n_sample[CTL_SIG_SPEED], CTL_IN_MAX_OTHER, now,
 		    fmax(0.0,
 			 sim_sensor_read(&c->rng, s->speed_kph, nz->speed_kph, nz->speed_q_kph)));
 	if (due(c, CTL_SIG_MODE_REQ, now, s->dropped))
-		put(in->mode_req, &in->n_mode_req, CTL_IN_MAX_OTHER, now, c->mode_req);
+		put(in->sample[CTL_SIG_MODE_REQ], &in->n_sample[CTL_SIG_MODE_REQ], CTL_IN_MAX_OTHER,
+		    now, c->mode_req);
 	if (due(c, CTL_SIG_BRAKE, now, s->dropped))
-		put(in->brake, &in->n_brake, CTL_IN_MAX_OTHER, now, s->brake ? 1.0 : 0.0);
+		put(in->sample[CTL_SIG_BRAKE], &in->n_sample[CTL_SIG_BRAKE], CTL_IN_MAX_OTHER, now,
+		    s->brake ? 1.0 : 0.0);
 }
 
 static void account(struct sim_ctl *c, uint64_t dt_us, int true_class)

@@ -137,8 +137,9 @@ static void feed_adv(struct sim_truth_run *r, uint64_t now)
 	const struct ctl_inputs *in = &r->ctl.in;
 	struct adv_sample s = { .t_us = now };
 
-	if (in->n_brake)
-		r->brake_on = in->brake[in->n_brake - 1].value > 0.5;
+	if (in->n_sample[CTL_SIG_BRAKE])
+		r->brake_on =
+			in->sample[CTL_SIG_BRAKE][in->n_sample[CTL_SIG_BRAKE] - 1].value > 0.5;
 	if (!o->speed_valid)
 		return;
 	for (int i = 0; i < ADV_AXLES && i < o->n_axles; i++) {

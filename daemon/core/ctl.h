@@ -154,29 +154,28 @@ struct ctl_sample {
 };
 
 /*
- * The samples that arrived since the previous step, per role, in any order (the core sorts by
- * rx_us, drops duplicates and samples older than the last one it accepted, and counts missing
- * ones). The caller sets the counts; entries beyond a count are not read. A role absent in the
+ * The samples that arrived since the previous step, as one table indexed by role (enum
+ * ctl_sig), each role's in any order (the core sorts by rx_us, drops duplicates and samples
+ * older than the last one it accepted, and counts missing ones). The caller sets the counts,
+ * at most ctl_inputs_cap(role); entries beyond a count are not read. A role absent in the
  * params is ignored. The structure is caller-owned and only read by ctl_step().
+ * Units, by role: stroke mm (see stroke_kind); speed km/h; brake switch 0/1 or pressure in
+ * bar; accel body vertical m/s^2; temp oil temperature deg C; damper the actual setting in
+ * actuator units (CTL_SAMPLE_FAULT = fault); mode request the mode number or CTL_MODE_AUTO.
  */
 struct ctl_inputs {
-	struct ctl_sample stroke[CTL_MAX_AXLES][CTL_IN_MAX_STROKE]; /* mm (see stroke_kind) */
-	uint8_t n_stroke[CTL_MAX_AXLES];
-	struct ctl_sample speed[CTL_IN_MAX_OTHER]; /* km/h */
-	uint8_t n_speed;
-	struct ctl_sample brake[CTL_IN_MAX_OTHER]; /* switch 0/1 or pressure in bar */
-	uint8_t n_brake;
-	struct ctl_sample accel[CTL_MAX_AXLES][CTL_IN_MAX_OTHER]; /* body vertical, m/s^2 */
-	uint8_t n_accel[CTL_MAX_AXLES];
-	struct ctl_sample temp[CTL_MAX_AXLES][CTL_IN_MAX_OTHER]; /* oil temperature, deg C */
-	uint8_t n_temp[CTL_MAX_AXLES];
-	/* Damper status: value = actual setting in actuator units, CTL_SAMPLE_FAULT = fault. */
-	struct ctl_sample damper[CTL_MAX_AXLES][CTL_IN_MAX_OTHER];
-	uint8_t n_damper[CTL_MAX_AXLES];
-	struct ctl_sample mode_req[CTL_IN_MAX_OTHER]; /* value = mode number or CTL_MODE_AUTO */
-	uint8_t n_mode_req;
+	struct ctl_sample sample[CTL_SIG_COUNT][CTL_IN_MAX_STROKE];
+	uint8_t n_sample[CTL_SIG_COUNT];
 	uint8_t bus_state; /* enum ctl_bus_state, the current level (unknown values: as down) */
 };
+
+/* How many samples of a role one step takes: CTL_IN_MAX_STROKE for the strokes (the fastest
+ * messages), CTL_IN_MAX_OTHER for the rest. */
+static inline unsigned int ctl_inputs_cap(unsigned int role)
+{
+	return role == CTL_SIG_STROKE0 || role == CTL_SIG_STROKE1 ? CTL_IN_MAX_STROKE
+								  : CTL_IN_MAX_OTHER;
+}
 
 /* Plausibility of one signal. Units are the role's unit (mm, km/h, bar, m/s^2, deg C). */
 struct ctl_signal_params {

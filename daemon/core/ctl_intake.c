@@ -103,15 +103,17 @@ static void sort_idx(const struct ctl_sample *s, unsigned int n, uint8_t *idx)
 /* Hand the samples of one role to its plausibility machine in time order; cb on each accepted. */
 typedef void (*ctl_take_fn)(struct ctl_core *c, int sig, const struct ctl_sample *x);
 
-static void take_all(struct ctl_core *c, int sig, const struct ctl_sample *s, unsigned int n,
-		     unsigned int max, uint64_t now_us, bool moving, ctl_take_fn cb)
+static void take_all(struct ctl_core *c, const struct ctl_inputs *in, int sig, uint64_t now_us,
+		     bool moving, ctl_take_fn cb)
 {
+	const struct ctl_sample *s = in->sample[sig];
+	unsigned int n = in->n_sample[sig];
 	uint8_t idx[CTL_IN_MAX_STROKE];
 
 	if (!ctl_sig_present(c, sig) || !n)
 		return;
-	if (n > max)
-		n = max;
+	if (n > ctl_inputs_cap((unsigned int)sig))
+		n = ctl_inputs_cap((unsigned int)sig);
 	sort_idx(s, n, idx);
 	for (unsigned int k = 0; k < n; k++) {
 		const struct ctl_sample *x = &s[idx[k]];
@@ -290,22 +292,15 @@ static void take_inputs(struct ctl_core *c, const struct ctl_inputs *in, uint64_
 {
 	bool moving;
 
-	take_all(c, CTL_SIG_SPEED, in->speed, in->n_speed, CTL_IN_MAX_OTHER, now_us, false,
-		 on_speed);
+	take_all(c, in, CTL_SIG_SPEED, now_us, false, on_speed);
 	moving = ctl_speed_valid(c) && c->speed_kph >= c->p.moving_kph;
-	take_all(c, CTL_SIG_BRAKE, in->brake, in->n_brake, CTL_IN_MAX_OTHER, now_us, false,
-		 on_brake);
-	take_all(c, CTL_SIG_MODE_REQ, in->mode_req, in->n_mode_req, CTL_IN_MAX_OTHER, now_us, false,
-		 on_mode_req);
+	take_all(c, in, CTL_SIG_BRAKE, now_us, false, on_brake);
+	take_all(c, in, CTL_SIG_MODE_REQ, now_us, false, on_mode_req);
 	for (int i = 0; i < c->p.n_axles; i++) {
-		take_all(c, CTL_SIG_ACCEL0 + i, in->accel[i], in->n_accel[i], CTL_IN_MAX_OTHER,
-			 now_us, moving, on_accel);
-		take_all(c, CTL_SIG_TEMP0 + i, in->temp[i], in->n_temp[i], CTL_IN_MAX_OTHER, now_us,
-			 false, on_temp);
-		take_all(c, CTL_SIG_DAMPER0 + i, in->damper[i], in->n_damper[i], CTL_IN_MAX_OTHER,
-			 now_us, false, on_damper);
-		take_all(c, CTL_SIG_STROKE0 + i, in->stroke[i], in->n_stroke[i], CTL_IN_MAX_STROKE,
-			 now_us, moving, on_stroke);
+		take_all(c, in, CTL_SIG_ACCEL0 + i, now_us, moving, on_accel);
+		take_all(c, in, CTL_SIG_TEMP0 + i, now_us, false, on_temp);
+		take_all(c, in, CTL_SIG_DAMPER0 + i, now_us, false, on_damper);
+		take_all(c, in, CTL_SIG_STROKE0 + i, now_us, moving, on_stroke);
 	}
 }
 

@@ -586,13 +586,7 @@ uint64_t ctl_timeout_us(const struct ctl_signal_params *sp)
 
 void ctl_inputs_clear(struct ctl_inputs *in)
 {
-	memset(in->n_stroke, 0, sizeof(in->n_stroke));
-	in->n_speed = 0;
-	in->n_brake = 0;
-	memset(in->n_accel, 0, sizeof(in->n_accel));
-	memset(in->n_temp, 0, sizeof(in->n_temp));
-	memset(in->n_damper, 0, sizeof(in->n_damper));
-	in->n_mode_req = 0;
+	memset(in->n_sample, 0, sizeof(in->n_sample));
 	in->bus_state = CTL_BUS_OK;
 }
 

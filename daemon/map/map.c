@@ -212,27 +212,12 @@ out_room:
 
 /* Where each role's samples go in struct ctl_inputs, and what its aux flag means: the one
  * table of the receive path, copied into each bound signal at load. */
-#define MAP_IN(arr, n, capacity, fl)                                                               \
-	{                                                                                          \
-		.samples_off = offsetof(struct ctl_inputs, arr),                                   \
-		.count_off = offsetof(struct ctl_inputs, n), .cap = capacity, .flag = fl           \
-	}
-static const struct {
-	uint16_t samples_off, count_off;
-	uint8_t cap, flag;
-} map_in_slots[CTL_SIG_COUNT] = {
-	[CTL_SIG_STROKE0] = MAP_IN(stroke[0], n_stroke[0], CTL_IN_MAX_STROKE, CTL_SAMPLE_INVALID),
-	[CTL_SIG_STROKE1] = MAP_IN(stroke[1], n_stroke[1], CTL_IN_MAX_STROKE, CTL_SAMPLE_INVALID),
-	[CTL_SIG_SPEED] = MAP_IN(speed, n_speed, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
-	[CTL_SIG_BRAKE] = MAP_IN(brake, n_brake, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
-	[CTL_SIG_ACCEL0] = MAP_IN(accel[0], n_accel[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
-	[CTL_SIG_ACCEL1] = MAP_IN(accel[1], n_accel[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
-	[CTL_SIG_TEMP0] = MAP_IN(temp[0], n_temp[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
-	[CTL_SIG_TEMP1] = MAP_IN(temp[1], n_temp[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
-	[CTL_SIG_DAMPER0] = MAP_IN(damper[0], n_damper[0], CTL_IN_MAX_OTHER, CTL_SAMPLE_FAULT),
-	[CTL_SIG_DAMPER1] = MAP_IN(damper[1], n_damper[1], CTL_IN_MAX_OTHER, CTL_SAMPLE_FAULT),
-	[CTL_SIG_MODE_REQ] = MAP_IN(mode_req, n_mode_req, CTL_IN_MAX_OTHER, CTL_SAMPLE_INVALID),
-};
+/* What a set aux flag of a value means, by role: the damper's status fault, else invalid. */
+static uint8_t map_in_flag(uint8_t role)
+{
+	return role == CTL_SIG_DAMPER0 || role == CTL_SIG_DAMPER1 ? CTL_SAMPLE_FAULT
+								  : CTL_SAMPLE_INVALID;
+}
 
 static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t role, uint8_t kind,
 		       const struct dbc_signal *aux, const struct conf_binding *bd,
@@ -244,12 +229,8 @@ static void map_add_rx(struct map_ctx *x, const struct dbc_signal *s, uint8_t ro
 		return;
 	rm->sig[rm->n_sig] =
 		(struct map_rx_sig){ .sig = s, .role = role, .kind = kind, .aux = aux };
-	if (kind == MAP_RX_VALUE) {
-		rm->sig[rm->n_sig].samples_off = map_in_slots[role].samples_off;
-		rm->sig[rm->n_sig].count_off = map_in_slots[role].count_off;
-		rm->sig[rm->n_sig].cap = map_in_slots[role].cap;
-		rm->sig[rm->n_sig].flag = map_in_slots[role].flag;
-	}
+	if (kind == MAP_RX_VALUE)
+		rm->sig[rm->n_sig].flag = map_in_flag(role);
 	rm->n_sig++;
 	if (kind == MAP_RX_VALUE && (role == CTL_SIG_STROKE0 || role == CTL_SIG_STROKE1))
 		rm->has_stroke = true;
@@ -826,12 +807,12 @@ int map_rx_apply(struct map_rx_msg *rm, const uint8_t *data, size_t len, uint64_
 			if (dbc_signal_decode(bs->aux, data, len, &f) == 0 && f.raw.u != 0)
 				smp.flags = bs->flag;
 		}
-		n = (uint8_t *)in + bs->count_off;
-		if (*n >= bs->cap) {
+		n = &in->n_sample[bs->role];
+		if (*n >= ctl_inputs_cap(bs->role)) {
 			(*ret_overflow)++;
 			continue;
 		}
-		((struct ctl_sample *)(void *)((char *)in + bs->samples_off))[(*n)++] = smp;
+		in->sample[bs->role][(*n)++] = smp;
 	}
 	return 0;
 }

@@ -112,9 +112,6 @@ struct map_rx_sig {
 	uint8_t role;		      /* enum ctl_sig */
 	uint8_t kind;		      /* enum map_rx_kind */
 	uint8_t flag;		      /* for VALUE: what a set aux flag means (CTL_SAMPLE_*) */
-	uint8_t cap;		      /* for VALUE: the role's sample array length */
-	uint16_t samples_off;	      /* for VALUE: the role's samples in struct ctl_inputs */
-	uint16_t count_off;	      /* for VALUE: the role's count in struct ctl_inputs */
 	const struct dbc_signal *aux; /* for VALUE: the flag of the same role, or NULL */
 };
 

@@ -310,8 +310,9 @@ int runner_step(struct runner *r, uint64_t now_us, uint8_t bus_state, enum runne
 	} else if (cause == RUNNER_CAUSE_DEADLINE) {
 		r->deadline_us = 0;
 	}
-	if (r->in.n_brake)
-		r->brake_on = r->in.brake[r->in.n_brake - 1].value > 0.5;
+	if (r->in.n_sample[CTL_SIG_BRAKE])
+		r->brake_on =
+			r->in.sample[CTL_SIG_BRAKE][r->in.n_sample[CTL_SIG_BRAKE] - 1].value > 0.5;
 	r->in.bus_state = bus_state;
 	e = ctl_step(&r->ctl, &r->in, now_us, &r->out);
 	if (e < 0)

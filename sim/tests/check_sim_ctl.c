@@ -55,22 +55,22 @@ START_TEST(test_schedule)
 	for (uint64_t t = 0; t < 1000000; t += SIM_CTL_PERIOD_US) {
 		sensors_at(&s, t);
 		ck_assert_int_eq(sim_ctl_callback(&ctl, &s, set, &mode), 0);
-		n_stroke0 += ctl.in.n_stroke[0];
-		n_speed += ctl.in.n_speed;
-		n_temp += ctl.in.n_temp[0];
-		n_damper += ctl.in.n_damper[1];
-		if (ctl.in.n_stroke[0]) {
-			const struct ctl_sample *x = &ctl.in.stroke[0][0];
+		n_stroke0 += ctl.in.n_sample[CTL_SIG_STROKE0];
+		n_speed += ctl.in.n_sample[CTL_SIG_SPEED];
+		n_temp += ctl.in.n_sample[CTL_SIG_TEMP0];
+		n_damper += ctl.in.n_sample[CTL_SIG_DAMPER1];
+		if (ctl.in.n_sample[CTL_SIG_STROKE0]) {
+			const struct ctl_sample *x = &ctl.in.sample[CTL_SIG_STROKE0][0];
 
 			ck_assert_uint_eq(x->rx_us, SIM_CTL_T0_US + t);
 			/* Front is wheel travel, noise 0.05 mm, quantised to 0.01 mm. */
 			ck_assert_double_eq_tol(x->value, 10.0, 0.3);
 			ck_assert_double_eq_tol(x->value * 100.0, round(x->value * 100.0), 1e-6);
 		}
-		if (ctl.in.n_stroke[1])
-			ck_assert_double_eq_tol(ctl.in.stroke[1][0].value, 9.5, 0.3);
-		if (ctl.in.n_temp[0])
-			ck_assert_double_eq(ctl.in.temp[0][0].value, 30.0);
+		if (ctl.in.n_sample[CTL_SIG_STROKE1])
+			ck_assert_double_eq_tol(ctl.in.sample[CTL_SIG_STROKE1][0].value, 9.5, 0.3);
+		if (ctl.in.n_sample[CTL_SIG_TEMP0])
+			ck_assert_double_eq(ctl.in.sample[CTL_SIG_TEMP0][0].value, 30.0);
 	}
 	ck_assert_int_eq(n_stroke0, (int)(1000000 / p.sig[CTL_SIG_STROKE0].cycle_us));
 	ck_assert_int_eq(n_speed, (int)(1000000 / p.sig[CTL_SIG_SPEED].cycle_us));

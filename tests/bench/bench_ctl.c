@@ -53,23 +53,32 @@ static void fill(struct bench *b, unsigned int k)
 		double s = (double)t * 1e-6;
 
 		/* front deep in the stroke (bottom-out), rear extending fast (top-out) */
-		sample(b->in.stroke[0], &b->in.n_stroke[0], t, 64.0 + sin(2 * M_PI * 9.0 * s));
-		sample(b->in.stroke[1], &b->in.n_stroke[1], t,
+		sample(b->in.sample[CTL_SIG_STROKE0], &b->in.n_sample[CTL_SIG_STROKE0], t,
+		       64.0 + sin(2 * M_PI * 9.0 * s));
+		sample(b->in.sample[CTL_SIG_STROKE1], &b->in.n_sample[CTL_SIG_STROKE1], t,
 		       (35.0 + 20.0 * sin(2 * M_PI * 15.0 * s)) / 2.0);
-		sample(b->in.accel[0], &b->in.n_accel[0], t, 9.81 + 2.0 * sin(2 * M_PI * 3.0 * s));
-		sample(b->in.accel[1], &b->in.n_accel[1], t, 9.81 + 2.0 * sin(2 * M_PI * 3.3 * s));
+		sample(b->in.sample[CTL_SIG_ACCEL0], &b->in.n_sample[CTL_SIG_ACCEL0], t,
+		       9.81 + 2.0 * sin(2 * M_PI * 3.0 * s));
+		sample(b->in.sample[CTL_SIG_ACCEL1], &b->in.n_sample[CTL_SIG_ACCEL1], t,
+		       9.81 + 2.0 * sin(2 * M_PI * 3.3 * s));
 		if (t % 10000 == 0) {
-			sample(b->in.damper[0], &b->in.n_damper[0], t, 10.0);
-			sample(b->in.damper[1], &b->in.n_damper[1], t, 10.0);
+			sample(b->in.sample[CTL_SIG_DAMPER0], &b->in.n_sample[CTL_SIG_DAMPER0], t,
+			       10.0);
+			sample(b->in.sample[CTL_SIG_DAMPER1], &b->in.n_sample[CTL_SIG_DAMPER1], t,
+			       10.0);
 		}
 		if (t % 20000 == 0) {
-			sample(b->in.speed, &b->in.n_speed, t, 30.0);
-			sample(b->in.brake, &b->in.n_brake, t, 1.0);
+			sample(b->in.sample[CTL_SIG_SPEED], &b->in.n_sample[CTL_SIG_SPEED], t,
+			       30.0);
+			sample(b->in.sample[CTL_SIG_BRAKE], &b->in.n_sample[CTL_SIG_BRAKE], t, 1.0);
 		}
 		if (t % 100000 == 0) {
-			sample(b->in.mode_req, &b->in.n_mode_req, t, CTL_MODE_AUTO);
-			sample(b->in.temp[0], &b->in.n_temp[0], t, 60.0);
-			sample(b->in.temp[1], &b->in.n_temp[1], t, 62.0);
+			sample(b->in.sample[CTL_SIG_MODE_REQ], &b->in.n_sample[CTL_SIG_MODE_REQ], t,
+			       CTL_MODE_AUTO);
+			sample(b->in.sample[CTL_SIG_TEMP0], &b->in.n_sample[CTL_SIG_TEMP0], t,
+			       60.0);
+			sample(b->in.sample[CTL_SIG_TEMP1], &b->in.n_sample[CTL_SIG_TEMP1], t,
+			       62.0);
 		}
 	}
 }

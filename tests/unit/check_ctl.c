@@ -100,18 +100,21 @@ static void rig_collect(struct rig *r)
 			if (!r->road && !r->no_dither && r->speed_cur >= 5.0)
 				tr += 0.1 * sin(2.0 * M_PI * 7.0 * (double)t * 1e-6 + i);
 
-			add(r->in.stroke[i], &r->in.n_stroke[i], t, stroke_value(r, i, tr), 0);
-			r->in.stroke[i][0].e2e_status = r->stroke_e2e[i];
+			add(r->in.sample[CTL_SIG_STROKE0 + i], &r->in.n_sample[CTL_SIG_STROKE0 + i],
+			    t, stroke_value(r, i, tr), 0);
+			r->in.sample[CTL_SIG_STROKE0 + i][0].e2e_status = r->stroke_e2e[i];
 		}
 		if (!r->feed_other)
 			continue;
 		if (r->p.sig[CTL_SIG_ACCEL0 + i].present)
-			add(r->in.accel[i], &r->in.n_accel[i], t, r->accel[i], 0);
+			add(r->in.sample[CTL_SIG_ACCEL0 + i], &r->in.n_sample[CTL_SIG_ACCEL0 + i],
+			    t, r->accel[i], 0);
 		if (t % 100000 == 0)
-			add(r->in.temp[i], &r->in.n_temp[i], t, r->temp_c[i], 0);
+			add(r->in.sample[CTL_SIG_TEMP0 + i], &r->in.n_sample[CTL_SIG_TEMP0 + i], t,
+			    r->temp_c[i], 0);
 		if (t % 20000 == 0)
-			add(r->in.damper[i], &r->in.n_damper[i], t, 5.0,
-			    r->damper_fault[i] ? CTL_SAMPLE_FAULT : 0);
+			add(r->in.sample[CTL_SIG_DAMPER0 + i], &r->in.n_sample[CTL_SIG_DAMPER0 + i],
+			    t, 5.0, r->damper_fault[i] ? CTL_SAMPLE_FAULT : 0);
 	}
 	if (t % 20000 == 0) {
 		if (r->feed_speed) {
@@ -125,10 +128,12 @@ static void rig_collect(struct rig *r)
 			} else {
 				r->speed_cur += r->speed_kph > r->speed_cur ? 0.8 : -0.8;
 			}
-			add(r->in.speed, &r->in.n_speed, t, r->speed_cur, 0);
+			add(r->in.sample[CTL_SIG_SPEED], &r->in.n_sample[CTL_SIG_SPEED], t,
+			    r->speed_cur, 0);
 		}
 		if (r->feed_other)
-			add(r->in.brake, &r->in.n_brake, t, r->brake, 0);
+			add(r->in.sample[CTL_SIG_BRAKE], &r->in.n_sample[CTL_SIG_BRAKE], t,
+			    r->brake, 0);
 	}
 }
 
@@ -402,9 +407,11 @@ static void request_mode(struct rig *r, uint8_t m)
 {
 	r->t += STROKE_US;
 	ctl_inputs_clear(&r->in);
-	add(r->in.mode_req, &r->in.n_mode_req, r->t, m, 0);
-	add(r->in.stroke[0], &r->in.n_stroke[0], r->t, r->travel_mm[0], 0);
-	add(r->in.stroke[1], &r->in.n_stroke[1], r->t, r->travel_mm[1] / 2.0, 0);
+	add(r->in.sample[CTL_SIG_MODE_REQ], &r->in.n_sample[CTL_SIG_MODE_REQ], r->t, m, 0);
+	add(r->in.sample[CTL_SIG_STROKE0], &r->in.n_sample[CTL_SIG_STROKE0], r->t, r->travel_mm[0],
+	    0);
+	add(r->in.sample[CTL_SIG_STROKE1], &r->in.n_sample[CTL_SIG_STROKE1], r->t,
+	    r->travel_mm[1] / 2.0, 0);
 	ck_assert_int_eq(ctl_step(&r->st, &r->in, r->t, &r->out), 0);
 }
 
@@ -1303,8 +1310,8 @@ START_TEST(test_fs_deadline_driven)
 	uint64_t t_bad = r->t + STROKE_US;
 
 	ctl_inputs_clear(&r->in);
-	add(r->in.stroke[0], &r->in.n_stroke[0], t_bad, 200.0, 0);
-	add(r->in.stroke[1], &r->in.n_stroke[1], t_bad, 10.0, 0);
+	add(r->in.sample[CTL_SIG_STROKE0], &r->in.n_sample[CTL_SIG_STROKE0], t_bad, 200.0, 0);
+	add(r->in.sample[CTL_SIG_STROKE1], &r->in.n_sample[CTL_SIG_STROKE1], t_bad, 10.0, 0);
 	ck_assert_int_eq(ctl_step(&r->st, &r->in, t_bad, &r->out), 0);
 	/* the stroke stops altogether: the timeout (6 ms after the last sample) comes first */
 	uint64_t t = t_bad;
@@ -1608,13 +1615,16 @@ START_TEST(test_samples_order_dup_missing)
 	ctl_inputs_clear(&a->in);
 	ctl_inputs_clear(&b->in);
 	for (int k = 0; k < 5; k++)
-		add(a->in.stroke[0], &a->in.n_stroke[0], t + (k + 1) * STROKE_US, v[k], 0);
+		add(a->in.sample[CTL_SIG_STROKE0], &a->in.n_sample[CTL_SIG_STROKE0],
+		    t + (k + 1) * STROKE_US, v[k], 0);
 	static const int order[5] = { 3, 0, 4, 2, 1 };
 	for (int k = 0; k < 5; k++)
-		add(b->in.stroke[0], &b->in.n_stroke[0], t + (order[k] + 1) * STROKE_US,
-		    v[order[k]], 0);
-	add(a->in.stroke[1], &a->in.n_stroke[1], t + 5 * STROKE_US, 10.0, 0);
-	add(b->in.stroke[1], &b->in.n_stroke[1], t + 5 * STROKE_US, 10.0, 0);
+		add(b->in.sample[CTL_SIG_STROKE0], &b->in.n_sample[CTL_SIG_STROKE0],
+		    t + (order[k] + 1) * STROKE_US, v[order[k]], 0);
+	add(a->in.sample[CTL_SIG_STROKE1], &a->in.n_sample[CTL_SIG_STROKE1], t + 5 * STROKE_US,
+	    10.0, 0);
+	add(b->in.sample[CTL_SIG_STROKE1], &b->in.n_sample[CTL_SIG_STROKE1], t + 5 * STROKE_US,
+	    10.0, 0);
 	ck_assert_int_eq(ctl_step(&a->st, &a->in, t + 5 * STROKE_US, &a->out), 0);
 	ck_assert_int_eq(ctl_step(&b->st, &b->in, t + 5 * STROKE_US, &b->out), 0);
 	ck_assert_double_eq(a->out.axle[0].travel_mm, 25.0);
@@ -1625,13 +1635,18 @@ START_TEST(test_samples_order_dup_missing)
 	/* an old sample (before the last taken) and a duplicate: dropped and counted */
 	t += 5 * STROKE_US;
 	ctl_inputs_clear(&a->in);
-	add(a->in.stroke[0], &a->in.n_stroke[0], t - STROKE_US, 99.0, 0);
-	add(a->in.stroke[0], &a->in.n_stroke[0], t, 99.0, 0);
-	add(a->in.stroke[0], &a->in.n_stroke[0], t + STROKE_US, 25.0, 0);
-	add(a->in.stroke[0], &a->in.n_stroke[0], t + STROKE_US, 25.0, 0);
+	add(a->in.sample[CTL_SIG_STROKE0], &a->in.n_sample[CTL_SIG_STROKE0], t - STROKE_US, 99.0,
+	    0);
+	add(a->in.sample[CTL_SIG_STROKE0], &a->in.n_sample[CTL_SIG_STROKE0], t, 99.0, 0);
+	add(a->in.sample[CTL_SIG_STROKE0], &a->in.n_sample[CTL_SIG_STROKE0], t + STROKE_US, 25.0,
+	    0);
+	add(a->in.sample[CTL_SIG_STROKE0], &a->in.n_sample[CTL_SIG_STROKE0], t + STROKE_US, 25.0,
+	    0);
 	/* a sample from the future is dropped */
-	add(a->in.stroke[0], &a->in.n_stroke[0], t + 10 * STROKE_US, 30.0, 0);
-	add(a->in.stroke[1], &a->in.n_stroke[1], t + STROKE_US, 10.0, 0);
+	add(a->in.sample[CTL_SIG_STROKE0], &a->in.n_sample[CTL_SIG_STROKE0], t + 10 * STROKE_US,
+	    30.0, 0);
+	add(a->in.sample[CTL_SIG_STROKE1], &a->in.n_sample[CTL_SIG_STROKE1], t + STROKE_US, 10.0,
+	    0);
 	uint32_t old = a->out.n_old, dup = a->out.n_dup;
 	ck_assert_int_eq(ctl_step(&a->st, &a->in, t + STROKE_US, &a->out), 0);
 	ck_assert_uint_eq(a->out.n_old, old + 2);
@@ -1643,9 +1658,11 @@ START_TEST(test_samples_order_dup_missing)
 	t += STROKE_US;
 	uint32_t miss = a->out.n_missing;
 	ctl_inputs_clear(&a->in);
-	add(a->in.stroke[0], &a->in.n_stroke[0], t + 4 * STROKE_US - 100, 25.0, 0);
+	add(a->in.sample[CTL_SIG_STROKE0], &a->in.n_sample[CTL_SIG_STROKE0],
+	    t + 4 * STROKE_US - 100, 25.0, 0);
 	for (int k = 1; k <= 4; k++)
-		add(a->in.stroke[1], &a->in.n_stroke[1], t + k * STROKE_US, 10.0, 0);
+		add(a->in.sample[CTL_SIG_STROKE1], &a->in.n_sample[CTL_SIG_STROKE1],
+		    t + k * STROKE_US, 10.0, 0);
 	ck_assert_int_eq(ctl_step(&a->st, &a->in, t + 4 * STROKE_US, &a->out), 0);
 	ck_assert_uint_eq(a->out.n_missing, miss + 3);
 	ck_assert_uint_eq(a->out.fs_state, CTL_FS_OK);
@@ -1665,8 +1682,10 @@ START_TEST(test_batch_many_samples)
 	 */
 	ctl_inputs_clear(&r->in);
 	for (int k = 1; k <= 40; k++) {
-		add(r->in.stroke[0], &r->in.n_stroke[0], t + k * 250, 20.0 + k * 0.1, 0);
-		add(r->in.stroke[1], &r->in.n_stroke[1], t + k * 250, 10.0, 0);
+		add(r->in.sample[CTL_SIG_STROKE0], &r->in.n_sample[CTL_SIG_STROKE0], t + k * 250,
+		    20.0 + k * 0.1, 0);
+		add(r->in.sample[CTL_SIG_STROKE1], &r->in.n_sample[CTL_SIG_STROKE1], t + k * 250,
+		    10.0, 0);
 	}
 	ck_assert_int_eq(ctl_step(&r->st, &r->in, t + 40 * 250, &r->out), 0);
 	ck_assert_double_eq_tol(r->out.axle[0].travel_mm, 24.0, 1e-9);

@@ -64,16 +64,16 @@ START_TEST(test_rx_stroke_intel_e2e)
 	stroke_f(p, 32.0, 2, false);
 	ck_assert_int_eq(map_rx_apply(rm, p, 4, 7000, &in, &svc, &ovf), 0);
 	ck_assert_int_eq(map_rx_apply(rm, p, 4, 9000, &in, &svc, &ovf), 0); /* repeated */
-	ck_assert_uint_eq(in.n_stroke[0], 5);
-	ck_assert_double_eq_tol(in.stroke[0][0].value, 31.25, 1e-9);
-	ck_assert_uint_eq(in.stroke[0][0].rx_us, 1000);
-	ck_assert_uint_eq(in.stroke[0][0].e2e_status, E2E_STATUS_OK);
-	ck_assert_uint_eq(in.stroke[0][0].flags, 0);
-	ck_assert_uint_eq(in.stroke[0][1].flags, CTL_SAMPLE_INVALID);
-	ck_assert_uint_eq(in.stroke[0][2].e2e_status, E2E_STATUS_CRC_ERROR);
+	ck_assert_uint_eq(in.n_sample[CTL_SIG_STROKE0], 5);
+	ck_assert_double_eq_tol(in.sample[CTL_SIG_STROKE0][0].value, 31.25, 1e-9);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE0][0].rx_us, 1000);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE0][0].e2e_status, E2E_STATUS_OK);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE0][0].flags, 0);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE0][1].flags, CTL_SAMPLE_INVALID);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE0][2].e2e_status, E2E_STATUS_CRC_ERROR);
 	/* Counter 1 -> 2: the frame with the bad CRC did not count. */
-	ck_assert_uint_eq(in.stroke[0][3].e2e_status, E2E_STATUS_OK);
-	ck_assert_uint_eq(in.stroke[0][4].e2e_status, E2E_STATUS_REPEATED);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE0][3].e2e_status, E2E_STATUS_OK);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE0][4].e2e_status, E2E_STATUS_REPEATED);
 	ck_assert_uint_eq(ovf, 0);
 	ck_assert(!svc.seen);
 }
@@ -90,9 +90,9 @@ START_TEST(test_rx_stroke_motorola)
 	ck_assert(rm->has_stroke);
 	ck_assert_int_eq(e2e_p1_protect(&rm->e2e, p, 4, &counter), 0);
 	ck_assert_int_eq(map_rx_apply(rm, p, 4, 10, &in, &svc, &ovf), 0);
-	ck_assert_uint_eq(in.n_stroke[1], 1);
-	ck_assert_double_eq_tol(in.stroke[1][0].value, 30.0, 1e-9);
-	ck_assert_uint_eq(in.stroke[1][0].e2e_status, E2E_STATUS_OK);
+	ck_assert_uint_eq(in.n_sample[CTL_SIG_STROKE1], 1);
+	ck_assert_double_eq_tol(in.sample[CTL_SIG_STROKE1][0].value, 30.0, 1e-9);
+	ck_assert_uint_eq(in.sample[CTL_SIG_STROKE1][0].e2e_status, E2E_STATUS_OK);
 }
 END_TEST
 
@@ -105,7 +105,7 @@ START_TEST(test_rx_wrong_length)
 
 	ck_assert_int_eq(map_rx_apply(rm, p, 3, 10, &in, &svc, &ovf), -EMSGSIZE);
 	ck_assert_int_eq(map_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), -EMSGSIZE);
-	ck_assert_uint_eq(in.n_stroke[0], 0);
+	ck_assert_uint_eq(in.n_sample[CTL_SIG_STROKE0], 0);
 }
 END_TEST
 
@@ -119,13 +119,13 @@ START_TEST(test_rx_multi_role_message)
 	ck_assert_ptr_nonnull(rm);
 	ck_assert(!rm->has_stroke);
 	ck_assert_int_eq(map_rx_apply(rm, p, 8, 10, &in, &svc, &ovf), 0);
-	ck_assert_uint_eq(in.n_damper[0], 1);
-	ck_assert_uint_eq(in.n_damper[1], 1);
-	ck_assert_double_eq_tol(in.damper[0][0].value, 10.0, 1e-9);
-	ck_assert_double_eq_tol(in.damper[1][0].value, 15.0, 1e-9);
-	ck_assert_uint_eq(in.damper[0][0].flags, 0);
-	ck_assert_uint_eq(in.damper[1][0].flags, CTL_SAMPLE_FAULT);
-	ck_assert_uint_eq(in.damper[0][0].e2e_status, E2E_STATUS_NONE);
+	ck_assert_uint_eq(in.n_sample[CTL_SIG_DAMPER0], 1);
+	ck_assert_uint_eq(in.n_sample[CTL_SIG_DAMPER1], 1);
+	ck_assert_double_eq_tol(in.sample[CTL_SIG_DAMPER0][0].value, 10.0, 1e-9);
+	ck_assert_double_eq_tol(in.sample[CTL_SIG_DAMPER1][0].value, 15.0, 1e-9);
+	ck_assert_uint_eq(in.sample[CTL_SIG_DAMPER0][0].flags, 0);
+	ck_assert_uint_eq(in.sample[CTL_SIG_DAMPER1][0].flags, CTL_SAMPLE_FAULT);
+	ck_assert_uint_eq(in.sample[CTL_SIG_DAMPER0][0].e2e_status, E2E_STATUS_NONE);
 }
 END_TEST
 
@@ -138,7 +138,7 @@ START_TEST(test_rx_overflow_counted)
 
 	for (int i = 0; i < CTL_IN_MAX_OTHER + 3; i++)
 		ck_assert_int_eq(map_rx_apply(rm, p, 3, (uint64_t)i, &in, &svc, &ovf), 0);
-	ck_assert_uint_eq(in.n_brake, CTL_IN_MAX_OTHER);
+	ck_assert_uint_eq(in.n_sample[CTL_SIG_BRAKE], CTL_IN_MAX_OTHER);
 	ck_assert_uint_eq(ovf, 3);
 }
 END_TEST
