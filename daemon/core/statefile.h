@@ -39,7 +39,8 @@
 
 /* Record tags. */
 enum statefile_tag {
-	STATEFILE_TAG_DTC = 1, /* the fault memory (core/dtc's dtc_save blob) */
+	STATEFILE_TAG_DTC = 1,	/* the fault memory (core/dtc's dtc_save blob) */
+	STATEFILE_TAG_MODE = 2, /* the rider's selected mode (map/runner's runner_mode_save) */
 };
 
 struct statefile_record {

@@ -33,6 +33,15 @@ int runner_init(struct runner *r, const struct conf *c, struct map *b, struct ad
 	return ctl_init(&r->ctl, &c->ctl);
 }
 
+/* The index of the mode called name (len bytes) in c, or -1. */
+static int runner_mode_named(const struct ctl_params *c, const char *name, size_t len)
+{
+	for (int i = 0; i < c->n_modes; i++)
+		if (strlen(c->modes[i].name) == len && memcmp(c->modes[i].name, name, len) == 0)
+			return i;
+	return -1;
+}
+
 /* The index of the mode named like old's mode sel in c, CTL_MODE_AUTO for auto, -1 for none. */
 static int runner_mode_in(const struct ctl_params *old, uint8_t sel, const struct ctl_params *c)
 {
@@ -40,10 +49,48 @@ static int runner_mode_in(const struct ctl_params *old, uint8_t sel, const struc
 		return CTL_MODE_AUTO;
 	if (sel >= old->n_modes)
 		return -1;
-	for (int i = 0; i < c->n_modes; i++)
-		if (strcmp(c->modes[i].name, old->modes[sel].name) == 0)
-			return i;
-	return -1;
+	return runner_mode_named(c, old->modes[sel].name, strlen(old->modes[sel].name));
+}
+
+/* Whether the rider chose the current selection (it differs from the default, or a switch
+ * happened since the core started), so that a restart keeps it. */
+static bool runner_mode_chosen(const struct runner *r)
+{
+	return r->have_out &&
+	       (r->out.mode_sel != r->conf->ctl.default_mode || r->out.mode_switches > 0);
+}
+
+int runner_mode_save(const struct runner *r, uint8_t *buf, size_t cap)
+{
+	uint8_t sel = r->out.mode_sel;
+	size_t n;
+
+	if (cap < RUNNER_MODE_SAVE_MAX)
+		return -ENOSPC;
+	if (!runner_mode_chosen(r) || (sel != CTL_MODE_AUTO && sel >= r->conf->ctl.n_modes))
+		return 0;
+	if (sel == CTL_MODE_AUTO) {
+		buf[0] = 1;
+		return 1;
+	}
+	n = strnlen(r->conf->ctl.modes[sel].name, CTL_MODE_NAME_LEN - 1);
+	buf[0] = 2;
+	memcpy(buf + 1, r->conf->ctl.modes[sel].name, n);
+	return (int)(n + 1);
+}
+
+int runner_mode_restore(struct runner *r, const uint8_t *buf, size_t len)
+{
+	int i;
+
+	if (len == 1 && buf[0] == 1)
+		return ctl_set_mode_sel(&r->ctl, CTL_MODE_AUTO);
+	if (len < 2 || len > RUNNER_MODE_SAVE_MAX || buf[0] != 2)
+		return -EINVAL;
+	i = runner_mode_named(&r->conf->ctl, (const char *)buf + 1, len - 1);
+	if (i < 0)
+		return -ENOENT;
+	return ctl_set_mode_sel(&r->ctl, (uint8_t)i);
 }
 
 void runner_set_dtc(struct runner *r, struct dtc_state *dtc)
@@ -53,8 +100,7 @@ void runner_set_dtc(struct runner *r, struct dtc_state *dtc)
 
 int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64_t now_us)
 {
-	bool chosen = r->have_out &&
-		      (r->out.mode_sel != r->conf->ctl.default_mode || r->out.mode_switches > 0);
+	bool chosen = runner_mode_chosen(r);
 	int keep = chosen ? runner_mode_in(&r->conf->ctl, r->out.mode_sel, &c->ctl) : -1;
 	int e;
 

@@ -126,6 +126,24 @@ void runner_set_dtc(struct runner *r, struct dtc_state *dtc);
  */
 int runner_restart(struct runner *r, const struct conf *c, struct map *b, uint64_t now_us);
 
+/* The bytes of a saved mode record: a kind byte and a name of up to CTL_MODE_NAME_LEN - 1. */
+#define RUNNER_MODE_SAVE_MAX CTL_MODE_NAME_LEN
+
+/*
+ * The rider's selected mode as a state-file record (STATEFILE_TAG_MODE): byte 0 is 1 for auto
+ * or 2 for a mode by name, the name follows (no NUL). Written only when the rider chose one (as
+ * runner_restart() carries it over). Returns the length, 0 when there is nothing to keep, or
+ * -ENOSPC when cap < RUNNER_MODE_SAVE_MAX.
+ */
+int runner_mode_save(const struct runner *r, uint8_t *buf, size_t cap);
+
+/*
+ * Right after runner_init(): the saved selection, looked up by name in the configuration.
+ * Returns 0 when restored, -ENOENT when the configuration has no mode of that name (the
+ * default stays), -EINVAL for a malformed record.
+ */
+int runner_mode_restore(struct runner *r, const uint8_t *buf, size_t len);
+
 /*
  * One received frame, at rx_us (its receive time) in the wake at now_us: error frames are
  * counted, unbound ids, remote frames, FD frames of classic messages and wrong lengths are

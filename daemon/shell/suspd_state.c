@@ -30,6 +30,7 @@ void suspd_state_save(struct suspd *d, uint64_t now)
 		.tx_drops = d->run.cnt.tx_dropped,
 		.rx_ignored = d->run.cnt.rx_ignored,
 	};
+	uint8_t mode[RUNNER_MODE_SAVE_MAX];
 	int len, r;
 
 	if (d->adv_on && d->adv_buf) {
@@ -40,10 +41,13 @@ void suspd_state_save(struct suspd *d, uint64_t now)
 		}
 	}
 	r = dtc_save(&d->dtc, now, d->dtc_buf, d->dtc_len);
-	if (r > 0) {
-		sd.rec[0] = (struct statefile_record){ STATEFILE_TAG_DTC, d->dtc_buf, (size_t)r };
-		sd.n_rec = 1;
-	}
+	if (r > 0)
+		sd.rec[sd.n_rec++] =
+			(struct statefile_record){ STATEFILE_TAG_DTC, d->dtc_buf, (size_t)r };
+	r = runner_mode_save(&d->run, mode, sizeof(mode));
+	if (r > 0)
+		sd.rec[sd.n_rec++] =
+			(struct statefile_record){ STATEFILE_TAG_MODE, mode, (size_t)r };
 	(void)dtc_take_dirty(&d->dtc);
 	d->dtc_save_after_us = now + SUSPD_DTC_SAVE_US;
 	len = statefile_encode(&sd, d->file_buf, d->file_cap);
@@ -79,6 +83,26 @@ static bool suspd_state_load_dtc(struct suspd *d, const struct statefile_data *s
 	log_warn("fault memory in the saved state not usable (%s); it starts empty",
 		 r == -EPROTO ? "of a newer version" : "corrupt");
 	return r == -EPROTO;
+}
+
+/* The rider's saved mode, when the configuration still has it (the core is running). */
+static void suspd_state_load_mode(struct suspd *d, const struct statefile_data *sd)
+{
+	const struct statefile_record *rec = statefile_find(sd, STATEFILE_TAG_MODE);
+	int r;
+
+	if (!rec)
+		return;
+	r = runner_mode_restore(&d->run, rec->data, rec->len);
+	if (r == -ENOENT)
+		log_notice("the saved mode '%.*s' is not in the configuration: the default",
+			   rec->len > 1 ? (int)rec->len - 1 : 0, (const char *)rec->data + 1);
+	else if (r < 0)
+		log_warn("the saved mode record is not usable: the default mode");
+	else
+		log_info("the rider's mode from the saved state: %.*s",
+			 rec->len > 1 ? (int)rec->len - 1 : 4,
+			 rec->len > 1 ? (const char *)rec->data + 1 : "auto");
 }
 
 /* Reads the saved state; returns whether the file was good (false: corrupt or unreadable). */
@@ -117,6 +141,7 @@ static bool suspd_state_read(struct suspd *d)
 	}
 	log_info("state loaded: odometer %.0f m, %llu mode switches, start %llu", d->odo_base_m,
 		 (unsigned long long)d->run.switches_base, (unsigned long long)d->starts + 1);
+	suspd_state_load_mode(d, &sd);
 	return suspd_state_load_dtc(d, &sd);
 }
 
@@ -151,7 +176,8 @@ int suspd_state_setup(struct suspd *d)
 	}
 	d->dtc_len = dtc_save_bytes();
 	d->dtc_buf = malloc(d->dtc_len);
-	d->file_cap = statefile_size(d->adv_len) + statefile_record_size(d->dtc_len);
+	d->file_cap = statefile_size(d->adv_len) + statefile_record_size(d->dtc_len) +
+		      statefile_record_size(RUNNER_MODE_SAVE_MAX);
 	d->file_buf = malloc(d->file_cap);
 	if (!d->file_buf || !d->dtc_buf || (d->adv_len && !d->adv_buf))
 		return -ENOMEM;

@@ -473,6 +473,37 @@ START_TEST(test_restart_keeps_mode)
 }
 END_TEST
 
+/* The rider's mode as a state-file record: nothing when not chosen, the name when chosen, read
+ * back into a fresh core by name; a name the configuration lacks, or a bad record, is refused. */
+START_TEST(test_mode_save_restore)
+{
+	uint8_t buf[RUNNER_MODE_SAVE_MAX];
+	static const uint8_t track[] = { 2, 't', 'r', 'a', 'c', 'k' }, bad[] = { 3, 'x' };
+	int n;
+
+	ck_assert_int_eq(runner_mode_save(&run, buf, sizeof(buf) - 1), -ENOSPC);
+	ride(5, T0_US + 1000, 40.0);
+	ck_assert_int_eq(runner_mode_save(&run, buf, sizeof(buf)), 0); /* the default, unchosen */
+	run.out.mode_sel = 2;					       /* as if chosen: firm */
+	n = runner_mode_save(&run, buf, sizeof(buf));
+	ck_assert_int_eq(n, 5);
+	ck_assert_int_eq(memcmp(buf,
+				"\x02"
+				"firm",
+				5),
+			 0);
+	start(true); /* a fresh daemon: the default */
+	ck_assert_int_eq(runner_mode_restore(&run, buf, (size_t)n), 0);
+	ride(5, T0_US + 1000, 40.0);
+	ck_assert_uint_eq(run.out.mode_sel, 2);
+	start(true);
+	ck_assert_int_eq(runner_mode_restore(&run, track, sizeof(track)), -ENOENT);
+	ck_assert_int_eq(runner_mode_restore(&run, bad, sizeof(bad)), -EINVAL);
+	ride(5, T0_US + 1000, 40.0);
+	ck_assert_uint_eq(run.out.mode_sel, conf_buf.ctl.default_mode);
+}
+END_TEST
+
 static Suite *runner_suite(void)
 {
 	Suite *s = suite_create("runner");
@@ -491,6 +522,7 @@ static Suite *runner_suite(void)
 	tcase_add_test(tc, test_dtc_service);
 	tcase_add_test(tc, test_counters_restart);
 	tcase_add_test(tc, test_restart_keeps_mode);
+	tcase_add_test(tc, test_mode_save_restore);
 	suite_add_tcase(s, tc);
 	return s;
 }
