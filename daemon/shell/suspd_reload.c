@@ -67,15 +67,23 @@ static void suspd_reload_adv(struct suspd *d)
 		log_warn("advisory disabled: its parameters do not check");
 }
 
-/* The worker: the load alone, into the spare slot; then it wakes the loop. */
+/* The load of a job into its spare slot, timed; on the worker, or in the loop without one. */
+static void suspd_reload_load(struct suspd *d)
+{
+	struct suspd_reload_job *j = &d->reload;
+
+	j->result = suspd_reload_cfg_load(d, j->slot, &j->errs);
+	j->end_us = clock_now_us();
+}
+
+/* The worker: the load alone; then it wakes the loop. */
 static void *suspd_reload_worker(void *arg)
 {
 	struct suspd *d = arg;
 	struct suspd_reload_job *j = &d->reload;
 	uint64_t one = 1;
 
-	j->result = suspd_reload_cfg_load(d, j->slot, &j->errs);
-	j->end_us = clock_now_us();
+	suspd_reload_load(d);
 	while (write(j->src.fd, &one, sizeof(one)) < 0 && errno == EINTR)
 		;
 	return NULL;
@@ -175,8 +183,7 @@ static void suspd_reload_start(struct suspd *d)
 		return;
 	}
 	log_warn("reload: no worker thread (%s): loading in the control loop", strerror(r));
-	j->result = suspd_reload_cfg_load(d, j->slot, &j->errs);
-	j->end_us = clock_now_us();
+	suspd_reload_load(d);
 	suspd_reload_apply(d);
 }
 

@@ -46,18 +46,11 @@ cansend "$IFACE" 170#0100070000000000 || fail "cansend"
 wait_frame '230#0807' 5 || fail "no service response: $(grep 230# "$T/dump.log" | tail -n 1)"
 # The rider's selected mode survives a reload: one request for sport (the shipped default is
 # auto) and no more requests; after SIGHUP every status frame still says sport.
-t=$(now_s)
-"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" send "$IFACE" mode 1 ||
-	fail "cannot send the mode request"
-bus_wait 'name == "status" and mode_sel == 1' 5 "$t" >/dev/null || fail "sport not selected"
+select_mode 1
 r=$(count_lines "$T/notify.log" ' READY=1$')
 t=$(now_s)
 kill -HUP "$DAEMON_PID"
 wait_ready 10 $((r + 1))
-bus_wait 'name == "status"' 5 "$t" >/dev/null || fail "no status frame after the reload"
-sleep 1
-if bus_wait 'name == "status" and mode_sel != 1' 0.1 "$t" >/dev/null; then
-	fail "the selected mode did not survive the reload"
-fi
+mode_held_since 1 "$t" 1 "the reload"
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 echo "ok: $TEST_NAME"

@@ -37,10 +37,7 @@ kill -0 "$DAEMON_PID" || fail "daemon died on a corrupt state file"
 # for firm, a periodic save, kill -9, and the new process reports firm from its first status.
 ctrl stop_all=1
 candump_start "$T/dump.log" 200:700
-t=$(now_s)
-"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" send "$IFACE" mode 2 ||
-	fail "cannot send the mode request"
-bus_wait 'name == "status" and mode_sel == 2' 5 "$t" >/dev/null || fail "firm not selected"
+select_mode 2
 sleep 1.5 # state_save_period_s = 1
 daemon_stop KILL
 : >"$T/notify.log"
@@ -49,10 +46,6 @@ daemon_start -c "$T/suspd.conf"
 wait_ready
 grep -q "the rider's mode from the saved state: firm" "$T/daemon.log" ||
 	fail "the mode was not restored: $(grep -i 'mode' "$T/daemon.log" | tail -n 2)"
-bus_wait 'name == "status"' 5 "$t" >/dev/null || fail "no status frame after the restart"
-sleep 0.5
-if bus_wait 'name == "status" and mode_sel != 2' 0.1 "$t" >/dev/null; then
-	fail "a status frame after the restart does not say firm"
-fi
+mode_held_since 2 "$t" 0.5 "the restart"
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 echo "ok: $TEST_NAME"

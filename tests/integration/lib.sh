@@ -252,6 +252,28 @@ wait_frame_after()
 	[ -n "$t" ] && echo "$t"
 }
 
+# select_mode N: one rider mode request for mode N (no more follow), then waits until suspd's
+# status frame says mode N is selected.
+select_mode()
+{
+	local t
+	t=$(now_s)
+	"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" send "$IFACE" mode "$1" ||
+		fail "cannot send the mode request"
+	bus_wait "name == \"status\" and mode_sel == $1" 5 "$t" >/dev/null || fail "mode $1 not selected"
+}
+
+# mode_held_since N TIME SECS WHAT: after TIME (WHAT: a reload, a restart) a status frame comes,
+# and SECS later still no status frame after TIME says a selected mode other than N.
+mode_held_since()
+{
+	bus_wait 'name == "status"' 5 "$2" >/dev/null || fail "no status frame after $4"
+	sleep "$3"
+	if bus_wait "name == \"status\" and mode_sel != $1" 0.1 "$2" >/dev/null; then
+		fail "the selected mode $1 did not survive $4"
+	fi
+}
+
 # ms A B: (B - A) in whole milliseconds.
 ms()
 {
