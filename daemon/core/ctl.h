@@ -145,6 +145,16 @@ enum ctl_sig {
 #define CTL_CAUSE_E2E	  (1u << 3) /* CRC or counter error */
 #define CTL_CAUSE_RATE	  (1u << 4) /* too fast a change */
 
+/* The status frame's fault bit of a signal role's input (CTL_SIG_*): both accelerometers share
+ * CTL_FAULT_ACCEL, both temperatures CTL_FAULT_TEMP, both damper statuses
+ * CTL_FAULT_DAMPER_STATUS. 0 for a role out of range. The one mapping, used by the core and by
+ * the diagnostic clients that infer DTCs from the fault bits. */
+uint32_t ctl_fault_of_role(unsigned int role);
+
+/* The fault bits of a set of causes (CTL_CAUSE_*): range and rate share CTL_FAULT_RANGE.
+ * 0 for no cause. */
+uint32_t ctl_fault_of_causes(unsigned int causes);
+
 /* ctl_sample.flags */
 #define CTL_SAMPLE_INVALID (1u << 0) /* the frame marks the value invalid / not available */
 #define CTL_SAMPLE_FAULT   (1u << 1) /* damper status: the damper reports a fault */

@@ -436,7 +436,7 @@ _Static_assert(PLAUS_CAUSE_TIMEOUT == CTL_CAUSE_TIMEOUT && PLAUS_CAUSE_RANGE == 
 		       PLAUS_CAUSE_RATE == CTL_CAUSE_RATE,
 	       "plaus and ctl fault causes differ");
 
-static uint32_t fault_bits(const struct ctl_core *c)
+uint32_t ctl_fault_of_role(unsigned int role)
 {
 	static const uint32_t role_bit[CTL_SIG_COUNT] = {
 		[CTL_SIG_STROKE0] = CTL_FAULT_STROKE0,
@@ -451,6 +451,27 @@ static uint32_t fault_bits(const struct ctl_core *c)
 		[CTL_SIG_DAMPER1] = CTL_FAULT_DAMPER_STATUS,
 		[CTL_SIG_MODE_REQ] = CTL_FAULT_MODE_REQ,
 	};
+
+	return role < CTL_SIG_COUNT ? role_bit[role] : 0;
+}
+
+uint32_t ctl_fault_of_causes(unsigned int causes)
+{
+	uint32_t f = 0;
+
+	if (causes & CTL_CAUSE_TIMEOUT)
+		f |= CTL_FAULT_TIMEOUT;
+	if (causes & (CTL_CAUSE_RANGE | CTL_CAUSE_RATE))
+		f |= CTL_FAULT_RANGE;
+	if (causes & CTL_CAUSE_STUCK)
+		f |= CTL_FAULT_STUCK;
+	if (causes & CTL_CAUSE_E2E)
+		f |= CTL_FAULT_E2E;
+	return f;
+}
+
+static uint32_t fault_bits(const struct ctl_core *c)
+{
 	uint32_t f = 0;
 
 	for (int s = 0; s < CTL_SIG_COUNT; s++) {
@@ -459,19 +480,11 @@ static uint32_t fault_bits(const struct ctl_core *c)
 		if (!ctl_sig_present(c, s))
 			continue;
 		if (pl->state == CTL_SIG_FAULT || pl->state == CTL_SIG_RECOVERING)
-			f |= role_bit[s];
+			f |= ctl_fault_of_role((unsigned int)s);
 		if (pl->state == CTL_SIG_PENDING)
 			f |= CTL_FAULT_PENDING;
-		if (pl->state != CTL_SIG_OK && pl->state != CTL_SIG_WAITING) {
-			if (pl->cause & PLAUS_CAUSE_TIMEOUT)
-				f |= CTL_FAULT_TIMEOUT;
-			if (pl->cause & (PLAUS_CAUSE_RANGE | PLAUS_CAUSE_RATE))
-				f |= CTL_FAULT_RANGE;
-			if (pl->cause & PLAUS_CAUSE_STUCK)
-				f |= CTL_FAULT_STUCK;
-			if (pl->cause & PLAUS_CAUSE_E2E)
-				f |= CTL_FAULT_E2E;
-		}
+		if (pl->state != CTL_SIG_OK && pl->state != CTL_SIG_WAITING)
+			f |= ctl_fault_of_causes(pl->cause);
 	}
 	for (int i = 0; i < c->p.n_axles; i++) {
 		if (ctl_sig_present(c, CTL_SIG_DAMPER0 + i) && c->ax[i].damper_fault &&

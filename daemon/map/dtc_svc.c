@@ -226,52 +226,6 @@ size_t dtc_svc_status_str(uint8_t st, char *buf, size_t len)
 	return n;
 }
 
-/* The fault bit of a signal role's input (the status frame's, ctl.h). */
-static uint32_t dtc_svc_role_bit(unsigned int role)
-{
-	switch (role) {
-	case CTL_SIG_STROKE0:
-		return CTL_FAULT_STROKE0;
-	case CTL_SIG_STROKE1:
-		return CTL_FAULT_STROKE1;
-	case CTL_SIG_SPEED:
-		return CTL_FAULT_SPEED;
-	case CTL_SIG_BRAKE:
-		return CTL_FAULT_BRAKE;
-	case CTL_SIG_ACCEL0:
-	case CTL_SIG_ACCEL1:
-		return CTL_FAULT_ACCEL;
-	case CTL_SIG_TEMP0:
-	case CTL_SIG_TEMP1:
-		return CTL_FAULT_TEMP;
-	case CTL_SIG_DAMPER0:
-	case CTL_SIG_DAMPER1:
-		return CTL_FAULT_DAMPER_STATUS;
-	case CTL_SIG_MODE_REQ:
-		return CTL_FAULT_MODE_REQ;
-	default:
-		return 0;
-	}
-}
-
-/* The fault bit of a signal fault cause (CTL_CAUSE_*): range and rate share one. */
-static uint32_t dtc_svc_cause_bit(unsigned int cause)
-{
-	switch (cause) {
-	case CTL_CAUSE_TIMEOUT:
-		return CTL_FAULT_TIMEOUT;
-	case CTL_CAUSE_RANGE:
-	case CTL_CAUSE_RATE:
-		return CTL_FAULT_RANGE;
-	case CTL_CAUSE_STUCK:
-		return CTL_FAULT_STUCK;
-	case CTL_CAUSE_E2E:
-		return CTL_FAULT_E2E;
-	default:
-		return 0;
-	}
-}
-
 static uint32_t dtc_svc_bits_of(const struct dtc_def *d)
 {
 	static const uint32_t bus[3] = { CTL_FAULT_BUS_OFF, CTL_FAULT_BUS_PASSIVE,
@@ -280,8 +234,8 @@ static uint32_t dtc_svc_bits_of(const struct dtc_def *d)
 
 	switch (d->source) {
 	case DTC_SRC_SIGNAL:
-		r = dtc_svc_role_bit(d->arg);
-		c = dtc_svc_cause_bit(d->cause);
+		r = ctl_fault_of_role(d->arg);
+		c = ctl_fault_of_causes(d->cause);
 		return r && c ? r | c : 0;
 	case DTC_SRC_DAMPER:
 		return d->arg == 0 ? CTL_FAULT_DAMPER0 : d->arg == 1 ? CTL_FAULT_DAMPER1 : 0;

@@ -2874,6 +2874,24 @@ START_TEST(test_carry_cmd_period)
 }
 END_TEST
 
+/* One mapping of roles and causes to the status frame's fault bits: every role has its bit,
+ * the paired inputs share one, nothing outside the roles maps. */
+START_TEST(test_fault_of_role_and_causes)
+{
+	for (unsigned int r = 0; r < CTL_SIG_COUNT; r++)
+		ck_assert_msg(ctl_fault_of_role(r) != 0, "role %u has no fault bit", r);
+	ck_assert_uint_eq(ctl_fault_of_role(CTL_SIG_COUNT), 0);
+	ck_assert_uint_ne(ctl_fault_of_role(CTL_SIG_STROKE0), ctl_fault_of_role(CTL_SIG_STROKE1));
+	ck_assert_uint_eq(ctl_fault_of_role(CTL_SIG_ACCEL0), CTL_FAULT_ACCEL);
+	ck_assert_uint_eq(ctl_fault_of_role(CTL_SIG_ACCEL1), CTL_FAULT_ACCEL);
+	ck_assert_uint_eq(ctl_fault_of_role(CTL_SIG_DAMPER1), CTL_FAULT_DAMPER_STATUS);
+	ck_assert_uint_eq(ctl_fault_of_causes(0), 0);
+	ck_assert_uint_eq(ctl_fault_of_causes(CTL_CAUSE_RATE), CTL_FAULT_RANGE);
+	ck_assert_uint_eq(ctl_fault_of_causes(CTL_CAUSE_TIMEOUT | CTL_CAUSE_STUCK | CTL_CAUSE_E2E),
+			  CTL_FAULT_TIMEOUT | CTL_FAULT_STUCK | CTL_FAULT_E2E);
+}
+END_TEST
+
 START_TEST(test_carry_api)
 {
 	struct rig *r = rig_new();
@@ -2978,6 +2996,7 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_fs_speed_xcheck_no_false_positive);
 	tcase_add_test(tc, test_fs_bus_states);
 	tcase_add_test(tc, test_fs_startup_no_stroke);
+	tcase_add_test(tc, test_fault_of_role_and_causes);
 	suite_add_tcase(s, tc);
 
 	tc = tcase_create("carry");
