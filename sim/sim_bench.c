@@ -151,6 +151,29 @@ int sim_bench_summarise(const struct sim_bench_cell *cells, size_t n_cells, uint
 	return 0;
 }
 
+int sim_bench_worst_cell(const struct sim_bench_cell *cells, size_t n_cells,
+			 struct sim_bench_worst *ret)
+{
+	memset(ret, 0, sizeof(*ret));
+	for (size_t k = 0; k < n_cells; k++) {
+		const struct sim_bench_cell *c = &cells[k];
+		double g;
+
+		if (c->cls < 0 || c->best_comfort >= c->n)
+			continue;
+		g = sim_sweep_gain(c->fixed[c->best_comfort].acc_rms_m_per_s2,
+				   c->core.acc_rms_m_per_s2);
+		if (!ret->n_cells || g < ret->comfort_gain) {
+			ret->cell = k;
+			ret->comfort_gain = g;
+		}
+		ret->n_cells++;
+		if (g < SIM_BENCH_CELL_FLOOR)
+			ret->n_below_floor++;
+	}
+	return ret->n_cells ? 0 : -EINVAL;
+}
+
 /* A gain in percent rounded to one decimal, with -0.0 printed as +0.0. */
 static double pct1(double frac)
 {

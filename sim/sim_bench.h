@@ -34,6 +34,8 @@
 
 #define SIM_BENCH_GRIP_EPS 0.01 /* 1 % of the time: keeps a grip of 0 from dominating */
 #define SIM_BENCH_AIM	   0.20 /* the issue's aim: 20 % better in both */
+/* the issue's floor: in no cell more than 3 % worse in comfort than that cell's best */
+#define SIM_BENCH_CELL_FLOOR (-0.03)
 
 /* The figures the benchmark keeps of one run. */
 struct sim_bench_figs {
@@ -108,6 +110,22 @@ size_t sim_bench_sums(const struct sim_bench_cell *cells, size_t n_cells, uint32
  */
 int sim_bench_summarise(const struct sim_bench_cell *cells, size_t n_cells, uint32_t class_mask,
 			struct sim_bench_summary *ret);
+
+/* The cell where the core does worst in comfort against that cell's own best fixed setting. */
+struct sim_bench_worst {
+	size_t cell;	      /* index into the caller's cells */
+	double comfort_gain;  /* of that cell: 1 - core acc / best fixed acc */
+	size_t n_cells;	      /* cells looked at */
+	size_t n_below_floor; /* cells with a gain below SIM_BENCH_CELL_FLOOR */
+};
+
+/*
+ * Every cell of a road class (cls >= 0; class_mask is not applied: the floor holds in any
+ * cell) compared with its own best comfort setting, best_comfort (callers that change the
+ * comfort figure set it again). Returns 0, or -EINVAL when no cell has a class.
+ */
+int sim_bench_worst_cell(const struct sim_bench_cell *cells, size_t n_cells,
+			 struct sim_bench_worst *ret);
 
 /*
  * The benchmark's last line, without newline, into buf: "ride-bench: comfort +X.X% grip

@@ -293,37 +293,6 @@ static void print_breakdown(const struct sim_bench_cell *cells, size_t n, uint32
 	}
 }
 
-static void print_aim(const struct sim_bench_summary *s, uint32_t curb_bo)
-{
-	bool ok = s->comfort_gain >= SIM_BENCH_AIM && s->grip_gain >= SIM_BENCH_AIM && !curb_bo;
-
-	if (ok) {
-		printf("aim met: at least %.0f%% better in comfort and grip on classes C-E, no "
-		       "bottom-out on the curb\n",
-		       100.0 * SIM_BENCH_AIM);
-		return;
-	}
-	printf("aim NOT met (at least %+.0f%% in both, no curb bottom-out):\n",
-	       100.0 * SIM_BENCH_AIM);
-	if (s->comfort_gain < SIM_BENCH_AIM)
-		printf("  comfort short by %.1f points\n",
-		       100.0 * (SIM_BENCH_AIM - s->comfort_gain));
-	if (s->grip_gain < SIM_BENCH_AIM)
-		printf("  grip short by %.1f points\n", 100.0 * (SIM_BENCH_AIM - s->grip_gain));
-	if (curb_bo)
-		printf("  %u bottom-out(s) on the 100 mm curb at 25 km/h\n", curb_bo);
-	printf("  why: a passive damper set per cell would gain only comfort %+.1f%% grip %+.1f%% "
-	       "over the\n"
-	       "  single setting, so choosing settings by road class and speed cannot reach the "
-	       "aim: the\n"
-	       "  gain has to come from the semi-active law within each ride; the core is at "
-	       "comfort\n"
-	       "  %+.1f%% grip %+.1f%% against that per-cell bound (docs/simulator.md: what limits "
-	       "the law)\n",
-	       100.0 * s->comfort_gain_passive, 100.0 * s->grip_gain_passive,
-	       100.0 * s->comfort_gain_cell, 100.0 * s->grip_gain_cell);
-}
-
 static uint64_t cell_seed(uint64_t base, int cls, size_t speed_idx, int scen)
 {
 	return base + 1000u * (uint64_t)(cls + 1) + 100u * speed_idx + 10u * (uint64_t)scen;
@@ -334,11 +303,26 @@ struct bench_result {
 	bool summarised;
 	struct sim_bench_summary s, s_wk; /* comfort as acc, and as the Wk-weighted acc */
 	uint32_t curb_bo;
+	bool have_worst;
+	struct sim_bench_worst worst_wk; /* the worst cell in Wk comfort against its own best */
+	char worst_what[48];		 /* that cell: class, speed, scenario */
 };
 
-/* The cells with the Wk-weighted acceleration as their comfort figure. */
+/* A cell's label, "class D 17 km/h pothole". */
+static void cell_what(const struct sim_bench_cell *c, char *buf, size_t size)
+{
+	snprintf(buf, size, "class %c %.0f km/h %s", sim_road_class_letter(c->cls), c->speed_kph,
+		 scen_names[c->scenario]);
+}
+
+/*
+ * The cells with the Wk-weighted acceleration as their comfort figure, summarised, and the
+ * worst of them against its own best. Each cell's best comfort setting is chosen again on the
+ * Wk figure: the setting with the lowest unweighted acceleration is not always the one with
+ * the lowest Wk-weighted one.
+ */
 static int summarise_wk(const struct sim_bench_cell *cells, size_t n, uint32_t mask,
-			struct sim_bench_summary *ret)
+			struct bench_result *res)
 {
 	struct sim_bench_cell *wk = calloc(n ? n : 1, sizeof(*wk));
 	int rc;
@@ -347,13 +331,66 @@ static int summarise_wk(const struct sim_bench_cell *cells, size_t n, uint32_t m
 		return -ENOMEM;
 	for (size_t i = 0; i < n; i++) {
 		wk[i] = cells[i];
-		for (size_t j = 0; j < wk[i].n; j++)
+		wk[i].best_comfort = 0;
+		for (size_t j = 0; j < wk[i].n; j++) {
 			wk[i].fixed[j].acc_rms_m_per_s2 = wk[i].fixed[j].acc_wk_rms_m_per_s2;
+			if (wk[i].fixed[j].acc_rms_m_per_s2 <
+			    wk[i].fixed[wk[i].best_comfort].acc_rms_m_per_s2)
+				wk[i].best_comfort = j;
+		}
 		wk[i].core.acc_rms_m_per_s2 = wk[i].core.acc_wk_rms_m_per_s2;
 	}
-	rc = sim_bench_summarise(wk, n, mask, ret);
+	rc = sim_bench_summarise(wk, n, mask, &res->s_wk);
+	res->have_worst = sim_bench_worst_cell(wk, n, &res->worst_wk) == 0;
+	if (res->have_worst)
+		cell_what(&wk[res->worst_wk.cell], res->worst_what, sizeof(res->worst_what));
 	free(wk);
 	return rc;
+}
+
+/*
+ * The issue's aim for one vehicle: Wk-weighted comfort and grip at least SIM_BENCH_AIM better
+ * than the best single setting on classes C-E, no cell below SIM_BENCH_CELL_FLOOR in Wk
+ * comfort against its own best, no bottom-out on the curb.
+ */
+static void print_aim(const struct bench_result *r)
+{
+	const struct sim_bench_summary *s = &r->s, *w = &r->s_wk;
+	bool floor_ok = r->have_worst && !r->worst_wk.n_below_floor;
+	bool ok = r->summarised && w->comfort_gain >= SIM_BENCH_AIM &&
+		  s->grip_gain >= SIM_BENCH_AIM && floor_ok && !r->curb_bo;
+
+	if (ok) {
+		printf("aim met: at least %.0f%% better in Wk comfort and in grip on classes C-E, "
+		       "no cell below %+.0f%% against its own best, no bottom-out on the curb\n",
+		       100.0 * SIM_BENCH_AIM, 100.0 * SIM_BENCH_CELL_FLOOR);
+		return;
+	}
+	printf("aim NOT met (at least %+.0f%% in Wk comfort and grip, no cell below %+.0f%%, no "
+	       "curb bottom-out):\n",
+	       100.0 * SIM_BENCH_AIM, 100.0 * SIM_BENCH_CELL_FLOOR);
+	if (r->summarised && w->comfort_gain < SIM_BENCH_AIM)
+		printf("  Wk comfort short by %.1f points\n",
+		       100.0 * (SIM_BENCH_AIM - w->comfort_gain));
+	if (s->grip_gain < SIM_BENCH_AIM)
+		printf("  grip short by %.1f points\n", 100.0 * (SIM_BENCH_AIM - s->grip_gain));
+	if (!floor_ok)
+		printf("  %zu cell(s) below %+.0f%% in Wk comfort against their own best (worst "
+		       "%+.1f%%, %s)\n",
+		       r->worst_wk.n_below_floor, 100.0 * SIM_BENCH_CELL_FLOOR,
+		       100.0 * r->worst_wk.comfort_gain, r->have_worst ? r->worst_what : "none");
+	if (r->curb_bo)
+		printf("  %u bottom-out(s) on the 100 mm curb at 25 km/h\n", r->curb_bo);
+	printf("  why: a passive damper set per cell would gain only comfort %+.1f%% grip %+.1f%% "
+	       "over the\n"
+	       "  single setting, so choosing settings by road class and speed cannot reach the "
+	       "aim: the\n"
+	       "  gain has to come from the semi-active law within each ride; the core is at "
+	       "comfort\n"
+	       "  %+.1f%% grip %+.1f%% against that per-cell bound (docs/simulator.md: what limits "
+	       "the law)\n",
+	       100.0 * s->comfort_gain_passive, 100.0 * s->grip_gain_passive,
+	       100.0 * s->comfort_gain_cell, 100.0 * s->grip_gain_cell);
 }
 
 /* The matrix for a->vehicle (NULL: the scenarios' own, the core's defaults), printed. */
@@ -444,15 +481,21 @@ static int bench_one(const struct bench_args *ap, struct bench_result *res)
 		printf(" %.3f:%u", curb.u[j], curb.fixed[j].bottom_outs);
 	printf("\nrun time %.1f s for %zu cells x %zu runs\n",
 	       (double)(clock_now_us() - t0_us) * 1e-6, n + 1, (size_t)a.steps + 1);
-	print_aim(&s, curb.core.bottom_outs);
 	res->s = s;
 	res->curb_bo = curb.core.bottom_outs;
-	res->summarised = summarise_wk(cells, n, ce, &res->s_wk) == 0;
+	res->summarised = summarise_wk(cells, n, ce, res) == 0;
 	if (res->summarised)
 		printf("comfort as ISO 2631 Wk-weighted acceleration: core %+.1f%% against the "
 		       "best "
 		       "single setting, %+.1f%% against each cell's best\n",
 		       100.0 * res->s_wk.comfort_gain, 100.0 * res->s_wk.comfort_gain_cell);
+	if (res->have_worst)
+		printf("worst cell in Wk comfort against its own best fixed setting: %+.1f%% (%s); "
+		       "%zu of %zu cells below %+.0f%%\n",
+		       100.0 * res->worst_wk.comfort_gain, res->worst_what,
+		       res->worst_wk.n_below_floor, res->worst_wk.n_cells,
+		       100.0 * SIM_BENCH_CELL_FLOOR);
+	print_aim(res);
 	sim_bench_last_line(line, sizeof(line), s.comfort_gain, s.grip_gain, curb.core.bottom_outs);
 	printf("%s\n", line);
 	rc = 0;
@@ -497,11 +540,13 @@ int sim_bench_main(int argc, char **argv)
 		printf("ride-bench %s%s%s: comfort %+.1f%% (Wk %+.1f%%) grip %+.1f%% vs best "
 		       "single; "
 		       "comfort %+.1f%% (Wk %+.1f%%) grip %+.1f%% vs per-cell best; curb "
-		       "bottom-outs %u\n",
+		       "bottom-outs %u; worst cell Wk %+.1f%% (%s)\n",
 		       a.vehicles[v], a.tunings[v] ? ":" : "", a.tunings[v] ? a.tunings[v] : "",
 		       100.0 * x->s.comfort_gain, 100.0 * x->s_wk.comfort_gain,
 		       100.0 * x->s.grip_gain, 100.0 * x->s.comfort_gain_cell,
-		       100.0 * x->s_wk.comfort_gain_cell, 100.0 * x->s.grip_gain_cell, x->curb_bo);
+		       100.0 * x->s_wk.comfort_gain_cell, 100.0 * x->s.grip_gain_cell, x->curb_bo,
+		       x->have_worst ? 100.0 * x->worst_wk.comfort_gain : 0.0,
+		       x->have_worst ? x->worst_what : "no cell");
 		acc_s += x->s.acc_single;
 		acc_c += x->s.acc_core;
 		grip_s += x->s.grip_single;

@@ -120,6 +120,37 @@ START_TEST(test_errors_and_sums)
 }
 END_TEST
 
+/* The worst cell against its own best: any class counts, the curb cell (no class) does not. */
+START_TEST(test_worst_cell)
+{
+	struct sim_bench_cell cells[4];
+	struct sim_bench_worst w;
+
+	/* class A, best 2.0, core 2.1: -5 % (below the floor, the worst) */
+	cell(&cells[0], 0, 0, (const double[]){ 2.0, 3.0, 4.0 }, (const double[]){ 0, 0, 0 }, 2.1,
+	     0);
+	/* class D, best 1.0, core 1.02: -2 % (within the floor) */
+	cell(&cells[1], 3, 1, (const double[]){ 3.0, 1.0, 2.0 }, (const double[]){ 0, 0, 0 }, 1.02,
+	     0);
+	/* class E, best 2.0, core 1.5: +25 % */
+	cell(&cells[2], 4, 2, (const double[]){ 2.0, 2.5, 3.0 }, (const double[]){ 0, 0, 0 }, 1.5,
+	     0);
+	/* the curb cell: far worse, but it has no class */
+	cell(&cells[3], -1, 3, (const double[]){ 1.0, 1.0, 1.0 }, (const double[]){ 0, 0, 0 }, 9.0,
+	     0);
+	ck_assert_int_eq(sim_bench_worst_cell(cells, 4, &w), 0);
+	ck_assert_uint_eq(w.n_cells, 3);
+	ck_assert_uint_eq(w.cell, 0);
+	ck_assert_double_eq_tol(w.comfort_gain, -0.05, 1e-12);
+	ck_assert_uint_eq(w.n_below_floor, 1);
+	ck_assert_int_eq(sim_bench_worst_cell(&cells[1], 2, &w), 0);
+	ck_assert_uint_eq(w.cell, 0);
+	ck_assert_double_eq_tol(w.comfort_gain, -0.02, 1e-12);
+	ck_assert_uint_eq(w.n_below_floor, 0);
+	ck_assert_int_eq(sim_bench_worst_cell(&cells[3], 1, &w), -EINVAL);
+}
+END_TEST
+
 START_TEST(test_last_line)
 {
 	char buf[160];
@@ -171,6 +202,7 @@ static Suite *sim_bench_suite(void)
 	tcase_add_test(tc, test_best_single);
 	tcase_add_test(tc, test_gain_sign);
 	tcase_add_test(tc, test_errors_and_sums);
+	tcase_add_test(tc, test_worst_cell);
 	tcase_add_test(tc, test_last_line);
 	tcase_add_test(tc, test_prepare);
 	suite_add_tcase(s, tc);
