@@ -174,6 +174,29 @@ int sim_bench_worst_cell(const struct sim_bench_cell *cells, size_t n_cells,
 	return ret->n_cells ? 0 : -EINVAL;
 }
 
+/*
+ * The law gains as they were before they became relative (issue 13 item 1): every axle gets the
+ * absolute c_sky_ns_m, c_ground_ns_m and mix_cross_hz that ctl_params_default() derives for the
+ * escooter, whatever the vehicle, and no relative gain that would derive them again.
+ */
+void sim_bench_absolute_gains(struct ctl_params *p)
+{
+	struct ctl_params d;
+
+	ctl_params_default(&d);
+	ctl_params_resolve(&d);
+	for (int i = 0; i < CTL_MAX_AXLES; i++) {
+		struct ctl_axle_params *a = &p->axle[i];
+
+		a->sky_damping_ratio = 0.0;
+		a->ground_damping_ratio = 0.0;
+		a->mix_cross_frac = -1.0;
+		a->c_sky_ns_m = d.axle[i].c_sky_ns_m;
+		a->c_ground_ns_m = d.axle[i].c_ground_ns_m;
+		a->mix_cross_hz = d.axle[i].mix_cross_hz;
+	}
+}
+
 /* A gain in percent rounded to one decimal, with -0.0 printed as +0.0. */
 static double pct1(double frac)
 {

@@ -128,6 +128,14 @@ int sim_bench_worst_cell(const struct sim_bench_cell *cells, size_t n_cells,
 			 struct sim_bench_worst *ret);
 
 /*
+ * The law gains as they were before issue 13 made them relative, for measuring what that
+ * gives: every axle of p gets the absolute c_sky_ns_m, c_ground_ns_m and mix_cross_hz that
+ * ctl_params_default() derives for the escooter, and its relative gains are cleared so that
+ * ctl_params_resolve() keeps them.
+ */
+void sim_bench_absolute_gains(struct ctl_params *p);
+
+/*
  * The benchmark's last line, without newline, into buf: "ride-bench: comfort +X.X% grip
  * +Y.Y% vs best fixed setting (classes C-E); curb bottom-outs N" with the gains as fractions
  * (printed signed, one decimal, in percent). Returns the length, or -ENOSPC when it does not

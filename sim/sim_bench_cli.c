@@ -42,6 +42,7 @@ struct bench_args {
 	long long steps;
 	long long seed;
 	bool brief;
+	bool absolute_gains; /* --absolute-gains: the escooter's derived gains on every vehicle */
 };
 
 static void usage(FILE *f)
@@ -50,7 +51,7 @@ static void usage(FILE *f)
 		   "10,20,30,45]\n"
 		   "                             [--steps N] [--seed N] [--brief]\n"
 		   "                             [--vehicle NAME|FILE [--tuning FILE] |\n"
-		   "                              --vehicles A[:TUNING],B,...]\n"
+		   "                              --vehicles A[:TUNING],B,...] [--absolute-gains]\n"
 		   "  --vehicle   ride this vehicle in every cell, the core set up for it: its\n"
 		   "              masses, rates, travels, leverages and damper ranges (the gains\n"
 		   "              follow through the relative ones)\n"
@@ -58,7 +59,11 @@ static void usage(FILE *f)
 		   "              vehicle and the last line for the whole set; VEHICLE:TUNING\n"
 		   "              rides that vehicle with its tuning\n"
 		   "  --tuning    a drop-in of scooter-sim tune (the law's relative gains) on top\n"
-		   "              of the core's parameters\n");
+		   "              of the core's parameters\n"
+		   "  --absolute-gains  ride every vehicle with the absolute law gains that the\n"
+		   "              core's defaults derive for the escooter (c_sky_ns_m,\n"
+		   "              c_ground_ns_m, mix_cross_hz), not with gains derived for the\n"
+		   "              vehicle: what the gains' being relative gives\n");
 }
 
 static int parse_speeds(const char *s, struct bench_args *a)
@@ -114,6 +119,7 @@ static int parse(int argc, char **argv, struct bench_args *a)
 		{ "vehicle", required_argument, NULL, 'v' },
 		{ "vehicles", required_argument, NULL, 'V' },
 		{ "tuning", required_argument, NULL, 't' },
+		{ "absolute-gains", no_argument, NULL, 'A' },
 		{ NULL, 0, NULL, 0 },
 	};
 	int c;
@@ -159,6 +165,9 @@ static int parse(int argc, char **argv, struct bench_args *a)
 			break;
 		case 't':
 			a->tuning = optarg;
+			break;
+		case 'A':
+			a->absolute_gains = true;
 			break;
 		case 'V':
 			if (parse_vehicles(optarg, a) < 0) {
@@ -423,6 +432,8 @@ static int bench_one(const struct bench_args *ap, struct bench_result *res)
 		fprintf(stderr, "scooter-sim: --tuning: %s\n", line);
 		return 1;
 	}
+	if (a.absolute_gains)
+		sim_bench_absolute_gains(&p);
 	if (ctl_params_check(&p, line, sizeof(line)) < 0) {
 		fprintf(stderr, "scooter-sim: %s control parameters: %s\n",
 			a.vehicle ? a.vehicle : "default", line);
@@ -438,9 +449,10 @@ static int bench_one(const struct bench_args *ap, struct bench_result *res)
 	       "the "
 	       "same fraction) and the core (%s), offline; seed base %lld\n",
 	       a.vehicle ? a.vehicle : "escooter", a.steps,
-	       a.tuning	   ? a.tuning
-	       : a.vehicle ? "set up for the vehicle"
-			   : "ctl_params_default",
+	       a.absolute_gains ? "the escooter's absolute gains"
+	       : a.tuning	? a.tuning
+	       : a.vehicle	? "set up for the vehicle"
+				: "ctl_params_default",
 	       a.seed);
 	for (int cls = 0; cls < SIM_ROAD_CLASSES; cls++) {
 		if (!(a.class_mask & (1u << cls)))

@@ -151,6 +151,29 @@ START_TEST(test_worst_cell)
 }
 END_TEST
 
+/* --absolute-gains: the escooter's derived gains on another vehicle, kept through resolve. */
+START_TEST(test_absolute_gains)
+{
+	struct ctl_params d, p;
+
+	ctl_params_default(&d);
+	ctl_params_resolve(&d);
+	ctl_params_default(&p);
+	/* another vehicle: a lighter, softer front would derive a smaller skyhook gain */
+	p.sprung_mass_kg[0] *= 0.5;
+	ctl_params_resolve(&p);
+	ck_assert_double_lt(p.axle[0].c_sky_ns_m, d.axle[0].c_sky_ns_m);
+	sim_bench_absolute_gains(&p);
+	ctl_params_resolve(&p);
+	for (int i = 0; i < CTL_MAX_AXLES; i++) {
+		ck_assert_double_eq(p.axle[i].c_sky_ns_m, d.axle[i].c_sky_ns_m);
+		ck_assert_double_eq(p.axle[i].c_ground_ns_m, d.axle[i].c_ground_ns_m);
+		ck_assert_double_eq(p.axle[i].mix_cross_hz, d.axle[i].mix_cross_hz);
+	}
+	ck_assert_double_eq(p.sprung_mass_kg[0], d.sprung_mass_kg[0] * 0.5);
+}
+END_TEST
+
 START_TEST(test_last_line)
 {
 	char buf[160];
@@ -203,6 +226,7 @@ static Suite *sim_bench_suite(void)
 	tcase_add_test(tc, test_gain_sign);
 	tcase_add_test(tc, test_errors_and_sums);
 	tcase_add_test(tc, test_worst_cell);
+	tcase_add_test(tc, test_absolute_gains);
 	tcase_add_test(tc, test_last_line);
 	tcase_add_test(tc, test_prepare);
 	suite_add_tcase(s, tc);
