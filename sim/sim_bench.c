@@ -17,6 +17,7 @@ void sim_bench_figs_of(const struct sim_metrics *m, struct sim_bench_figs *ret)
 		.acc_wk_rms_m_per_s2 = m->acc_wk_rms_m_per_s2,
 		.grip_low_frac = m->grip_low_any_frac,
 		.bottom_outs = m->bottom_outs[SIM_FRONT] + m->bottom_outs[SIM_REAR],
+		.bo_depth_mm = m->bo_depth_mm[SIM_FRONT] + m->bo_depth_mm[SIM_REAR],
 	};
 }
 

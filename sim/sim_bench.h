@@ -43,6 +43,7 @@ struct sim_bench_figs {
 	double acc_wk_rms_m_per_s2;
 	double grip_low_frac; /* either tyre below 33 % of static */
 	uint32_t bottom_outs; /* both axles */
+	double bo_depth_mm;   /* both axles: sim_metrics.bo_depth_mm */
 };
 
 struct sim_bench_cell {

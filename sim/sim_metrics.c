@@ -51,9 +51,14 @@ void sim_metrics_add(struct sim_metrics_acc *a, const struct sim_vehicle *v,
 		if (!a->in_bo[i] && s >= a->travel_m[i]) {
 			a->in_bo[i] = true;
 			a->bo[i]++;
+			a->bo_peak_m[i] = 0.0;
 		} else if (a->in_bo[i] && s < a->travel_m[i] - SIM_METRICS_BO_HYST_M) {
 			a->in_bo[i] = false;
+			a->bo_depth_m[i] += a->bo_peak_m[i];
+			a->bo_peak_m[i] = 0.0;
 		}
+		if (a->in_bo[i] && s - a->travel_m[i] > a->bo_peak_m[i])
+			a->bo_peak_m[i] = s - a->travel_m[i];
 		if (s > a->max_travel_m[i])
 			a->max_travel_m[i] = s;
 	}
@@ -89,6 +94,8 @@ void sim_metrics_finish(const struct sim_metrics_acc *a, struct sim_metrics *m)
 		m->grip_low_frac[i] = a->t_low[i] / t;
 		m->liftoff_frac[i] = a->t_lift[i] / t;
 		m->bottom_outs[i] = a->bo[i];
+		m->bo_depth_mm[i] =
+			(a->bo_depth_m[i] + (a->in_bo[i] ? a->bo_peak_m[i] : 0.0)) * 1e3;
 		m->max_travel_mm[i] = a->max_travel_m[i] * 1e3;
 		m->max_travel_pct[i] = 100.0 * a->max_travel_m[i] / a->travel_m[i];
 		m->sag_mm[i] = a->sag_m[i] * 1e3;
@@ -122,6 +129,7 @@ void sim_metrics_print(FILE *f, const struct sim_metrics *m)
 		fprintf(f, "%s.grip_low %.3f %%\n", ax[i], 100.0 * m->grip_low_frac[i]);
 		fprintf(f, "%s.liftoff %.3f %%\n", ax[i], 100.0 * m->liftoff_frac[i]);
 		fprintf(f, "%s.bottom_outs %u\n", ax[i], m->bottom_outs[i]);
+		fprintf(f, "%s.bottom_out_depth %.2f mm\n", ax[i], m->bo_depth_mm[i]);
 		fprintf(f, "%s.max_travel %.1f mm %.1f %%\n", ax[i], m->max_travel_mm[i],
 			m->max_travel_pct[i]);
 		fprintf(f, "%s.sag %.2f mm %.1f %%\n", ax[i], m->sag_mm[i], m->sag_pct[i]);

@@ -36,6 +36,9 @@ struct sim_metrics {
 	double liftoff_frac[SIM_AXLES];	 /* time with tyre force 0 */
 	double grip_low_any_frac;	 /* either tyre below 33 % */
 	uint32_t bottom_outs[SIM_AXLES];
+	/* the bottom-outs' depth: per bottom-out, its deepest travel beyond full travel (into
+	 * the bump stop), added up; a touch counts little, a slam much */
+	double bo_depth_mm[SIM_AXLES];
 	double max_travel_mm[SIM_AXLES];
 	double max_travel_pct[SIM_AXLES];
 	double sag_mm[SIM_AXLES]; /* true static travel with the rider */
@@ -52,6 +55,7 @@ struct sim_metrics_acc {
 	double t_low[SIM_AXLES], t_lift[SIM_AXLES], t_low_any;
 	uint32_t bo[SIM_AXLES];
 	bool in_bo[SIM_AXLES];
+	double bo_depth_m[SIM_AXLES], bo_peak_m[SIM_AXLES]; /* ended ones; the one going on */
 	double max_travel_m[SIM_AXLES];
 	double class_dist_m[SIM_ROAD_CLASSES];
 	int last_mode;

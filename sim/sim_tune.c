@@ -205,6 +205,7 @@ void sim_tune_apply(const struct ctl_params *base, const struct sim_tune_knob *k
 struct sums {
 	double wk, acc, grip;
 	uint32_t bo;
+	double depth_mm; /* bottom-out depth (sim_metrics.bo_depth_mm), both axles */
 	size_t n;
 };
 
@@ -227,17 +228,20 @@ static void sum_half(const struct sim_tune_cell *cells, size_t n, bool train, si
 			       acc = c->fixed[0].acc_rms_m_per_s2;
 			double grip = c->fixed[0].grip_low_frac;
 			uint32_t bo = c->fixed[0].bottom_outs;
+			double depth = c->fixed[0].bo_depth_mm;
 
 			for (size_t i = 1; i < c->n_fixed; i++) {
 				wk = fmin(wk, c->fixed[i].acc_wk_rms_m_per_s2);
 				acc = fmin(acc, c->fixed[i].acc_rms_m_per_s2);
 				grip = fmin(grip, c->fixed[i].grip_low_frac);
 				bo = bo < c->fixed[i].bottom_outs ? bo : c->fixed[i].bottom_outs;
+				depth = fmin(depth, c->fixed[i].bo_depth_mm);
 			}
 			ret->wk += wk;
 			ret->acc += acc;
 			ret->grip += grip;
 			ret->bo += bo;
+			ret->depth_mm += depth;
 		} else {
 			const struct sim_bench_figs *f = figs_of(c, j);
 
@@ -245,6 +249,7 @@ static void sum_half(const struct sim_tune_cell *cells, size_t n, bool train, si
 			ret->acc += f->acc_rms_m_per_s2;
 			ret->grip += f->grip_low_frac;
 			ret->bo += f->bottom_outs;
+			ret->depth_mm += f->bo_depth_mm;
 		}
 		ret->n++;
 	}
@@ -293,14 +298,14 @@ static uint32_t curb_bottom_outs(const struct sim_tune_cell *cells, size_t n)
 double sim_tune_objective(const struct sim_tune_cell *cells, size_t n, size_t j_single)
 {
 	struct sums best, core, single;
-	uint32_t bo;
 
 	sum_half(cells, n, true, SIM_BENCH_CELL_BEST, &best);
 	sum_half(cells, n, true, CORE, &core);
 	sum_half(cells, n, true, j_single, &single);
-	bo = core.bo + curb_bottom_outs(cells, n);
 	return score(&core, &best) +
-	       SIM_TUNE_P_BOTTOM * (bo > single.bo ? (double)(bo - single.bo) : 0.0);
+	       SIM_TUNE_P_DEPTH * fmax(0.0, core.depth_mm - single.depth_mm) /
+		       (double)(core.n ? core.n : 1) +
+	       SIM_TUNE_P_BOTTOM * (double)curb_bottom_outs(cells, n);
 }
 
 void sim_tune_figures(const struct sim_tune_cell *cells, size_t n, bool train, size_t j_single,

@@ -23,11 +23,15 @@
  * Objective (minimised on the training half; docs/tuning.md):
  *   J = W_COMFORT sum(wk) / sum(wk of each ride's best)
  *     + W_GRIP (sum(grip) + e n) / (sum(grip of each ride's best) + e n)
- *     + P_BOTTOM max(0, bottom-outs - allowance)
- * with e = SIM_BENCH_GRIP_EPS per ride, n rides, the allowance the bottom-outs of the best
- * single fixed setting on the training rides (none on the curb ride). 1 is the hindsight bound
- * of a passive damper in both; P_BOTTOM is large enough that a point that bottoms out more
- * never beats one that does not.
+ *     + P_DEPTH max(0, depth - allowance) / n
+ *     + P_BOTTOM (bottom-outs on the curb ride)
+ * with e = SIM_BENCH_GRIP_EPS per ride, n rides, depth the bottom-outs' depth on the training
+ * rides (sim_metrics.bo_depth_mm: per bottom-out its deepest travel into the bump stop, in mm,
+ * added up), the allowance that of the best single fixed setting on the same rides. 1 is the
+ * hindsight bound of a passive damper in both. The depth term is a continuous price (on 15
+ * rides, 1 mm more on one ride costs as much as 0.33 % of the set's Wk comfort; docs/tuning.md),
+ * so that the search can trade a touch for comfort but not a slam; P_BOTTOM is large enough
+ * that a point that bottoms out on the curb never beats one that does not.
  *
  * Pure: no I/O, no clock; the runs are the caller's (sim_tune_cli.c).
  */
@@ -47,7 +51,8 @@
 #define SIM_TUNE_W_COMFORT 0.5
 #define SIM_TUNE_W_GRIP	   0.5
 #define SIM_TUNE_P_BOTTOM  1.0
-#define SIM_TUNE_SCEN	   5 /* random, bump, pothole, curb, braking */
+#define SIM_TUNE_P_DEPTH   0.025 /* per mm of bump stop per ride */
+#define SIM_TUNE_SCEN	   5	 /* random, bump, pothole, curb, braking */
 #define SIM_TUNE_N_SPEEDS  5
 #define SIM_TUNE_CURB_KPH  25.0
 #define SIM_TUNE_FIXED_MAX 11

@@ -457,8 +457,9 @@ static void write_dropin(FILE *f, const struct tune *t, const struct report *rep
 		a->class_mask & 16 ? "E" : "", n_train, n_held);
 	fprintf(f,
 		"# Objective %.1f x Wk comfort + %.1f x grip (time below 33 %% static tyre force), "
-		"each against the per-ride best; bottom-outs a constraint.\n",
-		SIM_TUNE_W_COMFORT, SIM_TUNE_W_GRIP);
+		"each against the per-ride best, + %.3f x bottom-out depth (mm per ride) beyond "
+		"the best single setting's; curb bottom-outs a constraint.\n",
+		SIM_TUNE_W_COMFORT, SIM_TUNE_W_GRIP, SIM_TUNE_P_DEPTH);
 	fprintf(f,
 		"# Search: bounded Nelder-Mead, %u of %lld evaluations (%s), objective %.4f -> "
 		"%.4f; run time %.0f s on %lld thread%s.\n",

@@ -2,7 +2,7 @@
 /*
  * sim_metrics: RMS, normalised velocity RMS and kurtosis of known signals, the Wk-weighted RMS
  * of a sinusoid, grip and lift-off fractions of known tyre-force waves, bottom-out counting
- * with hysteresis, travel used, true sag, road class and mode switches per km.
+ * with hysteresis and their depth, travel used, true sag, road class and mode switches per km.
  */
 #include "tests/unit/check_main.h"
 #include <math.h>
@@ -125,14 +125,20 @@ START_TEST(test_bottom_outs_travel_sag)
 	start(&a, &v, &r);
 	for (size_t i = 0; i < sizeof(travel_mm) / sizeof(travel_mm[0]); i++) {
 		v.obs.travel_m[SIM_FRONT] = travel_mm[i] * 1e-3;
+		/* the rear bottoms out at the last sample: a bottom-out still going on counts */
+		if (i + 1 == sizeof(travel_mm) / sizeof(travel_mm[0]))
+			v.obs.travel_m[SIM_REAR] = 0.0712;
 		sim_metrics_add(&a, &v, &r, 1.0 / FS, 0.0, 0);
 	}
 	sim_metrics_finish(&a, &m);
 	ck_assert_uint_eq(m.bottom_outs[SIM_FRONT], 2);
-	ck_assert_uint_eq(m.bottom_outs[SIM_REAR], 0);
+	ck_assert_uint_eq(m.bottom_outs[SIM_REAR], 1);
+	/* depth: the first bottom-out's deepest is 71 (1 mm in), the second's 72.5 (2.5 mm) */
+	ck_assert_double_eq_tol(m.bo_depth_mm[SIM_FRONT], 3.5, 1e-9);
+	ck_assert_double_eq_tol(m.bo_depth_mm[SIM_REAR], 1.2, 1e-9);
 	ck_assert_double_eq_tol(m.max_travel_mm[SIM_FRONT], 72.5, 1e-9);
 	ck_assert_double_eq_tol(m.max_travel_pct[SIM_FRONT], 100.0 * 72.5 / 70.0, 1e-9);
-	ck_assert_double_eq_tol(m.sag_mm[SIM_REAR], 20.0, 1e-9);
+	ck_assert_double_eq_tol(m.sag_mm[SIM_REAR], 20.0, 1e-9); /* the static travel */
 	ck_assert_double_eq_tol(m.sag_pct[SIM_REAR], 100.0 * 20.0 / 70.0, 1e-9);
 }
 END_TEST

@@ -205,16 +205,33 @@ START_TEST(test_objective)
 	c[1].core = c[1].fixed[1];
 	ck_assert_double_eq_tol(sim_tune_objective(c, n, j),
 				0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e), 1e-12);
-	/* bottom-outs beyond the single setting's (0) count 1 each, on the curb too */
+	/* training bottom-outs cost by their depth beyond the single setting's (0), per ride:
+	 * 2 mm over 2 rides = P_DEPTH; a count without depth costs nothing */
 	c[0].core.bottom_outs = 2;
+	ck_assert_double_eq_tol(sim_tune_objective(c, n, j),
+				0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e), 1e-12);
+	c[0].core.bo_depth_mm = 2.0;
+	ck_assert_double_eq_tol(
+		sim_tune_objective(c, n, j),
+		0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e) + SIM_TUNE_P_DEPTH, 1e-12);
+	/* the single setting's own depth is allowed */
+	c[1].fixed[1].bo_depth_mm = 0.5;
+	ck_assert_double_eq_tol(sim_tune_objective(c, n, j),
+				0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e) +
+					SIM_TUNE_P_DEPTH * 1.5 / 2.0,
+				1e-12);
+	/* a curb bottom-out costs P_BOTTOM, whatever its depth */
 	c[3].core.bottom_outs = 1;
 	ck_assert_double_eq_tol(sim_tune_objective(c, n, j),
-				0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e) + 3.0,
+				0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e) +
+					SIM_TUNE_P_DEPTH * 1.5 / 2.0 + SIM_TUNE_P_BOTTOM,
 				1e-12);
 	/* the held-out ride does not count in the objective */
 	set_figs(&c[2].core, 100.0, 1.0, 50);
+	c[2].core.bo_depth_mm = 40.0;
 	ck_assert_double_eq_tol(sim_tune_objective(c, n, j),
-				0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e) + 3.0,
+				0.5 * 3.0 / best_wk + 0.5 * (0.15 + e) / (best_grip + e) +
+					SIM_TUNE_P_DEPTH * 1.5 / 2.0 + SIM_TUNE_P_BOTTOM,
 				1e-12);
 }
 END_TEST
