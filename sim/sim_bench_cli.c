@@ -320,7 +320,7 @@ struct bench_result {
 /* A cell's label, "class D 17 km/h pothole". */
 static void cell_what(const struct sim_bench_cell *c, char *buf, size_t size)
 {
-	snprintf(buf, size, "class %c %.0f km/h %s", sim_road_class_letter(c->cls), c->speed_kph,
+	snprintf(buf, size, "class %c %.0f km/h %s", class_letter(c->cls), c->speed_kph,
 		 scen_names[c->scenario]);
 }
 
