@@ -34,8 +34,27 @@ void sim_bench_cell_from_sweep(const struct sim_sweep *w, int cls, double speed_
 		sim_bench_figs_of(&w->fixed[i], &ret->fixed[i]);
 	}
 	sim_bench_figs_of(&w->core, &ret->core);
-	ret->best_comfort = w->best_comfort;
-	ret->best_grip = w->best_grip;
+	sim_bench_cell_best(ret);
+}
+
+void sim_bench_cell_best(struct sim_bench_cell *c)
+{
+	c->best_comfort = 0;
+	c->best_grip = 0;
+	for (size_t j = 1; j < c->n; j++) {
+		if (c->fixed[j].acc_rms_m_per_s2 < c->fixed[c->best_comfort].acc_rms_m_per_s2)
+			c->best_comfort = j;
+		if (c->fixed[j].grip_low_frac < c->fixed[c->best_grip].grip_low_frac)
+			c->best_grip = j;
+	}
+}
+
+void sim_bench_cell_wk(struct sim_bench_cell *c)
+{
+	for (size_t j = 0; j < c->n; j++)
+		c->fixed[j].acc_rms_m_per_s2 = c->fixed[j].acc_wk_rms_m_per_s2;
+	c->core.acc_rms_m_per_s2 = c->core.acc_wk_rms_m_per_s2;
+	sim_bench_cell_best(c);
 }
 
 int sim_bench_prepare(struct sim_scenario *sc, int cls, double kph, uint64_t seed)

@@ -77,11 +77,25 @@ struct sim_bench_summary {
 void sim_bench_figs_of(const struct sim_metrics *m, struct sim_bench_figs *ret);
 
 /*
- * Fill cell from a finished sweep w (core run included): copies the grid, the figures and the
- * best indices. cls, speed_kph and scenario are the caller's labels.
+ * Fill cell from a finished sweep w (core run included): copies the grid and the figures, and
+ * chooses the best indices with sim_bench_cell_best. cls, speed_kph and scenario are the
+ * caller's labels.
  */
 void sim_bench_cell_from_sweep(const struct sim_sweep *w, int cls, double speed_kph, int scenario,
 			       struct sim_bench_cell *ret);
+
+/*
+ * Choose c's best fixed settings: best_comfort has the lowest acc_rms_m_per_s2, best_grip the
+ * lowest grip_low_frac, ties to the lower index. The benchmark's one rule for a cell's best.
+ */
+void sim_bench_cell_best(struct sim_bench_cell *c);
+
+/*
+ * Make c's comfort figure the ISO 2631 Wk-weighted one: acc_rms_m_per_s2 of every fixed
+ * setting and of the core becomes its acc_wk_rms_m_per_s2, and the best settings are chosen
+ * again on it (the best for unweighted comfort is not always the best for Wk).
+ */
+void sim_bench_cell_wk(struct sim_bench_cell *c);
 
 /*
  * Prepare one cell's scenario (loaded, not built): constant speed kph, every random segment

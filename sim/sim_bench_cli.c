@@ -340,14 +340,7 @@ static int summarise_wk(const struct sim_bench_cell *cells, size_t n, uint32_t m
 		return -ENOMEM;
 	for (size_t i = 0; i < n; i++) {
 		wk[i] = cells[i];
-		wk[i].best_comfort = 0;
-		for (size_t j = 0; j < wk[i].n; j++) {
-			wk[i].fixed[j].acc_rms_m_per_s2 = wk[i].fixed[j].acc_wk_rms_m_per_s2;
-			if (wk[i].fixed[j].acc_rms_m_per_s2 <
-			    wk[i].fixed[wk[i].best_comfort].acc_rms_m_per_s2)
-				wk[i].best_comfort = j;
-		}
-		wk[i].core.acc_rms_m_per_s2 = wk[i].core.acc_wk_rms_m_per_s2;
+		sim_bench_cell_wk(&wk[i]);
 	}
 	rc = sim_bench_summarise(wk, n, mask, &res->s_wk);
 	res->have_worst = sim_bench_worst_cell(wk, n, &res->worst_wk) == 0;

@@ -23,13 +23,10 @@ static void cell(struct sim_bench_cell *c, int cls, int scen, const double acc[3
 		c->u[j] = (double)j / 2.0;
 		c->fixed[j].acc_rms_m_per_s2 = acc[j];
 		c->fixed[j].grip_low_frac = grip[j];
-		if (acc[j] < acc[c->best_comfort])
-			c->best_comfort = j;
-		if (grip[j] < grip[c->best_grip])
-			c->best_grip = j;
 	}
 	c->core.acc_rms_m_per_s2 = core_acc;
 	c->core.grip_low_frac = core_grip;
+	sim_bench_cell_best(c);
 }
 
 #define CLASS_CE ((1u << 2) | (1u << 3) | (1u << 4))
@@ -121,6 +118,31 @@ START_TEST(test_errors_and_sums)
 END_TEST
 
 /* The worst cell against its own best: any class counts, the curb cell (no class) does not. */
+/*
+ * A cell's best settings, and the Wk copy: setting 0 is best unweighted, setting 2 best
+ * Wk-weighted; grip ties go to the lower index and are not touched by the Wk copy.
+ */
+START_TEST(test_cell_best_wk)
+{
+	struct sim_bench_cell c;
+
+	cell(&c, 2, 0, (const double[]){ 2.0, 2.5, 3.0 }, (const double[]){ 0.2, 0.1, 0.1 }, 2.2,
+	     0.1);
+	ck_assert_uint_eq(c.best_comfort, 0);
+	ck_assert_uint_eq(c.best_grip, 1);
+	c.fixed[0].acc_wk_rms_m_per_s2 = 1.6;
+	c.fixed[1].acc_wk_rms_m_per_s2 = 1.5;
+	c.fixed[2].acc_wk_rms_m_per_s2 = 1.2;
+	c.core.acc_wk_rms_m_per_s2 = 1.3;
+	sim_bench_cell_wk(&c);
+	ck_assert_uint_eq(c.best_comfort, 2);
+	ck_assert_uint_eq(c.best_grip, 1);
+	ck_assert_double_eq(c.fixed[1].acc_rms_m_per_s2, 1.5);
+	ck_assert_double_eq(c.core.acc_rms_m_per_s2, 1.3);
+	ck_assert_double_eq(c.fixed[2].grip_low_frac, 0.1);
+}
+END_TEST
+
 START_TEST(test_worst_cell)
 {
 	struct sim_bench_cell cells[4];
@@ -225,6 +247,7 @@ static Suite *sim_bench_suite(void)
 	tcase_add_test(tc, test_best_single);
 	tcase_add_test(tc, test_gain_sign);
 	tcase_add_test(tc, test_errors_and_sums);
+	tcase_add_test(tc, test_cell_best_wk);
 	tcase_add_test(tc, test_worst_cell);
 	tcase_add_test(tc, test_absolute_gains);
 	tcase_add_test(tc, test_last_line);
