@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: MIT
 # Crash safety of the fault memory: suspd is killed with SIGKILL 200 times at random moments of
 # its start-up, where each run writes its new operation cycle into the state file (the first
-# tick after the load). After every kill the state file must be the old generation byte for
-# byte, or a new one that decodes (suspctl dtc read --state) with the next operation cycle and
-# the same stored DTCs; never a torn or mixed one. The loop runs in one process
+# tick after the load); every tenth kill lands inside that write (strace holds the temporary
+# file's fsync, before the rename). After every kill the state file must be the old generation
+# byte for byte, or a new one that decodes (suspctl dtc read --state) with the next operation
+# cycle and the same stored DTCs; never a torn or mixed one. The loop runs in one process
 # (dtc-crash.py): each process costs the guest a lot on a loaded host. It counts how many runs
 # got their write done and how many kills found a write in flight, and needs runs of both kinds.
 . "$(dirname "$0")/lib.sh"

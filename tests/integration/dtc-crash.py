@@ -2,12 +2,12 @@
 # SPDX-License-Identifier: MIT
 # dtc-crash.py SUSPD SUSPCTL CONF STATE_FILE KILLS: the kill -9 loop of 013-dtc-crash.sh in one
 # process (every process costs a User-Mode Linux guest on a loaded host a few hundred ms). Starts
-# suspd, kills it with SIGKILL (in turn: as soon as its state write has begun, its temporary
-# file there; at a random moment of the start-up; at a random moment around the first write,
-# calibrated on the first run), and after each kill checks the state file: byte for byte
-# the previous generation, or a new one that `suspctl dtc read --state` accepts with the next
-# operation cycle and the same number of stored DTCs. Prints a summary line "figure: ..." and
-# exits 1 with the reason on the first violation.
+# suspd, kills it with SIGKILL (every tenth inside its state write, with the temporary file
+# written and not yet renamed; the others in turn at a random moment of the start-up and at a
+# random moment around the first write, calibrated on the first run), and after each kill checks the state file:
+# byte for byte the previous generation, or a new one that `suspctl dtc read --state` accepts
+# with the next operation cycle and the same number of stored DTCs. Prints a summary line
+# "figure: ..." and exits 1 with the reason on the first violation.
 import os
 import random
 import re
@@ -38,6 +38,33 @@ def dtc_read(suspctl, state):
 
 def start(suspd, conf, log):
     return subprocess.Popen([suspd, "-c", conf], stdout=log, stderr=log)
+
+
+# The write's first fsync (the temporary file's, before the rename) held for 2 s by strace:
+# a write takes milliseconds, less than one poll of this loop on a loaded host, so a kill
+# timed from outside would find it in flight only by luck.
+HOLD = ["strace", "-f", "-qq", "-o", "/dev/null", "--seccomp-bpf", "-e", "trace=fsync",
+        "-e", "inject=fsync:delay_exit=2000000:when=1"]
+
+
+def start_held(suspd, conf, log):
+    return subprocess.Popen(HOLD + [suspd, "-c", conf], stdout=log, stderr=log)
+
+
+def child_of(pid):
+    """The pid of pid's one child process (suspd under strace), or None."""
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open("/proc/%s/stat" % d) as f:
+                st = f.read()
+        except OSError:
+            continue
+        # the command may hold spaces: the fields after it follow the last ')'
+        if int(st[st.rindex(")") + 2:].split()[1]) == pid:
+            return int(d)
+    return None
 
 
 def main():
@@ -77,18 +104,26 @@ def main():
                   flush=True)
         if os.path.exists(tmp):
             os.unlink(tmp)
-        p = start(suspd, conf, log)
-        mode = k % 3
+        # every tenth held: a start under strace cost the guest 2.7 s more than a plain one on a
+        # loaded host (200 kills: 265 s with 66 held, 141 s with 20); the others in turn
+        mode = 0 if k % 10 == 0 else k % 2 + 1
         if mode == 0:
-            # the moment the write has begun: its temporary file exists (polled every 0.2 ms)
-            end = time.monotonic() + 2 * hi
+            # inside the write: the temporary file is there and its fsync is held
+            p = start_held(suspd, conf, log)
+            end = time.monotonic() + 20
             while not os.path.exists(tmp) and time.monotonic() < end:
-                time.sleep(0.0002)
-        elif mode == 1:
-            time.sleep(random.uniform(0, 1.1 * hi))
+                time.sleep(0.001)
+            victim = child_of(p.pid)
+            if victim is None:
+                print("FAIL: kill %d: no suspd under strace" % k)
+                p.kill()
+                p.wait()
+                return 1
+            os.kill(victim, signal.SIGKILL)
         else:
-            time.sleep(random.uniform(lo, hi))
-        p.send_signal(signal.SIGKILL)
+            p = start(suspd, conf, log)
+            time.sleep(random.uniform(0, 1.1 * hi) if mode == 1 else random.uniform(lo, hi))
+            p.send_signal(signal.SIGKILL)
         p.wait()
         if os.path.exists(tmp):
             inflight += 1
