@@ -117,7 +117,6 @@ START_TEST(test_errors_and_sums)
 }
 END_TEST
 
-/* The worst cell against its own best: any class counts, the curb cell (no class) does not. */
 /*
  * A cell's best settings, and the Wk copy: setting 0 is best unweighted, setting 2 best
  * Wk-weighted; grip ties go to the lower index and are not touched by the Wk copy.
@@ -143,6 +142,7 @@ START_TEST(test_cell_best_wk)
 }
 END_TEST
 
+/* The worst cell against its own best: any class counts, the curb cell (no class) does not. */
 START_TEST(test_worst_cell)
 {
 	struct sim_bench_cell cells[4];

@@ -4,9 +4,10 @@
 # process (every process costs a User-Mode Linux guest on a loaded host a few hundred ms). Starts
 # suspd, kills it with SIGKILL (every tenth inside its state write, with the temporary file
 # written and not yet renamed; the others in turn at a random moment of the start-up and at a
-# random moment around the first write, calibrated on the first run), and after each kill checks the state file:
-# byte for byte the previous generation, or a new one that `suspctl dtc read --state` accepts
-# with the next operation cycle and the same number of stored DTCs. Prints a summary line
+# random moment around the first write, calibrated on the first run), and after each kill
+# checks the state file: byte for byte the previous generation, or a new one that
+# `suspctl dtc read --state` accepts with the next operation cycle and the same number of
+# stored DTCs. Prints a summary line
 # "figure: ..." and exits 1 with the reason on the first violation.
 import os
 import random
