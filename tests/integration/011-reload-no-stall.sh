@@ -2,18 +2,24 @@
 # SPDX-License-Identifier: MIT
 # A reload does not stall the control loop: the new configuration is parsed on a worker thread
 # while the running one goes on stepping, sending commands and pinging the watchdog. The DBC is
-# the shipped one plus 8,000 filler messages, so one load takes over 300 ms in the guest (about
-# 50 ms natively); the largest gap in the 10 ms command stream across the reload must stay
-# within the guest's own stall, measured by an independent 10 ms sender (cangen) on the same
-# bus, plus 50 ms (five ticks of the guest's non-preemptive kernel, shared with the worker) plus
-# a quarter of the load's length (a loaded host starves the guest's threads unevenly). A
-# blocking load shows as a gap at least as long as the whole load. Then a burst of SIGHUPs during a load is
-# coalesced: the load in progress and one more, of the file as it is at the end.
+# the shipped one plus filler messages, so that one load is long. The largest gap in the 10 ms
+# command stream across the reload must stay within the guest's own stall, measured by an
+# independent 10 ms sender (cangen) on the same bus, plus 50 ms (five ticks of the guest's
+# non-preemptive kernel, shared with the worker) plus a quarter of the load's length (a loaded
+# host starves the guest's threads unevenly). A blocking load shows as a gap at least as long as
+# the whole load, so a reload tells the two apart only when the load is longer than that bound:
+# 3/4 of the load > witness stall + 50 ms. How long a load takes depends on the machine (about
+# 50 ms natively for 8,000 fillers, 300 ms in UML, 285 ms in emulated arm64) and a stalled guest
+# widens the bound, so the test reloads until two reloads were conclusive, doubling the fillers
+# (up to 64,000) after a load too short to be. Every reload must keep within the bound. Then a
+# burst of SIGHUPs during a load is coalesced: the load in progress and one more, of the file as
+# it is at the end.
 . "$(dirname "$0")/lib.sh"
 
-vcan_up
-conf_for_bus_test
-awk -v n=8000 '
+# big_dbc N FILE: the shipped DBC with N filler messages of three signals each.
+big_dbc()
+{
+	awk -v n="$1" '
 	/^CM_/ && !done {
 		for (i = 0; i < n; i++) {
 			printf "BO_ %u FILLER_%d: 8 Vector__XXX\n", 2147483648 + 1048576 + i, i
@@ -23,8 +29,15 @@ awk -v n=8000 '
 		}
 		done = 1
 	}
-	{ print }' "$TOP/dbc/suspension.dbc" >"$T/big.dbc" || fail "cannot write the large DBC"
-grep -q FILLER_7999 "$T/big.dbc" || fail "the large DBC has no filler messages"
+	{ print }' "$TOP/dbc/suspension.dbc" >"$2.tmp" || fail "cannot write the large DBC"
+	mv "$2.tmp" "$2" || fail "cannot write the large DBC"
+	grep -q "FILLER_$(($1 - 1))" "$2" || fail "the large DBC has no filler messages"
+}
+
+vcan_up
+conf_for_bus_test
+fillers=8000
+big_dbc "$fillers" "$T/big.dbc"
 conf_set "dbc=\"$T/big.dbc\""
 "$BIN/suspd" -n -c "$T/suspd.conf" >"$T/check.out" 2>&1 || fail "large DBC: $(cat "$T/check.out")"
 
@@ -38,7 +51,8 @@ cangen -g 10 -I 7F0 -L 8 -D 0011223344556677 "$IFACE" &
 BG_PIDS+=($!)
 sleep 1
 
-for k in 1 2; do
+conclusive=0
+for ((k = 1; k <= 8 && conclusive < 2; k++)); do
 	n=$(count_lines "$T/daemon.log" 'configuration reloaded')
 	t0=$(now_s)
 	kill -HUP "$DAEMON_PID"
@@ -52,12 +66,23 @@ for k in 1 2; do
 	gap=$(max_gap_ms 200 "$t0" "$t1")
 	stall=$(max_gap_ms 7F0 "$t0" "$t1")
 	inside=$(echo "$line" | sed -n 's/.*; \(the loop ran at most [0-9]* ms late meanwhile, the swap took [0-9]* ms\).*/\1/p')
-	echo "figure: reload $k: load took $took ms; largest command gap $gap ms, witness gap $stall ms (suspd: ${inside:-?})"
-	[ "$took" -ge 300 ] || fail "reload $k took $took ms: too short to show a stall (need >= 300)"
+	echo "figure: reload $k ($fillers fillers): load took $took ms; largest command gap $gap ms, witness gap $stall ms (suspd: ${inside:-?})"
 	[ "$gap" -le $((stall + 50 + took / 4)) ] ||
 		fail "reload $k: command gap $gap ms > witness $stall ms + 50 ms + a quarter of the load ($took ms)"
 	kill -0 "$DAEMON_PID" || fail "daemon died in reload $k"
+	if [ $((took * 3)) -gt $((4 * (stall + 50))) ]; then
+		conclusive=$((conclusive + 1))
+	else
+		echo "figure: reload $k not conclusive: a blocking load of $took ms would also keep within $((stall + 50 + took / 4)) ms"
+		# too short even against a 50 ms stall: a longer load, not another try, is needed
+		if [ $((took * 3)) -le $((4 * (50 + 50))) ] && [ "$fillers" -lt 64000 ]; then
+			fillers=$((fillers * 2))
+			big_dbc "$fillers" "$T/big.dbc"
+		fi
+	fi
 done
+[ "$conclusive" -ge 2 ] ||
+	fail "only $conclusive of $((k - 1)) reloads were long enough against the guest's stalls to show a blocking load"
 
 # A burst during a load, with the file changed under it (the DBC path): the SIGHUP in progress
 # loads the old file, the burst becomes one more load, of the file as it is at the end. A busy
