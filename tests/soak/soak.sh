@@ -44,6 +44,13 @@ FAULTS=(stroke_stop bad_crc freeze_counter bus_off if_down reload flood mode)
 vcan_up
 conf_for_bus_test
 ride_ready
+# The recorder bound to every CAN interface ("any"), with ride_ready's filter, appending: one
+# bound to the interface ends when it goes down (can-utils' candump; the if_down fault), and
+# what suspd sends after it would not be seen. The feeder rebinds by itself.
+candump_stop
+candump -L any,100:7FE,200:700 >>"$T/dump.log" 2>/dev/null &
+CANDUMP_PID=$!
+BG_PIDS+=($!)
 
 sample()
 {
@@ -56,7 +63,13 @@ sample()
 inject()
 {
 	case $1 in
-	stroke_stop | bad_crc | freeze_counter)
+	stroke_stop)
+		# the feeder's key for it (canio.py feed)
+		ctrl stop_stroke=1
+		sleep 1
+		ctrl stop_stroke=0
+		;;
+	bad_crc | freeze_counter)
 		ctrl "$1=1"
 		sleep 1
 		ctrl "$1=0"
