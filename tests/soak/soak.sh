@@ -3,7 +3,7 @@
 # soak (make soak; not in make check): SOAK_SECONDS (default 3600) of a ride on a vcan bus (the
 # integration feeder at 20 km/h on the bus-test configuration), with a fault injected every
 # SOAK_PERIOD_S (default 60) seconds, in turn from this list, each with what suspd must do:
-#   stroke_stop     the stroke frames stop for 1 s             a safe entry, then recovery
+#   stop_stroke     the stroke frames stop for 1 s             a safe entry, then recovery
 #   bad_crc         1 s of stroke frames with a wrong CRC        a safe entry, then recovery
 #   freeze_counter  1 s of stroke frames with a frozen counter   a safe entry, then recovery
 #   bus_off         a bus-off error frame                        a safe entry, then recovery
@@ -39,7 +39,7 @@ fi
 TEST_NAME=soak
 . tests/integration/lib.sh
 PERIOD=${SOAK_PERIOD_S:-60}
-FAULTS=(stroke_stop bad_crc freeze_counter bus_off if_down reload flood mode)
+FAULTS=(stop_stroke bad_crc freeze_counter bus_off if_down reload flood mode)
 
 vcan_up
 conf_for_bus_test
@@ -63,13 +63,8 @@ sample()
 inject()
 {
 	case $1 in
-	stroke_stop)
-		# the feeder's key for it (canio.py feed)
-		ctrl stop_stroke=1
-		sleep 1
-		ctrl stop_stroke=0
-		;;
-	bad_crc | freeze_counter)
+	# these three are the feeder's own control keys (canio.py feed)
+	stop_stroke | bad_crc | freeze_counter)
 		ctrl "$1=1"
 		sleep 1
 		ctrl "$1=0"
@@ -122,7 +117,7 @@ rc=$?
 import sys
 entries_path, faults_path, samples_path, rc = sys.argv[1:5]
 rc = int(rc)
-expect = {"stroke_stop": 1, "bad_crc": 1, "freeze_counter": 1, "bus_off": 1, "if_down": 1,
+expect = {"stop_stroke": 1, "bad_crc": 1, "freeze_counter": 1, "bus_off": 1, "if_down": 1,
           "reload": 0, "flood": 0, "mode": 0}
 faults = [(float(t), f) for t, f in (l.split() for l in open(faults_path))]
 samples = [tuple(float(x) for x in l.split()) for l in open(samples_path)]
