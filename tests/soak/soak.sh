@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # soak (make soak; not in make check): SOAK_SECONDS (default 3600) of a ride on a vcan bus (the
 # integration feeder at 20 km/h on the bus-test configuration), with a fault injected every
-# SOAK_PERIOD_S (default 60) seconds, in turn from this list, each with what suspd must do:
+# SOAK_PERIOD_S (default 60) seconds, in turn from this list (or from SOAK_FAULTS, a
+# space-separated subset), each with what suspd must do:
 #   stop_stroke     the stroke frames stop for 1 s             a safe entry, then recovery
 #   bad_crc         1 s of stroke frames with a wrong CRC        a safe entry, then recovery
 #   freeze_counter  1 s of stroke frames with a frozen counter   a safe entry, then recovery
@@ -13,7 +14,8 @@
 #                   front stroke message (wrong length)
 #   mode            a rider mode request, then auto again        no safe entry
 # A safe entry is a change of the status frame's fail-safe state from OK or DEGRADED to INIT,
-# SAFE or RECOVERING; a fault's own is one within 3 s of its injection. Every other entry is
+# SAFE or RECOVERING; a fault's own is one from its injection to 3 s after the injection ended
+# (a missed one is listed with the time to the next entry). Every other entry is
 # unexpected unless the guest itself stalled the feeder for a stroke timeout just before (the
 # largest stroke gap, tests/integration/safe-entries.py): those are reported apart, and the
 # unexpected ones by the status frame's fault bits. Every minute it samples the
@@ -27,7 +29,7 @@ cd "$(dirname "$0")/../.." || exit 1
 if [ "${1:-}" != --inside ]; then
 	export B=${B:-build/host}
 	SOAK_SECONDS=${SOAK_SECONDS:-3600}
-	export SOAK_SECONDS SOAK_PERIOD_S=${SOAK_PERIOD_S:-60}
+	export SOAK_SECONDS SOAK_PERIOD_S=${SOAK_PERIOD_S:-60} SOAK_FAULTS=${SOAK_FAULTS:-}
 	if [ "$(id -u)" -eq 0 ] && modprobe -q vcan 2>/dev/null && ip link add dev vcsoak$$ type vcan 2>/dev/null; then
 		ip link del dev vcsoak$$
 		exec "$0" --inside
@@ -39,7 +41,12 @@ fi
 TEST_NAME=soak
 . tests/integration/lib.sh
 PERIOD=${SOAK_PERIOD_S:-60}
-FAULTS=(stop_stroke bad_crc freeze_counter bus_off if_down reload flood mode)
+ALL_FAULTS="stop_stroke bad_crc freeze_counter bus_off if_down reload flood mode"
+read -r -a FAULTS <<<"${SOAK_FAULTS:-$ALL_FAULTS}"
+for f in "${FAULTS[@]}"; do
+	[[ " $ALL_FAULTS " == *" $f "* ]] || fail "SOAK_FAULTS: no fault '$f' (the faults: $ALL_FAULTS)"
+done
+[ ${#FAULTS[@]} -gt 0 ] || fail "SOAK_FAULTS: no fault (the faults: $ALL_FAULTS)"
 
 vcan_up
 conf_for_bus_test
@@ -96,8 +103,9 @@ while :; do
 	[ "$(echo "$t - $t_start + $PERIOD > $SOAK_SECONDS" | bc)" = 1 ] && break
 	sleep $((PERIOD / 2))
 	f=${FAULTS[$((k % ${#FAULTS[@]}))]}
-	echo "$(now_s) $f" >>"$T/faults.txt"
+	t=$(now_s)
 	inject "$f"
+	echo "$t $f $(now_s)" >>"$T/faults.txt"
 	kill -0 "$DAEMON_PID" || fail "the daemon died after the fault $f"
 	sleep $((PERIOD - PERIOD / 2 - 1))
 	sample
@@ -119,21 +127,29 @@ entries_path, faults_path, samples_path, rc = sys.argv[1:5]
 rc = int(rc)
 expect = {"stop_stroke": 1, "bad_crc": 1, "freeze_counter": 1, "bus_off": 1, "if_down": 1,
           "reload": 0, "flood": 0, "mode": 0}
-faults = [(float(t), f) for t, f in (l.split() for l in open(faults_path))]
+faults = [(float(t), f, float(e)) for t, f, e in (l.split() for l in open(faults_path))]
 samples = [tuple(float(x) for x in l.split()) for l in open(samples_path)]
 entries = [(float(p[1]), p[-1] == "explained", p[3]) for p in
            (l.split() for l in open(entries_path)) if p[0] == "status"]
-# A fault's own entries are those within FAULT_WINDOW_S of its injection (its fail-safe and
-# recovery); every other entry is unexpected unless a stall of the guest explains it.
+# A fault's own entries are those from its injection to FAULT_WINDOW_S after the injection
+# ended (its fail-safe and recovery; an interface that was down shows its safe entry only once it
+# is up again, and a busy host can hold the script's "up" back); every other entry is unexpected
+# unless a stall of the guest explains it.
 FAULT_WINDOW_S = 3.0
 bad = 0
 per = {}
 unexpected = stalls = 0
 causes = {}
-for i, (t0, f) in enumerate(faults):
+missed = []
+for i, (t0, f, te) in enumerate(faults):
     t1 = faults[i + 1][0] if i + 1 < len(faults) else float("inf")
-    own = [e for e in entries if t0 <= e[0] < min(t1, t0 + FAULT_WINDOW_S)]
-    rest = [e for e in entries if t0 + FAULT_WINDOW_S <= e[0] < t1]
+    own = [e for e in entries if t0 <= e[0] < min(t1, te + FAULT_WINDOW_S)]
+    rest = [e for e in entries if te + FAULT_WINDOW_S <= e[0] < t1]
+    if expect[f] and not own:
+        after = [e[0] for e in entries if e[0] >= t0]
+        missed.append("soak:   missed: %s at %.3f, injected for %.1f s; the next safe entry %s" %
+                      (f, t0, te - t0, "%.1f s after the injection ended" % (after[0] - te)
+                       if after else "never"))
     if expect[f] == 0:
         rest = own + rest
         own = []
@@ -154,6 +170,8 @@ for f in expect:
               (f, "a safe entry within %.0f s" % FAULT_WINDOW_S if expect[f] else "no safe entry",
                ok, cnt))
         bad += ok != cnt
+for m in missed:
+    print(m)
 print("soak: unexpected safe entries: %d (and %d after a guest stall of a stroke timeout or more, %d before the first fault)" %
       (unexpected, stalls, len(before)))
 for c, n in sorted(causes.items()):
