@@ -166,9 +166,10 @@ print("soak: %d faults injected over %.0f s" % (len(faults), samples[-1][0] - sa
 for f in expect:
     if f in per:
         ok, cnt = per[f]
-        print("soak:   %-15s expected %s: %d of %d as expected" %
-              (f, "a safe entry within %.0f s" % FAULT_WINDOW_S if expect[f] else "no safe entry",
-               ok, cnt))
+        took = [te - t0 for t0, g, te in faults if g == f]
+        print("soak:   %-15s expected %s: %d of %d as expected (injected in %.1f..%.1f s)" %
+              (f, "a safe entry within %.0f s of its end" % FAULT_WINDOW_S if expect[f]
+               else "no safe entry", ok, cnt, min(took), max(took)))
         bad += ok != cnt
 for m in missed:
     print(m)
