@@ -25,7 +25,8 @@
 #                                  file and by SUSPD_DBC encode must give the same bytes, and
 #                                  read back here the same values (exit 1 otherwise)
 # The feeder appends "KEY=VALUE TIME" to CTRL.events (wall clock, as candump stamps) whenever it
-# applies a change, so a test can measure from the first frame sent with it.
+# applies a change, so a test can measure from the first frame sent with it; "started=1 TIME"
+# once its sockets are bound, before its first frame.
 # CTRL keys: stroke_f, stroke_r (mm), speed (km/h), brake (0/1), mode (0..15), rate (Hz of the
 # stroke/accel frames), decel (m/s^2: the speed sent falls at this rate from the moment it is set,
 # down to 0; 0 returns to "speed"), stop_stroke (1: no stroke frames), bad_crc (1: stroke frames with a
@@ -521,6 +522,8 @@ def feed(mx, iface, ctrl_path):
     n = 0
     next_ctrl = 0.0
     events = open(ctrl_path + ".events", "a", buffering=1)
+    # the sockets are bound: lib.sh's feed_start waits for this line (a python start is slow)
+    events.write(f"started=1 {time.time():.6f}\n")
     decel_t0 = None
     while True:
         now = time.monotonic()

@@ -61,14 +61,17 @@ bg()
 	BG_PIDS+=($!)
 }
 
-# notify_start: starts a NOTIFY_SOCKET listener; messages land in $T/notify.log.
+# notify_start: starts a NOTIFY_SOCKET listener; messages land in $T/notify.log, and each
+# datagram's send time (the kernel's stamp, candump's clock) in $T/notify.times. The wait is
+# long: a python start takes about 10 s in a guest on a loaded host.
 notify_start()
 {
 	export NOTIFY_SOCKET="$T/notify.sock"
 	: >"$T/notify.log"
-	"$PY" "$TOP/tests/integration/notify-listen.py" "$NOTIFY_SOCKET" "$T/notify.log" &
+	"$PY" "$TOP/tests/integration/notify-listen.py" "$NOTIFY_SOCKET" "$T/notify.log" \
+		"$T/notify.times" &
 	NOTIFY_PID=$!
-	wait_for_file_line "$T/notify.log" '^0 LISTENING=1$' 10 || fail "notify listener did not start"
+	wait_for_file_line "$T/notify.log" '^0 LISTENING=1$' 60 || fail "notify listener did not start"
 }
 
 # wait_for_file_line FILE REGEX TIMEOUT_S: waits until a line of FILE matches REGEX.
@@ -193,11 +196,24 @@ conf_for_bus_test()
 }
 
 # feed_start: starts the input feeder (canio.py feed) steered by $T/ctrl (ctrl KEY=VALUE...),
-# its frames built from the DBC and the bindings of this test's configuration $T/suspd.conf.
+# its frames built from the DBC and the bindings of this test's configuration $T/suspd.conf;
+# returns once it is about to send (its "started=1" event). A python start takes about 10 s in
+# a guest on a loaded host: a test's next wait (fs ok in 15 s, 8 s of played strokes, a ride of
+# 3 s) must not include it.
 feed_start()
 {
+	local n c i pid
 	: >>"$T/ctrl"
+	n=$(count_lines "$T/ctrl.events" '^started=')
 	bg "$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" feed "$IFACE" "$T/ctrl"
+	pid=${BG_PIDS[${#BG_PIDS[@]} - 1]}
+	for ((i = 0; i < 1200; i++)); do
+		c=$(count_lines "$T/ctrl.events" '^started=')
+		[ "${c:-0}" -gt "${n:-0}" ] && return 0
+		kill -0 "$pid" 2>/dev/null || fail "the feeder exited before it sent"
+		sleep 0.05
+	done
+	fail "the feeder did not start within 60 s"
 }
 
 # ride_ready: a ride on the configuration $T/suspd.conf (conf_for_bus_test): candump of the
@@ -351,6 +367,18 @@ max_gap_ms()
 		if (f[1] != want) next; t = substr($1, 2, length($1) - 2) + 0
 		if (t < a || t > b) next; if (p && t - p > m) m = t - p; p = t }
 		END { printf "%d\n", m * 1000 }' "$T/dump.log"
+}
+
+# stalled_ms ID A B PERIOD_MS: how long the frames ID of this interface stopped within [A, B]:
+# the sum over their gaps longer than twice PERIOD_MS of what exceeds PERIOD_MS (a stall of the
+# guest, or of that sender, as a sum; max_gap_ms gives only the largest).
+stalled_ms()
+{
+	awk -v id="$IFACE" -v want="$1" -v a="$2" -v b="$3" -v per="$4" '$2 == id { split($3, f, "#")
+		if (f[1] != want) next; t = substr($1, 2, length($1) - 2) + 0
+		if (t < a || t > b) next; if (p && (t - p) * 1000 > 2 * per) s += (t - p) * 1000 - per
+		p = t }
+		END { printf "%d\n", s }' "$T/dump.log"
 }
 
 # check_ftt WHAT T TS FTT_MS SLACK_MS: the safe setting at TS for a fault at T must come
