@@ -2,10 +2,12 @@
 # Helpers of the fault memory's integration tests (sourced after lib.sh): suspctl dtc on this
 # test's bus and configuration, and reading its --json answers.
 
-# dtc ARGS...: suspctl dtc ARGS on $IFACE with $T/suspd.conf
+# dtc ARGS...: suspctl dtc ARGS on $IFACE with $T/suspd.conf. The timeout is for each answer,
+# which comes in milliseconds: 10 s, since a guest on a loaded host stalls for 1-2 s now and
+# then, and suspctl's timer can run out first when both go on after the stall.
 dtc()
 {
-	"$BIN/suspctl" dtc "$@" -i "$IFACE" -c "$T/suspd.conf" --timeout-ms 1000
+	"$BIN/suspctl" dtc "$@" -i "$IFACE" -c "$T/suspd.conf" --timeout-ms 10000
 }
 
 # field FILE PATH: a dotted path of a JSON file (None when null)
@@ -27,6 +29,22 @@ expect_record_status()
 	st=$(field "$T/show.json" status)
 	[ $((st & $2)) -eq $(($3)) ] || fail "$1: status $st, (status & $2) != $3"
 	echo "figure: $1 status $(printf 0x%02X "$st")"
+}
+
+# wait_record_status CODE MASK VALUE TIMEOUT_S: as expect_record_status, once (status & MASK) ==
+# VALUE (polled, no python: slow in a loaded guest) or TIMEOUT_S has passed: for a check that
+# must have run first ("tested this cycle"), where a fixed sleep fails when the guest stalled.
+wait_record_status()
+{
+	local i st
+	for ((i = 0; i < $4 * 2; i++)); do
+		if dtc show "$1" --json >"$T/show.json" 2>/dev/null; then
+			st=$(sed -n 's/.*"status":\([0-9]*\),.*/\1/p' "$T/show.json")
+			[ -n "$st" ] && [ $((st & $2)) -eq $(($3)) ] && break
+		fi
+		sleep 0.5
+	done
+	expect_record_status "$1" "$2" "$3"
 }
 
 OK_ST='210#..[23]' # a status frame in fs ok
