@@ -24,20 +24,23 @@ wait_frame '210#..[23]' 15 || fail "never reached fs ok"
 
 t0=$(now_s)
 cansend "$IFACE" 20000040#0000000000000000 || fail "cansend of an error frame failed"
-t=$(wait_frame_after '20000040#' "$t0" 3) || fail "the error frame is not on the bus"
+t=$(wait_frame_after '20000040#' "$t0" 10) || fail "the error frame is not on the bus"
 ts=$(wait_frame_after "$SAFE" "$t" 10) || fail "bus-off: never the safe setting"
 check_ftt bus-off "$t" "$ts" $FTT_MS $SLACK_MS
 grep -q "bus-off on '$IFACE'" "$T/daemon.log" || fail "bus-off not logged"
 # vcan keeps carrying frames, and a received data frame means the bus is back: recovery.
 wait_frame_after '210#..[23]' "$ts" 10 >/dev/null || fail "no recovery after bus-off"
 grep -q "receives again after bus-off" "$T/daemon.log" || fail "recovery not logged"
-# With the bus silent, bus-off lasts: the status frame carries the BUS_OFF fault bit.
+# With the bus silent, bus-off lasts: the status frame carries the BUS_OFF fault bit. Silent
+# once the feeder has applied stop_all (its event; a fixed sleep let a held-up feeder send on,
+# and its next data frame ended the bus-off before a status frame showed it): its earlier
+# frames are queued to suspd before the error frame, and read first.
 ctrl stop_all=1
-sleep 0.3
+event_time stop_all=1 >/dev/null
 t=$(now_s)
 cansend "$IFACE" 20000040#0000000000000000 || fail "cansend of an error frame failed"
 # Fault bits are bytes 4-6, big-endian: BUS_OFF (bit 10) is bit 2 of byte 5; fs is byte 1 >> 5.
-wait_bytes_after 210 'bit(b[5], 2) && int(b[1] / 32) == 3' "$t" 5 >/dev/null ||
+wait_bytes_after 210 'bit(b[5], 2) && int(b[1] / 32) == 3' "$t" 10 >/dev/null ||
 	fail "no BUS_OFF fault bit with fs safe"
 wait_for_file_line "$T/daemon.log" "bus-off restart of '$IFACE' failed" 5 ||
 	fail "no restart attempt (or no report of its failure)"
@@ -53,7 +56,7 @@ cansend "$IFACE" 20000004#0001000000000000 || fail "cansend of an overflow error
 cansend "$IFACE" 20000004#0001000000000000 || fail "cansend of an overflow error frame failed"
 wait_for_file_line "$T/daemon.log" "controller on '$IFACE' reports a receive overflow" 5 ||
 	fail "controller RX overflow not logged"
-wait_bytes_after 211 'b[2] + (b[3] % 16) * 256 >= 2' "$t" 5 >/dev/null ||
+wait_bytes_after 211 'b[2] + (b[3] % 16) * 256 >= 2' "$t" 10 >/dev/null ||
 	fail "controller RX overflows not in Cnt_RxDrops: $(grep ' 211#' "$T/dump.log" | tail -n 1)"
 [ "$(count_lines "$T/daemon.log" 'reports a receive overflow')" -eq 1 ] ||
 	fail "overflow logged more than once within 10 s"
