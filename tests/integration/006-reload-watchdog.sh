@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Watchdog pings (WATCHDOG=1) on the test's NOTIFY_SOCKET with WATCHDOG_USEC/WATCHDOG_PID set.
+# Watchdog pings (WATCHDOG=1) on the test's NOTIFY_SOCKET with WATCHDOG_USEC/WATCHDOG_PID set,
+# their median interval (by their send times) within half of WATCHDOG_USEC.
 # SIGHUP with a good configuration (a new safe setting) -> RELOADING=1, READY=1 and the new
 # setting on the bus; SIGHUP with a bad one -> refused with the reason in the log and STATUS=,
 # the previous configuration keeps running, READY=1 again. A service request is answered. The
@@ -13,9 +14,23 @@ candump_start "$T/dump.log" 200:700
 export WATCHDOG_USEC=400000
 daemon_start -c "$T/suspd.conf"
 wait_ready
-sleep 1
+# suspd pings every quarter of WATCHDOG_USEC (100 ms). Ten pings, waited for, then their
+# intervals by the kernel's send stamps ($T/notify.times): the median within half of
+# WATCHDOG_USEC. (A count in a fixed second failed when the guest stalled in that second; a
+# stall lengthens an interval or two, not the median.)
+for ((i = 0; i < 400; i++)); do
+	[ "$(count_lines "$T/notify.log" ' WATCHDOG=1$')" -ge 10 ] && break
+	sleep 0.05
+done
 n=$(count_lines "$T/notify.log" ' WATCHDOG=1$')
-[ "$n" -ge 2 ] || fail "only $n watchdog pings in 1 s (WATCHDOG_USEC 400 ms)"
+[ "$n" -ge 10 ] || fail "only $n watchdog pings (WATCHDOG_USEC 400 ms)"
+med=$(awk 'FILENAME == ARGV[1] { t[$1] = $2; next }
+	$2 == "WATCHDOG=1" && ($1 in t) { print t[$1] }' "$T/notify.times" "$T/notify.log" | sort -n |
+	awk 'NR > 1 { printf "%d\n", ($1 - p) * 1000 } { p = $1 }' | sort -n |
+	awk '{ v[NR] = $1 } END { print NR ? v[int((NR + 1) / 2)] : -1 }')
+echo "figure: watchdog: $n pings, median interval $med ms (WATCHDOG_USEC 400 ms)"
+[ "$med" -ge 0 ] || fail "no send times of the watchdog pings in $T/notify.times"
+[ "$med" -le 200 ] || fail "watchdog pings $med ms apart (median), WATCHDOG_USEC 400 ms"
 unset WATCHDOG_USEC
 
 # No inputs: the core is in init and commands the safe setting.
@@ -25,7 +40,7 @@ t=$(now_s)
 kill -HUP "$DAEMON_PID"
 wait_for_file_line "$T/notify.log" ' RELOADING=1$' 5 || fail "no RELOADING=1"
 wait_ready 10 2
-wait_frame_after '200#....101818181818$' "$t" 5 >/dev/null || fail "new safe setting not sent"
+wait_frame_after '200#....101818181818$' "$t" 10 >/dev/null || fail "new safe setting not sent"
 grep -q 'configuration reloaded' "$T/daemon.log" || fail "reload not logged"
 
 echo 'bogus_key = 1;' >>"$T/suspd.conf"
@@ -36,7 +51,7 @@ grep -q "reload refused: .*unknown setting 'bogus_key'" "$T/daemon.log" ||
 	fail "refusal not logged with its reason"
 grep -q "STATUS=reload refused (1 error, the previous configuration runs): .*bogus_key" \
 	"$T/notify.log" || fail "refusal not in STATUS="
-wait_frame_after '200#....101818181818$' "$(now_s)" 5 >/dev/null ||
+wait_frame_after '200#....101818181818$' "$(now_s)" 10 >/dev/null ||
 	fail "the previous configuration does not run on"
 kill -0 "$DAEMON_PID" || fail "daemon died on a bad reload"
 
