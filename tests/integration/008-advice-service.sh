@@ -71,18 +71,29 @@ resp_to_last()
 }
 
 # confirm WANT: confirms the step once the strokes have settled (a "not settled" response, 9,
-# repeats the step: try again); the response must then be WANT.
+# repeats the step: try again, for up to 60 s: the bursts of a loaded guest keep the strokes
+# unsettled for longer than 20 tries took); the response must then be WANT.
 confirm()
 {
-	local k line code
-	for ((k = 0; k < 20; k++)); do
+	local end=$((SECONDS + 60)) line code
+	while :; do
 		svc_req 2
 		line=$(resp_to_last)
 		code=$(sig "$line" SvcResp_Code)
-		[ "$code" != 9 ] && break
+		[ "$code" != 9 ] || [ "$SECONDS" -ge "$end" ] && break
 		sleep 0.3
 	done
 	[ "$code" = "$1" ] || fail "confirm $SEQ: response $code, expected $1"
+}
+
+# strokes F R: the feeder sends front F and rear R mm from now on (its events: a value the
+# script overwrote before the feeder read it would be a movement the daemon never saw, or a
+# settled stroke it never had).
+strokes()
+{
+	ctrl "stroke_f=$1" "stroke_r=$2"
+	event_time "stroke_f=$1" >/dev/null
+	event_time "stroke_r=$2" >/dev/null
 }
 
 # close A B TOL [A B TOL...]: |A - B| <= TOL for each triple (one awk for all of them).
@@ -103,15 +114,15 @@ confirm 2 # L1 taken: do L2
 # L2: rider on, pushed down and released: it settles at front 11 mm, rear 11 mm of stroke (22
 # of wheel). The push is a real movement (the procedure only averages from the last one): a
 # held stroke in a guest is noisy enough that a 2 mm step alone might pass for "still".
-ctrl stroke_f=40 stroke_r=16
+strokes 40 16
 sleep 0.3
-ctrl stroke_f=11 stroke_r=11
+strokes 11 11
 sleep 0.8
 confirm 3 # L2 taken: do L3
 # L3: lifted and released: it settles at front 9 mm, rear 10 mm of stroke (20 of wheel).
-ctrl stroke_f=5 stroke_r=3
+strokes 5 3
 sleep 0.3
-ctrl stroke_f=9 stroke_r=10
+strokes 9 10
 sleep 0.8
 confirm 4 # L3 taken: the result
 # Sag = (L2 + L3) / 2 - L1: front 10 - 2 = 8 mm of 70 = 11.4 %, hysteresis 2 mm; rear
