@@ -4,10 +4,11 @@
 # stroke frame (front and rear, 25 Hz each from the feeder) is followed by a DAMPER_CMD frame,
 # on top of the command period (50 ms here, so the period alone gives far fewer commands than
 # there are stroke frames); the delay from a stroke frame to the next command frame is printed.
-# After a SIGHUP with the key false, commands come only at the period and on changes.
+# After a SIGHUP with the key false, commands come only at the period and on changes. Each
+# window lasts until it holds 200 stroke frames (4 s of the feeder's).
 . "$(dirname "$0")/lib.sh"
 
-WINDOW_S=4
+STROKES=200 # a window's stroke frames: 4 s of the feeder's (front and rear, 25 Hz each)
 
 vcan_up
 conf_for_bus_test
@@ -40,27 +41,40 @@ window()
 	rm -f "$T/delays"
 }
 
-t1=$(now_s)
-sleep "$WINDOW_S"
-t2=$(now_s)
-read -r s_on c_on p50_on <<<"$(window "$t1" "$t2")"
-[ "$s_on" -ge $((WINDOW_S * 25)) ] || fail "only $s_on stroke frames in ${WINDOW_S} s"
+# strokes_window: sets T1 to now and T2 to when the dump holds STROKES stroke frames after T1
+# (60 s at most). Counted, not slept: a fixed 4 s held too few of them when the guest stalled
+# in it (the feeder does not catch up on more than 0.5 s), and the test failed on that.
+strokes_window()
+{
+	local i n=0
+	T1=$(now_s)
+	for ((i = 0; i < 300; i++)); do
+		sleep 0.2
+		n=$(awk -v id="$IFACE" -v from="$T1" '$2 == id && $3 ~ /^10[01]#/ &&
+			substr($1, 2, length($1) - 2) + 0 > from { n++ } END { print n + 0 }' "$T/dump.log")
+		[ "$n" -ge "$STROKES" ] && break
+	done
+	T2=$(now_s)
+	[ "$n" -ge "$STROKES" ] || fail "only $n stroke frames in 60 s"
+}
+
+strokes_window
+read -r s_on c_on p50_on <<<"$(window "$T1" "$T2")"
 # Every stroke frame steps and sends; the ticks add a few (when the period is due).
 [ "$c_on" -ge "$s_on" ] || fail "command_on_stroke: $c_on commands for $s_on stroke frames"
-echo "figure: command_on_stroke: $c_on commands for $s_on stroke frames in ${WINDOW_S} s, stroke to next command p50 ${p50_on} us"
+echo "figure: command_on_stroke: $c_on commands for $s_on stroke frames in $(ms "$T1" "$T2") ms," \
+	"stroke to next command p50 ${p50_on} us"
 
 conf_set failsafe.command_on_stroke=false
 kill -HUP "$DAEMON_PID"
 wait_ready 20 2
 wait_frame_after '210#..[23]' "$(now_s)" 15 >/dev/null || fail "not ok after the reload"
-t1=$(now_s)
-sleep "$WINDOW_S"
-t2=$(now_s)
-read -r s_off c_off _ <<<"$(window "$t1" "$t2")"
-[ "$s_off" -ge $((WINDOW_S * 25)) ] || fail "only $s_off stroke frames in ${WINDOW_S} s after the reload"
+strokes_window
+read -r s_off c_off _ <<<"$(window "$T1" "$T2")"
 # At the 50 ms period: about 20 a second against the feeder's 50 stroke frames.
 [ $((c_off * 10)) -lt $((s_off * 7)) ] ||
 	fail "command_on_stroke off: $c_off commands for $s_off stroke frames (the period is 50 ms)"
-echo "figure: command_on_stroke off: $c_off commands for $s_off stroke frames in ${WINDOW_S} s"
+echo "figure: command_on_stroke off: $c_off commands for $s_off stroke frames in" \
+	"$(ms "$T1" "$T2") ms"
 
 daemon_stop TERM || fail "exit status $? after SIGTERM"
