@@ -56,7 +56,8 @@ sed -i '/^interface = /d' "$T/suspd.conf"
 kill -HUP "$DAEMON_PID"
 wait_ready 20 3
 grep -q "reload refused: .*no CAN interface" "$T/daemon.log" || fail "a reload without an interface was not refused"
-wait_frame_after '210#' "$(now_s)" 5 >/dev/null || fail "no status frame after the refused reload"
+# a status frame is due every 100 ms; 10 s, since timeout(1) counts a stall of the guest
+wait_frame_after '210#' "$(now_s)" 10 >/dev/null || fail "no status frame after the refused reload"
 daemon_stop TERM
 rc=$?
 [ "$rc" -eq 0 ] || fail "exit status $rc after SIGTERM"
