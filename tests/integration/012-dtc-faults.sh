@@ -90,13 +90,15 @@ expect_status C1104-26 0x20 0x20
 
 # Bus-off from an error frame, with the bus silent (a received data frame ends bus-off on vcan,
 # and so would our own request): C1300-88 failed this cycle, its freeze frame in bus-off; passed
-# once frames flow again.
+# once frames flow again. Silent once the feeder has applied stop_all (its event; a fixed 0.3 s
+# let a held-up feeder send on, ending the bus-off before it was seen): what it sent before is
+# queued to suspd ahead of the error frame.
 ctrl stop_all=1
-sleep 0.3
+event_time stop_all=1 >/dev/null
 t=$(now_s)
 cansend "$IFACE" 20000040#0000000000000000 || fail "cansend of an error frame failed"
 # Fault bits are bytes 4-6, big-endian: BUS_OFF (bit 10) is bit 2 of byte 5.
-wait_bytes_after 210 'bit(b[5], 2)' "$t" 5 >/dev/null || fail "no BUS_OFF fault bit"
+wait_bytes_after 210 'bit(b[5], 2)' "$t" 10 >/dev/null || fail "no BUS_OFF fault bit"
 ctrl stop_all=0
 wait_frame_after "$OK_ST" "$(now_s)" 10 >/dev/null || fail "no recovery after bus-off"
 expect_status C1300-88 0x23 0x22 # TFTOC | TFSLC, no longer failed
@@ -134,8 +136,16 @@ echo "figure: clear accepted $took ms after the speed went to 0"
 dtc read --mask 0x2C --json >"$T/read.json" || fail "dtc read failed"
 [ "$(field "$T/read.json" count)" -eq 0 ] || fail "DTCs left after the clear: $(cat "$T/read.json")"
 
-# The clear is saved: still empty after a kill -9 and a restart.
-sleep 1.5
+# The clear is saved: still empty after a kill -9 and a restart. Killed once the state file
+# holds it (read offline, polled: a fixed 1.5 s, a save period and a half, failed when the
+# guest stalled through it).
+for ((i = 0; i < 300; i++)); do
+	n=$("$BIN/suspctl" dtc read --state "$T/state/suspd.state" --mask 0x2C 2>/dev/null |
+		awk 'NR == 1 { print $1 }')
+	[ "$n" = 0 ] && break
+	sleep 0.1
+done
+[ "$n" = 0 ] || fail "the clear did not reach the state file (${n:-no} DTCs in it)"
 daemon_stop KILL
 : >"$T/notify.log"
 daemon_start -c "$T/suspd.conf"
