@@ -16,11 +16,17 @@ vcan_up
 conf_for_bus_test
 STATE="$T/state/suspd.state"
 
-# A first run with faults to remember: no input at all for a second (every signal times out),
-# then a clean stop.
+# A first run with faults to remember: no input at all for a second and a half (every signal
+# times out), and until the saved state holds three DTCs or more (polled offline: a guest that
+# stalled through the sleep let the stop come first), then a clean stop.
 daemon_start -c "$T/suspd.conf"
 wait_ready
 sleep 1.5
+for ((i = 0; i < 300; i++)); do
+	n=$("$BIN/suspctl" dtc read --state "$STATE" 2>/dev/null | awk 'NR == 1 { print $1 }')
+	[ "${n:-0}" -ge 3 ] && break
+	sleep 0.1
+done
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 "$BIN/suspctl" dtc read --state "$STATE" >"$T/first.txt" || fail "no valid state after the first run"
 head -n 1 "$T/first.txt"
