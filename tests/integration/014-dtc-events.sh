@@ -19,9 +19,10 @@ wait_ready
 grep -q "state loaded: odometer 12346 m, 7 mode switches, start 4" "$T/daemon.log" ||
 	fail "the version 1 state file did not load: $(grep state "$T/daemon.log")"
 
+# (10 s for each answer, as dtc-lib.sh: one that comes in milliseconds, in a guest that stalls)
 dtc()
 {
-	"$BIN/suspctl" dtc "$@" -i "$IFACE" -c "$T/good.conf" --timeout-ms 1000
+	"$BIN/suspctl" dtc "$@" -i "$IFACE" -c "$T/good.conf" --timeout-ms 10000
 }
 
 # status_is CODE VALUE: the status byte of CODE in `dtc show --json`
