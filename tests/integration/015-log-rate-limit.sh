@@ -6,7 +6,8 @@
 # must log at most its bound of 60 lines a minute, each fail-safe kind at most 2 transition lines
 # per 10 s window, and its summary lines must carry the true count: the transitions the lines
 # and the summaries account for add up to the transitions of the fail-safe state the daemon's
-# own status frames showed on the bus (every state lasts several status periods). Priorities by
+# own status frames showed on the bus (every state lasts several status periods; each flap cycle
+# the guest did not stall through shows its three transitions). Priorities by
 # meaning: an entry into safe (and a summary that stands for one) is an error (<3>), recovering a
 # notice (<5>).
 . "$(dirname "$0")/lib.sh"
@@ -75,10 +76,38 @@ suppressed=$(sed -nE 's/^<[0-9]>fail-safe: [0-9]+ transitions in [0-9.]+ s .*\),
 	"$T/daemon.log" | awk '{ s += $1 } END { print s + 0 }')
 summaries=$(grep -cE '^<[0-9]>fail-safe: [0-9]+ transitions in ' "$T/daemon.log")
 total_lines=$(wc -l <"$T/daemon.log")
+# The flap cycles as the feeder applied them (its stop_stroke events) and how many of them the
+# guest ran through: 0.7 s of the stop phase (the 400 ms timeout, the reaction, a status frame)
+# and 0.8 s of the run phase (10 samples at 25 Hz and the 200 ms hold, a status frame), each
+# phase's length less the gaps of suspd's 10 ms command stream in it (the guest stalled). A
+# cycle the guest stalled through may show fewer than its three transitions; each clean one
+# shows them (an entry into safe of its own, then recovering and ok).
+read -r applied clean <<<"$(awk -v id="$IFACE" -v a="$t0" -v b="$t1" '
+	FILENAME == ARGV[1] { split($1, kv, "=")
+		if (kv[1] == "stop_stroke" && $2 + 0 >= a && $2 + 0 <= b) {
+			et[++ne] = $2 + 0; ev[ne] = kv[2] + 0 }
+		next }
+	$2 == id && $3 ~ /^200#/ { t = substr($1, 2, length($1) - 2) + 0
+		if (p && t - p > 0.05) { g0[++ng] = p + 0.01; g1[ng] = t }
+		p = t }
+	END { et[ne + 1] = b
+		for (i = 1; i <= ne; i++) { st = 0
+			for (j = 1; j <= ng; j++) {
+				lo = g0[j] > et[i] ? g0[j] : et[i]; hi = g1[j] < et[i + 1] ? g1[j] : et[i + 1]
+				if (hi > lo) st += hi - lo }
+			ran[i] = et[i + 1] - et[i] - st }
+		for (i = 1; i <= ne; i++) if (ev[i] == 1) { n++
+			if (i < ne && ev[i + 1] == 0 && ran[i] >= 0.7 && ran[i + 1] >= 0.8) ok++ }
+		printf "%d %d\n", n, ok }' "$T/ctrl.events" "$T/dump.log")"
+echo "figure: log: $applied flap cycles applied by the feeder, $clean of them not stalled"
 echo "figure: log: $cycles flap cycles, $truth fail-safe transitions on the bus; $lines transition lines + $suppressed suppressed in $summaries summaries; $total_lines log lines in all"
 
 [ "$cycles" -ge 8 ] || fail "only $cycles flap cycles in ${FLAP_S}s"
-[ "$truth" -ge $((3 * cycles)) ] || fail "the bus shows $truth transitions for $cycles cycles"
+[ "$clean" -ge 8 ] ||
+	skip "the guest stalled through $((applied - clean)) of $applied flap cycles: too few to judge"
+[ "$truth" -ge $((3 * clean)) ] ||
+	fail "the bus shows $truth transitions for $clean flap cycles the guest ran through" \
+		"($cycles in all)"
 [ "$summaries" -ge 2 ] || fail "no summary lines: $(grep -c 'fail-safe' "$T/daemon.log") fail-safe lines"
 if [ $((lines + suppressed)) -ne "$truth" ]; then
 	gap=$(max_gap_ms 210 "$t0" "$t1")
