@@ -8,17 +8,56 @@
 # suspd reports, frames and no E2E error per input. Then the stroke frames get a bad CRC: the
 # monitor counts E2E errors on both stroke messages and shows suspd's fail-safe state safe
 # with the stroke faults by name; after the fault is gone, ok again. The text screen (no
-# terminal: plain rows) fits 80 columns.
+# terminal: plain rows) fits 80 columns. A run in which suspd itself left ok because the guest
+# stalled (its status frames say so, after a gap of the stroke timeout in the feeder's strokes
+# or its own commands) is run again, up to three times: the monitor then showed the truth.
 . "$(dirname "$0")/lib.sh"
 
 vcan_up
 conf_for_bus_test
-candump_start "$T/dump.log" 200:700
+candump_start "$T/dump.log" 100:7FE,200:700
 ctrl stroke_f=20 stroke_r=8 speed=20 brake=0 mode=1
 feed_start
 daemon_start -c "$T/suspd.conf"
 wait_ready
 wait_frame '210#..[23]' 15 || fail "suspd never reached fs ok"
+
+# judged WHAT CMD...: runs CMD, a monitor run and its check, whose status 2 means that the only
+# fault found is a fail-safe state other than ok. Then suspd's status frames over the run must
+# show that state too (fs not ok or degraded), after a gap of at least the stroke timeout less
+# 30 ms (120 ms) in the feeder's strokes or suspd's commands from 3 s before the run on: the
+# guest stalled, suspd went safe as it must, and the run is repeated (three runs in all).
+# Anything else fails.
+judged()
+{
+	local what=$1 k a b rc n_safe gap g id
+	shift
+	for ((k = 1; k <= 3; k++)); do
+		a=$(now_s)
+		"$@"
+		rc=$?
+		b=$(now_s)
+		[ "$rc" -eq 0 ] && return 0
+		[ "$rc" -eq 2 ] || fail "$what (above)"
+		# the dump holds every frame up to the run's end
+		wait_frame_after '210#' "$b" 10 >/dev/null || fail "$what: no status frame after the run"
+		n_safe=$(awk -v id="$IFACE" -v a="$a" -v b="$b" '$2 == id && $3 ~ /^210#/ {
+			t = substr($1, 2, length($1) - 2) + 0; if (t < a || t > b) next
+			fs = int((index("0123456789ABCDEF", toupper(substr($3, 7, 1))) - 1) / 2)
+			if (fs != 1 && fs != 2) n++ } END { print n + 0 }' "$T/dump.log")
+		gap=0
+		for id in 100 101 200; do
+			g=$(max_gap_ms "$id" "$(echo "$a - 3" | bc)" "$b")
+			[ "$g" -gt "$gap" ] && gap=$g
+		done
+		if [ "$n_safe" -eq 0 ] || [ "$gap" -lt 120 ]; then
+			fail "$what: not ok in the monitor; $n_safe status frames of suspd's not ok in" \
+				"the run, largest gap of the strokes or commands $gap ms"
+		fi
+		echo "figure: $what: suspd not ok in a guest stall ($gap ms, $n_safe status frames): again"
+	done
+	fail "$what: suspd left ok in a guest stall in each of 3 runs"
+}
 
 # monitor N FILE: N --json updates of the monitor into FILE
 monitor()
@@ -27,11 +66,15 @@ monitor()
 		>"$2" 2>"$T/monitor.err" || fail "suspctl monitor: exit $?: $(head -n 3 "$T/monitor.err")"
 }
 
-monitor 15 "$T/ok.jsonl"
-"$PY" - "$T/ok.jsonl" <<'EOF' || fail "the monitor's view of a healthy bus is wrong (above)"
+# healthy: 15 updates and their check (status 2: only the fail-safe state is wrong)
+healthy()
+{
+	monitor 15 "$T/ok.jsonl"
+	"$PY" - "$T/ok.jsonl" <<'EOF'
 import json, sys
 objs = [json.loads(l) for l in open(sys.argv[1])]
 bad = []
+fs_bad = []
 if len(objs) != 15:
     bad.append("%d updates, want 15" % len(objs))
 last = objs[-1]
@@ -43,7 +86,7 @@ print("figure: monitor updates: median %.3f s apart (%d of %d with new frames)"
 if not 0.15 <= med <= 0.25:
     bad.append("median update spacing %.3f s, want 0.2" % med)
 if last.get("fail_safe") != "ok":
-    bad.append("fail-safe %s, want ok" % last.get("fail_safe"))
+    fs_bad.append("fail-safe %s, want ok" % last.get("fail_safe"))
 if last.get("mode_selected") != "sport" or last.get("mode") != "sport":
     bad.append("mode %s (selected %s), want sport" % (last.get("mode"), last.get("mode_selected")))
 front, rear = last["axles"]
@@ -57,12 +100,18 @@ ins = {i["message"]: i for i in last["inputs"]}
 for m in ("SUSP_STROKE_F", "SUSP_STROKE_R", "VEH_SPEED"):
     if ins[m]["frames"] == 0 or ins[m]["e2e_errors"] != 0:
         bad.append("%s: %d frames, %d E2E errors" % (m, ins[m]["frames"], ins[m]["e2e_errors"]))
-if last["status_age_s"] is None or last["status_age_s"] > 1.0:
-    bad.append("status %s s old" % last["status_age_s"])
-for b in bad:
+# a stall of the guest just before the last update (its spacing beyond 0.2 s) ages the status
+# by as much: credited
+stall = max(0.0, last["t_s"] - objs[-2]["t_s"] - 0.2) if len(objs) > 1 else 0.0
+if last["status_age_s"] is None or last["status_age_s"] > 1.0 + stall:
+    bad.append("status %s s old (guest stall before the update %.3f s)"
+               % (last["status_age_s"], stall))
+for b in bad + fs_bad:
     print("monitor: " + b)
-sys.exit(1 if bad else 0)
+sys.exit(1 if bad else 2 if fs_bad else 0)
 EOF
+}
+judged "the monitor's view of a healthy bus" healthy
 
 ctrl bad_crc=1
 t=$(event_time bad_crc=1)
@@ -91,12 +140,21 @@ EOF
 ctrl bad_crc=0
 t=$(event_time bad_crc=0)
 wait_frame_after '210#..[23]' "$t" 10 >/dev/null || fail "no recovery after the bad CRCs"
-timeout 30 "$BIN/suspctl" monitor -i "$IFACE" --config "$T/suspd.conf" --updates 2 >"$T/screen.txt" \
-	2>"$T/monitor.err" || fail "suspctl monitor (text): $(head -n 3 "$T/monitor.err")"
-grep -q "^suspctl monitor  $IFACE  " "$T/screen.txt" || fail "no header: $(head -n 2 "$T/screen.txt")"
-grep -Eq '^fail-safe ok for' "$T/screen.txt" || fail "not ok again: $(grep fail-safe "$T/screen.txt")"
-[ "$(awk '{ if (length($0) > m) m = length($0) } END { print m + 0 }' "$T/screen.txt")" -le 80 ] ||
-	fail "a row is wider than 80 columns"
+# text_screen: two updates of the text screen and their check (status 2: not ok)
+text_screen()
+{
+	timeout 30 "$BIN/suspctl" monitor -i "$IFACE" --config "$T/suspd.conf" --updates 2 \
+		>"$T/screen.txt" 2>"$T/monitor.err" ||
+		fail "suspctl monitor (text): $(head -n 3 "$T/monitor.err")"
+	grep -q "^suspctl monitor  $IFACE  " "$T/screen.txt" ||
+		fail "no header: $(head -n 2 "$T/screen.txt")"
+	[ "$(awk '{ if (length($0) > m) m = length($0) } END { print m + 0 }' "$T/screen.txt")" -le 80 ] ||
+		fail "a row is wider than 80 columns"
+	grep -Eq '^fail-safe ok for' "$T/screen.txt" && return 0
+	echo "monitor: not ok again: $(grep fail-safe "$T/screen.txt")"
+	return 2
+}
+judged "the monitor's text screen" text_screen
 
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 echo "ok: $TEST_NAME"
