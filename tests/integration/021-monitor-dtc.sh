@@ -25,8 +25,9 @@ daemon_start -c "$T/suspd.conf"
 wait_ready
 wait_frame "$OK_ST" 15 || fail "never reached fs ok"
 
-# A passive monitor from the start: it must never send a request.
-timeout 120 "$BIN/suspctl" monitor -i "$IFACE" --config "$T/suspd.conf" --passive --json \
+# A passive monitor from the start: it must never send a request. (The timeout is a hang guard
+# for the whole of what follows, which a loaded guest stretches several times: the test's own.)
+timeout 600 "$BIN/suspctl" monitor -i "$IFACE" --config "$T/suspd.conf" --passive --json \
 	--rate 2 >"$T/passive.jsonl" 2>"$T/passive.err" &
 passive_pid=$!
 BG_PIDS+=($passive_pid)
@@ -46,9 +47,10 @@ ctrl stop_stroke=0
 t=$(event_time stop_stroke=0)
 wait_frame_after "$OK_ST" "$t" 10 >/dev/null || fail "no recovery"
 
-# The monitor reads every 3 s: within 10 s its screen lists C1100-87.
+# The monitor reads every 3 s (an answer it misses, 0.5 s late in a stalled guest, is asked for
+# again 3 s later): within 30 s its screen lists C1100-87.
 found=
-for _ in $(seq 1 40); do
+for _ in $(seq 1 120); do
 	tmux capture-pane -p -t "$sess" >"$T/screen.txt" 2>/dev/null
 	if grep -q '^  C1100-87 ' "$T/screen.txt"; then
 		found=1
@@ -70,10 +72,16 @@ tmux kill-session -t "$sess"
 sleep 0.5
 
 # Another tester reads the fault memory: the passive monitor lists what it was answered.
-"$BIN/suspctl" dtc read -i "$IFACE" -c "$T/suspd.conf" --timeout-ms 1000 >"$T/read.txt" ||
+# (10 s for each answer: one that comes in milliseconds, in a guest that stalls for 1-2 s)
+"$BIN/suspctl" dtc read -i "$IFACE" -c "$T/suspd.conf" --timeout-ms 10000 >"$T/read.txt" ||
 	fail "suspctl dtc read failed"
 grep -q '^C1100-87 ' "$T/read.txt" || fail "suspctl dtc read lists no C1100-87"
-sleep 1.5
+# Stopped once an update (two a second) has the answers (a fixed 1.5 s could end before the
+# monitor, held up by a stall, had printed one); the check below reads its last update.
+for ((i = 0; i < 300; i++)); do
+	grep -Eq '"answers":[1-9][0-9]*,.*"C1100-87"' "$T/passive.jsonl" && break
+	sleep 0.2
+done
 kill -INT "$passive_pid"
 wait "$passive_pid" 2>/dev/null
 candump_stop
