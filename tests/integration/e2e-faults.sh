@@ -11,7 +11,8 @@
 #   ENTRY_F, ENTRY_R: the e2e entries (libconfig groups) of SUSP_STROKE_F and SUSP_STROKE_R;
 #   MAX_DELTA: their max_delta_counter; LO..HI: their counter range; HAS_CHECKSUM: 1 when the
 #   scheme has a CRC or checksum (in byte 0 of both messages), 0 for a counter alone.
-# Phases, each after the daemon is back at fs ok with neither fault bit (the checks can fail):
+# Phases, each after the daemon is back at fs ok with neither fault bit (the checks can fail;
+# 100 good frames, played again when the guest stalled in them):
 #   good:      frames in sequence, across the counter's wrap: fs ok, no E2E fault while they play;
 #   crc:       the checksum byte changed: CTL_FAULT_E2E (HAS_CHECKSUM=1 only);
 #   repeated:  one frame sent again and again (same counter): dropped as duplicates, so the
@@ -46,7 +47,8 @@ e2e_conf()
 # suspd-dbc encode --config (two runs of the tool, not one per phase): SEQ_N frames from the
 # counter 5 below the top of the range, so the first ones cross the wrap. IDX is the next
 # frame of the sequence the daemon has not seen: the phases continue one counter sequence.
-SEQ_N=800
+# (About 660 frames, and 100 more for each recovery played again.)
+SEQ_N=1400
 
 # sequences: $T/seq_f.log and $T/seq_r.log.
 sequences()
@@ -92,12 +94,26 @@ play()
 }
 
 # recover: 100 good frames in sequence (4 s); the daemon must be clean again before they end.
+# A guest that stalls near their end leaves too little of them for the recovery (10 samples and
+# the hold; canplayer sends what it owes in one burst): a play in which the strokes had a gap of
+# the stroke timeout (150 ms) less 30 ms, in candump's stamps, is played again (three in all),
+# the counter sequence going on; without such a gap it fails.
 recover()
 {
-	both 100 "$T/good.log"
-	play "$T/good.log"
-	status_clean "$PLAY_T" >/dev/null || fail "did not return to fs ok without faults on good frames"
-	wait "$PLAY_PID" 2>/dev/null
+	local k gap
+	for ((k = 1; k <= 3; k++)); do
+		both 100 "$T/good.log"
+		play "$T/good.log"
+		if status_clean "$PLAY_T" >/dev/null; then
+			wait "$PLAY_PID" 2>/dev/null
+			return 0
+		fi
+		wait "$PLAY_PID" 2>/dev/null
+		gap=$(max_gap_ms 100 "$PLAY_T" "$(now_s)")
+		[ "$gap" -ge 120 ] || fail "did not return to fs ok without faults on good frames"
+		echo "figure: good frames stalled by the guest ($gap ms without a stroke): played again"
+	done
+	fail "did not return to fs ok without faults on good frames: the guest stalled 3 plays"
 }
 
 # e2e_bit_after T: 0 when a status frame after T carries CTL_FAULT_E2E.
