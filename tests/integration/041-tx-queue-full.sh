@@ -9,7 +9,7 @@
 # explain), and once the queue drains it logs that, its commands
 # resume at once (no gap over 60 ms in the 1.5 s after the release beyond the guest's own
 # stall, measured by the feeder's 0x100 stream), and its counters frame reports the drops (at
-# least two thirds of the frames the block kept from the bus).
+# least two thirds of the commands the block kept from the bus while the guest ran).
 . "$(dirname "$0")/lib.sh"
 
 vcan_up
@@ -61,13 +61,24 @@ grep ' unexplained$' "$T/entries.txt" >&2
 read -r _ n_all bad _ <<<"$(tail -n 1 "$T/entries.txt")"
 echo "figure: after the release $n_all safe entries, $bad not explained by a guest stall"
 [ "$bad" -eq 0 ] || fail "$bad safe entries after the full queue that no stall of the guest explains"
-# The counters frame after the release counts the drops: 1.5 s of 10 ms commands, 100 ms status
-# and counters frames, less the 4 frames the plug held.
+# The counters frames after the release count the drops: two thirds of the block's 10 ms
+# commands (100 for 1.5 s, as before; the status and counters frames, and the 4 frames the
+# plug held, aside), over the block's measured length (1.5 s or more) less the time the guest
+# stalled in it (the feeder's stream: suspd steps once after a stall and sends nothing for the
+# ticks it missed). A fixed 100 failed when the guest stalled through half of the 1.5 s. The
+# largest count after the release: the 4 frames the plug held may hold an old counters frame.
 drops=$("$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" decode "$T/dump.log" |
 	awk -v after="$tr" '/name=counters/ { for (i = 1; i <= NF; i++) { split($i, kv, "=")
-		v[kv[1]] = kv[2] } if (v["t"] + 0 > after) { print v["tx_drops"]; exit } }')
+		v[kv[1]] = kv[2] }
+		if (v["t"] + 0 > after) { n++; if (v["tx_drops"] + 0 > m) m = v["tx_drops"] + 0 } }
+		END { if (n) print m }')
 [ -n "$drops" ] || fail "no counters frame after the release"
-echo "figure: 1.5 s of a blocked queue: $drops frames dropped and counted"
-[ "$drops" -ge 100 ] || fail "only $drops drops counted for 1.5 s of a blocked queue"
+blocked=$(ms "$tb" "$tr")
+stalled=$(stalled_ms 100 "$tb" "$tr" 40)
+want=$(((blocked - stalled) / 15))
+echo "figure: $blocked ms of a blocked queue (the guest stalled $stalled ms): $drops frames" \
+	"dropped and counted (want $want)"
+[ "$drops" -ge "$want" ] ||
+	fail "only $drops drops counted for $blocked ms of a blocked queue ($stalled ms stalled)"
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 echo "ok: $TEST_NAME"
