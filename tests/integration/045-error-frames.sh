@@ -19,10 +19,14 @@ ride_ready
 
 # Each injection's time goes to $T/marks ("WHAT TIME"); the status and counters frames are
 # judged after the fact, from the whole dump (candump writes in blocks, and a python start per
-# check is slow in a loaded guest).
+# check is slow in a loaded guest). Each window lasts until what it must show is on the bus
+# (waited for with awk, no python): fixed sleeps of 2.5 and 1 s could end, when the guest
+# stalled, before a level's bit had cleared or the counters frame (one a second) had come.
+# mark WHAT: the mark; T_MARK is its time.
 mark()
 {
-	echo "$1 $(now_s)" >>"$T/marks"
+	T_MARK=$(now_s)
+	echo "$1 $T_MARK" >>"$T/marks"
 }
 : >"$T/marks"
 mark quiet
@@ -31,19 +35,30 @@ for cls in 20000001 20000002 20000008 20000010 20000020 20000080 20000100 200004
 	sleep 0.1
 done
 sleep 0.5
-# the controller's levels, each on its own, 2.5 s apart (the hold is 1 s)
+# the controller's levels, each on its own: its BUS_PASSIVE bit (0x800 of the fault bits, bytes
+# 4-6 big-endian: bit 3 of byte 5), then the bit cleared one hold (1 s) later
 for byte in 04 08 10 20; do
 	mark "ctrl$byte"
 	cansend "$IFACE" "20000004#00${byte}000000000000" || fail "cansend controller $byte"
-	sleep 2.5
+	ton=$(wait_bytes_after 210 'bit(b[5], 3)' "$T_MARK" 10) ||
+		fail "controller report 0x$byte: no BUS_PASSIVE fault bit"
+	wait_bytes_after 210 '!bit(b[5], 3)' "$ton" 10 >/dev/null ||
+		fail "controller report 0x$byte: the BUS_PASSIVE bit did not clear"
 done
 mark overflow
 cansend "$IFACE" 20000004#0001000000000000 || fail "cansend overflow"
-sleep 1
+# rx_drops: bits 16..27 of the counters frame (byte 2 and the low nibble of byte 3)
+wait_bytes_after 211 'b[2] + (b[3] % 16) * 256 >= 1' "$T_MARK" 10 >/dev/null ||
+	fail "the overflow is not in the counters frame's rx_drops"
 mark busoff
 cansend "$IFACE" 20000040#0000000000000000 || fail "cansend bus-off"
 wait_for_file_line "$T/daemon.log" "receives again after bus-off" 10 || fail "no recovery after bus-off"
-sleep 1
+# a safe state (fs, byte 1 >> 5: SAFE 3 or RECOVERING 4), then OK or DEGRADED without BUS_OFF
+# (bit 2 of byte 5)
+ts=$(wait_bytes_after 210 'int(b[1] / 32) == 3 || int(b[1] / 32) == 4' "$T_MARK" 10) ||
+	fail "bus-off: no safe state"
+wait_bytes_after 210 '(int(b[1] / 32) == 1 || int(b[1] / 32) == 2) && !bit(b[5], 2)' "$ts" 10 \
+	>/dev/null || fail "no recovery to OK after bus-off"
 mark end
 kill -0 "$DAEMON_PID" || fail "the daemon died"
 candump_stop
