@@ -16,6 +16,7 @@ daemon_start -c "$T/suspd.conf"
 wait_ready 30
 wait_frame '211#' 5 || fail "no counters frame"
 
+t0=$(now_s)
 "$PY" - "$T/suspd.conf" "$IFACE" "$TOP/tests/integration" >"$T/sent.txt" <<'EOF' ||
 import socket, struct, sys, time
 sys.path.insert(0, sys.argv[3])
@@ -50,7 +51,12 @@ EOF
 	fail "cannot send the frames"
 read -r n_bound n_ext n_ids <"$T/sent.txt"
 echo "figure: $n_ids bound messages: $n_bound frames of a wrong shape, $n_ext extended twins"
-sleep 1
+# The counters frame (one a second) that counts them all (rx_ignored, bits 40..51: byte 5 and the
+# low nibble of byte 6), and one more after it, so that a frame counted twice would show: waited
+# for (a fixed second could end, in a stalled guest, before either had come; a count that never
+# gets there is the last one, judged below).
+tc=$(wait_bytes_after 211 "b[5] + (b[6] % 16) * 256 >= $n_bound" "$t0" 20) || tc=$t0
+wait_frame_after '211#' "$tc" 10 >/dev/null || fail "no counters frame after the frames were sent"
 candump_stop
 "$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" decode "$T/dump.log" |
 	awk '/name=counters/ { l = $0 } END { print l }' >"$T/last.txt"
