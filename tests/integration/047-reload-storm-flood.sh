@@ -79,8 +79,9 @@ version E p100.dbc travel_pct 89.0
 { cat "$T/vA.conf"; echo 'bogus_key = 1;'; } >"$T/vBAD.conf"
 
 # The storm: per round its file(s), its SIGHUPs, then until the daemon is idle, then a pause in
-# which the counters frame shows what runs. EXPECT: that period, and whether the round's last
-# load is accepted.
+# which the counters frame shows what runs: until four more counters frames have come (a fixed
+# second held too few of the 400 ms version's when the guest stalled in it, and the check could
+# not tell the period). EXPECT: that period, and whether the round's last load is accepted.
 : >"$T/plan"
 : >"$T/expect"
 round()
@@ -91,7 +92,7 @@ round()
 	for v in "$@"; do
 		printf 'file %s\nhup %d %d\n' "$T/v$v.conf" $((ROUND_N / $#)) "$GAP_MS" >>"$T/plan"
 	done
-	printf 'end %s\nidle %s\nsleep 1000\n' "$k" "$k" >>"$T/plan"
+	printf 'end %s\nidle %s\nframes %s %s 211 4\n' "$k" "$k" "$T/dump.log" "$IFACE" >>"$T/plan"
 	echo "$k $period $accepted" >>"$T/expect"
 }
 round 1 400 1 A
@@ -106,7 +107,8 @@ export NOTIFY_SOCKET="$T/notify.sock"
 "$PY" "$TOP/tests/integration/notify-listen.py" "$NOTIFY_SOCKET" "$T/notify.log" \
 	"$T/notify.times" &
 NOTIFY_PID=$!
-wait_for_file_line "$T/notify.log" '^0 LISTENING=1$' 10 || fail "notify listener did not start"
+# (a python start: about 10 s in a guest on a loaded host)
+wait_for_file_line "$T/notify.log" '^0 LISTENING=1$' 60 || fail "notify listener did not start"
 
 # The log's size, every 0.5 s from the start.
 (while :; do
@@ -143,7 +145,8 @@ te=$(now_s)
 kill -0 "$DAEMON_PID" || fail "the daemon died in the burst"
 # the strokes were lost with it: riding again, and a counters frame (every 1 s) after it
 wait_frame_after '210#..[23]' "$te" 20 >/dev/null || fail "not riding again after the burst"
-wait_frame_after '211#' "$(echo "$te + 0.5" | bc)" 5 >/dev/null || fail "no counters frame after the burst"
+wait_frame_after '211#' "$(echo "$te + 0.5" | bc)" 10 >/dev/null ||
+	fail "no counters frame after the burst"
 sleep 1
 
 ts=$(now_s)

@@ -13,6 +13,10 @@
 #   idle K         waits until the daemon has seen the round (three WATCHDOG=1 after its end)
 #                  and is idle (as many READY=1 after the start as RELOADING=1, unchanged for
 #                  0.3 s: no load and no settle window), then "MARK=idle K"
+#   frames DUMP IFACE ID N
+#                  waits until N more frames ID of IFACE are in DUMP (candump -L, read as it
+#                  grows; 60 s at most): a pause long enough to tell a period by, whatever the
+#                  guest stalls
 #   sleep MS
 # and prints the number of SIGHUPs it sent.
 #
@@ -123,6 +127,30 @@ def send(pid, sock_path, log, conf, plan):
                 print("reload-storm: the daemon never went idle", file=sys.stderr)
                 return 1
             mark("idle " + args[0])
+        elif kind == "frames":
+            path, iface, ident, want = args[0], args[1], args[2] + "#", int(args[3])
+            deadline = time.monotonic() + 60
+            seen = 0
+            with open(path) as fh:
+                fh.seek(0, os.SEEK_END)
+                buf = ""
+                while seen < want:
+                    chunk = fh.read()
+                    buf += chunk
+                    lines = buf.split("\n")
+                    buf = lines.pop()
+                    for line in lines:
+                        p = line.split()
+                        if len(p) >= 3 and p[1] == iface and p[2].startswith(ident):
+                            seen += 1
+                    if seen >= want:
+                        break
+                    if time.monotonic() > deadline:
+                        print("reload-storm: %d frames %s in 60 s, not %d" % (seen, ident, want),
+                              file=sys.stderr)
+                        return 1
+                    if not chunk:
+                        time.sleep(0.1)
         elif kind == "sleep":
             time.sleep(float(args[0]) / 1000.0)
         else:
