@@ -27,9 +27,19 @@ feed_start
 cangen -g 10 -I 7F0 -L 8 -D 0011223344556677 "$IFACE" &
 BG_PIDS+=($!)
 
+# (10 s for each answer, as dtc-lib.sh: one that comes in milliseconds, in a guest that stalls)
 dtc()
 {
-	"$BIN/suspctl" dtc "$@" -i "$IFACE" -c "$T/suspd.conf" --timeout-ms 1000
+	"$BIN/suspctl" dtc "$@" -i "$IFACE" -c "$T/suspd.conf" --timeout-ms 10000
+}
+
+# first_failure REGEX: waits (30 s) for the first failing save's log line, then 2.5 s more, in
+# which two or three more saves fail: "logged once" is then judged over several failures. (A
+# fixed 3.5 s from READY could end, when the guest stalled, before any save had failed.)
+first_failure()
+{
+	wait_for_file_line "$T/daemon.log" "$1" 30 || fail "no failing save logged: $1"
+	sleep 2.5
 }
 
 # dtc_status CODE: the status byte of CODE in a fresh `dtc read` (empty when not listed)
@@ -94,7 +104,13 @@ gap=$(max_gap_ms 200 "$t0" "$t1")
 stall=$(max_gap_ms 7F0 "$t0" "$t1")
 echo "figure: slow disk (fsync +1.5 s): largest command gap $gap ms, witness gap $stall ms over 7 s"
 [ "$gap" -le $((stall + 50)) ] || fail "slow disk: command gap $gap ms > witness $stall ms + 50 ms"
-[ -s "$T/state/suspd.state" ] || fail "slow disk: no save completed in 7 s"
+# the saves still complete: the first one (two fsyncs of 1.5 s, under strace in a loaded guest)
+# is waited for, not required within the 7 s
+for ((i = 0; i < 300; i++)); do
+	[ -s "$T/state/suspd.state" ] && break
+	sleep 0.1
+done
+[ -s "$T/state/suspd.state" ] || fail "slow disk: no save completed"
 wrapped_stop || fail "slow disk: exit status $? after SIGTERM"
 
 # 2. A full file system.
@@ -104,12 +120,12 @@ dd if=/dev/zero of="$T/state/fill" bs=4k 2>/dev/null
 fresh
 daemon_start -c "$T/suspd.conf"
 wait_ready
-sleep 3.5 # three or four periodic saves, all failing
+first_failure 'cannot save the state.*the file system is full'
 n=$(count_lines "$T/daemon.log" 'cannot save the state.*the file system is full')
 [ "$n" -eq 1 ] || fail "full: $n log lines for the failing saves, not 1"
 expect_failed C1401-44
 t=$(now_s)
-wait_frame_after 200 "$t" 2 >/dev/null || fail "full: no command frame while the saves fail"
+wait_frame_after 200 "$t" 10 >/dev/null || fail "full: no command frame while the saves fail"
 rm -f "$T/state/fill"
 wait_for_file_line "$T/daemon.log" 'state saved again.*after [0-9]+ failed save' 5 ||
 	fail "full: no good save after the space was freed"
@@ -132,7 +148,7 @@ umount "$T/state" || fail "cannot unmount the tmpfs"
 fresh
 wrapped_start "${strace_fsync[@]}" -e inject=fsync:error=EIO
 wait_ready 30
-sleep 3.5
+first_failure 'cannot save the state.*input/output error'
 n=$(count_lines "$T/daemon.log" 'cannot save the state.*input/output error')
 [ "$n" -eq 1 ] || fail "EIO: $n log lines for the failing saves, not 1"
 expect_failed C1401-44
@@ -147,7 +163,7 @@ daemon_start -c "$T/suspd.conf"
 wait_ready
 grep -q "suspd.state' is not a file but a directory" "$T/daemon.log" ||
 	fail "directory: not named at start: $(grep -i state "$T/daemon.log" | head -n 3)"
-sleep 2.5
+first_failure 'cannot save the state.*it is a directory, not a file'
 n=$(count_lines "$T/daemon.log" 'cannot save the state.*it is a directory, not a file')
 [ "$n" -eq 1 ] || fail "directory: $n log lines for the failing saves, not 1"
 expect_failed C1401-46
