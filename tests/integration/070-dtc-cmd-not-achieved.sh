@@ -14,10 +14,10 @@ dtc_test_start stroke_f=20 stroke_r=8 speed=20 brake=0 mode=0
 resp_ms=$(effective response_ms)
 [ -n "$resp_ms" ] || fail "no response_ms in suspd -n --print"
 
-# Working dampers in comfort: both checks ran (not "not completed this cycle") and passed.
-sleep 1
-expect_record_status C1202-77 0x41 0
-expect_record_status C1203-77 0x41 0
+# Working dampers in comfort: both checks ran (not "not completed this cycle") and passed;
+# polled (a fixed second before one read failed when the guest stalled through it).
+wait_record_status C1202-77 0x41 0 30
+wait_record_status C1203-77 0x41 0 30
 
 # The rear valve sticks at comfort (5 clicks), the rider selects firm (15).
 ctrl freeze_damper_r=1
@@ -30,7 +30,7 @@ ts=$(wait_bytes_after 210 'bit(b[4], 3) && int(b[1] / 32) == 2' "$t" 10) ||
 	fail "no CMD_NA1 fault bit with the degraded state"
 echo "figure: command not achieved seen $(ms "$t" "$ts") ms after the mode request (response ${resp_ms} ms)"
 # Degraded, not safe: the rear is still commanded firm (DamperCmd_R_CompLS, byte 5, 0.5 click).
-wait_bytes_after 200 'b[5] == 30' "$ts" 2 >/dev/null || fail "the rear command left firm (15)"
+wait_bytes_after 200 'b[5] == 30' "$ts" 10 >/dev/null || fail "the rear command left firm (15)"
 if wait_bytes_after 210 'bit(b[4], 2)' "$t" 0.5 >/dev/null; then
 	fail "the front (CMD_NA0) is reported too"
 fi
@@ -60,8 +60,13 @@ daemon_stop TERM || fail "exit status $? after SIGTERM"
 daemon_start -c "$T/suspd.conf"
 wait_ready
 wait_frame_after "$OK_ST" "$(now_s)" 15 >/dev/null || fail "not ok after the restart"
-expect_record_status C1203-77 0xFF 0x24 # PDTC | TFSLC (tested, passed this cycle)
+wait_record_status C1203-77 0xFF 0x24 30 # PDTC | TFSLC (tested, passed this cycle)
+# Back to comfort before the valve sticks: the feeder's request applied, suspd's rear command at
+# comfort (5 clicks), then a second for the feeder's valve to follow it (a fixed second alone
+# let a stalled guest freeze the valve at firm, and firm then was no fault).
 ctrl mode=0
+t=$(event_time mode=0)
+wait_bytes_after 200 'b[5] == 10' "$t" 10 >/dev/null || fail "the rear command is not comfort (5)"
 sleep 1
 t=$(now_s)
 ctrl freeze_damper_r=1 mode=2
