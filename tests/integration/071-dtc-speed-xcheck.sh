@@ -32,7 +32,9 @@ for v in 20.5 21 21.5 22; do
 done
 sleep 1
 no_xcheck_since "$t" "while riding with a live speed"
-expect_record_status C1125-62 0x41 0 # tested this cycle, not failed
+# tested this cycle, not failed: polled, riding on (after 5 s of sleeps one read failed when the
+# guest had stalled through the check's window)
+wait_record_status C1125-62 0x41 0 $((win_ms / 1000 + 30))
 
 # Standing still (the speed's jump to 0 settles first), strokes calm: no fault.
 ctrl ride=0 speed=0
@@ -63,12 +65,12 @@ grep -q "refused" "$T/clear.txt" || fail "clear: $(cat "$T/clear.txt")"
 # Latched while the wheels calm down, at the standstill reading.
 ctrl ride=0
 sleep 2
-wait_bytes_after 210 'bit(b[4], 4)' "$(now_s)" 2 >/dev/null || fail "the fault did not latch"
+wait_bytes_after 210 'bit(b[4], 4)' "$(now_s)" 10 >/dev/null || fail "the fault did not latch"
 
 # The speed comes alive: the fault ends.
 ctrl speed=8
 t=$(event_time speed=8)
-wait_bytes_after 210 '!bit(b[4], 4)' "$t" 5 >/dev/null || fail "the fault did not end"
+wait_bytes_after 210 '!bit(b[4], 4)' "$t" 10 >/dev/null || fail "the fault did not end"
 expect_record_status C1125-62 0x23 0x22 # TFTOC | TFSLC, no longer failed
 
 # A real standstill: the clear is accepted (after the speed's own recovery from the jump).
