@@ -10,8 +10,8 @@
 . "$(dirname "$0")/dtc-lib.sh"
 
 dtc_test_start stroke_f=20 stroke_r=8 speed=20 brake=0 mode=0
-sleep 1
-expect_record_status C1203-77 0x41 0 # tested, passed
+# tested, passed: polled (a fixed second before one read failed when the guest stalled in it)
+wait_record_status C1203-77 0x41 0 30
 
 t=$(now_s)
 ctrl stop_damper=1 freeze_damper_r=1
