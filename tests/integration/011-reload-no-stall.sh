@@ -86,9 +86,11 @@ done
 
 # A burst during a load, with the file changed under it (the DBC path): the SIGHUP in progress
 # loads the old file, the burst becomes one more load, of the file as it is at the end. A busy
-# host can hold this script back for longer than a load, so the load is made slow on purpose:
-# strace, attached to the running daemon, holds the open of that load's DBC (slow.dbc, a slow
-# disk) for 3 s. The next load's DBC (big2.dbc) is not held.
+# host can hold this script back for longer than a load, so the load is held on purpose until
+# the burst has been sent: strace, attached to the running daemon, delays the open of that
+# load's DBC (slow.dbc, a slow disk) by up to 60 s, and is stopped after the burst, which lets
+# the open return (a stopped strace detaches and resumes the thread it held). The next load's
+# DBC (big2.dbc) is not held.
 command -v strace >/dev/null || fail "strace is not installed (apt-get install strace)"
 cp "$T/big.dbc" "$T/slow.dbc" && cp "$T/big.dbc" "$T/big2.dbc" &&
 	cp "$T/suspd.conf" "$T/slow.conf" && cp "$T/suspd.conf" "$T/next.conf" &&
@@ -97,7 +99,7 @@ cp "$T/big.dbc" "$T/slow.dbc" && cp "$T/big.dbc" "$T/big2.dbc" &&
 	fail "cannot prepare the changed configurations"
 mv "$T/slow.conf" "$T/suspd.conf"
 strace -f -qq -o /dev/null -p "$DAEMON_PID" -P "$T/slow.dbc" -e trace=openat \
-	-e inject=openat:delay_exit=3000000 2>"$T/strace.err" &
+	-e inject=openat:delay_exit=60000000 2>"$T/strace.err" &
 tracer=$!
 BG_PIDS+=($tracer)
 # attached when every thread of the daemon names a tracer
@@ -119,10 +121,13 @@ done
 mv "$T/next.conf" "$T/suspd.conf"
 for i in $(seq 1 20); do kill -HUP "$DAEMON_PID"; done
 t1=$(now_s)
-wait_ready 60 $((r + 2))
-sleep 1
+# the first load is still held: release it
+[ "$(count_lines "$T/daemon.log" 'configuration reloaded')" -eq "$n" ] ||
+	fail "the held load finished before the burst was sent"
 kill "$tracer" 2>/dev/null
 wait "$tracer" 2>/dev/null
+wait_ready 60 $((r + 2))
+sleep 1
 m=$(($(count_lines "$T/daemon.log" 'configuration reloaded') - n))
 last=$(grep 'configuration reloaded' "$T/daemon.log" | tail -n 1)
 first=$(grep 'configuration reloaded' "$T/daemon.log" | sed -n "$((n + 1))p")
