@@ -514,6 +514,7 @@ def feed(mx, iface, ctrl_path):
             "rate": 25, "decel": 0, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0,
             "wobble": 1, "damper_echo": 1, "damper_f": 10.0, "damper_r": 10.0,
             "freeze_damper_f": 0, "freeze_damper_r": 0, "stop_damper": 0, "ride": 0}
+    known = set(ctrl)
     echo = DamperEcho(mx)
     rx = open_cmd_sock(iface, echo)
     read_ctrl(ctrl_path, ctrl)
@@ -530,6 +531,14 @@ def feed(mx, iface, ctrl_path):
         if now >= next_ctrl:
             old = dict(ctrl)
             read_ctrl(ctrl_path, ctrl)
+            # a key the feeder does not know would change nothing on the bus while its event
+            # said it had (the soak's stroke_stop fault did that): stop loudly
+            unknown = sorted(set(ctrl) - known)
+            if unknown:
+                sys.stderr.write("canio feed: unknown control key(s) %s in %s (known: %s)\n"
+                                 % (", ".join(unknown), ctrl_path, ", ".join(sorted(known))))
+                events.write(f"unknown={','.join(unknown)} {time.time():.6f}\n")
+                sys.exit(2)
             for k, v in ctrl.items():
                 if old.get(k) != v:
                     events.write(f"{k}={v:g} {time.time():.6f}\n")
