@@ -34,6 +34,13 @@ big_dbc()
 	grep -q "FILLER_$(($1 - 1))" "$2" || fail "the large DBC has no filler messages"
 }
 
+# tells_apart TOOK_MS STALL_MS: a load of TOOK_MS ms, blocking the loop, would show as a gap
+# beyond the bound of a guest that stalled STALL_MS ms (3/4 of the load > stall + 50 ms).
+tells_apart()
+{
+	[ $(($1 * 3)) -gt $((4 * ($2 + 50))) ]
+}
+
 vcan_up
 conf_for_bus_test
 fillers=8000
@@ -70,12 +77,12 @@ for ((k = 1; k <= 8 && conclusive < 2; k++)); do
 	[ "$gap" -le $((stall + 50 + took / 4)) ] ||
 		fail "reload $k: command gap $gap ms > witness $stall ms + 50 ms + a quarter of the load ($took ms)"
 	kill -0 "$DAEMON_PID" || fail "daemon died in reload $k"
-	if [ $((took * 3)) -gt $((4 * (stall + 50))) ]; then
+	if tells_apart "$took" "$stall"; then
 		conclusive=$((conclusive + 1))
 	else
 		echo "figure: reload $k not conclusive: a blocking load of $took ms would also keep within $((stall + 50 + took / 4)) ms"
 		# too short even against a 50 ms stall: a longer load, not another try, is needed
-		if [ $((took * 3)) -le $((4 * (50 + 50))) ] && [ "$fillers" -lt 64000 ]; then
+		if ! tells_apart "$took" 50 && [ "$fillers" -lt 64000 ]; then
 			fillers=$((fillers * 2))
 			big_dbc "$fillers" "$T/big.dbc"
 		fi
