@@ -103,8 +103,16 @@ close()
 		if (d > ARGV[i + 2] || -d > ARGV[i + 2]) exit 1 } }' "$@"
 }
 
-svc_req 1
-line=$(resp_to_last)
+# The start is refused (8, not at standstill) until suspd has a speed: READY comes before the
+# first speed frame, and a loaded guest can hold the feeder back for seconds. A refusal that
+# lasts 30 s with the feeder at 0 km/h is a failure.
+end=$((SECONDS + 30))
+while :; do
+	svc_req 1
+	line=$(resp_to_last)
+	[ "$(sig "$line" SvcResp_Code)" = 8 ] && [ "$SECONDS" -lt "$end" ] || break
+	sleep 0.3
+done
 [ "$(sig "$line" SvcResp_Code)" = 1 ] || fail "start: $line (expected code 1, do L1)"
 [ "$(sig "$line" SvcResp_Axle)" = 3 ] || fail "a prompt carries axle 3: $line"
 sleep 0.6
