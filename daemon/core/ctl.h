@@ -257,6 +257,8 @@ enum ctl_damper_ch {
 	CTL_CH_REB = 1,	 /* rebound */
 };
 
+#define CTL_VREL_RMS_TAU_US 500000 /* time constant of the RMS travel velocity */
+
 struct ctl_axle_params {
 	uint8_t pos;	       /* enum ctl_axle_pos */
 	uint8_t stroke_kind;   /* enum ctl_stroke_kind */
@@ -268,8 +270,15 @@ struct ctl_axle_params {
 	double c_ground_ns_m; /* groundhook gain, N*s/m */
 	double sky_soft;      /* split skyhook: other channel at act_min + this, actuator units */
 	double sky_vrel_floor_m_s; /* split skyhook: |v_rel| floor of the demand, m/s, > 0 */
-	double mix_cross_hz;	   /* sh_add_split: skyhook/ADD crossover, Hz, 0.5..20 */
-	struct ctl_setting safe;   /* fail-safe setting (default medium-firm) */
+	/*
+	 * split laws: the demand's divisor is also at least this x the RMS travel velocity of
+	 * the last CTL_VREL_RMS_TAU_US (an exponential mean of v_rel^2): the valve acts after its
+	 * lag, at the travel velocity it will meet, which a reversal or a top-out does not show.
+	 * 0 = off, 0..10.
+	 */
+	double sky_vrel_rms_ratio;
+	double mix_cross_hz;	 /* sh_add_split: skyhook/ADD crossover, Hz, 0.5..20 */
+	struct ctl_setting safe; /* fail-safe setting (default medium-firm) */
 	/*
 	 * The gains in the vehicle's own terms (issue 13; see ctl_params_resolve()): > 0 (>= 0 for
 	 * mix_cross_frac) derives the absolute gain above from this axle's wheel rate, tyre rate,

@@ -105,6 +105,8 @@ static uint32_t carry_axle(struct ctl_core *n, const struct ctl_core *o, int i)
 		na->travel_pct = oa->travel_pct;
 		na->wheel_vel_mm_s = oa->wheel_vel_mm_s;
 		na->shaft_vel_mm_s = oa->shaft_vel_mm_s;
+		na->vrel_ms_m2_s2 = oa->vrel_ms_m2_s2;
+		na->vrel_ms_us = oa->vrel_ms_us;
 		na->bo_on = oa->bo_on;
 		na->to_on = oa->to_on;
 		na->bo_trig_us = oa->bo_trig_us;

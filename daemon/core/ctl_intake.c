@@ -345,6 +345,13 @@ static void on_stroke(struct ctl_core *c, int sig, const struct ctl_sample *x)
 	a->travel_pct = a->travel_mm / ap->travel_mm * 100.0;
 	a->wheel_vel_mm_s = cond_deriv_push(&a->deriv, a->travel_mm, sample_time_us(&a->clk, x));
 	a->shaft_vel_mm_s = a->wheel_vel_mm_s / ap->leverage_ratio;
+	if (a->have_stroke && rx_us > a->vrel_ms_us) {
+		double vr = a->wheel_vel_mm_s * 1e-3;
+		double w = 1.0 - exp(-(double)(rx_us - a->vrel_ms_us) / CTL_VREL_RMS_TAU_US);
+
+		a->vrel_ms_m2_s2 += w * (vr * vr - a->vrel_ms_m2_s2);
+	}
+	a->vrel_ms_us = rx_us;
 	a->have_stroke = true;
 	cond_swing_push(&a->travel_swing, a->travel_mm, rx_us);
 	double kph;

@@ -35,6 +35,8 @@ struct ctl_axle_rt {
 	struct cond_bodyvel body;
 	bool have_stroke;
 	double travel_mm, travel_pct, wheel_vel_mm_s, shaft_vel_mm_s;
+	double vrel_ms_m2_s2; /* mean square of the travel velocity (CTL_VREL_RMS_TAU_US), m^2/s^2 */
+	uint64_t vrel_ms_us;  /* its last sample */
 	bool bo_on, to_on;
 	uint64_t bo_trig_us, to_trig_us;
 	bool temp_on;

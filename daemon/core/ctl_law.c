@@ -20,10 +20,10 @@
  * valve already holds the right one.
  */
 static void split_set(const struct ctl_axle_params *ap, bool up, double force_n, double v_rel,
-		      struct ctl_setting *s)
+		      double v_rms, struct ctl_setting *s)
 {
 	const struct ctl_damper_params *d = &ap->damper;
-	double vr = fmax(fabs(v_rel), ap->sky_vrel_floor_m_s);
+	double vr = fmax(fmax(fabs(v_rel), ap->sky_vrel_floor_m_s), ap->sky_vrel_rms_ratio * v_rms);
 	double firm =
 		ctl_clampd(ctl_damper_setting_of_c(d, up ? CTL_CH_REB : CTL_CH_COMP, force_n / vr),
 			   d->act_min, d->act_max);
@@ -46,9 +46,9 @@ static void split_set(const struct ctl_axle_params *ap, bool up, double force_n,
  * which would push it further up, is soft; the reverse while it moves down.
  */
 static void skyhook_split(const struct ctl_axle_params *ap, double v_body, double v_rel,
-			  struct ctl_setting *s)
+			  double v_rms, struct ctl_setting *s)
 {
-	split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, s);
+	split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, v_rms, s);
 }
 
 /*
@@ -58,14 +58,14 @@ static void skyhook_split(const struct ctl_axle_params *ap, double v_body, doubl
  * the demand force c_sky |a_b| / alpha equals c_sky |v_b| on the switching surface.
  */
 static void sh_add_split(const struct ctl_axle_params *ap, double v_body, double a_body,
-			 double v_rel, struct ctl_setting *s)
+			 double v_rel, double v_rms, struct ctl_setting *s)
 {
 	double alpha = 2.0 * M_PI * ap->mix_cross_hz;
 
 	if (fabs(a_body) <= alpha * fabs(v_body))
-		split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, s);
+		split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, v_rms, s);
 	else
-		split_set(ap, a_body > 0.0, ap->c_sky_ns_m * fabs(a_body) / alpha, v_rel, s);
+		split_set(ap, a_body > 0.0, ap->c_sky_ns_m * fabs(a_body) / alpha, v_rel, v_rms, s);
 }
 
 /* Semi-active law: sets the channel of the current stroke direction (split laws: both). */
@@ -76,17 +76,18 @@ bool ctl_law_apply(const struct ctl_core *c, int i, struct ctl_setting *s)
 	const struct ctl_axle_rt *a = &c->ax[i];
 	double v_rel = a->wheel_vel_mm_s * 1e-3; /* compression positive */
 	double v_body = a->body.vel, v_wheel = v_body + v_rel;
+	double v_rms = sqrt(a->vrel_ms_m2_s2);
 	enum ctl_damper_ch ch = v_rel >= 0.0 ? CTL_CH_COMP : CTL_CH_REB;
 	double cd = ctl_damper_c_of_setting(d, ch, d->act_min);
 
 	if (ap->law == CTL_LAW_NONE || !plaus_usable(&c->sig[CTL_SIG_ACCEL0 + i]))
 		return false;
 	if (ap->law == CTL_LAW_SKYHOOK_SPLIT) {
-		skyhook_split(ap, v_body, v_rel, s);
+		skyhook_split(ap, v_body, v_rel, v_rms, s);
 		return true;
 	}
 	if (ap->law == CTL_LAW_SH_ADD_SPLIT) {
-		sh_add_split(ap, v_body, a->body.accel_hp, v_rel, s);
+		sh_add_split(ap, v_body, a->body.accel_hp, v_rel, v_rms, s);
 		return true;
 	}
 	switch ((enum ctl_law)ap->law) {

@@ -138,6 +138,7 @@ void ctl_params_default(struct ctl_params *p)
 		.c_ground_ns_m = 800.0,
 		.sky_soft = 0.0,
 		.sky_vrel_floor_m_s = 0.1,
+		.sky_vrel_rms_ratio = 0.0,
 		.mix_cross_hz = 5.0,
 		/* relative gains: on this vehicle (the rates and masses below) they give c_sky
 		 * 3000 N s/m, c_ground 800 N s/m and a 5.0 Hz crossover on both axles, the gains
@@ -501,6 +502,8 @@ static int check_axles(const struct ctl_params *p, char *msg, size_t msg_len)
 		     a->sky_soft, "must be within 0..the damper's range");
 		NEED(in_range(a->sky_vrel_floor_m_s, 0.01, 10.0), "axle.sky_vrel_floor_m_s", i,
 		     a->sky_vrel_floor_m_s, "must be within 0.01..10");
+		NEED(in_range(a->sky_vrel_rms_ratio, 0.0, 10.0), "axle.sky_vrel_rms_ratio", i,
+		     a->sky_vrel_rms_ratio, "must be within 0..10");
 		rc = check_relative(p, i, msg, msg_len);
 		if (rc)
 			return rc;

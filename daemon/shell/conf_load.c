@@ -66,6 +66,8 @@ static const char *const road_classes[] = { "A", "B", "C", "D", "E", "F", "G", "
 		KDBL(struct conf, grp ".sky_soft", 0, 1000, ctl.axle[i].sky_soft),                 \
 		KDBL(struct conf, grp ".sky_vrel_floor_m_s", 0.01, 10,                             \
 		     ctl.axle[i].sky_vrel_floor_m_s),                                              \
+		KDBL(struct conf, grp ".sky_vrel_rms_ratio", 0, 10,                                \
+		     ctl.axle[i].sky_vrel_rms_ratio),                                              \
 		KDBL(struct conf, grp ".mix_cross_hz", 0.5, 20, ctl.axle[i].mix_cross_hz),         \
 		KDBL(struct conf, grp ".sky_damping_ratio", 0, 20, ctl.axle[i].sky_damping_ratio), \
 		KDBL(struct conf, grp ".ground_damping_ratio", 0, 20,                              \

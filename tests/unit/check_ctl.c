@@ -232,12 +232,9 @@ static struct rig *rig_braking(double decel)
 }
 
 /* Automatic mode with a semi-active law on the front and its body acceleration. */
-/* A law on the front axle only; rig_law at c_sky 1500 (the gain the older hand-computed cases
- * use), rig_law_default at ctl_params_default()'s. */
-static struct rig *rig_law_gain(uint8_t law, bool continuous, bool default_gain)
+/* The front axle's parameters for a law test, before rig_init. */
+static void rig_law_params(struct rig *r, uint8_t law, bool continuous, bool default_gain)
 {
-	struct rig *r = rig_new();
-
 	r->p.sig[CTL_SIG_ACCEL0].present = true;
 	r->p.axle[0].law = law;
 	/* the law tests pin each law at absolute gains (the defaults' values, 3000 N s/m, 800 N s/m,
@@ -249,6 +246,15 @@ static struct rig *rig_law_gain(uint8_t law, bool continuous, bool default_gain)
 		r->p.axle[0].c_sky_ns_m = 1500.0;
 	if (continuous)
 		r->p.axle[0].damper.act_step = 0.0;
+}
+
+/* A law on the front axle only; rig_law at c_sky 1500 (the gain the older hand-computed cases
+ * use), rig_law_default at ctl_params_default()'s. */
+static struct rig *rig_law_gain(uint8_t law, bool continuous, bool default_gain)
+{
+	struct rig *r = rig_new();
+
+	rig_law_params(r, law, continuous, default_gain);
 	rig_init(r);
 	rig_step(r);
 	rig_run(r, 200000);
@@ -1093,6 +1099,46 @@ START_TEST(test_law_skyhook_split)
 END_TEST
 
 /*
+ * sky_vrel_rms_ratio: after a second of travel swinging +-10 mm at 5 Hz (RMS travel velocity
+ * 0.22 m/s) the stroke stops and the body moves up; with the ratio 1 the rebound demand is
+ * divided by about that RMS, not by the 0.1 m/s floor.
+ */
+START_TEST(test_law_split_rms_floor)
+{
+	double reb[2], vb[2];
+
+	for (int k = 0; k < 2; k++) {
+		struct rig *r = rig_new();
+
+		rig_law_params(r, CTL_LAW_SKYHOOK_SPLIT, true, false);
+		r->p.axle[0].sky_vrel_rms_ratio = k ? 1.0 : 0.0;
+		rig_init(r);
+		rig_step(r);
+		rig_run(r, 200000);
+		for (uint64_t t = 0; t < 1000000; t += STROKE_US) {
+			r->travel_mm[0] = 30.0 + 10.0 * sin(2.0 * M_PI * 5.0 * (double)t * 1e-6);
+			rig_run(r, STROKE_US);
+		}
+		r->travel_mm[0] = 30.0;
+		rig_run(r, 20000);
+		r->accel[0] = 8.0;
+		rig_run(r, 10000);
+		r->accel[0] = 0.0;
+		rig_run(r, 2000);
+		ck_assert_double_lt(fabs(r->out.axle[0].wheel_vel_mm_s), 1.0);
+		vb[k] = r->out.axle[0].body_vel_m_s;
+		ck_assert_double_gt(vb[k], 0.0);
+		reb[k] = r->out.axle[0].cmd.rebound;
+		free(r);
+	}
+	ck_assert_double_eq_tol(reb[0], sky_setting(1500.0 * vb[0] / 0.1), 1e-6);
+	ck_assert_double_lt(reb[1], reb[0] - 1.0);
+	ck_assert_double_ge(reb[1], sky_setting(1500.0 * vb[1] / 0.25));
+	ck_assert_double_le(reb[1], sky_setting(1500.0 * vb[1] / 0.15));
+}
+END_TEST
+
+/*
  * One 2 ms step with the accelerometer at a_m_s2; returns the bias-removed acceleration the law
  * saw, recovered from two published body velocities by the integrator's own update
  * (v1 = v0 + (a_hp - w v0) dt, w = 2 pi body_hp_hz).
@@ -1180,6 +1226,10 @@ START_TEST(test_params_sky)
 	p.axle[0].sky_vrel_floor_m_s = 0.0;
 	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
 	ck_assert_msg(strstr(msg, "axle.sky_vrel_floor_m_s[0] = 0"), "'%s'", msg);
+	ctl_params_default(&p);
+	p.axle[1].sky_vrel_rms_ratio = -0.5;
+	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
+	ck_assert_msg(strstr(msg, "axle.sky_vrel_rms_ratio[1] = -0.5"), "'%s'", msg);
 	ctl_params_default(&p);
 	p.axle[1].sky_soft = 21.0;
 	ck_assert_int_eq(ctl_params_check(&p, msg, sizeof(msg)), -EINVAL);
@@ -2958,6 +3008,7 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_temp_deadband_hysteresis);
 	tcase_add_test(tc, test_law_skyhook);
 	tcase_add_test(tc, test_law_skyhook_split);
+	tcase_add_test(tc, test_law_split_rms_floor);
 	tcase_add_test(tc, test_law_sh_add_split);
 	tcase_add_test(tc, test_params_sky);
 	tcase_add_test(tc, test_law_add_and_clip);
