@@ -664,6 +664,9 @@ static int read_axle(const char *path, config_setting_t *g, struct ctl_axle_para
 		else if (name && strcmp(name, "mix_cross_frac") == 0) {
 			dst = &a->mix_cross_frac;
 			hi = 1.0;
+		} else if (name && strcmp(name, "sky_vrel_rms_ratio") == 0) {
+			dst = &a->sky_vrel_rms_ratio;
+			hi = 10.0;
 		}
 		if (!dst) {
 			snprintf(msg, msg_len, "%s:%u: '%s' is not a tuned gain", path,
