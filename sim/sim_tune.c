@@ -17,7 +17,7 @@ const char *const sim_tune_scen_names[SIM_TUNE_SCEN] = { "random", "bump", "poth
 							 "braking" };
 
 static const char *const gain_keys[] = { "sky_damping_ratio", "ground_damping_ratio",
-					 "mix_cross_frac" };
+					 "mix_cross_frac", "sky_vrel_rms_ratio" };
 
 const char *sim_tune_gain_key(enum sim_tune_gain g)
 {
@@ -128,26 +128,29 @@ static double knob_ratio(const struct ctl_axle_params *a, enum sim_tune_gain g)
 {
 	return g == SIM_TUNE_SKY      ? a->sky_damping_ratio
 	       : g == SIM_TUNE_GROUND ? a->ground_damping_ratio
-				      : a->mix_cross_frac;
+	       : g == SIM_TUNE_CROSS  ? a->mix_cross_frac
+				      : a->sky_vrel_rms_ratio;
 }
 
 static double *knob_ptr(struct ctl_axle_params *a, enum sim_tune_gain g)
 {
 	return g == SIM_TUNE_SKY      ? &a->sky_damping_ratio
 	       : g == SIM_TUNE_GROUND ? &a->ground_damping_ratio
-				      : &a->mix_cross_frac;
+	       : g == SIM_TUNE_CROSS  ? &a->mix_cross_frac
+				      : &a->sky_vrel_rms_ratio;
 }
 
 static bool law_uses(enum ctl_law law, enum sim_tune_gain g)
 {
 	switch (law) {
 	case CTL_LAW_SKYHOOK:
-	case CTL_LAW_SKYHOOK_SPLIT:
 		return g == SIM_TUNE_SKY;
+	case CTL_LAW_SKYHOOK_SPLIT:
+		return g == SIM_TUNE_SKY || g == SIM_TUNE_VREL_RMS;
 	case CTL_LAW_GROUNDHOOK:
 		return g == SIM_TUNE_GROUND;
 	case CTL_LAW_SH_ADD_SPLIT:
-		return g == SIM_TUNE_SKY || g == SIM_TUNE_CROSS;
+		return g == SIM_TUNE_SKY || g == SIM_TUNE_CROSS || g == SIM_TUNE_VREL_RMS;
 	case CTL_LAW_NONE:
 	case CTL_LAW_ADD:
 		return false;
@@ -157,19 +160,19 @@ static bool law_uses(enum ctl_law law, enum sim_tune_gain g)
 
 int sim_tune_knobs(const struct ctl_params *p, struct sim_tune_knob *ret, char *msg, size_t msg_len)
 {
-	static const double lo[] = { 0.2, 0.1, 0.0 }, hi[] = { 3.0, 3.0, 1.0 };
+	static const double lo[] = { 0.2, 0.1, 0.0, 0.0 }, hi[] = { 3.0, 3.0, 1.0, 3.0 };
 	static const char *const axle_names[] = { "front", "rear" };
 	int n = 0;
 
 	for (int i = 0; i < SIM_AXLES; i++) {
-		for (int g = SIM_TUNE_SKY; g <= SIM_TUNE_CROSS; g++) {
+		for (int g = SIM_TUNE_SKY; g <= SIM_TUNE_VREL_RMS; g++) {
 			double x0 = knob_ratio(&p->axle[i], (enum sim_tune_gain)g);
 
 			if (!law_uses((enum ctl_law)p->axle[i].law, (enum sim_tune_gain)g))
 				continue;
-			/* a crossover fraction of 0 is a valid ratio; a damping ratio of 0 means
-			 * the absolute gain is configured instead */
-			if (g != SIM_TUNE_CROSS && !(x0 > 0.0)) {
+			/* a crossover fraction or an RMS floor of 0 is a valid ratio; a damping
+			 * ratio of 0 means the absolute gain is configured instead */
+			if ((g == SIM_TUNE_SKY || g == SIM_TUNE_GROUND) && !(x0 > 0.0)) {
 				snprintf(msg, msg_len,
 					 "vehicle.%s.%s is off: the configuration gives the "
 					 "absolute gain (%s); set the ratio instead to tune it",

@@ -98,9 +98,10 @@ int sim_tune_vehicle_of_conf(const struct conf *c, const struct sim_vehicle_para
 
 /* One variable of the search: a relative gain of one axle. */
 enum sim_tune_gain {
-	SIM_TUNE_SKY = 0, /* sky_damping_ratio */
-	SIM_TUNE_GROUND,  /* ground_damping_ratio */
-	SIM_TUNE_CROSS,	  /* mix_cross_frac */
+	SIM_TUNE_SKY = 0,  /* sky_damping_ratio */
+	SIM_TUNE_GROUND,   /* ground_damping_ratio */
+	SIM_TUNE_CROSS,	   /* mix_cross_frac */
+	SIM_TUNE_VREL_RMS, /* sky_vrel_rms_ratio */
 };
 
 struct sim_tune_knob {
@@ -113,10 +114,11 @@ struct sim_tune_knob {
 const char *sim_tune_gain_key(enum sim_tune_gain g);
 
 /*
- * The knobs the axles' laws use (skyhook forms: sky; groundhook: ground; sh_add_split: sky and
- * the crossover; none and ADD: nothing), with their bounds (sky 0.2..3, ground 0.1..3, cross
- * 0..1) and the configured ratio as the start (clamped into the bounds). Returns how many
- * (up to SIM_OPT_MAX), or -EINVAL when a knob's configured ratio is 0 (the gain is given in
+ * The knobs the axles' laws use (skyhook: sky; skyhook_split: sky and the demand's RMS floor;
+ * groundhook: ground; sh_add_split: sky, the crossover and the RMS floor; none and ADD:
+ * nothing), per axle in that order, with their bounds (sky 0.2..3, ground 0.1..3, cross 0..1,
+ * RMS floor 0..3) and the configured ratio as the start (clamped into the bounds). Returns how
+ * many (up to SIM_OPT_MAX), or -EINVAL when a sky or ground ratio is 0 (the gain is given in
  * absolute terms) and msg names it.
  */
 int sim_tune_knobs(const struct ctl_params *p, struct sim_tune_knob *ret, char *msg,

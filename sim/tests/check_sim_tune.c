@@ -84,14 +84,21 @@ START_TEST(test_knobs)
 	ctl_params_default(&p);
 	p.axle[0].law = CTL_LAW_SH_ADD_SPLIT;
 	p.axle[1].law = CTL_LAW_SH_ADD_SPLIT;
-	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 4);
+	p.axle[1].sky_vrel_rms_ratio = 0.8;
+	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 6);
 	ck_assert_int_eq(k[0].axle, 0);
 	ck_assert_int_eq(k[0].gain, SIM_TUNE_SKY);
 	ck_assert_double_eq(k[0].x0, p.axle[0].sky_damping_ratio);
 	ck_assert_int_eq(k[1].gain, SIM_TUNE_CROSS);
 	ck_assert_double_eq(k[1].x0, p.axle[0].mix_cross_frac);
+	/* the RMS floor is off by default: 0 is a valid start, not an absolute gain */
+	ck_assert_int_eq(k[2].gain, SIM_TUNE_VREL_RMS);
+	ck_assert_double_eq(k[2].x0, 0.0);
+	ck_assert_str_eq(sim_tune_gain_key(k[2].gain), "sky_vrel_rms_ratio");
 	ck_assert_int_eq(k[3].axle, 1);
-	for (int i = 0; i < 4; i++)
+	ck_assert_int_eq(k[5].gain, SIM_TUNE_VREL_RMS);
+	ck_assert_double_eq(k[5].x0, 0.8);
+	for (int i = 0; i < 6; i++)
 		ck_assert(k[i].lo < k[i].hi && k[i].x0 >= k[i].lo && k[i].x0 <= k[i].hi);
 
 	p.axle[0].law = CTL_LAW_GROUNDHOOK;
@@ -102,11 +109,17 @@ START_TEST(test_knobs)
 	p.axle[0].law = CTL_LAW_NONE;
 	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 0);
 
-	/* a start outside the bounds is clamped in */
+	/* a start outside the bounds is clamped in; the split skyhook has no crossover */
 	p.axle[0].law = CTL_LAW_SKYHOOK_SPLIT;
 	p.axle[0].sky_damping_ratio = 9.0;
-	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 1);
+	p.axle[0].sky_vrel_rms_ratio = 7.0;
+	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 2);
 	ck_assert_double_eq(k[0].x0, k[0].hi);
+	ck_assert_int_eq(k[1].gain, SIM_TUNE_VREL_RMS);
+	ck_assert_double_eq(k[1].x0, k[1].hi);
+	p.axle[0].law = CTL_LAW_SKYHOOK;
+	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 1);
+	p.axle[0].law = CTL_LAW_SKYHOOK_SPLIT;
 
 	/* the absolute gain configured: refused, naming both keys */
 	p.axle[0].sky_damping_ratio = 0.0;
@@ -141,8 +154,12 @@ START_TEST(test_apply)
 			x[i] = 2.0 * k[i].x0;
 		if (k[i].gain == SIM_TUNE_CROSS)
 			x[i] = fmin(1.0, k[i].x0 + 0.2);
+		if (k[i].gain == SIM_TUNE_VREL_RMS)
+			x[i] = 1.25 + k[i].axle;
 	}
 	sim_tune_apply(&p, k, (size_t)n, x, &q2);
+	ck_assert_double_eq(q2.axle[0].sky_vrel_rms_ratio, 1.25);
+	ck_assert_double_eq(q2.axle[1].sky_vrel_rms_ratio, 2.25);
 	ck_assert_double_eq_tol(q2.axle[0].c_sky_ns_m, 2.0 * q1.axle[0].c_sky_ns_m, 1e-6);
 	ck_assert_double_eq_tol(q2.axle[0].sky_damping_ratio, 2.0 * p.axle[0].sky_damping_ratio,
 				1e-12);
