@@ -19,6 +19,9 @@
 
 .SUFFIXES:
 .DELETE_ON_ERROR:
+# Plain 'make' (and 'make ARCH=arm64') builds everything: without this the first rule read, the
+# version header's dependency below, would be the goal.
+.DEFAULT_GOAL := all
 .SECONDARY:
 SHELL := /bin/bash
 

@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "util/version.h"
+
 int sim_args_parse_ll(const char *opt, const char *arg, long long lo, long long hi, long long *ret)
 {
 	char *end;
@@ -22,4 +24,9 @@ int sim_args_parse_ll(const char *opt, const char *arg, long long lo, long long 
 	}
 	*ret = v;
 	return 0;
+}
+
+void sim_args_version(FILE *f)
+{
+	fprintf(f, "scooter-sim %s\n", version_string());
 }

@@ -107,6 +107,7 @@ static int parse_vehicles(const char *s, struct bench_args *a)
 	return a->n_vehicles ? 0 : -EINVAL;
 }
 
+/* 0 parsed, 1 help or version printed, -EINVAL (message printed). */
 static int parse(int argc, char **argv, struct bench_args *a)
 {
 	static const struct option opts[] = {
@@ -120,6 +121,8 @@ static int parse(int argc, char **argv, struct bench_args *a)
 		{ "vehicles", required_argument, NULL, 'V' },
 		{ "tuning", required_argument, NULL, 't' },
 		{ "absolute-gains", no_argument, NULL, 'A' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, 'W' },
 		{ NULL, 0, NULL, 0 },
 	};
 	int c;
@@ -169,6 +172,12 @@ static int parse(int argc, char **argv, struct bench_args *a)
 		case 'A':
 			a->absolute_gains = true;
 			break;
+		case 'h':
+			usage(stdout);
+			return 1;
+		case 'W':
+			sim_args_version(stdout);
+			return 1;
 		case 'V':
 			if (parse_vehicles(optarg, a) < 0) {
 				fprintf(stderr,
@@ -517,7 +526,11 @@ int sim_bench_main(int argc, char **argv)
 	uint32_t curb_bo = 0;
 	char line[160];
 
-	if (parse(argc, argv, &a) < 0) {
+	int rc = parse(argc, argv, &a);
+
+	if (rc > 0)
+		return 0;
+	if (rc < 0) {
 		usage(stderr);
 		return 2;
 	}

@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,42 +40,97 @@ struct cli_args {
 	bool use_ctl, noiseless;
 };
 
+/* The top-level help: the commands, each with its own --help. */
 static void usage(FILE *f)
 {
-	fprintf(f,
-		"usage: scooter-sim validate\n"
-		"       scooter-sim offline --scenario FILE [--fixed U | --ctl]\n"
-		"                          [--vehicle escooter|naked|FILE] [--speed KPH]\n"
-		"                          [--class A-H] [--seed N] [--trace FILE]\n"
-		"                          [--candump FILE [--dbc FILE] [--iface NAME]]\n"
-		"  --fixed U   passive run, every adjuster at fraction U of its range (0..1,\n"
-		"              default 0.5)\n"
-		"  --ctl       the control core with ctl_params_default() sets the dampers\n"
-		"  --cmd-delay MS  with --ctl: the dampers get each command MS ms late\n"
-		"              (0..5000; a loaded bus, to reproduce offline)\n"
-		"  --candump FILE  passive: the frames the vehicle would send on the bus, as\n"
-		"              candump -L lines on simulated time (no daemon commands them)\n"
-		"       scooter-sim bus --scenario FILE [--iface vcan0] [--dbc FILE]\n"
-		"                      [--realtime X] [--fixed U] [--vehicle ...] [--speed KPH]\n"
-		"                      [--class A-H] [--seed N] [--noiseless]\n"
-		"  bus         ride in real time on a CAN interface against suspd: send the\n"
-		"              vehicle's frames, apply its damper commands (U until the first)\n"
-		"  --noiseless sensors without noise: only the DBC's resolution (a smooth road\n"
-		"              then reads constant, as a high-resolution sensor would)\n"
-		"  --realtime X  run X times faster than real time (default 1)\n"
-		"       scooter-sim sweep --scenario FILE [--steps N] [--vehicle ...] [--speed "
-		"KPH]\n"
-		"                        [--class A-H] [--seed N]\n"
-		"  sweep       every fixed setting 0..1 in N steps (default 9) and the core:\n"
-		"              a table and the core's gains against the best fixed setting\n"
-		"       scooter-sim truth [--quick] [--dir DIR]   the advisory against truth\n"
-		"       scooter-sim ride-bench [--classes BCDE] [--speeds 10,20,30,45] [--steps "
-		"N]\n"
-		"                             [--seed N] [--dir DIR] [--brief]\n"
-		"       scooter-sim tune -c CONF [-o FILE] [--seed N] [--budget N] ...\n"
-		"  tune        calibrate the law's relative gains (scooter-sim tune --help)\n");
+	fprintf(f, "usage: scooter-sim COMMAND [OPTIONS]   (scooter-sim COMMAND --help for its "
+		   "options)\n"
+		   "commands:\n"
+		   "  validate    the simulator's own checks against the physics' worked numbers\n"
+		   "  offline     ride a scenario offline, the dampers fixed or set by the core\n"
+		   "  bus         ride in real time on a CAN interface against suspd\n"
+		   "  sweep       every fixed setting and the core on one scenario\n"
+		   "  truth       the advisory (sag, preload) against the simulator's truth\n"
+		   "  ride-bench  the ride-quality benchmark: the core against fixed settings\n"
+		   "  tune        calibrate the law's relative gains\n"
+		   "\n"
+		   "options:\n"
+		   "  -h, --help     this help\n"
+		   "      --version  the version\n");
 }
 
+static void usage_offline(FILE *f)
+{
+	fprintf(f, "usage: scooter-sim offline --scenario FILE [--fixed U | --ctl]\n"
+		   "                          [--vehicle escooter|naked|FILE] [--speed KPH]\n"
+		   "                          [--class A-H] [--seed N] [--trace FILE]\n"
+		   "                          [--candump FILE [--dbc FILE] [--iface NAME]]\n"
+		   "  --fixed U   passive run, every adjuster at fraction U of its range (0..1,\n"
+		   "              default 0.5)\n"
+		   "  --ctl       the control core with ctl_params_default() sets the dampers\n"
+		   "  --cmd-delay MS  with --ctl: the dampers get each command MS ms late\n"
+		   "              (0..5000; a loaded bus, to reproduce offline)\n"
+		   "  --candump FILE  passive: the frames the vehicle would send on the bus, as\n"
+		   "              candump -L lines on simulated time (no daemon commands them)\n");
+}
+
+static void usage_bus(FILE *f)
+{
+	fprintf(f,
+		"usage: scooter-sim bus --scenario FILE [--iface vcan0] [--dbc FILE]\n"
+		"                      [--realtime X] [--fixed U] [--vehicle ...] [--speed KPH]\n"
+		"                      [--class A-H] [--seed N] [--noiseless]\n"
+		"  ride in real time on a CAN interface against suspd: send the vehicle's\n"
+		"  frames, apply its damper commands (U until the first)\n"
+		"  --noiseless sensors without noise: only the DBC's resolution (a smooth road\n"
+		"              then reads constant, as a high-resolution sensor would)\n"
+		"  --realtime X  run X times faster than real time (default 1)\n");
+}
+
+static void usage_sweep(FILE *f)
+{
+	fprintf(f, "usage: scooter-sim sweep --scenario FILE [--steps N] [--vehicle ...] [--speed "
+		   "KPH]\n"
+		   "                        [--class A-H] [--seed N]\n"
+		   "  every fixed setting 0..1 in N steps (default 9) and the core: a table and\n"
+		   "  the core's gains against the best fixed setting\n");
+}
+
+/* The help of command cmd (offline, bus or sweep). */
+static void usage_cmd(FILE *f, const char *cmd)
+{
+	if (strcmp(cmd, "bus") == 0)
+		usage_bus(f);
+	else if (strcmp(cmd, "sweep") == 0)
+		usage_sweep(f);
+	else
+		usage_offline(f);
+}
+
+/* True, after printing, when args (a command's, after its name) are only --help or --version. */
+static bool help_or_version(int argc, char **argv, void (*help)(FILE *))
+{
+	if (argc != 2)
+		return false;
+	if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+		help(stdout);
+		return true;
+	}
+	if (strcmp(argv[1], "--version") == 0) {
+		sim_args_version(stdout);
+		return true;
+	}
+	return false;
+}
+
+static void usage_validate(FILE *f)
+{
+	fprintf(f, "usage: scooter-sim validate\n"
+		   "  the simulator's own checks against the physics' worked numbers; exit 1 when\n"
+		   "  one fails\n");
+}
+
+/* 0 parsed, 1 help or version printed, -EINVAL (message printed). argv[0] is the command. */
 static int parse_args(int argc, char **argv, struct cli_args *a)
 {
 	static const struct option opts[] = {
@@ -94,6 +150,7 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 		{ "candump", required_argument, NULL, 'L' },
 		{ "noiseless", no_argument, NULL, 'N' },
 		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, 'V' },
 		{ NULL, 0, NULL, 0 },
 	};
 	long long ll;
@@ -179,8 +236,11 @@ static int parse_args(int argc, char **argv, struct cli_args *a)
 			}
 			break;
 		case 'h':
-			usage(stdout);
-			exit(0);
+			usage_cmd(stdout, argv[0]);
+			return 1;
+		case 'V':
+			sim_args_version(stdout);
+			return 1;
 		default:
 			return -EINVAL;
 		}
@@ -487,8 +547,23 @@ static int run_sweep(const struct cli_args *a)
 int sim_cli_main(int argc, char **argv)
 {
 	struct cli_args a;
+	int rc;
 
-	if (argc == 2 && strcmp(argv[1], "validate") == 0) {
+	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+		usage(stdout);
+		return 0;
+	}
+	if (argc == 2 && strcmp(argv[1], "--version") == 0) {
+		sim_args_version(stdout);
+		return 0;
+	}
+	if (argc >= 2 && strcmp(argv[1], "validate") == 0) {
+		if (help_or_version(argc - 1, argv + 1, usage_validate))
+			return 0;
+		if (argc != 2) {
+			usage_validate(stderr);
+			return 2;
+		}
 		int bad = sim_validate_print(stdout);
 
 		if (bad < 0) {
@@ -506,11 +581,16 @@ int sim_cli_main(int argc, char **argv)
 		return sim_tune_main(argc - 1, argv + 1, "scooter-sim tune");
 	if (argc < 2 || (strcmp(argv[1], "offline") != 0 && strcmp(argv[1], "bus") != 0 &&
 			 strcmp(argv[1], "sweep") != 0)) {
+		if (argc >= 2)
+			fprintf(stderr, "scooter-sim: unknown command '%s'\n", argv[1]);
 		usage(stderr);
 		return 2;
 	}
-	if (parse_args(argc - 1, argv + 1, &a) < 0) {
-		usage(stderr);
+	rc = parse_args(argc - 1, argv + 1, &a);
+	if (rc > 0)
+		return 0;
+	if (rc < 0) {
+		usage_cmd(stderr, argv[1]);
 		return 2;
 	}
 	if (strcmp(argv[1], "sweep") == 0)

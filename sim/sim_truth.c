@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/sim_args.h"
 #include "sim/sim_offline.h"
 
 struct adv_params sim_truth_adv_params(const struct sim_vehicle_params *vp)
@@ -511,6 +512,17 @@ static int truth_one(const char *path, double kph, uint64_t seed, bool standstil
 	return rc;
 }
 
+static void truth_usage(FILE *f)
+{
+	fprintf(f, "usage: scooter-sim truth [--dir SCENARIO_DIR] [--quick]\n"
+		   "                         [--scenario FILE [--no-standstill]]\n"
+		   "  the advisory (sag, preload) against the simulator's truth over the truth\n"
+		   "  scenarios, speeds and seeds; exit 1 when the verdict fails\n"
+		   "  --quick     two speeds and one seed\n"
+		   "  --scenario FILE  one scenario, with its advisory report\n"
+		   "  --no-standstill  with --scenario: no standstill sag measurement first\n");
+}
+
 int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 {
 	static const struct option opts[] = {
@@ -518,6 +530,8 @@ int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 		{ "quick", no_argument, NULL, 'q' },
 		{ "scenario", required_argument, NULL, 's' },
 		{ "no-standstill", no_argument, NULL, 'n' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, 'V' },
 		{ NULL, 0, NULL, 0 },
 	};
 	const char *dir = "sim/scenarios", *one = NULL;
@@ -537,11 +551,15 @@ int sim_truth_main(int argc, char **argv, FILE *out, FILE *err)
 			one = optarg;
 		} else if (c == 'n') {
 			standstill = false;
+		} else if (c == 'h') {
+			truth_usage(out);
+			return 0;
+		} else if (c == 'V') {
+			sim_args_version(out);
+			return 0;
 		} else {
-			fprintf(err,
-				"scooter-sim truth: unknown option '%s'\n"
-				"usage: scooter-sim truth [--dir SCENARIO_DIR] [--quick]\n",
-				argv[optind - 1]);
+			fprintf(err, "scooter-sim truth: unknown option '%s'\n", argv[optind - 1]);
+			truth_usage(err);
 			return 2;
 		}
 	}

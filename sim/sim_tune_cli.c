@@ -160,7 +160,8 @@ static int parse(int argc, char **argv, struct tune_args *a)
 			usage(stdout, a->prog);
 			return 1;
 		case 'V':
-			printf("%s %s\n", a->prog, version_string());
+			/* the program's name, not the command's: "scooter-sim 0.1.0" */
+			printf("%.*s %s\n", (int)strcspn(a->prog, " "), a->prog, version_string());
 			return 1;
 		case ':':
 			fprintf(stderr, "%s: %s needs a value\n", a->prog, argv[optind - 1]);

@@ -49,6 +49,27 @@ START_TEST(test_usage)
 }
 END_TEST
 
+/* --help and --version: exit 0 at the top and in every command (the tools suite checks what
+ * they print); a stray argument after validate is a usage error. */
+START_TEST(test_help_version)
+{
+	static const char *const cmds[] = { NULL,    "validate", "offline",    "bus",
+					    "sweep", "truth",	 "ride-bench", "tune" };
+	static const char *const opts[] = { "--help", "--version" };
+	static const char *const stray[] = { "scooter-sim", "validate", "now" };
+
+	for (size_t c = 0; c < sizeof(cmds) / sizeof(cmds[0]); c++)
+		for (size_t o = 0; o < 2; o++) {
+			const char *argv[] = { "scooter-sim", cmds[c] ? cmds[c] : opts[o],
+					       opts[o] };
+
+			ck_assert_msg(run(cmds[c] ? 3 : 2, argv) == 0, "%s %s",
+				      cmds[c] ? cmds[c] : "", opts[o]);
+		}
+	ck_assert_int_eq(run(3, stray), 2);
+}
+END_TEST
+
 START_TEST(test_files)
 {
 	static const char *const missing[] = { "scooter-sim", "offline", "--scenario",
@@ -137,6 +158,7 @@ static Suite *sim_cli_suite(void)
 	 * took over 30 s at load 10 on two cores */
 	tcase_set_timeout(tc, 120);
 	tcase_add_test(tc, test_usage);
+	tcase_add_test(tc, test_help_version);
 	tcase_add_test(tc, test_files);
 	tcase_add_test(tc, test_runs);
 	tcase_add_test(tc, test_ride_bench);
