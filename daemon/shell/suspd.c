@@ -150,6 +150,9 @@ static void suspd_status_text(struct suspd *d)
  * They lag by at most one command period. */
 void suspd_step(struct suspd *d, uint64_t now, enum runner_cause cause)
 {
+	if (now < d->last_step_us)
+		now = d->last_step_us;
+	d->last_step_us = now;
 	if (runner_step(&d->run, now, suspd_can_bus_level(d), cause) < 0)
 		return;
 	/* every step: a transition between two ticks is counted too */
@@ -186,18 +189,23 @@ static void suspd_clock_offset(struct suspd *d)
 }
 
 /* The tick due at runner_next_tick_us(), run at now: a wake more than a period late counts the
- * ticks it missed as overruns and steps once, with the real time. */
-static void suspd_on_tick(struct suspd *d, uint64_t now)
+ * ticks it missed as overruns (once per due tick) and steps once, at step_us (now, or the
+ * newest receive time while a backlog waits; the tick then stays due and runs again at the
+ * next wake, after more of the backlog is read). */
+static void suspd_on_tick(struct suspd *d, uint64_t now, uint64_t step_us)
 {
 	uint64_t due = runner_next_tick_us(&d->run);
 
 	/* how late the loop ran while a reload loads beside it (logged with the reload) */
 	if (d->reload.running && now > due && now - due > d->reload.late_max_us)
 		d->reload.late_max_us = now - due;
-	d->tick_overruns += sched_overruns(due, d->run.period_us, now);
+	if (due != d->overrun_tick_us) {
+		d->tick_overruns += sched_overruns(due, d->run.period_us, now);
+		d->overrun_tick_us = due;
+	}
 	suspd_clock_offset(d);
 	suspd_can_housekeeping(d, now);
-	suspd_step(d, now, RUNNER_CAUSE_TICK);
+	suspd_step(d, step_us, RUNNER_CAUSE_TICK);
 	if (d->watchdog_us && now - d->last_watchdog_us >= d->watchdog_us / 4) {
 		(void)notify_watchdog();
 		d->last_watchdog_us = now;
@@ -216,15 +224,17 @@ static void suspd_on_tick(struct suspd *d, uint64_t now)
  * the same order. */
 static void suspd_on_timer(struct suspd *d, uint64_t now)
 {
+	/* frames wait unread: judge the inputs as of the newest one read (suspd_can_on_readable) */
+	uint64_t step_us = d->rx_backlog && d->rx_seen_us < now ? d->rx_seen_us : now;
 	uint64_t exp;
 
 	if (read(d->timer.fd, &exp, sizeof(exp)) < 0)
 		return;
 	d->wake_armed_us = 0; /* expired: armed again at the end of this wake */
 	if (sched_due(runner_deadline_us(&d->run), now))
-		suspd_step(d, now, RUNNER_CAUSE_DEADLINE);
+		suspd_step(d, step_us, RUNNER_CAUSE_DEADLINE);
 	if (sched_due(runner_next_tick_us(&d->run), now))
-		suspd_on_tick(d, now);
+		suspd_on_tick(d, now, step_us);
 	if (sched_due(d->reopen_us, now))
 		suspd_can_on_reopen(d, now);
 	if (sched_due(busstate_next_us(&d->bus), now))
@@ -269,13 +279,14 @@ static int suspd_loop(struct suspd *d)
 		}
 		now = clock_now_us();
 		/* Frames first, so a timer's step in this wake sees them; a stroke frame steps at
-		 * once, in suspd_can_on_readable(). */
-		for (int i = 0; i < n; i++) {
-			struct suspd_src *s = evs[i].data.ptr;
-
-			if (s->kind == SUSPD_SRC_CAN && d->can_up)
-				suspd_can_on_readable(d, &now);
-		}
+		 * once, in suspd_can_on_readable(), which also tells whether frames still wait. Read
+		 * whether or not this wake reported the socket: a loop held up between epoll_wait()
+		 * and the clock read (preempted, stopped) would step at a clock later than frames
+		 * that came meanwhile and wait unread, and judge their inputs timed out. An empty
+		 * queue costs one system call. */
+		d->rx_backlog = false;
+		if (d->can_up)
+			suspd_can_on_readable(d, &now);
 		for (int i = 0; i < n; i++) {
 			struct suspd_src *s = evs[i].data.ptr;
 

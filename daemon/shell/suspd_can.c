@@ -254,7 +254,9 @@ static void suspd_can_count_drops(struct suspd *d, const struct cansock_rx *rx)
 	d->have_drops = true;
 }
 
-/* One frame read from the socket: to the runner; a stroke frame steps the core at once. */
+/* One frame read from the socket: to the runner; a stroke frame steps the core at once, at the
+ * frame's receive time: after a stall of the loop the frames behind it in the queue (other
+ * roles' too) arrived later, so judged at the wall clock they would look timed out. */
 static void suspd_can_on_frame(struct suspd *d, const struct cansock_rx *rx, uint64_t now)
 {
 	struct runner_frame f = {
@@ -273,7 +275,11 @@ static void suspd_can_on_frame(struct suspd *d, const struct cansock_rx *rx, uin
 		d->run.cnt.rx_ignored++;
 		return;
 	}
-	k = runner_frame(&d->run, &f, suspd_can_rx_time(d, rx, now), now);
+	uint64_t rx_us = suspd_can_rx_time(d, rx, now);
+
+	if (rx_us > d->rx_seen_us)
+		d->rx_seen_us = rx_us;
+	k = runner_frame(&d->run, &f, rx_us, now);
 	if (k == RUNNER_RX_ERROR) {
 		uint8_t before = suspd_can_bus_level(d);
 		unsigned int ev = busstate_on_error_frame(&d->bus, rx->frame.can_id, rx->frame.data,
@@ -291,7 +297,7 @@ static void suspd_can_on_frame(struct suspd *d, const struct cansock_rx *rx, uin
 	if (k != RUNNER_RX_IGNORED)
 		suspd_can_log_bus(d, busstate_on_data_frame(&d->bus));
 	if (k == RUNNER_RX_STROKE)
-		suspd_step(d, now, RUNNER_CAUSE_STROKE);
+		suspd_step(d, rx_us, RUNNER_CAUSE_STROKE);
 }
 
 /* Drains up to rx_budget frames, CANSOCK_BATCH_MAX per system call (each costs about as much
@@ -329,4 +335,5 @@ void suspd_can_on_readable(struct suspd *d, uint64_t *now_io)
 			return;
 		left -= (uint32_t)n;
 	}
+	d->rx_backlog = d->can_up && left == 0;
 }

@@ -91,6 +91,14 @@ struct suspd {
 
 	uint64_t next_save_us;
 	uint64_t tick_overruns;
+	uint64_t overrun_tick_us; /* the due tick whose overruns were counted */
+	/* The core's time (suspd_step): never behind its last step. A frame is stepped at its
+	 * receive time, and while frames wait that one wake's budget did not read (rx_backlog),
+	 * the timers step at the newest receive time read (rx_seen_us), not the wall clock: the
+	 * loop's own lateness must not make inputs that did arrive look timed out. */
+	uint64_t last_step_us;
+	uint64_t rx_seen_us;
+	bool rx_backlog;
 
 	/* Persisted across restarts (plus what the core counted since its last init). */
 	double odo_base_m;
