@@ -41,7 +41,11 @@ fi
 TEST_NAME=soak
 . tests/integration/lib.sh
 PERIOD=${SOAK_PERIOD_S:-60}
-ALL_FAULTS="stop_stroke bad_crc freeze_counter bus_off if_down reload flood mode"
+# The one list of the faults, as the header gives them: those suspd must answer with a safe
+# entry, then those it must ride through (the analysis below is given both).
+SAFE_FAULTS="stop_stroke bad_crc freeze_counter bus_off if_down"
+QUIET_FAULTS="reload flood mode"
+ALL_FAULTS="$SAFE_FAULTS $QUIET_FAULTS"
 read -r -a FAULTS <<<"${SOAK_FAULTS:-$ALL_FAULTS}"
 for f in "${FAULTS[@]}"; do
 	[[ " $ALL_FAULTS " == *" $f "* ]] || fail "SOAK_FAULTS: no fault '$f' (the faults: $ALL_FAULTS)"
@@ -121,12 +125,13 @@ rc=$?
 # the entries into a safe state, each with the guest's own stall before it
 "$PY" tests/integration/safe-entries.py "$T/dump.log" "$IFACE" 150 0 1e12 --transitions \
 	>"$T/entries.txt" || fail "cannot analyse the dump"
-"$PY" - "$T/entries.txt" "$T/faults.txt" "$T/samples.txt" "$rc" <<'PY'
+"$PY" - "$T/entries.txt" "$T/faults.txt" "$T/samples.txt" "$rc" "$SAFE_FAULTS" "${FAULTS[*]}" <<'PY'
 import sys
-entries_path, faults_path, samples_path, rc = sys.argv[1:5]
+entries_path, faults_path, samples_path, rc, safe, used = sys.argv[1:7]
 rc = int(rc)
-expect = {"stop_stroke": 1, "bad_crc": 1, "freeze_counter": 1, "bus_off": 1, "if_down": 1,
-          "reload": 0, "flood": 0, "mode": 0}
+# 1: a safe entry expected, in the order of injection; a cycle is one pass through the list
+expect = {f: int(f in safe.split()) for f in dict.fromkeys(used.split())}
+cycle = len(used.split())
 faults = [(float(t), f, float(e)) for t, f, e in (l.split() for l in open(faults_path))]
 samples = [tuple(float(x) for x in l.split()) for l in open(samples_path)]
 entries = [(float(p[1]), p[-1] == "explained", p[3]) for p in
@@ -180,7 +185,7 @@ for c, n in sorted(causes.items()):
 bad += unexpected > 0
 rss = [s[1] for s in samples]
 fds = [int(s[2]) for s in samples]
-base = rss[min(len(rss) - 1, len(expect))]  # after the first cycle of faults
+base = rss[min(len(rss) - 1, cycle)]  # after the first cycle of faults (a sample after each)
 print("soak: RSS kB start %d, after the first fault cycle %d, max %d, end %d (growth after the first cycle %.1f %%, expected <= 5 %%)" %
       (rss[0], base, max(rss), rss[-1], 100.0 * (rss[-1] - base) / base))
 bad += rss[-1] > base * 1.05
