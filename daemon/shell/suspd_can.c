@@ -289,9 +289,10 @@ static void suspd_can_on_frame(struct suspd *d, const struct cansock_rx *rx, uin
 			suspd_can_on_overflow(d, now);
 		suspd_can_log_bus(d, ev);
 		/* A data frame right behind a bus-off report ends it: step now, so the core goes
-		 * fail-safe on it even when no tick comes in between. */
+		 * fail-safe on it even when no tick comes in between; at the report's receive time,
+		 * as a stroke frame steps, not judging the frames behind it that wait unread. */
 		if (suspd_can_bus_level(d) != before)
-			suspd_step(d, now, RUNNER_CAUSE_BUS);
+			suspd_step(d, rx_us, RUNNER_CAUSE_BUS);
 		return;
 	}
 	if (k != RUNNER_RX_IGNORED)
