@@ -19,6 +19,9 @@
 
 vcan_up
 conf_for_bus_test
+# The largest queue SO_RCVBUF gives without privilege (the kernel's rmem_max, doubled): about
+# 2 s of the feeder's frames, so that a stop the loaded host stretches still loses none.
+conf_set can.rcvbuf_bytes=212992
 ride_ready
 sleep 2
 l0=$(wc -l <"$T/dump.log")
