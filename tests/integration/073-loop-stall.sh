@@ -32,18 +32,22 @@ for s in 0.3 0.6 0.3 0.6; do
 	kill -STOP "$DAEMON_PID"
 	sleep "$s"
 	kill -CONT "$DAEMON_PID"
+	b=$(now_s)
 	sleep 2
-	stops+=("$a:$s")
+	stops+=("$a:$b:$s")
 done
 kill -0 "$DAEMON_PID" || fail "suspd died after a stop"
 candump_stop
 l1=$(wc -l <"$T/dump.log")
 
+# The gap's first command can come before the clock read ahead of the stop (the stop may
+# follow it within a command period) and its last one late after the continue (on a loaded
+# guest): the window reaches 0.2 s before the one and 1.5 s after the other.
 for st in "${stops[@]}"; do
-	a=${st%%:*}
-	g=$(max_gap_ms 200 "$a" "$(echo "$a + 1.5" | bc)")
-	echo "figure: stopped ${st#*:} s: the largest command gap after it ${g} ms"
-	[ "$g" -ge 150 ] || fail "a stop of ${st#*:} s left a command gap of only $g ms: not held up"
+	IFS=: read -r a b s <<<"$st"
+	g=$(max_gap_ms 200 "$(echo "$a - 0.2" | bc)" "$(echo "$b + 1.5" | bc)")
+	echo "figure: stopped $s s: the largest command gap after it ${g} ms"
+	[ "$g" -ge 150 ] || fail "a stop of $s s left a command gap of only $g ms: not held up"
 done
 
 "$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" decode "$T/dump.log" >"$T/decoded" ||
