@@ -107,7 +107,8 @@ static void usage_cmd(FILE *f, const char *cmd)
 		usage_offline(f);
 }
 
-/* True, after printing, when args (a command's, after its name) are only --help or --version. */
+/* True, after printing, when args (after the program's or a command's name) are only --help
+ * or --version. */
 static bool help_or_version(int argc, char **argv, void (*help)(FILE *))
 {
 	if (argc != 2)
@@ -549,14 +550,8 @@ int sim_cli_main(int argc, char **argv)
 	struct cli_args a;
 	int rc;
 
-	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-		usage(stdout);
+	if (help_or_version(argc, argv, usage))
 		return 0;
-	}
-	if (argc == 2 && strcmp(argv[1], "--version") == 0) {
-		sim_args_version(stdout);
-		return 0;
-	}
 	if (argc >= 2 && strcmp(argv[1], "validate") == 0) {
 		if (help_or_version(argc - 1, argv + 1, usage_validate))
 			return 0;
