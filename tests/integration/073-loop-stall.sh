@@ -10,7 +10,9 @@
 #   - no input timed out: no safe command and no status frame in a safe state from the first
 #     stop to 2 s after the last, except where the feeder itself paused for a stroke timeout
 #     (tests/integration/safe-entries.py: the stroke frames' own gaps as candump saw them), and
-#     no "fault confirmed" in the log;
+#     no "fault confirmed" in the log unless a stroke frame gap of the feeder itself (as candump
+#     saw it) reached the timeout less 30 ms, the rule of safe-entries.py (a degraded state,
+#     one axle's stroke, is not a safe frame, so the log is the check for it);
 #   - the daemon runs on and exits 0 on SIGTERM.
 # Before the change every stop was a fail-safe episode with every input "timed out" (and its
 # DTCs): the core stepped at the clock on the first stroke frame read, before the frames
@@ -64,6 +66,13 @@ read -r _ n_all bad n_cmd <<<"$(tail -n 1 "$T/entries.txt")"
 echo "figure: four stops: $n_cmd commands, $n_all safe frames, $bad not explained by a pause of the feeder"
 [ "$bad" -eq 0 ] || fail "$bad safe frames after the loop was held up with its inputs in time"
 c1=$(grep -c 'fault confirmed' "$T/daemon.log")
-[ "$c1" -eq "$c0" ] || fail "input faults confirmed after the stops: $(grep 'fault confirmed' "$T/daemon.log" | tail -n 3)"
+if [ "$c1" -ne "$c0" ]; then
+	w0=$(echo "${stops[0]%%:*} - 0.2" | bc)
+	w1=$(tail -n 1 "$T/dump.log" | sed -E 's/^\(([0-9.]+)\).*/\1/')
+	gf=$(max_gap_ms 100 "$w0" "$w1") gr=$(max_gap_ms 101 "$w0" "$w1")
+	echo "figure: $((c1 - c0)) input faults confirmed; the feeder's largest stroke gaps ${gf} ms (front), ${gr} ms (rear)"
+	[ "$gf" -ge 120 ] || [ "$gr" -ge 120 ] ||
+		fail "input faults confirmed after the stops with the feeder's strokes in time: $(grep 'fault confirmed' "$T/daemon.log" | tail -n 3)"
+fi
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 echo "ok: $TEST_NAME"
