@@ -45,9 +45,10 @@ fault()
 	wait_frame_after "$OK_ST" "$t" 10 >/dev/null || fail "$1: no recovery"
 }
 
-# Nothing failed yet: no DTC with testFailed or testFailedSinceLastClear.
+# Nothing failed yet: no DTC with testFailed or testFailedSinceLastClear (but the timeouts of
+# a guest stall, each shown to be one).
 dtc read --mask 0x21 --json >"$T/read.json" || fail "dtc read failed"
-[ "$(field "$T/read.json" count)" -eq 0 ] || fail "DTCs before any fault: $(cat "$T/read.json")"
+expect_no_dtc_but_stalls "$T/read.json" "DTCs before any fault"
 dtc read >"$T/read.txt" || fail "text read failed"
 head -n 1 "$T/read.txt"
 
@@ -131,10 +132,11 @@ if dtc clear >"$T/clear.txt" 2>&1; then
 fi
 grep -q "refused" "$T/clear.txt" || fail "clear while moving: $(cat "$T/clear.txt")"
 expect_status C1100-87 0x20 0x20
+t_clear=$(now_s)
 took=$(dtc_clear_at_standstill) || exit 1
 echo "figure: clear accepted $took ms after the speed went to 0"
 dtc read --mask 0x2C --json >"$T/read.json" || fail "dtc read failed"
-[ "$(field "$T/read.json" count)" -eq 0 ] || fail "DTCs left after the clear: $(cat "$T/read.json")"
+expect_no_dtc_but_stalls "$T/read.json" "DTCs left after the clear" "$t_clear"
 
 # The clear is saved: still empty after a kill -9 and a restart. Killed once the state file
 # holds it (read offline, polled: a fixed 1.5 s, a save period and a half, failed when the
@@ -148,10 +150,11 @@ done
 [ "$n" = 0 ] || fail "the clear did not reach the state file (${n:-no} DTCs in it)"
 daemon_stop KILL
 : >"$T/notify.log"
+t_restart=$(now_s)
 daemon_start -c "$T/suspd.conf"
 wait_ready
 dtc read --mask 0x2C --json >"$T/read.json" || fail "dtc read failed"
-[ "$(field "$T/read.json" count)" -eq 0 ] || fail "the clear was lost: $(cat "$T/read.json")"
+expect_no_dtc_but_stalls "$T/read.json" "the clear was lost" "$t_restart"
 "$BIN/suspctl" dtc read --state "$T/state/suspd.state" --mask 0x2C >"$T/offline.txt" ||
 	fail "offline read of the state file failed"
 head -n 1 "$T/offline.txt"

@@ -96,8 +96,7 @@ for byte in ("04", "08", "10", "20"):
         bad.append("controller report 0x%s: no BUS_PASSIVE fault bit" % byte)
     elif not any(not int(f["fault"]) & 0x800 for f in st[on[0]:]):
         bad.append("controller report 0x%s: the BUS_PASSIVE bit did not clear after the hold" % byte)
-    if any(f["fs"] not in ("1", "2") for f in st):
-        bad.append("controller report 0x%s: a safe state" % byte)
+    # (a safe state here is judged below, by safe-entries.py, against the guest's stalls)
 cnt = [f for f in window("overflow") if f["name"] == "counters"]
 if not any(int(f["rx_drops"]) >= 1 for f in cnt):
     bad.append("the overflow is not in the counters frame's rx_drops")

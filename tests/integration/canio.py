@@ -33,6 +33,7 @@
 # wrong CRC), freeze_counter (1: stroke counters stop), stop_all (1: send nothing), wobble (0: the
 # strokes without their small oscillation, frozen: stuck while moving).
 # Signals of a message that no role binds are sent as raw 0.
+import json
 import math
 import os
 import re
@@ -300,8 +301,11 @@ class Matrix:
             msg = self.msgs[entry["message"]]
             msg.e2e = E2E(msg, entry)
         self.inputs = {}  # key -> (message, value signal, invalid or fault signal or None)
+        self.timeout_ms = {}  # role -> its timeout_ms where the configuration sets one
         for key, role in INPUTS.items():
             r = conf.get("inputs", {}).get(role)
+            if r and r.get("timeout_ms"):
+                self.timeout_ms[role] = r["timeout_ms"]
             if r and "signal" in r:
                 msg, sig = self.signal(r["signal"])
                 flag = r.get("invalid", r.get("fault"))
@@ -625,6 +629,47 @@ def frames(mx, path):
                 yield d
 
 
+# The roles in the order of the timeout DTCs' codes: C11x0-87 for the x-th (docs/dtc.md).
+DTC_ROLES = ["stroke_front", "stroke_rear", "speed", "brake", "accel_front", "accel_rear",
+             "temp_front", "temp_rear", "damper_front", "damper_rear", "mode_request"]
+
+
+def explain_dtcs(mx, dump, lo, hi, read_json):
+    """For each DTC of a `suspctl dtc read --json` answer: explained when it is a role's timeout
+    (C11x0-87) and that role's frames in the candump -L file DUMP stopped, between two frames
+    within LO..HI, for
+    its configured timeout less 30 ms or longer (the sender or the whole guest stalled: the
+    timeout is the fault memory doing its job). Prints a line per DTC; returns how many are
+    not explained."""
+    with open(read_json) as fh:
+        dtcs = json.load(fh)["dtcs"]
+    key_of = {role: key for key, role in INPUTS.items()}
+    times = {}
+    for f in frames(mx, dump):
+        if lo <= f["t"] <= hi:
+            times.setdefault(f["id"], []).append(f["t"])
+    bad = 0
+    for d in dtcs:
+        code, n = d["code"], d["dtc"]
+        # C11x0-87 is 0x51x087: the role x (0..A), failure type 0x87
+        x = (n >> 12) & 0xF
+        timeout = n & 0xFF0FFF == 0x510087 and x < len(DTC_ROLES)
+        role = DTC_ROLES[x] if timeout else None
+        key = key_of.get(role)
+        if role is None or key not in mx.inputs or role not in mx.timeout_ms:
+            print(f"unexplained {code}: not a timeout of a bound role with a configured timeout")
+            bad += 1
+            continue
+        # between frames only: candump writes in blocks, and the dump's end is not "now"
+        t = times.get(mx.inputs[key][0].can_id, [])
+        gap = max([b - a for a, b in zip(t, t[1:])] + [0.0]) * 1000.0
+        ok = gap >= mx.timeout_ms[role] - 30
+        print(f"{'explained' if ok else 'unexplained'} {code}: the {role} frames' longest pause "
+              f"{gap:.0f} ms (timeout {mx.timeout_ms[role]} ms)")
+        bad += not ok
+    return bad
+
+
 def main():
     args = sys.argv[1:]
     conf = default_conf()
@@ -670,6 +715,8 @@ def main():
                     return 1
                 if not chunk:
                     time.sleep(0.05)
+    elif cmd == "explain-dtcs":
+        return 1 if explain_dtcs(mx, args[1], float(args[2]), float(args[3]), args[4]) else 0
     elif cmd == "check-dbc":
         n = check_dbc(mx, args[1])
         if n < 0:

@@ -51,9 +51,9 @@ OK_ST='210#..[23]' # a status frame in fs ok
 
 # dtc_test_start CTRL...: the bus test's configuration with the stroke timeouts given room for
 # the guest's stalls on a loaded host (these tests count faults and measure no reaction time,
-# so that only the faults they cause are recorded), candump of suspd's frames into
-# $T/dump.log, the feeder with the inputs CTRL (ctrl KEY=VALUE...), suspd started; returns once
-# a status frame says fs ok.
+# so that only the faults they cause are recorded), candump of the inputs and suspd's frames
+# into $T/dump.log, the feeder with the inputs CTRL (ctrl KEY=VALUE...), suspd started (at
+# DTC_T0); returns once a status frame says fs ok.
 dtc_test_start()
 {
 	vcan_up
@@ -62,12 +62,28 @@ dtc_test_start()
 		failsafe.ftt_ms=600 failsafe.reaction_ms=100
 	"$BIN/suspd" -n -c "$T/suspd.conf" >"$T/check.out" 2>&1 ||
 		fail "configuration: $(cat "$T/check.out")"
-	candump_start "$T/dump.log" 200:700
+	candump_start "$T/dump.log" 100:700,200:700
 	ctrl "$@"
 	feed_start
+	DTC_T0=$(now_s)
 	daemon_start -c "$T/suspd.conf"
 	wait_ready
 	wait_frame "$OK_ST" 15 || fail "never reached fs ok"
+}
+
+# expect_no_dtc_but_stalls FILE WHAT [FROM]: FILE (a `dtc read --json`) lists no DTC, or only
+# timeouts of inputs whose frames did stop for that long since FROM (default DTC_T0: the
+# daemon's start; after a clear, the clear's time) (a loaded host stalls the guest,
+# and with it the feeder, for a second now and then: the timeout is then recorded as it should
+# be, and is no fault of the test's); each is named as a figure. Fails with WHAT otherwise.
+expect_no_dtc_but_stalls()
+{
+	[ "$(field "$1" count)" -eq 0 ] && return 0
+	"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" explain-dtcs "$T/dump.log" \
+		"${3:-$DTC_T0}" "$(now_s)" "$1" >"$T/explained.txt"
+	local rc=$?
+	sed 's/^/figure: /' "$T/explained.txt"
+	[ "$rc" -eq 0 ] || fail "$2: $(cat "$1")"
 }
 
 # effective KEY: the value of KEY (its last name) in `suspd -n --print` of $T/suspd.conf
