@@ -14,6 +14,15 @@ static bool range_ok(double lo, double hi)
 	return isfinite(lo) && isfinite(hi) && lo > 0.0 && lo <= hi;
 }
 
+void sim_damper_params_linear(struct sim_damper_params *p, double c_ns_per_m)
+{
+	p->comp_low_min_ns_per_m = p->comp_low_max_ns_per_m = c_ns_per_m;
+	p->comp_high_min_ns_per_m = p->comp_high_max_ns_per_m = c_ns_per_m;
+	p->reb_min_ns_per_m = p->reb_max_ns_per_m = c_ns_per_m;
+	p->reb_high_ratio = 1.0;
+	p->tau_s = 0.0;
+}
+
 int sim_damper_params_check(const struct sim_damper_params *p)
 {
 	if (!range_ok(p->comp_low_min_ns_per_m, p->comp_low_max_ns_per_m) ||

@@ -51,6 +51,10 @@ struct sim_damper {
  */
 int sim_damper_params_check(const struct sim_damper_params *p);
 
+/* Make p a linear damper of c_ns_per_m (at the shaft) at every setting, in both directions and
+ * at every velocity, without lag (for the tests' closed forms); the temperature fields stay. */
+void sim_damper_params_linear(struct sim_damper_params *p, double c_ns_per_m);
+
 /* Start with both commanded and acting settings at *s (clamped to 0..1), oil at temp_c. */
 void sim_damper_init(struct sim_damper *d, const struct sim_damper_params *p,
 		     const struct sim_damper_setting *s, double temp_c);

@@ -428,6 +428,20 @@ struct ctl_params {
 	uint32_t speed_xcheck_us;
 	double speed_xcheck_travel_mm;
 	double speed_xcheck_frozen_kph;
+	/*
+	 * Rear-wheel preview (issue 13 item 3; core/ctl_preview.h, docs/control.md "Rear-wheel
+	 * preview"): the front axle's quarter car is inverted into the road under the front tyre,
+	 * recorded by distance, and the rear's split law takes as its demand's divisor also the
+	 * rear travel velocity that road gives between preview_lead_us and preview_lead_us +
+	 * preview_window_us ahead (the valve's lag and one command period), when the rise or fall
+	 * of the road within preview_span_us ahead leaves the travel inside the bottom-out guard's
+	 * fast threshold and above full extension.
+	 * preview_window_us 0 = off. Needs two axles and ad_wheelbase_m; uses the front's tyre and
+	 * wheel rates and masses above.
+	 */
+	uint32_t preview_lead_us;
+	uint32_t preview_window_us;
+	uint32_t preview_span_us;
 };
 
 /* The low-pass applied to a body acceleration before its swing is taken (the body modes pass,
@@ -536,7 +550,8 @@ int ctl_set_mode_sel(struct ctl_state *st, uint8_t mode_sel);
 #define CTL_CARRY_SPEED_FILTER	(1u << 5) /* the acceleration from the speed restarts */
 #define CTL_CARRY_ROAD		(1u << 6) /* an axle's road-class estimate restarts */
 #define CTL_CARRY_QUANT		(1u << 7) /* an axle's output hysteresis restarts */
-#define CTL_CARRY_COUNT		8	  /* number of bits above */
+#define CTL_CARRY_PREVIEW	(1u << 8) /* the rear-wheel preview's road record restarts */
+#define CTL_CARRY_COUNT		9	  /* number of bits above */
 
 /*
  * Carry a running core's state over to st, a core just initialised (ctl_init) with the new

@@ -178,6 +178,26 @@ static uint32_t carry_vehicle(struct ctl_core *n, const struct ctl_core *o)
 	return o->accel.have ? CTL_CARRY_SPEED_FILTER : 0;
 }
 
+/*
+ * The rear-wheel preview's road record: kept when both cores have the preview on the same front
+ * quarter car and wheelbase; the new core's distance starts again from 0, so the record is
+ * rebased by the old one's.
+ */
+static uint32_t carry_preview(struct ctl_core *n, const struct ctl_core *o)
+{
+	const struct ctl_preview_plant *a = &n->pv.pl, *b = &o->pv.pl;
+
+	if (!o->p.preview_window_us || !o->pv.have)
+		return 0;
+	if (!n->p.preview_window_us || a->tyre_n_per_m != b->tyre_n_per_m ||
+	    a->wheel_n_per_m != b->wheel_n_per_m || a->unsprung_kg != b->unsprung_kg ||
+	    a->static_tyre_n != b->static_tyre_n || a->wheelbase_m != b->wheelbase_m)
+		return n->p.preview_window_us ? CTL_CARRY_PREVIEW : 0;
+	n->pv = o->pv;
+	ctl_preview_rebase(&n->pv, o->distance_m - n->distance_m);
+	return 0;
+}
+
 int ctl_carry(struct ctl_state *st, const struct ctl_state *old, uint32_t *ret_reset)
 {
 	struct ctl_core *n = carry_core(st);
@@ -204,6 +224,7 @@ int ctl_carry(struct ctl_state *st, const struct ctl_state *old, uint32_t *ret_r
 		reset |= CTL_CARRY_FAILSAFE | CTL_CARRY_STROKE_FILTER | CTL_CARRY_ROAD;
 	}
 	reset |= carry_vehicle(n, o);
+	reset |= carry_preview(n, o);
 	n->ad = o->ad;
 	n->rough = o->rough;
 	n->sm = o->sm;
@@ -223,8 +244,9 @@ int ctl_carry(struct ctl_state *st, const struct ctl_state *old, uint32_t *ret_r
 const char *ctl_carry_name(unsigned int bit)
 {
 	static const char *const names[CTL_CARRY_COUNT] = {
-		"fail-safe",	"signals",	"values",	 "stroke filters",
-		"body filters", "speed filter", "road estimate", "output hysteresis",
+		"fail-safe",	  "signals",	       "values",
+		"stroke filters", "body filters",      "speed filter",
+		"road estimate",  "output hysteresis", "road preview",
 	};
 
 	return bit < CTL_CARRY_COUNT ? names[bit] : "?";

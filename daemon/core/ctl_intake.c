@@ -92,6 +92,18 @@ void ctl_intake_init(struct ctl_core *c)
 		/* ranges checked by ctl_params_check: cannot fail */
 		(void)roadclass_set_plant(&c->rc[i], &pl);
 	}
+	if (p->n_axles > 1 && p->preview_window_us) {
+		const struct ctl_preview_plant pl = {
+			.tyre_n_per_m = p->tyre_rate_n_per_mm[0] * 1e3,
+			.wheel_n_per_m = p->wheel_rate_n_per_mm[0] * 1e3,
+			.unsprung_kg = p->unsprung_mass_kg[0],
+			.static_tyre_n =
+				(p->sprung_mass_kg[0] + p->unsprung_mass_kg[0]) * CTL_G_M_S2,
+			.wheelbase_m = p->ad_wheelbase_m,
+		};
+
+		ctl_preview_init(&c->pv, &pl);
+	}
 	uint64_t speed_gap = p->reset_gap_us ? p->reset_gap_us : c->pc[CTL_SIG_SPEED].timeout_us;
 
 	cond_clock_init(&c->speed_clk, p->sig[CTL_SIG_SPEED].cycle_us, speed_gap);
@@ -360,6 +372,15 @@ static void on_stroke(struct ctl_core *c, int sig, const struct ctl_sample *x)
 		roadclass_set_damping(&c->rc[i], road_damping_ns_m(c, i));
 		roadclass_push(&c->rc[i], a->travel_mm, kph, rx_us,
 			       x->e2e_status == E2E_STATUS_LOST);
+	}
+	if (i == 0 && p->n_axles > 1 && p->preview_window_us) {
+		if (ctl_speed_valid(c) && plaus_usable(&c->sig[CTL_SIG_ACCEL0]) &&
+		    x->e2e_status != E2E_STATUS_LOST)
+			ctl_preview_push(&c->pv, a->travel_mm * 1e-3, a->wheel_vel_mm_s * 1e-3,
+					 a->body.vel, a->body.accel_hp, road_damping_ns_m(c, 0),
+					 ctl_distance_at(c, rx_us), rx_us);
+		else
+			ctl_preview_reset(&c->pv);
 	}
 
 	/* The guards trigger on every sample so a hit between two steps is not missed. */

@@ -16,12 +16,15 @@
 
 #include "core/cond.h"
 #include "core/ctl.h"
+#include "core/ctl_preview.h"
 #include "core/failsafe.h"
 #include "core/plaus.h"
 #include "core/roadclass.h"
 #include "core/xcheck.h"
 
 #define CTL_MAGIC 0x5355534bu /* "SUSK" */
+/* Gravity, m/s^2: SPRING_G_M_PER_S2 of adv/spring.h (a sibling ring, not included here). */
+#define CTL_G_M_S2 9.81
 
 /* An on/off overlay with hysteresis (by the caller's thresholds) and minimum dwell. */
 struct ctl_ovl {
@@ -71,6 +74,7 @@ struct ctl_core {
 	 * (interleaving the axles through one state doubled its rate and mixed the signals).
 	 */
 	struct roadclass rc[CTL_MAX_AXLES];
+	struct ctl_preview pv; /* the front's road for the rear (preview_window_s > 0) */
 	struct failsafe fs;
 	struct xcheck_speed xspeed; /* speed against strokes */
 	struct ctl_ovl ad, rough, sm;
@@ -121,6 +125,14 @@ static inline bool ctl_sig_present(const struct ctl_core *c, int s)
 static inline bool ctl_speed_valid(const struct ctl_core *c)
 {
 	return plaus_usable(&c->sig[CTL_SIG_SPEED]) && !c->xspeed.failed;
+}
+
+/* The distance ridden at t_us: the last speed sample's distance, run on at that speed. */
+static inline double ctl_distance_at(const struct ctl_core *c, uint64_t t_us)
+{
+	double dt = ((double)t_us - (double)c->last_speed_us) * 1e-6;
+
+	return c->distance_m + c->speed_kph / 3.6 * dt;
 }
 
 /*

@@ -20,10 +20,14 @@
  * valve already holds the right one.
  */
 static void split_set(const struct ctl_axle_params *ap, bool up, double force_n, double v_rel,
-		      double v_rms, struct ctl_setting *s)
+		      double v_rms, double v_pred, struct ctl_setting *s)
 {
 	const struct ctl_damper_params *d = &ap->damper;
 	double vr = fmax(fmax(fabs(v_rel), ap->sky_vrel_floor_m_s), ap->sky_vrel_rms_ratio * v_rms);
+
+	/* the previewed travel velocity of the firm channel's direction (0: none) */
+	if (up ? v_pred < 0.0 : v_pred > 0.0)
+		vr = fmax(vr, fabs(v_pred));
 	double firm =
 		ctl_clampd(ctl_damper_setting_of_c(d, up ? CTL_CH_REB : CTL_CH_COMP, force_n / vr),
 			   d->act_min, d->act_max);
@@ -46,9 +50,9 @@ static void split_set(const struct ctl_axle_params *ap, bool up, double force_n,
  * which would push it further up, is soft; the reverse while it moves down.
  */
 static void skyhook_split(const struct ctl_axle_params *ap, double v_body, double v_rel,
-			  double v_rms, struct ctl_setting *s)
+			  double v_rms, double v_pred, struct ctl_setting *s)
 {
-	split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, v_rms, s);
+	split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, v_rms, v_pred, s);
 }
 
 /*
@@ -58,14 +62,40 @@ static void skyhook_split(const struct ctl_axle_params *ap, double v_body, doubl
  * the demand force c_sky |a_b| / alpha equals c_sky |v_b| on the switching surface.
  */
 static void sh_add_split(const struct ctl_axle_params *ap, double v_body, double a_body,
-			 double v_rel, double v_rms, struct ctl_setting *s)
+			 double v_rel, double v_rms, double v_pred, struct ctl_setting *s)
 {
 	double alpha = 2.0 * M_PI * ap->mix_cross_hz;
 
 	if (fabs(a_body) <= alpha * fabs(v_body))
-		split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, v_rms, s);
+		split_set(ap, v_body > 0.0, ap->c_sky_ns_m * fabs(v_body), v_rel, v_rms, v_pred, s);
 	else
-		split_set(ap, a_body > 0.0, ap->c_sky_ns_m * fabs(a_body) / alpha, v_rel, v_rms, s);
+		split_set(ap, a_body > 0.0, ap->c_sky_ns_m * fabs(a_body) / alpha, v_rel, v_rms,
+			  v_pred, s);
+}
+
+/*
+ * The rear's travel velocity that the preview foresees for the valve (rel. compression positive),
+ * 0 when there is none or when following it would use up the travel: a rise ahead that would
+ * take the travel past the bottom-out guard's fast threshold, or a fall that would take it to
+ * full extension, is met on the law's own setting (a soft valve there runs into a stop).
+ */
+static double preview_vrel(const struct ctl_core *c, const struct ctl_axle_rt *a, double v_body)
+{
+	const struct ctl_params *p = &c->p;
+	double dist = ctl_distance_at(c, c->last_now_us), v = c->speed_kph / 3.6;
+	double v_road, rise, drop, travel_m = p->axle[1].travel_mm * 1e-3, x = a->travel_mm * 1e-3;
+
+	if (!ctl_preview_road_vel(&c->pv, dist, v, p->preview_lead_us * 1e-6,
+				  p->preview_window_us * 1e-6, &v_road) ||
+	    !ctl_preview_span(&c->pv, dist, v, p->preview_span_us * 1e-6, &rise, &drop))
+		return 0.0;
+	double vr = v_road - v_body;
+
+	if (vr > 0.0 && x + rise > p->bo_fast_travel_pct / 100.0 * travel_m)
+		return 0.0;
+	if (vr < 0.0 && x - drop < 0.0)
+		return 0.0;
+	return vr;
 }
 
 /* Semi-active law: sets the channel of the current stroke direction (split laws: both). */
@@ -80,14 +110,19 @@ bool ctl_law_apply(const struct ctl_core *c, int i, struct ctl_setting *s)
 	enum ctl_damper_ch ch = v_rel >= 0.0 ? CTL_CH_COMP : CTL_CH_REB;
 	double cd = ctl_damper_c_of_setting(d, ch, d->act_min);
 
+	double v_pred = 0.0;
+
 	if (ap->law == CTL_LAW_NONE || !plaus_usable(&c->sig[CTL_SIG_ACCEL0 + i]))
 		return false;
+	if (i == 1 && c->p.preview_window_us && ctl_speed_valid(c) &&
+	    plaus_usable(&c->sig[CTL_SIG_STROKE0]))
+		v_pred = preview_vrel(c, a, v_body);
 	if (ap->law == CTL_LAW_SKYHOOK_SPLIT) {
-		skyhook_split(ap, v_body, v_rel, v_rms, s);
+		skyhook_split(ap, v_body, v_rel, v_rms, v_pred, s);
 		return true;
 	}
 	if (ap->law == CTL_LAW_SH_ADD_SPLIT) {
-		sh_add_split(ap, v_body, a->body.accel_hp, v_rel, v_rms, s);
+		sh_add_split(ap, v_body, a->body.accel_hp, v_rel, v_rms, v_pred, s);
 		return true;
 	}
 	switch ((enum ctl_law)ap->law) {

@@ -273,6 +273,14 @@ void ctl_params_default(struct ctl_params *p)
 	p->speed_xcheck_us = 10000000;
 	p->speed_xcheck_travel_mm = 10.0;
 	p->speed_xcheck_frozen_kph = 0.02;
+	/*
+	 * Rear-wheel preview: off (docs/tuning.md, "Rear-wheel preview": it helps the seated
+	 * scooter and costs the other two). When on: the valve's lag ahead, and the rise or fall
+	 * of the next 0.1 s against the travel left.
+	 */
+	p->preview_lead_us = 12000;
+	p->preview_window_us = 0;
+	p->preview_span_us = 100000;
 }
 
 void ctl_axle_modes(const struct ctl_params *p, int i, struct ctl_axle_modes *ret)
@@ -721,6 +729,14 @@ int ctl_params_check(const struct ctl_params *given, char *msg, size_t msg_len)
 	     "speed_xcheck_travel_mm", -1, p->speed_xcheck_travel_mm, "must be within 0.1..1000");
 	NEED(in_range(p->speed_xcheck_frozen_kph, 0.0, 10.0), "speed_xcheck_frozen_kph", -1,
 	     p->speed_xcheck_frozen_kph, "must be within 0..10");
+	NEED(p->preview_lead_us <= 200000, "preview_lead_us", -1, p->preview_lead_us,
+	     "must be within 0..200000");
+	NEED(p->preview_window_us <= 100000, "preview_window_us", -1, p->preview_window_us,
+	     "must be within 0..100000 (0 = off)");
+	NEED(p->preview_span_us <= 1000000, "preview_span_us", -1, p->preview_span_us,
+	     "must be within 0..1000000");
+	NEED(!p->preview_window_us || p->n_axles == 2, "preview_window_us", -1,
+	     p->preview_window_us, "needs two axles (the rear meets the front's road)");
 	rc = check_signals(p, msg, msg_len);
 	if (rc)
 		return rc;

@@ -157,6 +157,9 @@ static const struct conf_key conf_schema[] = {
 	KDBL(struct conf, "vehicle.rear.sprung_mass_kg", 0, 1e4, ctl.sprung_mass_kg[1]),
 	KDBL(struct conf, "vehicle.front.unsprung_mass_kg", 0, 1e3, ctl.unsprung_mass_kg[0]),
 	KDBL(struct conf, "vehicle.rear.unsprung_mass_kg", 0, 1e3, ctl.unsprung_mass_kg[1]),
+	KMS(struct conf, "vehicle.rear.preview_window_ms", 0, 100, ctl.preview_window_us),
+	KMS(struct conf, "vehicle.rear.preview_lead_ms", 0, 200, ctl.preview_lead_us),
+	KMS(struct conf, "vehicle.rear.preview_span_ms", 0, 1000, ctl.preview_span_us),
 
 	KLIST("modes"), KSTR(struct conf, "mode.default", default_mode),
 	KSTR(struct conf, "mode.auto_base", auto_base_mode),

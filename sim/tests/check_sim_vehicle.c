@@ -22,11 +22,7 @@ static const struct sim_damper_setting mid[SIM_AXLES] = { { 0.5, 0.5, 0.5 }, { 0
 /* A damper that is linear with coefficient c in both directions at any setting, no lag. */
 static void linear_damper(struct sim_damper_params *d, double c)
 {
-	d->comp_low_min_ns_per_m = d->comp_low_max_ns_per_m = c;
-	d->comp_high_min_ns_per_m = d->comp_high_max_ns_per_m = c;
-	d->reb_min_ns_per_m = d->reb_max_ns_per_m = c;
-	d->reb_high_ratio = 1.0;
-	d->tau_s = 0.0;
+	sim_damper_params_linear(d, c);
 	d->temp_ref_c = 20.0;
 }
 

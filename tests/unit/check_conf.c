@@ -432,6 +432,31 @@ START_TEST(test_damper_map_conf)
 }
 END_TEST
 
+/* The rear-wheel preview's keys: ms in the file, µs in the core, range-checked, off by default. */
+START_TEST(test_preview_conf)
+{
+	struct conf_errors e;
+
+	ck_assert_msg(load_text("dbc = \"x.dbc\";\n" MINIMAL_BINDINGS
+				"vehicle = { rear = { preview_window_ms = 10; preview_lead_ms = 8;"
+				" preview_span_ms = 60; }; };\n",
+				&e) == 0,
+		      "%s", e.text);
+	ck_assert_uint_eq(conf_buf.ctl.preview_window_us, 10000);
+	ck_assert_uint_eq(conf_buf.ctl.preview_lead_us, 8000);
+	ck_assert_uint_eq(conf_buf.ctl.preview_span_us, 60000);
+	ck_assert_int_eq(load_text("dbc = \"x.dbc\";\n" MINIMAL_BINDINGS
+				   "vehicle = { rear = { preview_window_ms = 101; }; };\n",
+				   &e),
+			 -EINVAL);
+	ck_assert_msg(strstr(e.text, "'vehicle.rear.preview_window_ms' must be in 0..100"), "%s",
+		      e.text);
+	/* off by default */
+	ck_assert_int_eq(load_text("dbc = \"x.dbc\";\n" MINIMAL_BINDINGS, &e), 0);
+	ck_assert_uint_eq(conf_buf.ctl.preview_window_us, 0);
+}
+END_TEST
+
 START_TEST(test_missing_file)
 {
 	struct conf_errors e;
@@ -769,6 +794,7 @@ static Suite *conf_suite(void)
 	tcase_add_test(tc_good, test_conf_key);
 	tcase_add_test(tc_good, test_relative_gains);
 	tcase_add_test(tc_good, test_damper_map_conf);
+	tcase_add_test(tc_good, test_preview_conf);
 	suite_add_tcase(s, tc_adv);
 	suite_add_tcase(s, tc_good);
 	suite_add_tcase(s, tc_bad);

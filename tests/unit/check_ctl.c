@@ -332,6 +332,15 @@ static void bad_cutoff(struct ctl_params *p)
 {
 	p->deriv_cutoff_hz = 300.0;
 }
+static void bad_preview_window(struct ctl_params *p)
+{
+	p->preview_window_us = 150000;
+}
+static void bad_preview_one_axle(struct ctl_params *p)
+{
+	p->n_axles = 1;
+	p->preview_window_us = 10000;
+}
 
 static const struct {
 	void (*mutate)(struct ctl_params *p);
@@ -349,6 +358,8 @@ static const struct {
 	{ bad_both_front, "axle.pos[1] = 0" },
 	{ bad_speed_absent, "speed = 0: must be present" },
 	{ bad_cutoff, "deriv_cutoff_hz = 300" },
+	{ bad_preview_window, "preview_window_us = 150000: must be within 0..100000" },
+	{ bad_preview_one_axle, "preview_window_us = 10000: needs two axles" },
 };
 
 START_TEST(test_params_invalid)
@@ -1135,6 +1146,147 @@ START_TEST(test_law_split_rms_floor)
 	ck_assert_double_lt(reb[1], reb[0] - 1.0);
 	ck_assert_double_ge(reb[1], sky_setting(1500.0 * vb[1] / 0.25));
 	ck_assert_double_le(reb[1], sky_setting(1500.0 * vb[1] / 0.15));
+}
+END_TEST
+
+/*
+ * preview_window_s (the rear-wheel preview): at 18 km/h (5 m/s) the front travel rises by 30 mm
+ * at 0.3 m/s and stays there (the body still), as over the edge of a step; the rear's body sinks
+ * on its wheel (the travel takes it up), so its split skyhook holds the compression at
+ * c_sky |v_b| / |v_rel|. A wheelbase later
+ * (1.2 m: 240 ms) the rear meets what the front met: with the preview its compression demand is
+ * divided by the previewed travel velocity from just before the edge arrives, and is far softer;
+ * before and well after, the two are the same (within what the travel's derivative filter lags
+ * behind the body's sinking).
+ */
+static void preview_rig(struct rig *r, bool on, uint32_t span_us)
+{
+	rig_law_params(r, CTL_LAW_SKYHOOK_SPLIT, true, false);
+	r->p.sig[CTL_SIG_ACCEL1].present = true;
+	r->p.axle[1].law = CTL_LAW_SKYHOOK_SPLIT;
+	r->p.axle[1].sky_damping_ratio = 0.0;
+	r->p.axle[1].ground_damping_ratio = 0.0;
+	r->p.axle[1].mix_cross_frac = -1.0;
+	r->p.axle[1].c_sky_ns_m = 1500.0;
+	r->p.axle[1].damper.act_step = 0.0;
+	r->p.preview_lead_us = 12000;
+	r->p.preview_window_us = on ? 10000 : 0;
+	r->p.preview_span_us = span_us;
+	rig_init(r);
+	rig_step(r);
+	set_speed(r, 18.0);
+	rig_run(r, 300000);
+}
+
+/* The ride above without (k 0) and with (k 1) the preview, the rear's compression every 2 ms
+ * for 400 ms from the edge at the front; with reload, a reload (ctl_carry) 200 ms in, its reset
+ * bits of the preview rig in *ret_reset. */
+static void preview_ride(uint32_t span_us, double comp[2][200],
+			 void (*reload)(struct ctl_params *p), uint32_t *ret_reset)
+{
+	for (int k = 0; k < 2; k++) {
+		struct rig *r = rig_new();
+		double vb = 0.0;
+
+		ck_assert_double_eq(r->p.ad_wheelbase_m, 1.2);
+		preview_rig(r, k == 1, span_us);
+		uint64_t t_edge = r->t;
+
+		for (int n = 0; n < 200; n++) {
+			uint64_t dt = r->t - t_edge;
+
+			if (dt < 100000)
+				r->travel_mm[0] = 20.0 + 0.3 * (double)dt * 1e-3;
+			/* the rear body sinks from 150 ms on at about 0.1 m/s */
+			r->accel[1] = dt >= 150000 && dt < 175000 ? -4.0 : 0.0;
+			r->travel_mm[1] -= r->out.axle[1].body_vel_m_s * STROKE_US * 1e-3;
+			if (reload && n == 100) {
+				uint32_t reset = rig_reload(r, reload);
+
+				if (k)
+					*ret_reset = reset;
+			}
+			rig_run(r, STROKE_US);
+			comp[k][n] = r->out.axle[1].cmd.comp_ls;
+			if (n == 120)
+				vb = r->out.axle[1].body_vel_m_s;
+		}
+		ck_assert_double_lt(vb, -0.06);
+		ck_assert(r->out.axle[1].law);
+		free(r);
+	}
+}
+
+START_TEST(test_law_preview_rear)
+{
+	double comp[2][200];
+
+	preview_ride(0, comp, NULL, NULL);
+	/* until the edge is near the rear (240 ms less lead and window: from 218 ms) the same */
+	for (int n = 0; n < 105; n++)
+		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
+	ck_assert_double_gt(comp[0][104], 3.0); /* firm by skyhook */
+	/* as the edge passes under the rear (240..340 ms) the preview softens the compression */
+	for (int n = 116; n < 155; n++)
+		ck_assert_msg(comp[1][n] < 0.5 * comp[0][n], "%d ms: %g, without %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
+	/* once the edge has passed the rear (340 ms), the same again */
+	for (int n = 171; n < 200; n++)
+		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
+	ck_assert_double_gt(comp[0][199], 2.0);
+}
+END_TEST
+
+/*
+ * preview_span_us: the same edge, with the road's rise over the next 0.1 s looked at. The
+ * inverted front quarter car (its 50 N/mm spring on a 25 N/mm tyre, the body held) says the
+ * road rises 90 mm, far more than the 15-20 mm the rear's 70 mm of travel has left below the
+ * bottom-out guard's 75 %: the compression is not softened until so little of the rise is
+ * left ahead that it fits (the edge's last 20 ms or so, from about 320 ms).
+ */
+START_TEST(test_law_preview_travel_gate)
+{
+	double comp[2][200];
+
+	preview_ride(100000, comp, NULL, NULL);
+	for (int n = 0; n < 150; n++)
+		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
+}
+END_TEST
+
+static void same_params(struct ctl_params *p)
+{
+	(void)p;
+}
+
+static void softer_front_tyre(struct ctl_params *p)
+{
+	p->tyre_rate_n_per_mm[0] = 20.0;
+}
+
+/*
+ * A reload between the front's edge and the rear's keeps the record (the same front quarter car
+ * and wheelbase): the rear still meets the edge softened. One that changes the front tyre
+ * restarts it (CTL_CARRY_PREVIEW): the edge is not in the new record.
+ */
+START_TEST(test_law_preview_reload)
+{
+	double comp[2][200];
+	uint32_t reset = 0xffffffffu;
+
+	preview_ride(0, comp, same_params, &reset);
+	ck_assert_uint_eq(reset & CTL_CARRY_PREVIEW, 0);
+	for (int n = 116; n < 155; n++)
+		ck_assert_msg(comp[1][n] < 0.5 * comp[0][n], "%d ms: %g, without %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
+	preview_ride(0, comp, softer_front_tyre, &reset);
+	ck_assert_uint_ne(reset & CTL_CARRY_PREVIEW, 0);
+	for (int n = 116; n < 155; n++)
+		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
 }
 END_TEST
 
@@ -3009,6 +3161,9 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_law_skyhook);
 	tcase_add_test(tc, test_law_skyhook_split);
 	tcase_add_test(tc, test_law_split_rms_floor);
+	tcase_add_test(tc, test_law_preview_rear);
+	tcase_add_test(tc, test_law_preview_travel_gate);
+	tcase_add_test(tc, test_law_preview_reload);
 	tcase_add_test(tc, test_law_sh_add_split);
 	tcase_add_test(tc, test_params_sky);
 	tcase_add_test(tc, test_law_add_and_clip);
