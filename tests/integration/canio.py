@@ -645,9 +645,18 @@ def explain_dtcs(mx, dump, lo, hi, read_json):
         dtcs = json.load(fh)["dtcs"]
     key_of = {role: key for key, role in INPUTS.items()}
     times = {}
-    for f in frames(mx, dump):
-        if lo <= f["t"] <= hi:
-            times.setdefault(f["id"], []).append(f["t"])
+    # the time and id of each line only (decoding every frame of a long dump takes minutes in a
+    # loaded guest): "(1712345678.123456) vcan0 130#0011..."
+    with open(dump) as fh:
+        for line in fh:
+            p = line.split()
+            if len(p) < 3 or "#" not in p[2]:
+                continue
+            t = float(p[0].strip("()"))
+            if lo <= t <= hi:
+                ident = p[2].split("#", 1)[0]
+                can_id = int(ident, 16) | (CAN_EFF_FLAG if len(ident) == 8 else 0)
+                times.setdefault(can_id, []).append(t)
     bad = 0
     for d in dtcs:
         code, n = d["code"], d["dtc"]

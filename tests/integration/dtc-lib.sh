@@ -51,8 +51,8 @@ OK_ST='210#..[23]' # a status frame in fs ok
 
 # dtc_test_start CTRL...: the bus test's configuration with the stroke timeouts given room for
 # the guest's stalls on a loaded host (these tests count faults and measure no reaction time,
-# so that only the faults they cause are recorded), candump of the inputs and suspd's frames
-# into $T/dump.log, the feeder with the inputs CTRL (ctrl KEY=VALUE...), suspd started (at
+# so that only the faults they cause are recorded), candump of suspd's frames into $T/dump.log
+# and of the inputs into $T/inputs.log, the feeder with the inputs CTRL (ctrl KEY=VALUE...), suspd started (at
 # DTC_T0); returns once a status frame says fs ok.
 dtc_test_start()
 {
@@ -62,7 +62,10 @@ dtc_test_start()
 		failsafe.ftt_ms=600 failsafe.reaction_ms=100
 	"$BIN/suspd" -n -c "$T/suspd.conf" >"$T/check.out" 2>&1 ||
 		fail "configuration: $(cat "$T/check.out")"
-	candump_start "$T/dump.log" 100:700,200:700
+	# the inputs apart (for expect_no_dtc_but_stalls): the waits stream $T/dump.log from its
+	# first line, and five times the frames would slow each of them in a loaded guest
+	candump_start "$T/inputs.log" 100:700
+	candump_start "$T/dump.log" 200:700
 	ctrl "$@"
 	feed_start
 	DTC_T0=$(now_s)
@@ -79,7 +82,7 @@ dtc_test_start()
 expect_no_dtc_but_stalls()
 {
 	[ "$(field "$1" count)" -eq 0 ] && return 0
-	"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" explain-dtcs "$T/dump.log" \
+	"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" explain-dtcs "$T/inputs.log" \
 		"${3:-$DTC_T0}" "$(now_s)" "$1" >"$T/explained.txt"
 	local rc=$?
 	sed 's/^/figure: /' "$T/explained.txt"
