@@ -74,7 +74,7 @@ struct ctl_core {
 	 * (interleaving the axles through one state doubled its rate and mixed the signals).
 	 */
 	struct roadclass rc[CTL_MAX_AXLES];
-	struct ctl_preview pv; /* the front's road for the rear (preview_window_s > 0) */
+	struct ctl_preview pv; /* the front's road for the rear (preview_window_us > 0) */
 	struct failsafe fs;
 	struct xcheck_speed xspeed; /* speed against strokes */
 	struct ctl_ovl ad, rough, sm;

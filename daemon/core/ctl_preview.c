@@ -18,10 +18,8 @@
 void ctl_preview_init(struct ctl_preview *p, const struct ctl_preview_plant *pl)
 {
 	*p = (struct ctl_preview){ .pl = *pl };
-	/* a wheelbase and half a metre of lead, at 1 cm or finer */
+	/* bins of 1 cm, longer where 512 of them would not hold a wheelbase and half a metre */
 	p->bin_m = fmax(0.01, (pl->wheelbase_m + 0.5) / CTL_PREVIEW_BINS);
-	if (p->bin_m < 0.002)
-		p->bin_m = 0.002;
 }
 
 void ctl_preview_reset(struct ctl_preview *p)
@@ -93,6 +91,12 @@ void ctl_preview_push(struct ctl_preview *p, double travel_m, double v_rel_m_s, 
 		p->first_bin = p->last_bin - CTL_PREVIEW_BINS + 1;
 }
 
+/* Where the rear wheel is, in the record's distance, when the front is at dist_m. */
+static double rear_m(const struct ctl_preview *p, double dist_m)
+{
+	return dist_m + p->origin_m - p->pl.wheelbase_m;
+}
+
 /* The road height at distance s_m, interpolated between bins; false outside the record. */
 static bool height(const struct ctl_preview *p, double s_m, double *ret_m)
 {
@@ -110,7 +114,7 @@ static bool height(const struct ctl_preview *p, double s_m, double *ret_m)
 bool ctl_preview_road_vel(const struct ctl_preview *p, double dist_m, double speed_m_s,
 			  double lead_s, double window_s, double *ret_m_s)
 {
-	double s_r = dist_m + p->origin_m - p->pl.wheelbase_m, z1, z2;
+	double s_r = rear_m(p, dist_m), z1, z2;
 
 	if (!p->have || speed_m_s <= 0.0 || window_s <= 0.0 ||
 	    !height(p, s_r + speed_m_s * lead_s, &z1) ||
@@ -123,8 +127,7 @@ bool ctl_preview_road_vel(const struct ctl_preview *p, double dist_m, double spe
 bool ctl_preview_span(const struct ctl_preview *p, double dist_m, double speed_m_s, double span_s,
 		      double *ret_rise_m, double *ret_drop_m)
 {
-	double s0 = dist_m + p->origin_m - p->pl.wheelbase_m, s1 = s0 + speed_m_s * span_s, z0, z1,
-	       hi, lo;
+	double s0 = rear_m(p, dist_m), s1 = s0 + speed_m_s * span_s, z0, z1, hi, lo;
 	double end_m = (double)(p->last_bin - 1) * p->bin_m;
 
 	/* at speed the span can reach past the front wheel: up to it, then */
