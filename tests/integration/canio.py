@@ -605,19 +605,24 @@ def feed(mx, iface, ctrl_path):
             t0 = time.monotonic() - n * period  # fell far behind: do not burst
 
 
-def decode_line(mx, line):
-    # "(1712345678.123456) vcan0 200#0011223344556677"
+def parse_line(line):
+    """A candump -L line "(1712345678.123456) vcan0 200#0011223344556677" as (time, id, payload
+    hex), the id with CAN_EFF_FLAG for 8 hex digits; None for another line."""
     parts = line.split()
     if len(parts) < 3 or "#" not in parts[2]:
         return None
-    t = float(parts[0].strip("()"))
     ident, payload = parts[2].split("#", 1)
-    if payload.startswith("R") or payload.startswith("#"):
-        return None
     can_id = int(ident, 16)
-    key = can_id | CAN_EFF_FLAG if len(ident) == 8 else can_id
-    f = {"t": t, "id": can_id}
-    f.update(mx.decode(None if can_id & CAN_ERR_FLAG else key, bytes.fromhex(payload)))
+    return float(parts[0].strip("()")), can_id | CAN_EFF_FLAG if len(ident) == 8 else can_id, payload
+
+
+def decode_line(mx, line):
+    p = parse_line(line)
+    if not p or p[2].startswith("R") or p[2].startswith("#"):
+        return None
+    t, key, payload = p
+    f = {"t": t, "id": key & ~CAN_EFF_FLAG}
+    f.update(mx.decode(None if key & CAN_ERR_FLAG else key, bytes.fromhex(payload)))
     return f
 
 
@@ -637,26 +642,19 @@ DTC_ROLES = ["stroke_front", "stroke_rear", "speed", "brake", "accel_front", "ac
 def explain_dtcs(mx, dump, lo, hi, read_json):
     """For each DTC of a `suspctl dtc read --json` answer: explained when it is a role's timeout
     (C11x0-87) and that role's frames in the candump -L file DUMP stopped, between two frames
-    within LO..HI, for
-    its configured timeout less 30 ms or longer (the sender or the whole guest stalled: the
-    timeout is the fault memory doing its job). Prints a line per DTC; returns how many are
-    not explained."""
+    within LO..HI, for its configured timeout less 30 ms or longer (the sender or the whole
+    guest stalled: the timeout is the fault memory doing its job). Prints a line per DTC;
+    returns how many are not explained."""
     with open(read_json) as fh:
         dtcs = json.load(fh)["dtcs"]
     key_of = {role: key for key, role in INPUTS.items()}
     times = {}
     # the time and id of each line only (decoding every frame of a long dump takes minutes in a
-    # loaded guest): "(1712345678.123456) vcan0 130#0011..."
+    # loaded guest)
     with open(dump) as fh:
-        for line in fh:
-            p = line.split()
-            if len(p) < 3 or "#" not in p[2]:
-                continue
-            t = float(p[0].strip("()"))
-            if lo <= t <= hi:
-                ident = p[2].split("#", 1)[0]
-                can_id = int(ident, 16) | (CAN_EFF_FLAG if len(ident) == 8 else 0)
-                times.setdefault(can_id, []).append(t)
+        for p in map(parse_line, fh):
+            if p and lo <= p[0] <= hi:
+                times.setdefault(p[1], []).append(p[0])
     bad = 0
     for d in dtcs:
         code, n = d["code"], d["dtc"]

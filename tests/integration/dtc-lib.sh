@@ -52,8 +52,8 @@ OK_ST='210#..[23]' # a status frame in fs ok
 # dtc_test_start CTRL...: the bus test's configuration with the stroke timeouts given room for
 # the guest's stalls on a loaded host (these tests count faults and measure no reaction time,
 # so that only the faults they cause are recorded), candump of suspd's frames into $T/dump.log
-# and of the inputs into $T/inputs.log, the feeder with the inputs CTRL (ctrl KEY=VALUE...), suspd started (at
-# DTC_T0); returns once a status frame says fs ok.
+# and of the inputs into $T/inputs.log, the feeder with the inputs CTRL (ctrl KEY=VALUE...),
+# suspd started (at DTC_T0); returns once a status frame says fs ok.
 dtc_test_start()
 {
 	vcan_up

@@ -1217,24 +1217,34 @@ static void preview_ride(uint32_t span_us, double comp[2][200],
 	}
 }
 
+/* Samples n0..n1-1 of the ride: with the preview within 0.2 of without (the derivative filter's
+ * lag behind the body's sinking), or softer than half of it. */
+static void preview_expect_same(double comp[2][200], int n0, int n1)
+{
+	for (int n = n0; n < n1; n++)
+		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
+}
+
+static void preview_expect_softer(double comp[2][200], int n0, int n1)
+{
+	for (int n = n0; n < n1; n++)
+		ck_assert_msg(comp[1][n] < 0.5 * comp[0][n], "%d ms: %g, without %g", 2 * (n + 1),
+			      comp[1][n], comp[0][n]);
+}
+
 START_TEST(test_law_preview_rear)
 {
 	double comp[2][200];
 
 	preview_ride(0, comp, NULL, NULL);
 	/* until the edge is near the rear (240 ms less lead and window: from 218 ms) the same */
-	for (int n = 0; n < 105; n++)
-		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
-			      comp[1][n], comp[0][n]);
+	preview_expect_same(comp, 0, 105);
 	ck_assert_double_gt(comp[0][104], 3.0); /* firm by skyhook */
 	/* as the edge passes under the rear (240..340 ms) the preview softens the compression */
-	for (int n = 116; n < 155; n++)
-		ck_assert_msg(comp[1][n] < 0.5 * comp[0][n], "%d ms: %g, without %g", 2 * (n + 1),
-			      comp[1][n], comp[0][n]);
+	preview_expect_softer(comp, 116, 155);
 	/* once the edge has passed the rear (340 ms), the same again */
-	for (int n = 171; n < 200; n++)
-		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
-			      comp[1][n], comp[0][n]);
+	preview_expect_same(comp, 171, 200);
 	ck_assert_double_gt(comp[0][199], 2.0);
 }
 END_TEST
@@ -1251,9 +1261,7 @@ START_TEST(test_law_preview_travel_gate)
 	double comp[2][200];
 
 	preview_ride(100000, comp, NULL, NULL);
-	for (int n = 0; n < 150; n++)
-		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
-			      comp[1][n], comp[0][n]);
+	preview_expect_same(comp, 0, 150);
 }
 END_TEST
 
@@ -1279,14 +1287,10 @@ START_TEST(test_law_preview_reload)
 
 	preview_ride(0, comp, same_params, &reset);
 	ck_assert_uint_eq(reset & CTL_CARRY_PREVIEW, 0);
-	for (int n = 116; n < 155; n++)
-		ck_assert_msg(comp[1][n] < 0.5 * comp[0][n], "%d ms: %g, without %g", 2 * (n + 1),
-			      comp[1][n], comp[0][n]);
+	preview_expect_softer(comp, 116, 155);
 	preview_ride(0, comp, softer_front_tyre, &reset);
 	ck_assert_uint_ne(reset & CTL_CARRY_PREVIEW, 0);
-	for (int n = 116; n < 155; n++)
-		ck_assert_msg(fabs(comp[1][n] - comp[0][n]) < 0.2, "%d ms: %g != %g", 2 * (n + 1),
-			      comp[1][n], comp[0][n]);
+	preview_expect_same(comp, 116, 155);
 }
 END_TEST
 
