@@ -442,6 +442,18 @@ struct ctl_params {
 	uint32_t preview_lead_us;
 	uint32_t preview_window_us;
 	uint32_t preview_span_us;
+	/*
+	 * The front law through the body's pitch (docs/control.md, "Rear-wheel preview"): the
+	 * rear's stroke that the preview foresees changes the rear's suspension force, and a rigid
+	 * body of pitch inertia pitch_inertia_kgm2 (about its CG, the sprung body alone) passes it
+	 * to the point over the front axle as (1/m - a b / I) per newton (m the two sprung masses
+	 * above, a and b the CG's distances to the axles from their shares of m). The front's split
+	 * law then takes its body acceleration and velocity as they will be after the valve's lag,
+	 * scaled by preview_pitch_ratio (0 = off; 1 = the rigid body as configured). Needs the
+	 * preview on, both sprung masses and pitch_inertia_kgm2 (0 = unknown) above 0.
+	 */
+	double pitch_inertia_kgm2;
+	double preview_pitch_ratio;
 };
 
 /* The low-pass applied to a body acceleration before its swing is taken (the body modes pass,

@@ -98,6 +98,49 @@ static double preview_vrel(const struct ctl_core *c, const struct ctl_axle_rt *a
 	return vr;
 }
 
+/* The rear's suspension force at travel velocity v_m_s (compression positive) from its damper
+ * on the setting s, through the channel of that direction. */
+static double rear_damper_n(const struct ctl_damper_params *d, const struct ctl_setting *s,
+			    double v_m_s)
+{
+	enum ctl_damper_ch ch = v_m_s >= 0.0 ? CTL_CH_COMP : CTL_CH_REB;
+
+	return ctl_damper_c_of_setting(d, ch, ch == CTL_CH_COMP ? s->comp_ls : s->rebound) * v_m_s;
+}
+
+/*
+ * The front law through the body's pitch (ctl_params.preview_pitch_ratio): the acceleration
+ * that the rear's coming stroke will add at the body point over the front axle by the end of
+ * the valve's lag, up positive; *ret_h_s is that horizon (lead plus half the window). The rear
+ * force changes by its damper's force at the previewed travel velocity less the present one
+ * (on the rear's last command, which the preview has already set for it) plus its spring over
+ * the travel until then; a rigid body passes each newton at the rear to the front point as
+ * 1/m - a b / I (negative when I < m a b: a rear pushed up pitches the nose down). 0 when the
+ * record does not reach the rear wheel's next stretch or the rear's signals are not usable.
+ */
+static double pitch_accel_m_s2(const struct ctl_core *c, double *ret_h_s)
+{
+	const struct ctl_params *p = &c->p;
+	const struct ctl_axle_rt *r = &c->ax[1];
+	double h_s = (p->preview_lead_us + 0.5 * p->preview_window_us) * 1e-6;
+	double dist = ctl_distance_at(c, c->last_now_us), v_road;
+
+	*ret_h_s = h_s;
+	if (!plaus_usable(&c->sig[CTL_SIG_STROKE1]) || !plaus_usable(&c->sig[CTL_SIG_ACCEL1]) ||
+	    !ctl_preview_road_vel(&c->pv, dist, c->speed_kph / 3.6, p->preview_lead_us * 1e-6,
+				  p->preview_window_us * 1e-6, &v_road))
+		return 0.0;
+	const struct ctl_setting *q = r->q_have ? &r->q : &p->axle[1].safe;
+	const struct ctl_damper_params *d = &p->axle[1].damper;
+	double v_now = r->wheel_vel_mm_s * 1e-3, v_next = v_road - r->body.vel;
+	double df_n = rear_damper_n(d, q, v_next) - rear_damper_n(d, q, v_now) +
+		      p->wheel_rate_n_per_mm[1] * 1e3 * 0.5 * (v_now + v_next) * h_s;
+	double mf = p->sprung_mass_kg[0], mr = p->sprung_mass_kg[1], m = mf + mr;
+	double a_m = p->ad_wheelbase_m * mr / m, b_m = p->ad_wheelbase_m * mf / m;
+
+	return p->preview_pitch_ratio * (1.0 / m - a_m * b_m / p->pitch_inertia_kgm2) * df_n;
+}
+
 /* Semi-active law: sets the channel of the current stroke direction (split laws: both). */
 bool ctl_law_apply(const struct ctl_core *c, int i, struct ctl_setting *s)
 {
@@ -114,15 +157,26 @@ bool ctl_law_apply(const struct ctl_core *c, int i, struct ctl_setting *s)
 
 	if (ap->law == CTL_LAW_NONE || !plaus_usable(&c->sig[CTL_SIG_ACCEL0 + i]))
 		return false;
+	double a_body = a->body.accel_hp;
+
 	if (i == 1 && c->p.preview_window_us && ctl_speed_valid(c) &&
 	    plaus_usable(&c->sig[CTL_SIG_STROKE0]))
 		v_pred = preview_vrel(c, a, v_body);
+	if (i == 0 && c->p.preview_pitch_ratio > 0.0 && ctl_speed_valid(c) &&
+	    plaus_usable(&c->sig[CTL_SIG_STROKE0]) &&
+	    (ap->law == CTL_LAW_SKYHOOK_SPLIT || ap->law == CTL_LAW_SH_ADD_SPLIT)) {
+		double h_s, a_pitch = pitch_accel_m_s2(c, &h_s);
+
+		/* the body as it will be when the valve has moved: the pitch's push grows from 0 */
+		v_body += 0.5 * a_pitch * h_s;
+		a_body += a_pitch;
+	}
 	if (ap->law == CTL_LAW_SKYHOOK_SPLIT) {
 		skyhook_split(ap, v_body, v_rel, v_rms, v_pred, s);
 		return true;
 	}
 	if (ap->law == CTL_LAW_SH_ADD_SPLIT) {
-		sh_add_split(ap, v_body, a->body.accel_hp, v_rel, v_rms, v_pred, s);
+		sh_add_split(ap, v_body, a_body, v_rel, v_rms, v_pred, s);
 		return true;
 	}
 	switch ((enum ctl_law)ap->law) {

@@ -281,6 +281,8 @@ void ctl_params_default(struct ctl_params *p)
 	p->preview_lead_us = 12000;
 	p->preview_window_us = 0;
 	p->preview_span_us = 100000;
+	p->pitch_inertia_kgm2 = 0.0;
+	p->preview_pitch_ratio = 0.0;
 }
 
 void ctl_axle_modes(const struct ctl_params *p, int i, struct ctl_axle_modes *ret)
@@ -737,6 +739,15 @@ int ctl_params_check(const struct ctl_params *given, char *msg, size_t msg_len)
 	     "must be within 0..1000000");
 	NEED(!p->preview_window_us || p->n_axles == 2, "preview_window_us", -1,
 	     p->preview_window_us, "needs two axles (the rear meets the front's road)");
+	NEED(in_range(p->pitch_inertia_kgm2, 0.0, 1e4), "pitch_inertia_kgm2", -1,
+	     p->pitch_inertia_kgm2, "must be within 0..1e4 (0 = unknown)");
+	NEED(in_range(p->preview_pitch_ratio, 0.0, 2.0), "preview_pitch_ratio", -1,
+	     p->preview_pitch_ratio, "must be within 0..2 (0 = off)");
+	NEED(!(p->preview_pitch_ratio > 0.0) ||
+		     (p->preview_window_us && p->pitch_inertia_kgm2 > 0.0 &&
+		      p->sprung_mass_kg[0] > 0.0 && p->sprung_mass_kg[1] > 0.0),
+	     "preview_pitch_ratio", -1, p->preview_pitch_ratio,
+	     "needs the preview on, pitch_inertia_kgm2 and both sprung masses above 0");
 	rc = check_signals(p, msg, msg_len);
 	if (rc)
 		return rc;

@@ -160,6 +160,8 @@ static const struct conf_key conf_schema[] = {
 	KMS(struct conf, "vehicle.rear.preview_window_ms", 0, 100, ctl.preview_window_us),
 	KMS(struct conf, "vehicle.rear.preview_lead_ms", 0, 200, ctl.preview_lead_us),
 	KMS(struct conf, "vehicle.rear.preview_span_ms", 0, 1000, ctl.preview_span_us),
+	KDBL(struct conf, "vehicle.pitch_inertia_kgm2", 0, 1e4, ctl.pitch_inertia_kgm2),
+	KDBL(struct conf, "vehicle.front.preview_pitch_ratio", 0, 2, ctl.preview_pitch_ratio),
 
 	KLIST("modes"), KSTR(struct conf, "mode.default", default_mode),
 	KSTR(struct conf, "mode.auto_base", auto_base_mode),

@@ -437,14 +437,19 @@ START_TEST(test_preview_conf)
 {
 	struct conf_errors e;
 
-	ck_assert_msg(load_text("dbc = \"x.dbc\";\n" MINIMAL_BINDINGS
-				"vehicle = { rear = { preview_window_ms = 10; preview_lead_ms = 8;"
-				" preview_span_ms = 60; }; };\n",
-				&e) == 0,
-		      "%s", e.text);
+	/* with the front law through the pitch */
+	ck_assert_msg(
+		load_text("dbc = \"x.dbc\";\n" MINIMAL_BINDINGS
+			  "vehicle = { pitch_inertia_kgm2 = 18.0;"
+			  " rear = { preview_window_ms = 10; preview_lead_ms = 8;"
+			  " preview_span_ms = 60; }; front = { preview_pitch_ratio = 1.0; }; };\n",
+			  &e) == 0,
+		"%s", e.text);
 	ck_assert_uint_eq(conf_buf.ctl.preview_window_us, 10000);
 	ck_assert_uint_eq(conf_buf.ctl.preview_lead_us, 8000);
 	ck_assert_uint_eq(conf_buf.ctl.preview_span_us, 60000);
+	ck_assert_double_eq(conf_buf.ctl.pitch_inertia_kgm2, 18.0);
+	ck_assert_double_eq(conf_buf.ctl.preview_pitch_ratio, 1.0);
 	ck_assert_int_eq(load_text("dbc = \"x.dbc\";\n" MINIMAL_BINDINGS
 				   "vehicle = { rear = { preview_window_ms = 101; }; };\n",
 				   &e),
@@ -454,6 +459,8 @@ START_TEST(test_preview_conf)
 	/* off by default */
 	ck_assert_int_eq(load_text("dbc = \"x.dbc\";\n" MINIMAL_BINDINGS, &e), 0);
 	ck_assert_uint_eq(conf_buf.ctl.preview_window_us, 0);
+	ck_assert_double_eq(conf_buf.ctl.preview_pitch_ratio, 0.0);
+	ck_assert_double_eq(conf_buf.ctl.pitch_inertia_kgm2, 0.0);
 }
 END_TEST
 

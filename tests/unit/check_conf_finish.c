@@ -91,6 +91,15 @@ START_TEST(test_core_check_in_file_terms)
 	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
 	ck_assert_str_eq(errs.text, "x.conf:7: 'vehicle.rear.damper.viscous_frac' = 2: must be "
 				    "within 0..1 (the control core's check)\n");
+	/* the front law through the pitch without the preview */
+	memset(&errs, 0, sizeof(errs));
+	c.ctl.axle[1].damper.viscous_frac = 1.0;
+	c.ctl.pitch_inertia_kgm2 = 18.0;
+	c.ctl.preview_pitch_ratio = 1.0;
+	ck_assert_int_eq(conf_finish(&c, cycle_us, &errs), -EINVAL);
+	ck_assert_str_eq(errs.text, "x.conf:7: 'vehicle.front.preview_pitch_ratio' = 1: needs the "
+				    "preview on, pitch_inertia_kgm2 and both sprung masses above 0 "
+				    "(the control core's check)\n");
 }
 END_TEST
 

@@ -336,6 +336,20 @@ static void bad_preview_window(struct ctl_params *p)
 {
 	p->preview_window_us = 150000;
 }
+static void bad_pitch_ratio(struct ctl_params *p)
+{
+	p->preview_pitch_ratio = 2.5;
+}
+static void bad_pitch_no_preview(struct ctl_params *p)
+{
+	p->pitch_inertia_kgm2 = 20.0;
+	p->preview_pitch_ratio = 1.0;
+}
+static void bad_pitch_no_inertia(struct ctl_params *p)
+{
+	p->preview_window_us = 10000;
+	p->preview_pitch_ratio = 1.0;
+}
 static void bad_preview_one_axle(struct ctl_params *p)
 {
 	p->n_axles = 1;
@@ -360,6 +374,10 @@ static const struct {
 	{ bad_cutoff, "deriv_cutoff_hz = 300" },
 	{ bad_preview_window, "preview_window_us = 150000: must be within 0..100000" },
 	{ bad_preview_one_axle, "preview_window_us = 10000: needs two axles" },
+	{ bad_pitch_ratio, "preview_pitch_ratio = 2.5: must be within 0..2 (0 = off)" },
+	{ bad_pitch_no_preview, "preview_pitch_ratio = 1: needs the preview on" },
+	{ bad_pitch_no_inertia,
+	  "preview_pitch_ratio = 1: needs the preview on, pitch_inertia_kgm2" },
 };
 
 START_TEST(test_params_invalid)
@@ -1159,9 +1177,15 @@ END_TEST
  * before and well after, the two are the same (within what the travel's derivative filter lags
  * behind the body's sinking).
  */
-static void preview_rig(struct rig *r, bool on, uint32_t span_us)
+/* The front law through the pitch for preview_ride: the front's law and pitch keys. */
+struct pitch_keys {
+	uint8_t front_law;
+	double inertia_kgm2, ratio;
+};
+
+static void preview_rig(struct rig *r, bool on, uint32_t span_us, const struct pitch_keys *pk)
 {
-	rig_law_params(r, CTL_LAW_SKYHOOK_SPLIT, true, false);
+	rig_law_params(r, pk ? pk->front_law : CTL_LAW_SKYHOOK_SPLIT, true, false);
 	r->p.sig[CTL_SIG_ACCEL1].present = true;
 	r->p.axle[1].law = CTL_LAW_SKYHOOK_SPLIT;
 	r->p.axle[1].sky_damping_ratio = 0.0;
@@ -1172,24 +1196,38 @@ static void preview_rig(struct rig *r, bool on, uint32_t span_us)
 	r->p.preview_lead_us = 12000;
 	r->p.preview_window_us = on ? 10000 : 0;
 	r->p.preview_span_us = span_us;
+	if (pk) {
+		r->p.pitch_inertia_kgm2 = pk->inertia_kgm2;
+		r->p.preview_pitch_ratio = pk->ratio;
+	}
 	rig_init(r);
 	rig_step(r);
 	set_speed(r, 18.0);
 	rig_run(r, 300000);
 }
 
-/* The ride above without (k 0) and with (k 1) the preview, the rear's compression every 2 ms
- * for 400 ms from the edge at the front; with reload, a reload (ctl_carry) 200 ms in, its reset
- * bits of the preview rig in *ret_reset. */
-static void preview_ride(uint32_t span_us, double comp[2][200],
-			 void (*reload)(struct ctl_params *p), uint32_t *ret_reset)
+/*
+ * The ride above without (k 0) and with (k 1) the preview, every 2 ms for 400 ms from the edge
+ * at the front: the rear's compression in comp; with pk (the front law through the pitch, in
+ * both rides, k 0 with its ratio 0), the front's compression in front[0][k] and its rebound in
+ * front[1][k] instead. With reload, a reload (ctl_carry) 200 ms in, its reset bits of the
+ * preview rig in *ret_reset.
+ */
+static void preview_ride_pitch(uint32_t span_us, const struct pitch_keys *pk, double comp[2][200],
+			       double (*front)[2][200], void (*reload)(struct ctl_params *p),
+			       uint32_t *ret_reset)
 {
 	for (int k = 0; k < 2; k++) {
 		struct rig *r = rig_new();
+		struct pitch_keys off;
 		double vb = 0.0;
 
+		if (pk) {
+			off = *pk;
+			off.ratio = 0.0;
+		}
 		ck_assert_double_eq(r->p.ad_wheelbase_m, 1.2);
-		preview_rig(r, k == 1, span_us);
+		preview_rig(r, pk || k == 1, span_us, pk ? (k == 1 ? pk : &off) : NULL);
 		uint64_t t_edge = r->t;
 
 		for (int n = 0; n < 200; n++) {
@@ -1207,7 +1245,12 @@ static void preview_ride(uint32_t span_us, double comp[2][200],
 					*ret_reset = reset;
 			}
 			rig_run(r, STROKE_US);
-			comp[k][n] = r->out.axle[1].cmd.comp_ls;
+			if (pk) {
+				front[0][k][n] = r->out.axle[0].cmd.comp_ls;
+				front[1][k][n] = r->out.axle[0].cmd.rebound;
+			} else {
+				comp[k][n] = r->out.axle[1].cmd.comp_ls;
+			}
 			if (n == 120)
 				vb = r->out.axle[1].body_vel_m_s;
 		}
@@ -1215,6 +1258,12 @@ static void preview_ride(uint32_t span_us, double comp[2][200],
 		ck_assert(r->out.axle[1].law);
 		free(r);
 	}
+}
+
+static void preview_ride(uint32_t span_us, double comp[2][200],
+			 void (*reload)(struct ctl_params *p), uint32_t *ret_reset)
+{
+	preview_ride_pitch(span_us, NULL, comp, NULL, reload, ret_reset);
 }
 
 /* Samples n0..n1-1 of the ride: with the preview within 0.2 of without (the derivative filter's
@@ -1262,6 +1311,52 @@ START_TEST(test_law_preview_travel_gate)
 
 	preview_ride(100000, comp, NULL, NULL);
 	preview_expect_same(comp, 0, 150);
+}
+END_TEST
+
+/*
+ * preview_pitch_ratio (the front law through the pitch), the ride above with the mixed
+ * skyhook-ADD law on a still front: as the rear meets the edge (from 218 ms, the lead and the
+ * window before 240 ms, until its 90 mm of road have passed, 340 ms), the rear's previewed
+ * compression (0.9 m/s) raises its force by a few hundred newtons. With a pitch inertia below
+ * m a b (20 against 32.9 kg m^2 for the rig's 42.5 and 49.5 kg on 1.2 m) that pitches the
+ * nose down, and the front's ADD branch sets the compression firm before its accelerometer
+ * can see it; above m a b (60) the heave wins and lifts the front point: the rebound is set
+ * firm; at m a b the axles are decoupled and nothing changes. Before the rear's edge and
+ * after it the front is set as without the pitch.
+ */
+START_TEST(test_law_preview_pitch_front)
+{
+	struct ctl_params d;
+	double front[2][2][200];
+
+	ctl_params_default(&d);
+	double mf = d.sprung_mass_kg[0], mr = d.sprung_mass_kg[1], L = d.ad_wheelbase_m;
+	const struct pitch_keys nose_down = { CTL_LAW_SH_ADD_SPLIT, 20.0, 1.0 },
+				lift = { CTL_LAW_SH_ADD_SPLIT, 60.0, 1.0 },
+				decoupled = { CTL_LAW_SH_ADD_SPLIT, L * L * mf * mr / (mf + mr),
+					      1.0 };
+
+	preview_ride_pitch(0, &nose_down, NULL, front, NULL, NULL);
+	for (int ch = 0; ch < 2; ch++) {
+		preview_expect_same(front[ch], 0, 105);
+		preview_expect_same(front[ch], 175, 200);
+	}
+	for (int n = 112; n < 156; n++) {
+		ck_assert_msg(front[0][1][n] > front[0][0][n] + 3.0, "%d ms: comp %g, without %g",
+			      2 * (n + 1), front[0][1][n], front[0][0][n]);
+		ck_assert_double_lt(fabs(front[1][1][n] - front[1][0][n]), 0.2);
+	}
+	preview_ride_pitch(0, &lift, NULL, front, NULL, NULL);
+	for (int n = 112; n < 156; n++) {
+		ck_assert_msg(front[1][1][n] > front[1][0][n] + 3.0,
+			      "%d ms: rebound %g, without %g", 2 * (n + 1), front[1][1][n],
+			      front[1][0][n]);
+		ck_assert_double_lt(fabs(front[0][1][n] - front[0][0][n]), 0.2);
+	}
+	preview_ride_pitch(0, &decoupled, NULL, front, NULL, NULL);
+	for (int ch = 0; ch < 2; ch++)
+		preview_expect_same(front[ch], 0, 200);
 }
 END_TEST
 
@@ -3168,6 +3263,7 @@ static Suite *ctl_suite(void)
 	tcase_add_test(tc, test_law_preview_rear);
 	tcase_add_test(tc, test_law_preview_travel_gate);
 	tcase_add_test(tc, test_law_preview_reload);
+	tcase_add_test(tc, test_law_preview_pitch_front);
 	tcase_add_test(tc, test_law_sh_add_split);
 	tcase_add_test(tc, test_params_sky);
 	tcase_add_test(tc, test_law_add_and_clip);
