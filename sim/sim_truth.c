@@ -50,6 +50,12 @@ void sim_truth_ctl_params_vehicle(const struct sim_vehicle_params *vp, struct ct
 	p->ad_mass_kg = sim_vehicle_total_mass_kg(vp);
 	p->ad_cg_height_m = vp->cg_height_m;
 	p->ad_wheelbase_m = vp->wheelbase_m;
+	/* the simulator's 0 is the decoupled body, I = m a b = L^2 m_f m_r / m */
+	double mf = p->sprung_mass_kg[SIM_FRONT], mr = p->sprung_mass_kg[SIM_REAR];
+
+	p->pitch_inertia_kgm2 = vp->pitch_inertia_kgm2 > 0.0
+					? vp->pitch_inertia_kgm2
+					: vp->wheelbase_m * vp->wheelbase_m * mf * mr / (mf + mr);
 	for (int i = 0; i < SIM_AXLES; i++) {
 		const struct sim_axle_params *ax = &vp->axle[i];
 		const struct sim_damper_params *dp = &ax->damper;

@@ -17,7 +17,8 @@ const char *const sim_tune_scen_names[SIM_TUNE_SCEN] = { "random", "bump", "poth
 							 "braking" };
 
 static const char *const gain_keys[] = { "sky_damping_ratio", "ground_damping_ratio",
-					 "mix_cross_frac", "sky_vrel_rms_ratio" };
+					 "mix_cross_frac", "sky_vrel_rms_ratio",
+					 "preview_pitch_ratio" };
 
 const char *sim_tune_gain_key(enum sim_tune_gain g)
 {
@@ -77,9 +78,13 @@ int sim_tune_vehicle_of_conf(const struct conf *c, const struct sim_vehicle_para
 
 	snprintf(v.name, sizeof(v.name), "configured");
 	v.sprung_mass_kg = m - p->unsprung_mass_kg[0] - p->unsprung_mass_kg[1];
-	v.pitch_inertia_kgm2 = base->pitch_inertia_kgm2 *
-			       ratio_or(m, sim_vehicle_total_mass_kg(base), 1.0) *
-			       pow(ratio_or(p->ad_wheelbase_m, base->wheelbase_m, 1.0), 2);
+	/* the configured inertia, else the base vehicle's scaled by mass and wheelbase squared */
+	v.pitch_inertia_kgm2 =
+		p->pitch_inertia_kgm2 > 0.0
+			? p->pitch_inertia_kgm2
+			: base->pitch_inertia_kgm2 *
+				  ratio_or(m, sim_vehicle_total_mass_kg(base), 1.0) *
+				  pow(ratio_or(p->ad_wheelbase_m, base->wheelbase_m, 1.0), 2);
 	v.rider_point_m = base->rider_point_m * ratio_or(p->ad_wheelbase_m, base->wheelbase_m, 1.0);
 	v.wheelbase_m = p->ad_wheelbase_m;
 	v.cg_height_m = p->ad_cg_height_m;
@@ -124,20 +129,30 @@ int sim_tune_vehicle_of_conf(const struct conf *c, const struct sim_vehicle_para
 	return 0;
 }
 
-static double knob_ratio(const struct ctl_axle_params *a, enum sim_tune_gain g)
+static double *knob_ptr(struct ctl_params *p, int i, enum sim_tune_gain g)
 {
-	return g == SIM_TUNE_SKY      ? a->sky_damping_ratio
-	       : g == SIM_TUNE_GROUND ? a->ground_damping_ratio
-	       : g == SIM_TUNE_CROSS  ? a->mix_cross_frac
-				      : a->sky_vrel_rms_ratio;
-}
+	struct ctl_axle_params *a = &p->axle[i];
 
-static double *knob_ptr(struct ctl_axle_params *a, enum sim_tune_gain g)
-{
 	return g == SIM_TUNE_SKY      ? &a->sky_damping_ratio
 	       : g == SIM_TUNE_GROUND ? &a->ground_damping_ratio
 	       : g == SIM_TUNE_CROSS  ? &a->mix_cross_frac
+	       : g == SIM_TUNE_PITCH  ? &p->preview_pitch_ratio
 				      : &a->sky_vrel_rms_ratio;
+}
+
+/* A knob's value in p (a copy: knob_ptr serves both reading and writing). */
+static double knob_value(const struct ctl_params *p, int i, enum sim_tune_gain g)
+{
+	struct ctl_params q = *p;
+
+	return *knob_ptr(&q, i, g);
+}
+
+/* The core can take the front law through the pitch (ctl_params_check's conditions). */
+static bool pitch_possible(const struct ctl_params *p)
+{
+	return p->preview_window_us && p->pitch_inertia_kgm2 > 0.0 && p->sprung_mass_kg[0] > 0.0 &&
+	       p->sprung_mass_kg[1] > 0.0;
 }
 
 static bool law_uses(enum ctl_law law, enum sim_tune_gain g)
@@ -146,11 +161,12 @@ static bool law_uses(enum ctl_law law, enum sim_tune_gain g)
 	case CTL_LAW_SKYHOOK:
 		return g == SIM_TUNE_SKY;
 	case CTL_LAW_SKYHOOK_SPLIT:
-		return g == SIM_TUNE_SKY || g == SIM_TUNE_VREL_RMS;
+		return g == SIM_TUNE_SKY || g == SIM_TUNE_VREL_RMS || g == SIM_TUNE_PITCH;
 	case CTL_LAW_GROUNDHOOK:
 		return g == SIM_TUNE_GROUND;
 	case CTL_LAW_SH_ADD_SPLIT:
-		return g == SIM_TUNE_SKY || g == SIM_TUNE_CROSS || g == SIM_TUNE_VREL_RMS;
+		return g == SIM_TUNE_SKY || g == SIM_TUNE_CROSS || g == SIM_TUNE_VREL_RMS ||
+		       g == SIM_TUNE_PITCH;
 	case CTL_LAW_NONE:
 	case CTL_LAW_ADD:
 		return false;
@@ -160,15 +176,17 @@ static bool law_uses(enum ctl_law law, enum sim_tune_gain g)
 
 int sim_tune_knobs(const struct ctl_params *p, struct sim_tune_knob *ret, char *msg, size_t msg_len)
 {
-	static const double lo[] = { 0.2, 0.1, 0.0, 0.0 }, hi[] = { 3.0, 3.0, 1.0, 3.0 };
+	static const double lo[] = { 0.2, 0.1, 0.0, 0.0, 0.0 }, hi[] = { 3.0, 3.0, 1.0, 3.0, 2.0 };
 	static const char *const axle_names[] = { "front", "rear" };
 	int n = 0;
 
 	for (int i = 0; i < SIM_AXLES; i++) {
-		for (int g = SIM_TUNE_SKY; g <= SIM_TUNE_VREL_RMS; g++) {
-			double x0 = knob_ratio(&p->axle[i], (enum sim_tune_gain)g);
+		for (int g = SIM_TUNE_SKY; g <= SIM_TUNE_PITCH; g++) {
+			double x0 = knob_value(p, i, (enum sim_tune_gain)g);
 
 			if (!law_uses((enum ctl_law)p->axle[i].law, (enum sim_tune_gain)g))
+				continue;
+			if (g == SIM_TUNE_PITCH && (i != 0 || !pitch_possible(p)))
 				continue;
 			/* a crossover fraction or an RMS floor of 0 is a valid ratio; a damping
 			 * ratio of 0 means the absolute gain is configured instead */
@@ -198,7 +216,7 @@ void sim_tune_apply(const struct ctl_params *base, const struct sim_tune_knob *k
 {
 	*ret = *base;
 	for (size_t i = 0; i < n; i++)
-		*knob_ptr(&ret->axle[k[i].axle], k[i].gain) = x[i];
+		*knob_ptr(ret, k[i].axle, k[i].gain) = x[i];
 	ctl_params_resolve(ret);
 }
 

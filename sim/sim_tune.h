@@ -102,6 +102,7 @@ enum sim_tune_gain {
 	SIM_TUNE_GROUND,   /* ground_damping_ratio */
 	SIM_TUNE_CROSS,	   /* mix_cross_frac */
 	SIM_TUNE_VREL_RMS, /* sky_vrel_rms_ratio */
+	SIM_TUNE_PITCH, /* preview_pitch_ratio (the front's; a key of the core, not the axle's) */
 };
 
 struct sim_tune_knob {
@@ -117,7 +118,9 @@ const char *sim_tune_gain_key(enum sim_tune_gain g);
  * The knobs the axles' laws use (skyhook: sky; skyhook_split: sky and the demand's RMS floor;
  * groundhook: ground; sh_add_split: sky, the crossover and the RMS floor; none and ADD:
  * nothing), per axle in that order, with their bounds (sky 0.2..3, ground 0.1..3, cross 0..1,
- * RMS floor 0..3) and the configured ratio as the start (clamped into the bounds). Returns how
+ * RMS floor 0..3) and the configured ratio as the start (clamped into the bounds); and on the
+ * front, when its law is a split one and the core can take the front law through the pitch
+ * (the preview on, a pitch inertia and both sprung masses), its ratio 0..2. Returns how
  * many (up to SIM_OPT_MAX), or -EINVAL when a sky or ground ratio is 0 (the gain is given in
  * absolute terms) and msg names it.
  */

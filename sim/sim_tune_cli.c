@@ -35,6 +35,7 @@ struct tune_args {
 	const char *conf;    /* -c: the configuration (the core's parameters, the vehicle) */
 	const char *vehicle; /* --vehicle: ride this simulator vehicle instead */
 	const char *base;    /* --base: what a configuration does not state */
+	const char *tuning;  /* --tuning: a drop-in on top of the core's parameters (the start) */
 	const char *dir;
 	const char *out;
 	uint32_t class_mask;
@@ -46,7 +47,7 @@ static void usage(FILE *f, const char *prog)
 	fprintf(f,
 		"usage: %s -c CONF [-o FILE] [--seed N] [--budget N] [--classes ABCDE]\n"
 		"       %*s [--fixed N] [--threads N] [--vehicle NAME|FILE] [--base NAME|FILE]\n"
-		"       %*s [--dir DIR]\n"
+		"       %*s [--tuning FILE] [--dir DIR]\n"
 		"Calibrate the semi-active law's relative gains for the configured vehicle in the\n"
 		"simulator and write a drop-in with them and their figures (docs/tuning.md).\n"
 		"  -c, --config CONF   the configuration and its drop-ins, as suspd reads them: "
@@ -65,6 +66,8 @@ static void usage(FILE *f, const char *prog)
 		"                      -c the core is set up for V as the ride-bench does\n"
 		"      --base V        the simulator vehicle that fills in what CONF does not\n"
 		"                      state (default escooter)\n"
+		"      --tuning FILE   a drop-in of this tool (gains, the preview's keys) on top\n"
+		"                      of the core's parameters: the search starts from it\n"
 		"      --dir DIR       the scenario files (default sim/scenarios)\n"
 		"  -h, --help          this help\n"
 		"      --version       the version\n",
@@ -93,6 +96,7 @@ static int parse(int argc, char **argv, struct tune_args *a)
 		{ "threads", required_argument, NULL, 'j' },
 		{ "vehicle", required_argument, NULL, 'v' },
 		{ "base", required_argument, NULL, 'B' },
+		{ "tuning", required_argument, NULL, 't' },
 		{ "dir", required_argument, NULL, 'd' },
 		{ "help", no_argument, NULL, 'h' },
 		{ "version", no_argument, NULL, 'V' },
@@ -149,6 +153,9 @@ static int parse(int argc, char **argv, struct tune_args *a)
 			break;
 		case 'B':
 			a->base = optarg;
+			break;
+		case 't':
+			a->tuning = optarg;
 			break;
 		case 'd':
 			a->dir = optarg;
@@ -365,6 +372,10 @@ static int setup(struct tune *t)
 		ctl_params_default(&t->base);
 		sim_truth_ctl_params_vehicle(&t->vp, &t->base);
 	}
+	if (a->tuning && sim_tune_read_dropin(a->tuning, &t->base, msg, sizeof(msg)) < 0) {
+		fprintf(stderr, "%s: --tuning: %s\n", a->prog, msg);
+		return -EINVAL;
+	}
 	if (ctl_params_check(&t->base, msg, sizeof(msg)) < 0) {
 		fprintf(stderr, "%s: the control parameters: %s\n", a->prog, msg);
 		return -EINVAL;
@@ -490,6 +501,18 @@ static void write_dropin(FILE *f, const struct tune *t, const struct report *rep
 			fprintf(f, "\t\t%s = %.4f;  # was %.4f, searched %g..%g\n",
 				sim_tune_gain_key(t->knobs[k].gain), rep->r.x[k], t->knobs[k].x0,
 				t->knobs[k].lo, t->knobs[k].hi);
+		}
+		/* the preview is not searched, but the pitch ratio needs it: the drop-in says
+		 * what it was tuned with */
+		if (i == SIM_REAR && t->base.preview_window_us) {
+			if (!any)
+				fprintf(f, "\t%s = {\n", axle_names[i]);
+			any = true;
+			fprintf(f,
+				"\t\tpreview_window_ms = %g;  # as configured, not searched\n"
+				"\t\tpreview_lead_ms = %g;\n\t\tpreview_span_ms = %g;\n",
+				t->base.preview_window_us / 1000.0,
+				t->base.preview_lead_us / 1000.0, t->base.preview_span_us / 1000.0);
 		}
 		if (any)
 			fprintf(f, "\t};\n");
@@ -648,15 +671,22 @@ int sim_tune_main(int argc, char **argv, const char *prog)
 	return rc == 0 ? 0 : 1;
 }
 
-/* One group vehicle.AXLE of a tuning into a (a copy; the caller keeps it only on success). */
-static int read_axle(const char *path, config_setting_t *g, struct ctl_axle_params *a, char *msg,
+/*
+ * One group vehicle.AXLE (i) of a tuning into q (a copy; the caller keeps it only on success):
+ * the axle's relative gains, and the preview's keys of docs/configuration.md (the rear's
+ * window, lead and span in ms, the front's pitch ratio), which are the core's, not the axle's.
+ */
+static int read_axle(const char *path, config_setting_t *g, struct ctl_params *q, int i, char *msg,
 		     size_t msg_len)
 {
+	struct ctl_axle_params *a = &q->axle[i];
+
 	for (int k = 0; g && k < config_setting_length(g); k++) {
 		config_setting_t *s = config_setting_get_elem(g, (unsigned int)k);
 		const char *name = config_setting_name(s);
 		int type = config_setting_type(s);
 		double v, hi = 20.0, *dst = NULL;
+		uint32_t *dst_us = NULL;
 
 		if (name && strcmp(name, "sky_damping_ratio") == 0)
 			dst = &a->sky_damping_ratio;
@@ -668,8 +698,20 @@ static int read_axle(const char *path, config_setting_t *g, struct ctl_axle_para
 		} else if (name && strcmp(name, "sky_vrel_rms_ratio") == 0) {
 			dst = &a->sky_vrel_rms_ratio;
 			hi = 10.0;
+		} else if (name && i == SIM_FRONT && strcmp(name, "preview_pitch_ratio") == 0) {
+			dst = &q->preview_pitch_ratio;
+			hi = 2.0;
+		} else if (name && i == SIM_REAR && strcmp(name, "preview_window_ms") == 0) {
+			dst_us = &q->preview_window_us;
+			hi = 100.0;
+		} else if (name && i == SIM_REAR && strcmp(name, "preview_lead_ms") == 0) {
+			dst_us = &q->preview_lead_us;
+			hi = 200.0;
+		} else if (name && i == SIM_REAR && strcmp(name, "preview_span_ms") == 0) {
+			dst_us = &q->preview_span_us;
+			hi = 1000.0;
 		}
-		if (!dst) {
+		if (!dst && !dst_us) {
 			snprintf(msg, msg_len, "%s:%u: '%s' is not a tuned gain", path,
 				 config_setting_source_line(s), name ? name : "?");
 			return -EINVAL;
@@ -686,7 +728,10 @@ static int read_axle(const char *path, config_setting_t *g, struct ctl_axle_para
 				 config_setting_source_line(s), name, v, hi);
 			return -EINVAL;
 		}
-		*dst = v;
+		if (dst)
+			*dst = v;
+		else
+			*dst_us = (uint32_t)lround(v * 1000.0);
 	}
 	return 0;
 }
@@ -733,7 +778,7 @@ int sim_tune_read_dropin(const char *path, struct ctl_params *p, char *msg, size
 		}
 	}
 	for (int i = 0; i < SIM_AXLES && rc == 0; i++)
-		rc = read_axle(path, config_lookup(&cfg, groups[i]), &q.axle[i], msg, msg_len);
+		rc = read_axle(path, config_lookup(&cfg, groups[i]), &q, i, msg, msg_len);
 	config_destroy(&cfg);
 	if (rc < 0)
 		return rc;

@@ -101,6 +101,22 @@ START_TEST(test_knobs)
 	for (int i = 0; i < 6; i++)
 		ck_assert(k[i].lo < k[i].hi && k[i].x0 >= k[i].lo && k[i].x0 <= k[i].hi);
 
+	/* the front law through the pitch: a knob of the front once the core can take it */
+	p.preview_window_us = 10000;
+	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 6); /* no pitch inertia */
+	p.pitch_inertia_kgm2 = 18.0;
+	p.preview_pitch_ratio = 0.5;
+	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 7);
+	ck_assert_int_eq(k[3].axle, 0);
+	ck_assert_int_eq(k[3].gain, SIM_TUNE_PITCH);
+	ck_assert_str_eq(sim_tune_gain_key(k[3].gain), "preview_pitch_ratio");
+	ck_assert_double_eq(k[3].x0, 0.5);
+	ck_assert_double_eq(k[3].lo, 0.0);
+	ck_assert_double_eq(k[3].hi, 2.0);
+	ck_assert_int_eq(k[4].axle, 1);
+	ck_assert_int_ne(k[6].gain, SIM_TUNE_PITCH); /* the rear has none */
+	p.preview_window_us = 0;
+
 	p.axle[0].law = CTL_LAW_GROUNDHOOK;
 	p.axle[1].law = CTL_LAW_ADD;
 	ck_assert_int_eq(sim_tune_knobs(&p, k, msg, sizeof(msg)), 1);
@@ -158,12 +174,22 @@ START_TEST(test_apply)
 			x[i] = 1.25 + k[i].axle;
 	}
 	sim_tune_apply(&p, k, (size_t)n, x, &q2);
+	ck_assert_double_eq(q2.preview_pitch_ratio, 0.0); /* not a knob here */
 	ck_assert_double_eq(q2.axle[0].sky_vrel_rms_ratio, 1.25);
 	ck_assert_double_eq(q2.axle[1].sky_vrel_rms_ratio, 2.25);
 	ck_assert_double_eq_tol(q2.axle[0].c_sky_ns_m, 2.0 * q1.axle[0].c_sky_ns_m, 1e-6);
 	ck_assert_double_eq_tol(q2.axle[0].sky_damping_ratio, 2.0 * p.axle[0].sky_damping_ratio,
 				1e-12);
 	ck_assert(q2.axle[0].mix_cross_hz > q1.axle[0].mix_cross_hz);
+	/* the pitch ratio, a key of the core */
+	p.preview_window_us = 10000;
+	p.pitch_inertia_kgm2 = 18.0;
+	n = sim_tune_knobs(&p, k, msg, sizeof(msg));
+	for (int i = 0; i < n; i++)
+		x[i] = k[i].gain == SIM_TUNE_PITCH ? 1.5 : k[i].x0;
+	sim_tune_apply(&p, k, (size_t)n, x, &q2);
+	ck_assert_double_eq(q2.preview_pitch_ratio, 1.5);
+	ck_assert_double_eq(p.preview_pitch_ratio, 0.0);
 	/* the base is untouched */
 	ck_assert_double_eq(p.axle[0].sky_damping_ratio, k[0].x0);
 }
@@ -332,6 +358,10 @@ START_TEST(test_vehicle_of_conf)
 						base.axle[i].damper.comp_low_max_ns_per_m,
 					1e-12);
 	}
+	/* a configured pitch inertia is the vehicle's own */
+	c.ctl.pitch_inertia_kgm2 = 31.5;
+	ck_assert_int_eq(sim_tune_vehicle_of_conf(&c, &base, &v, msg, sizeof(msg)), 0);
+	ck_assert_double_eq(v.pitch_inertia_kgm2, 31.5);
 	/* a vehicle the simulator cannot ride: named, nothing written */
 	memset(&v, 0, sizeof(v));
 	c.ctl.ad_mass_kg = 5.0; /* less than the wheels */
@@ -372,6 +402,14 @@ START_TEST(test_read_dropin)
 		  ":1: sky_vrel_rms_ratio = 11 is outside 0..10" },
 		{ "vehicle = { front = { c_sky_ns_m = 3000.0; }; };\n",
 		  ":1: 'c_sky_ns_m' is not a tuned gain" },
+		{ "vehicle = { front = { preview_window_ms = 10; }; };\n",
+		  ":1: 'preview_window_ms' is not a tuned gain" },
+		{ "vehicle = { rear = { preview_pitch_ratio = 1; }; };\n",
+		  ":1: 'preview_pitch_ratio' is not a tuned gain" },
+		{ "vehicle = { front = { preview_pitch_ratio = 2.5; }; };\n",
+		  ":1: preview_pitch_ratio = 2.5 is outside 0..2" },
+		{ "vehicle = { rear = { preview_lead_ms = 201; }; };\n",
+		  ":1: preview_lead_ms = 201 is outside 0..200" },
 		{ "vehicle = { middle = { sky_damping_ratio = 1.0; }; };\n",
 		  "front and rear only" },
 		{ "\ninterface = \"can0\";\n",
@@ -413,6 +451,17 @@ START_TEST(test_read_dropin)
 	ck_assert_double_eq_tol(q.axle[0].c_sky_ns_m, r.axle[0].c_sky_ns_m, 1e-9);
 	ck_assert_double_eq_tol(q.axle[0].mix_cross_hz, r.axle[0].mix_cross_hz, 1e-12);
 	ck_assert(q.axle[0].c_sky_ns_m > p.axle[0].c_sky_ns_m * 1.5);
+	/* the preview's keys: ms in the file, µs in the core */
+	write_tmp(path, sizeof(path),
+		  "vehicle = { rear = { preview_window_ms = 10; preview_lead_ms = 8.5;"
+		  " preview_span_ms = 60; }; front = { preview_pitch_ratio = 0.75; }; };\n");
+	q = p;
+	ck_assert_int_eq(sim_tune_read_dropin(path, &q, msg, sizeof(msg)), 0);
+	unlink(path);
+	ck_assert_uint_eq(q.preview_window_us, 10000);
+	ck_assert_uint_eq(q.preview_lead_us, 8500);
+	ck_assert_uint_eq(q.preview_span_us, 60000);
+	ck_assert_double_eq(q.preview_pitch_ratio, 0.75);
 	ck_assert_int_eq(sim_tune_read_dropin("/nonexistent/t.conf", &q, msg, sizeof(msg)),
 			 -EINVAL);
 	ck_assert_ptr_nonnull(strstr(msg, "cannot read"));
