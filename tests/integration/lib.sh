@@ -4,6 +4,9 @@
 # Tests run on a real vcan bus: natively or inside User-Mode Linux (see run-integration).
 #
 # Variables for tests: $TOP (repo root), $B (build dir), $BIN, $T (temp dir), $IFACE.
+# SUSPD_IT_KEEP=DIR copies each test's temporary directory (dumps, logs, configuration) into DIR
+# before it is removed, as DIR/TEST_NAME.XXXXXX; inside User-Mode Linux DIR must be writable in
+# the guest (under the working tree, or listed in UML_RW).
 set -u
 
 TOP=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -44,6 +47,15 @@ it_cleanup()
 	[ -n "$NOTIFY_PID" ] && kill "$NOTIFY_PID" 2>/dev/null
 	wait 2>/dev/null
 	"$TOP/vcan-scripts/vcan-down" "$IFACE" >/dev/null 2>&1
+	if [ -n "${SUSPD_IT_KEEP:-}" ]; then
+		local k
+
+		if k=$(mktemp -d "$SUSPD_IT_KEEP/$TEST_NAME.XXXXXX") && cp -a "$T/." "$k/"; then
+			echo "$TEST_NAME: kept $T as $k" >&2
+		else
+			echo "$TEST_NAME: SUSPD_IT_KEEP: cannot copy $T into $SUSPD_IT_KEEP" >&2
+		fi
+	fi
 	rm -rf "$T"
 }
 trap it_cleanup EXIT
