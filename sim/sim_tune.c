@@ -148,13 +148,6 @@ static double knob_value(const struct ctl_params *p, int i, enum sim_tune_gain g
 	return *knob_ptr(&q, i, g);
 }
 
-/* The core can take the front law through the pitch (ctl_params_check's conditions). */
-static bool pitch_possible(const struct ctl_params *p)
-{
-	return p->preview_window_us && p->pitch_inertia_kgm2 > 0.0 && p->sprung_mass_kg[0] > 0.0 &&
-	       p->sprung_mass_kg[1] > 0.0;
-}
-
 static bool law_uses(enum ctl_law law, enum sim_tune_gain g)
 {
 	switch (law) {
@@ -186,7 +179,7 @@ int sim_tune_knobs(const struct ctl_params *p, struct sim_tune_knob *ret, char *
 
 			if (!law_uses((enum ctl_law)p->axle[i].law, (enum sim_tune_gain)g))
 				continue;
-			if (g == SIM_TUNE_PITCH && (i != 0 || !pitch_possible(p)))
+			if (g == SIM_TUNE_PITCH && (i != 0 || !ctl_params_pitch_possible(p)))
 				continue;
 			/* a crossover fraction or an RMS floor of 0 is a valid ratio; a damping
 			 * ratio of 0 means the absolute gain is configured instead */

@@ -531,6 +531,10 @@ void ctl_axle_modes(const struct ctl_params *p, int i, struct ctl_axle_modes *re
  */
 void ctl_params_resolve(struct ctl_params *p);
 
+/* p has what the front law through the pitch needs (preview_pitch_ratio > 0 asks for it): the
+ * preview on, pitch_inertia_kgm2 and both sprung masses above 0. Pure. */
+bool ctl_params_pitch_possible(const struct ctl_params *p);
+
 /*
  * Cross-field validation. Returns 0, or -EINVAL and a NUL-terminated message in msg (up to
  * msg_len bytes, may be truncated) naming the field and the value found. msg may be NULL when

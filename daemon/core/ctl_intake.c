@@ -307,8 +307,7 @@ const struct roadclass *ctl_intake_road_est(const struct ctl_core *c)
  */
 static double road_damping_ns_m(const struct ctl_core *c, int i)
 {
-	const struct ctl_axle_rt *a = &c->ax[i];
-	const struct ctl_setting *s = a->q_have ? &a->q : &c->p.axle[i].safe;
+	const struct ctl_setting *s = ctl_last_setting(c, i);
 
 	return ctl_damper_c_mean(&c->p.axle[i].damper, s->comp_ls, s->rebound);
 }

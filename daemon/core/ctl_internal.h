@@ -172,6 +172,12 @@ static inline double ctl_damper_c_of_setting(const struct ctl_damper_params *d,
 	       (s - d->act_min) / (d->act_max - d->act_min) * (d->c_max_ns_m - d->c_min_ns_m);
 }
 
+/* Axle i's last setting sent (before inversion), or its safe setting before the first. */
+static inline const struct ctl_setting *ctl_last_setting(const struct ctl_core *c, int i)
+{
+	return c->ax[i].q_have ? &c->ax[i].q : &c->p.axle[i].safe;
+}
+
 /* The mean of both channels' damping at setting s (the road estimate's damping). */
 static inline double ctl_damper_c_mean(const struct ctl_damper_params *d, double s_comp,
 				       double s_reb)

@@ -130,7 +130,7 @@ static double pitch_accel_m_s2(const struct ctl_core *c, double *ret_h_s)
 	    !ctl_preview_road_vel(&c->pv, dist, c->speed_kph / 3.6, p->preview_lead_us * 1e-6,
 				  p->preview_window_us * 1e-6, &v_road))
 		return 0.0;
-	const struct ctl_setting *q = r->q_have ? &r->q : &p->axle[1].safe;
+	const struct ctl_setting *q = ctl_last_setting(c, 1);
 	const struct ctl_damper_params *d = &p->axle[1].damper;
 	double v_now = r->wheel_vel_mm_s * 1e-3, v_next = v_road - r->body.vel;
 	double df_n = rear_damper_n(d, q, v_next) - rear_damper_n(d, q, v_now) +

@@ -689,6 +689,12 @@ static int check_overlays(const struct ctl_params *p, char *msg, size_t msg_len)
 	return 0;
 }
 
+bool ctl_params_pitch_possible(const struct ctl_params *p)
+{
+	return p->preview_window_us && p->pitch_inertia_kgm2 > 0.0 && p->sprung_mass_kg[0] > 0.0 &&
+	       p->sprung_mass_kg[1] > 0.0;
+}
+
 int ctl_params_check(const struct ctl_params *given, char *msg, size_t msg_len)
 {
 	/* the checks see the gains the core will use: the relative ones resolved */
@@ -743,10 +749,8 @@ int ctl_params_check(const struct ctl_params *given, char *msg, size_t msg_len)
 	     p->pitch_inertia_kgm2, "must be within 0..1e4 (0 = unknown)");
 	NEED(in_range(p->preview_pitch_ratio, 0.0, 2.0), "preview_pitch_ratio", -1,
 	     p->preview_pitch_ratio, "must be within 0..2 (0 = off)");
-	NEED(!(p->preview_pitch_ratio > 0.0) ||
-		     (p->preview_window_us && p->pitch_inertia_kgm2 > 0.0 &&
-		      p->sprung_mass_kg[0] > 0.0 && p->sprung_mass_kg[1] > 0.0),
-	     "preview_pitch_ratio", -1, p->preview_pitch_ratio,
+	NEED(!(p->preview_pitch_ratio > 0.0) || ctl_params_pitch_possible(p), "preview_pitch_ratio",
+	     -1, p->preview_pitch_ratio,
 	     "needs the preview on, pitch_inertia_kgm2 and both sprung masses above 0");
 	rc = check_signals(p, msg, msg_len);
 	if (rc)
