@@ -12,6 +12,7 @@
 #include <limits.h>
 #include <math.h>
 #include <pthread.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -672,46 +673,53 @@ int sim_tune_main(int argc, char **argv, const char *prog)
 }
 
 /*
- * One group vehicle.AXLE (i) of a tuning into q (a copy; the caller keeps it only on success):
- * the axle's relative gains, and the preview's keys of docs/configuration.md (the rear's
- * window, lead and span in ms, the front's pitch ratio), which are the core's, not the axle's.
+ * The keys a tuning may hold in vehicle.AXLE, each with its upper bound (the lower is 0): the
+ * axle's relative gains, and the preview's keys of docs/configuration.md (the rear's window,
+ * lead and span in ms, the front's pitch ratio), which are the core's, not the axle's.
  */
+static const struct {
+	const char *name;
+	int axle; /* -1: either */
+	double hi;
+	enum {
+		TK_AXLE,
+		TK_CORE,
+		TK_CORE_MS
+	} kind;	    /* a double of the axle, of the core, ms -> µs */
+	size_t off; /* in struct ctl_axle_params, or struct ctl_params */
+} tuned_keys[] = {
+	{ "sky_damping_ratio", -1, 20.0, TK_AXLE,
+	  offsetof(struct ctl_axle_params, sky_damping_ratio) },
+	{ "ground_damping_ratio", -1, 20.0, TK_AXLE,
+	  offsetof(struct ctl_axle_params, ground_damping_ratio) },
+	{ "mix_cross_frac", -1, 1.0, TK_AXLE, offsetof(struct ctl_axle_params, mix_cross_frac) },
+	{ "sky_vrel_rms_ratio", -1, 10.0, TK_AXLE,
+	  offsetof(struct ctl_axle_params, sky_vrel_rms_ratio) },
+	{ "preview_pitch_ratio", SIM_FRONT, 2.0, TK_CORE,
+	  offsetof(struct ctl_params, preview_pitch_ratio) },
+	{ "preview_window_ms", SIM_REAR, 100.0, TK_CORE_MS,
+	  offsetof(struct ctl_params, preview_window_us) },
+	{ "preview_lead_ms", SIM_REAR, 200.0, TK_CORE_MS,
+	  offsetof(struct ctl_params, preview_lead_us) },
+	{ "preview_span_ms", SIM_REAR, 1000.0, TK_CORE_MS,
+	  offsetof(struct ctl_params, preview_span_us) },
+};
+
+/* One group vehicle.AXLE (i) of a tuning into q (a copy; the caller keeps it only on success). */
 static int read_axle(const char *path, config_setting_t *g, struct ctl_params *q, int i, char *msg,
 		     size_t msg_len)
 {
-	struct ctl_axle_params *a = &q->axle[i];
-
 	for (int k = 0; g && k < config_setting_length(g); k++) {
 		config_setting_t *s = config_setting_get_elem(g, (unsigned int)k);
 		const char *name = config_setting_name(s);
 		int type = config_setting_type(s);
-		double v, hi = 20.0, *dst = NULL;
-		uint32_t *dst_us = NULL;
+		size_t j = 0, n = sizeof(tuned_keys) / sizeof(tuned_keys[0]);
+		double v;
 
-		if (name && strcmp(name, "sky_damping_ratio") == 0)
-			dst = &a->sky_damping_ratio;
-		else if (name && strcmp(name, "ground_damping_ratio") == 0)
-			dst = &a->ground_damping_ratio;
-		else if (name && strcmp(name, "mix_cross_frac") == 0) {
-			dst = &a->mix_cross_frac;
-			hi = 1.0;
-		} else if (name && strcmp(name, "sky_vrel_rms_ratio") == 0) {
-			dst = &a->sky_vrel_rms_ratio;
-			hi = 10.0;
-		} else if (name && i == SIM_FRONT && strcmp(name, "preview_pitch_ratio") == 0) {
-			dst = &q->preview_pitch_ratio;
-			hi = 2.0;
-		} else if (name && i == SIM_REAR && strcmp(name, "preview_window_ms") == 0) {
-			dst_us = &q->preview_window_us;
-			hi = 100.0;
-		} else if (name && i == SIM_REAR && strcmp(name, "preview_lead_ms") == 0) {
-			dst_us = &q->preview_lead_us;
-			hi = 200.0;
-		} else if (name && i == SIM_REAR && strcmp(name, "preview_span_ms") == 0) {
-			dst_us = &q->preview_span_us;
-			hi = 1000.0;
-		}
-		if (!dst && !dst_us) {
+		while (j < n && !(name && strcmp(name, tuned_keys[j].name) == 0 &&
+				  (tuned_keys[j].axle < 0 || tuned_keys[j].axle == i)))
+			j++;
+		if (j == n) {
 			snprintf(msg, msg_len, "%s:%u: '%s' is not a tuned gain", path,
 				 config_setting_source_line(s), name ? name : "?");
 			return -EINVAL;
@@ -723,15 +731,20 @@ static int read_axle(const char *path, config_setting_t *g, struct ctl_params *q
 		}
 		v = type == CONFIG_TYPE_INT ? (double)config_setting_get_int(s)
 					    : config_setting_get_float(s);
-		if (!(v >= 0.0 && v <= hi)) {
+		if (!(v >= 0.0 && v <= tuned_keys[j].hi)) {
 			snprintf(msg, msg_len, "%s:%u: %s = %g is outside 0..%g", path,
-				 config_setting_source_line(s), name, v, hi);
+				 config_setting_source_line(s), name, v, tuned_keys[j].hi);
 			return -EINVAL;
 		}
-		if (dst)
-			*dst = v;
-		else
-			*dst_us = (uint32_t)lround(v * 1000.0);
+		char *at = tuned_keys[j].kind == TK_AXLE ? (char *)&q->axle[i] : (char *)q;
+		at += tuned_keys[j].off;
+		if (tuned_keys[j].kind == TK_CORE_MS) {
+			uint32_t us = (uint32_t)lround(v * 1000.0);
+
+			memcpy(at, &us, sizeof(us));
+		} else {
+			memcpy(at, &v, sizeof(v));
+		}
 	}
 	return 0;
 }
