@@ -44,8 +44,8 @@ echo "figure: after kill -9: $line"
 echo "$line" | grep -q 'start 2$' || fail "start count not kept"
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 
-# Corrupt one byte in the middle: CRC mismatch -> warning, fresh start, still running.
-printf '\xff' | dd of="$T/state/suspd.state" bs=1 seek=20 conv=notrunc 2>/dev/null
+# Corrupt one byte in the middle (flipped): CRC mismatch -> warning, fresh start, still running.
+flip_byte "$T/state/suspd.state" 20
 : >"$T/notify.log"
 daemon_start -c "$T/suspd.conf"
 wait_ready

@@ -50,7 +50,7 @@ status_is C1400-55 0x26 # passed: TF cleared
 daemon_stop TERM || fail "exit status $? after SIGTERM"
 
 # A corrupt state file: the new memory records it.
-printf '\xff' | dd of="$T/state/suspd.state" bs=1 seek=20 conv=notrunc 2>/dev/null
+flip_byte "$T/state/suspd.state" 20
 : >"$T/notify.log"
 daemon_start -c "$T/suspd.conf"
 wait_ready

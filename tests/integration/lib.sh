@@ -103,6 +103,16 @@ count_lines()
 	grep -cE -- "$2" "$1" 2>/dev/null || true
 }
 
+# flip_byte FILE OFFSET: inverts every bit of the byte at OFFSET, so the file is changed
+# whatever the byte held (writing a fixed value leaves it alone when the byte already had it).
+flip_byte()
+{
+	local b
+	b=$(od -An -tu1 -j "$2" -N 1 "$1" | tr -d ' ')
+	[ -n "$b" ] || fail "flip_byte: '$1' has no byte at offset $2"
+	printf "\\$(printf %03o $((b ^ 255)))" | dd of="$1" bs=1 seek="$2" conv=notrunc 2>/dev/null
+}
+
 # daemon_start ARGS...: starts suspd with ARGS (and $SUSPD_WRAP, e.g. valgrind), logging to
 # $T/daemon.log, with this test's notify socket. With $WATCHDOG_USEC set, WATCHDOG_PID is the
 # daemon's own pid (as systemd sets it).
