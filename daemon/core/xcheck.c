@@ -83,9 +83,15 @@ void xcheck_speed_step(struct xcheck_speed *x, const struct xcheck_speed_cfg *cf
 {
 	bool changed;
 
-	if (!cfg->window_us || !speed_ok) {
+	if (!cfg->window_us) {
 		x->tested = x->failed = x->suspect = false;
 		x->have_ref = false;
+		return;
+	}
+	/* a lost speed gives no verdict; its return proves nothing until it reads moving and
+	 * changes from the value it had, so a failure and the reference stay across the loss */
+	if (!speed_ok) {
+		x->tested = x->suspect = false;
 		return;
 	}
 	changed = !x->have_ref || fabs(speed_kph - x->ref_kph) > cfg->frozen_kph;

@@ -91,7 +91,8 @@ void xcheck_speed_init(struct xcheck_speed *x);
 /*
  * One step at now_us: speed_ok the speed is usable by its own checks, speed_kph its value,
  * excited the strokes show riding excitation. A speed that is not usable gives no verdict and
- * ends a failure (its own fault takes over).
+ * restarts the suspicion (its own fault takes over), but a failure stays latched: a speed that
+ * drops out and comes back at the same reading is no more alive than before.
  */
 void xcheck_speed_step(struct xcheck_speed *x, const struct xcheck_speed_cfg *cfg, bool speed_ok,
 		       double speed_kph, bool excited, uint64_t now_us);

@@ -197,9 +197,28 @@ START_TEST(test_speed_frozen_and_alive)
 	t += 20 * MS;
 	xcheck_speed_step(&x, &scfg, true, 25.0, true, t);
 	ck_assert(x.failed);
-	/* the speed is lost: no verdict, the failure ends */
+	/* the speed is lost: no verdict, but the failure stays latched (071 saw a stall of the
+	 * guest end it, and a DTC clear let through while the wheels rode) */
 	xcheck_speed_step(&x, &scfg, false, 25.0, true, t + 20 * MS);
-	ck_assert(!x.tested && !x.failed);
+	ck_assert(!x.tested && x.failed);
+	/* back at the frozen reading: still failed */
+	xcheck_speed_step(&x, &scfg, true, 25.0, true, t + 40 * MS);
+	ck_assert(x.failed);
+	/* lost again, then back alive (moving and changed): passes */
+	xcheck_speed_step(&x, &scfg, false, 25.0, true, t + 60 * MS);
+	xcheck_speed_step(&x, &scfg, true, 26.0, true, t + 80 * MS);
+	ck_assert(x.tested && !x.failed);
+	/* a loss restarts the suspicion: frozen at 26 for 5 s, lost, then a whole window again */
+	t += 100 * MS;
+	for (t1 = t; t < t1 + 5000 * MS; t += 20 * MS)
+		xcheck_speed_step(&x, &scfg, true, 26.0, true, t);
+	xcheck_speed_step(&x, &scfg, false, 26.0, true, t);
+	for (t += 20 * MS, t1 = t; t < t1 + 10000 * MS; t += 20 * MS) {
+		xcheck_speed_step(&x, &scfg, true, 26.0, true, t);
+		ck_assert(!x.failed);
+	}
+	xcheck_speed_step(&x, &scfg, true, 26.0, true, t + 20 * MS);
+	ck_assert(x.failed);
 }
 END_TEST
 
