@@ -201,9 +201,9 @@ void cond_swing_push(struct cond_swing *s, double x, uint64_t t_us)
 		return;
 	}
 	/* a new block: the one ending now is the one before it only when no block was skipped */
-	s->prev_pp = s->have && t_us >= s->start_us && t_us - s->start_us < 2 * s->block_us
-			     ? s->hi - s->lo
-			     : 0.0;
+	s->have_prev = s->have && t_us >= s->start_us && t_us - s->start_us < 2 * s->block_us;
+	s->prev_lo = s->lo;
+	s->prev_hi = s->hi;
 	s->start_us = t_us;
 	s->lo = s->hi = x;
 	s->have = true;
@@ -213,7 +213,10 @@ double cond_swing_pp(const struct cond_swing *s, uint64_t now_us)
 {
 	if (!s->have || (now_us > s->start_us && now_us - s->start_us >= 2 * s->block_us))
 		return 0.0;
-	double cur = s->hi - s->lo;
-
-	return cur > s->prev_pp ? cur : s->prev_pp;
+	/* the range of both blocks' samples together, not the larger of their ranges: a swing
+	 * that one block holds only half of (a lost frame, a block that begins at a peak) still
+	 * reads whole */
+	if (!s->have_prev)
+		return s->hi - s->lo;
+	return fmax(s->hi, s->prev_hi) - fmin(s->lo, s->prev_lo);
 }

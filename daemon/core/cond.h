@@ -120,11 +120,11 @@ double cond_bodyvel_push(struct cond_bodyvel *b, double a_m_s2, uint64_t t_us);
  * (it stopped) swings 0.
  */
 struct cond_swing {
-	uint64_t block_us; /* window_us / 2, > 0 */
-	uint64_t start_us; /* first sample of the current block */
-	double lo, hi;	   /* range of the current block */
-	double prev_pp;	   /* range of the block before, 0 when a gap came between */
-	bool have;
+	uint64_t block_us;	 /* window_us / 2, > 0 */
+	uint64_t start_us;	 /* first sample of the current block */
+	double lo, hi;		 /* range of the current block */
+	double prev_lo, prev_hi; /* range of the block before (when have_prev) */
+	bool have, have_prev;	 /* have_prev false when a gap came between */
 };
 
 /* window_us > 1 (below 2 it is taken as 2). */

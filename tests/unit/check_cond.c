@@ -287,8 +287,9 @@ START_TEST(test_clock_deriv_burst)
 END_TEST
 
 /*
- * The swing: the range of the current block and the one before it; a block skipped (a gap)
- * drops the one before; 2 blocks after the current one began with no sample, it is 0.
+ * The swing: the range of the samples of the current block and the one before it together; a
+ * block skipped (a gap) drops the one before; 2 blocks after the current one began with no
+ * sample, it is 0.
  */
 START_TEST(test_swing)
 {
@@ -319,6 +320,16 @@ START_TEST(test_swing)
 	ck_assert_double_eq(cond_swing_pp(&w, 1500000), 0.0);
 	cond_swing_push(&w, 8.0, 1510000);
 	ck_assert_double_eq(cond_swing_pp(&w, 1510000), 1.0);
+	/* a swing split over two blocks (8..9 in one, 9..10 in the next) reads whole: 2, not the
+	 * larger of the two blocks' ranges, 1 */
+	cond_swing_push(&w, 10.0, 1600000);
+	ck_assert_double_eq(cond_swing_pp(&w, 1600000), 2.0);
+	/* and so does one that a block holds only part of: a rise 0 -> 10 over 120 ms, sampled
+	 * each 40 ms, the block boundary in the middle of it */
+	cond_swing_init(&w, 200000);
+	for (int k = 0; k <= 3; k++)
+		cond_swing_push(&w, k * 10.0 / 3.0, 2060000 + (uint64_t)k * 40000);
+	ck_assert_double_eq_tol(cond_swing_pp(&w, 2180000), 10.0, 1e-12);
 }
 END_TEST
 
