@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Speed against strokes (issue 16, docs/dtc.md): the feeder's speed reads 0 while both strokes
-# swing as on a road (the ride control: 24 mm peak to peak at 2 Hz on both wheels). After
+# swing as on a road (the ride control: 36 mm peak to peak at 2 Hz on both wheels). After
 # failsafe.speed_xcheck_ms the speed is implausible: the status frame's SPEED_XCHECK and SPEED
 # fault bits, degraded, DTC C1125-62 failed (its freeze frame without a speed: the speed is not
 # trusted) read with `suspctl dtc`, and a DTC clear is refused (the clear must not be allowed
@@ -23,9 +23,10 @@ no_xcheck_since()
 	fi
 }
 
-# Riding with a live speed (it changes): the check passes, no fault.
+# Riding with a live speed (it changes, and varies by 0.5 km/h while the test waits: a reading
+# that stays within speed_xcheck_frozen_kph for speed_xcheck_ms is frozen): the check passes.
 t=$(now_s)
-ctrl ride=24
+ctrl ride=36 speed_wobble=0.5
 for v in 20.5 21 21.5 22; do
 	sleep 1
 	ctrl speed=$v
@@ -37,19 +38,46 @@ no_xcheck_since "$t" "while riding with a live speed"
 wait_record_status C1125-62 0x41 0 $((win_ms / 1000 + 30))
 
 # Standing still (the speed's jump to 0 settles first), strokes calm: no fault.
-ctrl ride=0 speed=0
+ctrl ride=0 speed=0 speed_wobble=0
 sleep 3
 t=$(now_s)
 sleep $((win_ms / 1000 + 2))
 no_xcheck_since "$t" "at a calm standstill"
 
 # The speed stays 0 while both wheels ride.
-ctrl ride=24
-t=$(event_time ride=24)
-ts=$(wait_bytes_after 210 'bit(b[4], 4) && bit(b[6], 2) && int(b[1] / 32) == 2' "$t" \
-	$((win_ms / 1000 + 15))) || fail "no speed cross-check fault with the degraded state"
+t=$(now_s)
+ctrl ride=36
+t=$(event_time ride=36 "$t")
+# The fault is judged against the check's own rule on the inputs as the bus carried them
+# (canio.py xcheck-due, whatever the phase of the swing's blocks): a guest stall that leaves a
+# hole in the strokes, or times an input out, restarts the window, as it should. Once the rule
+# made it due, the daemon's status frames must carry it within 1 s of the guest's time.
+want='bit(b[4], 4) && bit(b[6], 2) && int(b[1] / 32) == 2'
+block_ms=$(($(effective excite_window_ms) / 2))
+thr_mm=$(effective speed_xcheck_travel_mm)
+# due UNTIL: the time the fault was due by the inputs up to UNTIL (returns 1 when not yet)
+due()
+{
+	"$PY" "$TOP/tests/integration/canio.py" --conf "$T/suspd.conf" xcheck-due "$T/inputs.log" \
+		"$T/dump.log" "$t" "$1" "$win_ms" "$block_ms" "$thr_mm"
+}
+# not_late DUE: fails when a status frame more than 1 s after DUE lacks the fault
+not_late()
+{
+	local late
+
+	late=$(bytes_after 210 '!bit(b[4], 4)' "$(echo "$1 + 1" | bc)") || return 0
+	fail "a status frame without the speed cross-check fault $(ms "$1" "$late") ms after it was due ($(ms "$t" "$1") ms after the riding began)"
+}
+limit=$(($(date +%s) + 180))
+while ! ts=$(wait_bytes_after 210 "$want" "$t" 2); do
+	d=$(due "$(now_s)") && not_late "$d"
+	[ "$(date +%s)" -lt "$limit" ] ||
+		fail "no speed cross-check fault in 180 s, nor was it due by the inputs ($d)"
+done
 lat=$(ms "$t" "$ts")
-echo "figure: speed cross-check failed $lat ms after the riding began (window $win_ms ms)"
+d=$(due "$ts") && not_late "$d" && d="$(ms "$t" "$d") ms" || d="no time yet (the rule for any block phase did not hold for a whole window)"
+echo "figure: speed cross-check failed $lat ms after the riding began (window $win_ms ms; by the inputs due at $d)"
 [ "$lat" -ge $((win_ms - 100)) ] || fail "failed before the window of $win_ms ms"
 expect_record_status C1125-62 0x27 0x27 # TF | TFTOC | PDTC | TFSLC
 dtc show C1125-62 --json >"$T/show.json" || fail "dtc show failed"

@@ -20,6 +20,9 @@
 #                                  (name, t, and each field); print its time; exit 1 on timeout.
 #   canio.py [--conf FILE] send IFACE KIND ...
 #                                  one frame: "stroke_f MM [counter]" or "mode N"
+#   canio.py [--conf FILE] xcheck-due DUMP STATUS_DUMP LO HI WIN_MS BLOCK_MS THR_MM
+#                                  when the speed cross-check's fault was due at the latest by
+#                                  the inputs in DUMP (see xcheck_due); exit 1 if not by HI
 #   canio.py [--conf FILE] check-dbc SUSPD_DBC
 #                                  random values of every message of the DBC encoded by this
 #                                  file and by SUSPD_DBC encode must give the same bytes, and
@@ -31,8 +34,9 @@
 # stroke/accel frames), decel (m/s^2: the speed sent falls at this rate from the moment it is set,
 # down to 0; 0 returns to "speed"), stop_stroke (1: no stroke frames), bad_crc (1: stroke frames with a
 # wrong CRC), freeze_counter (1: stroke counters stop), stop_all (1: send nothing), wobble (0: the
-# strokes without their small oscillation, frozen: stuck while moving).
+# strokes without their small oscillation, frozen: stuck while moving), and those in feed() below.
 # Signals of a message that no role binds are sent as raw 0.
+import bisect
 import json
 import math
 import os
@@ -291,6 +295,7 @@ class Matrix:
         if not os.path.isabs(dbc_path):  # as suspd: relative to the configuration's folder
             dbc_path = os.path.join(os.path.dirname(os.path.abspath(conf_path)), dbc_path)
         self.dbc_path = dbc_path
+        self.conf = conf
         with open(dbc_path) as fh:
             self.msgs = dbc_parse(fh.read())
         for entry in conf.get("e2e", []):
@@ -513,11 +518,13 @@ def feed(mx, iface, ctrl_path):
     # "damper_echo" 1: the dampers follow DAMPER_CMD (a working actuator); 0: they report the
     # constant damper_f/damper_r. "freeze_damper_f"/"_r" 1: that axle's valve is stuck where it
     # is. "stop_damper" 1: no DAMPER_STATUS at all. "ride" > 0: both strokes swing by that
-    # many mm at 2 Hz (riding excitation).
+    # many mm at 2 Hz (riding excitation). "speed_wobble" > 0: the speed sent varies by that
+    # many km/h either side of "speed", at 0.5 Hz (a live speed while riding at about one speed).
     ctrl = {"stroke_f": 20.0, "stroke_r": 8.0, "speed": 20.0, "brake": 0, "mode": 15,
             "rate": 25, "decel": 0, "stop_stroke": 0, "bad_crc": 0, "freeze_counter": 0, "stop_all": 0,
             "wobble": 1, "damper_echo": 1, "damper_f": 10.0, "damper_r": 10.0,
-            "freeze_damper_f": 0, "freeze_damper_r": 0, "stop_damper": 0, "ride": 0}
+            "freeze_damper_f": 0, "freeze_damper_r": 0, "stop_damper": 0, "ride": 0,
+            "speed_wobble": 0}
     known = set(ctrl)
     echo = DamperEcho(mx)
     rx = open_cmd_sock(iface, echo)
@@ -571,6 +578,8 @@ def feed(mx, iface, ctrl_path):
                 v = ctrl["speed"]
                 if decel_t0 is not None:
                     v = max(0.0, v - ctrl["decel"] * 3.6 * (now - decel_t0))
+                if v > 0:
+                    v = max(0.0, v + ctrl["speed_wobble"] * math.sin(2 * math.pi * 0.5 * t))
                 send(s, mx.frames({"speed": v}, cnt["v"]))
                 cnt["v"] = (cnt["v"] + 1) % 15
                 send(s, mx.frames({"brake": 1 if ctrl["brake"] else 0}))
@@ -677,6 +686,79 @@ def explain_dtcs(mx, dump, lo, hi, read_json):
     return bad
 
 
+def xcheck_due(mx, dump, status_dump, lo, hi, win_ms, block_ms, thr_mm):
+    """When the speed cross-check's failure was due at the latest by the daemon's own rule
+    (docs/dtc.md): every stroke usable and swinging by THR_MM (wheel travel) or more, and the
+    speed usable, throughout WIN_MS. Judged on the inputs as the bus carried them (the candump
+    -L file DUMP) within LO..HI, in a way that holds for any phase of the swing's blocks of
+    BLOCK_MS (cond_swing: the range of the samples of the current block and the one before it,
+    which hold every sample of the last BLOCK_MS and the last one before them, unless a block
+    was skipped after that one): a stroke swings when those samples span THR_MM; a role is usable while its last frame is younger than its timeout and
+    the daemon's status frames (STATUS_DUMP) do not report it in fault (bits 0, 1: the
+    strokes; 2: the speed, before the cross-check's own fault sets it). A guest stall that
+    leaves a hole in the strokes restarts the window, as it should; this tells such a restart
+    from a daemon that is late. Prints the time the failure was due and returns 0; 1 when it is
+    not due by HI (and prints the restarts and the longest stretch)."""
+    keys = {"stroke_f": "front", "stroke_r": "rear", "speed": None}
+    by_id = {mx.inputs[k][0].can_id: k for k in keys}
+    tmo = {k: mx.timeout_ms[INPUTS[k]] / 1000.0 for k in keys}
+    lev = {}
+    for k, axle in keys.items():
+        v = mx.conf.get("vehicle", {}).get(axle, {}) if axle else {}
+        lev[k] = v.get("leverage_ratio", 1.0) if v.get("stroke_kind") == "shock" else 1.0
+    block, win = block_ms / 1000.0, win_ms / 1000.0
+    ts = {k: [] for k in keys}
+    xs = {k: [] for k in keys}
+    with open(dump) as fh:
+        for p in map(parse_line, fh):
+            if p and p[1] in by_id and not p[2].startswith("R") and lo - 1.0 <= p[0] <= hi:
+                k = by_id[p[1]]
+                ts[k].append(p[0])
+                xs[k].append(mx.inputs[k][1].get(bytes.fromhex(p[2])) * lev[k] if keys[k] else 0)
+    faulted = []  # times of status frames that report a stroke or the speed in fault
+    with open(status_dump) as fh:
+        for p in map(parse_line, fh):
+            if p and lo <= p[0] <= hi and not p[2].startswith("R"):
+                f = mx.decode(p[1], bytes.fromhex(p[2]))
+                if f["name"] == "status" and int(f["fault"]) & 0x7 and not int(f["fault"]) >> 20 & 1:
+                    faulted.append(p[0])
+
+    def holds(now):
+        for k in keys:
+            i = bisect.bisect_right(ts[k], now)
+            if not i or now - ts[k][i - 1] >= tmo[k]:
+                return False
+            if keys[k]:
+                j = bisect.bisect_right(ts[k], now - block)
+                # the last sample at least a block old is in the swing too (its block is the
+                # one before the current one, or older), unless a block was skipped after it
+                if 0 < j < i and ts[k][j] - ts[k][j - 1] < block:
+                    j -= 1
+                if j >= i or max(xs[k][j:i]) - min(xs[k][j:i]) < thr_mm:
+                    return False
+        i = bisect.bisect_right(faulted, now)
+        return not i or faulted[i - 1] != now
+
+    # the condition changes only when a frame comes, leaves the last block or times out, or at
+    # a status frame: constant from each of these moments to the next
+    moments = {t for k in keys for t in ts[k] if t >= lo} | set(faulted) | {lo}
+    moments |= {t + block for k in keys if keys[k] for t in ts[k] if lo <= t + block <= hi}
+    moments |= {t + tmo[k] for k in keys for t in ts[k] if lo <= t + tmo[k] <= hi}
+    moments = sorted(m for m in moments if m <= hi) + [hi]
+    start, restarts, longest = None, 0, 0.0
+    for m, nxt in zip(moments, moments[1:]):
+        if holds(m):
+            start = m if start is None else start
+            if nxt - start >= win:
+                print(f"{start + win:.6f}")
+                return 0
+            longest = max(longest, nxt - start)
+        elif start is not None:
+            start, restarts = None, restarts + 1
+    print(f"not due: {restarts} restart(s), the longest stretch {longest * 1000:.0f} ms")
+    return 1
+
+
 def main():
     args = sys.argv[1:]
     conf = default_conf()
@@ -722,6 +804,8 @@ def main():
                     return 1
                 if not chunk:
                     time.sleep(0.05)
+    elif cmd == "xcheck-due":
+        return xcheck_due(mx, args[1], args[2], *(float(a) for a in args[3:8]))
     elif cmd == "explain-dtcs":
         return 1 if explain_dtcs(mx, args[1], float(args[2]), float(args[3]), args[4]) else 0
     elif cmd == "check-dbc":

@@ -302,13 +302,15 @@ wait_frame()
 	wait_for_file_line "$T/dump.log" " $IFACE $1" "${2:-5}"
 }
 
-# event_time KEY=VALUE: when the feeder applied that change (wall clock seconds).
+# event_time KEY=VALUE [AFTER]: when the feeder applied that change (wall clock seconds); with
+# AFTER, the first time after it (a value the test set before would be found at once, before the
+# feeder had applied the new change).
 event_time()
 {
 	local i
 	for ((i = 0; i < 100; i++)); do
-		awk -v kv="$1" '$1 == kv { t = $2 } END { if (t) print t; else exit 1 }' \
-			"$T/ctrl.events" 2>/dev/null && return 0
+		awk -v kv="$1" -v after="${2:-0}" '$1 == kv && $2 > after { t = $2; if (after) exit }
+			END { if (t) print t; else exit 1 }' "$T/ctrl.events" 2>/dev/null && return 0
 		sleep 0.05
 	done
 	fail "the feeder never applied $1"
@@ -363,14 +365,10 @@ ms()
 	echo "($2 - $1) * 1000 / 1" | bc
 }
 
-# wait_bytes_after ID COND TIME TIMEOUT_S: waits (streaming) for a frame ID of this interface
-# after TIME whose payload bytes b[0]..b[n-1] (numbers) satisfy the awk expression COND, e.g.
-# wait_bytes_after 210 'and(b[3], 4)' ... ; prints its time. No python: cheap in the guest.
-wait_bytes_after()
+# bytes_prog COND: the awk program of bytes_after and wait_bytes_after.
+bytes_prog()
 {
-	local t
-	t=$(timeout "$4" tail -n +1 -F "$T/dump.log" 2>/dev/null | awk -v id="$IFACE" \
-		-v want="$1" -v after="$3" '
+	echo '
 		function hex(s,   i, v) { v = 0; s = toupper(s)
 			for (i = 1; i <= length(s); i++) v = v * 16 + index("0123456789ABCDEF", substr(s, i, 1)) - 1
 			return v }
@@ -378,7 +376,26 @@ wait_bytes_after()
 		$2 == id { split($3, a, "#"); if (a[1] != want) next
 			t = substr($1, 2, length($1) - 2) + 0; if (t <= after) next
 			n = length(a[2]) / 2; for (i = 0; i < n; i++) b[i] = hex(substr(a[2], 2 * i + 1, 2))
-			if ('"$2"') { printf "%.6f\n", t; exit } }')
+			if ('"$1"') { printf "%.6f\n", t; exit } }'
+}
+
+# wait_bytes_after ID COND TIME TIMEOUT_S: waits (streaming) for a frame ID of this interface
+# after TIME whose payload bytes b[0]..b[n-1] (numbers) satisfy the awk expression COND, e.g.
+# wait_bytes_after 210 'and(b[3], 4)' ... ; prints its time. No python: cheap in the guest.
+wait_bytes_after()
+{
+	local t
+	t=$(timeout "$4" tail -n +1 -F "$T/dump.log" 2>/dev/null |
+		awk -v id="$IFACE" -v want="$1" -v after="$3" "$(bytes_prog "$2")")
+	[ -n "$t" ] && echo "$t"
+}
+
+# bytes_after ID COND TIME: as wait_bytes_after, in the dump as it is now (no wait, however
+# long the dump takes to read: for "did the daemon send it by then"); returns 1 when none.
+bytes_after()
+{
+	local t
+	t=$(awk -v id="$IFACE" -v want="$1" -v after="$3" "$(bytes_prog "$2")" "$T/dump.log")
 	[ -n "$t" ] && echo "$t"
 }
 
