@@ -693,9 +693,10 @@ def xcheck_due(mx, dump, status_dump, lo, hi, win_ms, block_ms, thr_mm):
     -L file DUMP) within LO..HI, in a way that holds for any phase of the swing's blocks of
     BLOCK_MS (cond_swing: the range of the samples of the current block and the one before it,
     which hold every sample of the last BLOCK_MS and the last one before them, unless a block
-    was skipped after that one): a stroke swings when those samples span THR_MM; a role is usable while its last frame is younger than its timeout and
-    the daemon's status frames (STATUS_DUMP) do not report it in fault (bits 0, 1: the
-    strokes; 2: the speed, before the cross-check's own fault sets it). A guest stall that
+    was skipped after that one): a stroke swings when those samples span THR_MM; a role is
+    usable while its last frame is younger than its timeout and the daemon's status frames
+    (STATUS_DUMP) do not report it in fault (bits 0, 1: the strokes; 2: the speed, before the
+    cross-check's own fault sets it). A guest stall that
     leaves a hole in the strokes restarts the window, as it should; this tells such a restart
     from a daemon that is late. Prints the time the failure was due and returns 0; 1 when it is
     not due by HI (and prints the restarts and the longest stretch)."""
@@ -715,13 +716,9 @@ def xcheck_due(mx, dump, status_dump, lo, hi, win_ms, block_ms, thr_mm):
                 k = by_id[p[1]]
                 ts[k].append(p[0])
                 xs[k].append(mx.inputs[k][1].get(bytes.fromhex(p[2])) * lev[k] if keys[k] else 0)
-    faulted = []  # times of status frames that report a stroke or the speed in fault
-    with open(status_dump) as fh:
-        for p in map(parse_line, fh):
-            if p and lo <= p[0] <= hi and not p[2].startswith("R"):
-                f = mx.decode(p[1], bytes.fromhex(p[2]))
-                if f["name"] == "status" and int(f["fault"]) & 0x7 and not int(f["fault"]) >> 20 & 1:
-                    faulted.append(p[0])
+    # times of status frames that report a stroke or the speed in fault
+    faulted = [f["t"] for f in frames(mx, status_dump) if f["name"] == "status" and
+               lo <= f["t"] <= hi and int(f["fault"]) & 0x7 and not int(f["fault"]) >> 20 & 1]
 
     def holds(now):
         for k in keys:
