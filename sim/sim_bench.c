@@ -57,12 +57,24 @@ void sim_bench_cell_wk(struct sim_bench_cell *c)
 	sim_bench_cell_best(c);
 }
 
-int sim_bench_prepare(struct sim_scenario *sc, int cls, double kph, uint64_t seed)
+double sim_bench_brake_max_m_per_s2(const struct sim_vehicle_params *vp)
+{
+	return SIM_BENCH_BRAKE_LIFT_FRAC * sim_vehicle_lift_decel_m_per_s2(vp);
+}
+
+int sim_bench_prepare(struct sim_scenario *sc, int cls, double kph, uint64_t seed,
+		      const struct sim_vehicle_params *vp)
 {
 	bool has_iso = false;
 
 	if (cls < -1 || cls >= SIM_ROAD_CLASSES)
 		return -EINVAL;
+	if (vp) {
+		double max = sim_bench_brake_max_m_per_s2(vp);
+
+		for (size_t i = 0; i < sc->n_brake; i++)
+			sc->brake[i].decel_m_per_s2 = fmin(sc->brake[i].decel_m_per_s2, max);
+	}
 	if (sim_scenario_set_speed(sc, kph) < 0)
 		return -EINVAL;
 	if (cls < 0)

@@ -97,14 +97,25 @@ void sim_bench_cell_best(struct sim_bench_cell *c);
  */
 void sim_bench_cell_wk(struct sim_bench_cell *c);
 
+/* A bench braking event is at most this share of the vehicle's lift-off deceleration. */
+#define SIM_BENCH_BRAKE_LIFT_FRAC 0.85
+
+/* The hardest braking the bench asks of vehicle vp: SIM_BENCH_BRAKE_LIFT_FRAC of
+ * sim_vehicle_lift_decel_m_per_s2(vp), m/s^2. */
+double sim_bench_brake_max_m_per_s2(const struct sim_vehicle_params *vp);
+
 /*
  * Prepare one cell's scenario (loaded, not built): constant speed kph, every random segment
  * of class cls, and, when it has none, a random road of class cls under its whole length so
  * every scenario is ridden on the cell's class; reseeded with seed (segment i gets seed + i).
- * cls -1 leaves the road alone. Returns 0, -EINVAL (speed does not fit the braking events,
- * bad class) or -ENOSPC (no room for the random segment).
+ * cls -1 leaves the road alone. With a vehicle vp (NULL: none), every braking event harder
+ * than sim_bench_brake_max_m_per_s2(vp) is eased to it: a stop that lifts the rear wheel is
+ * what a rider or a rear lift-off protection holds back, and the same for every setting, so
+ * it says nothing about the damping. Returns 0, -EINVAL (speed does not fit the braking
+ * events, bad class) or -ENOSPC (no room for the random segment).
  */
-int sim_bench_prepare(struct sim_scenario *sc, int cls, double kph, uint64_t seed);
+int sim_bench_prepare(struct sim_scenario *sc, int cls, double kph, uint64_t seed,
+		      const struct sim_vehicle_params *vp);
 
 /* j for sim_bench_sums: each cell's own best setting (comfort and grip separately). */
 #define SIM_BENCH_CELL_BEST ((size_t)-1)

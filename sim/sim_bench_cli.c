@@ -257,16 +257,16 @@ static int run_cell(const struct bench_args *a, const struct ctl_params *p, int 
 			err.msg[0] ? err.msg : strerror(-rc));
 		return 1;
 	}
-	rc = sim_bench_prepare(&sc, cls, kph, seed);
-	if (rc < 0) {
-		fprintf(stderr, "scooter-sim: %s at class %c, %.0f km/h: %s\n", path,
-			class_letter(cls), kph, strerror(-rc));
-		return 1;
-	}
 	rc = sim_vehicle_params_load(a->vehicle ? a->vehicle : sc.vehicle, &vp, &err);
 	if (rc < 0) {
 		fprintf(stderr, "scooter-sim: vehicle '%s':%d: %s\n",
 			a->vehicle ? a->vehicle : sc.vehicle, err.line, err.msg);
+		return 1;
+	}
+	rc = sim_bench_prepare(&sc, cls, kph, seed, &vp);
+	if (rc < 0) {
+		fprintf(stderr, "scooter-sim: %s at class %c, %.0f km/h: %s\n", path,
+			class_letter(cls), kph, strerror(-rc));
 		return 1;
 	}
 	rc = sim_scenario_build(&sc);
@@ -411,6 +411,7 @@ static int bench_one(const struct bench_args *ap, struct bench_result *res)
 	const struct bench_args a = *ap;
 	struct sim_bench_cell *cells, curb;
 	struct sim_bench_summary s;
+	struct sim_vehicle_params vp;
 	struct ctl_params p;
 	size_t n = 0, max;
 	uint64_t t0_us = clock_now_us();
@@ -420,7 +421,6 @@ static int bench_one(const struct bench_args *ap, struct bench_result *res)
 	*res = (struct bench_result){ 0 };
 	ctl_params_default(&p);
 	if (a.vehicle) {
-		struct sim_vehicle_params vp;
 		struct sim_err err = { 0 };
 
 		if (sim_vehicle_params_load(a.vehicle, &vp, &err) < 0) {
@@ -456,6 +456,11 @@ static int bench_one(const struct bench_args *ap, struct bench_result *res)
 	       : a.vehicle	? "set up for the vehicle"
 				: "ctl_params_default",
 	       a.seed);
+	if (a.vehicle)
+		printf("braking at most %.2f m/s^2: %.0f %% of the %.2f m/s^2 that lifts the rear "
+		       "wheel\n",
+		       sim_bench_brake_max_m_per_s2(&vp), 100.0 * SIM_BENCH_BRAKE_LIFT_FRAC,
+		       sim_vehicle_lift_decel_m_per_s2(&vp));
 	for (int cls = 0; cls < SIM_ROAD_CLASSES; cls++) {
 		if (!(a.class_mask & (1u << cls)))
 			continue;

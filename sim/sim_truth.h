@@ -114,7 +114,8 @@ void sim_truth_ctl_params(const struct sim_vehicle_params *vp, struct ctl_params
 /*
  * The core set up for vehicle vp as a configuration for it would be (ride-bench --vehicle):
  * sim_truth_ctl_params() and the wheel travel, leverage and stroke ranges, the anti-dive
- * geometry, and each damper's two-point map from the simulated damper's low-speed compression
+ * geometry with its full offsets at a 1 g stop's load transfer (as anti_dive.full_n is
+ * derived), and each damper's two-point map from the simulated damper's low-speed compression
  * and rebound ranges at the wheel (shaft coefficients / leverage^2). The gains are the
  * defaults' relative ones, resolved for this vehicle by ctl_init() (docs/tuning.md).
  */

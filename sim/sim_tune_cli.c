@@ -417,7 +417,7 @@ static int build_cells(struct tune *t)
 				err.msg[0] ? err.msg : strerror(-rc));
 			return rc;
 		}
-		rc = sim_bench_prepare(&t->sc[k], c->cls, c->speed_kph, c->seed);
+		rc = sim_bench_prepare(&t->sc[k], c->cls, c->speed_kph, c->seed, &t->vp);
 		if (rc == 0)
 			rc = sim_scenario_build(&t->sc[k]);
 		t->n_cells = (size_t)k + 1;

@@ -156,6 +156,13 @@ double sim_vehicle_total_mass_kg(const struct sim_vehicle_params *p)
 	return p->sprung_mass_kg + p->axle[0].unsprung_mass_kg + p->axle[1].unsprung_mass_kg;
 }
 
+double sim_vehicle_lift_decel_m_per_s2(const struct sim_vehicle_params *p)
+{
+	if (!(p->cg_height_m > 0.0))
+		return INFINITY;
+	return SIM_G * p->rear_load_share * p->wheelbase_m / p->cg_height_m;
+}
+
 static bool in_range(double v, double lo, double hi)
 {
 	return isfinite(v) && v >= lo && v <= hi;

@@ -154,4 +154,12 @@ double sim_vehicle_energy_j(const struct sim_vehicle *v, const struct sim_vehicl
 /* Total mass (sprung + unsprung), kg. */
 double sim_vehicle_total_mass_kg(const struct sim_vehicle_params *p);
 
+/*
+ * The steady deceleration at which the braking load transfer m a h / wheelbase takes the
+ * whole static rear tyre load: g x rear_load_share x wheelbase_m / cg_height_m, m/s^2
+ * (INFINITY with the CG on the road). Beyond it the rear wheel lifts and the vehicle pitches
+ * over the front wheel, which the model's small pitch angles do not cover.
+ */
+double sim_vehicle_lift_decel_m_per_s2(const struct sim_vehicle_params *p);
+
 #endif /* SUSPD_SIM_VEHICLE_H */

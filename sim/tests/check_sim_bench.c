@@ -6,6 +6,7 @@
  */
 #include "tests/unit/check_main.h"
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -220,8 +221,8 @@ START_TEST(test_prepare)
 	ck_assert_int_eq(sim_scenario_parse("length_m = 40\nspeed 0 20\nroad bump 20 0.08\n", NULL,
 					    &sc, &err),
 			 0);
-	ck_assert_int_eq(sim_bench_prepare(&sc, 8, 30.0, 5), -EINVAL);
-	ck_assert_int_eq(sim_bench_prepare(&sc, 3, 30.0, 5), 0);
+	ck_assert_int_eq(sim_bench_prepare(&sc, 8, 30.0, 5, NULL), -EINVAL);
+	ck_assert_int_eq(sim_bench_prepare(&sc, 3, 30.0, 5, NULL), 0);
 	ck_assert_uint_eq(sc.road.n, 2);
 	ck_assert_int_eq(sc.road.seg[1].kind, SIM_ROAD_ISO);
 	ck_assert_int_eq(sc.road.seg[1].cls, 3);
@@ -229,13 +230,51 @@ START_TEST(test_prepare)
 	ck_assert_uint_eq(sc.road.seg[1].seed, 6);
 	ck_assert_double_eq_tol(sim_scenario_speed_at(&sc, 10.0, NULL), 30.0 / 3.6, 1e-9);
 	/* a scenario with its own random road only changes class and seed */
-	ck_assert_int_eq(sim_bench_prepare(&sc, 4, 20.0, 9), 0);
+	ck_assert_int_eq(sim_bench_prepare(&sc, 4, 20.0, 9, NULL), 0);
 	ck_assert_uint_eq(sc.road.n, 2);
 	ck_assert_int_eq(sc.road.seg[1].cls, 4);
 	ck_assert_uint_eq(sc.road.seg[0].seed, 9);
 	/* the curb cell: road untouched */
-	ck_assert_int_eq(sim_bench_prepare(&sc, -1, 25.0, 1), 0);
+	ck_assert_int_eq(sim_bench_prepare(&sc, -1, 25.0, 1, NULL), 0);
 	ck_assert_uint_eq(sc.road.n, 2);
+}
+END_TEST
+
+/* A stop the vehicle cannot make without lifting its rear wheel is eased, a milder one kept. */
+START_TEST(test_prepare_braking)
+{
+	static struct sim_scenario sc;
+	struct sim_vehicle_params vp;
+	struct sim_err err = { 0 };
+	const char *text = "length_m = 120\nspeed 0 25\nbrake 40 4.9 5\nbrake 90 2.0 3\n";
+	double lift, a, end_m;
+
+	/* the kick scooter of sim/vehicles/kick.conf: 0.55 x 0.85 m / 1.0 m of g */
+	sim_vehicle_params_escooter(&vp);
+	vp.rear_load_share = 0.55;
+	vp.wheelbase_m = 0.85;
+	vp.cg_height_m = 1.0;
+	lift = sim_vehicle_lift_decel_m_per_s2(&vp);
+	ck_assert_double_eq_tol(lift, 9.80665 * 0.55 * 0.85, 1e-9);
+	ck_assert_double_eq_tol(sim_bench_brake_max_m_per_s2(&vp), 0.85 * lift, 1e-9);
+	ck_assert_int_eq(sim_scenario_parse(text, NULL, &sc, &err), 0);
+	ck_assert_int_eq(sim_bench_prepare(&sc, 2, 45.0, 1, &vp), 0);
+	ck_assert_double_eq_tol(sc.brake[0].decel_m_per_s2, 0.85 * lift, 1e-9);
+	ck_assert_double_eq(sc.brake[1].decel_m_per_s2, 2.0);
+	/* the profile follows: 45 km/h down to 5 at the eased rate */
+	end_m = 40.0 +
+		((45.0 / 3.6) * (45.0 / 3.6) - (5.0 / 3.6) * (5.0 / 3.6)) / (2.0 * 0.85 * lift);
+	ck_assert_double_eq_tol(sim_scenario_speed_at(&sc, 40.0 + 1e-6, &a), 45.0 / 3.6, 1e-3);
+	ck_assert_double_eq_tol(a, -0.85 * lift, 1e-6);
+	ck_assert_double_eq_tol(sim_scenario_speed_at(&sc, end_m, NULL), 5.0 / 3.6, 1e-6);
+	/* without a vehicle, or with one that can take it, the event stays as written */
+	ck_assert_int_eq(sim_scenario_parse(text, NULL, &sc, &err), 0);
+	ck_assert_int_eq(sim_bench_prepare(&sc, 2, 45.0, 1, NULL), 0);
+	ck_assert_double_eq(sc.brake[0].decel_m_per_s2, 4.9);
+	vp.cg_height_m = 0.0;
+	ck_assert(isinf(sim_vehicle_lift_decel_m_per_s2(&vp)));
+	ck_assert_int_eq(sim_bench_prepare(&sc, 2, 45.0, 1, &vp), 0);
+	ck_assert_double_eq(sc.brake[0].decel_m_per_s2, 4.9);
 }
 END_TEST
 
@@ -252,6 +291,7 @@ static Suite *sim_bench_suite(void)
 	tcase_add_test(tc, test_absolute_gains);
 	tcase_add_test(tc, test_last_line);
 	tcase_add_test(tc, test_prepare);
+	tcase_add_test(tc, test_prepare_braking);
 	suite_add_tcase(s, tc);
 	return s;
 }
