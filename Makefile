@@ -362,10 +362,12 @@ bench: $(BENCH_PROGS) $(BENCH_TOOLS) $(PROGS)
 # The ride-quality matrix of issue 6 (docs/simulator.md): first one cell end to end on vcan0
 # against the offline run (RIDE_E2E=0 leaves it out; its verdict does not stop the matrix),
 # then the matrix for each of RIDE_BENCH_VEHICLES (issue 13 item 5: the core set up for each
-# vehicle; empty: the escooter with the core's defaults alone, as before); RIDE_BENCH_ARGS for a
+# vehicle, and VEHICLE:TUNING with the drop-in of scooter-sim tune where its held-out figures beat
+# the default ratios, docs/tuning.md; empty: the escooter with the core's defaults alone, as
+# before); RIDE_BENCH_ARGS for a
 # subset or another seed set. The last lines: one per vehicle, then the summary of the set.
 RIDE_BENCH_ARGS ?=
-RIDE_BENCH_VEHICLES ?= escooter,sim/vehicles/kick.conf,sim/vehicles/seated.conf
+RIDE_BENCH_VEHICLES ?= escooter,sim/vehicles/kick.conf,sim/vehicles/seated.conf:sim/vehicles/tuned/seated.conf
 RIDE_E2E ?= 1
 .PHONY: ride-bench truth
 ride-bench: $(PROGS)
