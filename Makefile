@@ -364,8 +364,8 @@ bench: $(BENCH_PROGS) $(BENCH_TOOLS) $(PROGS)
 # then the matrix for each of RIDE_BENCH_VEHICLES (issue 13 item 5: the core set up for each
 # vehicle, and VEHICLE:TUNING with the drop-in of scooter-sim tune where its held-out figures beat
 # the default ratios, docs/tuning.md; empty: the escooter with the core's defaults alone, as
-# before); RIDE_BENCH_ARGS for a
-# subset or another seed set. The last lines: one per vehicle, then the summary of the set.
+# before); RIDE_BENCH_ARGS for a subset or another seed set. The last lines: one per vehicle,
+# then the summary of the set.
 RIDE_BENCH_ARGS ?=
 RIDE_BENCH_VEHICLES ?= escooter,sim/vehicles/kick.conf,sim/vehicles/seated.conf:sim/vehicles/tuned/seated.conf
 RIDE_E2E ?= 1

@@ -50,8 +50,7 @@ void sim_truth_ctl_params_vehicle(const struct sim_vehicle_params *vp, struct ct
 	p->ad_mass_kg = sim_vehicle_total_mass_kg(vp);
 	p->ad_cg_height_m = vp->cg_height_m;
 	p->ad_wheelbase_m = vp->wheelbase_m;
-	/* anti_dive.full_n as the configuration derives it: the load transfer of a 1 g stop */
-	p->ad_full_n = p->ad_mass_kg * SIM_G * p->ad_cg_height_m / p->ad_wheelbase_m;
+	p->ad_full_n = ctl_params_ad_full_n(p);
 	/* the simulator's 0 is the decoupled body, I = m a b = L^2 m_f m_r / m */
 	double mf = p->sprung_mass_kg[SIM_FRONT], mr = p->sprung_mass_kg[SIM_REAR];
 

@@ -531,6 +531,10 @@ void ctl_axle_modes(const struct ctl_params *p, int i, struct ctl_axle_modes *re
  */
 void ctl_params_resolve(struct ctl_params *p);
 
+/* The anti-dive's full_n as a configuration derives it: the load transfer of a 1 g stop,
+ * ad_mass_kg x g x ad_cg_height_m / ad_wheelbase_m, N. Pure. */
+double ctl_params_ad_full_n(const struct ctl_params *p);
+
 /* p has what the front law through the pitch needs (preview_pitch_ratio > 0 asks for it): the
  * preview on, pitch_inertia_kgm2 and both sprung masses above 0. Pure. */
 bool ctl_params_pitch_possible(const struct ctl_params *p);

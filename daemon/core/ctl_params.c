@@ -689,6 +689,11 @@ static int check_overlays(const struct ctl_params *p, char *msg, size_t msg_len)
 	return 0;
 }
 
+double ctl_params_ad_full_n(const struct ctl_params *p)
+{
+	return p->ad_mass_kg * CTL_G_M_S2 * p->ad_cg_height_m / p->ad_wheelbase_m;
+}
+
 bool ctl_params_pitch_possible(const struct ctl_params *p)
 {
 	return p->preview_window_us && p->pitch_inertia_kgm2 > 0.0 && p->sprung_mass_kg[0] > 0.0 &&

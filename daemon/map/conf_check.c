@@ -243,8 +243,7 @@ void conf_derive(struct conf *c)
 		if (isfinite(rate))
 			derive(c, key, &p->wheel_rate_n_per_mm[i], rate);
 	}
-	derive(c, "anti_dive.full_n", &p->ad_full_n,
-	       p->ad_mass_kg * SPRING_G_M_PER_S2 * p->ad_cg_height_m / p->ad_wheelbase_m);
+	derive(c, "anti_dive.full_n", &p->ad_full_n, ctl_params_ad_full_n(p));
 	derive_gains(c);
 }
 

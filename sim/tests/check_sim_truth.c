@@ -240,8 +240,9 @@ START_TEST(test_ctl_params_vehicle)
 	ck_assert_double_eq_tol(p.axle[1].damper.map_comp_ns_m[0], 300.0 / 2.25, 1e-9);
 	ck_assert_double_eq_tol(p.axle[1].damper.map_reb_ns_m[1], 6000.0 / 2.25, 1e-9);
 	ck_assert_double_eq_tol(p.ad_mass_kg, 68.0, 1e-9);
-	/* full anti-dive at a 1 g stop: 68 kg x g x 1.0 m / 0.85 m, not the defaults' 735 N */
-	ck_assert_double_eq_tol(p.ad_full_n, 68.0 * 9.80665 * 1.0 / 0.85, 1e-9);
+	/* full anti-dive at a 1 g stop as a configuration derives it: 68 kg x 9.81 x 1.0 m /
+	 * 0.85 m, not the defaults' 735 N */
+	ck_assert_double_eq_tol(p.ad_full_n, 68.0 * 9.81 * 1.0 / 0.85, 1e-9);
 	ctl_params_resolve(&p);
 	ctl_params_resolve(&q);
 	for (int i = 0; i < 2; i++) {
